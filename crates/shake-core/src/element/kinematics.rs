@@ -1,0 +1,41 @@
+//! Small-motion kinematics of points on the two rigid bodies, as 3 x n_dof
+//! matrices `P` with `u(p) = P q` (VCS displacement of point `p`).
+//!
+//! Powertrain: `u = t + theta x r`, `r = p - cog_p`.
+//! Body (z, rx, ry only): `u = (theta_y r_z, -theta_x r_z, z + theta_x r_y - theta_y r_x)`,
+//! `r = p - cog_b`: the same rule with the body's x, y and rz held at zero.
+
+use crate::model::{Model, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+use nalgebra::{DMatrix, Vector3};
+
+/// `P` of the powertrain point at VCS position `p`.
+pub fn powertrain_point(model: &Model, p: &Vector3<f64>) -> DMatrix<f64> {
+    let r = p - model.powertrain().cog;
+    let mut m = DMatrix::zeros(3, model.dofs().len());
+    let t0 = POWERTRAIN.start;
+    for i in 0..3 {
+        m[(i, t0 + i)] = 1.0;
+    }
+    // theta x r = -[r]x theta
+    let skew = -r.cross_matrix();
+    m.view_mut((0, t0 + 3), (3, 3)).copy_from(&skew);
+    m
+}
+
+/// `P` of the body point at VCS position `p`.
+pub fn body_point(model: &Model, p: &Vector3<f64>) -> DMatrix<f64> {
+    let r = p - model.body().cog;
+    let mut m = DMatrix::zeros(3, model.dofs().len());
+    m[(2, BODY_Z)] = 1.0;
+    m[(1, BODY_RX)] = -r.z;
+    m[(2, BODY_RX)] = r.y;
+    m[(0, BODY_RY)] = r.z;
+    m[(2, BODY_RY)] = -r.x;
+    m
+}
+
+/// The vertical row of [`body_point`] at VCS `(x, y)` (independent of z).
+pub fn body_vertical(model: &Model, x: f64, y: f64) -> DMatrix<f64> {
+    let p = Vector3::new(x, y, model.body().cog.z);
+    body_point(model, &p).rows(2, 1).into_owned()
+}

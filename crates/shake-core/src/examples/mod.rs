@@ -1,0 +1,24 @@
+//! Built-in example models, embedded in the crate so everything runs without
+//! a file: `sedan-hem` (14 DOF, a hydraulic mount on the right) and
+//! `sedan-rubber` (the same car with that mount's main rubber only, 13 DOF).
+
+use crate::model::Model;
+
+/// Names of the built-in models.
+pub const EXAMPLES: [&str; 2] = ["sedan-hem", "sedan-rubber"];
+
+/// The YAML text of a built-in model.
+pub fn example_yaml(name: &str) -> Option<&'static str> {
+    match name {
+        "sedan-hem" => Some(include_str!("sedan-hem.yaml")),
+        "sedan-rubber" => Some(include_str!("sedan-rubber.yaml")),
+        _ => None,
+    }
+}
+
+impl Model {
+    /// A built-in model by name (see [`EXAMPLES`]).
+    pub fn example(name: &str) -> Option<Model> {
+        example_yaml(name).map(|t| Model::from_yaml_str(t).expect("built-in models are valid"))
+    }
+}

@@ -1,0 +1,226 @@
+//! The validated model: a vehicle that is physically valid by construction.
+//!
+//! A [`Model`] is only made from a [`ModelFile`] through validation (see
+//! `validate.rs`), so every mass is positive, every stiffness non-negative,
+//! every inertia tensor positive definite and every mount frame orthonormal.
+//! Positions are VCS (X rearward, Y right, Z up), units SI.
+
+mod dof;
+mod validate;
+
+pub use dof::{DofMap, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+
+use crate::error::ModelError;
+use crate::model_file::{Locations, ModelFile};
+use nalgebra::{Matrix3, Vector3};
+
+/// The sprung body: bounce, roll and pitch about its CoG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// kg, without the powertrain.
+    pub mass: f64,
+    /// m, VCS.
+    pub cog: Vector3<f64>,
+    /// J_x, kg m^2.
+    pub roll_inertia: f64,
+    /// J_y, kg m^2.
+    pub pitch_inertia: f64,
+}
+
+/// The powertrain: a 6-DOF rigid body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Powertrain {
+    /// kg.
+    pub mass: f64,
+    /// m, VCS.
+    pub cog: Vector3<f64>,
+    /// Inertia tensor about the CoG, kg m^2, positive definite:
+    /// `[[Ixx, -Ixy, -Izx], [-Ixy, Iyy, -Iyz], [-Izx, -Iyz, Izz]]`.
+    pub inertia: Matrix3<f64>,
+    /// Unit vector along the crankshaft, VCS.
+    pub crank_axis: Vector3<f64>,
+}
+
+/// The fluid part of a hydraulic engine mount (HEM), acting along the mount's w axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hydraulic {
+    /// A_p, m^2.
+    pub piston_area: f64,
+    /// A_i, m^2.
+    pub track_area: f64,
+    /// m_i, kg.
+    pub track_mass: f64,
+    /// b_i, N s/m.
+    pub track_damping: f64,
+    /// C_1, m^5/N.
+    pub upper_compliance: f64,
+    /// C_2, m^5/N.
+    pub lower_compliance: f64,
+}
+
+impl Hydraulic {
+    /// `a = A_i / A_p`.
+    pub fn area_ratio(&self) -> f64 {
+        self.track_area / self.piston_area
+    }
+    /// `k1 = A_p^2 / C_1`, N/m: upper chamber.
+    pub fn k1(&self) -> f64 {
+        self.piston_area * self.piston_area / self.upper_compliance
+    }
+    /// `k2 = A_p^2 / C_2`, N/m: lower chamber.
+    pub fn k2(&self) -> f64 {
+        self.piston_area * self.piston_area / self.lower_compliance
+    }
+}
+
+/// A powertrain mount: main rubber on three local axes, plus fluid if hydraulic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mount {
+    /// Unique among mounts.
+    pub name: String,
+    /// m, VCS; the powertrain and body attachment points.
+    pub position: Vector3<f64>,
+    /// Orthonormal local frame: columns u, v, w in VCS components (`v = w x u`).
+    pub axes: Matrix3<f64>,
+    /// k_u, k_v, k_w, N/m.
+    pub stiffness: [f64; 3],
+    /// c_u, c_v, c_w, N s/m.
+    pub damping: [f64; 3],
+    /// Present for a hydraulic mount.
+    pub hydraulic: Option<Hydraulic>,
+}
+
+/// A vertical spring and damper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringDamper {
+    /// N/m.
+    pub stiffness: f64,
+    /// N s/m.
+    pub damping: f64,
+}
+
+/// A wheel: unsprung mass on a suspension above and a tire below.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    /// Unique among wheels; also the road input's name.
+    pub name: String,
+    /// m, VCS x and y of suspension and tire.
+    pub position: [f64; 2],
+    /// kg.
+    pub unsprung_mass: f64,
+    /// Between the body point above the wheel and the unsprung mass.
+    pub suspension: SpringDamper,
+    /// Between the unsprung mass and the road.
+    pub tire: SpringDamper,
+}
+
+/// A body point whose vertical acceleration is reported.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeatTrack {
+    /// Unique among seat tracks.
+    pub name: String,
+    /// m, VCS x and y.
+    pub position: [f64; 2],
+}
+
+/// A validated full-vehicle model. See the crate docs for the equations.
+#[derive(Debug, Clone)]
+pub struct Model {
+    file: ModelFile,
+    body: Body,
+    powertrain: Powertrain,
+    mounts: Vec<Mount>,
+    wheels: Vec<Wheel>,
+    seat_tracks: Vec<SeatTrack>,
+    dofs: DofMap,
+}
+
+impl PartialEq for Model {
+    /// Two models are equal when their files are: everything else is derived.
+    fn eq(&self, other: &Self) -> bool {
+        self.file == other.file
+    }
+}
+
+impl Model {
+    /// Validates a parsed file. Errors name the field path (no line: there is no text).
+    pub fn from_file(file: ModelFile) -> Result<Self, ModelError> {
+        validate::validate(file)
+    }
+
+    /// Parses and validates YAML 1.2 (or JSON) text. Errors carry the field
+    /// path and the 1-based line and column.
+    pub fn from_yaml_str(text: &str) -> Result<Self, ModelError> {
+        let located = |mut e: ModelError| {
+            if e.line.is_none() {
+                if let Some((line, column)) = Locations::of(text).find(&e.path) {
+                    e.line = Some(line);
+                    e.column = Some(column);
+                }
+            }
+            e
+        };
+        let file = ModelFile::from_yaml_str(text).map_err(located)?;
+        Self::from_file(file).map_err(located)
+    }
+
+    /// Reads, parses and validates a model file.
+    pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ModelError::new(
+                "",
+                format!("cannot read model file {}: {e}", path.display()),
+            )
+        })?;
+        Self::from_yaml_str(&text)
+    }
+
+    /// The file this model was made from (for round trips and parameter studies).
+    pub fn file(&self) -> &ModelFile {
+        &self.file
+    }
+    /// The model as YAML text; [`Model::from_yaml_str`] reads it back to an equal model.
+    pub fn to_yaml_string(&self) -> String {
+        self.file.to_yaml_string()
+    }
+    /// Model name.
+    pub fn name(&self) -> &str {
+        &self.file.name
+    }
+    /// The body.
+    pub fn body(&self) -> &Body {
+        &self.body
+    }
+    /// The powertrain.
+    pub fn powertrain(&self) -> &Powertrain {
+        &self.powertrain
+    }
+    /// Mounts in file order.
+    pub fn mounts(&self) -> &[Mount] {
+        &self.mounts
+    }
+    /// Hydraulic mounts in file order, with their index among all mounts.
+    pub fn hydraulic_mounts(&self) -> impl Iterator<Item = (usize, &Mount, &Hydraulic)> {
+        self.mounts
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.hydraulic.as_ref().map(|h| (i, m, h)))
+    }
+    /// Wheels in file order (= road-input order).
+    pub fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+    /// Seat tracks in file order.
+    pub fn seat_tracks(&self) -> &[SeatTrack] {
+        &self.seat_tracks
+    }
+    /// Degrees of freedom, names and indices.
+    pub fn dofs(&self) -> &DofMap {
+        &self.dofs
+    }
+    /// Road-input names (wheel names), in order.
+    pub fn input_names(&self) -> Vec<String> {
+        self.wheels.iter().map(|w| w.name.clone()).collect()
+    }
+}

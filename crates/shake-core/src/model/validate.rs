@@ -1,0 +1,234 @@
+//! Validation: [`ModelFile`] -> [`Model`]. Each rule of CONVENTIONS.md gives
+//! an error naming the field path; the caller adds the line.
+
+use super::{Body, DofMap, Hydraulic, Model, Mount, Powertrain, SeatTrack, SpringDamper, Wheel};
+use crate::error::ModelError;
+use crate::model_file::{ModelFile, SpringDamperFile};
+use nalgebra::{Matrix3, Vector3};
+use std::collections::HashSet;
+
+/// Orthogonality tolerance of mount axes: `|u . w| <= 1e-6` after normalising.
+pub const AXES_ORTHOGONALITY_TOL: f64 = 1e-6;
+
+fn finite(path: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ModelError::new(
+            path,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+fn positive(path: &str, v: f64) -> Result<f64, ModelError> {
+    if finite(path, v)? > 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(path, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(path: &str, v: f64) -> Result<f64, ModelError> {
+    if finite(path, v)? >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(path, format!("must be >= 0, got {v}")))
+    }
+}
+
+fn finite_all<const N: usize>(path: &str, v: [f64; N]) -> Result<[f64; N], ModelError> {
+    for (i, x) in v.iter().enumerate() {
+        finite(&format!("{path}[{i}]"), *x)?;
+    }
+    Ok(v)
+}
+
+fn non_negative_all(path: &str, v: [f64; 3]) -> Result<[f64; 3], ModelError> {
+    for (i, x) in v.iter().enumerate() {
+        non_negative(&format!("{path}[{i}]"), *x)?;
+    }
+    Ok(v)
+}
+
+fn unit(path: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
+    let v = Vector3::from(finite_all(path, v)?);
+    let n = v.norm();
+    if n > 0.0 && n.is_finite() {
+        Ok(v / n)
+    } else {
+        Err(ModelError::new(path, "must not be a zero-length vector"))
+    }
+}
+
+fn unique<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), ModelError> {
+    let mut seen = HashSet::new();
+    for (i, name) in names.enumerate() {
+        let path = format!("{list}[{i}].name");
+        if name.trim().is_empty() {
+            return Err(ModelError::new(path, "must not be empty"));
+        }
+        if !seen.insert(name) {
+            return Err(ModelError::new(path, format!("duplicate name `{name}`")));
+        }
+    }
+    Ok(())
+}
+
+fn spring_damper(
+    path: &str,
+    sd: &SpringDamperFile,
+    stiff_positive: bool,
+) -> Result<SpringDamper, ModelError> {
+    let k_path = format!("{path}.stiffness");
+    let stiffness = if stiff_positive {
+        positive(&k_path, sd.stiffness)?
+    } else {
+        non_negative(&k_path, sd.stiffness)?
+    };
+    Ok(SpringDamper {
+        stiffness,
+        damping: non_negative(&format!("{path}.damping"), sd.damping)?,
+    })
+}
+
+pub(super) fn validate(file: ModelFile) -> Result<Model, ModelError> {
+    if file.name.trim().is_empty() {
+        return Err(ModelError::new("name", "must not be empty"));
+    }
+    let b = &file.body;
+    let body = Body {
+        mass: positive("body.mass", b.mass)?,
+        cog: Vector3::from(finite_all("body.cog", b.cog)?),
+        roll_inertia: positive("body.roll_inertia", b.roll_inertia)?,
+        pitch_inertia: positive("body.pitch_inertia", b.pitch_inertia)?,
+    };
+
+    let p = &file.powertrain;
+    let i = &p.inertia;
+    let ixx = positive("powertrain.inertia.ixx", i.ixx)?;
+    let iyy = positive("powertrain.inertia.iyy", i.iyy)?;
+    let izz = positive("powertrain.inertia.izz", i.izz)?;
+    let ixy = finite("powertrain.inertia.ixy", i.ixy)?;
+    let iyz = finite("powertrain.inertia.iyz", i.iyz)?;
+    let izx = finite("powertrain.inertia.izx", i.izx)?;
+    #[rustfmt::skip]
+    let inertia = Matrix3::new(
+        ixx, -ixy, -izx,
+        -ixy, iyy, -iyz,
+        -izx, -iyz, izz,
+    );
+    if inertia.cholesky().is_none() {
+        return Err(ModelError::new(
+            "powertrain.inertia",
+            "inertia tensor is not positive definite (products of inertia too large for the moments)",
+        ));
+    }
+    let powertrain = Powertrain {
+        mass: positive("powertrain.mass", p.mass)?,
+        cog: Vector3::from(finite_all("powertrain.cog", p.cog)?),
+        inertia,
+        crank_axis: unit(
+            "powertrain.crank_axis",
+            p.crank_axis.unwrap_or([0.0, 1.0, 0.0]),
+        )?,
+    };
+
+    if file.mounts.is_empty() {
+        return Err(ModelError::new("mounts", "at least one mount is required"));
+    }
+    unique("mounts", file.mounts.iter().map(|m| m.name.as_str()))?;
+    let mut mounts = Vec::with_capacity(file.mounts.len());
+    for (k, m) in file.mounts.iter().enumerate() {
+        let at = |field: &str| format!("mounts[{k}].{field}");
+        let (u, w) = match &m.axes {
+            Some(a) => (unit(&at("axes.u"), a.u)?, unit(&at("axes.w"), a.w)?),
+            None => (Vector3::x(), Vector3::z()),
+        };
+        let dot = u.dot(&w);
+        if dot.abs() > AXES_ORTHOGONALITY_TOL {
+            return Err(ModelError::new(
+                at("axes"),
+                format!(
+                    "u and w must be orthogonal, |u . w| = {:.3e} after normalising",
+                    dot.abs()
+                ),
+            ));
+        }
+        // Remove the residual (<= 1e-6) so the frame is exactly orthonormal.
+        let u = (u - w * dot).normalize();
+        let v = w.cross(&u);
+        let hydraulic = match &m.hydraulic {
+            None => None,
+            Some(h) => {
+                let hp = |f: &str| at(&format!("hydraulic.{f}"));
+                Some(Hydraulic {
+                    piston_area: positive(&hp("piston_area"), h.piston_area)?,
+                    track_area: positive(&hp("track_area"), h.track_area)?,
+                    track_mass: positive(&hp("track_mass"), h.track_mass)?,
+                    track_damping: non_negative(&hp("track_damping"), h.track_damping)?,
+                    upper_compliance: positive(&hp("upper_compliance"), h.upper_compliance)?,
+                    lower_compliance: positive(&hp("lower_compliance"), h.lower_compliance)?,
+                })
+            }
+        };
+        mounts.push(Mount {
+            name: m.name.clone(),
+            position: Vector3::from(finite_all(&at("position"), m.position)?),
+            axes: Matrix3::from_columns(&[u, v, w]),
+            stiffness: non_negative_all(&at("stiffness"), m.stiffness)?,
+            damping: non_negative_all(&at("damping"), m.damping.unwrap_or([0.0; 3]))?,
+            hydraulic,
+        });
+    }
+
+    if file.wheels.len() < 3 {
+        return Err(ModelError::new(
+            "wheels",
+            format!(
+                "at least three wheels are required, got {}",
+                file.wheels.len()
+            ),
+        ));
+    }
+    unique("wheels", file.wheels.iter().map(|w| w.name.as_str()))?;
+    let mut wheels = Vec::with_capacity(file.wheels.len());
+    for (k, w) in file.wheels.iter().enumerate() {
+        let at = |field: &str| format!("wheels[{k}].{field}");
+        wheels.push(Wheel {
+            name: w.name.clone(),
+            position: finite_all(&at("position"), w.position)?,
+            unsprung_mass: positive(&at("unsprung_mass"), w.unsprung_mass)?,
+            suspension: spring_damper(&at("suspension"), &w.suspension, false)?,
+            tire: spring_damper(&at("tire"), &w.tire, true)?,
+        });
+    }
+
+    unique(
+        "seat_tracks",
+        file.seat_tracks.iter().map(|s| s.name.as_str()),
+    )?;
+    let mut seat_tracks = Vec::with_capacity(file.seat_tracks.len());
+    for (k, s) in file.seat_tracks.iter().enumerate() {
+        seat_tracks.push(SeatTrack {
+            name: s.name.clone(),
+            position: finite_all(&format!("seat_tracks[{k}].position"), s.position)?,
+        });
+    }
+
+    let dofs = DofMap::new(
+        wheels.iter().map(|w| w.name.as_str()),
+        mounts
+            .iter()
+            .map(|m| (m.name.as_str(), m.hydraulic.is_some())),
+    );
+    Ok(Model {
+        file,
+        body,
+        powertrain,
+        mounts,
+        wheels,
+        seat_tracks,
+        dofs,
+    })
+}

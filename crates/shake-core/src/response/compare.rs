@@ -1,0 +1,103 @@
+//! Comparison of two models on the same grid: per response and input present
+//! in both (matched by name), the peak in each and the change in percent,
+//! `100 (b - a) / a`. The paper's main result is such a table: 13-DOF rubber
+//! (a) against 14-DOF hydraulic (b).
+
+use super::{find_peak, Peak, ResponseId};
+use crate::error::Error;
+use crate::model::Model;
+use crate::solve::{check_frequencies, SweepOptions};
+
+/// One response and input of a comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonRow {
+    /// Response name, e.g. `accel:seat.driver`.
+    pub response: String,
+    /// Input (wheel) name.
+    pub input: String,
+    /// Unit of the magnitudes.
+    pub unit: &'static str,
+    /// Peak in model a.
+    pub a: Peak,
+    /// Peak in model b.
+    pub b: Peak,
+    /// `100 (f_b - f_a) / f_a`.
+    pub frequency_change_percent: f64,
+    /// `100 (|H_b| - |H_a|) / |H_a|`.
+    pub magnitude_change_percent: f64,
+}
+
+/// A comparison table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// Name of model a.
+    pub a_name: String,
+    /// Name of model b.
+    pub b_name: String,
+    /// Band of the peaks, Hz.
+    pub band: (f64, f64),
+    /// Rows in model a's response order, inputs innermost.
+    pub rows: Vec<ComparisonRow>,
+}
+
+fn percent(a: f64, b: f64) -> f64 {
+    if a == 0.0 {
+        if b == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    } else {
+        100.0 * (b - a) / a
+    }
+}
+
+/// Compares `a` and `b` on `frequency_hz` (ascending), peaks in `band`
+/// (default: the whole grid).
+pub fn compare(
+    a: &Model,
+    b: &Model,
+    frequency_hz: &[f64],
+    band: Option<(f64, f64)>,
+    options: SweepOptions,
+) -> Result<Comparison, Error> {
+    check_frequencies(frequency_hz)?;
+    let band = band.unwrap_or((
+        frequency_hz.iter().copied().fold(f64::INFINITY, f64::min),
+        frequency_hz.iter().copied().fold(0.0, f64::max),
+    ));
+    let (sa, sb) = (a.solver(), b.solver());
+    let (ra, rb) = (
+        sa.sweep(frequency_hz, options)?,
+        sb.sweep(frequency_hz, options)?,
+    );
+    let mut rows = Vec::new();
+    for id_a in ra.response_ids() {
+        let name = id_a.name(&ra.labels);
+        let Ok(id_b) = ResponseId::parse(&name, &rb.labels) else {
+            continue;
+        };
+        for (ia, input) in ra.labels.inputs.iter().enumerate() {
+            let Some(ib) = rb.input_index(input) else {
+                continue;
+            };
+            let pa = find_peak(&sa, &ra, id_a, ia, band)?;
+            let pb = find_peak(&sb, &rb, id_b, ib, band)?;
+            rows.push(ComparisonRow {
+                response: name.clone(),
+                input: input.clone(),
+                unit: id_a.unit(&ra.labels),
+                a: pa,
+                b: pb,
+                frequency_change_percent: percent(pa.frequency_hz, pb.frequency_hz),
+                magnitude_change_percent: percent(pa.magnitude, pb.magnitude),
+            });
+        }
+    }
+    Ok(Comparison {
+        a_name: a.name().to_string(),
+        b_name: b.name().to_string(),
+        band,
+        rows,
+    })
+}

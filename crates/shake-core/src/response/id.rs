@@ -1,0 +1,107 @@
+//! Names of responses, as used by the CLI's `frf.csv` and the Python package:
+//! `disp:<dof>`, `accel:<dof>`, `accel:seat.<seat>`, `force:mount.<mount>.<x|y|z>`.
+
+use super::Labels;
+use crate::error::ArgumentError;
+
+/// One scalar response per input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ResponseId {
+    /// Displacement of DOF `i`.
+    Displacement(usize),
+    /// Acceleration of DOF `i`.
+    Acceleration(usize),
+    /// Vertical acceleration of seat track `i`.
+    SeatTrack(usize),
+    /// Force of a mount on the body along VCS axis 0, 1, 2 (x, y, z).
+    MountForce {
+        /// Mount index.
+        mount: usize,
+        /// 0, 1, 2 = x, y, z.
+        axis: usize,
+    },
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+impl ResponseId {
+    /// Every response, in the order: displacements, accelerations, seat
+    /// tracks, mount forces.
+    pub fn all(labels: &Labels) -> Vec<ResponseId> {
+        let nd = labels.dofs.len();
+        let mut v: Vec<_> = (0..nd).map(ResponseId::Displacement).collect();
+        v.extend((0..nd).map(ResponseId::Acceleration));
+        v.extend((0..labels.seat_tracks.len()).map(ResponseId::SeatTrack));
+        for mount in 0..labels.mounts.len() {
+            v.extend((0..3).map(|axis| ResponseId::MountForce { mount, axis }));
+        }
+        v
+    }
+
+    /// The response's name.
+    pub fn name(&self, labels: &Labels) -> String {
+        match *self {
+            ResponseId::Displacement(d) => format!("disp:{}", labels.dofs[d]),
+            ResponseId::Acceleration(d) => format!("accel:{}", labels.dofs[d]),
+            ResponseId::SeatTrack(s) => format!("accel:seat.{}", labels.seat_tracks[s]),
+            ResponseId::MountForce { mount, axis } => {
+                format!("force:mount.{}.{}", labels.mounts[mount], AXES[axis])
+            }
+        }
+    }
+
+    /// Unit of the response per metre of road input.
+    pub fn unit(&self, labels: &Labels) -> &'static str {
+        let rotation = |d: usize| {
+            labels.dofs[d].ends_with(".rx")
+                || labels.dofs[d].ends_with(".ry")
+                || labels.dofs[d].ends_with(".rz")
+        };
+        match *self {
+            ResponseId::Displacement(d) if rotation(d) => "rad/m",
+            ResponseId::Displacement(_) => "m/m",
+            ResponseId::Acceleration(d) if rotation(d) => "(rad/s^2)/m",
+            ResponseId::Acceleration(_) | ResponseId::SeatTrack(_) => "(m/s^2)/m",
+            ResponseId::MountForce { .. } => "N/m",
+        }
+    }
+
+    /// Parses a response name against `labels`.
+    pub fn parse(name: &str, labels: &Labels) -> Result<Self, ArgumentError> {
+        let unknown = || {
+            ArgumentError::new(
+                "response",
+                format!(
+                    "unknown response `{name}`; expected disp:<dof>, accel:<dof>, accel:seat.<seat> or force:mount.<mount>.<x|y|z>, e.g. `accel:body.z`"
+                ),
+            )
+        };
+        let find = |list: &[String], s: &str| list.iter().position(|n| n == s);
+        if let Some(rest) = name.strip_prefix("accel:seat.") {
+            if let Some(i) = find(&labels.seat_tracks, rest) {
+                return Ok(ResponseId::SeatTrack(i));
+            }
+        }
+        if let Some(rest) = name.strip_prefix("disp:") {
+            return find(&labels.dofs, rest)
+                .map(ResponseId::Displacement)
+                .ok_or_else(unknown);
+        }
+        if let Some(rest) = name.strip_prefix("accel:") {
+            return find(&labels.dofs, rest)
+                .map(ResponseId::Acceleration)
+                .ok_or_else(unknown);
+        }
+        if let Some(rest) = name.strip_prefix("force:mount.") {
+            if let Some((mount, axis)) = rest.rsplit_once('.') {
+                if let (Some(mount), Some(axis)) = (
+                    find(&labels.mounts, mount),
+                    AXES.iter().position(|a| *a == axis),
+                ) {
+                    return Ok(ResponseId::MountForce { mount, axis });
+                }
+            }
+        }
+        Err(unknown())
+    }
+}

@@ -1,0 +1,107 @@
+//! Frequency-response results and the outputs formed from the DOF solution.
+//!
+//! Axes are fixed and never squeezed: `(frequency, output, input)`, with
+//! labels for both. Per unit road displacement under each wheel:
+//! - `displacement`: m/m (rad/m for rotations, m/m for fluid displacement),
+//! - `acceleration = -w^2 displacement`: (m/s^2)/m ((rad/s^2)/m),
+//! - `seat_track_acceleration`: vertical acceleration of body points, formed
+//!   as the complex combination `A_z + A_rx (y - y_b) - A_ry (x - x_b)`,
+//!   (m/s^2)/m,
+//! - `mount_force`: force each mount puts on the body, VCS x, y, z, N/m,
+//! - `hydraulic_stiffness`: each hydraulic mount's axial dynamic stiffness
+//!   with the body held fixed, N/m (input-independent).
+
+mod compare;
+mod id;
+mod outputs;
+mod peak;
+
+pub use compare::{compare, Comparison, ComparisonRow};
+pub use id::ResponseId;
+pub use outputs::{FrequencyOutputsMut, OutputMaps};
+pub use peak::{find_peak, Peak};
+
+use ndarray::{Array2, Array3, Array4, Axis};
+use num_complex::Complex64;
+
+/// Labels of a response's axes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Labels {
+    /// DOF names, axis 1 of `displacement` and `acceleration`.
+    pub dofs: Vec<String>,
+    /// Wheel names, the last axis of every input-dependent array.
+    pub inputs: Vec<String>,
+    /// Seat-track names, axis 1 of `seat_track_acceleration`.
+    pub seat_tracks: Vec<String>,
+    /// Mount names, axis 1 of `mount_force`.
+    pub mounts: Vec<String>,
+    /// Hydraulic-mount names, axis 1 of `hydraulic_stiffness`.
+    pub hydraulic_mounts: Vec<String>,
+}
+
+/// The response of a model over a list of frequencies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyResponse {
+    /// Frequencies, Hz, as given.
+    pub frequency_hz: Vec<f64>,
+    /// Axis labels.
+    pub labels: Labels,
+    /// (n_freq, n_dof, n_inputs), m/m or rad/m.
+    pub displacement: Array3<Complex64>,
+    /// (n_freq, n_dof, n_inputs), (m/s^2)/m or (rad/s^2)/m.
+    pub acceleration: Array3<Complex64>,
+    /// (n_freq, n_seat_tracks, n_inputs), (m/s^2)/m.
+    pub seat_track_acceleration: Array3<Complex64>,
+    /// (n_freq, n_mounts, 3, n_inputs), N/m, VCS x, y, z, on the body.
+    pub mount_force: Array4<Complex64>,
+    /// (n_freq, n_hydraulic_mounts), N/m, body held fixed.
+    pub hydraulic_stiffness: Array2<Complex64>,
+}
+
+impl FrequencyResponse {
+    /// All-zero arrays for `n_freq` frequencies with these labels.
+    pub fn zeros(frequency_hz: Vec<f64>, labels: Labels) -> Self {
+        let nf = frequency_hz.len();
+        let (nd, ni) = (labels.dofs.len(), labels.inputs.len());
+        Self {
+            displacement: Array3::zeros((nf, nd, ni)),
+            acceleration: Array3::zeros((nf, nd, ni)),
+            seat_track_acceleration: Array3::zeros((nf, labels.seat_tracks.len(), ni)),
+            mount_force: Array4::zeros((nf, labels.mounts.len(), 3, ni)),
+            hydraulic_stiffness: Array2::zeros((nf, labels.hydraulic_mounts.len())),
+            frequency_hz,
+            labels,
+        }
+    }
+
+    /// The writable outputs of frequency `i`.
+    pub fn at_mut(&mut self, i: usize) -> FrequencyOutputsMut<'_> {
+        FrequencyOutputsMut {
+            displacement: self.displacement.index_axis_mut(Axis(0), i),
+            acceleration: self.acceleration.index_axis_mut(Axis(0), i),
+            seat_track_acceleration: self.seat_track_acceleration.index_axis_mut(Axis(0), i),
+            mount_force: self.mount_force.index_axis_mut(Axis(0), i),
+            hydraulic_stiffness: self.hydraulic_stiffness.index_axis_mut(Axis(0), i),
+        }
+    }
+
+    /// Every response id of this result, in the order of [`ResponseId::all`].
+    pub fn response_ids(&self) -> Vec<ResponseId> {
+        ResponseId::all(&self.labels)
+    }
+
+    /// Value of `response` for input `input` at frequency index `i`.
+    pub fn value(&self, response: ResponseId, i: usize, input: usize) -> Complex64 {
+        match response {
+            ResponseId::Displacement(d) => self.displacement[[i, d, input]],
+            ResponseId::Acceleration(d) => self.acceleration[[i, d, input]],
+            ResponseId::SeatTrack(s) => self.seat_track_acceleration[[i, s, input]],
+            ResponseId::MountForce { mount, axis } => self.mount_force[[i, mount, axis, input]],
+        }
+    }
+
+    /// Index of an input (wheel) by name.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.labels.inputs.iter().position(|n| n == name)
+    }
+}

@@ -1,0 +1,136 @@
+//! Peaks: the frequency and magnitude of the largest response in a band,
+//! refined off the grid by evaluating the model itself.
+//!
+//! The grid maximum brackets the peak between its neighbours (or the band
+//! edges); a golden-section search on `|H(f)|`, solving the model at each
+//! trial frequency, narrows the bracket to [`PEAK_TOLERANCE_HZ`]. The result
+//! therefore does not depend on the grid step, as long as the grid resolves
+//! which resonance is the largest.
+
+use super::{FrequencyResponse, ResponseId};
+use crate::error::{ArgumentError, Error};
+use crate::solve::Solver;
+
+/// Width of the final bracket of a refined peak, Hz.
+pub const PEAK_TOLERANCE_HZ: f64 = 1e-7;
+
+/// A refined peak.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Hz.
+    pub frequency_hz: f64,
+    /// |response|, in the response's unit.
+    pub magnitude: f64,
+    /// True when the largest value is at an edge of the band (no resonance inside).
+    pub at_band_edge: bool,
+}
+
+/// Checks a band `(lo, hi)`: finite, `0 <= lo < hi`.
+pub fn check_band(band: (f64, f64)) -> Result<(), ArgumentError> {
+    let (lo, hi) = band;
+    if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi) {
+        return Err(ArgumentError::new(
+            "band",
+            format!("must be finite with 0 <= low < high Hz, got ({lo}, {hi})"),
+        ));
+    }
+    Ok(())
+}
+
+/// The peak of `response` for input `input` in `band` (Hz, inclusive), from
+/// the sweep `r` of `solver`'s model (its frequencies ascending).
+pub fn find_peak(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    response: ResponseId,
+    input: usize,
+    band: (f64, f64),
+) -> Result<Peak, Error> {
+    check_band(band)?;
+    let (lo, hi) = band;
+    let f = &r.frequency_hz;
+    if f.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(ArgumentError::new(
+            "frequency_hz",
+            "peaks need strictly ascending frequencies",
+        )
+        .into());
+    }
+    if input >= r.labels.inputs.len() {
+        return Err(
+            ArgumentError::new("input", format!("input index {input} out of range")).into(),
+        );
+    }
+    let in_band: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= lo && f[i] <= hi).collect();
+    let (&first, &last) = match (in_band.first(), in_band.last()) {
+        (Some(a), Some(b)) => (a, b),
+        _ => {
+            return Err(ArgumentError::new(
+                "band",
+                format!("no frequency of the grid lies in {lo}..{hi} Hz"),
+            )
+            .into())
+        }
+    };
+    let best = in_band
+        .iter()
+        .copied()
+        .max_by(|&a, &b| {
+            r.value(response, a, input)
+                .norm()
+                .total_cmp(&r.value(response, b, input).norm())
+        })
+        .expect("band is not empty");
+    let left = if best == first { lo } else { f[best - 1] };
+    let right = if best == last { hi } else { f[best + 1] };
+
+    let mut ws = solver.workspace();
+    let mut point = FrequencyResponse::zeros(vec![0.0], r.labels.clone());
+    let mut eval = |freq: f64| -> Result<f64, Error> {
+        solver.solve_frequency(freq, &mut ws, point.at_mut(0))?;
+        Ok(point.value(response, 0, input).norm())
+    };
+
+    // Golden-section search for the maximum on [a, b].
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (left, right);
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
+    while b - a > PEAK_TOLERANCE_HZ {
+        if f1 < f2 {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = eval(x2)?;
+        } else {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = eval(x1)?;
+        }
+    }
+    let mid = 0.5 * (a + b);
+    let mut candidates = vec![
+        (mid, eval(mid)?),
+        (f[best], r.value(response, best, input).norm()),
+    ];
+    if best == first {
+        candidates.push((lo, eval(lo)?));
+    }
+    if best == last {
+        candidates.push((hi, eval(hi)?));
+    }
+    let (frequency_hz, magnitude) = candidates
+        .into_iter()
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .expect("candidates are not empty");
+    let edge = PEAK_TOLERANCE_HZ * 10.0;
+    Ok(Peak {
+        frequency_hz,
+        magnitude,
+        at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
+    })
+}
