@@ -12,9 +12,11 @@
 //! `K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)`.
 
 use super::{rubber_mount, Contribution};
+use crate::error::ArgumentError;
 use crate::model::{Hydraulic, Model, Mount};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use std::f64::consts::TAU;
 
 /// Lowers hydraulic mount `i`: main rubber plus the fluid column.
 ///
@@ -63,4 +65,33 @@ pub fn axial_dynamic_stiffness(mount: &Mount, h: &Hydraulic, omega: f64) -> Comp
 /// Loss angle of a complex stiffness, degrees: `atan2(Im, Re)`.
 pub fn loss_angle_deg(k: Complex64) -> f64 {
     k.im.atan2(k.re).to_degrees()
+}
+
+impl Model {
+    /// Axial dynamic stiffness (N/m, complex) of the hydraulic mount `name`,
+    /// body held fixed, at each of `frequency_hz` (finite, >= 0 Hz).
+    pub fn hydraulic_mount_stiffness(
+        &self,
+        name: &str,
+        frequency_hz: &[f64],
+    ) -> Result<Vec<Complex64>, ArgumentError> {
+        crate::solve::check_frequencies(frequency_hz)?;
+        let (_, mount, h) = self
+            .hydraulic_mounts()
+            .find(|(_, m, _)| m.name == name)
+            .ok_or_else(|| {
+                let names: Vec<_> = self
+                    .hydraulic_mounts()
+                    .map(|(_, m, _)| m.name.as_str())
+                    .collect();
+                ArgumentError::new(
+                    "mount",
+                    format!("no hydraulic mount named `{name}`; hydraulic mounts: {names:?}"),
+                )
+            })?;
+        Ok(frequency_hz
+            .iter()
+            .map(|f| axial_dynamic_stiffness(mount, h, TAU * f))
+            .collect())
+    }
 }

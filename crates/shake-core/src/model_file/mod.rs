@@ -179,6 +179,12 @@ impl ModelFile {
     pub fn to_yaml_string(&self) -> String {
         serde_yaml::to_string(self).expect("a model file always serialises")
     }
+
+    /// The file as JSON text (JSON is YAML 1.2: [`ModelFile::from_yaml_str`] reads it).
+    /// Non-finite numbers cannot occur: a validated model has none.
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string(self).expect("a model file always serialises")
+    }
 }
 
 /// Turns a serde_yaml error (`path: message at line L column C`) into a
