@@ -71,6 +71,24 @@ impl OutputMaps {
         }
     }
 
+    /// Maps for a bare system with these DOF and input names: displacement and
+    /// acceleration only (no seat tracks, mounts or hydraulic mounts). For
+    /// solving systems that are not vehicles, such as closed-form test cases.
+    pub fn bare(dofs: Vec<String>, inputs: Vec<String>) -> Self {
+        Self {
+            labels: Labels {
+                dofs,
+                inputs,
+                seat_tracks: Vec::new(),
+                mounts: Vec::new(),
+                hydraulic_mounts: Vec::new(),
+            },
+            seat: Vec::new(),
+            force: Vec::new(),
+            hydraulic: Vec::new(),
+        }
+    }
+
     /// Axis labels of the outputs.
     pub fn labels(&self) -> &Labels {
         &self.labels

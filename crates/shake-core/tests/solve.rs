@@ -1,0 +1,127 @@
+//! The per-frequency solve: LU residuals `|D X - B| <= c n eps (|D| |X| + |B|)`
+//! against D built independently from the assembled matrices; serial and
+//! parallel sweeps identical to the bit; a singular D(w) (no stiffness path
+//! to ground at 0 Hz) is an error naming the frequency, never NaN output;
+//! frequency lists are checked.
+
+mod common;
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use shake_core::{assemble, Error, Model, SolveError, SweepOptions};
+use std::f64::consts::TAU;
+
+fn norm_inf(a: &DMatrix<Complex64>) -> f64 {
+    (0..a.nrows())
+        .map(|i| a.row(i).iter().map(|v| v.norm()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn lu_residuals_are_at_rounding_level() {
+    for model in [common::hem(), common::general()] {
+        let s = assemble(&model);
+        let solver = model.solver();
+        let mut ws = solver.workspace();
+        let n = s.k.nrows();
+        for f in [0.0, 0.7, 5.9, 9.63, 11.1, 18.1, 29.95, 120.0] {
+            solver.solve_in_place(f, &mut ws).unwrap();
+            let w = TAU * f;
+            let d = DMatrix::from_fn(n, n, |i, j| {
+                Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)])
+            });
+            let b = DMatrix::from_fn(n, s.ku.ncols(), |i, j| {
+                Complex64::new(s.ku[(i, j)], w * s.cu[(i, j)])
+            });
+            let x = ws.solution();
+            let x = DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]);
+            let res = norm_inf(&(&d * &x - &b));
+            let bound =
+                16.0 * n as f64 * f64::EPSILON * (norm_inf(&d) * norm_inf(&x) + norm_inf(&b));
+            assert!(
+                res <= bound,
+                "{} at {f} Hz: residual {res:e} > {bound:e}",
+                model.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn serial_and_parallel_sweeps_are_identical() {
+    let model = common::general();
+    let f = common::grid(0.0, 0.0173, 2000);
+    let solver = model.solver();
+    let a = solver.sweep(&f, SweepOptions { parallel: false }).unwrap();
+    let b = solver.sweep(&f, SweepOptions { parallel: true }).unwrap();
+    assert_eq!(a, b);
+    assert!(a
+        .displacement
+        .iter()
+        .all(|v| v.re.is_finite() && v.im.is_finite()));
+}
+
+fn free_powertrain() -> Model {
+    let mut text = shake_core::example_yaml("sedan-rubber")
+        .unwrap()
+        .to_string();
+    for (k, c) in [
+        ("[110.0e3, 110.0e3, 200.0e3]", "[80.0, 80.0, 150.0]"),
+        ("[100.0e3, 80.0e3, 180.0e3]", "[60.0, 60.0, 100.0]"),
+        ("[60.0e3, 30.0e3, 40.0e3]", "[40.0, 30.0, 30.0]"),
+        ("[80.0e3, 30.0e3, 40.0e3]", "[50.0, 30.0, 30.0]"),
+    ] {
+        text = text
+            .replacen(k, "[0.0, 0.0, 0.0]", 1)
+            .replacen(c, "[0.0, 0.0, 0.0]", 1);
+    }
+    Model::from_yaml_str(&text).unwrap()
+}
+
+#[test]
+fn singular_system_is_an_error_naming_the_frequency() {
+    let model = free_powertrain();
+    let solver = model.solver();
+    for parallel in [false, true] {
+        let e = solver
+            .sweep(&common::grid(0.0, 0.5, 300), SweepOptions { parallel })
+            .unwrap_err();
+        assert_eq!(e, Error::Solve(SolveError::Singular { frequency_hz: 0.0 }));
+        assert!(e.to_string().contains("singular at 0 Hz"), "{e}");
+    }
+    // Away from 0 Hz the free powertrain is held by its inertia: solvable.
+    let r = solver.sweep(&[0.5, 3.0], SweepOptions::default()).unwrap();
+    assert!(r.displacement.iter().all(|v| v.norm().is_finite()));
+}
+
+#[test]
+fn the_first_singular_frequency_is_reported_whatever_the_schedule() {
+    let model = free_powertrain();
+    let mut f = common::grid(1.0, 0.01, 1000);
+    f[700] = 0.0;
+    f[300] = 0.0;
+    let e = model
+        .solver()
+        .sweep(&f, SweepOptions { parallel: true })
+        .unwrap_err();
+    assert_eq!(e, Error::Solve(SolveError::Singular { frequency_hz: 0.0 }));
+}
+
+#[test]
+fn bad_frequency_lists_are_argument_errors() {
+    let solver = common::hem().solver();
+    for (f, needle) in [
+        (vec![], "at least one"),
+        (vec![1.0, f64::NAN], "entry 1 is NaN"),
+        (vec![-1.0], "entry 0 is -1"),
+        (vec![f64::INFINITY], "entry 0 is inf"),
+    ] {
+        match solver.sweep(&f, SweepOptions::default()) {
+            Err(Error::Argument(e)) => {
+                assert_eq!(e.argument, "frequency_hz");
+                assert!(e.message.contains(needle), "{e}");
+            }
+            other => panic!("expected an argument error for {f:?}, got {other:?}"),
+        }
+    }
+}
