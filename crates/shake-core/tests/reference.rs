@@ -1,0 +1,166 @@
+//! The built-in pair against an independent implementation of the contract
+//! (numbers from the project's issue), the paper's qualitative result, and
+//! the grid independence of refined peaks:
+//! - undamped natural frequencies of sedan-hem and sedan-rubber,
+//! - seat-track (driver) acceleration peaks 4-25 Hz,
+//! - with the hydraulic mount the front-wheel peaks of body and seat-track
+//!   acceleration fall and move up in frequency; rear-wheel peaks change
+//!   little; the side away from the HEM (LF) responds more than RF,
+//! - refined peaks agree to 1e-4 Hz between unrelated grid steps.
+
+mod common;
+
+use shake_core::{compare, find_peak, Model, ResponseId, SweepOptions};
+
+#[test]
+fn natural_frequencies_match_the_reference() {
+    let hem = [
+        1.217, 1.503, 1.710, 5.898, 6.953, 7.264, 8.169, 9.829, 11.030, 11.972, 11.982, 12.682,
+        12.685, 18.106,
+    ];
+    let rub = [
+        1.217, 1.503, 1.710, 5.906, 6.954, 8.146, 9.287, 9.851, 11.970, 11.978, 12.676, 12.685,
+        12.887,
+    ];
+    for (model, expected) in [(common::hem(), &hem[..]), (common::rubber(), &rub[..])] {
+        let f = model.natural_frequencies_hz();
+        assert_eq!(f.len(), expected.len());
+        for (a, b) in f.iter().zip(expected) {
+            assert!((a - b).abs() <= 0.0006, "{}: {a} vs {b}", model.name());
+        }
+    }
+}
+
+fn seat_peak(model: &Model, input: &str, step: f64) -> shake_core::Peak {
+    let f = common::grid(0.5, step, ((30.0 - 0.5) / step) as usize + 1);
+    let solver = model.solver();
+    let r = solver.sweep(&f, SweepOptions::default()).unwrap();
+    let id = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
+    find_peak(&solver, &r, id, r.input_index(input).unwrap(), (4.0, 25.0)).unwrap()
+}
+
+#[test]
+fn seat_track_peaks_match_the_reference() {
+    for (model, input, f, mag) in [
+        (common::rubber(), "LF", 9.404, 628.18),
+        (common::rubber(), "RF", 9.330, 619.14),
+        (common::hem(), "LF", 11.113, 461.14),
+        (common::hem(), "RF", 10.818, 211.70),
+    ] {
+        let p = seat_peak(&model, input, 0.05);
+        assert!(
+            (p.frequency_hz - f).abs() <= 0.0006,
+            "{} {input}: {} Hz",
+            model.name(),
+            p.frequency_hz
+        );
+        assert!(
+            (p.magnitude - mag).abs() <= 0.006,
+            "{} {input}: {}",
+            model.name(),
+            p.magnitude
+        );
+        assert!(!p.at_band_edge);
+    }
+}
+
+#[test]
+fn refined_peaks_do_not_depend_on_the_grid() {
+    for input in ["LF", "RF", "LR", "RR"] {
+        let a = seat_peak(&common::hem(), input, 0.05);
+        let b = seat_peak(&common::hem(), input, 0.0137);
+        assert!(
+            (a.frequency_hz - b.frequency_hz).abs() < 1e-4,
+            "{input}: {} vs {}",
+            a.frequency_hz,
+            b.frequency_hz
+        );
+        assert!((a.magnitude - b.magnitude).abs() < 1e-6 * a.magnitude);
+        // The refined peak is at least as high as any grid point.
+        let fine = common::grid(4.0, 0.001, 21001);
+        let r = common::hem().frequency_response(&fine).unwrap();
+        let j = r.input_index(input).unwrap();
+        let grid_max = (0..fine.len())
+            .map(|i| r.seat_track_acceleration[[i, 0, j]].norm())
+            .fold(0.0, f64::max);
+        assert!(
+            a.magnitude >= grid_max * (1.0 - 1e-12),
+            "{input}: {} < {grid_max}",
+            a.magnitude
+        );
+    }
+}
+
+#[test]
+fn hydraulic_mount_lowers_and_raises_front_peaks_rear_change_little() {
+    let f = common::grid(0.5, 0.05, 591);
+    let c = compare(
+        &common::rubber(),
+        &common::hem(),
+        &f,
+        Some((4.0, 25.0)),
+        SweepOptions::default(),
+    )
+    .unwrap();
+    let row = |resp: &str, input: &str| {
+        c.rows
+            .iter()
+            .find(|r| r.response == resp && r.input == input)
+            .unwrap()
+            .clone()
+    };
+    for resp in ["accel:seat.driver", "accel:body.z"] {
+        for input in ["LF", "RF"] {
+            let r = row(resp, input);
+            assert!(r.magnitude_change_percent < -20.0, "{resp} {input}: {r:?}");
+            assert!(r.frequency_change_percent > 5.0, "{resp} {input}: {r:?}");
+        }
+        for input in ["LR", "RR"] {
+            let r = row(resp, input);
+            assert!(
+                r.magnitude_change_percent.abs() < r_front(&c, resp),
+                "{resp} {input}: {r:?}"
+            );
+        }
+    }
+    // The side away from the hydraulic mount (on the right) responds more.
+    assert!(
+        row("accel:seat.driver", "LF").b.magnitude
+            > 1.5 * row("accel:seat.driver", "RF").b.magnitude
+    );
+    // Only responses both models have are compared: no fluid DOF rows.
+    assert!(c.rows.iter().all(|r| !r.response.contains("fluid")));
+}
+
+/// The smallest front-wheel magnitude change (in absolute percent) of `resp`.
+fn r_front(c: &shake_core::Comparison, resp: &str) -> f64 {
+    c.rows
+        .iter()
+        .filter(|r| r.response == resp && (r.input == "LF" || r.input == "RF"))
+        .map(|r| r.magnitude_change_percent.abs())
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn peak_arguments_are_checked() {
+    let model = common::hem();
+    let solver = model.solver();
+    let r = solver
+        .sweep(&common::grid(1.0, 0.5, 20), SweepOptions::default())
+        .unwrap();
+    let id = ResponseId::parse("accel:body.z", &r.labels).unwrap();
+    for band in [(5.0, 4.0), (-1.0, 4.0), (f64::NAN, 3.0), (20.0, 25.0)] {
+        assert!(find_peak(&solver, &r, id, 0, band).is_err(), "{band:?}");
+    }
+    assert!(ResponseId::parse("accel:body.q", &r.labels).is_err());
+    assert!(ResponseId::parse("force:mount.right.w", &r.labels).is_err());
+    assert_eq!(
+        ResponseId::parse("force:mount.right.z", &r.labels)
+            .unwrap()
+            .name(&r.labels),
+        "force:mount.right.z"
+    );
+    // A monotonic band edge is flagged.
+    let p = find_peak(&solver, &r, id, 0, (1.0, 3.0)).unwrap();
+    assert!(p.at_band_edge || p.frequency_hz < 3.0);
+}
