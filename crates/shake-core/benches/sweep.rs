@@ -1,1 +1,68 @@
-fn main() {}
+//! Sweep throughput on the built-in `sedan-hem` (14 DOF, 4 inputs, every
+//! output computed): frequencies per second, serial and parallel, plus the
+//! in-place single-frequency solve and the time to assemble a model.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use shake_core::{FrequencyResponse, Model, Solver, SweepOptions};
+use std::hint::black_box;
+
+fn grid(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 0.5 + 29.5 * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+fn sweep(c: &mut Criterion) {
+    let model = Model::example("sedan-hem").unwrap();
+    let solver = model.solver();
+    let mut g = c.benchmark_group("sweep/sedan-hem");
+    for n in [591usize, 20_000] {
+        let f = grid(n);
+        g.throughput(Throughput::Elements(n as u64));
+        for (name, parallel) in [("serial", false), ("parallel", true)] {
+            g.bench_with_input(BenchmarkId::new(name, n), &f, |b, f| {
+                b.iter(|| black_box(solver.sweep(f, SweepOptions { parallel }).unwrap()))
+            });
+        }
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("frequency/sedan-hem");
+    g.throughput(Throughput::Elements(1));
+    let mut ws = solver.workspace();
+    let mut out = FrequencyResponse::zeros(vec![0.0], solver.outputs().labels().clone());
+    let mut f = 0.5;
+    g.bench_function("solve_in_place", |b| {
+        b.iter(|| {
+            f = if f > 30.0 { 0.5 } else { f + 0.01 };
+            solver.solve_in_place(black_box(f), &mut ws).unwrap();
+        })
+    });
+    g.bench_function("solve_frequency (all outputs)", |b| {
+        b.iter(|| {
+            f = if f > 30.0 { 0.5 } else { f + 0.01 };
+            solver
+                .solve_frequency(black_box(f), &mut ws, out.at_mut(0))
+                .unwrap();
+        })
+    });
+    g.finish();
+}
+
+fn assemble(c: &mut Criterion) {
+    let model = Model::example("sedan-hem").unwrap();
+    c.bench_function("assemble/sedan-hem (Solver::new)", |b| {
+        b.iter(|| black_box(Solver::new(black_box(&model))))
+    });
+    let text = shake_core::example_yaml("sedan-hem").unwrap();
+    c.bench_function("parse+validate/sedan-hem", |b| {
+        b.iter(|| black_box(Model::from_yaml_str(black_box(text)).unwrap()))
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
+    targets = sweep, assemble
+}
+criterion_main!(benches);

@@ -156,7 +156,8 @@ impl Solver {
         let tol = n as f64 * f64::EPSILON * scale;
         for i in 0..n {
             let p = ws.d[(i, i)];
-            if !(p.re.abs().max(p.im.abs()) > tol) {
+            let size = p.re.abs().max(p.im.abs());
+            if size <= tol || size.is_nan() {
                 return Err(SolveError::Singular { frequency_hz });
             }
         }
