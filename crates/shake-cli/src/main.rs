@@ -1,1 +1,63 @@
-fn main() {}
+//! `shake-cli`: the command line of shake. See `shake-cli --help`.
+//!
+//! Exit codes: 0 on success, 2 for bad input (model file, arguments, clap
+//! usage errors), 1 for anything else (a singular solve, an I/O failure).
+//! Commands return their standard output as text; it is printed only when
+//! the command succeeded, and a closed pipe (`| head`) is not an error.
+
+/// `outln!(s, ...)`: append a formatted line to the `String` `s`.
+macro_rules! outln {
+    ($out:expr) => {
+        $out.push('\n')
+    };
+    ($out:expr, $($fmt:tt)*) => {{
+        $out.push_str(&format!($($fmt)*));
+        $out.push('\n');
+    }};
+}
+
+mod args;
+mod commands;
+mod error;
+mod grid;
+mod output;
+mod plot;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::io::{ErrorKind, Write};
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse(); // usage errors exit with code 2
+    let result = match &cli.command {
+        Command::Run(a) => commands::run(a),
+        Command::Compare(a) => commands::compare(a),
+        Command::Check(a) => commands::check(a),
+        Command::Example(a) => commands::example(a),
+    };
+    match result {
+        Ok(text) => {
+            let mut stdout = std::io::stdout().lock();
+            match stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+            {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "error: cannot write to standard output: {e}"
+                    );
+                    ExitCode::from(error::EXIT_FAILURE)
+                }
+            }
+        }
+        Err(e) => {
+            // Never panic, even when stderr is closed.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,174 @@
+//! Command-line arguments (clap derive). Grids and bands are parsed here by
+//! [`crate::grid`], so a malformed `--freq` or `--band` is a usage error
+//! (exit code 2) before any model is read.
+
+use crate::grid::{Band, Grid};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+const ABOUT: &str = "Engine-shake analysis of a full-vehicle model: powertrain on rubber or \
+hydraulic mounts, body, suspensions and tires, excited by road displacement under each wheel.";
+
+const AFTER_HELP: &str = "\
+MODEL is a model file (YAML, see CONVENTIONS.md) or `example:NAME` for a built-in \
+model (`shake-cli example` lists them).
+
+Exit codes: 0 success; 2 bad input (model file, arguments, usage); 1 any other \
+failure (singular solve, I/O error while writing output).";
+
+/// The `shake-cli` command line.
+#[derive(Debug, Parser)]
+#[command(name = "shake-cli", version, about = ABOUT, after_help = AFTER_HELP)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Sweep a model over a frequency grid and write FRFs, peaks and plots.
+    #[command(after_help = RUN_AFTER_HELP)]
+    Run(RunArgs),
+    /// Compare the response peaks of two models (A -> B) on the same grid.
+    #[command(after_help = COMPARE_AFTER_HELP)]
+    Compare(CompareArgs),
+    /// Validate a model and list its DOFs, inputs, mounts, seat tracks and
+    /// undamped natural frequencies.
+    Check(CheckArgs),
+    /// Print a built-in model's YAML (a starting point for your own), or list
+    /// the built-in models when NAME is omitted.
+    Example(ExampleArgs),
+}
+
+const RUN_AFTER_HELP: &str = "\
+Files written into --out (created if missing; existing files of the same name are replaced):
+  frf.csv               frequency_hz,response,input,real,imag,magnitude,phase_deg; one row per
+                        frequency (outermost), response (disp:<dof>, accel:<dof>,
+                        accel:seat.<seat>, force:mount.<mount>.<x|y|z>) and input (wheel order);
+                        per metre of road displacement under the input wheel
+  peaks.csv             response,input,unit,frequency_hz,magnitude,at_band_edge,band; the
+                        largest response in the band, refined off the grid
+  mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
+                        stiffness of each hydraulic mount, body held fixed (only when the
+                        model has hydraulic mounts)
+  seat_<seat>.svg       seat-track vertical acceleration magnitude, one line per input
+  body_acceleration.svg body bounce, roll and pitch acceleration magnitude per input
+  mount_<mount>.svg     hydraulic mount dynamic stiffness magnitude and loss angle
+  run.txt               what was run: model, grid, band, files
+
+Nothing is written when the run fails: results are computed first, then written to a staging
+directory inside --out and renamed into place.
+
+Examples:
+  shake-cli run example:sedan-hem
+  shake-cli run car.yaml --freq 1:40:0.02 --band 5:20 --out car-out";
+
+const COMPARE_AFTER_HELP: &str = "\
+Changes are 100 (B - A) / A, for the peak frequency and the peak magnitude.
+
+Examples:
+  shake-cli compare example:sedan-rubber example:sedan-hem
+  shake-cli compare a.yaml b.yaml --all --out a-vs-b";
+
+/// The frequency grid and peak band, shared by `run` and `compare`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Frequency grid in Hz: points START + i STEP up to STOP (inclusive when
+    /// STOP lies on the grid); at most 200000 points.
+    #[arg(
+        long,
+        value_name = "START:STOP:STEP",
+        default_value = "0.5:30:0.05",
+        value_parser = Grid::parse_arg
+    )]
+    pub freq: Grid,
+    /// Band in Hz in which peaks are searched; must lie within the grid.
+    /// [default: 4:25 clipped to the grid, or the whole grid when the grid
+    /// does not reach into 4..25 Hz]
+    #[arg(long, value_name = "LO:HI", value_parser = Band::parse_arg)]
+    pub band: Option<Band>,
+    /// Sweep on one thread instead of all cores (the results are identical).
+    #[arg(long)]
+    pub serial: bool,
+}
+
+/// `shake-cli run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Model file, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Output directory (created if missing).
+    #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
+    pub out: PathBuf,
+}
+
+/// `shake-cli compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Model A (the baseline), a file or `example:NAME`.
+    #[arg(value_name = "A")]
+    pub a: String,
+    /// Model B (the variant), a file or `example:NAME`.
+    #[arg(value_name = "B")]
+    pub b: String,
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Print every response common to both models, not only the seat tracks
+    /// and body accelerations.
+    #[arg(long)]
+    pub all: bool,
+    /// Also write comparison.csv (every row) and seat-track overlay plots
+    /// (compare_seat_<seat>.svg) into DIR.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `shake-cli check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Model file, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+}
+
+/// `shake-cli example`.
+#[derive(Debug, Args)]
+pub struct ExampleArgs {
+    /// Name of a built-in model; omit to list them.
+    #[arg(value_name = "NAME")]
+    pub name: Option<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn defaults() {
+        let cli = Cli::try_parse_from(["shake-cli", "run", "example:sedan-hem"]).unwrap();
+        let Command::Run(run) = cli.command else {
+            panic!("expected run");
+        };
+        assert_eq!(run.sweep.freq.len(), 591);
+        assert!(run.sweep.band.is_none());
+        assert!(!run.sweep.serial);
+        assert_eq!(run.out, PathBuf::from("shake-out"));
+    }
+
+    #[test]
+    fn bad_grid_is_a_usage_error() {
+        let e = Cli::try_parse_from(["shake-cli", "run", "m.yaml", "--freq", "0:1:0"]).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+    }
+}

@@ -1,0 +1,96 @@
+//! `shake-cli check MODEL`: validates a model and lists what it contains.
+
+use super::load_model;
+use crate::args::CheckArgs;
+use crate::error::Result;
+use crate::output::format::sig;
+
+/// Natural frequencies below this are rigid-body modes, Hz.
+const RIGID_BODY_HZ: f64 = 1e-3;
+
+/// Runs `shake-cli check`.
+pub fn check(args: &CheckArgs) -> Result<String> {
+    let mut out = String::new();
+    let loaded = load_model(&args.model)?;
+    let m = &loaded.model;
+    outln!(out, "{}: model `{}` is valid", loaded.source, m.name());
+    if let Some(d) = &m.file().description {
+        outln!(out, "  {d}");
+    }
+
+    let dofs = m.dofs().names();
+    outln!(out, "\ndegrees of freedom ({}):", dofs.len());
+    for (i, name) in dofs.iter().enumerate() {
+        outln!(out, "  {i:>3}  {name}");
+    }
+
+    outln!(
+        out,
+        "\nroad inputs ({}, vertical ground displacement under each wheel): {}",
+        m.wheels().len(),
+        m.input_names().join(", ")
+    );
+
+    outln!(out, "\nmounts ({}):", m.mounts().len());
+    let w = m.mounts().iter().map(|x| x.name.len()).max().unwrap_or(0);
+    for mount in m.mounts() {
+        let k = mount.stiffness;
+        let kind = match &mount.hydraulic {
+            None => "rubber   ".to_string(),
+            Some(_) => "hydraulic".to_string(),
+        };
+        let mut line = format!(
+            "  {:<w$}  {kind}  k_u, k_v, k_w = {}, {}, {} kN/m",
+            mount.name,
+            sig(k[0] / 1e3, 4),
+            sig(k[1] / 1e3, 4),
+            sig(k[2] / 1e3, 4)
+        );
+        if mount.hydraulic.is_some() {
+            if let Ok(k0) = m.hydraulic_mount_stiffness(&mount.name, &[0.0]) {
+                line.push_str(&format!(
+                    "; axial static K*(0) = {} kN/m",
+                    sig(k0[0].re / 1e3, 4)
+                ));
+            }
+        }
+        outln!(out, "{line}");
+    }
+
+    let seats = m.seat_tracks();
+    if seats.is_empty() {
+        outln!(out, "\nseat tracks: none");
+    } else {
+        outln!(out, "\nseat tracks ({}):", seats.len());
+        for s in seats {
+            outln!(
+                out,
+                "  {}  at x = {} m, y = {} m",
+                s.name,
+                s.position[0],
+                s.position[1]
+            );
+        }
+    }
+
+    let f = m.natural_frequencies_hz();
+    outln!(out, "\nundamped natural frequencies (Hz):");
+    let mut rigid = 0;
+    for (i, f) in f.iter().enumerate() {
+        let note = if *f < RIGID_BODY_HZ {
+            rigid += 1;
+            "  rigid-body mode: no stiffness path to ground"
+        } else {
+            ""
+        };
+        outln!(out, "  {:>3}  {:>10.4}{note}", i + 1, f);
+    }
+    if rigid > 0 {
+        outln!(
+            out,
+            "warning: {rigid} rigid-body mode(s); the response is singular at 0 Hz, \
+             start the --freq grid above 0"
+        );
+    }
+    Ok(out)
+}

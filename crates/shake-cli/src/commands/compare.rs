@@ -1,0 +1,207 @@
+//! `shake-cli compare A B`: the peaks of two models on one grid and their
+//! change in percent, `100 (B - A) / A` (shake-core's [`shake_core::compare`]),
+//! with an optional CSV of every row and seat-track overlay plots.
+
+use super::{load_model, sweep, Loaded};
+use crate::args::CompareArgs;
+use crate::error::{CliError, Result};
+use crate::output::csv;
+use crate::output::format::{file_stem, percent, sig};
+use crate::output::{manifest, OutputDir};
+use crate::plot::{self, Figure, Line, Panel};
+use shake_core::{Comparison, ComparisonRow, FrequencyResponse, ResponseId, SweepOptions};
+use std::collections::HashSet;
+
+/// Name of the comparison's manifest.
+pub const MANIFEST: &str = "compare.txt";
+
+/// Responses shown by default: seat tracks and body accelerations.
+fn shown_by_default(response: &str) -> bool {
+    response.starts_with("accel:seat.")
+        || matches!(response, "accel:body.z" | "accel:body.rx" | "accel:body.ry")
+}
+
+/// Runs `shake-cli compare`.
+pub fn compare(args: &CompareArgs) -> Result<String> {
+    let a = load_model(&args.a)?;
+    let b = load_model(&args.b)?;
+    let grid = args.sweep.freq;
+    let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
+    let freqs = grid.points();
+    // Sweep each model here first, so a failure names the model it is in
+    // and the overlay plots have their data.
+    let ra = sweep(&a, &a.model.solver(), &freqs, args.sweep.serial)?;
+    let rb = sweep(&b, &b.model.solver(), &freqs, args.sweep.serial)?;
+    let options = SweepOptions {
+        parallel: !args.sweep.serial,
+    };
+    let c = shake_core::compare(&a.model, &b.model, &freqs, Some(band.tuple()), options)
+        .map_err(|e| CliError::core(&format!("{} vs {}", a.source, b.source), e))?;
+
+    let written = match &args.out {
+        Some(dir) => {
+            let plots = overlays(&a, &b, &ra, &rb)?;
+            let mut out = OutputDir::create(dir)?;
+            out.write("comparison.csv", |w| csv::write_comparison(w, &c, band))?;
+            for (name, svg) in &plots {
+                out.write_bytes(name, svg.as_bytes())?;
+            }
+            let header = [
+                format!("shake-cli {} compare", env!("CARGO_PKG_VERSION")),
+                format!("a: {} ({})", a.model.name(), a.source),
+                format!("b: {} ({})", b.model.name(), b.source),
+                format!("grid: {grid} Hz, {} points", grid.len()),
+                format!("band: {band} Hz (peaks)"),
+            ];
+            let text = manifest(&header, out.files(), MANIFEST);
+            out.write_bytes(MANIFEST, text.as_bytes())?;
+            let dir = out.dir().to_path_buf();
+            Some((out.commit(MANIFEST)?.len(), dir))
+        }
+        None => None,
+    };
+
+    let mut out = table(&c, args.all);
+    if let Some((n, dir)) = written {
+        outln!(out, "wrote {n} files to {}", dir.display());
+    }
+    Ok(out)
+}
+
+fn table(c: &Comparison, all: bool) -> String {
+    let mut out = String::new();
+    outln!(
+        out,
+        "A = {}, B = {}: peaks in {}:{} Hz, change = 100 (B - A) / A",
+        c.a_name,
+        c.b_name,
+        c.band.0,
+        c.band.1
+    );
+    let rows: Vec<&ComparisonRow> = c
+        .rows
+        .iter()
+        .filter(|r| all || shown_by_default(&r.response))
+        .collect();
+    if rows.is_empty() {
+        outln!(out, "  (no common responses)");
+        return out;
+    }
+    let wr = rows
+        .iter()
+        .map(|r| r.response.len())
+        .max()
+        .unwrap_or(0)
+        .max(8);
+    let wi = rows.iter().map(|r| r.input.len()).max().unwrap_or(0).max(5);
+    outln!(
+        out,
+        "  {:<wr$}  {:<wi$}  {:>9}  {:>9}  {:>7}  {:>11}  {:>11}  {:>7}  unit",
+        "response",
+        "input",
+        "f_A (Hz)",
+        "f_B (Hz)",
+        "change",
+        "|A| peak",
+        "|B| peak",
+        "change"
+    );
+    let mut edge = false;
+    for r in rows {
+        let mark = |at_edge: bool| if at_edge { "*" } else { " " };
+        edge |= r.a.at_band_edge || r.b.at_band_edge;
+        outln!(
+            out,
+            "  {:<wr$}  {:<wi$}  {:>9}{}{:>9}{} {:>7}  {:>11}  {:>11}  {:>7}  {}",
+            r.response,
+            r.input,
+            format!("{:.3}", r.a.frequency_hz),
+            mark(r.a.at_band_edge),
+            format!("{:.3}", r.b.frequency_hz),
+            mark(r.b.at_band_edge),
+            percent(r.frequency_change_percent),
+            sig(r.a.magnitude, 5),
+            sig(r.b.magnitude, 5),
+            percent(r.magnitude_change_percent),
+            r.unit,
+        );
+    }
+    if edge {
+        outln!(out, "  * at a band edge: no resonance inside the band");
+    }
+    out
+}
+
+/// Seat-track overlays, A solid and B dashed, one panel per common input.
+fn overlays(
+    a: &Loaded,
+    b: &Loaded,
+    ra: &FrequencyResponse,
+    rb: &FrequencyResponse,
+) -> Result<Vec<(String, String)>> {
+    let mut used = HashSet::new();
+    let mut plots = Vec::new();
+    for (sa, seat) in ra.labels.seat_tracks.iter().enumerate() {
+        let Some(sb) = rb.labels.seat_tracks.iter().position(|s| s == seat) else {
+            continue;
+        };
+        let (ida, idb) = (ResponseId::SeatTrack(sa), ResponseId::SeatTrack(sb));
+        let mag = |r: &FrequencyResponse, id, j| -> Vec<f64> {
+            (0..r.frequency_hz.len())
+                .map(|i| r.value(id, i, j).norm())
+                .collect()
+        };
+        let panels: Vec<Panel> = ra
+            .labels
+            .inputs
+            .iter()
+            .enumerate()
+            .filter_map(|(ja, input)| {
+                let jb = rb.input_index(input)?;
+                Some(Panel {
+                    title: format!("Road input {input}"),
+                    y_label: format!("|acceleration| ({})", ida.unit(&ra.labels)),
+                    y_from_zero: true,
+                    lines: vec![
+                        Line {
+                            label: format!("A: {}", a.model.name()),
+                            y: mag(ra, ida, ja),
+                            color: 0,
+                            dashed: false,
+                        },
+                        Line {
+                            label: format!("B: {}", b.model.name()),
+                            y: mag(rb, idb, jb),
+                            color: 1,
+                            dashed: true,
+                        },
+                    ],
+                })
+            })
+            .collect();
+        if panels.is_empty() {
+            continue;
+        }
+        let mut file = format!("compare_seat_{}.svg", file_stem(seat));
+        if !used.insert(file.clone()) {
+            file = format!("compare_seat_{}_{sa}.svg", file_stem(seat));
+            used.insert(file.clone());
+        }
+        let fig = Figure {
+            title: format!(
+                "{} (A) vs {} (B): seat track `{seat}`, vertical acceleration",
+                a.model.name(),
+                b.model.name()
+            ),
+            x: &ra.frequency_hz,
+            columns: if panels.len() > 1 { 2 } else { 1 },
+            panels,
+        };
+        let svg = plot::render(&fig).map_err(|message| CliError::Plot {
+            file: file.clone(),
+            message,
+        })?;
+        plots.push((file, svg));
+    }
+    Ok(plots)
+}

@@ -1,0 +1,83 @@
+//! The subcommands, and what they share: reading a model and sweeping it
+//! with a progress bar.
+
+mod check;
+mod compare;
+mod example;
+mod run;
+
+pub use check::check;
+pub use compare::compare;
+pub use example::example;
+pub use run::run;
+
+use crate::error::{CliError, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use shake_core::{FrequencyResponse, Model, Solver, SweepOptions};
+use std::io::IsTerminal;
+
+/// Prefix of a built-in model on the command line.
+pub const EXAMPLE_PREFIX: &str = "example:";
+
+/// Sweeps longer than this show a progress bar (when stderr is a terminal).
+pub const PROGRESS_MIN_FREQUENCIES: usize = 20_000;
+
+/// A model and where it came from (for messages and plot titles).
+pub struct Loaded {
+    /// The validated model.
+    pub model: Model,
+    /// The file path as given, or `example:NAME`.
+    pub source: String,
+}
+
+/// Reads `spec`: `example:NAME` for a built-in model, else a file path.
+/// Every failure is bad input (exit 2), and names the file, line and field.
+pub fn load_model(spec: &str) -> Result<Loaded> {
+    let (text, source) = if let Some(name) = spec.strip_prefix(EXAMPLE_PREFIX) {
+        let text = shake_core::example_yaml(name).ok_or_else(|| {
+            CliError::Input(format!(
+                "unknown built-in model `{name}`; built-in models: {}",
+                shake_core::EXAMPLES.join(", ")
+            ))
+        })?;
+        (text.to_string(), spec.to_string())
+    } else {
+        let text = std::fs::read_to_string(spec)
+            .map_err(|e| CliError::Input(format!("cannot read model file {spec}: {e}")))?;
+        (text, spec.to_string())
+    };
+    let model = Model::from_yaml_str(&text).map_err(|e| CliError::model(&source, &e))?;
+    Ok(Loaded { model, source })
+}
+
+/// Sweeps `freqs`, with a progress bar on long sweeps when stderr is a terminal.
+pub fn sweep(
+    loaded: &Loaded,
+    solver: &Solver,
+    freqs: &[f64],
+    serial: bool,
+) -> Result<FrequencyResponse> {
+    let options = SweepOptions { parallel: !serial };
+    let bar =
+        (freqs.len() > PROGRESS_MIN_FREQUENCIES && std::io::stderr().is_terminal()).then(|| {
+            let bar = ProgressBar::with_draw_target(
+                Some(freqs.len() as u64),
+                ProgressDrawTarget::stderr(),
+            );
+            if let Ok(style) = ProgressStyle::with_template(
+                "{msg} [{bar:40}] {human_pos}/{human_len} frequencies ({eta} left)",
+            ) {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            bar.set_message(format!("sweeping {}", loaded.model.name()));
+            bar
+        });
+    let result = match &bar {
+        Some(bar) => solver.sweep_with_progress(freqs, options, &|n| bar.inc(n as u64)),
+        None => solver.sweep(freqs, options),
+    };
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    result.map_err(|e| CliError::core(&loaded.source, e))
+}

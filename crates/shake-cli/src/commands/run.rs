@@ -1,0 +1,247 @@
+//! `shake-cli run`: sweep, peaks, CSV files, plots and a short peak table.
+//!
+//! Everything is computed (sweep, peaks, SVG text) before the first file is
+//! written, so a failing model or solve leaves no output behind.
+
+use super::{load_model, sweep, Loaded};
+use crate::args::RunArgs;
+use crate::error::{CliError, Result};
+use crate::grid::Band;
+use crate::output::csv::{self, PeakRow};
+use crate::output::format::{file_stem, sig};
+use crate::output::{manifest, OutputDir};
+use crate::plot::{self, Figure, Line, Panel};
+use shake_core::element::hydraulic_mount::loss_angle_deg;
+use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
+use shake_core::{FrequencyResponse, ResponseId};
+use std::collections::HashSet;
+
+/// Name of the run's manifest.
+pub const MANIFEST: &str = "run.txt";
+
+/// Runs `shake-cli run`.
+pub fn run(args: &RunArgs) -> Result<String> {
+    let loaded = load_model(&args.model)?;
+    let grid = args.sweep.freq;
+    let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
+    let freqs = grid.points();
+    let solver = loaded.model.solver();
+    let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
+
+    let mut peaks = Vec::new();
+    for id in r.response_ids() {
+        for input in 0..r.labels.inputs.len() {
+            let peak = shake_core::find_peak(&solver, &r, id, input, band.tuple())
+                .map_err(|e| CliError::core(&loaded.source, e))?;
+            peaks.push(PeakRow {
+                response: id,
+                input,
+                peak,
+            });
+        }
+    }
+    let plots = plots(&loaded, &r)?;
+
+    let mut dir = OutputDir::create(&args.out)?;
+    dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
+    dir.write("peaks.csv", |w| csv::write_peaks(w, &r, &peaks, band))?;
+    if !r.labels.hydraulic_mounts.is_empty() {
+        dir.write("mount_stiffness.csv", |w| csv::write_mount_stiffness(w, &r))?;
+    }
+    for (name, svg) in &plots {
+        dir.write_bytes(name, svg.as_bytes())?;
+    }
+    let header = [
+        format!("shake-cli {} run", env!("CARGO_PKG_VERSION")),
+        format!("model: {} ({})", loaded.model.name(), loaded.source),
+        format!("grid: {grid} Hz, {} points", grid.len()),
+        format!("band: {band} Hz (peaks)"),
+        format!(
+            "sweep: {}",
+            if args.sweep.serial {
+                "serial"
+            } else {
+                "parallel"
+            }
+        ),
+    ];
+    let text = manifest(&header, dir.files(), MANIFEST);
+    dir.write_bytes(MANIFEST, text.as_bytes())?;
+    let path = dir.dir().to_path_buf();
+    let written = dir.commit(MANIFEST)?;
+
+    let mut out = peak_table(&loaded, &r, &peaks, band, grid.len());
+    outln!(out, "wrote {} files to {}", written.len(), path.display());
+    Ok(out)
+}
+
+/// Plot file names, unique within the run.
+struct Names(HashSet<String>);
+
+impl Names {
+    fn unique(&mut self, prefix: &str, name: &str, index: usize) -> String {
+        let mut file = format!("{prefix}{}.svg", file_stem(name));
+        if self.0.contains(&file) {
+            file = format!("{prefix}{}_{index}.svg", file_stem(name));
+        }
+        self.0.insert(file.clone());
+        file
+    }
+}
+
+fn magnitudes(r: &FrequencyResponse, id: ResponseId, input: usize) -> Vec<f64> {
+    (0..r.frequency_hz.len())
+        .map(|i| r.value(id, i, input).norm())
+        .collect()
+}
+
+fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
+    plot::render(fig).map_err(|message| CliError::Plot {
+        file: file.to_string(),
+        message,
+    })
+}
+
+/// The run's plots: (file name, SVG text).
+fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>> {
+    let name = loaded.model.name();
+    let x = &r.frequency_hz;
+    let inputs = &r.labels.inputs;
+    let mut names = Names(HashSet::new());
+    let mut plots = Vec::new();
+
+    for (s, seat) in r.labels.seat_tracks.iter().enumerate() {
+        let id = ResponseId::SeatTrack(s);
+        let file = names.unique("seat_", seat, s);
+        let fig = Figure {
+            title: format!("{name}: seat track `{seat}`, vertical acceleration per road input"),
+            x,
+            panels: vec![Panel {
+                title: format!("accel:seat.{seat}"),
+                y_label: format!("|acceleration| ({})", id.unit(&r.labels)),
+                y_from_zero: true,
+                lines: plot::lines_per_input(inputs, |j| magnitudes(r, id, j)),
+            }],
+            columns: 1,
+        };
+        plots.push((file.clone(), render(&file, &fig)?));
+    }
+
+    let body = [(BODY_Z, "bounce"), (BODY_RX, "roll"), (BODY_RY, "pitch")];
+    let panels = body
+        .iter()
+        .map(|&(dof, what)| {
+            let id = ResponseId::Acceleration(dof);
+            Panel {
+                title: format!("Body {what} (accel:{})", r.labels.dofs[dof]),
+                y_label: format!("|acceleration| ({})", id.unit(&r.labels)),
+                y_from_zero: true,
+                lines: plot::lines_per_input(inputs, |j| magnitudes(r, id, j)),
+            }
+        })
+        .collect();
+    let file = names.unique("", "body_acceleration", 0);
+    let fig = Figure {
+        title: format!("{name}: body acceleration per road input"),
+        x,
+        panels,
+        columns: 1,
+    };
+    plots.push((file.clone(), render(&file, &fig)?));
+
+    for (m, mount) in r.labels.hydraulic_mounts.iter().enumerate() {
+        let k: Vec<_> = (0..x.len())
+            .map(|i| r.hydraulic_stiffness[[i, m]])
+            .collect();
+        let line = |label: &str, y: Vec<f64>| Line {
+            label: label.to_string(),
+            y,
+            color: 0,
+            dashed: false,
+        };
+        let file = names.unique("mount_", mount, m);
+        let fig = Figure {
+            title: format!(
+                "{name}: hydraulic mount `{mount}`, axial dynamic stiffness (body held fixed)"
+            ),
+            x,
+            panels: vec![
+                Panel {
+                    title: "Dynamic stiffness magnitude".into(),
+                    y_label: "|K*| (kN/m)".into(),
+                    y_from_zero: true,
+                    lines: vec![line(mount, k.iter().map(|k| k.norm() / 1e3).collect())],
+                },
+                Panel {
+                    title: "Loss angle".into(),
+                    y_label: "loss angle (deg)".into(),
+                    y_from_zero: true,
+                    lines: vec![line(mount, k.iter().map(|&k| loss_angle_deg(k)).collect())],
+                },
+            ],
+            columns: 1,
+        };
+        plots.push((file.clone(), render(&file, &fig)?));
+    }
+    Ok(plots)
+}
+
+/// The peak table: seat tracks and body bounce, per input.
+fn peak_table(
+    loaded: &Loaded,
+    r: &FrequencyResponse,
+    peaks: &[PeakRow],
+    band: Band,
+    n_freq: usize,
+) -> String {
+    let mut out = String::new();
+    outln!(
+        out,
+        "{}: peaks in {band} Hz ({n_freq} frequencies)",
+        loaded.model.name()
+    );
+    // Seat tracks first: they are what the driver feels.
+    let seat = peaks
+        .iter()
+        .filter(|p| matches!(p.response, ResponseId::SeatTrack(_)));
+    let body = peaks
+        .iter()
+        .filter(|p| p.response == ResponseId::Acceleration(BODY_Z));
+    let shown: Vec<&PeakRow> = seat.chain(body).collect();
+    let names: Vec<String> = shown.iter().map(|p| p.response.name(&r.labels)).collect();
+    let wr = names.iter().map(String::len).max().unwrap_or(0).max(8);
+    let wi = r
+        .labels
+        .inputs
+        .iter()
+        .map(String::len)
+        .max()
+        .unwrap_or(0)
+        .max(5);
+    outln!(
+        out,
+        "  {:<wr$}  {:<wi$}  {:>12}  {:>12}  unit",
+        "response",
+        "input",
+        "frequency_hz",
+        "magnitude"
+    );
+    let mut edge = false;
+    for (p, name) in shown.iter().zip(&names) {
+        let mark = if p.peak.at_band_edge { "*" } else { " " };
+        edge |= p.peak.at_band_edge;
+        outln!(
+            out,
+            "  {:<wr$}  {:<wi$}  {:>12}{mark} {:>12}  {}",
+            name,
+            r.labels.inputs[p.input],
+            format!("{:.3}", p.peak.frequency_hz),
+            sig(p.peak.magnitude, 5),
+            p.response.unit(&r.labels),
+        );
+    }
+    if edge {
+        outln!(out, "  * at a band edge: no resonance inside the band");
+    }
+    out
+}

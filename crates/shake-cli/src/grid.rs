@@ -1,0 +1,302 @@
+//! Frequency grids (`START:STOP:STEP`) and peak bands (`LO:HI`), in Hz.
+//!
+//! Grid points are `START + i STEP` for `i = 0..n`, computed by
+//! multiplication, never by repeated addition, so the points do not drift.
+//! STOP is included when it lies on the grid (within 1e-9 of a step).
+
+use std::fmt;
+
+/// Largest grid accepted; beyond this a sweep writes gigabytes of CSV.
+pub const MAX_POINTS: usize = 200_000;
+
+/// Default band for peaks, Hz: the engine-shake range of the seed paper.
+pub const DEFAULT_BAND: (f64, f64) = (4.0, 25.0);
+
+/// How close to a grid point STOP must be to count as on the grid, in steps.
+const ON_GRID: f64 = 1e-9;
+
+/// A uniform frequency grid, Hz.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// First point, Hz.
+    pub start: f64,
+    /// Upper limit, Hz, as given.
+    pub stop: f64,
+    /// Spacing, Hz.
+    pub step: f64,
+    n: usize,
+}
+
+fn number(what: &str, s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{what} `{}` is not a number", s.trim()))?;
+    if !v.is_finite() {
+        return Err(format!("{what} must be finite, got {}", s.trim()));
+    }
+    Ok(v)
+}
+
+impl Grid {
+    /// A grid from `start` to `stop` (inclusive when on the grid) by `step`.
+    pub fn new(start: f64, stop: f64, step: f64) -> Result<Self, String> {
+        for (what, v) in [("START", start), ("STOP", stop), ("STEP", step)] {
+            if !v.is_finite() {
+                return Err(format!("{what} must be finite, got {v}"));
+            }
+        }
+        if start < 0.0 {
+            return Err(format!("START must be >= 0 Hz, got {start}"));
+        }
+        if step <= 0.0 {
+            return Err(format!("STEP must be > 0 Hz, got {step}"));
+        }
+        if stop <= start {
+            return Err(format!(
+                "STOP must be greater than START, got {start}:{stop}"
+            ));
+        }
+        let steps = ((stop - start) / step + ON_GRID).floor();
+        // Compare as f64 first: a tiny step would overflow a usize cast.
+        if steps + 1.0 > MAX_POINTS as f64 {
+            return Err(format!(
+                "{start}:{stop}:{step} has {:.0} points, more than the limit of {MAX_POINTS}; \
+                 use a larger STEP or a narrower range",
+                steps + 1.0
+            ));
+        }
+        Ok(Self {
+            start,
+            stop,
+            step,
+            n: steps as usize + 1,
+        })
+    }
+
+    /// Parses `START:STOP:STEP`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(':').collect();
+        let [start, stop, step] = parts[..] else {
+            return Err(format!(
+                "expected START:STOP:STEP in Hz, e.g. 0.5:30:0.05, got `{s}`"
+            ));
+        };
+        Self::new(
+            number("START", start)?,
+            number("STOP", stop)?,
+            number("STEP", step)?,
+        )
+    }
+
+    /// [`Grid::parse`] for clap.
+    pub fn parse_arg(s: &str) -> Result<Self, String> {
+        Self::parse(s)
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// The i-th point, Hz.
+    pub fn point(&self, i: usize) -> f64 {
+        self.start + i as f64 * self.step
+    }
+
+    /// Every point, Hz, ascending.
+    pub fn points(&self) -> Vec<f64> {
+        (0..self.n).map(|i| self.point(i)).collect()
+    }
+
+    /// The last point, Hz.
+    pub fn last(&self) -> f64 {
+        self.point(self.n - 1)
+    }
+
+    /// The band for peaks: `band` checked against the grid, or by default
+    /// [`DEFAULT_BAND`] clipped to the grid, or the whole grid when the grid
+    /// lies outside the default band.
+    pub fn peak_band(&self, band: Option<Band>) -> Result<Band, String> {
+        let (g0, g1) = (self.start, self.last());
+        let slack = ON_GRID * self.step;
+        match band {
+            Some(b) => {
+                if b.lo < g0 - slack || b.hi > g1 + slack {
+                    return Err(format!(
+                        "band {b} Hz reaches outside the frequency grid {g0}..{g1} Hz"
+                    ));
+                }
+                if !(0..self.n).any(|i| (b.lo..=b.hi).contains(&self.point(i))) {
+                    return Err(format!(
+                        "band {b} Hz contains no grid point; widen it or use a finer --freq step"
+                    ));
+                }
+                Ok(b)
+            }
+            None => {
+                let (lo, hi) = (DEFAULT_BAND.0.max(g0), DEFAULT_BAND.1.min(g1));
+                Ok(if lo < hi {
+                    Band { lo, hi }
+                } else {
+                    Band { lo: g0, hi: g1 }
+                })
+            }
+        }
+    }
+}
+
+impl fmt::Display for Grid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.start, self.stop, self.step)
+    }
+}
+
+/// A frequency band `lo..=hi`, Hz, `0 <= lo < hi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Lower edge, Hz.
+    pub lo: f64,
+    /// Upper edge, Hz.
+    pub hi: f64,
+}
+
+impl Band {
+    /// Parses `LO:HI`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let parts: Vec<&str> = s.split(':').collect();
+        let [lo, hi] = parts[..] else {
+            return Err(format!("expected LO:HI in Hz, e.g. 4:25, got `{s}`"));
+        };
+        let (lo, hi) = (number("LO", lo)?, number("HI", hi)?);
+        if lo < 0.0 {
+            return Err(format!("LO must be >= 0 Hz, got {lo}"));
+        }
+        if hi <= lo {
+            return Err(format!("HI must be greater than LO, got {lo}:{hi}"));
+        }
+        Ok(Self { lo, hi })
+    }
+
+    /// [`Band::parse`] for clap.
+    pub fn parse_arg(s: &str) -> Result<Self, String> {
+        Self::parse(s)
+    }
+
+    /// As a tuple for shake-core.
+    pub fn tuple(self) -> (f64, f64) {
+        (self.lo, self.hi)
+    }
+}
+
+impl fmt::Display for Band {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.lo, self.hi)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(s: &str) -> String {
+        Grid::parse(s).unwrap_err()
+    }
+
+    #[test]
+    fn default_grid_includes_stop() {
+        let g = Grid::parse("0.5:30:0.05").unwrap();
+        assert_eq!(g.len(), 591);
+        let p = g.points();
+        assert_eq!(p[0], 0.5);
+        assert!((p[590] - 30.0).abs() < 1e-12);
+        // Multiplication, not accumulation.
+        assert_eq!(p[123], 0.5 + 123.0 * 0.05);
+    }
+
+    #[test]
+    fn stop_off_grid_is_excluded() {
+        let g = Grid::parse("0:1:0.3").unwrap();
+        assert_eq!(g.points().len(), 4);
+        assert!(g.last() <= 1.0);
+        // 0.1 steps do not land exactly on 1.0 in binary, yet 1.0 is included.
+        let g = Grid::parse("0:1:0.1").unwrap();
+        assert_eq!(g.len(), 11);
+    }
+
+    #[test]
+    fn zero_or_negative_step() {
+        assert!(err("0:10:0").contains("STEP must be > 0"));
+        assert!(err("0:10:-1").contains("STEP must be > 0"));
+    }
+
+    #[test]
+    fn negative_start() {
+        assert!(err("-1:10:1").contains("START must be >= 0"));
+    }
+
+    #[test]
+    fn reversed_or_empty_range() {
+        assert!(err("10:1:1").contains("STOP must be greater than START"));
+        assert!(err("5:5:1").contains("STOP must be greater than START"));
+    }
+
+    #[test]
+    fn non_finite_and_garbage() {
+        assert!(err("NaN:10:1").contains("finite"));
+        assert!(err("0:inf:1").contains("finite"));
+        assert!(err("0:10:nan").contains("finite"));
+        assert!(err("0:ten:1").contains("not a number"));
+        assert!(err("0:10").contains("START:STOP:STEP"));
+        assert!(err("0:10:1:2").contains("START:STOP:STEP"));
+        assert!(err("").contains("START:STOP:STEP"));
+    }
+
+    #[test]
+    fn too_large() {
+        assert!(err("0:200000:0.5").contains("more than the limit"));
+        assert!(err("0:1:1e-300").contains("more than the limit"));
+        // Exactly at the limit is fine.
+        assert_eq!(
+            Grid::parse("0:199999:1").unwrap().len(),
+            MAX_POINTS,
+            "200000 points"
+        );
+    }
+
+    #[test]
+    fn bands() {
+        assert_eq!(Band::parse("4:25").unwrap(), Band { lo: 4.0, hi: 25.0 });
+        assert!(Band::parse("25:4")
+            .unwrap_err()
+            .contains("HI must be greater"));
+        assert!(Band::parse("4:4")
+            .unwrap_err()
+            .contains("HI must be greater"));
+        assert!(Band::parse("-1:4").unwrap_err().contains(">= 0"));
+        assert!(Band::parse("nan:4").unwrap_err().contains("finite"));
+        assert!(Band::parse("4").unwrap_err().contains("LO:HI"));
+    }
+
+    #[test]
+    fn default_band_is_clipped_to_the_grid() {
+        let g = Grid::parse("0.5:30:0.05").unwrap();
+        assert_eq!(g.peak_band(None).unwrap(), Band { lo: 4.0, hi: 25.0 });
+        let g = Grid::parse("10:40:0.1").unwrap();
+        assert_eq!(g.peak_band(None).unwrap(), Band { lo: 10.0, hi: 25.0 });
+        // Grid outside 4..25: the whole grid.
+        let g = Grid::parse("30:60:1").unwrap();
+        assert_eq!(g.peak_band(None).unwrap(), Band { lo: 30.0, hi: 60.0 });
+    }
+
+    #[test]
+    fn user_band_must_lie_in_the_grid() {
+        let g = Grid::parse("0.5:30:0.05").unwrap();
+        let b = |s| g.peak_band(Some(Band::parse(s).unwrap()));
+        assert!(b("5:20").is_ok());
+        assert!(b("0.5:30").is_ok());
+        assert!(b("0:20").unwrap_err().contains("outside"));
+        assert!(b("5:31").unwrap_err().contains("outside"));
+        assert!(b("10.01:10.02").unwrap_err().contains("no grid point"));
+    }
+}

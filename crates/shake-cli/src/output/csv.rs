@@ -1,0 +1,147 @@
+//! The CSV files. Headers are part of the contract with the Python package
+//! and with users' scripts; numbers are exact (see [`super::format`]).
+
+use super::format::{field, Num};
+use crate::grid::Band;
+use num_complex::Complex64;
+use shake_core::element::hydraulic_mount::loss_angle_deg;
+use shake_core::{Comparison, FrequencyResponse, Peak, ResponseId};
+use std::io::{self, Write};
+
+/// Header of `frf.csv`.
+pub const FRF_HEADER: &str = "frequency_hz,response,input,real,imag,magnitude,phase_deg";
+/// Header of `peaks.csv`.
+pub const PEAKS_HEADER: &str = "response,input,unit,frequency_hz,magnitude,at_band_edge,band";
+/// Header of `mount_stiffness.csv`.
+pub const MOUNT_STIFFNESS_HEADER: &str = "frequency_hz,mount,real,imag,magnitude,loss_angle_deg";
+/// Header of `comparison.csv`.
+pub const COMPARISON_HEADER: &str = "response,input,unit,band,\
+a_model,a_frequency_hz,a_magnitude,a_at_band_edge,\
+b_model,b_frequency_hz,b_magnitude,b_at_band_edge,\
+frequency_change_percent,magnitude_change_percent";
+
+fn phase_deg(v: Complex64) -> f64 {
+    v.im.atan2(v.re).to_degrees()
+}
+
+/// `frf.csv`: one row per frequency (outermost), response (in
+/// [`FrequencyResponse::response_ids`] order) and input (wheel order).
+pub fn write_frf(w: &mut dyn Write, r: &FrequencyResponse) -> io::Result<()> {
+    writeln!(w, "{FRF_HEADER}")?;
+    let ids = r.response_ids();
+    let names: Vec<String> = ids
+        .iter()
+        .map(|id| field(&id.name(&r.labels)).into_owned())
+        .collect();
+    let inputs: Vec<String> = r
+        .labels
+        .inputs
+        .iter()
+        .map(|s| field(s).into_owned())
+        .collect();
+    for (i, &f) in r.frequency_hz.iter().enumerate() {
+        for (id, name) in ids.iter().zip(&names) {
+            for (j, input) in inputs.iter().enumerate() {
+                let v = r.value(*id, i, j);
+                writeln!(
+                    w,
+                    "{},{name},{input},{},{},{},{}",
+                    Num(f),
+                    Num(v.re),
+                    Num(v.im),
+                    Num(v.norm()),
+                    Num(phase_deg(v)),
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One peak of one response and input.
+#[derive(Debug, Clone)]
+pub struct PeakRow {
+    /// The response.
+    pub response: ResponseId,
+    /// Input index.
+    pub input: usize,
+    /// The refined peak.
+    pub peak: Peak,
+}
+
+/// `peaks.csv`.
+pub fn write_peaks(
+    w: &mut dyn Write,
+    r: &FrequencyResponse,
+    rows: &[PeakRow],
+    band: Band,
+) -> io::Result<()> {
+    writeln!(w, "{PEAKS_HEADER}")?;
+    for row in rows {
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{}",
+            field(&row.response.name(&r.labels)),
+            field(&r.labels.inputs[row.input]),
+            row.response.unit(&r.labels),
+            Num(row.peak.frequency_hz),
+            Num(row.peak.magnitude),
+            row.peak.at_band_edge,
+            band,
+        )?;
+    }
+    Ok(())
+}
+
+/// `mount_stiffness.csv`: every hydraulic mount at every frequency
+/// (frequency outermost), N/m, body held fixed.
+pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Result<()> {
+    writeln!(w, "{MOUNT_STIFFNESS_HEADER}")?;
+    let names: Vec<String> = r
+        .labels
+        .hydraulic_mounts
+        .iter()
+        .map(|s| field(s).into_owned())
+        .collect();
+    for (i, &f) in r.frequency_hz.iter().enumerate() {
+        for (m, name) in names.iter().enumerate() {
+            let k = r.hydraulic_stiffness[[i, m]];
+            writeln!(
+                w,
+                "{},{name},{},{},{},{}",
+                Num(f),
+                Num(k.re),
+                Num(k.im),
+                Num(k.norm()),
+                Num(loss_angle_deg(k)),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// `comparison.csv`: every row of the comparison.
+pub fn write_comparison(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Result<()> {
+    writeln!(w, "{COMPARISON_HEADER}")?;
+    for row in &c.rows {
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            field(&row.response),
+            field(&row.input),
+            row.unit,
+            band,
+            field(&c.a_name),
+            Num(row.a.frequency_hz),
+            Num(row.a.magnitude),
+            row.a.at_band_edge,
+            field(&c.b_name),
+            Num(row.b.frequency_hz),
+            Num(row.b.magnitude),
+            row.b.at_band_edge,
+            Num(row.frequency_change_percent),
+            Num(row.magnitude_change_percent),
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,272 @@
+//! SVG plots (plotters, SVG backend only: text is emitted as `<text>`
+//! elements and laid out by the viewer, so no system fonts are needed).
+//!
+//! A [`Figure`] is a titled grid of [`Panel`]s over a common frequency axis;
+//! each panel has a title, a y-axis label with its unit and one or more
+//! labelled lines. Long sweeps are thinned to a min/max envelope per pixel
+//! column, so peaks survive and the files stay small.
+
+use plotters::prelude::*;
+
+/// Line colours, in order of use (colour-blind friendly, Okabe-Ito).
+const COLORS: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+];
+
+/// One labelled line.
+#[derive(Debug, Clone)]
+pub struct Line {
+    /// Legend text.
+    pub label: String,
+    /// Values, one per frequency of the figure.
+    pub y: Vec<f64>,
+    /// Colour index.
+    pub color: usize,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+}
+
+/// One chart.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// Chart title.
+    pub title: String,
+    /// Y-axis label, with unit.
+    pub y_label: String,
+    /// Start the y axis at 0 (magnitudes).
+    pub y_from_zero: bool,
+    /// The lines.
+    pub lines: Vec<Line>,
+}
+
+/// A titled grid of panels over one frequency axis.
+#[derive(Debug, Clone)]
+pub struct Figure<'a> {
+    /// Figure title (includes the model name).
+    pub title: String,
+    /// Frequencies, Hz, ascending.
+    pub x: &'a [f64],
+    /// Panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Panels per row.
+    pub columns: usize,
+}
+
+/// Lines of one colour per input, labelled by input name.
+pub fn lines_per_input(inputs: &[String], y: impl Fn(usize) -> Vec<f64>) -> Vec<Line> {
+    inputs
+        .iter()
+        .enumerate()
+        .map(|(j, name)| Line {
+            label: name.clone(),
+            y: y(j),
+            color: j,
+            dashed: false,
+        })
+        .collect()
+}
+
+const PANEL_W: u32 = 900;
+const PANEL_H: u32 = 400;
+const TITLE_H: u32 = 40;
+
+/// Indices of the points to draw: all of them when there are few, else per
+/// bucket of about one pixel the first, minimum, maximum and last point.
+fn thin(x: &[f64], ys: &[&[f64]], width_px: usize) -> Vec<usize> {
+    let n = x.len();
+    let buckets = width_px.max(1);
+    if n <= 4 * buckets {
+        return (0..n).collect();
+    }
+    let mut keep = Vec::with_capacity(4 * buckets * ys.len().max(1));
+    for b in 0..buckets {
+        let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).min(n));
+        if lo >= hi {
+            continue;
+        }
+        keep.push(lo);
+        for y in ys {
+            let seg = &y[lo..hi];
+            let finite = |i: &usize| seg[*i].is_finite();
+            let idx: Vec<usize> = (0..seg.len()).filter(finite).collect();
+            if let Some(&imax) = idx.iter().max_by(|&&a, &&b| seg[a].total_cmp(&seg[b])) {
+                keep.push(lo + imax);
+            }
+            if let Some(&imin) = idx.iter().min_by(|&&a, &&b| seg[a].total_cmp(&seg[b])) {
+                keep.push(lo + imin);
+            }
+        }
+        keep.push(hi - 1);
+    }
+    keep.sort_unstable();
+    keep.dedup();
+    keep
+}
+
+fn y_range(panel: &Panel) -> (f64, f64) {
+    let finite = panel
+        .lines
+        .iter()
+        .flat_map(|l| l.y.iter().copied())
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    if panel.y_from_zero {
+        lo = lo.min(0.0);
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        hi.abs().max(1.0) * 0.05
+    };
+    hi += pad;
+    if !panel.y_from_zero || lo < 0.0 {
+        lo -= pad;
+    }
+    (lo, hi)
+}
+
+/// Renders `fig` to SVG text.
+pub fn render(fig: &Figure<'_>) -> Result<String, String> {
+    let columns = fig.columns.max(1);
+    let rows = fig.panels.len().div_ceil(columns).max(1);
+    let (w, h) = (PANEL_W * columns as u32, TITLE_H + PANEL_H * rows as u32);
+    let x0 = fig.x.first().copied().unwrap_or(0.0);
+    let mut x1 = fig.x.last().copied().unwrap_or(1.0);
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let root = root
+            .titled(&fig.title, ("sans-serif", 22))
+            .map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((rows, columns));
+        for (area, panel) in areas.iter().zip(&fig.panels) {
+            let (y0, y1) = y_range(panel);
+            let mut chart = ChartBuilder::on(area)
+                .caption(&panel.title, ("sans-serif", 17))
+                .margin(12)
+                .x_label_area_size(45)
+                .y_label_area_size(75)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc("Frequency (Hz)")
+                .y_desc(panel.y_label.as_str())
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 15))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            let ys: Vec<&[f64]> = panel.lines.iter().map(|l| l.y.as_slice()).collect();
+            let keep = thin(fig.x, &ys, PANEL_W as usize);
+            for line in &panel.lines {
+                let color = COLORS[line.color % COLORS.len()];
+                let style = color.stroke_width(2);
+                let points: Vec<(f64, f64)> = keep
+                    .iter()
+                    .filter_map(|&i| Some((fig.x[i], *line.y.get(i)?)))
+                    .filter(|(_, y)| y.is_finite())
+                    .collect();
+                let legend = move |(x, y): (i32, i32)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(2))
+                };
+                let drawn = if line.dashed {
+                    chart.draw_series(DashedLineSeries::new(points, 9, 5, style))
+                } else {
+                    chart.draw_series(LineSeries::new(points, style))
+                };
+                drawn
+                    .map_err(|e| e.to_string())?
+                    .label(line.label.as_str())
+                    .legend(legend);
+            }
+            if panel.lines.len() > 1 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(160, 160, 160))
+                    .label_font(("sans-serif", 13))
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn renders_text_without_system_fonts() {
+        let x: Vec<f64> = (0..100).map(|i| i as f64 * 0.1).collect();
+        let fig = Figure {
+            title: "model-x: test".into(),
+            x: &x,
+            panels: vec![Panel {
+                title: "panel".into(),
+                y_label: "|a| ((m/s^2)/m)".into(),
+                y_from_zero: true,
+                lines: lines_per_input(&["LF".into(), "RF".into()], |j| {
+                    x.iter().map(|v| v * (j + 1) as f64).collect()
+                }),
+            }],
+            columns: 1,
+        };
+        let svg = render(&fig).unwrap();
+        assert!(svg.starts_with("<svg"));
+        assert!(svg.trim_end().ends_with("</svg>"));
+        for text in ["model-x: test", "Frequency (Hz)", "LF", "RF", "((m/s^2)/m)"] {
+            assert!(svg.contains(text), "missing {text}");
+        }
+    }
+
+    #[test]
+    fn thinning_keeps_the_peak() {
+        let n = 100_000;
+        let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let mut y = vec![0.0; n];
+        y[54_321] = 7.0;
+        let keep = thin(&x, &[&y], 900);
+        assert!(keep.len() < 4000);
+        assert!(keep.contains(&54_321));
+        assert_eq!(keep.first(), Some(&0));
+        assert_eq!(keep.last(), Some(&(n - 1)));
+    }
+
+    #[test]
+    fn non_finite_values_do_not_break_the_range() {
+        let p = Panel {
+            title: String::new(),
+            y_label: String::new(),
+            y_from_zero: false,
+            lines: vec![Line {
+                label: "a".into(),
+                y: vec![f64::NAN, 2.0, f64::INFINITY],
+                color: 0,
+                dashed: false,
+            }],
+        };
+        let (lo, hi) = y_range(&p);
+        assert!(lo < 2.0 && hi > 2.0);
+    }
+}
