@@ -81,13 +81,19 @@ pub struct SweepArgs {
         long,
         value_name = "START:STOP:STEP",
         default_value = "0.5:30:0.05",
+        allow_hyphen_values = true,
         value_parser = Grid::parse_arg
     )]
     pub freq: Grid,
     /// Band in Hz in which peaks are searched; must lie within the grid.
     /// [default: 4:25 clipped to the grid, or the whole grid when the grid
     /// does not reach into 4..25 Hz]
-    #[arg(long, value_name = "LO:HI", value_parser = Band::parse_arg)]
+    #[arg(
+        long,
+        value_name = "LO:HI",
+        allow_hyphen_values = true,
+        value_parser = Band::parse_arg
+    )]
     pub band: Option<Band>,
     /// Sweep on one thread instead of all cores (the results are identical).
     #[arg(long)]

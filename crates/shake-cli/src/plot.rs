@@ -160,6 +160,7 @@ pub fn render(fig: &Figure<'_>) -> Result<String, String> {
             let mut chart = ChartBuilder::on(area)
                 .caption(&panel.title, ("sans-serif", 17))
                 .margin(12)
+                .margin_right(28)
                 .x_label_area_size(45)
                 .y_label_area_size(75)
                 .build_cartesian_2d(x0..x1, y0..y1)

@@ -78,11 +78,13 @@ fn table(c: &Comparison, all: bool) -> String {
         c.band.0,
         c.band.1
     );
-    let rows: Vec<&ComparisonRow> = c
+    let mut rows: Vec<&ComparisonRow> = c
         .rows
         .iter()
         .filter(|r| all || shown_by_default(&r.response))
         .collect();
+    // Seat tracks first (what the driver feels), otherwise the core's order.
+    rows.sort_by_key(|r| !r.response.starts_with("accel:seat."));
     if rows.is_empty() {
         outln!(out, "  (no common responses)");
         return out;
