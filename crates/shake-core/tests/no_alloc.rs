@@ -6,14 +6,22 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
+/// Counts the allocations of the current thread only (the test harness
+/// allocates on its own threads meanwhile).
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocs() -> usize {
+    ALLOCS.with(|a| a.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCS.try_with(|a| a.set(a.get() + 1));
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
@@ -32,25 +40,25 @@ fn in_place_solve_and_sweep_do_not_allocate_per_frequency() {
     let mut out =
         shake_core::FrequencyResponse::zeros(vec![0.0], solver.outputs().labels().clone());
     solver.solve_frequency(1.0, &mut ws, out.at_mut(0)).unwrap();
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocs();
     for i in 0..1000 {
         solver
             .solve_frequency(0.03 * i as f64 + 0.1, &mut ws, out.at_mut(0))
             .unwrap();
     }
     assert_eq!(
-        ALLOCS.load(Ordering::SeqCst) - before,
+        allocs() - before,
         0,
         "allocations in the per-frequency loop"
     );
 
     let count = |n: usize| {
         let f = common::grid(0.5, 0.01, n);
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocs();
         solver
             .sweep(&f, shake_core::SweepOptions { parallel: false })
             .unwrap();
-        ALLOCS.load(Ordering::SeqCst) - before
+        allocs() - before
     };
     let (small, large) = (count(64 * 10), count(64 * 100));
     assert!(

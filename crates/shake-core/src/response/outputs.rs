@@ -5,7 +5,7 @@
 use super::Labels;
 use crate::element::{self, hydraulic_mount, rubber_mount};
 use crate::model::{Hydraulic, Model, Mount, BODY_RX, BODY_RY, BODY_Z};
-use faer::MatRef;
+use faer::Mat;
 use ndarray::{ArrayViewMut1, ArrayViewMut2, ArrayViewMut3};
 use num_complex::Complex64;
 
@@ -23,8 +23,26 @@ pub struct FrequencyOutputsMut<'a> {
     pub hydraulic_stiffness: ArrayViewMut1<'a, Complex64>,
 }
 
-/// A sparse real row `(dof, k, c)`: the output is `sum (k + j w c) X[dof]`.
-type ForceRow = Vec<(usize, f64, f64)>;
+/// Sparse real rows, compressed: row `r` holds `entries[offsets[r]..offsets[r + 1]]`,
+/// each `(dof, k, c)`, and its output is `sum (k + j w c) X[dof]`.
+#[derive(Debug, Clone, Default)]
+struct SparseRows {
+    offsets: Vec<usize>,
+    entries: Vec<(usize, f64, f64)>,
+}
+
+impl SparseRows {
+    fn push_row(&mut self, entries: impl IntoIterator<Item = (usize, f64, f64)>) {
+        if self.offsets.is_empty() {
+            self.offsets.push(0);
+        }
+        self.entries.extend(entries);
+        self.offsets.push(self.entries.len());
+    }
+    fn rows(&self) -> impl Iterator<Item = &[(usize, f64, f64)]> {
+        self.offsets.windows(2).map(|w| &self.entries[w[0]..w[1]])
+    }
+}
 
 /// Precomputed output maps of a model.
 #[derive(Debug, Clone)]
@@ -33,7 +51,7 @@ pub struct OutputMaps {
     /// Per seat track, coefficients on body z, rx, ry: `(1, y - y_b, -(x - x_b))`.
     seat: Vec<[f64; 3]>,
     /// Per mount and VCS axis (3 * n_mounts rows), the force on the body.
-    force: Vec<ForceRow>,
+    force: SparseRows,
     hydraulic: Vec<(Mount, Hydraulic)>,
 }
 
@@ -46,16 +64,15 @@ impl OutputMaps {
             .iter()
             .map(|s| [1.0, s.position[1] - cog.y, -(s.position[0] - cog.x)])
             .collect();
-        let mut force = Vec::with_capacity(3 * model.mounts().len());
+        let mut force = SparseRows::default();
         for (i, m) in model.mounts().iter().enumerate() {
             let lowered = element::lower_mount(model, i);
             let (fk, fc) = rubber_mount::body_force(&m.axes, &lowered);
             for axis in 0..3 {
-                force.push(
+                force.push_row(
                     (0..fk.ncols())
                         .filter(|&d| fk[(axis, d)] != 0.0 || fc[(axis, d)] != 0.0)
-                        .map(|d| (d, fk[(axis, d)], fc[(axis, d)]))
-                        .collect(),
+                        .map(|d| (d, fk[(axis, d)], fc[(axis, d)])),
                 );
             }
         }
@@ -84,7 +101,7 @@ impl OutputMaps {
                 hydraulic_mounts: Vec::new(),
             },
             seat: Vec::new(),
-            force: Vec::new(),
+            force: SparseRows::default(),
             hydraulic: Vec::new(),
         }
     }
@@ -95,8 +112,12 @@ impl OutputMaps {
     }
 
     /// Writes every output at angular frequency `omega` (rad/s) from the DOF
-    /// solution `x` (n_dof x n_inputs).
-    pub fn write(&self, omega: f64, x: MatRef<'_, Complex64>, out: FrequencyOutputsMut<'_>) {
+    /// solution `x` (n_dof x n_inputs). Allocates nothing.
+    ///
+    /// # Panics
+    /// If a view in `out` is not in standard (row-major, contiguous) layout or
+    /// has the wrong shape; the views of [`super::FrequencyResponse::at_mut`] are.
+    pub fn write(&self, omega: f64, x: &Mat<Complex64>, out: FrequencyOutputsMut<'_>) {
         let FrequencyOutputsMut {
             mut displacement,
             mut acceleration,
@@ -104,25 +125,56 @@ impl OutputMaps {
             mut mount_force,
             mut hydraulic_stiffness,
         } = out;
+        let contiguous = "output views are in standard layout";
+        let disp = displacement.as_slice_mut().expect(contiguous);
+        let accel = acceleration.as_slice_mut().expect(contiguous);
+        let seat = seat_track_acceleration.as_slice_mut().expect(contiguous);
+        let force = mount_force.as_slice_mut().expect(contiguous);
         let w2 = -omega * omega;
-        let (n, n_in) = (x.nrows(), x.ncols());
+        let n_in = x.ncols();
+        assert_eq!(
+            disp.len(),
+            x.nrows() * n_in,
+            "displacement has shape (n_dof, n_inputs)"
+        );
+        assert_eq!(
+            accel.len(),
+            disp.len(),
+            "acceleration has shape (n_dof, n_inputs)"
+        );
+        assert_eq!(
+            seat.len(),
+            self.seat.len() * n_in,
+            "seat tracks have shape (n_seat, n_inputs)"
+        );
+        assert_eq!(
+            force.len(),
+            (self.force.offsets.len().max(1) - 1) * n_in,
+            "mount forces have shape (n_mounts, 3, n_inputs)"
+        );
         for j in 0..n_in {
-            let col = x.col(j);
-            for i in 0..n {
-                let v = col[i];
-                displacement[[i, j]] = v;
-                acceleration[[i, j]] = v * w2;
+            for (i, &v) in x.col_as_slice(j).iter().enumerate() {
+                disp[i * n_in + j] = v;
+                accel[i * n_in + j] = v * w2;
             }
-            for (s, c) in self.seat.iter().enumerate() {
-                seat_track_acceleration[[s, j]] =
-                    (col[BODY_Z] * c[0] + col[BODY_RX] * c[1] + col[BODY_RY] * c[2]) * w2;
+        }
+        // Seat tracks and forces read X row-wise from `disp`: each DOF's
+        // inputs are contiguous there, so the inner loops run over inputs.
+        let x_row = |d: usize| &disp[d * n_in..(d + 1) * n_in];
+        for (s, c) in self.seat.iter().enumerate() {
+            let (z, rx, ry) = (x_row(BODY_Z), x_row(BODY_RX), x_row(BODY_RY));
+            for (j, out) in seat[s * n_in..(s + 1) * n_in].iter_mut().enumerate() {
+                *out = (z[j] * c[0] + rx[j] * c[1] + ry[j] * c[2]) * w2;
             }
-            for (r, row) in self.force.iter().enumerate() {
-                let mut f = Complex64::new(0.0, 0.0);
-                for &(d, k, c) in row {
-                    f += col[d] * Complex64::new(k, omega * c);
+        }
+        for (r, row) in self.force.rows().enumerate() {
+            let out = &mut force[r * n_in..(r + 1) * n_in];
+            out.fill(Complex64::new(0.0, 0.0));
+            for &(d, k, c) in row {
+                let coef = Complex64::new(k, omega * c);
+                for (o, &x) in out.iter_mut().zip(x_row(d)) {
+                    *o += coef * x;
                 }
-                mount_force[[r / 3, r % 3, j]] = f;
             }
         }
         for (h, (m, hy)) in self.hydraulic.iter().enumerate() {

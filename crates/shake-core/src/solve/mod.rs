@@ -46,6 +46,8 @@ pub struct Solver {
     c: Vec<f64>,
     ku: Vec<f64>,
     cu: Vec<f64>,
+    /// max |K_ij|, max |M_ij|, max |C_ij|.
+    max_abs: [f64; 3],
     outputs: OutputMaps,
 }
 
@@ -85,6 +87,7 @@ impl Solver {
             c: col_major(&s.c),
             ku: col_major(&s.ku),
             cu: col_major(&s.cu),
+            max_abs: [&s.k, &s.m, &s.c].map(|a| a.amax()),
             outputs,
         }
     }
@@ -123,25 +126,22 @@ impl Solver {
         let w = TAU * frequency_hz;
         let w2 = w * w;
         let n = self.n;
-        let mut scale = 0.0f64;
         for j in 0..n {
-            let col = ws.d.col_as_slice_mut(j);
+            let range = j * n..(j + 1) * n;
             let (k, m, c) = (
-                &self.k[j * n..][..n],
-                &self.m[j * n..][..n],
-                &self.c[j * n..][..n],
+                &self.k[range.clone()],
+                &self.m[range.clone()],
+                &self.c[range],
             );
-            for i in 0..n {
-                let v = Complex64::new(k[i] - w2 * m[i], w * c[i]);
-                scale = scale.max(v.re.abs().max(v.im.abs()));
-                col[i] = v;
+            for (((d, &k), &m), &c) in ws.d.col_as_slice_mut(j).iter_mut().zip(k).zip(m).zip(c) {
+                *d = Complex64::new(k - w2 * m, w * c);
             }
         }
         for j in 0..self.n_in {
-            let col = ws.x.col_as_slice_mut(j);
-            let (ku, cu) = (&self.ku[j * n..][..n], &self.cu[j * n..][..n]);
-            for i in 0..n {
-                col[i] = Complex64::new(ku[i], w * cu[i]);
+            let range = j * n..(j + 1) * n;
+            let (ku, cu) = (&self.ku[range.clone()], &self.cu[range]);
+            for ((x, &ku), &cu) in ws.x.col_as_slice_mut(j).iter_mut().zip(ku).zip(cu) {
+                *x = Complex64::new(ku, w * cu);
             }
         }
         let stack = MemStack::new(&mut ws.mem);
@@ -153,6 +153,8 @@ impl Solver {
             stack,
             Default::default(),
         );
+        // An upper bound of max |D_ij|: the pivot tolerance scales with D.
+        let scale = self.max_abs[0] + w2 * self.max_abs[1] + w * self.max_abs[2];
         let tol = n as f64 * f64::EPSILON * scale;
         for i in 0..n {
             let p = ws.d[(i, i)];
@@ -181,7 +183,7 @@ impl Solver {
         out: FrequencyOutputsMut<'_>,
     ) -> Result<(), SolveError> {
         self.solve_in_place(frequency_hz, ws)?;
-        self.outputs.write(TAU * frequency_hz, ws.x.as_ref(), out);
+        self.outputs.write(TAU * frequency_hz, &ws.x, out);
         Ok(())
     }
 
