@@ -47,7 +47,8 @@ Files written into --out (created if missing; existing files of the same name ar
   frf.csv               frequency_hz,response,input,real,imag,magnitude,phase_deg; one row per
                         frequency (outermost), response (disp:<dof>, accel:<dof>,
                         accel:seat.<seat>, force:mount.<mount>.<x|y|z>) and input (wheel order);
-                        per metre of road displacement under the input wheel
+                        per metre of road displacement under the input wheel; numbers are
+                        exact (shortest round-trip); not written with --no-frf
   peaks.csv             response,input,unit,frequency_hz,magnitude,at_band_edge,band; the
                         largest response in the band, refined off the grid
   mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
@@ -111,6 +112,11 @@ pub struct RunArgs {
     /// Output directory (created if missing).
     #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
     pub out: PathBuf,
+    /// Do not write frf.csv (it has n_freq x n_responses x n_inputs rows,
+    /// about 25 kB per frequency for a 14-DOF model); peaks, mount stiffness
+    /// and plots are still written.
+    #[arg(long)]
+    pub no_frf: bool,
 }
 
 /// `shake-cli compare`.
@@ -170,6 +176,7 @@ mod tests {
         assert!(run.sweep.band.is_none());
         assert!(!run.sweep.serial);
         assert_eq!(run.out, PathBuf::from("shake-out"));
+        assert!(!run.no_frf);
     }
 
     #[test]

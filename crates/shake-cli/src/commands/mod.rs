@@ -65,7 +65,7 @@ pub fn sweep(
                 ProgressDrawTarget::stderr(),
             );
             if let Ok(style) = ProgressStyle::with_template(
-                "{msg} [{bar:40}] {human_pos}/{human_len} frequencies ({eta} left)",
+                "{msg} [{wide_bar}] {human_pos}/{human_len} frequencies, {eta} left",
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }

@@ -43,7 +43,9 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let plots = plots(&loaded, &r)?;
 
     let mut dir = OutputDir::create(&args.out)?;
-    dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
+    if !args.no_frf {
+        dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
+    }
     dir.write("peaks.csv", |w| csv::write_peaks(w, &r, &peaks, band))?;
     if !r.labels.hydraulic_mounts.is_empty() {
         dir.write("mount_stiffness.csv", |w| csv::write_mount_stiffness(w, &r))?;
