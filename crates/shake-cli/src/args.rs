@@ -87,8 +87,8 @@ pub struct SweepArgs {
     )]
     pub freq: Grid,
     /// Band in Hz in which peaks are searched; must lie within the grid.
-    /// [default: 4:25 clipped to the grid, or the whole grid when the grid
-    /// does not reach into 4..25 Hz]
+    /// [default: 4:25 clipped to the grid, or the whole grid when no grid
+    /// point lies in 4..25 Hz]
     #[arg(
         long,
         value_name = "LO:HI",

@@ -127,7 +127,7 @@ impl Grid {
                         "band {b} Hz reaches outside the frequency grid {g0}..{g1} Hz"
                     ));
                 }
-                if !(0..self.n).any(|i| (b.lo..=b.hi).contains(&self.point(i))) {
+                if !self.has_point_in(b) {
                     return Err(format!(
                         "band {b} Hz contains no grid point; widen it or use a finer --freq step"
                     ));
@@ -136,13 +136,18 @@ impl Grid {
             }
             None => {
                 let (lo, hi) = (DEFAULT_BAND.0.max(g0), DEFAULT_BAND.1.min(g1));
-                Ok(if lo < hi {
-                    Band { lo, hi }
+                let clipped = Band { lo, hi };
+                Ok(if lo < hi && self.has_point_in(clipped) {
+                    clipped
                 } else {
                     Band { lo: g0, hi: g1 }
                 })
             }
         }
+    }
+
+    fn has_point_in(&self, b: Band) -> bool {
+        (0..self.n).any(|i| (b.lo..=b.hi).contains(&self.point(i)))
     }
 }
 
@@ -287,6 +292,9 @@ mod tests {
         // Grid outside 4..25: the whole grid.
         let g = Grid::parse("30:60:1").unwrap();
         assert_eq!(g.peak_band(None).unwrap(), Band { lo: 30.0, hi: 60.0 });
+        // A coarse grid with no point in 4..25: the whole grid.
+        let g = Grid::parse("0:30:29").unwrap();
+        assert_eq!(g.peak_band(None).unwrap(), Band { lo: 0.0, hi: 29.0 });
     }
 
     #[test]

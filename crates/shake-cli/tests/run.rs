@@ -309,3 +309,39 @@ fn model_from_a_file_and_default_out_dir() {
     assert!(run.contains("grid: 5:15:0.05 Hz, 201 points"), "{run}");
     assert!(run.contains("band: 5:15 Hz"), "{run}");
 }
+
+#[test]
+fn no_frf_skips_only_the_big_file() {
+    let t = tmp();
+    run_ok(
+        t.path(),
+        &["run", "example:sedan-hem", "--no-frf", "--out", "o"],
+    );
+    let files = entries(&t.path().join("o"));
+    assert!(!files.contains(&"frf.csv".to_string()), "{files:?}");
+    assert!(files.contains(&"peaks.csv".to_string()), "{files:?}");
+    assert_peak(&t.path().join("o"), "LF", 11.113, 461.14);
+}
+
+#[test]
+fn odd_names_make_safe_file_names_and_quoted_fields() {
+    let t = tmp();
+    let yaml = edited_example(
+        "sedan-hem",
+        "  - {name: driver, position: [1.40, -0.37]}",
+        "  - {name: driver, position: [1.40, -0.37]}\n  - {name: \"rear/left, outer\", position: [2.2, -0.5]}",
+    );
+    write(t.path(), "seats.yaml", &yaml);
+    run_ok(
+        t.path(),
+        &["run", "seats.yaml", "--freq", "5:15:0.1", "--out", "o"],
+    );
+    let o = t.path().join("o");
+    assert_svg(&o.join("seat_rear_left__outer.svg"));
+    assert_svg(&o.join("seat_driver.svg"));
+    let peaks = std::fs::read_to_string(o.join("peaks.csv")).unwrap();
+    assert!(
+        peaks.contains("\n\"accel:seat.rear/left, outer\",LF,(m/s^2)/m,"),
+        "{peaks}"
+    );
+}
