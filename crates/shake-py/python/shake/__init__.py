@@ -1,0 +1,133 @@
+"""shake: engine-shake analysis of a full-vehicle model.
+
+A 6-DOF powertrain on rubber or hydraulic engine mounts, a 3-DOF body
+(bounce, roll, pitch) and one unsprung mass per wheel on its suspension and
+tire, driven by vertical road displacement under each wheel. Per frequency
+``w = 2 pi f`` the model solves
+
+    (K - w^2 M + j w C) X(w) = K_u + j w C_u,
+
+so column ``j`` of ``X`` is the response to unit road displacement under
+wheel ``j``. Units are SI; positions are in the vehicle coordinate system
+(X rearward, Y right, Z up). The numerics are the Rust core ``shake-core``;
+this package converts arguments and results, numpy in and numpy out.
+
+Examples
+--------
+>>> import numpy as np
+>>> import shake
+>>> m = shake.Model.example("sedan-hem")
+>>> r = m.frequency_response(np.linspace(4.0, 25.0, 2101))
+>>> r.seat_track_acceleration.shape       # (n_freq, n_seat_tracks, n_inputs)
+(2101, 1, 4)
+>>> p = r.peak("accel:seat.driver", "LF", band=(4.0, 25.0))
+>>> print(f"{p.frequency_hz:.3f} Hz, {p.magnitude:.2f} (m/s^2)/m")
+11.113 Hz, 461.14 (m/s^2)/m
+
+Errors
+------
+Invalid models raise :class:`ModelError`, singular systems
+:class:`SolveError`, bad arguments ``ValueError`` or ``TypeError``. Both
+``ModelError`` and ``SolveError`` derive from :class:`ShakeError`.
+"""
+
+from __future__ import annotations
+
+import os as _os
+from typing import Optional as _Optional
+
+__all__ = [
+    "EXAMPLES",
+    "Comparison",
+    "FrequencyResponse",
+    "Model",
+    "ModelError",
+    "Peak",
+    "ShakeError",
+    "SolveError",
+    "compare",
+    "__version__",
+]
+
+
+class ShakeError(Exception):
+    """Base class of the errors that shake raises for models and solves.
+
+    Bad arguments (a NaN frequency, an unknown response name) are not
+    ``ShakeError`` but the built-in ``ValueError`` or ``TypeError``.
+    """
+
+
+class ModelError(ShakeError, ValueError):
+    """An invalid model: unreadable text, an unknown or missing field, a
+    non-physical value.
+
+    The message names the field by its path in the model file and, when the
+    model came from text, the line and column, e.g.
+    ``mounts[0].hydraulic.track_area: must be > 0, got -1 (line 17, column 19)``.
+
+    Attributes
+    ----------
+    path : str
+        Field path, e.g. ``"mounts[0].hydraulic.track_area"``; empty when
+        the error concerns the whole file (for example a YAML syntax error
+        before any field).
+    line, column : int or None
+        1-based position in the model text; ``None`` for models made from a
+        dict or when unknown.
+    file : str or None
+        The file the text was read from, for :meth:`Model.from_yaml`.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        path: str = "",
+        line: _Optional[int] = None,
+        column: _Optional[int] = None,
+        file: _Optional[str] = None,
+    ) -> None:
+        super().__init__(message)
+        self.path = path
+        self.line = line
+        self.column = column
+        self.file = file
+
+    def __reduce__(self):  # keep the attributes through pickling
+        return (type(self), (str(self), self.path, self.line, self.column, self.file))
+
+
+class SolveError(ShakeError, ArithmeticError):
+    """The dynamic stiffness ``K - w^2 M + j w C`` is singular at a frequency,
+    for example a model part with no stiffness path to ground at 0 Hz.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        The first frequency of the grid at which the system is singular.
+    """
+
+    def __init__(self, message: str, frequency_hz: float = float("nan")) -> None:
+        super().__init__(message)
+        self.frequency_hz = frequency_hz
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.frequency_hz))
+
+
+from . import _shake  # noqa: E402  (the exceptions above must exist first)
+from ._api import (  # noqa: E402
+    EXAMPLES,
+    Comparison,
+    FrequencyResponse,
+    Model,
+    Peak,
+    compare,
+)
+
+__version__: str = _shake.__version__
+
+# rayon's thread pool does not survive fork(); a forked child of a process
+# that used it sweeps serially instead of hanging (see src/lib.rs).
+if hasattr(_os, "register_at_fork"):
+    _os.register_at_fork(after_in_child=_shake._after_fork_in_child)

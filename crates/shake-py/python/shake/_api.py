@@ -1,0 +1,775 @@
+"""The public classes and functions of :mod:`shake`: thin wrappers over the
+compiled module :mod:`shake._shake`.
+
+Each wrapper normalises its arguments (frequencies to a 1-D float64 array,
+bands to a pair of floats), calls the core and wraps the result. There is
+no physics here.
+"""
+
+from __future__ import annotations
+
+import json
+import numbers
+import os
+from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple, Union
+
+import numpy as np
+
+from . import _shake
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+
+__all__ = ["EXAMPLES", "Comparison", "FrequencyResponse", "Model", "Peak", "compare"]
+
+#: Names of the built-in models, for :meth:`Model.example`.
+EXAMPLES: Tuple[str, ...] = tuple(_shake.examples())
+
+# --- argument normalisation -------------------------------------------------
+
+
+def _frequencies(frequency_hz: Any, argument: str = "frequency_hz") -> np.ndarray:
+    """A contiguous 1-D float64 copy-free view of ``frequency_hz`` when possible.
+
+    Raises TypeError for non-real data (strings, booleans, complex, objects)
+    and ValueError for anything but one dimension. Finiteness, sign and
+    emptiness are checked by the core.
+    """
+    try:
+        a = np.asarray(frequency_hz)
+    except (TypeError, ValueError) as e:  # ragged nested sequences
+        raise ValueError(f"{argument}: cannot be read as a 1-D array ({e})") from None
+    if a.dtype.kind not in "iuf":
+        raise TypeError(
+            f"{argument}: expected real numbers in Hz, got an array of dtype {a.dtype}"
+        )
+    if a.ndim != 1:
+        raise ValueError(
+            f"{argument}: expected a 1-D array of frequencies in Hz, got shape {a.shape}"
+        )
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _band(band: Any) -> Optional[Tuple[float, float]]:
+    """``None`` or a pair of real numbers ``(low, high)`` in Hz."""
+    if band is None:
+        return None
+    try:
+        lo, hi = band
+    except (TypeError, ValueError):
+        raise TypeError(f"band: expected (low, high) in Hz or None, got {band!r}") from None
+    for x in (lo, hi):
+        if isinstance(x, bool) or not isinstance(x, numbers.Real):
+            raise TypeError(f"band: expected real numbers (low, high) in Hz, got {band!r}")
+    return (float(lo), float(hi))
+
+
+def _name(value: Any, argument: str) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"{argument}: expected a name (str), got {type(value).__name__}")
+    return value
+
+
+def _json_default(value: Any) -> Any:
+    """numpy scalars and arrays in a model dict become plain numbers and lists."""
+    if isinstance(value, (np.generic, np.ndarray)):
+        return value.tolist()
+    raise TypeError(
+        f"model dict: {type(value).__name__} values are not allowed; use numbers, "
+        "strings, lists and dicts"
+    )
+
+
+def _require_pandas():
+    try:
+        import pandas
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "to_pandas() needs pandas: pip install 'shake[pandas]'"
+        ) from None
+    return pandas
+
+
+# --- Model ---------------------------------------------------------------------
+
+
+class Model:
+    """A validated full-vehicle engine-shake model.
+
+    Make one with :meth:`from_yaml`, :meth:`from_yaml_str`, :meth:`example`
+    or :meth:`from_dict`; a model is immutable. To vary a parameter, edit
+    :meth:`to_dict` and build a new model with :meth:`from_dict`.
+
+    The degrees of freedom, in order: ``powertrain.x, y, z, rx, ry, rz``,
+    ``body.z, rx, ry``, ``wheel.<name>.z`` per wheel, ``mount.<name>.fluid``
+    per hydraulic mount. The inputs are the road displacements under the
+    wheels, in file order.
+
+    Models compare equal when their model files are equal, and pickle
+    (as their YAML text).
+
+    Examples
+    --------
+    >>> import shake
+    >>> m = shake.Model.example("sedan-hem")
+    >>> m.name, len(m.dof_names), m.input_names
+    ('sedan-hem', 14, ['LF', 'RF', 'LR', 'RR'])
+    >>> m.mount_names, m.seat_track_names
+    (['right', 'left', 'front', 'rear'], ['driver'])
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self) -> None:
+        raise TypeError(
+            "make a Model with Model.from_yaml(path), Model.from_yaml_str(text), "
+            "Model.example(name) or Model.from_dict(d)"
+        )
+
+    @classmethod
+    def _wrap(cls, inner: _shake.Model) -> "Model":
+        model = object.__new__(cls)
+        object.__setattr__(model, "_inner", inner)
+        return model
+
+    # constructors
+
+    @classmethod
+    def from_yaml(cls, path: Union[str, "os.PathLike[str]"]) -> "Model":
+        """Read and validate a model file.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            A YAML 1.2 model file (see CONVENTIONS.md for the fields).
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ModelError
+            If the file is not a valid model. The message starts with the
+            file name and names the field path and line.
+        OSError
+            If the file cannot be read.
+        """
+        path = os.fspath(path)
+        if isinstance(path, bytes):
+            path = os.fsdecode(path)
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        return cls._wrap(_shake.Model.from_yaml_str(text, path))
+
+    @classmethod
+    def from_yaml_str(cls, text: str) -> "Model":
+        """Parse and validate a model from YAML 1.2 (or JSON) text.
+
+        Parameters
+        ----------
+        text : str
+            The model file's text.
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ModelError
+            If the text is not a valid model; the message names the field
+            path and line (also ``.path``, ``.line``, ``.column``).
+        """
+        return cls._wrap(_shake.Model.from_yaml_str(_name(text, "text")))
+
+    @classmethod
+    def example(cls, name: str) -> "Model":
+        """A built-in model.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`shake.EXAMPLES`: ``"sedan-hem"`` (14 DOF, a
+            hydraulic mount on the right) or ``"sedan-rubber"`` (the same car
+            with that mount's main rubber only, 13 DOF).
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ValueError
+            If there is no built-in model of that name.
+        """
+        return cls._wrap(_shake.Model.example(_name(name, "name")))
+
+    @classmethod
+    def from_dict(cls, d: Dict[str, Any]) -> "Model":
+        """Build a model from a dict of the model file's fields.
+
+        The inverse of :meth:`to_dict`; numpy numbers and arrays are accepted
+        as values.
+
+        Parameters
+        ----------
+        d : dict
+            Fields as in the model file, e.g. ``{"name": ..., "body": {...}, ...}``.
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ModelError
+            If the fields do not make a valid model; the message names the
+            field path (there is no line: a dict has no text).
+        TypeError
+            If a value is not a number, string, list or dict.
+
+        Examples
+        --------
+        >>> import shake
+        >>> d = shake.Model.example("sedan-hem").to_dict()
+        >>> d["mounts"][0]["hydraulic"]["track_damping"] *= 2
+        >>> stiffer = shake.Model.from_dict(d)
+        >>> stiffer == shake.Model.example("sedan-hem")
+        False
+        """
+        if not isinstance(d, dict):
+            raise TypeError(f"from_dict: expected a dict, got {type(d).__name__}")
+        return cls._wrap(_shake.Model.from_json(json.dumps(d, default=_json_default)))
+
+    # conversions
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The model file as a dict of plain Python values (a fresh copy).
+
+        Returns
+        -------
+        dict
+            Every field of the model file, including defaults, so that
+            ``Model.from_dict(m.to_dict()) == m``.
+        """
+        return json.loads(self._inner.to_json())
+
+    def to_yaml(self) -> str:
+        """The model file as YAML text; :meth:`from_yaml_str` reads it back.
+
+        Returns
+        -------
+        str
+        """
+        return self._inner.to_yaml()
+
+    # labels
+
+    @property
+    def name(self) -> str:
+        """Model name, from the file's ``name`` field."""
+        return self._inner.name
+
+    @property
+    def dof_names(self) -> List[str]:
+        """Degree-of-freedom names in matrix order, e.g. ``"body.z"``."""
+        return self._inner.dof_names
+
+    @property
+    def input_names(self) -> List[str]:
+        """Road-input names (the wheel names), in input order."""
+        return self._inner.input_names
+
+    @property
+    def seat_track_names(self) -> List[str]:
+        """Seat-track names, in file order."""
+        return self._inner.seat_track_names
+
+    @property
+    def mount_names(self) -> List[str]:
+        """Engine-mount names, in file order."""
+        return self._inner.mount_names
+
+    @property
+    def hydraulic_mount_names(self) -> List[str]:
+        """Names of the hydraulic mounts, in file order."""
+        return self._inner.hydraulic_mount_names
+
+    # analysis
+
+    def matrices(self) -> Dict[str, np.ndarray]:
+        """The real system matrices of ``M q'' + C q' + K q = K_u z + C_u z'``.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            Fresh C-ordered float64 arrays: ``"M"`` (kg, kg m^2),
+            ``"C"`` (N s/m) and ``"K"`` (N/m), each ``(n_dof, n_dof)``;
+            ``"Ku"`` (N/m) and ``"Cu"`` (N s/m), each ``(n_dof, n_inputs)``.
+            Rows and columns follow :attr:`dof_names` and :attr:`input_names`.
+        """
+        return self._inner.matrices()
+
+    def natural_frequencies(self) -> np.ndarray:
+        """Undamped natural frequencies of the whole model.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_dof,)`` float64, Hz, ascending.
+        """
+        return self._inner.natural_frequencies()
+
+    def hydraulic_mount_stiffness(self, name: str, frequency_hz: Any) -> np.ndarray:
+        """Axial dynamic stiffness of a hydraulic mount with the body held fixed.
+
+        ``K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)``.
+
+        Parameters
+        ----------
+        name : str
+            A name from :attr:`hydraulic_mount_names`.
+        frequency_hz : array_like
+            1-D, finite, >= 0, Hz.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_freq,)`` complex128, N/m: storage stiffness + j loss stiffness.
+
+        Raises
+        ------
+        ValueError
+            For an unknown or non-hydraulic mount, or bad frequencies.
+        TypeError
+            For non-numeric frequencies or a non-str name.
+        """
+        return self._inner.hydraulic_mount_stiffness(
+            _name(name, "name"), _frequencies(frequency_hz)
+        )
+
+    def frequency_response(self, frequency_hz: Any, *, parallel: bool = True) -> "FrequencyResponse":
+        """The response to unit road displacement under each wheel.
+
+        The sweep runs in Rust with the GIL released; other Python threads
+        keep running and may sweep at the same time.
+
+        Parameters
+        ----------
+        frequency_hz : array_like
+            1-D, non-empty, finite, >= 0, Hz, in any order (peaks need them
+            ascending).
+        parallel : bool, default True
+            Spread the frequencies over all cores. The results are identical
+            to a serial sweep.
+
+        Returns
+        -------
+        FrequencyResponse
+
+        Raises
+        ------
+        ValueError
+            For NaN, infinite or negative frequencies, an empty or non-1-D array.
+        TypeError
+            For non-numeric frequencies.
+        SolveError
+            If the dynamic stiffness is singular at a frequency.
+
+        Examples
+        --------
+        >>> import numpy as np, shake
+        >>> r = shake.Model.example("sedan-rubber").frequency_response(np.arange(1.0, 30.0, 0.5))
+        >>> r.displacement.shape, r.displacement.dtype
+        ((58, 13, 4), dtype('complex128'))
+        """
+        inner = self._inner.frequency_response(_frequencies(frequency_hz), bool(parallel))
+        return FrequencyResponse._wrap(inner)
+
+    # Python protocol
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Model):
+            return NotImplemented
+        return self._inner == other._inner
+
+    __hash__ = None  # type: ignore[assignment]  # equality is by value; models are not dict keys
+
+    def __reduce__(self):
+        return (type(self).from_yaml_str, (self.to_yaml(),))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Model is immutable: edit to_dict() and use Model.from_dict()")
+
+    def __repr__(self) -> str:
+        return (
+            f"<shake.Model {self.name!r}: {len(self.dof_names)} DOF, "
+            f"{len(self.mount_names)} mounts ({len(self.hydraulic_mount_names)} hydraulic), "
+            f"{len(self.input_names)} wheels>"
+        )
+
+
+# --- FrequencyResponse -----------------------------------------------------------
+
+
+class Peak(NamedTuple):
+    """A peak of one response for one input, refined off the grid.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Peak frequency, Hz, to about 1e-7 Hz.
+    magnitude : float
+        ``|H|`` at the peak, in the response's unit.
+    at_band_edge : bool
+        True when the maximum is at an edge of the band (no resonance inside).
+    """
+
+    frequency_hz: float
+    magnitude: float
+    at_band_edge: bool
+
+
+class FrequencyResponse:
+    """A model's response to unit road displacement under each wheel.
+
+    Every array has the frequency first and the input last, and no axis is
+    ever squeezed: ``(n_freq, n_outputs, n_inputs)``. The arrays are
+    read-only views of the result (no copy); use ``.copy()`` for a writable
+    one. Made by :meth:`Model.frequency_response`.
+
+    Response names, as in the CLI's ``frf.csv``: ``disp:<dof>``,
+    ``accel:<dof>``, ``accel:seat.<seat track>`` and
+    ``force:mount.<mount>.<x|y|z>``, e.g. ``accel:seat.driver``,
+    ``disp:body.z``, ``force:mount.right.z``.
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self) -> None:
+        raise TypeError("a FrequencyResponse is made by Model.frequency_response()")
+
+    @classmethod
+    def _wrap(cls, inner: _shake.FrequencyResponse) -> "FrequencyResponse":
+        r = object.__new__(cls)
+        object.__setattr__(r, "_inner", inner)
+        return r
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("FrequencyResponse is immutable")
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``(n_freq,)`` float64, Hz, as given."""
+        return self._inner.frequency_hz
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """``(n_freq, n_dof, n_inputs)`` complex128: DOF displacement per
+        metre of road input, m/m (rad/m for rotations)."""
+        return self._inner.displacement
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        """``(n_freq, n_dof, n_inputs)`` complex128: ``-w^2 displacement``,
+        (m/s^2)/m ((rad/s^2)/m for rotations)."""
+        return self._inner.acceleration
+
+    @property
+    def seat_track_acceleration(self) -> np.ndarray:
+        """``(n_freq, n_seat_tracks, n_inputs)`` complex128: vertical
+        acceleration of each seat track, (m/s^2)/m."""
+        return self._inner.seat_track_acceleration
+
+    @property
+    def mount_force(self) -> np.ndarray:
+        """``(n_freq, n_mounts, 3, n_inputs)`` complex128: force of each
+        mount on the body, VCS x, y, z, N/m."""
+        return self._inner.mount_force
+
+    @property
+    def hydraulic_stiffness(self) -> np.ndarray:
+        """``(n_freq, n_hydraulic_mounts)`` complex128: axial dynamic
+        stiffness of each hydraulic mount with the body held fixed, N/m."""
+        return self._inner.hydraulic_stiffness
+
+    @property
+    def dof_names(self) -> List[str]:
+        """Labels of axis 1 of :attr:`displacement` and :attr:`acceleration`."""
+        return self._inner.dof_names
+
+    @property
+    def input_names(self) -> List[str]:
+        """Labels of the last axis of every input-dependent array (wheel names)."""
+        return self._inner.input_names
+
+    @property
+    def seat_track_names(self) -> List[str]:
+        """Labels of axis 1 of :attr:`seat_track_acceleration`."""
+        return self._inner.seat_track_names
+
+    @property
+    def mount_names(self) -> List[str]:
+        """Labels of axis 1 of :attr:`mount_force`."""
+        return self._inner.mount_names
+
+    @property
+    def hydraulic_mount_names(self) -> List[str]:
+        """Labels of axis 1 of :attr:`hydraulic_stiffness`."""
+        return self._inner.hydraulic_mount_names
+
+    @property
+    def response_names(self) -> List[str]:
+        """Every response name: displacements, accelerations, seat tracks,
+        mount forces (mount by mount, x, y, z)."""
+        return self._inner.response_names
+
+    @property
+    def response_units(self) -> List[str]:
+        """Unit of each of :attr:`response_names`, per metre of road input."""
+        return self._inner.response_units
+
+    def response(self, name: str) -> np.ndarray:
+        """One response for every input.
+
+        Parameters
+        ----------
+        name : str
+            A response name, e.g. ``"accel:seat.driver"`` or
+            ``"force:mount.right.z"`` (see :attr:`response_names`).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_freq, n_inputs)`` complex128, a read-only view.
+
+        Raises
+        ------
+        ValueError
+            For an unknown response name.
+        """
+        return self._inner.response(_name(name, "response"))
+
+    def response_unit(self, name: str) -> str:
+        """Unit of a response per metre of road input, e.g. ``"(m/s^2)/m"``.
+
+        Parameters
+        ----------
+        name : str
+            A response name.
+
+        Returns
+        -------
+        str
+
+        Raises
+        ------
+        ValueError
+            For an unknown response name.
+        """
+        return self._inner.response_unit(_name(name, "response"))
+
+    def peak(
+        self,
+        response: str,
+        input: Union[str, int],
+        band: Optional[Tuple[float, float]] = None,
+    ) -> Peak:
+        """The largest peak of one response for one input, refined off the grid.
+
+        The grid maximum in the band brackets the peak; a golden-section
+        search that solves the model at each trial frequency refines it to
+        about 1e-7 Hz, so the result does not depend on the grid step as
+        long as the grid resolves which resonance is the largest.
+
+        Parameters
+        ----------
+        response : str
+            A response name, e.g. ``"accel:seat.driver"``.
+        input : str or int
+            Input (wheel) name, e.g. ``"LF"``, or its index.
+        band : (float, float), optional
+            ``(low, high)`` in Hz, inclusive; default the whole grid.
+
+        Returns
+        -------
+        Peak
+            ``(frequency_hz, magnitude, at_band_edge)``.
+
+        Raises
+        ------
+        ValueError
+            For an unknown response or input, a band without grid points,
+            or frequencies that are not strictly ascending.
+        TypeError
+            For arguments of the wrong type.
+        """
+        if isinstance(input, (int, np.integer)) and not isinstance(input, (bool, np.bool_)):
+            names = self.input_names
+            if not -len(names) <= input < len(names):
+                raise ValueError(f"input: index {input} out of range for inputs {names}")
+            input = names[input]
+        f, mag, edge = self._inner.peak(
+            _name(response, "response"), _name(input, "input"), _band(band)
+        )
+        return Peak(f, mag, edge)
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The response as a long table, one row per frequency, response and input.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``frequency_hz, response, input, real, imag, magnitude,
+            phase_deg`` as in the CLI's ``frf.csv``; ``response`` and
+            ``input`` are categoricals. Rows run over frequency (outer),
+            response (in :attr:`response_names` order) and input (inner).
+            ``phase_deg`` is ``atan2(imag, real)`` in degrees.
+        """
+        pd = _require_pandas()
+        d, a = self.displacement, self.acceleration
+        nf, _, ni = d.shape
+        force = self.mount_force
+        blocks = [d, a, self.seat_track_acceleration, force.reshape(nf, -1, ni)]
+        values = np.concatenate(blocks, axis=1).reshape(-1)  # (freq, response, input)
+        responses = self.response_names
+        nr = len(responses)
+        return pd.DataFrame(
+            {
+                "frequency_hz": np.repeat(self.frequency_hz, nr * ni),
+                "response": pd.Categorical.from_codes(
+                    np.tile(np.repeat(np.arange(nr), ni), nf), categories=responses
+                ),
+                "input": pd.Categorical.from_codes(
+                    np.tile(np.arange(ni), nf * nr), categories=self.input_names
+                ),
+                "real": values.real,
+                "imag": values.imag,
+                "magnitude": np.abs(values),
+                "phase_deg": np.degrees(np.angle(values)),
+            }
+        )
+
+    def __len__(self) -> int:
+        return len(self.frequency_hz)
+
+    def __repr__(self) -> str:
+        f = self.frequency_hz
+        return (
+            f"<shake.FrequencyResponse {len(f)} frequencies "
+            f"{f.min():g}..{f.max():g} Hz, {len(self.dof_names)} DOF, "
+            f"{len(self.input_names)} inputs>"
+        )
+
+
+# --- comparison --------------------------------------------------------------------
+
+
+class Comparison(dict):
+    """A comparison table: a dict of equal-length columns, so
+    ``pandas.DataFrame(c)`` works directly (or use :meth:`to_pandas`).
+
+    One row per response and input present in both models. Columns:
+    ``response``, ``input``, ``unit`` (lists of str); ``a_frequency_hz``,
+    ``a_magnitude``, ``b_frequency_hz``, ``b_magnitude``,
+    ``frequency_change_percent`` (``100 (f_b - f_a) / f_a``) and
+    ``magnitude_change_percent`` (float64 arrays); ``a_at_band_edge``,
+    ``b_at_band_edge`` (bool arrays).
+
+    Attributes
+    ----------
+    a_name, b_name : str
+        The models' names.
+    band : (float, float)
+        The band of the peaks, Hz.
+    """
+
+    def __init__(self, a_name: str, b_name: str, band: Tuple[float, float], columns: Dict[str, Any]):
+        super().__init__(columns)
+        self.a_name = a_name
+        self.b_name = b_name
+        self.band = band
+
+    def __reduce__(self):
+        return (type(self), (self.a_name, self.b_name, self.band, dict(self)))
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The table as a DataFrame; ``a_name``, ``b_name`` and ``band`` are in ``.attrs``.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        pd = _require_pandas()
+        df = pd.DataFrame(dict(self))
+        df.attrs.update(a_name=self.a_name, b_name=self.b_name, band=self.band)
+        return df
+
+    def __repr__(self) -> str:
+        n = len(self.get("response", []))
+        return (
+            f"<shake.Comparison {self.a_name!r} vs {self.b_name!r}, {n} rows, "
+            f"band {self.band[0]:g}..{self.band[1]:g} Hz>"
+        )
+
+
+def compare(
+    a: Model,
+    b: Model,
+    frequency_hz: Any,
+    band: Optional[Tuple[float, float]] = None,
+    *,
+    parallel: bool = True,
+) -> Comparison:
+    """Compare the peaks of two models, response by response.
+
+    Both models are swept on ``frequency_hz``; for each response and input
+    present in both (matched by name) the refined peak in ``band`` is found
+    in each, with the change from ``a`` to ``b`` in percent. The seed
+    paper's main result is such a table: rubber mount (a) against
+    hydraulic mount (b).
+
+    Parameters
+    ----------
+    a, b : Model
+        The reference and the changed model.
+    frequency_hz : array_like
+        1-D, strictly ascending, finite, >= 0, Hz.
+    band : (float, float), optional
+        ``(low, high)`` in Hz; default the whole grid.
+    parallel : bool, default True
+        Sweep on all cores (same results as serial).
+
+    Returns
+    -------
+    Comparison
+        A dict of columns with ``a_name``, ``b_name`` and ``band``
+        attributes; ``Comparison.to_pandas()`` gives a DataFrame.
+
+    Raises
+    ------
+    ValueError
+        For bad frequencies or a bad band.
+    TypeError
+        If ``a`` or ``b`` is not a Model, or for non-numeric frequencies.
+    SolveError
+        If either model is singular at a frequency of the grid.
+
+    Examples
+    --------
+    >>> import numpy as np, shake
+    >>> c = shake.compare(shake.Model.example("sedan-rubber"), shake.Model.example("sedan-hem"),
+    ...                   np.arange(4.0, 25.0, 0.05), band=(4.0, 25.0))
+    >>> i = [k for k, (r, w) in enumerate(zip(c["response"], c["input"]))
+    ...      if r == "accel:seat.driver" and w == "LF"][0]
+    >>> print(f'{c["a_magnitude"][i]:.2f} -> {c["b_magnitude"][i]:.2f} (m/s^2)/m')
+    628.18 -> 461.14 (m/s^2)/m
+    """
+    for arg, value in (("a", a), ("b", b)):
+        if not isinstance(value, Model):
+            raise TypeError(f"compare: {arg} must be a shake.Model, got {type(value).__name__}")
+    a_name, b_name, band_used, columns = _shake.compare(
+        a._inner, b._inner, _frequencies(frequency_hz), _band(band), bool(parallel)
+    )
+    return Comparison(a_name, b_name, band_used, columns)

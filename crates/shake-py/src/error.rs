@@ -1,0 +1,74 @@
+//! The one mapping from `shake_core::Error` to Python exceptions.
+//!
+//! The exception classes are defined in Python (`shake/__init__.py`), where
+//! classes with two bases are easy: `ModelError(ShakeError, ValueError)` and
+//! `SolveError(ShakeError, ArithmeticError)`. They are looked up lazily, the
+//! first time an error is raised, so importing `shake._shake` never imports
+//! `shake` in a cycle. Argument errors become the built-in `ValueError`.
+
+use pyo3::exceptions::{PyArithmeticError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+use shake_core::{Error, ModelError, SolveError};
+
+/// A core error on its way to Python, with the file it came from, if any.
+pub struct ShakeError {
+    error: Error,
+    file: Option<String>,
+}
+
+impl ShakeError {
+    /// A model error found reading `file`, named in the message.
+    pub fn in_file(error: ModelError, file: Option<&str>) -> Self {
+        Self {
+            error: error.into(),
+            file: file.map(str::to_owned),
+        }
+    }
+}
+
+impl<E: Into<Error>> From<E> for ShakeError {
+    fn from(error: E) -> Self {
+        Self {
+            error: error.into(),
+            file: None,
+        }
+    }
+}
+
+static MODEL_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static SOLVE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// The Python class `shake.<name>`, or `None` if `shake` cannot be imported
+/// (then the built-in base class is raised instead; never a panic).
+fn class<'py>(py: Python<'py>, cell: &PyOnceLock<Py<PyType>>, name: &str) -> Option<Bound<'py, PyType>> {
+    cell.import(py, "shake", name).ok().cloned()
+}
+
+impl From<ShakeError> for PyErr {
+    fn from(e: ShakeError) -> PyErr {
+        let message = match &e.file {
+            Some(file) => format!("{file}: {}", e.error),
+            None => e.error.to_string(),
+        };
+        Python::attach(|py| match e.error {
+            Error::Model(ModelError {
+                path, line, column, ..
+            }) => match class(py, &MODEL_ERROR, "ModelError") {
+                Some(ty) => PyErr::from_type(ty, (message, path, line, column, e.file)),
+                None => PyValueError::new_err(message),
+            },
+            Error::Solve(SolveError::Singular { frequency_hz }) => {
+                match class(py, &SOLVE_ERROR, "SolveError") {
+                    Some(ty) => PyErr::from_type(ty, (message, frequency_hz)),
+                    None => PyArithmeticError::new_err(message),
+                }
+            }
+            Error::Argument(_) => PyValueError::new_err(message),
+        })
+    }
+}
+
+/// `Result` whose error converts into the right Python exception with `?`.
+pub type ShakeResult<T> = Result<T, ShakeError>;
