@@ -37,6 +37,9 @@ pub enum Command {
     /// Validate a model and list its DOFs, inputs, mounts, seat tracks and
     /// undamped natural frequencies.
     Check(CheckArgs),
+    /// Modes of the full vehicle and of the powertrain mounting system
+    /// (frequencies, damping, kinetic-energy distribution, torque roll axis).
+    Modes(ModesArgs),
     /// Print a built-in model's YAML (a starting point for your own), or list
     /// the built-in models when NAME is omitted.
     Example(ExampleArgs),
@@ -146,6 +149,32 @@ pub struct CheckArgs {
     /// Model file, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
+}
+
+/// `shake-cli modes`.
+#[derive(Debug, Args)]
+pub struct ModesArgs {
+    /// Model file, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    /// Powertrain mount stiffness at this frequency in Hz (the storage part
+    /// of the hydraulic mounts' dynamic stiffness) instead of static.
+    #[arg(long, value_name = "HZ", allow_hyphen_values = true, value_parser = parse_hz)]
+    pub at: Option<f64>,
+    /// Also write modes.csv and powertrain_modes.csv into DIR.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+fn parse_hz(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!("must be finite and >= 0 Hz, got {s}"));
+    }
+    Ok(v)
 }
 
 /// `shake-cli example`.

@@ -28,13 +28,30 @@ use clap::Parser;
 use std::io::{ErrorKind, Write};
 use std::process::ExitCode;
 
-fn main() -> ExitCode {
-    let cli = Cli::parse(); // usage errors exit with code 2
-    let result = match &cli.command {
+fn dispatch(command: &Command) -> error::Result<String> {
+    match command {
         Command::Run(a) => commands::run(a),
         Command::Compare(a) => commands::compare(a),
         Command::Check(a) => commands::check(a),
+        Command::Modes(a) => commands::modes(a),
         Command::Example(a) => commands::example(a),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse(); // usage errors exit with code 2
+                            // A panic is a bug; report it as one line and exit 1 rather than with
+                            // Rust's multi-line message and code 101. Output directories are cleaned
+                            // up as the stack unwinds.
+    std::panic::set_hook(Box::new(|info| {
+        let _ = writeln!(
+            std::io::stderr(),
+            "error: internal error, please report it: {info}"
+        );
+    }));
+    let result = match std::panic::catch_unwind(|| dispatch(&cli.command)) {
+        Ok(r) => r,
+        Err(_) => return ExitCode::from(error::EXIT_FAILURE),
     };
     match result {
         Ok(text) => {

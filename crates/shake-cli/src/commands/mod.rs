@@ -4,11 +4,13 @@
 mod check;
 mod compare;
 mod example;
+mod modes;
 mod run;
 
 pub use check::check;
 pub use compare::compare;
 pub use example::example;
+pub use modes::modes;
 pub use run::run;
 
 use crate::error::{CliError, Result};

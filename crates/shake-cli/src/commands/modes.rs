@@ -1,0 +1,203 @@
+//! `shake-cli modes MODEL`: the full vehicle's modes (undamped frequency,
+//! matching damped frequency and damping ratio, plain name from the
+//! kinetic-energy distribution) and the powertrain mounting-system modes
+//! (body held fixed) with their energy-decoupling table and the torque roll
+//! axis, the table a mount-system designer works from.
+
+use super::load_model;
+use crate::args::ModesArgs;
+use crate::error::{CliError, Result};
+use crate::output::format::{field, Num};
+use crate::output::{manifest, OutputDir};
+use shake_core::modes::{Modes, PowertrainModes};
+use std::io::{self, Write};
+
+/// Name of the manifest.
+pub const MANIFEST: &str = "modes.txt";
+
+/// Runs `shake-cli modes`.
+pub fn modes(args: &ModesArgs) -> Result<String> {
+    let loaded = load_model(&args.model)?;
+    let m = &loaded.model;
+    let full = m.modes();
+    let pt = m
+        .powertrain_modes(args.at)
+        .map_err(|e| CliError::Input(e.to_string()))?;
+
+    let mut out = String::new();
+    full_table(&mut out, m.name(), &full);
+    outln!(out);
+    powertrain_table(&mut out, &pt);
+
+    if let Some(dir) = &args.out {
+        let mut o = OutputDir::create(dir)?;
+        o.write("modes.csv", |w| write_modes(w, &full))?;
+        o.write("powertrain_modes.csv", |w| write_powertrain_modes(w, &pt))?;
+        let header = [
+            format!("shake-cli {} modes", env!("CARGO_PKG_VERSION")),
+            format!("model: {} ({})", m.name(), loaded.source),
+            match args.at {
+                Some(f) => format!("powertrain mount stiffness: at {f} Hz"),
+                None => "powertrain mount stiffness: static".into(),
+            },
+        ];
+        let text = manifest(&header, o.files(), MANIFEST);
+        o.write_bytes(MANIFEST, text.as_bytes())?;
+        let path = o.dir().to_path_buf();
+        let n = o.commit(MANIFEST)?.len();
+        outln!(out, "wrote {n} files to {}", path.display());
+    }
+    Ok(out)
+}
+
+fn opt(v: f64, decimals: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        "-".into()
+    }
+}
+
+fn full_table(out: &mut String, name: &str, modes: &Modes) {
+    outln!(
+        out,
+        "{name}: modes of the full vehicle ({} DOFs)",
+        modes.dof_names.len()
+    );
+    outln!(
+        out,
+        "  {:>3}  {:>10}  {:>10}  {:>7}  mode (kinetic-energy share)",
+        "#",
+        "f_n (Hz)",
+        "f_d (Hz)",
+        "zeta"
+    );
+    for j in 0..modes.frequency_hz.len() {
+        let fd = if modes.overdamped[j] {
+            "overdamped".to_string()
+        } else {
+            opt(modes.damped_frequency_hz[j], 4)
+        };
+        outln!(
+            out,
+            "  {:>3}  {:>10.4}  {:>10}  {:>7}  {}",
+            j + 1,
+            modes.frequency_hz[j],
+            fd,
+            opt(modes.damping_ratio[j], 4),
+            modes.names[j]
+        );
+    }
+    outln!(
+        out,
+        "  f_n: undamped natural frequency; f_d, zeta: the damped mode of the most similar shape"
+    );
+}
+
+fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
+    let stiffness = match pt.at_hz {
+        Some(f) => format!("mount stiffness at {f} Hz"),
+        None => "static mount stiffness".into(),
+    };
+    outln!(
+        out,
+        "powertrain mounting-system modes (body held fixed, {stiffness})"
+    );
+    outln!(out, "  {:>3}  {:>9}  mode", "#", "f (Hz)");
+    for (j, f) in pt.frequency_hz.iter().enumerate() {
+        let roll = if j == pt.roll_mode {
+            "   <- torque-roll mode"
+        } else {
+            ""
+        };
+        outln!(out, "  {:>3}  {f:>9.4}  {}{roll}", j + 1, pt.names[j]);
+    }
+    outln!(
+        out,
+        "  kinetic-energy distribution (%), mode columns sum to 100:"
+    );
+    let w = pt.dof_names.iter().map(String::len).max().unwrap_or(0);
+    let mut head = format!("  {:<w$}", "");
+    for j in 0..pt.frequency_hz.len() {
+        head.push_str(&format!("  {:>6}", j + 1));
+    }
+    outln!(out, "{head}");
+    for (i, dof) in pt.dof_names.iter().enumerate() {
+        let mut row = format!("  {dof:<w$}");
+        for j in 0..pt.frequency_hz.len() {
+            // Round-off shares (1e-17, -0.0) print as 0.0.
+            let e = pt.energy_percent[(i, j)];
+            let e = if e.abs() < 0.05 { 0.0 } else { e };
+            row.push_str(&format!("  {e:>6.1}"));
+        }
+        outln!(out, "{row}");
+    }
+    let t = pt.torque_roll_axis;
+    outln!(
+        out,
+        "  torque roll axis (VCS unit vector): [{:.4}, {:.4}, {:.4}]",
+        t[0],
+        t[1],
+        t[2]
+    );
+    outln!(
+        out,
+        "  torque-roll mode {} at {:.4} Hz: its rotation axis is {:.1} deg off the torque roll axis",
+        pt.roll_mode + 1,
+        pt.frequency_hz[pt.roll_mode],
+        pt.roll_axis_angle_deg
+    );
+}
+
+/// `modes.csv`: one row per mode, energy shares per DOF in columns.
+fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
+    write!(
+        w,
+        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
+    )?;
+    for dof in &m.dof_names {
+        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+    }
+    writeln!(w)?;
+    for j in 0..m.frequency_hz.len() {
+        write!(
+            w,
+            "{},{},{},{},{},{}",
+            j + 1,
+            Num(m.frequency_hz[j]),
+            Num(m.damped_frequency_hz[j]),
+            Num(m.damping_ratio[j]),
+            m.overdamped[j],
+            field(&m.names[j])
+        )?;
+        for i in 0..m.dof_names.len() {
+            write!(w, ",{}", Num(m.energy_percent[(i, j)]))?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+/// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
+fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
+    write!(w, "mode,frequency_hz,name,roll_mode")?;
+    for dof in &p.dof_names {
+        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+    }
+    writeln!(w)?;
+    for j in 0..p.frequency_hz.len() {
+        write!(
+            w,
+            "{},{},{},{}",
+            j + 1,
+            Num(p.frequency_hz[j]),
+            field(&p.names[j]),
+            j == p.roll_mode
+        )?;
+        for i in 0..p.dof_names.len() {
+            write!(w, ",{}", Num(p.energy_percent[(i, j)]))?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
