@@ -10,7 +10,7 @@ const ABOUT: &str = "Engine-shake analysis of a full-vehicle model: powertrain o
 hydraulic mounts, body, suspensions and tires, excited by road displacement under each wheel.";
 
 const AFTER_HELP: &str = "\
-MODEL is a model file (YAML, see CONVENTIONS.md) or `example:NAME` for a built-in \
+MODEL is a model file (YAML, see docs/model-file.md) or `example:NAME` for a built-in \
 model (`shake-cli example` lists them).
 
 Exit codes: 0 success; 2 bad input (model file, arguments, usage); 1 any other \
@@ -86,7 +86,7 @@ pub struct SweepArgs {
         value_name = "START:STOP:STEP",
         default_value = "0.5:30:0.05",
         allow_hyphen_values = true,
-        value_parser = Grid::parse_arg
+        value_parser = Grid::parse
     )]
     pub freq: Grid,
     /// Band in Hz in which peaks are searched; must lie within the grid.
@@ -96,7 +96,7 @@ pub struct SweepArgs {
         long,
         value_name = "LO:HI",
         allow_hyphen_values = true,
-        value_parser = Band::parse_arg
+        value_parser = Band::parse
     )]
     pub band: Option<Band>,
     /// Sweep on one thread instead of all cores (the results are identical).

@@ -89,11 +89,6 @@ impl Grid {
         )
     }
 
-    /// [`Grid::parse`] for clap.
-    pub fn parse_arg(s: &str) -> Result<Self, String> {
-        Self::parse(s)
-    }
-
     /// Number of points.
     pub fn len(&self) -> usize {
         self.n
@@ -181,11 +176,6 @@ impl Band {
             return Err(format!("HI must be greater than LO, got {lo}:{hi}"));
         }
         Ok(Self { lo, hi })
-    }
-
-    /// [`Band::parse`] for clap.
-    pub fn parse_arg(s: &str) -> Result<Self, String> {
-        Self::parse(s)
     }
 
     /// As a tuple for shake-core.
