@@ -13,7 +13,7 @@ fn full_vehicle_and_powertrain_modes() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let out = &r.stdout;
     let model = shake_core::Model::example("sedan-hem").unwrap();
-    let modes = model.modes();
+    let modes = model.modes().unwrap();
     assert_eq!(modes.frequency_hz.len(), 14);
     assert!(out.contains("modes of the full vehicle (14 DOFs)"), "{out}");
     for (j, name) in modes.names.iter().enumerate() {

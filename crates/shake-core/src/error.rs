@@ -57,6 +57,11 @@ pub enum SolveError {
         /// Frequency at which the pivot vanished, Hz.
         frequency_hz: f64,
     },
+    /// An eigenvalue iteration did not converge.
+    NoConvergence {
+        /// Which problem, e.g. `damped modes`.
+        what: &'static str,
+    },
 }
 
 impl fmt::Display for SolveError {
@@ -67,6 +72,12 @@ impl fmt::Display for SolveError {
                 "dynamic stiffness K - w^2 M + j w C is singular at {frequency_hz} Hz \
                  (is some part of the model free, with no stiffness path to ground?)"
             ),
+            SolveError::NoConvergence { what } => {
+                write!(
+                    f,
+                    "the eigenvalue iteration for the {what} did not converge"
+                )
+            }
         }
     }
 }

@@ -45,6 +45,7 @@ pub use examples::{example_yaml, EXAMPLES};
 pub use model::Model;
 pub use model_file::ModelFile;
 pub use response::{
-    compare, find_peak, Comparison, ComparisonRow, FrequencyResponse, Labels, Peak, ResponseId,
+    compare, compare_sweeps, find_peak, Comparison, ComparisonRow, FrequencyResponse, Labels, Peak,
+    ResponseId, Swept,
 };
 pub use solve::{Solver, SweepOptions, Workspace};

@@ -20,7 +20,7 @@
 //!   along `I^-1 e` (`e` the crank axis), signed to point along `e`.
 
 use crate::assembly::assemble;
-use crate::error::ArgumentError;
+use crate::error::{ArgumentError, SolveError};
 use crate::model::{Model, POWERTRAIN};
 use faer::Mat;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -90,7 +90,14 @@ pub struct DampedMode {
 
 /// Damped modes of `m qddot + c qdot + k q = 0`, sorted by damped frequency
 /// (overdamped ones, with damped frequency 0, by natural frequency first).
-pub fn damped(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<DampedMode> {
+///
+/// # Panics
+/// If `m` is not positive definite (a validated model's mass matrix always is).
+pub fn damped(
+    m: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+) -> Result<Vec<DampedMode>, SolveError> {
     let n = m.nrows();
     let m_inv = m
         .clone()
@@ -171,7 +178,7 @@ pub fn damped(m: &DMatrix<f64>, c: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<Dampe
             .partial_cmp(&(b.damped_frequency_hz, b.natural_frequency_hz))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    modes
+    Ok(modes)
 }
 
 /// The plain name of a DOF for mode names (`body.z` -> `body bounce`).
@@ -306,16 +313,16 @@ impl Model {
 
     /// Undamped and damped modes of the whole model with energy
     /// distributions and plain names.
-    pub fn modes(&self) -> Modes {
+    pub fn modes(&self) -> Result<Modes, SolveError> {
         let s = assemble(self);
         let (freq, phi) = undamped(&s.m, &s.k);
-        let damped = damped(&s.m, &s.c, &s.k);
+        let damped = damped(&s.m, &s.c, &s.k)?;
         let of_mode = match_modes(&s.m, &phi, &damped);
         let energy = energy_percent(&s.m, &phi);
         let dofs = self.dofs().names().to_vec();
         let n = phi.ncols();
         let pick = |j: usize| damped.get(of_mode[j]);
-        Modes {
+        Ok(Modes {
             names: (0..n)
                 .map(|j| mode_name(&dofs, energy.column(j).as_slice()))
                 .collect(),
@@ -335,7 +342,7 @@ impl Model {
             dof_names: dofs,
             shapes: phi,
             energy_percent: energy,
-        }
+        })
     }
 
     /// The torque roll axis: unit vector along `I^-1 e`, pointing along the crank axis `e`.

@@ -38,7 +38,8 @@ fn damped_single_dof_and_overdamped() {
             &DMatrix::from_element(1, 1, m),
             &DMatrix::from_element(1, 1, c),
             &DMatrix::from_element(1, 1, k),
-        );
+        )
+        .unwrap();
         assert_eq!(d.len(), 1);
         assert!(!d[0].overdamped);
         assert!((d[0].damping_ratio - zeta).abs() < 1e-9);
@@ -50,7 +51,8 @@ fn damped_single_dof_and_overdamped() {
         &DMatrix::from_element(1, 1, m),
         &DMatrix::from_element(1, 1, c),
         &DMatrix::from_element(1, 1, k),
-    );
+    )
+    .unwrap();
     assert_eq!(
         d.len(),
         1,
@@ -136,7 +138,7 @@ fn torque_roll_axis_of_a_diagonal_tensor_is_the_crank_axis() {
 fn shapes_are_orthogonal_in_m_and_k_and_energies_sum_to_100() {
     for model in [common::hem(), common::rubber(), common::general()] {
         let s = shake_core::assemble(&model);
-        let modes = model.modes();
+        let modes = model.modes().unwrap();
         let phi = &modes.shapes;
         let n = phi.ncols();
         let mm = phi.transpose() * &s.m * phi;
@@ -180,7 +182,7 @@ fn shapes_are_orthogonal_in_m_and_k_and_energies_sum_to_100() {
 
 #[test]
 fn lightly_damped_modes_sit_near_their_undamped_frequency() {
-    let modes = common::hem().modes();
+    let modes = common::hem().modes().unwrap();
     for j in 0..modes.frequency_hz.len() {
         let (f, fd, z) = (
             modes.frequency_hz[j],
@@ -196,7 +198,10 @@ fn lightly_damped_modes_sit_near_their_undamped_frequency() {
         }
     }
     // The 13- and 14-DOF models share their body modes.
-    let (a, b) = (common::hem().modes(), common::rubber().modes());
+    let (a, b) = (
+        common::hem().modes().unwrap(),
+        common::rubber().modes().unwrap(),
+    );
     for j in 0..3 {
         assert!((a.frequency_hz[j] - b.frequency_hz[j]).abs() < 1e-3);
         assert!(a.names[j].starts_with("body"), "{}", a.names[j]);

@@ -9,7 +9,7 @@ use crate::output::csv;
 use crate::output::format::{file_stem, percent, sig};
 use crate::output::{manifest, OutputDir};
 use crate::plot::{self, Figure, Line, Panel};
-use shake_core::{Comparison, ComparisonRow, FrequencyResponse, ResponseId, SweepOptions};
+use shake_core::{Comparison, ComparisonRow, FrequencyResponse, ResponseId, Solver, Swept};
 use std::collections::HashSet;
 
 /// Name of the comparison's manifest.
@@ -30,13 +30,12 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     let freqs = grid.points();
     // Sweep each model here first, so a failure names the model it is in
     // and the overlay plots have their data.
-    let ra = sweep(&a, &a.model.solver(), &freqs, args.sweep.serial)?;
-    let rb = sweep(&b, &b.model.solver(), &freqs, args.sweep.serial)?;
-    let options = SweepOptions {
-        parallel: !args.sweep.serial,
-    };
-    let c = shake_core::compare(&a.model, &b.model, &freqs, Some(band.tuple()), options)
-        .map_err(|e| CliError::core(&format!("{} vs {}", a.source, b.source), e))?;
+    let (sa, sb) = (a.model.solver(), b.model.solver());
+    let ra = sweep(&a, &sa, &freqs, args.sweep.serial)?;
+    let rb = sweep(&b, &sb, &freqs, args.sweep.serial)?;
+    let c =
+        shake_core::compare_sweeps(swept(&a, &sa, &ra), swept(&b, &sb, &rb), Some(band.tuple()))
+            .map_err(|e| CliError::core(&format!("{} vs {}", a.source, b.source), e))?;
 
     let written = match &args.out {
         Some(dir) => {
@@ -206,4 +205,13 @@ fn overlays(
         plots.push((file, svg));
     }
     Ok(plots)
+}
+
+/// A loaded model's sweep, for [`shake_core::compare_sweeps`].
+fn swept<'a>(m: &'a Loaded, solver: &'a Solver, response: &'a FrequencyResponse) -> Swept<'a> {
+    Swept {
+        name: m.model.name(),
+        solver,
+        response,
+    }
 }

@@ -19,7 +19,9 @@ pub const MANIFEST: &str = "modes.txt";
 pub fn modes(args: &ModesArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
-    let full = m.modes();
+    let full = m
+        .modes()
+        .map_err(|e| CliError::core(&loaded.source, e.into()))?;
     let pt = m
         .powertrain_modes(args.at)
         .map_err(|e| CliError::Input(e.to_string()))?;

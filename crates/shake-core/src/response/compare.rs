@@ -3,10 +3,11 @@
 //! `100 (b - a) / a`. The paper's main result is such a table: 13-DOF rubber
 //! (a) against 14-DOF hydraulic (b).
 
-use super::{find_peak, Peak, ResponseId};
+use super::{find_peak, FrequencyResponse, Peak, ResponseId};
+use crate::error::ArgumentError;
 use crate::error::Error;
 use crate::model::Model;
-use crate::solve::{check_frequencies, SweepOptions};
+use crate::solve::{check_frequencies, Solver, SweepOptions};
 
 /// One response and input of a comparison.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,25 +53,37 @@ fn percent(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Compares `a` and `b` on `frequency_hz` (ascending), peaks in `band`
-/// (default: the whole grid).
-pub fn compare(
-    a: &Model,
-    b: &Model,
-    frequency_hz: &[f64],
+/// One model's sweep, for [`compare_sweeps`].
+#[derive(Debug, Clone, Copy)]
+pub struct Swept<'a> {
+    /// Model name.
+    pub name: &'a str,
+    /// The model's solver (peaks are refined with it).
+    pub solver: &'a Solver,
+    /// The sweep, frequencies ascending.
+    pub response: &'a FrequencyResponse,
+}
+
+/// Compares two sweeps already run on the same grid, peaks in `band`
+/// (default: the whole grid of `a`).
+pub fn compare_sweeps(
+    a: Swept<'_>,
+    b: Swept<'_>,
     band: Option<(f64, f64)>,
-    options: SweepOptions,
 ) -> Result<Comparison, Error> {
-    check_frequencies(frequency_hz)?;
+    let (ra, rb) = (a.response, b.response);
+    if ra.frequency_hz != rb.frequency_hz {
+        return Err(ArgumentError::new(
+            "frequency_hz",
+            "both sweeps must use the same frequencies",
+        )
+        .into());
+    }
+    let f = &ra.frequency_hz;
     let band = band.unwrap_or((
-        frequency_hz.iter().copied().fold(f64::INFINITY, f64::min),
-        frequency_hz.iter().copied().fold(0.0, f64::max),
+        f.iter().copied().fold(f64::INFINITY, f64::min),
+        f.iter().copied().fold(0.0, f64::max),
     ));
-    let (sa, sb) = (a.solver(), b.solver());
-    let (ra, rb) = (
-        sa.sweep(frequency_hz, options)?,
-        sb.sweep(frequency_hz, options)?,
-    );
     let mut rows = Vec::new();
     for id_a in ra.response_ids() {
         let name = id_a.name(&ra.labels);
@@ -81,8 +94,8 @@ pub fn compare(
             let Some(ib) = rb.input_index(input) else {
                 continue;
             };
-            let pa = find_peak(&sa, &ra, id_a, ia, band)?;
-            let pb = find_peak(&sb, &rb, id_b, ib, band)?;
+            let pa = find_peak(a.solver, ra, id_a, ia, band)?;
+            let pb = find_peak(b.solver, rb, id_b, ib, band)?;
             rows.push(ComparisonRow {
                 response: name.clone(),
                 input: input.clone(),
@@ -95,9 +108,39 @@ pub fn compare(
         }
     }
     Ok(Comparison {
-        a_name: a.name().to_string(),
-        b_name: b.name().to_string(),
+        a_name: a.name.to_string(),
+        b_name: b.name.to_string(),
         band,
         rows,
     })
+}
+
+/// Compares `a` and `b` on `frequency_hz` (ascending), peaks in `band`
+/// (default: the whole grid): sweeps both, then [`compare_sweeps`].
+pub fn compare(
+    a: &Model,
+    b: &Model,
+    frequency_hz: &[f64],
+    band: Option<(f64, f64)>,
+    options: SweepOptions,
+) -> Result<Comparison, Error> {
+    check_frequencies(frequency_hz)?;
+    let (sa, sb) = (a.solver(), b.solver());
+    let (ra, rb) = (
+        sa.sweep(frequency_hz, options)?,
+        sb.sweep(frequency_hz, options)?,
+    );
+    compare_sweeps(
+        Swept {
+            name: a.name(),
+            solver: &sa,
+            response: &ra,
+        },
+        Swept {
+            name: b.name(),
+            solver: &sb,
+            response: &rb,
+        },
+        band,
+    )
 }

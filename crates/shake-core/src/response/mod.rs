@@ -16,7 +16,7 @@ mod id;
 mod outputs;
 mod peak;
 
-pub use compare::{compare, Comparison, ComparisonRow};
+pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
 pub use id::ResponseId;
 pub use outputs::{FrequencyOutputsMut, OutputMaps};
 pub use peak::{find_peak, Peak};
