@@ -159,8 +159,21 @@ pub struct ModesArgs {
     pub model: String,
     /// Powertrain mount stiffness at this frequency in Hz (the storage part
     /// of the hydraulic mounts' dynamic stiffness) instead of static.
-    #[arg(long, value_name = "HZ", allow_hyphen_values = true, value_parser = parse_hz)]
+    #[arg(
+        long = "at-hz",
+        visible_alias = "at",
+        value_name = "HZ",
+        allow_hyphen_values = true,
+        value_parser = parse_hz
+    )]
     pub at: Option<f64>,
+    /// Print the modes as JSON instead of tables:
+    /// `{"modes": [{"frequency_hz", "damped_frequency_hz", "damping_ratio",
+    /// "overdamped", "name", "energy_percent": {dof: pct}}, ...],
+    /// "powertrain": {"frequency_hz": [6], "energy_percent": [[6 modes] per
+    /// dof], "torque_roll_axis": [3], ...}}`.
+    #[arg(long)]
+    pub json: bool,
     /// Also write modes.csv and powertrain_modes.csv into DIR.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,

@@ -90,3 +90,69 @@ fn mount_stiffness_at_a_frequency_changes_the_powertrain_modes() {
         assert_eq!(r.code, 2, "{bad}: {}", r.stderr);
     }
 }
+
+/// `--json` carries the core's numbers exactly, in the documented layout:
+/// `{"modes": [{frequency_hz, damped_frequency_hz, damping_ratio, name,
+/// energy_percent: {dof: pct}}], "powertrain": {frequency_hz: [6],
+/// energy_percent: [[6 modes] per dof], torque_roll_axis: [3]}}`.
+#[test]
+fn json_output_matches_the_core() {
+    let t = tmp();
+    for (args, at) in [(vec![], None), (vec!["--at-hz", "12.5"], Some(12.5))] {
+        let mut argv = vec!["modes", "example:sedan-hem", "--json"];
+        argv.extend(args);
+        let r = shake(t.path(), &argv);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("stdout is JSON");
+        let model = shake_core::Model::example("sedan-hem").unwrap();
+        let modes = model.modes().unwrap();
+        let list = doc["modes"].as_array().unwrap();
+        assert_eq!(list.len(), modes.frequency_hz.len());
+        for (j, m) in list.iter().enumerate() {
+            assert_eq!(m["frequency_hz"].as_f64().unwrap(), modes.frequency_hz[j]);
+            assert_eq!(
+                m["damped_frequency_hz"].as_f64().unwrap(),
+                modes.damped_frequency_hz[j]
+            );
+            assert_eq!(m["damping_ratio"].as_f64().unwrap(), modes.damping_ratio[j]);
+            assert_eq!(m["name"].as_str().unwrap(), modes.names[j]);
+            let energy = m["energy_percent"].as_object().unwrap();
+            let keys: Vec<_> = energy.keys().cloned().collect();
+            assert_eq!(keys, modes.dof_names, "energy keys in DOF order");
+            for (i, d) in modes.dof_names.iter().enumerate() {
+                assert_eq!(energy[d].as_f64().unwrap(), modes.energy_percent[(i, j)]);
+            }
+        }
+        let pt = model.powertrain_modes(at).unwrap();
+        let p = &doc["powertrain"];
+        let f: Vec<f64> = p["frequency_hz"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(f, pt.frequency_hz);
+        let e = p["energy_percent"].as_array().unwrap();
+        assert_eq!(e.len(), 6);
+        for (i, row) in e.iter().enumerate() {
+            let row: Vec<f64> = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            assert_eq!(row.len(), 6);
+            for j in 0..6 {
+                assert_eq!(row[j], pt.energy_percent[(i, j)], "dof {i} mode {j}");
+            }
+        }
+        let tra: Vec<f64> = p["torque_roll_axis"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(tra, pt.torque_roll_axis.to_vec());
+        assert_eq!(p["at_hz"].as_f64(), at);
+    }
+}

@@ -9,6 +9,7 @@ use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::{field, Num};
 use crate::output::{manifest, OutputDir};
+use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
 use std::io::{self, Write};
 
@@ -27,9 +28,13 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         .map_err(|e| CliError::Input(e.to_string()))?;
 
     let mut out = String::new();
-    full_table(&mut out, m.name(), &full);
-    outln!(out);
-    powertrain_table(&mut out, &pt);
+    if args.json {
+        outln!(out, "{}", json(m.name(), &full, &pt));
+    } else {
+        full_table(&mut out, m.name(), &full);
+        outln!(out);
+        powertrain_table(&mut out, &pt);
+    }
 
     if let Some(dir) = &args.out {
         let mut o = OutputDir::create(dir)?;
@@ -202,4 +207,45 @@ fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<
         writeln!(w)?;
     }
     Ok(())
+}
+
+/// The modes as JSON (non-finite numbers, such as the damped frequency of a
+/// mode with no damped match, become `null`).
+fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
+    let modes: Vec<_> = (0..full.frequency_hz.len())
+        .map(|j| {
+            let energy: serde_json::Map<_, _> = full
+                .dof_names
+                .iter()
+                .enumerate()
+                .map(|(i, d)| (d.clone(), json!(full.energy_percent[(i, j)])))
+                .collect();
+            json!({
+                "frequency_hz": full.frequency_hz[j],
+                "damped_frequency_hz": full.damped_frequency_hz[j],
+                "damping_ratio": full.damping_ratio[j],
+                "overdamped": full.overdamped[j],
+                "name": full.names[j],
+                "energy_percent": energy,
+            })
+        })
+        .collect();
+    let energy: Vec<Vec<f64>> = (0..6)
+        .map(|i| (0..6).map(|j| pt.energy_percent[(i, j)]).collect())
+        .collect();
+    let doc = json!({
+        "model": model,
+        "modes": modes,
+        "powertrain": {
+            "dof_names": pt.dof_names,
+            "frequency_hz": pt.frequency_hz,
+            "names": pt.names,
+            "energy_percent": energy,
+            "torque_roll_axis": pt.torque_roll_axis,
+            "roll_mode": pt.roll_mode,
+            "roll_axis_angle_deg": pt.roll_axis_angle_deg,
+            "at_hz": pt.at_hz,
+        },
+    });
+    serde_json::to_string_pretty(&doc).expect("JSON values always serialise")
 }
