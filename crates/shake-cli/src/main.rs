@@ -39,10 +39,11 @@ fn dispatch(command: &Command) -> error::Result<String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse(); // usage errors exit with code 2
-                            // A panic is a bug; report it as one line and exit 1 rather than with
-                            // Rust's multi-line message and code 101. Output directories are cleaned
-                            // up as the stack unwinds.
+    // Usage errors exit with code 2.
+    let cli = Cli::parse();
+    // A panic is a bug; report it as one line and exit 1 rather than with
+    // Rust's multi-line message and code 101. Output directories are cleaned
+    // up as the stack unwinds.
     std::panic::set_hook(Box::new(|info| {
         let _ = writeln!(
             std::io::stderr(),
