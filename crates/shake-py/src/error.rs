@@ -42,8 +42,20 @@ static SOLVE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// The Python class `shake.<name>`, or `None` if `shake` cannot be imported
 /// (then the built-in base class is raised instead; never a panic).
-fn class<'py>(py: Python<'py>, cell: &PyOnceLock<Py<PyType>>, name: &str) -> Option<Bound<'py, PyType>> {
+fn class<'py>(
+    py: Python<'py>,
+    cell: &PyOnceLock<Py<PyType>>,
+    name: &str,
+) -> Option<Bound<'py, PyType>> {
     cell.import(py, "shake", name).ok().cloned()
+}
+
+/// `shake.SolveError(message, frequency_hz)`; `None` when no frequency is at fault.
+fn solve_error(py: Python<'_>, message: String, frequency_hz: Option<f64>) -> PyErr {
+    match class(py, &SOLVE_ERROR, "SolveError") {
+        Some(ty) => PyErr::from_type(ty, (message, frequency_hz)),
+        None => PyArithmeticError::new_err(message),
+    }
 }
 
 impl From<ShakeError> for PyErr {
@@ -60,11 +72,9 @@ impl From<ShakeError> for PyErr {
                 None => PyValueError::new_err(message),
             },
             Error::Solve(SolveError::Singular { frequency_hz }) => {
-                match class(py, &SOLVE_ERROR, "SolveError") {
-                    Some(ty) => PyErr::from_type(ty, (message, frequency_hz)),
-                    None => PyArithmeticError::new_err(message),
-                }
+                solve_error(py, message, Some(frequency_hz))
             }
+            Error::Solve(SolveError::NoConvergence { .. }) => solve_error(py, message, None),
             Error::Argument(_) => PyValueError::new_err(message),
         })
     }

@@ -20,7 +20,8 @@ use numpy::{Complex64, Element, PyArray, PyArray1, PyArray2, PyArrayMethods, PyR
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shake_core::{
-    ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions, EXAMPLES,
+    ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions,
+    EXAMPLES,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -66,7 +67,12 @@ fn frequencies(f: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
 }
 
 /// A C-ordered float64 array from a column-major `nrows x ncols` buffer.
-fn dense<'py>(py: Python<'py>, nrows: usize, ncols: usize, col_major: &[f64]) -> Bound<'py, PyArray2<f64>> {
+fn dense<'py>(
+    py: Python<'py>,
+    nrows: usize,
+    ncols: usize,
+    col_major: &[f64],
+) -> Bound<'py, PyArray2<f64>> {
     let a = Array2::from_shape_vec((nrows, ncols).f(), col_major.to_vec())
         .expect("nalgebra storage has nrows * ncols entries")
         .as_standard_layout()
@@ -159,7 +165,11 @@ impl PyModel {
 
     #[getter]
     fn seat_track_names(&self) -> Vec<String> {
-        self.model.seat_tracks().iter().map(|s| s.name.clone()).collect()
+        self.model
+            .seat_tracks()
+            .iter()
+            .map(|s| s.name.clone())
+            .collect()
     }
 
     #[getter]
@@ -169,14 +179,23 @@ impl PyModel {
 
     #[getter]
     fn hydraulic_mount_names(&self) -> Vec<String> {
-        self.model.hydraulic_mounts().map(|(_, m, _)| m.name.clone()).collect()
+        self.model
+            .hydraulic_mounts()
+            .map(|(_, m, _)| m.name.clone())
+            .collect()
     }
 
     /// `{"M", "C", "K", "Ku", "Cu"}` as C-ordered float64 arrays.
     fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = shake_core::assemble(&self.model);
         let d = PyDict::new(py);
-        for (key, m) in [("M", &s.m), ("C", &s.c), ("K", &s.k), ("Ku", &s.ku), ("Cu", &s.cu)] {
+        for (key, m) in [
+            ("M", &s.m),
+            ("C", &s.c),
+            ("K", &s.k),
+            ("Ku", &s.ku),
+            ("Cu", &s.cu),
+        ] {
             d.set_item(key, dense(py, m.nrows(), m.ncols(), m.as_slice()))?;
         }
         Ok(d)
@@ -313,24 +332,37 @@ impl PyFrequencyResponse {
     #[getter]
     fn response_names(&self) -> Vec<String> {
         let labels = &self.r.labels;
-        self.r.response_ids().iter().map(|id| id.name(labels)).collect()
+        self.r
+            .response_ids()
+            .iter()
+            .map(|id| id.name(labels))
+            .collect()
     }
 
     #[getter]
     fn response_units(&self) -> Vec<&'static str> {
         let labels = &self.r.labels;
-        self.r.response_ids().iter().map(|id| id.unit(labels)).collect()
+        self.r
+            .response_ids()
+            .iter()
+            .map(|id| id.unit(labels))
+            .collect()
     }
 
     /// One response, `(n_freq, n_inputs)`, a read-only view.
-    fn response<'py>(slf: &Bound<'py, Self>, name: &str) -> ShakeResult<Bound<'py, PyArray2<Complex64>>> {
+    fn response<'py>(
+        slf: &Bound<'py, Self>,
+        name: &str,
+    ) -> ShakeResult<Bound<'py, PyArray2<Complex64>>> {
         let this = slf.get();
         let r = &this.r;
         let owner = slf.as_any();
         Ok(match this.id(name)? {
             ResponseId::Displacement(d) => view(owner, &r.displacement.slice(s![.., d, ..])),
             ResponseId::Acceleration(d) => view(owner, &r.acceleration.slice(s![.., d, ..])),
-            ResponseId::SeatTrack(i) => view(owner, &r.seat_track_acceleration.slice(s![.., i, ..])),
+            ResponseId::SeatTrack(i) => {
+                view(owner, &r.seat_track_acceleration.slice(s![.., i, ..]))
+            }
             ResponseId::MountForce { mount, axis } => {
                 view(owner, &r.mount_force.slice(s![.., mount, axis, ..]))
             }
@@ -356,7 +388,10 @@ impl PyFrequencyResponse {
         let index = self.r.input_index(input).ok_or_else(|| {
             ArgumentError::new(
                 "input",
-                format!("unknown input `{input}`; inputs: {:?}", self.r.labels.inputs),
+                format!(
+                    "unknown input `{input}`; inputs: {:?}",
+                    self.r.labels.inputs
+                ),
             )
         })?;
         let f = &self.r.frequency_hz;
@@ -371,6 +406,9 @@ impl PyFrequencyResponse {
 
 // --- functions ---------------------------------------------------------------
 
+/// `(a_name, b_name, band, columns)`.
+type ComparisonTable<'py> = (String, String, (f64, f64), Bound<'py, PyDict>);
+
 /// The core comparison: `(a_name, b_name, band, columns)`, one column per field.
 #[pyfunction]
 #[pyo3(signature = (a, b, frequency_hz, band = None, parallel = true))]
@@ -381,7 +419,7 @@ fn compare<'py>(
     frequency_hz: PyReadonlyArray1<'py, f64>,
     band: Option<(f64, f64)>,
     parallel: bool,
-) -> PyResult<(String, String, (f64, f64), Bound<'py, PyDict>)> {
+) -> PyResult<ComparisonTable<'py>> {
     let f = frequencies(&frequency_hz);
     let options = sweep_options(parallel);
     let c = py
@@ -401,8 +439,14 @@ fn compare<'py>(
     columns.set_item("b_frequency_hz", number(|r| r.b.frequency_hz))?;
     columns.set_item("b_magnitude", number(|r| r.b.magnitude))?;
     columns.set_item("b_at_band_edge", flag(|r| r.b.at_band_edge))?;
-    columns.set_item("frequency_change_percent", number(|r| r.frequency_change_percent))?;
-    columns.set_item("magnitude_change_percent", number(|r| r.magnitude_change_percent))?;
+    columns.set_item(
+        "frequency_change_percent",
+        number(|r| r.frequency_change_percent),
+    )?;
+    columns.set_item(
+        "magnitude_change_percent",
+        number(|r| r.magnitude_change_percent),
+    )?;
     Ok((c.a_name, c.b_name, c.band, columns))
 }
 

@@ -98,16 +98,19 @@ class ModelError(ShakeError, ValueError):
 
 
 class SolveError(ShakeError, ArithmeticError):
-    """The dynamic stiffness ``K - w^2 M + j w C`` is singular at a frequency,
-    for example a model part with no stiffness path to ground at 0 Hz.
+    """The model could not be solved: the dynamic stiffness
+    ``K - w^2 M + j w C`` is singular at a frequency (for example a model
+    part with no stiffness path to ground at 0 Hz), or an eigenvalue
+    iteration did not converge.
 
     Attributes
     ----------
-    frequency_hz : float
-        The first frequency of the grid at which the system is singular.
+    frequency_hz : float or None
+        The first frequency of the grid at which the system is singular;
+        ``None`` when the failure is not at a frequency.
     """
 
-    def __init__(self, message: str, frequency_hz: float = float("nan")) -> None:
+    def __init__(self, message: str, frequency_hz: _Optional[float] = None) -> None:
         super().__init__(message)
         self.frequency_hz = frequency_hz
 
@@ -126,6 +129,12 @@ from ._api import (  # noqa: E402
 )
 
 __version__: str = _shake.__version__
+
+# The public objects live in shake._api; they present themselves (help,
+# repr, pickle) under their public name.
+for _obj in (Comparison, FrequencyResponse, Model, Peak, compare):
+    _obj.__module__ = __name__
+del _obj
 
 # rayon's thread pool does not survive fork(); a forked child of a process
 # that used it sweeps serially instead of hanging (see src/lib.rs).

@@ -29,7 +29,7 @@ EXAMPLES: Tuple[str, ...] = tuple(_shake.examples())
 
 
 def _frequencies(frequency_hz: Any, argument: str = "frequency_hz") -> np.ndarray:
-    """A contiguous 1-D float64 copy-free view of ``frequency_hz`` when possible.
+    """``frequency_hz`` as a contiguous 1-D float64 array (no copy if it is one).
 
     Raises TypeError for non-real data (strings, booleans, complex, objects)
     and ValueError for anything but one dimension. Finiteness, sign and
@@ -68,6 +68,33 @@ def _name(value: Any, argument: str) -> str:
     if not isinstance(value, str):
         raise TypeError(f"{argument}: expected a name (str), got {type(value).__name__}")
     return value
+
+
+# JSON has no NaN or infinity; YAML 1.2, which the core reads, spells them
+# .nan, .inf and -.inf. Non-finite numbers in a dict are written as marker
+# strings, then the markers are replaced, so the core reports them as
+# "must be a finite number" with the field's path.
+_NON_FINITE = {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}
+_MARKER = "\u0000shake:{}\u0000"
+
+
+def _mark_non_finite(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _mark_non_finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_mark_non_finite(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _mark_non_finite(value.tolist())
+    if isinstance(value, float) and not np.isfinite(value):
+        return _MARKER.format(repr(float(value)))
+    return value
+
+
+def _model_json(d: Dict[str, Any]) -> str:
+    text = json.dumps(_mark_non_finite(d), default=_json_default)
+    for key, yaml in _NON_FINITE.items():
+        text = text.replace(json.dumps(_MARKER.format(key)), yaml)
+    return text
 
 
 def _json_default(value: Any) -> Any:
@@ -240,7 +267,7 @@ class Model:
         """
         if not isinstance(d, dict):
             raise TypeError(f"from_dict: expected a dict, got {type(d).__name__}")
-        return cls._wrap(_shake.Model.from_json(json.dumps(d, default=_json_default)))
+        return cls._wrap(_shake.Model.from_json(_model_json(d)))
 
     # conversions
 

@@ -1,0 +1,67 @@
+"""Shared fixtures: the built-in models, a standard grid, the repository
+layout and the CLI binary (built with cargo when not given by $SHAKE_CLI)."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import shake
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]  # crates/shake-py
+REPO_ROOT = PACKAGE_DIR.parents[1]
+CORE_EXAMPLES = REPO_ROOT / "crates" / "shake-core" / "src" / "examples"
+
+
+@pytest.fixture(scope="session")
+def hem() -> shake.Model:
+    return shake.Model.example("sedan-hem")
+
+
+@pytest.fixture(scope="session")
+def rubber() -> shake.Model:
+    return shake.Model.example("sedan-rubber")
+
+
+@pytest.fixture(scope="session")
+def grid() -> np.ndarray:
+    """0.5..30 Hz by 0.05 Hz (591 points)."""
+    return np.round(np.arange(0.5, 30.0 + 1e-9, 0.05), 10)
+
+
+@pytest.fixture(scope="session")
+def hem_response(hem, grid) -> shake.FrequencyResponse:
+    return hem.frequency_response(grid)
+
+
+@pytest.fixture(scope="session")
+def shake_cli() -> Path:
+    """Path of the shake-cli binary: $SHAKE_CLI, else `cargo build -p shake-cli`."""
+    given = os.environ.get("SHAKE_CLI")
+    if given:
+        path = Path(given)
+        assert path.is_file(), f"SHAKE_CLI={given} is not a file"
+        return path
+    cargo = shutil.which("cargo")
+    if cargo is None:
+        pytest.skip("cargo is not on PATH and SHAKE_CLI is not set: cannot build shake-cli")
+    subprocess.run(
+        [cargo, "build", "--quiet", "-p", "shake-cli"], cwd=REPO_ROOT, check=True
+    )
+    meta = subprocess.run(
+        [cargo, "metadata", "--format-version", "1", "--no-deps"],
+        cwd=REPO_ROOT,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    target = Path(json.loads(meta.stdout)["target_directory"])
+    exe = target / "debug" / ("shake-cli.exe" if os.name == "nt" else "shake-cli")
+    assert exe.is_file(), f"cargo build -p shake-cli did not produce {exe}"
+    return exe

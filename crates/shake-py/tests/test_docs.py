@@ -1,0 +1,91 @@
+"""Documentation cannot drift: every ```python block of README.md runs (in
+order, in one namespace), the docstring examples pass as doctests, the
+example script writes its PNG, and the benchmark scripts run and agree with
+numpy to 1e-9. Also: the Python layer adds at most 20 % to a sweep's time."""
+
+from __future__ import annotations
+
+import doctest
+import os
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import shake
+from conftest import PACKAGE_DIR
+
+
+def readme_blocks():
+    text = (PACKAGE_DIR / "README.md").read_text(encoding="utf-8")
+    return re.findall(r"```python\n(.*?)```", text, flags=re.S)
+
+
+def test_readme_python_blocks_run(tmp_path, monkeypatch, capsys):
+    pytest.importorskip("pandas")
+    blocks = readme_blocks()
+    assert len(blocks) >= 4
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"README.md python block {i + 1}", "exec"), namespace)
+    out = capsys.readouterr().out
+    assert "driver seat, LF input: " in out
+    assert "mounts[0].hydraulic.track_area: must be > 0" in out
+    assert (tmp_path / "car.yaml").is_file()
+
+
+def test_doctests():
+    """The public objects live in shake._api but carry __module__ = "shake",
+    so doctest finds their examples through the package."""
+    failures, tried = doctest.testmod(shake, optionflags=doctest.NORMALIZE_WHITESPACE, report=True)
+    assert tried >= 10
+    assert failures == 0
+
+
+def run_script(*args, timeout=600):
+    return subprocess.run([sys.executable, *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout, env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+def test_example_script_writes_png(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "seat.png"
+    p = run_script(PACKAGE_DIR / "examples" / "seat_track_hem_vs_rubber.py", out, "--step", "0.05")
+    assert p.returncode == 0, p.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out.stat().st_size > 20_000
+
+
+def test_bench_vs_numpy_agrees():
+    p = run_script(PACKAGE_DIR / "bench" / "bench_vs_numpy.py", "--points", "2000", "--repeats", "1")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "agree" in p.stdout and "speed ratio numpy/shake" in p.stdout
+
+
+def test_overhead_script_runs():
+    p = run_script(PACKAGE_DIR / "bench" / "overhead.py", "--points", "2000", "--repeats", "3")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "worst ratio" in p.stdout
+
+
+@pytest.mark.skipif(os.environ.get("SHAKE_SKIP_TIMING") == "1", reason="SHAKE_SKIP_TIMING=1")
+def test_python_overhead_is_small(hem):
+    """Serial sweeps (least noisy), best of 9 each, alternating Python and
+    Rust timings; the best times are the least disturbed by other load."""
+    f = np.linspace(0.5, 30.0, 20_000)
+    inner = hem._inner
+    py, rs = [], []
+    hem.frequency_response(f, parallel=False)
+    for _ in range(9):
+        t0 = time.perf_counter()
+        r = hem.frequency_response(f, parallel=False)
+        del r
+        py.append(time.perf_counter() - t0)
+        rs.extend(shake._shake._sweep_seconds(inner, f, 1, False))
+    ratio = min(py) / min(rs)
+    assert ratio <= 1.2, f"python {min(py):.4f} s vs rust {min(rs):.4f} s (median ratio {statistics.median(py) / statistics.median(rs):.3f})"

@@ -1,0 +1,288 @@
+"""Every failure is a Python exception of the documented class, never a
+PanicException or a crash: model errors are ModelError (a ShakeError and a
+ValueError) naming the field path and line; a singular system is SolveError
+(a ShakeError and an ArithmeticError) with the frequency; bad arguments are
+ValueError or TypeError."""
+
+from __future__ import annotations
+
+import pickle
+import random
+
+import numpy as np
+import pytest
+
+import shake
+from conftest import CORE_EXAMPLES
+
+SOURCE = (CORE_EXAMPLES / "sedan-hem.yaml").read_text(encoding="utf-8")
+
+
+def line_of(text: str, needle: str) -> int:
+    return text[: text.index(needle)].count("\n") + 1
+
+
+def test_exception_tree():
+    assert issubclass(shake.ModelError, shake.ShakeError)
+    assert issubclass(shake.ModelError, ValueError)
+    assert issubclass(shake.SolveError, shake.ShakeError)
+    assert issubclass(shake.SolveError, ArithmeticError)
+    assert issubclass(shake.ShakeError, Exception)
+    assert not issubclass(shake.ShakeError, ValueError)
+
+
+def test_model_error_names_path_and_line():
+    text = SOURCE.replace("track_area: 1.5e-4", "track_area: -1.5e-4")
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_yaml_str(text)
+    e = info.value
+    assert e.path == "mounts[0].hydraulic.track_area"
+    assert e.line == line_of(text, "track_area") and e.column == 7
+    assert e.file is None
+    assert str(e) == f"mounts[0].hydraulic.track_area: must be > 0, got -0.00015 (line {e.line}, column 7)"
+
+
+@pytest.mark.parametrize(
+    "old, new, path, message",
+    [
+        ("    damping: [80.0, 80.0, 150.0]\n", "    damping: [80.0, 80.0, 150.0]\n    stopp: 1\n",
+         "mounts[0].stopp", "unknown field `stopp`"),
+        ("  mass: 1150.0\n", "", "body.mass", "required field is missing"),
+        ("mass: 1150.0", "mass: .nan", "body.mass", "must be a finite number"),
+        ("mass: 1150.0", "mass: heavy", "body.mass", "invalid type"),
+        ("name: left", "name: right", "mounts[1].name", "duplicate name `right`"),
+        ("stiffness: [60.0e3, 30.0e3, 40.0e3]", "stiffness: [60.0e3, -30.0e3, 40.0e3]",
+         "mounts[2].stiffness[1]", "must be >= 0"),
+        ("axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}", "axes: {u: [1.0, 0.0, 0.0], w: [1.0, 0.0, 1.0]}",
+         "mounts[3].axes", "orthogonal"),
+    ],
+)
+def test_model_errors(old, new, path, message):
+    assert old in SOURCE
+    text = SOURCE.replace(old, new, 1)
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_yaml_str(text)
+    e = info.value
+    assert e.path.startswith(path), (e.path, str(e))
+    assert message in str(e)
+    assert path in str(e)
+    assert isinstance(e.line, int) and e.line >= 1 and f"(line {e.line}" in str(e)
+
+
+def test_model_error_from_file_names_the_file(tmp_path):
+    path = tmp_path / "car.yaml"
+    path.write_text(SOURCE.replace("track_area: 1.5e-4", "track_area: 0"), encoding="utf-8")
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_yaml(path)
+    e = info.value
+    assert e.file == str(path)
+    assert str(e).startswith(f"{path}: mounts[0].hydraulic.track_area: must be > 0")
+    assert e.line == line_of(SOURCE, "track_area")
+
+
+def test_missing_file_is_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        shake.Model.from_yaml(tmp_path / "missing.yaml")
+
+
+def test_model_error_from_dict_has_path_but_no_line(hem):
+    for value, message in [(-1.0, "must be > 0, got -1"), (float("nan"), "must be a finite number, got NaN"),
+                           (float("inf"), "must be a finite number, got inf"), ("x", "invalid type")]:
+        d = hem.to_dict()
+        d["mounts"][0]["hydraulic"]["track_area"] = value
+        with pytest.raises(shake.ModelError) as info:
+            shake.Model.from_dict(d)
+        e = info.value
+        assert e.path == "mounts[0].hydraulic.track_area", str(e)
+        assert message in str(e)
+        assert e.line is None and "line" not in str(e)
+    d = hem.to_dict()
+    del d["wheels"][2:]
+    with pytest.raises(shake.ModelError, match="wheels"):
+        shake.Model.from_dict(d)
+    with pytest.raises(TypeError):
+        shake.Model.from_dict([("name", "x")])
+    d = hem.to_dict()
+    d["body"]["mass"] = object()
+    with pytest.raises(TypeError):
+        shake.Model.from_dict(d)
+
+
+def test_model_error_pickles():
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_yaml_str("name: x\n")
+    e = pickle.loads(pickle.dumps(info.value))
+    assert isinstance(e, shake.ModelError)
+    assert (str(e), e.path, e.line, e.column) == (str(info.value), info.value.path, info.value.line, info.value.column)
+
+
+@pytest.fixture(scope="module")
+def floating() -> shake.Model:
+    """sedan-rubber with every mount's stiffness and damping zero: the
+    powertrain has no path to ground, so D(0) is singular."""
+    d = shake.Model.example("sedan-rubber").to_dict()
+    for mount in d["mounts"]:
+        mount["stiffness"] = [0.0, 0.0, 0.0]
+        mount["damping"] = [0.0, 0.0, 0.0]
+    return shake.Model.from_dict(d)
+
+
+def test_solve_error(floating):
+    with pytest.raises(shake.SolveError) as info:
+        floating.frequency_response([2.0, 1.0, 0.0, 3.0])
+    e = info.value
+    assert e.frequency_hz == 0.0
+    assert "singular at 0 Hz" in str(e)
+    assert isinstance(e, ArithmeticError) and isinstance(e, shake.ShakeError)
+    back = pickle.loads(pickle.dumps(e))
+    assert back.frequency_hz == 0.0 and str(back) == str(e)
+    # away from 0 Hz the mass term makes it solvable
+    assert np.all(np.isfinite(floating.frequency_response([1.0, 5.0]).displacement))
+    with pytest.raises(shake.SolveError):
+        shake.compare(floating, shake.Model.example("sedan-rubber"), [0.0, 1.0, 2.0])
+
+
+BAD_FREQUENCIES = [
+    ([np.nan], ValueError),
+    ([1.0, np.inf], ValueError),
+    ([-1.0], ValueError),
+    ([5.0, -0.5], ValueError),
+    ([], ValueError),
+    (np.zeros((2, 3)), ValueError),
+    ([[1.0]], ValueError),
+    (5.0, ValueError),
+    ([1, [2]], ValueError),
+    ("abc", TypeError),
+    (["1", "2"], TypeError),
+    ([1 + 1j], TypeError),
+    ([True, False], TypeError),
+    (None, TypeError),
+    ([None], TypeError),
+    ({"a": 1}, TypeError),
+    (object(), TypeError),
+]
+
+
+@pytest.mark.parametrize("frequency_hz, error", BAD_FREQUENCIES, ids=[repr(f)[:20] for f, _ in BAD_FREQUENCIES])
+def test_bad_frequencies(hem, rubber, frequency_hz, error):
+    with pytest.raises(error, match="frequency_hz"):
+        hem.frequency_response(frequency_hz)
+    with pytest.raises(error, match="frequency_hz"):
+        hem.hydraulic_mount_stiffness("right", frequency_hz)
+    with pytest.raises(error, match="frequency_hz"):
+        shake.compare(rubber, hem, frequency_hz)
+
+
+def test_bad_names(hem, hem_response):
+    r = hem_response
+    with pytest.raises(ValueError, match="unknown response `accel:seat.nobody`"):
+        r.response("accel:seat.nobody")
+    for name in ["", "disp:", "disp:body.q", "force:mount.right.w", "force:mount.nope.z", "speed:body.z"]:
+        with pytest.raises(ValueError, match="unknown response"):
+            r.response(name)
+        with pytest.raises(ValueError, match="unknown response"):
+            r.peak(name, "LF")
+        with pytest.raises(ValueError, match="unknown response"):
+            r.response_unit(name)
+    with pytest.raises(TypeError):
+        r.response(3)
+    with pytest.raises(ValueError, match="unknown input `XX`"):
+        r.peak("accel:seat.driver", "XX")
+    for index in (4, -5):
+        with pytest.raises(ValueError, match="out of range"):
+            r.peak("accel:seat.driver", index)
+    for bad in (1.0, None, True):
+        with pytest.raises(TypeError):
+            r.peak("accel:seat.driver", bad)
+    with pytest.raises(ValueError, match="no hydraulic mount named `left`"):
+        hem.hydraulic_mount_stiffness("left", [1.0])
+    with pytest.raises(ValueError, match="no hydraulic mount named `nope`"):
+        hem.hydraulic_mount_stiffness("nope", [1.0])
+    with pytest.raises(TypeError):
+        hem.hydraulic_mount_stiffness(None, [1.0])
+    with pytest.raises(ValueError, match="no built-in model named `sedan`"):
+        shake.Model.example("sedan")
+    with pytest.raises(TypeError):
+        shake.Model.example(1)
+    with pytest.raises(TypeError):
+        shake.Model.from_yaml_str(b"name: x")
+
+
+@pytest.mark.parametrize(
+    "band, error",
+    [((25.0, 4.0), ValueError), ((4.0, 4.0), ValueError), ((-1.0, 4.0), ValueError),
+     ((np.nan, 4.0), ValueError), ((4.0, np.inf), ValueError), ((40.0, 50.0), ValueError),
+     ((4.0,), TypeError), ((1, 2, 3), TypeError), (5.0, TypeError), (("4", "25"), TypeError),
+     ((None, 25.0), TypeError), ((True, 25.0), TypeError)],
+)
+def test_bad_bands(hem, rubber, hem_response, band, error):
+    with pytest.raises(error, match="band"):
+        hem_response.peak("accel:seat.driver", "LF", band=band)
+    with pytest.raises(error, match="band"):
+        shake.compare(rubber, hem, hem_response.frequency_hz, band=band)
+
+
+def test_peak_needs_ascending_frequencies(hem):
+    r = hem.frequency_response([10.0, 5.0, 12.0])
+    with pytest.raises(ValueError, match="ascending"):
+        r.peak("accel:seat.driver", "LF")
+    with pytest.raises(ValueError, match="ascending"):
+        shake.compare(hem, hem, [10.0, 5.0, 12.0])
+
+
+def test_compare_needs_models(hem):
+    with pytest.raises(TypeError, match="shake.Model"):
+        shake.compare(hem, "sedan-rubber", [1.0, 2.0])
+
+
+def test_no_input_panics():
+    """Random corruptions of a model file and odd arguments: only ModelError,
+    ValueError or TypeError (a PanicException is a BaseException, so it
+    would escape the except clauses and fail the test)."""
+    rng = random.Random(20240613)
+    pieces = list(":-[]{},#&*!|>'\"%@` \n\t0123456789.eE+") + ["nan", ".inf", "~", "null", "1e999", "-0", "\x00", "\ufeff"]
+    for _ in range(400):
+        s = list(SOURCE)
+        for _ in range(rng.randint(1, 6)):
+            pos = rng.randrange(len(s))
+            op = rng.random()
+            if op < 0.4:
+                del s[pos]
+            elif op < 0.8:
+                s.insert(pos, rng.choice(pieces))
+            else:
+                del s[pos : pos + rng.randint(1, 40)]
+        try:
+            m = shake.Model.from_yaml_str("".join(s))
+        except shake.ModelError:
+            continue
+        try:
+            r = m.frequency_response([0.0, 4.0, 9.0, 25.0])
+            m.natural_frequencies()
+            m.matrices()
+            for name in r.response_names[:: max(1, len(r.response_names) // 5)]:
+                r.peak(name, 0, band=(4.0, 25.0))
+        except (ValueError, shake.ShakeError):
+            pass
+    for text in ["", "[", "[" * 50_000, "a: " * 5000 + "1", "\x00", "name: x\n" * 3, "- 1\n- 2"]:
+        with pytest.raises(shake.ModelError):
+            shake.Model.from_yaml_str(text)
+
+
+@pytest.mark.parametrize("value", [0.0, 1e-300, 1e300, 1.7e308, 5e-324])
+def test_extreme_but_valid_numbers_do_not_panic(hem, value):
+    paths = [("body", "mass"), ("powertrain", "inertia", "ixx"), ("wheels", 0, "tire", "stiffness"),
+             ("mounts", 0, "hydraulic", "track_mass"), ("mounts", 1, "damping", 2)]
+    for path in paths:
+        d = hem.to_dict()
+        node = d
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+        try:
+            m = shake.Model.from_dict(d)
+            r = m.frequency_response([0.0, 1.0, 10.0, 1e6])
+            m.natural_frequencies()
+            r.peak("accel:seat.driver", "LF")
+        except (ValueError, shake.ShakeError):
+            pass

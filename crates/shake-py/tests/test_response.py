@@ -1,0 +1,257 @@
+"""A FrequencyResponse has the documented fixed axes, dtypes and units, and
+its arrays satisfy the contract's equations: D(w) X = Ku + j w Cu,
+A = -w^2 X, the seat-track and mount-force formulas of CONVENTIONS.md. The
+peaks match the issue's reference numbers; parallel sweeps equal serial
+ones bit for bit; the long table holds exactly the arrays' values."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import shake
+
+# Driver's seat-track peaks in 4..25 Hz, (m/s^2)/m, from the issue.
+REFERENCE_PEAKS = {
+    ("sedan-rubber", "LF"): (9.404, 628.18),
+    ("sedan-rubber", "RF"): (9.330, 619.14),
+    ("sedan-hem", "LF"): (11.113, 461.14),
+    ("sedan-hem", "RF"): (10.818, 211.70),
+}
+
+
+def test_shapes_and_dtypes(hem, rubber, grid):
+    for m in (hem, rubber):
+        r = m.frequency_response(grid)
+        nf, nd, ni = len(grid), len(m.dof_names), len(m.input_names)
+        ns, nm, nh = len(m.seat_track_names), len(m.mount_names), len(m.hydraulic_mount_names)
+        assert r.frequency_hz.shape == (nf,) and r.frequency_hz.dtype == np.float64
+        for name, shape in [
+            ("displacement", (nf, nd, ni)),
+            ("acceleration", (nf, nd, ni)),
+            ("seat_track_acceleration", (nf, ns, ni)),
+            ("mount_force", (nf, nm, 3, ni)),
+            ("hydraulic_stiffness", (nf, nh)),
+        ]:
+            a = getattr(r, name)
+            assert isinstance(a, np.ndarray), name
+            assert a.shape == shape and a.dtype == np.complex128, name
+        assert len(r) == nf
+        assert r.dof_names == m.dof_names and r.input_names == m.input_names
+        assert r.seat_track_names == m.seat_track_names and r.mount_names == m.mount_names
+        assert r.hydraulic_mount_names == m.hydraulic_mount_names
+
+
+def test_axes_never_squeezed(hem):
+    r = hem.frequency_response([10.0])
+    assert r.displacement.shape == (1, 14, 4)
+    assert r.seat_track_acceleration.shape == (1, 1, 4)
+    assert r.mount_force.shape == (1, 4, 3, 4)
+    assert r.hydraulic_stiffness.shape == (1, 1)
+    assert r.response("accel:seat.driver").shape == (1, 4)
+
+
+def test_arrays_are_read_only_views(hem_response):
+    r = hem_response
+    for name in ("frequency_hz", "displacement", "acceleration", "seat_track_acceleration",
+                 "mount_force", "hydraulic_stiffness"):
+        a = getattr(r, name)
+        assert not a.flags.writeable, name
+        with pytest.raises(ValueError):
+            a[(0,) * a.ndim] = 1.0
+        with pytest.raises(ValueError):
+            a.flags.writeable = True
+        b = a.copy()
+        b[(0,) * b.ndim] = 1.0  # copies are writable
+    view = r.response("disp:body.z")
+    assert not view.flags.writeable
+    # views share the result's memory: no copy per access
+    assert np.shares_memory(r.displacement, r.displacement)
+    assert np.shares_memory(r.response("disp:body.z"), r.displacement)
+
+
+def test_arrays_outlive_the_result(hem, grid):
+    r = hem.frequency_response(grid)
+    d = r.displacement
+    expected = d.copy()
+    del r
+    import gc
+
+    gc.collect()
+    np.testing.assert_array_equal(d, expected)
+
+
+def test_frequencies_as_given(hem):
+    f = [12.0, 3.0, 0.0, 7.5]  # any order, 0 Hz allowed
+    r = hem.frequency_response(f)
+    np.testing.assert_array_equal(r.frequency_hz, f)
+    ints = hem.frequency_response(np.array([3, 12]))
+    np.testing.assert_array_equal(ints.displacement, r.displacement[[1, 0]])
+    f32 = hem.frequency_response(np.array([3.0, 12.0], dtype=np.float32))
+    np.testing.assert_array_equal(f32.displacement, r.displacement[[1, 0]])
+    strided = np.array([3.0, -1.0, 12.0])[::2]
+    np.testing.assert_array_equal(hem.frequency_response(strided).displacement, r.displacement[[1, 0]])
+
+
+def test_solves_the_equations(hem, rubber, grid):
+    for m in (hem, rubber):
+        r = m.frequency_response(grid)
+        mats = m.matrices()
+        w = 2 * np.pi * grid[:, None, None]
+        D = mats["K"] - w**2 * mats["M"] + 1j * w * mats["C"]
+        B = mats["Ku"] + 1j * w * mats["Cu"]
+        X = r.displacement
+        residual = np.abs(D @ X - B).max(axis=(1, 2))
+        scale = np.abs(D).max(axis=(1, 2)) * np.abs(X).max(axis=(1, 2)) + np.abs(B).max(axis=(1, 2))
+        assert np.all(residual <= 1e-12 * scale)
+        np.testing.assert_allclose(r.acceleration, -(w**2) * X, rtol=1e-14, atol=0)
+
+
+def test_seat_track_formula(hem_response, hem):
+    r = hem_response
+    d = hem.to_dict()
+    xb, yb, _ = d["body"]["cog"]
+    x, y = d["seat_tracks"][0]["position"]
+    a = r.acceleration
+    i = {n: k for k, n in enumerate(r.dof_names)}
+    expected = a[:, i["body.z"]] + a[:, i["body.rx"]] * (y - yb) - a[:, i["body.ry"]] * (x - xb)
+    np.testing.assert_allclose(r.seat_track_acceleration[:, 0], expected, rtol=1e-12,
+                               atol=1e-12 * np.abs(expected).max())
+
+
+def test_rubber_mount_force_formula(hem_response, hem):
+    """Force of the rubber mount `left` (default axes u = X, w = Z) on the body:
+    diag(k + j w c) (u_powertrain(p) - u_body(p))."""
+    r = hem_response
+    d = hem.to_dict()
+    mount = next(mm for mm in d["mounts"] if mm["name"] == "left")
+    p = np.array(mount["position"])
+    rp = p - np.array(d["powertrain"]["cog"])
+    rb = p - np.array(d["body"]["cog"])
+    q = r.displacement  # (f, dof, in)
+    t, th = q[:, 0:3], q[:, 3:6]
+    u_p = t + np.cross(th, rp, axisa=1, axisb=0, axisc=1)
+    zb, thx, thy = q[:, 6], q[:, 7], q[:, 8]
+    u_b = np.stack([thy * rb[2], -thx * rb[2], zb + thx * rb[1] - thy * rb[0]], axis=1)
+    w = 2 * np.pi * r.frequency_hz[:, None, None]
+    k = np.array(mount["stiffness"])[None, :, None] + 1j * w * np.array(mount["damping"])[None, :, None]
+    expected = k * (u_p - u_b)
+    got = r.mount_force[:, r.mount_names.index("left")]
+    np.testing.assert_allclose(got, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())
+
+
+def test_hydraulic_stiffness_matches_model(hem_response, hem, grid):
+    np.testing.assert_allclose(
+        hem_response.hydraulic_stiffness[:, 0], hem.hydraulic_mount_stiffness("right", grid), rtol=1e-14
+    )
+
+
+def test_response_names_and_units(hem_response):
+    r = hem_response
+    names = r.response_names
+    nd, ns, nm = len(r.dof_names), len(r.seat_track_names), len(r.mount_names)
+    assert len(names) == len(set(names)) == 2 * nd + ns + 3 * nm
+    assert names[:nd] == [f"disp:{d}" for d in r.dof_names]
+    assert names[nd:2 * nd] == [f"accel:{d}" for d in r.dof_names]
+    assert names[2 * nd] == "accel:seat.driver"
+    assert names[-3:] == ["force:mount.rear.x", "force:mount.rear.y", "force:mount.rear.z"]
+    units = dict(zip(names, r.response_units))
+    assert units["disp:body.z"] == "m/m"
+    assert units["disp:body.rx"] == "rad/m"
+    assert units["accel:body.z"] == "(m/s^2)/m"
+    assert units["accel:powertrain.ry"] == "(rad/s^2)/m"
+    assert units["accel:seat.driver"] == "(m/s^2)/m"
+    assert units["force:mount.right.z"] == "N/m"
+    for n in names:
+        assert r.response_unit(n) == units[n]
+
+
+def test_response_by_name(hem_response):
+    r = hem_response
+    i = {n: k for k, n in enumerate(r.dof_names)}
+    np.testing.assert_array_equal(r.response("disp:body.z"), r.displacement[:, i["body.z"]])
+    np.testing.assert_array_equal(r.response("accel:wheel.LF.z"), r.acceleration[:, i["wheel.LF.z"]])
+    np.testing.assert_array_equal(r.response("accel:seat.driver"), r.seat_track_acceleration[:, 0])
+    np.testing.assert_array_equal(r.response("force:mount.right.z"), r.mount_force[:, 0, 2])
+    np.testing.assert_array_equal(r.response("force:mount.front.y"), r.mount_force[:, 2, 1])
+    np.testing.assert_array_equal(r.response("disp:mount.right.fluid"), r.displacement[:, i["mount.right.fluid"]])
+    for n in r.response_names:
+        assert r.response(n).shape == (len(r), 4)
+
+
+def test_to_pandas(hem_response):
+    pd = pytest.importorskip("pandas")
+    r = hem_response
+    df = r.to_pandas()
+    assert list(df.columns) == ["frequency_hz", "response", "input", "real", "imag", "magnitude", "phase_deg"]
+    nr, ni, nf = len(r.response_names), len(r.input_names), len(r)
+    assert len(df) == nf * nr * ni
+    assert df["frequency_hz"].dtype == np.float64 and df["real"].dtype == np.float64
+    # row order: frequency (outer), response, input (inner), as in the CLI's frf.csv
+    assert list(df["response"].iloc[:ni]) == [r.response_names[0]] * ni
+    assert list(df["input"].iloc[:ni]) == r.input_names
+    assert (df["frequency_hz"].iloc[: nr * ni] == r.frequency_hz[0]).all()
+    for name in ("accel:seat.driver", "disp:body.ry", "force:mount.right.x"):
+        sub = df[df["response"] == name]
+        z = r.response(name)
+        for j, w in enumerate(r.input_names):
+            s = sub[sub["input"] == w]
+            np.testing.assert_array_equal(s["frequency_hz"], r.frequency_hz)
+            np.testing.assert_array_equal(s["real"], z[:, j].real)
+            np.testing.assert_array_equal(s["imag"], z[:, j].imag)
+            np.testing.assert_allclose(s["magnitude"], np.abs(z[:, j]), rtol=1e-15)
+            np.testing.assert_allclose(s["phase_deg"], np.degrees(np.arctan2(z[:, j].imag, z[:, j].real)),
+                                       rtol=1e-13, atol=1e-12)
+    assert isinstance(df["response"].dtype, pd.CategoricalDtype)
+
+
+@pytest.mark.parametrize("key", sorted(REFERENCE_PEAKS))
+def test_reference_peaks(key):
+    model, wheel = key
+    f_ref, mag_ref = REFERENCE_PEAKS[key]
+    m = shake.Model.example(model)
+    r = m.frequency_response(np.arange(4.0, 25.0 + 1e-9, 0.05))
+    p = r.peak("accel:seat.driver", wheel, band=(4.0, 25.0))
+    assert isinstance(p, shake.Peak) and isinstance(p, tuple)
+    assert round(p.frequency_hz, 3) == pytest.approx(f_ref, abs=1e-9)
+    assert round(p.magnitude, 2) == pytest.approx(mag_ref, abs=1e-9)
+    assert p.at_band_edge is False
+
+
+def test_peak_does_not_depend_on_grid(hem):
+    coarse = hem.frequency_response(np.arange(4.0, 25.0 + 1e-9, 0.1)).peak("accel:seat.driver", "LF", (4, 25))
+    fine = hem.frequency_response(np.arange(4.0, 25.0 + 1e-9, 0.01)).peak("accel:seat.driver", "LF", (4, 25))
+    assert coarse.frequency_hz == pytest.approx(fine.frequency_hz, abs=1e-6)
+    assert coarse.magnitude == pytest.approx(fine.magnitude, rel=1e-9)
+
+
+def test_peak_arguments(hem_response):
+    r = hem_response
+    by_name = r.peak("accel:seat.driver", "RF", band=(4, 25))
+    assert r.peak("accel:seat.driver", 1, band=(4.0, 25.0)) == by_name
+    assert r.peak("accel:seat.driver", np.int64(1), band=[4, 25]) == by_name
+    assert r.peak("accel:seat.driver", -3, band=(4, 25)) == by_name
+    f, mag, edge = r.peak("accel:seat.driver", "RF", band=(np.float64(4), 25))
+    assert (f, mag, edge) == tuple(by_name)
+    whole = r.peak("accel:body.z", "LF")  # default band: the whole grid
+    assert r.frequency_hz[0] <= whole.frequency_hz <= r.frequency_hz[-1]
+    edge = r.peak("accel:seat.driver", "LF", band=(20, 25))  # falling response: max at 20 Hz
+    assert edge.at_band_edge and edge.frequency_hz == pytest.approx(20.0, abs=1e-6)
+
+
+def test_parallel_equals_serial(hem, rubber):
+    f = np.linspace(0.0, 40.0, 3001)  # many blocks of 64 frequencies
+    for m in (hem, rubber):
+        a = m.frequency_response(f, parallel=True)
+        b = m.frequency_response(f, parallel=False)
+        for name in ("displacement", "acceleration", "seat_track_acceleration", "mount_force",
+                     "hydraulic_stiffness"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+def test_repr(hem_response):
+    assert repr(hem_response) == "<shake.FrequencyResponse 591 frequencies 0.5..30 Hz, 14 DOF, 4 inputs>"
+    with pytest.raises(AttributeError):
+        hem_response.displacement = None
+    with pytest.raises(TypeError):
+        shake.FrequencyResponse()
