@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Tests of the Python package, from a clean checkout:
+#   1. creates a virtual environment (default: .venv-test in the repository,
+#      or the directory given as $1; reused if it exists),
+#   2. pip-installs ./crates/shake-py[test] into it (a release build of the
+#      extension by maturin, the PEP 517 backend),
+#   3. builds shake-cli (the tests compare with its frf.csv),
+#   4. runs pytest on crates/shake-py/tests; extra arguments go to pytest.
+# Exits non-zero if any step or any test fails.
+#
+#   bash crates/shake-py/run-tests.sh [VENV_DIR] [PYTEST_ARGS...]
+#
+# Environment: PYTHON (interpreter for the venv, default python3),
+# CARGO_TARGET_DIR (honoured by cargo and maturin), SHAKE_CLI (use this
+# binary instead of building one), SHAKE_SKIP_TIMING=1 (skip the overhead
+# timing test on a loaded machine).
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+venv="${1:-$repo/.venv-test}"
+shift $(( $# > 0 ? 1 : 0 ))
+case "$venv" in /*) ;; *) venv="$PWD/$venv" ;; esac
+python="${PYTHON:-python3}"
+
+cd "$repo"
+
+if [ ! -x "$venv/bin/python" ]; then
+    echo "== creating virtual environment $venv"
+    "$python" -m venv "$venv"
+    # keep the environment out of git status
+    printf '*\n' > "$venv/.gitignore"
+fi
+vpy="$venv/bin/python"
+
+echo "== pip install ./crates/shake-py[test]"
+start=$(date +%s)
+"$vpy" -m pip install --quiet --disable-pip-version-check "./crates/shake-py[test]"
+echo "   installed in $(( $(date +%s) - start )) s: $("$vpy" -c 'import shake; print("shake", shake.__version__, "from", shake.__file__)')"
+
+if [ -z "${SHAKE_CLI:-}" ]; then
+    echo "== cargo build -p shake-cli"
+    cargo build --quiet -p shake-cli
+    target_dir="$(cargo metadata --format-version 1 --no-deps | "$vpy" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')"
+    export SHAKE_CLI="$target_dir/debug/shake-cli"
+fi
+echo "   SHAKE_CLI=$SHAKE_CLI"
+
+echo "== pytest crates/shake-py/tests"
+cd "$here"
+exec "$vpy" -m pytest -ra tests "$@"
