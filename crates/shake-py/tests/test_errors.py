@@ -151,7 +151,7 @@ BAD_FREQUENCIES = [
     (np.zeros((2, 3)), ValueError),
     ([[1.0]], ValueError),
     (5.0, ValueError),
-    ([1, [2]], ValueError),
+    ([1, [2]], (ValueError, TypeError)),  # ragged: ValueError from numpy >= 1.24, object dtype before
     ("abc", TypeError),
     (["1", "2"], TypeError),
     ([1 + 1j], TypeError),

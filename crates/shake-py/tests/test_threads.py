@@ -102,6 +102,7 @@ def _child_sweep(queue):
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+@pytest.mark.filterwarnings("ignore:This process .* is multi-threaded:DeprecationWarning")
 def test_forked_child_does_not_hang(hem):
     expected = hem.frequency_response(F).seat_track_acceleration  # the pool is started here
     ctx = multiprocessing.get_context("fork")
