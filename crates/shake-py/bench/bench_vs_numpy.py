@@ -5,7 +5,7 @@ Model sedan-hem, a 20 000-point grid (0.5..30 Hz by default). numpy builds
 for every frequency at once, solves ``D X = B`` with one batched
 ``np.linalg.solve`` and forms the seat-track vertical acceleration
 ``A_z + A_rx (y - y_b) - A_ry (x - x_b)``, ``A = -w^2 X``, with the seat
-position and body CoG from ``m.to_dict()``. shake's ``m.frequency_response``
+position and body CoG from ``m.to_dict()`` (set up once, not timed). shake's ``m.frequency_response``
 computes that and every other output (displacements, accelerations, mount
 forces, hydraulic stiffness). Times are medians over --repeats runs,
 interleaved; the check is the largest elementwise relative difference of
@@ -28,15 +28,21 @@ import numpy as np
 import shake
 
 
-def numpy_sweep(m: shake.Model, f: np.ndarray):
-    """Displacement (n_freq, n_dof, n_in) and seat-track acceleration
-    (n_freq, n_seat, n_in) by numpy's batched solve."""
+def numpy_setup(m: shake.Model):
+    """What numpy needs, computed once (as shake's Model assembles once):
+    the matrices, the body DOF indices, the body CoG and the seat positions."""
     mats = m.matrices()
     d = m.to_dict()
     dofs = m.dof_names
-    iz, irx, iry = dofs.index("body.z"), dofs.index("body.rx"), dofs.index("body.ry")
-    xb, yb, _ = d["body"]["cog"]
+    body = (dofs.index("body.z"), dofs.index("body.rx"), dofs.index("body.ry"))
     seats = np.array([s["position"] for s in d.get("seat_tracks", [])]).reshape(-1, 2)
+    return mats, body, d["body"]["cog"], seats
+
+
+def numpy_sweep(setup, f: np.ndarray):
+    """Displacement (n_freq, n_dof, n_in) and seat-track acceleration
+    (n_freq, n_seat, n_in) by numpy's batched solve."""
+    mats, (iz, irx, iry), (xb, yb, _), seats = setup
     w = 2.0 * np.pi * f
     w_ = w[:, None, None]
     D = mats["K"] - w_**2 * mats["M"] + 1j * w_ * mats["C"]
@@ -72,8 +78,9 @@ def main(argv=None) -> int:
     f = np.linspace(0.5, 30.0, args.points)
 
     # warm up (thread pool, caches), then check agreement
+    setup = numpy_setup(m)
     r = m.frequency_response(f)
-    X, seat = numpy_sweep(m, f)
+    X, seat = numpy_sweep(setup, f)
     err_seat = max_relative(r.seat_track_acceleration, seat)
     err_disp = max_relative(r.displacement, X)
     serial = m.frequency_response(f, parallel=False)
@@ -83,7 +90,7 @@ def main(argv=None) -> int:
     del r, serial
 
     cases = {
-        "numpy batched solve": lambda: numpy_sweep(m, f),
+        "numpy batched solve": lambda: numpy_sweep(setup, f),
         "shake, parallel": lambda: m.frequency_response(f),
         "shake, serial": lambda: m.frequency_response(f, parallel=False),
     }
