@@ -12,8 +12,7 @@
 #
 # Environment: PYTHON (interpreter for the venv, default python3),
 # CARGO_TARGET_DIR (honoured by cargo and maturin), SHAKE_CLI (use this
-# binary instead of building one), SHAKE_SKIP_TIMING=1 (skip the overhead
-# timing test on a loaded machine).
+# binary instead of building one).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

@@ -69,8 +69,9 @@ impl fmt::Display for SolveError {
         match self {
             SolveError::Singular { frequency_hz } => write!(
                 f,
-                "dynamic stiffness K - w^2 M + j w C is singular at {frequency_hz} Hz \
-                 (is some part of the model free, with no stiffness path to ground?)"
+                "dynamic stiffness K - w^2 M + j w C is singular at {} Hz \
+                 (is some part of the model free, with no stiffness path to ground?)",
+                Hz(*frequency_hz)
             ),
             SolveError::NoConvergence { what } => {
                 write!(
@@ -83,6 +84,21 @@ impl fmt::Display for SolveError {
 }
 
 impl std::error::Error for SolveError {}
+
+/// A frequency for messages: plain decimals in the usual range, exponent form
+/// outside it (so 1e200 Hz is not printed with 201 digits).
+struct Hz(f64);
+
+impl fmt::Display for Hz {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v == 0.0 || (1e-3..1e7).contains(&v.abs()) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
 
 /// A bad argument to an analysis call: a frequency grid, a band, a response name.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -1,19 +1,17 @@
 """Documentation cannot drift: every ```python block of README.md runs (in
 order, in one namespace), the docstring examples pass as doctests, the
 example script writes its PNG, and the benchmark scripts run and agree with
-numpy to 1e-9. Also: the Python layer adds at most 20 % to a sweep's time."""
+numpy to 1e-9. (Speed is measured by the bench scripts, never asserted in a
+test: bench/overhead.py and bench/bench_vs_numpy.py print medians and ratios.)"""
 
 from __future__ import annotations
 
 import doctest
 import os
 import re
-import statistics
 import subprocess
 import sys
-import time
 
-import numpy as np
 import pytest
 
 import shake
@@ -71,21 +69,3 @@ def test_overhead_script_runs():
     p = run_script(PACKAGE_DIR / "bench" / "overhead.py", "--points", "2000", "--repeats", "3")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "worst ratio" in p.stdout
-
-
-@pytest.mark.skipif(os.environ.get("SHAKE_SKIP_TIMING") == "1", reason="SHAKE_SKIP_TIMING=1")
-def test_python_overhead_is_small(hem):
-    """Serial sweeps (least noisy), best of 9 each, alternating Python and
-    Rust timings; the best times are the least disturbed by other load."""
-    f = np.linspace(0.5, 30.0, 20_000)
-    inner = hem._inner
-    py, rs = [], []
-    hem.frequency_response(f, parallel=False)
-    for _ in range(9):
-        t0 = time.perf_counter()
-        r = hem.frequency_response(f, parallel=False)
-        del r
-        py.append(time.perf_counter() - t0)
-        rs.extend(shake._shake._sweep_seconds(inner, f, 1, False))
-    ratio = min(py) / min(rs)
-    assert ratio <= 1.2, f"python {min(py):.4f} s vs rust {min(rs):.4f} s (median ratio {statistics.median(py) / statistics.median(rs):.3f})"
