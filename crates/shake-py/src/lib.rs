@@ -10,15 +10,18 @@
 //! - Sweeps and peak searches run with the GIL released (`py.detach`); a
 //!   parallel sweep runs on rayon's pool, with results identical to serial.
 //! - Result arrays are zero-copy, read-only numpy views of the Rust arrays,
-//!   kept alive by the result object they belong to.
+//!   kept alive by the result object they belong to. nalgebra matrices of
+//!   the core (column-major) are stored C-ordered, `(rows, columns)` as in
+//!   the core.
 
 mod error;
 
 use error::{ShakeError, ShakeResult};
-use ndarray::{s, Array2, ArrayBase, Data, Dimension, ShapeBuilder};
+use ndarray::{s, Array1, Array2, ArrayBase, Data, Dimension, ShapeBuilder};
 use numpy::{Complex64, Element, PyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use shake_core::modes::{Modes, PowertrainModes};
 use shake_core::{
     ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions,
     EXAMPLES,
@@ -66,6 +69,14 @@ fn frequencies(f: &PyReadonlyArray1<'_, f64>) -> Vec<f64> {
     f.as_array().to_vec()
 }
 
+/// A C-ordered `nrows x ncols` array from a column-major buffer (nalgebra's storage).
+fn c_order<T: Clone>(nrows: usize, ncols: usize, col_major: &[T]) -> Array2<T> {
+    Array2::from_shape_vec((nrows, ncols).f(), col_major.to_vec())
+        .expect("nalgebra storage has nrows * ncols entries")
+        .as_standard_layout()
+        .into_owned()
+}
+
 /// A C-ordered float64 array from a column-major `nrows x ncols` buffer.
 fn dense<'py>(
     py: Python<'py>,
@@ -73,11 +84,7 @@ fn dense<'py>(
     ncols: usize,
     col_major: &[f64],
 ) -> Bound<'py, PyArray2<f64>> {
-    let a = Array2::from_shape_vec((nrows, ncols).f(), col_major.to_vec())
-        .expect("nalgebra storage has nrows * ncols entries")
-        .as_standard_layout()
-        .into_owned();
-    PyArray::from_owned_array(py, a)
+    PyArray::from_owned_array(py, c_order(nrows, ncols, col_major))
 }
 
 /// A read-only numpy view of `a`, which lives inside `owner`.
@@ -236,6 +243,24 @@ impl PyModel {
             r,
             solver: Arc::clone(&self.solver),
         })
+    }
+
+    /// Undamped and damped modes of the whole model, with the GIL released.
+    fn modes(&self, py: Python<'_>) -> ShakeResult<PyModes> {
+        let modes = py.detach(|| self.model.modes())?;
+        Ok(PyModes::from(modes))
+    }
+
+    /// Powertrain mounting-system modes (body held fixed), mount stiffness
+    /// static (`at_hz = None`) or at `at_hz`, with the GIL released.
+    #[pyo3(signature = (at_hz = None))]
+    fn powertrain_modes(
+        &self,
+        py: Python<'_>,
+        at_hz: Option<f64>,
+    ) -> ShakeResult<PyPowertrainModes> {
+        let modes = py.detach(|| self.model.powertrain_modes(at_hz))?;
+        Ok(PyPowertrainModes::from(modes))
     }
 
     /// The model file as YAML text.
@@ -404,6 +429,168 @@ impl PyFrequencyResponse {
     }
 }
 
+// --- Modes -------------------------------------------------------------------
+
+/// The modes of a whole model (see `shake.Modes`). Immutable; every matrix
+/// is `(n_dof, n_modes)`, C-ordered.
+#[pyclass(module = "shake._shake", name = "Modes", frozen)]
+struct PyModes {
+    dof_names: Vec<String>,
+    names: Vec<String>,
+    frequency_hz: Array1<f64>,
+    shapes: Array2<f64>,
+    damped_frequency_hz: Array1<f64>,
+    damping_ratio: Array1<f64>,
+    overdamped: Array1<bool>,
+    damped_shapes: Array2<Complex64>,
+    energy_percent: Array2<f64>,
+}
+
+impl From<Modes> for PyModes {
+    fn from(m: Modes) -> Self {
+        let (n, k) = m.shapes.shape();
+        Self {
+            shapes: c_order(n, k, m.shapes.as_slice()),
+            damped_shapes: c_order(n, k, m.damped_shapes.as_slice()),
+            energy_percent: c_order(n, k, m.energy_percent.as_slice()),
+            frequency_hz: Array1::from(m.frequency_hz),
+            damped_frequency_hz: Array1::from(m.damped_frequency_hz),
+            damping_ratio: Array1::from(m.damping_ratio),
+            overdamped: Array1::from(m.overdamped),
+            dof_names: m.dof_names,
+            names: m.names,
+        }
+    }
+}
+
+#[pymethods]
+impl PyModes {
+    #[getter]
+    fn dof_names(&self) -> Vec<String> {
+        self.dof_names.clone()
+    }
+
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.names.clone()
+    }
+
+    #[getter]
+    fn frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().frequency_hz)
+    }
+
+    #[getter]
+    fn shapes<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        view(slf.as_any(), &slf.get().shapes)
+    }
+
+    #[getter]
+    fn damped_frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().damped_frequency_hz)
+    }
+
+    #[getter]
+    fn damping_ratio<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().damping_ratio)
+    }
+
+    #[getter]
+    fn overdamped<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<bool>> {
+        view(slf.as_any(), &slf.get().overdamped)
+    }
+
+    #[getter]
+    fn damped_shapes<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
+        view(slf.as_any(), &slf.get().damped_shapes)
+    }
+
+    #[getter]
+    fn energy_percent<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        view(slf.as_any(), &slf.get().energy_percent)
+    }
+}
+
+/// The powertrain mounting-system modes (see `shake.PowertrainModes`).
+/// Immutable; matrices are `(6 dofs, 6 modes)`, C-ordered.
+#[pyclass(module = "shake._shake", name = "PowertrainModes", frozen)]
+struct PyPowertrainModes {
+    dof_names: Vec<String>,
+    names: Vec<String>,
+    frequency_hz: Array1<f64>,
+    shapes: Array2<f64>,
+    energy_percent: Array2<f64>,
+    torque_roll_axis: Array1<f64>,
+    roll_mode: usize,
+    roll_axis_angle_deg: f64,
+    at_hz: Option<f64>,
+}
+
+impl From<PowertrainModes> for PyPowertrainModes {
+    fn from(p: PowertrainModes) -> Self {
+        let (n, k) = p.shapes.shape();
+        Self {
+            shapes: c_order(n, k, p.shapes.as_slice()),
+            energy_percent: c_order(n, k, p.energy_percent.as_slice()),
+            frequency_hz: Array1::from(p.frequency_hz),
+            torque_roll_axis: Array1::from(p.torque_roll_axis.to_vec()),
+            roll_mode: p.roll_mode,
+            roll_axis_angle_deg: p.roll_axis_angle_deg,
+            at_hz: p.at_hz,
+            dof_names: p.dof_names,
+            names: p.names,
+        }
+    }
+}
+
+#[pymethods]
+impl PyPowertrainModes {
+    #[getter]
+    fn dof_names(&self) -> Vec<String> {
+        self.dof_names.clone()
+    }
+
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.names.clone()
+    }
+
+    #[getter]
+    fn frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().frequency_hz)
+    }
+
+    #[getter]
+    fn shapes<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        view(slf.as_any(), &slf.get().shapes)
+    }
+
+    #[getter]
+    fn energy_percent<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        view(slf.as_any(), &slf.get().energy_percent)
+    }
+
+    #[getter]
+    fn torque_roll_axis<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().torque_roll_axis)
+    }
+
+    #[getter]
+    fn roll_mode(&self) -> usize {
+        self.roll_mode
+    }
+
+    #[getter]
+    fn roll_axis_angle_deg(&self) -> f64 {
+        self.roll_axis_angle_deg
+    }
+
+    #[getter]
+    fn at_hz(&self) -> Option<f64> {
+        self.at_hz
+    }
+}
+
 // --- functions ---------------------------------------------------------------
 
 /// `(a_name, b_name, band, columns)`.
@@ -487,6 +674,8 @@ fn _sweep_seconds(
 fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyModel>()?;
     m.add_class::<PyFrequencyResponse>()?;
+    m.add_class::<PyModes>()?;
+    m.add_class::<PyPowertrainModes>()?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(examples, m)?)?;
     m.add_function(wrap_pyfunction!(_sweep_seconds, m)?)?;
