@@ -18,7 +18,7 @@ import shake
 
 PACKAGE = Path(shake.__file__).parent
 STUB = PACKAGE / "__init__.pyi"
-NOT_CONSTRUCTIBLE = {"Model", "FrequencyResponse"}
+NOT_CONSTRUCTIBLE = {"Model", "FrequencyResponse", "Modes", "PowertrainModes"}
 
 
 def stub_tree() -> ast.Module:

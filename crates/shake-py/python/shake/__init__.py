@@ -23,6 +23,9 @@ Examples
 >>> p = r.peak("accel:seat.driver", "LF", band=(4.0, 25.0))
 >>> print(f"{p.frequency_hz:.3f} Hz, {p.magnitude:.2f} (m/s^2)/m")
 11.113 Hz, 461.14 (m/s^2)/m
+>>> md = m.modes()                        # modes of the whole vehicle
+>>> md.names[0], md.shapes.shape          # shapes: (n_dof, n_modes)
+('body bounce 61%', (14, 14))
 
 Errors
 ------
@@ -42,7 +45,9 @@ __all__ = [
     "FrequencyResponse",
     "Model",
     "ModelError",
+    "Modes",
     "Peak",
+    "PowertrainModes",
     "ShakeError",
     "SolveError",
     "compare",
@@ -124,7 +129,9 @@ from ._api import (  # noqa: E402
     Comparison,
     FrequencyResponse,
     Model,
+    Modes,
     Peak,
+    PowertrainModes,
     compare,
 )
 
@@ -132,7 +139,7 @@ __version__: str = _shake.__version__
 
 # The public objects live in shake._api; they present themselves (help,
 # repr, pickle) under their public name.
-for _obj in (Comparison, FrequencyResponse, Model, Peak, compare):
+for _obj in (Comparison, FrequencyResponse, Model, Modes, Peak, PowertrainModes, compare):
     _obj.__module__ = __name__
 del _obj
 

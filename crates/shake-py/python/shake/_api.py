@@ -20,7 +20,16 @@ from . import _shake
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
-__all__ = ["EXAMPLES", "Comparison", "FrequencyResponse", "Model", "Peak", "compare"]
+__all__ = [
+    "EXAMPLES",
+    "Comparison",
+    "FrequencyResponse",
+    "Model",
+    "Modes",
+    "Peak",
+    "PowertrainModes",
+    "compare",
+]
 
 #: Names of the built-in models, for :meth:`Model.example`.
 EXAMPLES: Tuple[str, ...] = tuple(_shake.examples())
@@ -62,6 +71,19 @@ def _band(band: Any) -> Optional[Tuple[float, float]]:
         if isinstance(x, bool) or not isinstance(x, numbers.Real):
             raise TypeError(f"band: expected real numbers (low, high) in Hz, got {band!r}")
     return (float(lo), float(hi))
+
+
+def _optional_hz(value: Any, argument: str) -> Optional[float]:
+    """``None`` or a real number in Hz as a float (finiteness and sign are
+    checked by the core)."""
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(
+            f"{argument}: expected a frequency in Hz (a real number) or None, "
+            f"got {type(value).__name__}"
+        )
+    return float(value)
 
 
 def _name(value: Any, argument: str) -> str:
@@ -347,6 +369,73 @@ class Model:
             ``(n_dof,)`` float64, Hz, ascending.
         """
         return self._inner.natural_frequencies()
+
+    def modes(self) -> "Modes":
+        """Undamped and damped modes of the whole model.
+
+        Undamped: ``K phi = w^2 M phi``, shapes mass-normalised
+        (``phi^T M phi = I``), ascending frequency. Damped: the eigenvalues
+        of the first-order form with ``C``; each undamped mode carries the
+        damped mode whose shape resembles it most (mass-weighted MAC).
+        Hydraulic mounts take part through their fluid DOFs.
+
+        Returns
+        -------
+        Modes
+
+        Raises
+        ------
+        SolveError
+            If the damped eigenvalue iteration does not converge.
+
+        Examples
+        --------
+        >>> import shake
+        >>> md = shake.Model.example("sedan-hem").modes()
+        >>> md.shapes.shape, md.names[0]
+        ((14, 14), 'body bounce 61%')
+        >>> print(" ".join(f"{f:.2f}" for f in md.frequency_hz[:4]))
+        1.22 1.50 1.71 5.90
+        """
+        return Modes._wrap(self._inner.modes())
+
+    def powertrain_modes(self, at_hz: Optional[float] = None) -> "PowertrainModes":
+        """Modes of the powertrain mounting system: the powertrain on its
+        mounts with the body held fixed.
+
+        The fluid DOFs of hydraulic mounts are condensed out of the mount
+        stiffness, statically or at a reference frequency (then the real,
+        storage, part of the condensed dynamic stiffness is used). The
+        modes are undamped.
+
+        Parameters
+        ----------
+        at_hz : float, optional
+            Reference frequency of the mount stiffness, Hz, finite and >= 0;
+            default ``None``: static stiffness (``w -> 0``). Without
+            hydraulic mounts the stiffness does not depend on it.
+
+        Returns
+        -------
+        PowertrainModes
+
+        Raises
+        ------
+        ValueError
+            If ``at_hz`` is NaN, infinite or negative.
+        TypeError
+            If ``at_hz`` is not a real number or None.
+
+        Examples
+        --------
+        >>> import shake
+        >>> pm = shake.Model.example("sedan-hem").powertrain_modes()
+        >>> print(" ".join(f"{f:.3f}" for f in pm.frequency_hz))
+        5.905 6.951 8.031 8.183 9.842 12.768
+        >>> pm.names[pm.roll_mode], pm.torque_roll_axis.round(3).tolist()
+        ('powertrain pitch 57% + powertrain bounce 36%', [0.069, 0.997, 0.043])
+        """
+        return PowertrainModes._wrap(self._inner.powertrain_modes(_optional_hz(at_hz, "at_hz")))
 
     def hydraulic_mount_stiffness(self, name: str, frequency_hz: Any) -> np.ndarray:
         """Axial dynamic stiffness of a hydraulic mount with the body held fixed.
@@ -687,6 +776,258 @@ class FrequencyResponse:
             f"<shake.FrequencyResponse {len(f)} frequencies "
             f"{f.min():g}..{f.max():g} Hz, {len(self.dof_names)} DOF, "
             f"{len(self.input_names)} inputs>"
+        )
+
+
+# --- modes -------------------------------------------------------------------------
+
+
+def _energy_columns(dof_names: List[str], energy_percent: np.ndarray) -> Dict[str, np.ndarray]:
+    """``energy_percent:<dof>`` columns, one value per mode."""
+    return {f"energy_percent:{dof}": energy_percent[i].copy() for i, dof in enumerate(dof_names)}
+
+
+class Modes:
+    """The modes of a whole model, in order of undamped frequency.
+
+    Mode ``j`` is column ``j`` of every matrix and element ``j`` of every
+    vector; matrices are ``(n_dof, n_modes)`` with rows in
+    :attr:`dof_names` order (the model's DOFs, so ``n_modes == n_dof``),
+    never squeezed. The arrays are read-only views (no copy); use
+    ``.copy()`` for a writable one. Made by :meth:`Model.modes`.
+
+    The damped quantities belong to the damped mode (eigenvalue of the
+    first-order form) whose shape resembles undamped mode ``j`` most, so
+    :attr:`damped_frequency_hz` need not be below :attr:`frequency_hz` when
+    the damping is not proportional.
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self) -> None:
+        raise TypeError("Modes are made by Model.modes()")
+
+    @classmethod
+    def _wrap(cls, inner: _shake.Modes) -> "Modes":
+        md = object.__new__(cls)
+        object.__setattr__(md, "_inner", inner)
+        return md
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Modes is immutable")
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``(n_modes,)`` float64, Hz: undamped natural frequencies,
+        ascending (equal to :meth:`Model.natural_frequencies`)."""
+        return self._inner.frequency_hz
+
+    @property
+    def shapes(self) -> np.ndarray:
+        """``(n_dof, n_modes)`` float64: undamped mode shapes, mass-normalised
+        (``shapes.T @ M @ shapes == I``), m or rad per unit modal
+        coordinate; each column's largest component is positive."""
+        return self._inner.shapes
+
+    @property
+    def damped_frequency_hz(self) -> np.ndarray:
+        """``(n_modes,)`` float64, Hz: damped natural frequency ``w_d / 2 pi``
+        of the matching damped mode; 0 when it is overdamped, NaN when no
+        damped mode matches."""
+        return self._inner.damped_frequency_hz
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """``(n_modes,)`` float64: damping ratio ``zeta`` of the matching
+        damped mode (>= 1 when overdamped; NaN when no damped mode matches)."""
+        return self._inner.damping_ratio
+
+    @property
+    def overdamped(self) -> np.ndarray:
+        """``(n_modes,)`` bool: whether the matching damped mode is a pair of
+        real roots."""
+        return self._inner.overdamped
+
+    @property
+    def damped_shapes(self) -> np.ndarray:
+        """``(n_dof, n_modes)`` complex128: displacement part of the matching
+        damped mode's eigenvector, scaled so its largest component is 1."""
+        return self._inner.damped_shapes
+
+    @property
+    def energy_percent(self) -> np.ndarray:
+        """``(n_dof, n_modes)`` float64, percent: kinetic-energy distribution
+        of each mode over the DOFs, ``100 phi_ij (M phi_j)_i / (phi_j^T M phi_j)``;
+        each column sums to 100 (entries may be slightly negative where DOFs
+        are coupled by mass)."""
+        return self._inner.energy_percent
+
+    @property
+    def names(self) -> List[str]:
+        """Plain name of each mode from its energy column: the dominant DOF
+        and its share, and the second when it holds at least 25 %, e.g.
+        ``"body bounce 61%"`` or ``"body pitch 70% + body bounce 27%"``."""
+        return self._inner.names
+
+    @property
+    def dof_names(self) -> List[str]:
+        """Labels of the rows of :attr:`shapes`, :attr:`damped_shapes` and
+        :attr:`energy_percent` (the model's :attr:`Model.dof_names`)."""
+        return self._inner.dof_names
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The modes as a table, one row per mode, as the CLI's ``modes.csv``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``mode`` (1-based number), ``frequency_hz``,
+            ``damped_frequency_hz``, ``damping_ratio``, ``overdamped``,
+            ``name``, then ``energy_percent:<dof>`` per DOF (percent).
+        """
+        pd = _require_pandas()
+        columns: Dict[str, Any] = {
+            "mode": np.arange(1, len(self) + 1),
+            "frequency_hz": self.frequency_hz.copy(),
+            "damped_frequency_hz": self.damped_frequency_hz.copy(),
+            "damping_ratio": self.damping_ratio.copy(),
+            "overdamped": self.overdamped.copy(),
+            "name": self.names,
+        }
+        columns.update(_energy_columns(self.dof_names, self.energy_percent))
+        return pd.DataFrame(columns)
+
+    def __len__(self) -> int:
+        return len(self.frequency_hz)
+
+    def __repr__(self) -> str:
+        f = self.frequency_hz
+        return f"<shake.Modes {len(f)} modes {f[0]:.4g}..{f[-1]:.4g} Hz, {len(self.dof_names)} DOF>"
+
+
+class PowertrainModes:
+    """The modes of the powertrain mounting system: the powertrain (6 DOF)
+    on its mounts with the body held fixed, undamped.
+
+    Mode ``j`` is column ``j`` of :attr:`shapes` and :attr:`energy_percent`
+    (``(6 dofs, 6 modes)``, rows ``powertrain.x, y, z, rx, ry, rz``) and
+    element ``j`` of :attr:`frequency_hz`. The arrays are read-only views.
+    Made by :meth:`Model.powertrain_modes`.
+
+    The torque roll axis is the unit vector along ``I^-1 e`` (``I`` the
+    powertrain's inertia tensor about its centre of gravity, ``e`` the
+    crank axis): the axis the powertrain rotates about under a torque about
+    the crank axis when unconstrained. Mount systems are designed so that
+    one mode, the torque-roll mode, rotates about it.
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self) -> None:
+        raise TypeError("PowertrainModes are made by Model.powertrain_modes()")
+
+    @classmethod
+    def _wrap(cls, inner: _shake.PowertrainModes) -> "PowertrainModes":
+        pm = object.__new__(cls)
+        object.__setattr__(pm, "_inner", inner)
+        return pm
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("PowertrainModes is immutable")
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``(6,)`` float64, Hz, ascending: natural frequencies."""
+        return self._inner.frequency_hz
+
+    @property
+    def shapes(self) -> np.ndarray:
+        """``(6, 6)`` float64, ``[dof, mode]``: mode shapes, mass-normalised
+        with the powertrain's 6 x 6 mass matrix; each column's largest
+        component is positive."""
+        return self._inner.shapes
+
+    @property
+    def energy_percent(self) -> np.ndarray:
+        """``(6, 6)`` float64, percent, ``[dof, mode]``: kinetic-energy
+        distribution (the energy-decoupling table); each column sums to 100."""
+        return self._inner.energy_percent
+
+    @property
+    def torque_roll_axis(self) -> np.ndarray:
+        """``(3,)`` float64: unit vector along ``I^-1 e`` in vehicle
+        coordinates (X rearward, Y right, Z up), pointing along the crank
+        axis ``e``."""
+        return self._inner.torque_roll_axis
+
+    @property
+    def roll_mode(self) -> int:
+        """0-based index of the torque-roll mode: the mode whose rotation is
+        largest about the torque roll axis (rotational energy share times
+        ``|cos|`` of the angle between the axes)."""
+        return self._inner.roll_mode
+
+    @property
+    def roll_axis_angle_deg(self) -> float:
+        """Angle between the rotation axis of the torque-roll mode and the
+        torque roll axis, degrees, 0 to 90."""
+        return self._inner.roll_axis_angle_deg
+
+    @property
+    def at_hz(self) -> Optional[float]:
+        """Reference frequency of the mount stiffness, Hz; ``None`` for static."""
+        return self._inner.at_hz
+
+    @property
+    def names(self) -> List[str]:
+        """Plain name of each mode from its energy column, e.g.
+        ``"powertrain roll 93%"``."""
+        return self._inner.names
+
+    @property
+    def dof_names(self) -> List[str]:
+        """Labels of the rows of :attr:`shapes` and :attr:`energy_percent`:
+        ``powertrain.x`` ... ``powertrain.rz``."""
+        return self._inner.dof_names
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The modes as a table, one row per mode, as the CLI's ``powertrain_modes.csv``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``mode`` (1-based number), ``frequency_hz``, ``name``,
+            ``roll_mode`` (bool, True for the torque-roll mode), then
+            ``energy_percent:<dof>`` per DOF (percent). ``.attrs`` holds
+            ``at_hz``, ``torque_roll_axis`` (a tuple) and
+            ``roll_axis_angle_deg``.
+        """
+        pd = _require_pandas()
+        n = len(self)
+        columns: Dict[str, Any] = {
+            "mode": np.arange(1, n + 1),
+            "frequency_hz": self.frequency_hz.copy(),
+            "name": self.names,
+            "roll_mode": np.arange(n) == self.roll_mode,
+        }
+        columns.update(_energy_columns(self.dof_names, self.energy_percent))
+        df = pd.DataFrame(columns)
+        df.attrs.update(
+            at_hz=self.at_hz,
+            torque_roll_axis=tuple(self.torque_roll_axis.tolist()),
+            roll_axis_angle_deg=self.roll_axis_angle_deg,
+        )
+        return df
+
+    def __len__(self) -> int:
+        return len(self.frequency_hz)
+
+    def __repr__(self) -> str:
+        f = self.frequency_hz
+        stiffness = "static" if self.at_hz is None else f"at {self.at_hz:g} Hz"
+        return (
+            f"<shake.PowertrainModes {f[0]:.4g}..{f[-1]:.4g} Hz ({stiffness} mount stiffness), "
+            f"roll_mode={self.roll_mode} ({f[self.roll_mode]:.4g} Hz)>"
         )
 
 
