@@ -34,6 +34,7 @@ def test_readme_python_blocks_run(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "driver seat, LF input: " in out
     assert "mounts[0].hydraulic.track_area: must be > 0" in out
+    assert "body bounce 61%" in out and "torque roll axis [" in out
     assert (tmp_path / "car.yaml").is_file()
 
 
