@@ -1,21 +1,62 @@
-//! Runs the in-place solve many times, for profiling (`valgrind --tool=callgrind`).
+//! Per-frequency cost of the in-place solve and of whole sweeps, medians of
+//! repeated runs; also a steady loop for profiling with
+//! `valgrind --tool=callgrind target/release/examples/perf_probe loop 5000`.
+use shake_core::{FrequencyResponse, Model, SweepOptions};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20000);
-    let model = shake_core::Model::example("sedan-hem").unwrap();
+    let args: Vec<String> = std::env::args().collect();
+    let model = Model::example("sedan-hem").unwrap();
     let solver = model.solver();
     let mut ws = solver.workspace();
-    let mut out =
-        shake_core::FrequencyResponse::zeros(vec![0.0], solver.outputs().labels().clone());
-    let t = std::time::Instant::now();
-    for i in 0..n {
-        let f = 0.5 + 29.5 * i as f64 / n as f64;
-        solver.solve_frequency(f, &mut ws, out.at_mut(0)).unwrap();
-    }
-    println!(
-        "{:.3} us per frequency",
+    let mut out = FrequencyResponse::zeros(vec![0.0], solver.outputs().labels().clone());
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20_000);
+    let f: Vec<f64> = (0..n).map(|i| 0.5 + 29.5 * i as f64 / n as f64).collect();
+    let in_place = |ws: &mut _, out: &mut FrequencyResponse| {
+        let t = Instant::now();
+        for &fi in &f {
+            solver.solve_frequency(fi, ws, out.at_mut(0)).unwrap();
+        }
         t.elapsed().as_secs_f64() * 1e6 / n as f64
+    };
+    if args.get(1).map(String::as_str) == Some("loop") {
+        in_place(&mut ws, &mut out);
+        return;
+    }
+    let reps = 15;
+    let a = median((0..reps).map(|_| in_place(&mut ws, &mut out)).collect());
+    let sweep = |parallel| {
+        median(
+            (0..reps)
+                .map(|_| {
+                    let t = Instant::now();
+                    std::hint::black_box(solver.sweep(&f, SweepOptions { parallel }).unwrap());
+                    t.elapsed().as_secs_f64() * 1e6 / n as f64
+                })
+                .collect(),
+        )
+    };
+    let mut big = FrequencyResponse::zeros(f.clone(), solver.outputs().labels().clone());
+    let touched = median(
+        (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                for (i, &fi) in f.iter().enumerate() {
+                    solver.solve_frequency(fi, &mut ws, big.at_mut(i)).unwrap();
+                }
+                t.elapsed().as_secs_f64() * 1e6 / n as f64
+            })
+            .collect(),
     );
+    println!("  in place into a reused, touched {n}-frequency result: {touched:.3}");
+    let (s, p) = (sweep(false), sweep(true));
+    println!("{n} frequencies, medians of {reps} runs, us per frequency:");
+    println!("  in place (one workspace, one output buffer): {a:.3}");
+    println!("  sweep serial:   {s:.3}");
+    println!("  sweep parallel: {p:.3}  (speed-up {:.2})", s / p);
 }
