@@ -111,9 +111,9 @@ pub fn damped(
         (false, true) => -mk[(i - n, j)],
         (false, false) => -mc[(i - n, j - n)],
     });
-    let eig = a
-        .eigen()
-        .expect("the eigenvalue iteration converges for a real matrix");
+    let eig = a.eigen().map_err(|_| SolveError::NoConvergence {
+        what: "damped modes",
+    })?;
     let (s, u) = (eig.S().column_vector(), eig.U());
     let scale = (0..2 * n).map(|i| s[i].norm()).fold(1.0, f64::max);
     let shape_of = |j: usize| {
@@ -394,10 +394,17 @@ impl Model {
         if !fl.is_empty() {
             let dff = d(&fl, &fl);
             let dpf = d(&p, &fl);
-            let x = dff
-                .lu()
-                .solve(&dpf.transpose())
-                .expect("a hydraulic mount's fluid column is never singular");
+            // Singular only at the undamped resonance of a fluid column (b_i = 0).
+            let x = dff.lu().solve(&dpf.transpose()).ok_or_else(|| {
+                ArgumentError::new(
+                    "at_hz",
+                    format!(
+                        "{} Hz is the undamped resonance of a hydraulic mount's fluid column: \
+                         its condensed stiffness is unbounded there",
+                        at_hz.unwrap_or(0.0)
+                    ),
+                )
+            })?;
             k -= &dpf * x;
         }
         // The powertrain's own inertia is not stiffness: add back -w^2 M_pp.

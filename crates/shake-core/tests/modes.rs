@@ -235,3 +235,20 @@ fn condensed_hydraulic_mount_is_a_rubber_mount_of_its_axial_stiffness() {
     assert!(hem.powertrain_modes(Some(f64::NAN)).is_err());
     assert!(hem.powertrain_modes(Some(-1.0)).is_err());
 }
+
+#[test]
+fn fluid_resonance_without_damping_is_an_error_not_a_panic() {
+    let mut file = common::hem().file().clone();
+    let h = file.mounts[0].hydraulic.as_mut().unwrap();
+    h.track_damping = 0.0;
+    let (a, k1, k2) = (
+        h.track_area / h.piston_area,
+        h.piston_area.powi(2) / h.upper_compliance,
+        h.piston_area.powi(2) / h.lower_compliance,
+    );
+    let f_fluid = ((k1 + k2) * a * a / h.track_mass).sqrt() / TAU;
+    let model = Model::from_file(file).unwrap();
+    let e = model.powertrain_modes(Some(f_fluid)).unwrap_err();
+    assert_eq!(e.argument, "at_hz");
+    assert!(model.powertrain_modes(Some(f_fluid * 1.01)).is_ok());
+}
