@@ -28,11 +28,12 @@ fn single_dof_base_excitation() {
     );
     let f: Vec<f64> = (0..400).map(|i| 0.05 * i as f64).collect();
     let r = solver.sweep(&f, SweepOptions { parallel: false }).unwrap();
+    let acceleration = r.acceleration();
     for (i, &fi) in f.iter().enumerate() {
         let w = TAU * fi;
         let t = Complex64::new(k, w * c) / Complex64::new(k - w * w * m, w * c);
         assert!(close(r.displacement[[i, 0, 0]], t, 1e-12), "{fi} Hz");
-        assert!(close(r.acceleration[[i, 0, 0]], t * (-w * w), 1e-12) || fi == 0.0);
+        assert!(close(acceleration[[i, 0, 0]], t * (-w * w), 1e-12) || fi == 0.0);
     }
     // Resonance of the undamped part: |T| peaks near f_n sqrt(1 - 2 zeta^2)-ish; at f_n exactly
     // |T| = sqrt(1 + (1/(2 zeta))^2).

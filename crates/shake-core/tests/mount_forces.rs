@@ -25,6 +25,7 @@ fn newton_on_the_powertrain() {
     for model in [common::hem(), common::general()] {
         let f = common::grid(0.5, 0.37, 80);
         let r = model.solver().sweep(&f, SweepOptions::default()).unwrap();
+        let acceleration = r.acceleration();
         let pt = model.powertrain();
         for i in 0..f.len() {
             for j in 0..4 {
@@ -44,9 +45,9 @@ fn newton_on_the_powertrain() {
                     .map(|v| v.norm())
                     .fold(1e-9, f64::max);
                 for a in 0..3 {
-                    let lin = r.acceleration[[i, a, j]] * pt.mass + sum_f[a];
+                    let lin = acceleration[[i, a, j]] * pt.mass + sum_f[a];
                     let ang: Complex64 = (0..3)
-                        .map(|b| r.acceleration[[i, 3 + b, j]] * pt.inertia[(a, b)])
+                        .map(|b| acceleration[[i, 3 + b, j]] * pt.inertia[(a, b)])
                         .sum::<Complex64>()
                         + sum_m[a];
                     assert!(

@@ -100,6 +100,13 @@ where
     let array = unsafe { PyArray::borrow_from_array(a, owner.clone()) };
     // Read-only: numpy refuses to make it writeable again, because its base
     // is not an array that owns its data.
+    read_only(array)
+}
+
+/// Marks `array` read-only, as every result array of the package is.
+fn read_only<T: Element, D: Dimension>(
+    array: Bound<'_, PyArray<T, D>>,
+) -> Bound<'_, PyArray<T, D>> {
     if let Ok(rw) = array.try_readwrite() {
         drop(rw.make_nonwriteable());
     }
@@ -307,9 +314,11 @@ impl PyFrequencyResponse {
         view(slf.as_any(), &slf.get().r.displacement)
     }
 
+    /// Formed from the displacement on each access (the core stores only `X`).
     #[getter]
     fn acceleration<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray<Complex64, ndarray::Ix3>> {
-        view(slf.as_any(), &slf.get().r.acceleration)
+        let a = slf.get().r.acceleration();
+        read_only(PyArray::from_owned_array(slf.py(), a))
     }
 
     #[getter]
@@ -384,7 +393,13 @@ impl PyFrequencyResponse {
         let owner = slf.as_any();
         Ok(match this.id(name)? {
             ResponseId::Displacement(d) => view(owner, &r.displacement.slice(s![.., d, ..])),
-            ResponseId::Acceleration(d) => view(owner, &r.acceleration.slice(s![.., d, ..])),
+            ResponseId::Acceleration(d) => {
+                let a = Array2::from_shape_fn(
+                    (r.frequency_hz.len(), r.labels.inputs.len()),
+                    |(i, j)| r.value(ResponseId::Acceleration(d), i, j),
+                );
+                read_only(PyArray::from_owned_array(slf.py(), a))
+            }
             ResponseId::SeatTrack(i) => {
                 view(owner, &r.seat_track_acceleration.slice(s![.., i, ..]))
             }

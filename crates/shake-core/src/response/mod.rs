@@ -3,7 +3,8 @@
 //! Axes are fixed and never squeezed: `(frequency, output, input)`, with
 //! labels for both. Per unit road displacement under each wheel:
 //! - `displacement`: m/m (rad/m for rotations, m/m for fluid displacement),
-//! - `acceleration = -w^2 displacement`: (m/s^2)/m ((rad/s^2)/m),
+//! - `acceleration = -w^2 displacement`: (m/s^2)/m ((rad/s^2)/m), formed on
+//!   demand ([`FrequencyResponse::acceleration`]): it is derived, not stored,
 //! - `seat_track_acceleration`: vertical acceleration of body points, formed
 //!   as the complex combination `A_z + A_rx (y - y_b) - A_ry (x - x_b)`,
 //!   (m/s^2)/m,
@@ -23,6 +24,7 @@ pub use peak::{find_peak, Peak};
 
 use ndarray::{Array2, Array3, Array4, Axis};
 use num_complex::Complex64;
+use std::f64::consts::TAU;
 
 /// Labels of a response's axes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -48,8 +50,6 @@ pub struct FrequencyResponse {
     pub labels: Labels,
     /// (n_freq, n_dof, n_inputs), m/m or rad/m.
     pub displacement: Array3<Complex64>,
-    /// (n_freq, n_dof, n_inputs), (m/s^2)/m or (rad/s^2)/m.
-    pub acceleration: Array3<Complex64>,
     /// (n_freq, n_seat_tracks, n_inputs), (m/s^2)/m.
     pub seat_track_acceleration: Array3<Complex64>,
     /// (n_freq, n_mounts, 3, n_inputs), N/m, VCS x, y, z, on the body.
@@ -65,7 +65,6 @@ impl FrequencyResponse {
         let (nd, ni) = (labels.dofs.len(), labels.inputs.len());
         Self {
             displacement: Array3::zeros((nf, nd, ni)),
-            acceleration: Array3::zeros((nf, nd, ni)),
             seat_track_acceleration: Array3::zeros((nf, labels.seat_tracks.len(), ni)),
             mount_force: Array4::zeros((nf, labels.mounts.len(), 3, ni)),
             hydraulic_stiffness: Array2::zeros((nf, labels.hydraulic_mounts.len())),
@@ -78,7 +77,6 @@ impl FrequencyResponse {
     pub fn at_mut(&mut self, i: usize) -> FrequencyOutputsMut<'_> {
         FrequencyOutputsMut {
             displacement: self.displacement.index_axis_mut(Axis(0), i),
-            acceleration: self.acceleration.index_axis_mut(Axis(0), i),
             seat_track_acceleration: self.seat_track_acceleration.index_axis_mut(Axis(0), i),
             mount_force: self.mount_force.index_axis_mut(Axis(0), i),
             hydraulic_stiffness: self.hydraulic_stiffness.index_axis_mut(Axis(0), i),
@@ -94,10 +92,23 @@ impl FrequencyResponse {
     pub fn value(&self, response: ResponseId, i: usize, input: usize) -> Complex64 {
         match response {
             ResponseId::Displacement(d) => self.displacement[[i, d, input]],
-            ResponseId::Acceleration(d) => self.acceleration[[i, d, input]],
+            ResponseId::Acceleration(d) => {
+                self.displacement[[i, d, input]] * -(TAU * self.frequency_hz[i]).powi(2)
+            }
             ResponseId::SeatTrack(s) => self.seat_track_acceleration[[i, s, input]],
             ResponseId::MountForce { mount, axis } => self.mount_force[[i, mount, axis, input]],
         }
+    }
+
+    /// Acceleration of every DOF, `-w^2 X`, (n_freq, n_dof, n_inputs),
+    /// (m/s^2)/m or (rad/s^2)/m: formed from the displacement on each call.
+    pub fn acceleration(&self) -> Array3<Complex64> {
+        let mut a = self.displacement.clone();
+        for (mut slab, f) in a.outer_iter_mut().zip(&self.frequency_hz) {
+            let w2 = (TAU * f).powi(2);
+            slab.mapv_inplace(|v| v * -w2);
+        }
+        a
     }
 
     /// Index of an input (wheel) by name.

@@ -13,8 +13,6 @@ use num_complex::Complex64;
 pub struct FrequencyOutputsMut<'a> {
     /// (n_dof, n_inputs).
     pub displacement: ArrayViewMut2<'a, Complex64>,
-    /// (n_dof, n_inputs).
-    pub acceleration: ArrayViewMut2<'a, Complex64>,
     /// (n_seat_tracks, n_inputs).
     pub seat_track_acceleration: ArrayViewMut2<'a, Complex64>,
     /// (n_mounts, 3, n_inputs).
@@ -120,14 +118,12 @@ impl OutputMaps {
     pub fn write(&self, omega: f64, x: &Mat<Complex64>, out: FrequencyOutputsMut<'_>) {
         let FrequencyOutputsMut {
             mut displacement,
-            mut acceleration,
             mut seat_track_acceleration,
             mut mount_force,
             mut hydraulic_stiffness,
         } = out;
         let contiguous = "output views are in standard layout";
         let disp = displacement.as_slice_mut().expect(contiguous);
-        let accel = acceleration.as_slice_mut().expect(contiguous);
         let seat = seat_track_acceleration.as_slice_mut().expect(contiguous);
         let force = mount_force.as_slice_mut().expect(contiguous);
         let w2 = -omega * omega;
@@ -136,11 +132,6 @@ impl OutputMaps {
             disp.len(),
             x.nrows() * n_in,
             "displacement has shape (n_dof, n_inputs)"
-        );
-        assert_eq!(
-            accel.len(),
-            disp.len(),
-            "acceleration has shape (n_dof, n_inputs)"
         );
         assert_eq!(
             seat.len(),
@@ -155,7 +146,6 @@ impl OutputMaps {
         for j in 0..n_in {
             for (i, &v) in x.col_as_slice(j).iter().enumerate() {
                 disp[i * n_in + j] = v;
-                accel[i * n_in + j] = v * w2;
             }
         }
         // Seat tracks and forces read X row-wise from `disp`: each DOF's

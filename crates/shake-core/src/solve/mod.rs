@@ -209,28 +209,25 @@ impl Solver {
         let blocks: Vec<_> = frequency_hz
             .chunks(BLOCK)
             .zip(r.displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(r.acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(
                 r.seat_track_acceleration
                     .axis_chunks_iter_mut(Axis(0), BLOCK),
             )
             .zip(r.mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(r.hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .map(|(((((f, d), a), s), m), h)| (f, d, a, s, m, h))
+            .map(|((((f, d), s), m), h)| (f, d, s, m, h))
             .collect();
         type Block<'a> = (
             &'a [f64],
             ArrayViewMut3<'a, Complex64>,
             ArrayViewMut3<'a, Complex64>,
-            ArrayViewMut3<'a, Complex64>,
             ArrayViewMut4<'a, Complex64>,
             ArrayViewMut2<'a, Complex64>,
         );
-        let run = |ws: &mut Workspace, (f, mut d, mut a, mut s, mut m, mut h): Block<'_>| {
+        let run = |ws: &mut Workspace, (f, mut d, mut s, mut m, mut h): Block<'_>| {
             for (i, &fi) in f.iter().enumerate() {
                 let out = FrequencyOutputsMut {
                     displacement: d.index_axis_mut(Axis(0), i),
-                    acceleration: a.index_axis_mut(Axis(0), i),
                     seat_track_acceleration: s.index_axis_mut(Axis(0), i),
                     mount_force: m.index_axis_mut(Axis(0), i),
                     hydraulic_stiffness: h.index_axis_mut(Axis(0), i),
