@@ -1,8 +1,10 @@
-//! The per-frequency solve: LU residuals `|D X - B| <= c n eps (|D| |X| + |B|)`
+//! The per-frequency solve, condensed (uncoupled DOFs eliminated first) and
+//! on the whole system: LU residuals `|D X - B| <= c n eps (|D| |X| + |B|)`
 //! against D built independently from the assembled matrices; serial and
 //! parallel sweeps identical to the bit; a singular D(w) (no stiffness path
 //! to ground at 0 Hz) is an error naming the frequency, never NaN output;
-//! frequency lists are checked.
+//! frequency lists are checked; the condensed and whole-system solves agree,
+//! and a vanishing condensation pivot falls back to the whole system.
 
 mod common;
 
@@ -21,28 +23,31 @@ fn norm_inf(a: &DMatrix<Complex64>) -> f64 {
 fn lu_residuals_are_at_rounding_level() {
     for model in [common::hem(), common::general()] {
         let s = assemble(&model);
-        let solver = model.solver();
-        let mut ws = solver.workspace();
-        let n = s.k.nrows();
-        for f in [0.0, 0.7, 5.9, 9.63, 11.1, 18.1, 29.95, 120.0] {
-            solver.solve_in_place(f, &mut ws).unwrap();
-            let w = TAU * f;
-            let d = DMatrix::from_fn(n, n, |i, j| {
-                Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)])
-            });
-            let b = DMatrix::from_fn(n, s.ku.ncols(), |i, j| {
-                Complex64::new(s.ku[(i, j)], w * s.cu[(i, j)])
-            });
-            let x = ws.solution();
-            let x = DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]);
-            let res = norm_inf(&(&d * &x - &b));
-            let bound =
-                16.0 * n as f64 * f64::EPSILON * (norm_inf(&d) * norm_inf(&x) + norm_inf(&b));
-            assert!(
-                res <= bound,
-                "{} at {f} Hz: residual {res:e} > {bound:e}",
-                model.name()
-            );
+        for condense in [true, false] {
+            let mut solver = model.solver();
+            solver.set_condensation(condense);
+            let mut ws = solver.workspace();
+            let n = s.k.nrows();
+            for f in [0.0, 0.7, 5.9, 9.63, 11.1, 18.1, 29.95, 120.0] {
+                solver.solve_in_place(f, &mut ws).unwrap();
+                let w = TAU * f;
+                let d = DMatrix::from_fn(n, n, |i, j| {
+                    Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)])
+                });
+                let b = DMatrix::from_fn(n, s.ku.ncols(), |i, j| {
+                    Complex64::new(s.ku[(i, j)], w * s.cu[(i, j)])
+                });
+                let x = ws.solution();
+                let x = DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]);
+                let res = norm_inf(&(&d * &x - &b));
+                let bound =
+                    16.0 * n as f64 * f64::EPSILON * (norm_inf(&d) * norm_inf(&x) + norm_inf(&b));
+                assert!(
+                    res <= bound,
+                    "{} at {f} Hz (condensed: {condense}): residual {res:e} > {bound:e}",
+                    model.name()
+                );
+            }
         }
     }
 }
@@ -124,4 +129,61 @@ fn bad_frequency_lists_are_argument_errors() {
             other => panic!("expected an argument error for {f:?}, got {other:?}"),
         }
     }
+}
+
+fn sweep_both(
+    model: &Model,
+    f: &[f64],
+) -> (shake_core::FrequencyResponse, shake_core::FrequencyResponse) {
+    let condensed = model.solver();
+    let mut whole = model.solver();
+    whole.set_condensation(false);
+    let o = SweepOptions { parallel: false };
+    (condensed.sweep(f, o).unwrap(), whole.sweep(f, o).unwrap())
+}
+
+#[test]
+fn condensed_and_whole_system_solves_agree() {
+    for model in [common::hem(), common::rubber(), common::general()] {
+        let f = common::grid(0.0, 0.0731, 700);
+        let (a, b) = sweep_both(&model, &f);
+        for i in 0..f.len() {
+            for (x, y) in a
+                .displacement
+                .index_axis(ndarray::Axis(0), i)
+                .iter()
+                .zip(b.displacement.index_axis(ndarray::Axis(0), i))
+            {
+                let scale = b
+                    .displacement
+                    .index_axis(ndarray::Axis(0), i)
+                    .iter()
+                    .fold(0.0f64, |m, v| m.max(v.norm()));
+                assert!(
+                    (x - y).norm() <= 1e-12 * scale,
+                    "{} at {} Hz: {x} vs {y}",
+                    model.name(),
+                    f[i]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn an_undamped_wheel_hop_resonance_falls_back_to_the_whole_system() {
+    let mut file = common::hem().file().clone();
+    let w = &mut file.wheels[2];
+    w.suspension.damping = 0.0;
+    w.tire.damping = 0.0;
+    let f_hop = ((w.suspension.stiffness + w.tire.stiffness) / w.unsprung_mass).sqrt() / TAU;
+    let model = Model::from_file(file).unwrap();
+    let (a, b) = sweep_both(&model, &[f_hop]);
+    // The eliminated wheel's pivot vanishes: the frequency is solved on the
+    // whole system, so both solvers give the same bits.
+    assert_eq!(a.displacement, b.displacement);
+    assert!(a.displacement.iter().all(|v| v.norm().is_finite()));
+    // Elsewhere the condensed path is taken: same values, other rounding.
+    let (a, b) = sweep_both(&model, &[f_hop * 0.9]);
+    assert_ne!(a.displacement, b.displacement);
 }

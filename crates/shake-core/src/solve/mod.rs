@@ -1,6 +1,16 @@
 //! Per-frequency solve of `D(w) X = K_u + j w C_u`, `D(w) = K - w^2 M + j w C`,
 //! with faer's partial-pivot LU, and sweeps over a list of frequencies.
 //!
+//! DOFs that are mutually uncoupled (no K, M or C entry between any two of
+//! them: in a vehicle, the unsprung masses and the fluid columns) are
+//! eliminated first, each by its own scalar pivot `d_r`: the retained system
+//! `S = D_AA - sum_r D_Ar D_rA / d_r` (9 x 9 for a vehicle) is then
+//! factored with faer's partial-pivot LU and the eliminated DOFs follow by
+//! back-substitution. This is exact block elimination; it is used only while
+//! every pivot keeps the growth `max|D_Ar|^2 / |d_r|` below
+//! [`CONDENSATION_GROWTH`] times `max|D|`, and the whole system is factored
+//! otherwise (for example at the undamped resonance of an unsprung mass).
+//!
 //! Two levels, as in faer: [`Solver::solve_frequency`] writes one frequency's
 //! outputs into caller buffers using a reusable [`Workspace`] and allocates
 //! nothing; [`Solver::sweep`] allocates the result once and runs the in-place
@@ -36,6 +46,61 @@ impl Default for SweepOptions {
 /// Frequencies per work block of a sweep (one workspace, one progress tick).
 pub const BLOCK: usize = 64;
 
+/// Largest growth `max|D_Ar|^2 / (|d_r| max|D|)` accepted for a condensed
+/// pivot; beyond it the frequency is solved on the whole system.
+pub const CONDENSATION_GROWTH: f64 = 1e2;
+
+/// A DOF eliminated before the LU: its own entries and its couplings to
+/// retained DOFs, as `(index among retained, k, m, c)`.
+#[derive(Debug, Clone)]
+struct Eliminated {
+    dof: usize,
+    own: [f64; 3],
+    coupling: Vec<(usize, f64, f64, f64)>,
+}
+
+/// The split of the DOFs into retained (factored by LU) and eliminated ones.
+#[derive(Debug, Clone)]
+struct Condensation {
+    kept: Vec<usize>,
+    eliminated: Vec<Eliminated>,
+}
+
+impl Condensation {
+    /// Greedy from the last DOF: a DOF is eliminated when it has no entry
+    /// with any DOF already eliminated. `None` when nothing can be.
+    fn of(s: &SystemMatrices) -> Option<Self> {
+        let n = s.k.nrows();
+        let coupled =
+            |i: usize, j: usize| s.k[(i, j)] != 0.0 || s.m[(i, j)] != 0.0 || s.c[(i, j)] != 0.0;
+        let mut out: Vec<usize> = Vec::new();
+        for i in (0..n).rev() {
+            if out.iter().all(|&j| !coupled(i, j)) {
+                out.push(i);
+            }
+        }
+        out.reverse();
+        let kept: Vec<usize> = (0..n).filter(|i| !out.contains(i)).collect();
+        if out.is_empty() || kept.is_empty() {
+            return None;
+        }
+        let eliminated = out
+            .into_iter()
+            .map(|r| Eliminated {
+                dof: r,
+                own: [s.k[(r, r)], s.m[(r, r)], s.c[(r, r)]],
+                coupling: kept
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &a)| coupled(r, a))
+                    .map(|(ia, &a)| (ia, s.k[(r, a)], s.m[(r, a)], s.c[(r, a)]))
+                    .collect(),
+            })
+            .collect();
+        Some(Self { kept, eliminated })
+    }
+}
+
 /// A model ready to solve: its matrices, flattened column-major, and output maps.
 #[derive(Debug, Clone)]
 pub struct Solver {
@@ -48,6 +113,8 @@ pub struct Solver {
     cu: Vec<f64>,
     /// max |K_ij|, max |M_ij|, max |C_ij|.
     max_abs: [f64; 3],
+    condensation: Option<Condensation>,
+    condense: bool,
     outputs: OutputMaps,
 }
 
@@ -58,6 +125,13 @@ pub struct Workspace {
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
     mem: MemBuffer,
+    /// Retained system and its right-hand sides (condensed solve).
+    s: Mat<Complex64>,
+    xa: Mat<Complex64>,
+    /// Per eliminated DOF: `1 / d_r`.
+    inv_pivot: Vec<Complex64>,
+    /// Per eliminated DOF and coupling: `D_rA` at this frequency.
+    couplings: Vec<Complex64>,
 }
 
 impl Workspace {
@@ -88,6 +162,8 @@ impl Solver {
             ku: col_major(&s.ku),
             cu: col_major(&s.cu),
             max_abs: [&s.k, &s.m, &s.c].map(|a| a.amax()),
+            condensation: Condensation::of(s),
+            condense: true,
             outputs,
         }
     }
@@ -99,6 +175,13 @@ impl Solver {
 
     /// A workspace sized for this solver.
     pub fn workspace(&self) -> Workspace {
+        let (na, ne, nc) = self.condensation.as_ref().map_or((0, 0, 0), |c| {
+            (
+                c.kept.len(),
+                c.eliminated.len(),
+                c.eliminated.iter().map(|e| e.coupling.len()).sum(),
+            )
+        });
         let req = StackReq::any_of(&[
             factor::lu_in_place_scratch::<usize, Complex64>(
                 self.n,
@@ -114,7 +197,17 @@ impl Solver {
             perm: vec![0; self.n],
             perm_inv: vec![0; self.n],
             mem: MemBuffer::new(req),
+            s: Mat::zeros(na, na),
+            xa: Mat::zeros(na, self.n_in),
+            inv_pivot: vec![Complex64::new(0.0, 0.0); ne],
+            couplings: vec![Complex64::new(0.0, 0.0); nc],
         }
+    }
+
+    /// Turns the condensation of uncoupled DOFs off (every frequency then
+    /// factors the whole system) or back on. The results agree to rounding.
+    pub fn set_condensation(&mut self, on: bool) {
+        self.condense = on;
     }
 
     /// Solves `D(w) X = K_u + j w C_u` at `frequency_hz` into `ws` (see
@@ -123,6 +216,126 @@ impl Solver {
     /// A pivot below `n eps max|D|` means `D` is singular at this frequency
     /// (for example a model part with no stiffness path to ground at 0 Hz).
     pub fn solve_in_place(&self, frequency_hz: f64, ws: &mut Workspace) -> Result<(), SolveError> {
+        if let Some(c) = self.condensation.as_ref().filter(|_| self.condense) {
+            if self.solve_condensed(c, frequency_hz, ws)? {
+                return Ok(());
+            }
+        }
+        self.solve_whole(frequency_hz, ws)
+    }
+
+    /// The pivot tolerance at `w`: `n eps` times an upper bound of max |D_ij|.
+    fn pivot_tolerance(&self, w: f64) -> (f64, f64) {
+        let scale = self.max_abs[0] + w * w * self.max_abs[1] + w * self.max_abs[2];
+        (self.n as f64 * f64::EPSILON * scale, scale)
+    }
+
+    /// Block elimination of the uncoupled DOFs, then LU of the retained
+    /// system. `Ok(false)` when a pivot would grow the system too much.
+    fn solve_condensed(
+        &self,
+        cond: &Condensation,
+        frequency_hz: f64,
+        ws: &mut Workspace,
+    ) -> Result<bool, SolveError> {
+        let w = TAU * frequency_hz;
+        let w2 = w * w;
+        let (n, n_in, na) = (self.n, self.n_in, cond.kept.len());
+        let (tol, scale) = self.pivot_tolerance(w);
+        let entry = |k: f64, m: f64, c: f64| Complex64::new(k - w2 * m, w * c);
+        for (ja, &j) in cond.kept.iter().enumerate() {
+            let col = ws.s.col_as_slice_mut(ja);
+            for (ia, &i) in cond.kept.iter().enumerate() {
+                let at = i + j * n;
+                col[ia] = entry(self.k[at], self.m[at], self.c[at]);
+            }
+        }
+        for j in 0..n_in {
+            let col = ws.xa.col_as_slice_mut(j);
+            for (ia, &i) in cond.kept.iter().enumerate() {
+                col[ia] = Complex64::new(self.ku[i + j * n], w * self.cu[i + j * n]);
+            }
+        }
+        let mut at = 0;
+        for (e, inv) in cond.eliminated.iter().zip(ws.inv_pivot.iter_mut()) {
+            let d = entry(e.own[0], e.own[1], e.own[2]);
+            let couplings = &mut ws.couplings[at..at + e.coupling.len()];
+            let mut largest_sq = 0.0f64;
+            for (dst, &(_, k, m, c)) in couplings.iter_mut().zip(&e.coupling) {
+                *dst = entry(k, m, c);
+                largest_sq = largest_sq.max(dst.norm_sqr());
+            }
+            // |d| G max|D| >= max|D_rA|^2, squared (no square roots in the loop).
+            let bound = CONDENSATION_GROWTH * scale;
+            let pivot_sq = d.norm_sqr();
+            if pivot_sq.is_nan() || pivot_sq * bound * bound < largest_sq * largest_sq {
+                return Ok(false);
+            }
+            *inv = d.inv();
+            // S -= D_Ar D_rA / d_r (D is symmetric), B_A -= D_Ar B_r / d_r.
+            for (&(ib, ..), &eb) in e.coupling.iter().zip(couplings.iter()) {
+                let f = eb * *inv;
+                let col = ws.s.col_as_slice_mut(ib);
+                for (&(ia, ..), &ea) in e.coupling.iter().zip(couplings.iter()) {
+                    col[ia] -= ea * f;
+                }
+            }
+            for j in 0..n_in {
+                let b = Complex64::new(self.ku[e.dof + j * n], w * self.cu[e.dof + j * n]) * *inv;
+                let col = ws.xa.col_as_slice_mut(j);
+                for (&(ia, ..), &ea) in e.coupling.iter().zip(couplings.iter()) {
+                    col[ia] -= ea * b;
+                }
+            }
+            at += e.coupling.len();
+        }
+        let stack = MemStack::new(&mut ws.mem);
+        let (_, perm) = factor::lu_in_place(
+            ws.s.as_mut(),
+            &mut ws.perm[..na],
+            &mut ws.perm_inv[..na],
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        for i in 0..na {
+            let p = ws.s[(i, i)];
+            let size = p.re.abs().max(p.im.abs());
+            if size <= tol || size.is_nan() {
+                return Err(SolveError::Singular { frequency_hz });
+            }
+        }
+        let stack = MemStack::new(&mut ws.mem);
+        solve::solve_in_place(
+            ws.s.as_ref(),
+            ws.s.as_ref(),
+            perm,
+            ws.xa.as_mut(),
+            Par::Seq,
+            stack,
+        );
+        // Scatter X_A, then X_r = (B_r - D_rA X_A) / d_r.
+        for j in 0..n_in {
+            let xa = ws.xa.col_as_slice(j);
+            let x = ws.x.col_as_slice_mut(j);
+            for (ia, &i) in cond.kept.iter().enumerate() {
+                x[i] = xa[ia];
+            }
+            let mut at = 0;
+            for (e, inv) in cond.eliminated.iter().zip(&ws.inv_pivot) {
+                let mut v = Complex64::new(self.ku[e.dof + j * n], w * self.cu[e.dof + j * n]);
+                for (&(ia, ..), &ea) in e.coupling.iter().zip(&ws.couplings[at..]) {
+                    v -= ea * xa[ia];
+                }
+                x[e.dof] = v * *inv;
+                at += e.coupling.len();
+            }
+        }
+        Ok(true)
+    }
+
+    /// LU of the whole system.
+    fn solve_whole(&self, frequency_hz: f64, ws: &mut Workspace) -> Result<(), SolveError> {
         let w = TAU * frequency_hz;
         let w2 = w * w;
         let n = self.n;
@@ -153,9 +366,7 @@ impl Solver {
             stack,
             Default::default(),
         );
-        // An upper bound of max |D_ij|: the pivot tolerance scales with D.
-        let scale = self.max_abs[0] + w2 * self.max_abs[1] + w * self.max_abs[2];
-        let tol = n as f64 * f64::EPSILON * scale;
+        let (tol, _) = self.pivot_tolerance(w);
         for i in 0..n {
             let p = ws.d[(i, i)];
             let size = p.re.abs().max(p.im.abs());
