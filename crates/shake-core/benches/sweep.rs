@@ -25,6 +25,21 @@ fn sweep(c: &mut Criterion) {
             });
         }
     }
+    // The in-place sweep into a reused result: no fresh memory to fault in.
+    let f = grid(20_000);
+    let mut reused = solver.sweep(&f, SweepOptions::default()).unwrap();
+    for (name, parallel) in [
+        ("serial, reused result", false),
+        ("parallel, reused result", true),
+    ] {
+        g.bench_function(BenchmarkId::new(name, 20_000), |b| {
+            b.iter(|| {
+                solver
+                    .sweep_into(&mut reused, SweepOptions { parallel }, &|_| {})
+                    .unwrap()
+            })
+        });
+    }
     g.finish();
 
     let mut g = c.benchmark_group("frequency/sedan-hem");

@@ -187,3 +187,34 @@ fn an_undamped_wheel_hop_resonance_falls_back_to_the_whole_system() {
     let (a, b) = sweep_both(&model, &[f_hop * 0.9]);
     assert_ne!(a.displacement, b.displacement);
 }
+
+#[test]
+fn sweeping_into_a_reused_result_equals_a_fresh_sweep() {
+    let model = common::general();
+    let solver = model.solver();
+    let f = common::grid(0.5, 0.11, 300);
+    let fresh = solver.sweep(&f, SweepOptions::default()).unwrap();
+    let mut reused = solver
+        .sweep(&common::grid(3.0, 0.07, 300), SweepOptions::default())
+        .unwrap();
+    reused.frequency_hz.copy_from_slice(&f);
+    solver
+        .sweep_into(&mut reused, SweepOptions { parallel: false }, &|_| {})
+        .unwrap();
+    assert_eq!(reused, fresh);
+    // A result of another model or length is refused.
+    let mut other = common::hem()
+        .solver()
+        .sweep(&f, SweepOptions::default())
+        .unwrap();
+    assert!(matches!(
+        solver.sweep_into(&mut other, SweepOptions::default(), &|_| {}),
+        Err(Error::Argument(_))
+    ));
+    let mut short = solver.sweep(&f[..10], SweepOptions::default()).unwrap();
+    short.frequency_hz = f.clone();
+    assert!(matches!(
+        solver.sweep_into(&mut short, SweepOptions::default(), &|_| {}),
+        Err(Error::Argument(_))
+    ));
+}

@@ -417,15 +417,49 @@ impl Solver {
     ) -> Result<FrequencyResponse, Error> {
         check_frequencies(frequency_hz)?;
         let mut r = FrequencyResponse::zeros(frequency_hz.to_vec(), self.outputs.labels().clone());
+        self.sweep_into(&mut r, options, progress)?;
+        Ok(r)
+    }
+
+    /// The in-place sweep: solves at `r.frequency_hz` into `r`'s arrays,
+    /// reusing them (for repeated sweeps of one grid, as in parameter studies
+    /// or benchmarks, nothing is allocated but per-block bookkeeping). `r`
+    /// must have this solver's labels and matching shapes, e.g. from an
+    /// earlier sweep or [`FrequencyResponse::zeros`].
+    pub fn sweep_into(
+        &self,
+        r: &mut FrequencyResponse,
+        options: SweepOptions,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<(), Error> {
+        check_frequencies(&r.frequency_hz)?;
+        let nf = r.frequency_hz.len();
+        let shaped = r.labels == *self.outputs.labels()
+            && r.displacement.dim() == (nf, self.n, self.n_in)
+            && r.seat_track_acceleration.shape()[0] == nf
+            && r.mount_force.shape()[0] == nf
+            && r.hydraulic_stiffness.shape()[0] == nf;
+        if !shaped {
+            return Err(ArgumentError::new(
+                "response",
+                "the result to sweep into must have this solver's labels and one entry per frequency",
+            )
+            .into());
+        }
+        let FrequencyResponse {
+            frequency_hz,
+            displacement,
+            seat_track_acceleration,
+            mount_force,
+            hydraulic_stiffness,
+            ..
+        } = r;
         let blocks: Vec<_> = frequency_hz
             .chunks(BLOCK)
-            .zip(r.displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(
-                r.seat_track_acceleration
-                    .axis_chunks_iter_mut(Axis(0), BLOCK),
-            )
-            .zip(r.mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(r.hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
             .map(|((((f, d), s), m), h)| (f, d, s, m, h))
             .collect();
         type Block<'a> = (
@@ -459,7 +493,7 @@ impl Solver {
         };
         // The first failing block in frequency order, whatever the schedule.
         results.into_iter().collect::<Result<(), _>>()?;
-        Ok(r)
+        Ok(())
     }
 }
 

@@ -589,7 +589,9 @@ class FrequencyResponse:
     @property
     def acceleration(self) -> np.ndarray:
         """``(n_freq, n_dof, n_inputs)`` complex128: ``-w^2 displacement``,
-        (m/s^2)/m ((rad/s^2)/m for rotations)."""
+        (m/s^2)/m ((rad/s^2)/m for rotations). Formed from the displacement
+        on each access (a new read-only array): keep it in a variable when
+        used repeatedly."""
         return self._inner.acceleration
 
     @property
