@@ -111,7 +111,8 @@ def test_functions_and_classes_match():
             assert inspect.isclass(obj), name
             bases = [ast.unparse(b) for b in node.bases]
             if bases != ["NamedTuple"]:
-                runtime_bases = [b.__name__ for b in obj.__bases__ if b is not object]
+                # Private implementation bases (shake._api._Wrapper) are not API.
+                runtime_bases = [b.__name__ for b in obj.__bases__ if b is not object and not b.__name__.startswith("_")]
                 stub_bases = [b.split("[")[0].split(".")[-1] for b in bases]
                 assert runtime_bases == [{"Dict": "dict"}.get(b, b) for b in stub_bases], name
             else:

@@ -142,7 +142,28 @@ def _require_pandas():
 # --- Model ---------------------------------------------------------------------
 
 
-class Model:
+class _Wrapper:
+    """Base of the package's classes: a thin, immutable wrapper of one object
+    of the Rust module, made only by the package's own factories."""
+
+    __slots__ = ("_inner",)
+    _not_constructible = ""
+    _immutable = ""
+
+    def __init__(self) -> None:
+        raise TypeError(self._not_constructible)
+
+    @classmethod
+    def _wrap(cls, inner: Any) -> Any:
+        obj = object.__new__(cls)
+        object.__setattr__(obj, "_inner", inner)
+        return obj
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(self._immutable)
+
+
+class Model(_Wrapper):
     """A validated full-vehicle engine-shake model.
 
     Make one with :meth:`from_yaml`, :meth:`from_yaml_str`, :meth:`example`
@@ -167,19 +188,12 @@ class Model:
     (['right', 'left', 'front', 'rear'], ['driver'])
     """
 
-    __slots__ = ("_inner",)
-
-    def __init__(self) -> None:
-        raise TypeError(
-            "make a Model with Model.from_yaml(path), Model.from_yaml_str(text), "
-            "Model.example(name) or Model.from_dict(d)"
-        )
-
-    @classmethod
-    def _wrap(cls, inner: _shake.Model) -> "Model":
-        model = object.__new__(cls)
-        object.__setattr__(model, "_inner", inner)
-        return model
+    __slots__ = ()
+    _not_constructible = (
+        "make a Model with Model.from_yaml(path), Model.from_yaml_str(text), "
+        "Model.example(name) or Model.from_dict(d)"
+    )
+    _immutable = "Model is immutable: edit to_dict() and use Model.from_dict()"
 
     # constructors
 
@@ -515,9 +529,6 @@ class Model:
     def __reduce__(self):
         return (type(self).from_yaml_str, (self.to_yaml(),))
 
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError("Model is immutable: edit to_dict() and use Model.from_dict()")
-
     def __repr__(self) -> str:
         return (
             f"<shake.Model {self.name!r}: {len(self.dof_names)} DOF, "
@@ -547,7 +558,7 @@ class Peak(NamedTuple):
     at_band_edge: bool
 
 
-class FrequencyResponse:
+class FrequencyResponse(_Wrapper):
     """A model's response to unit road displacement under each wheel.
 
     Every array has the frequency first and the input last, and no axis is
@@ -561,19 +572,9 @@ class FrequencyResponse:
     ``disp:body.z``, ``force:mount.right.z``.
     """
 
-    __slots__ = ("_inner",)
-
-    def __init__(self) -> None:
-        raise TypeError("a FrequencyResponse is made by Model.frequency_response()")
-
-    @classmethod
-    def _wrap(cls, inner: _shake.FrequencyResponse) -> "FrequencyResponse":
-        r = object.__new__(cls)
-        object.__setattr__(r, "_inner", inner)
-        return r
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError("FrequencyResponse is immutable")
+    __slots__ = ()
+    _not_constructible = "a FrequencyResponse is made by Model.frequency_response()"
+    _immutable = "FrequencyResponse is immutable"
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -789,7 +790,7 @@ def _energy_columns(dof_names: List[str], energy_percent: np.ndarray) -> Dict[st
     return {f"energy_percent:{dof}": energy_percent[i].copy() for i, dof in enumerate(dof_names)}
 
 
-class Modes:
+class Modes(_Wrapper):
     """The modes of a whole model, in order of undamped frequency.
 
     Mode ``j`` is column ``j`` of every matrix and element ``j`` of every
@@ -804,19 +805,9 @@ class Modes:
     the damping is not proportional.
     """
 
-    __slots__ = ("_inner",)
-
-    def __init__(self) -> None:
-        raise TypeError("Modes are made by Model.modes()")
-
-    @classmethod
-    def _wrap(cls, inner: _shake.Modes) -> "Modes":
-        md = object.__new__(cls)
-        object.__setattr__(md, "_inner", inner)
-        return md
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError("Modes is immutable")
+    __slots__ = ()
+    _not_constructible = "Modes are made by Model.modes()"
+    _immutable = "Modes is immutable"
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -907,7 +898,7 @@ class Modes:
         return f"<shake.Modes {len(f)} modes {f[0]:.4g}..{f[-1]:.4g} Hz, {len(self.dof_names)} DOF>"
 
 
-class PowertrainModes:
+class PowertrainModes(_Wrapper):
     """The modes of the powertrain mounting system: the powertrain (6 DOF)
     on its mounts with the body held fixed, undamped.
 
@@ -923,19 +914,9 @@ class PowertrainModes:
     one mode, the torque-roll mode, rotates about it.
     """
 
-    __slots__ = ("_inner",)
-
-    def __init__(self) -> None:
-        raise TypeError("PowertrainModes are made by Model.powertrain_modes()")
-
-    @classmethod
-    def _wrap(cls, inner: _shake.PowertrainModes) -> "PowertrainModes":
-        pm = object.__new__(cls)
-        object.__setattr__(pm, "_inner", inner)
-        return pm
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError("PowertrainModes is immutable")
+    __slots__ = ()
+    _not_constructible = "PowertrainModes are made by Model.powertrain_modes()"
+    _immutable = "PowertrainModes is immutable"
 
     @property
     def frequency_hz(self) -> np.ndarray:
