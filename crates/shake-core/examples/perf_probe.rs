@@ -54,6 +54,18 @@ fn main() {
             .collect(),
     );
     println!("  in place into a reused, touched {n}-frequency result: {touched:.3}");
+    let alloc = median(
+        (0..reps)
+            .map(|_| {
+                let t = Instant::now();
+                let r = FrequencyResponse::zeros(f.clone(), solver.outputs().labels().clone());
+                let e = t.elapsed().as_secs_f64() * 1e6 / n as f64;
+                drop(std::hint::black_box(r));
+                e
+            })
+            .collect(),
+    );
+    println!("  FrequencyResponse::zeros alone: {alloc:.3}");
     let (s, p) = (sweep(false), sweep(true));
     println!("{n} frequencies, medians of {reps} runs, us per frequency:");
     println!("  in place (one workspace, one output buffer): {a:.3}");
