@@ -6,8 +6,9 @@ for every frequency at once, solves ``D X = B`` with one batched
 ``np.linalg.solve`` and forms the seat-track vertical acceleration
 ``A_z + A_rx (y - y_b) - A_ry (x - x_b)``, ``A = -w^2 X``, with the seat
 position and body CoG from ``m.to_dict()`` (set up once, not timed). shake's ``m.frequency_response``
-computes that and every other output (displacements, accelerations, mount
-forces, hydraulic stiffness). Times are medians over --repeats runs,
+computes that and every other output (displacements, mount forces,
+hydraulic stiffness; accelerations are formed from the displacement when
+read). Times are medians over --repeats runs,
 interleaved; the check is the largest elementwise relative difference of
 the seat-track acceleration and of the displacement.
 
