@@ -24,7 +24,8 @@ use crate::model::Model;
 use crate::response::{FrequencyOutputsMut, FrequencyResponse, OutputMaps};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
-use faer::{Mat, Par};
+use faer::reborrow::ReborrowMut;
+use faer::{Mat, MatMut, Par};
 use ndarray::{ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis};
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -289,31 +290,15 @@ impl Solver {
             }
             at += e.coupling.len();
         }
-        let stack = MemStack::new(&mut ws.mem);
-        let (_, perm) = factor::lu_in_place(
+        lu_solve(
             ws.s.as_mut(),
+            ws.xa.as_mut(),
             &mut ws.perm[..na],
             &mut ws.perm_inv[..na],
-            Par::Seq,
-            stack,
-            Default::default(),
-        );
-        for i in 0..na {
-            let p = ws.s[(i, i)];
-            let size = p.re.abs().max(p.im.abs());
-            if size <= tol || size.is_nan() {
-                return Err(SolveError::Singular { frequency_hz });
-            }
-        }
-        let stack = MemStack::new(&mut ws.mem);
-        solve::solve_in_place(
-            ws.s.as_ref(),
-            ws.s.as_ref(),
-            perm,
-            ws.xa.as_mut(),
-            Par::Seq,
-            stack,
-        );
+            &mut ws.mem,
+            tol,
+        )
+        .map_err(|()| SolveError::Singular { frequency_hz })?;
         // Scatter X_A, then X_r = (B_r - D_rA X_A) / d_r.
         for j in 0..n_in {
             let xa = ws.xa.col_as_slice(j);
@@ -357,32 +342,16 @@ impl Solver {
                 *x = Complex64::new(ku, w * cu);
             }
         }
-        let stack = MemStack::new(&mut ws.mem);
-        let (_, perm) = factor::lu_in_place(
+        let (tol, _) = self.pivot_tolerance(w);
+        lu_solve(
             ws.d.as_mut(),
+            ws.x.as_mut(),
             &mut ws.perm,
             &mut ws.perm_inv,
-            Par::Seq,
-            stack,
-            Default::default(),
-        );
-        let (tol, _) = self.pivot_tolerance(w);
-        for i in 0..n {
-            let p = ws.d[(i, i)];
-            let size = p.re.abs().max(p.im.abs());
-            if size <= tol || size.is_nan() {
-                return Err(SolveError::Singular { frequency_hz });
-            }
-        }
-        let stack = MemStack::new(&mut ws.mem);
-        solve::solve_in_place(
-            ws.d.as_ref(),
-            ws.d.as_ref(),
-            perm,
-            ws.x.as_mut(),
-            Par::Seq,
-            stack,
-        );
+            &mut ws.mem,
+            tol,
+        )
+        .map_err(|()| SolveError::Singular { frequency_hz })?;
         Ok(())
     }
 
@@ -495,6 +464,42 @@ impl Solver {
         results.into_iter().collect::<Result<(), _>>()?;
         Ok(())
     }
+}
+
+/// Factors `a` in place with faer's partial-pivot LU and overwrites `b`
+/// with `a^-1 b`; `Err` when a pivot is at most `tol` in size (or NaN).
+fn lu_solve(
+    mut a: MatMut<'_, Complex64>,
+    b: MatMut<'_, Complex64>,
+    perm: &mut [usize],
+    perm_inv: &mut [usize],
+    mem: &mut MemBuffer,
+    tol: f64,
+) -> Result<(), ()> {
+    let (_, perm) = factor::lu_in_place(
+        a.rb_mut(),
+        perm,
+        perm_inv,
+        Par::Seq,
+        MemStack::new(mem),
+        Default::default(),
+    );
+    for i in 0..a.nrows() {
+        let p = a[(i, i)];
+        let size = p.re.abs().max(p.im.abs());
+        if size <= tol || size.is_nan() {
+            return Err(());
+        }
+    }
+    solve::solve_in_place(
+        a.as_ref(),
+        a.as_ref(),
+        perm,
+        b,
+        Par::Seq,
+        MemStack::new(mem),
+    );
+    Ok(())
 }
 
 /// Checks a frequency list: non-empty, every entry finite and >= 0 Hz.
