@@ -218,3 +218,27 @@ fn sweeping_into_a_reused_result_equals_a_fresh_sweep() {
         Err(Error::Argument(_))
     ));
 }
+
+#[test]
+fn a_solver_without_mount_forces_gives_the_same_other_outputs() {
+    let model = common::general();
+    let f = common::grid(0.5, 0.21, 150);
+    let full = model.solver().sweep(&f, SweepOptions::default()).unwrap();
+    let lean_solver = model.solver().without_mount_forces();
+    let lean = lean_solver.sweep(&f, SweepOptions::default()).unwrap();
+    assert_eq!(lean.displacement, full.displacement);
+    assert_eq!(lean.seat_track_acceleration, full.seat_track_acceleration);
+    assert_eq!(lean.hydraulic_stiffness, full.hydraulic_stiffness);
+    assert_eq!(lean.mount_force.shape(), &[f.len(), 0, 3, 4]);
+    assert!(lean.labels.mounts.is_empty());
+    assert!(lean
+        .response_ids()
+        .iter()
+        .all(|id| !matches!(id, shake_core::ResponseId::MountForce { .. })));
+    assert!(shake_core::ResponseId::parse("force:mount.a.z", &lean.labels).is_err());
+    // Peaks work on the lean result too.
+    let id = shake_core::ResponseId::parse("accel:seat.driver", &lean.labels).unwrap();
+    let a = shake_core::find_peak(&lean_solver, &lean, id, 0, (4.0, 25.0)).unwrap();
+    let b = shake_core::find_peak(&model.solver(), &full, id, 0, (4.0, 25.0)).unwrap();
+    assert_eq!(a, b);
+}

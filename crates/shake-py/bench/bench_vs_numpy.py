@@ -8,7 +8,8 @@ for every frequency at once, solves ``D X = B`` with one batched
 position and body CoG from ``m.to_dict()`` (set up once, not timed). shake's ``m.frequency_response``
 computes that and every other output (displacements, mount forces,
 hydraulic stiffness; accelerations are formed from the displacement when
-read). Times are medians over --repeats runs,
+read); "lean" is the same call with ``mount_forces=False``, which computes
+what numpy computes here (all DOFs and the seat tracks). Times are medians over --repeats runs,
 interleaved; the check is the largest elementwise relative difference of
 the seat-track acceleration and of the displacement.
 
@@ -90,10 +91,17 @@ def main(argv=None) -> int:
     )
     del r, serial
 
+    lean = m.frequency_response(f, mount_forces=False)
+    full = m.frequency_response(f)
+    identical = identical and np.array_equal(lean.displacement, full.displacement) and np.array_equal(
+        lean.seat_track_acceleration, full.seat_track_acceleration
+    )
+    del lean, full
     cases = {
         "numpy batched solve": lambda: numpy_sweep(setup, f),
         "shake, parallel": lambda: m.frequency_response(f),
         "shake, serial": lambda: m.frequency_response(f, parallel=False),
+        "shake, parallel, lean": lambda: m.frequency_response(f, mount_forces=False),
     }
     times = {k: [] for k in cases}
     for _ in range(args.repeats):
@@ -111,10 +119,13 @@ def main(argv=None) -> int:
         print(f"  {name:22s} {t * 1e3:9.2f} ms   {t / n * 1e6:7.3f} us/frequency")
     ratio_p = med["numpy batched solve"] / med["shake, parallel"]
     ratio_s = med["numpy batched solve"] / med["shake, serial"]
+    ratio_l = med["numpy batched solve"] / med["shake, parallel, lean"]
     print(f"speed ratio numpy/shake: {ratio_p:.1f}x parallel, {ratio_s:.1f}x serial (target >= 5x)")
+    print(f"speed ratio numpy/shake with numpy's outputs only (lean: mount_forces=False): "
+          f"{ratio_l:.1f}x parallel")
     print(f"max relative difference: seat-track {err_seat:.2e}, displacement {err_disp:.2e} "
           f"(tolerance {args.tolerance:g})")
-    print(f"parallel identical to serial: {identical}")
+    print(f"parallel identical to serial, lean identical to full: {identical}")
     ok = err_seat <= args.tolerance and err_disp <= args.tolerance and identical
     print("agree" if ok else "DISAGREE")
     return 0 if ok else 1

@@ -120,12 +120,19 @@ fn read_only<T: Element, D: Dimension>(
 struct PyModel {
     model: Model,
     solver: Arc<Solver>,
+    /// The same without mount forces, for `mount_forces=False` sweeps.
+    lean_solver: Arc<Solver>,
 }
 
 impl PyModel {
     fn new(model: Model) -> Self {
-        let solver = Arc::new(model.solver());
-        Self { model, solver }
+        let solver = model.solver();
+        let lean_solver = Arc::new(solver.without_mount_forces());
+        Self {
+            model,
+            solver: Arc::new(solver),
+            lean_solver,
+        }
     }
 }
 
@@ -235,20 +242,25 @@ impl PyModel {
     }
 
     /// Sweeps `frequency_hz` with the GIL released.
-    #[pyo3(signature = (frequency_hz, parallel = true))]
+    #[pyo3(signature = (frequency_hz, parallel = true, mount_forces = true))]
     fn frequency_response(
         &self,
         py: Python<'_>,
         frequency_hz: PyReadonlyArray1<'_, f64>,
         parallel: bool,
+        mount_forces: bool,
     ) -> ShakeResult<PyFrequencyResponse> {
         let f = frequencies(&frequency_hz);
         let options = sweep_options(parallel);
-        let solver = &self.solver;
+        let solver = if mount_forces {
+            &self.solver
+        } else {
+            &self.lean_solver
+        };
         let r = py.detach(|| solver.sweep(&f, options))?;
         Ok(PyFrequencyResponse {
             r,
-            solver: Arc::clone(&self.solver),
+            solver: Arc::clone(solver),
         })
     }
 

@@ -255,3 +255,18 @@ def test_repr(hem_response):
         hem_response.displacement = None
     with pytest.raises(TypeError):
         shake.FrequencyResponse()
+
+
+def test_without_mount_forces_the_other_outputs_are_identical(hem, grid):
+    """mount_forces=False drops the mount outputs and changes nothing else."""
+    full = hem.frequency_response(grid)
+    lean = hem.frequency_response(grid, mount_forces=False)
+    np.testing.assert_array_equal(lean.displacement, full.displacement)
+    np.testing.assert_array_equal(lean.seat_track_acceleration, full.seat_track_acceleration)
+    np.testing.assert_array_equal(lean.hydraulic_stiffness, full.hydraulic_stiffness)
+    assert lean.mount_force.shape == (len(grid), 0, 3, len(hem.input_names))
+    assert lean.mount_names == []
+    assert not any(n.startswith("force:") for n in lean.response_names)
+    with pytest.raises(ValueError):
+        lean.response("force:mount.right.z")
+    assert lean.peak("accel:seat.driver", "LF", band=(4, 25)) == full.peak("accel:seat.driver", "LF", band=(4, 25))

@@ -104,6 +104,17 @@ impl OutputMaps {
         }
     }
 
+    /// The same maps without the mount forces: responses made with them have
+    /// no mount outputs (`labels.mounts` empty, `mount_force` of shape
+    /// `(n_freq, 0, 3, n_inputs)`), for sweeps that need only the DOFs and
+    /// seat tracks.
+    pub fn without_mount_forces(&self) -> Self {
+        let mut maps = self.clone();
+        maps.force = SparseRows::default();
+        maps.labels.mounts.clear();
+        maps
+    }
+
     /// Axis labels of the outputs.
     pub fn labels(&self) -> &Labels {
         &self.labels
