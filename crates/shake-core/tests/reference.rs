@@ -32,11 +32,45 @@ fn natural_frequencies_match_the_reference() {
 }
 
 fn seat_peak(model: &Model, input: &str, step: f64) -> shake_core::Peak {
+    peak_of(model, "accel:seat.driver", input, step)
+}
+
+fn peak_of(model: &Model, response: &str, input: &str, step: f64) -> shake_core::Peak {
     let f = common::grid(0.5, step, ((30.0 - 0.5) / step) as usize + 1);
     let solver = model.solver();
     let r = solver.sweep(&f, SweepOptions::default()).unwrap();
-    let id = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
+    let id = ResponseId::parse(response, &r.labels).unwrap();
     find_peak(&solver, &r, id, r.input_index(input).unwrap(), (4.0, 25.0)).unwrap()
+}
+
+#[test]
+fn refined_peaks_of_every_kind_of_response_do_not_depend_on_the_grid() {
+    // Stored (seat track, mount force, displacement) and derived
+    // (acceleration) responses alike.
+    for response in [
+        "accel:body.z",
+        "accel:powertrain.ry",
+        "disp:body.ry",
+        "force:mount.right.z",
+        "accel:mount.right.fluid",
+    ] {
+        for input in ["LF", "RR"] {
+            let a = peak_of(&common::hem(), response, input, 0.05);
+            let b = peak_of(&common::hem(), response, input, 0.0137);
+            assert!(
+                (a.frequency_hz - b.frequency_hz).abs() < 1e-4,
+                "{response} {input}: {} vs {}",
+                a.frequency_hz,
+                b.frequency_hz
+            );
+            assert!(
+                (a.magnitude - b.magnitude).abs() < 1e-6 * a.magnitude,
+                "{response} {input}: {} vs {}",
+                a.magnitude,
+                b.magnitude
+            );
+        }
+    }
 }
 
 #[test]

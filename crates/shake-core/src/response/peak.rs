@@ -87,6 +87,8 @@ pub fn find_peak(
     let mut ws = solver.workspace();
     let mut point = FrequencyResponse::zeros(vec![0.0], r.labels.clone());
     let mut eval = |freq: f64| -> Result<f64, Error> {
+        // The point's frequency too: derived outputs (acceleration) use it.
+        point.frequency_hz[0] = freq;
         solver.solve_frequency(freq, &mut ws, point.at_mut(0))?;
         Ok(point.value(response, 0, input).norm())
     };
