@@ -1,6 +1,6 @@
 //! Per-frequency cost of the in-place solve and of whole sweeps, medians of
 //! repeated runs; also a steady loop for profiling with
-//! `valgrind --tool=callgrind target/release/examples/perf_probe loop 5000`.
+//! `valgrind --tool=callgrind target/release/examples/perf_probe loop 5000 [lean]`.
 use shake_core::{FrequencyResponse, Model, SweepOptions};
 use std::time::Instant;
 
@@ -12,7 +12,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let model = Model::example("sedan-hem").unwrap();
-    let solver = model.solver();
+    // `lean` as the third argument: without the mount-force output.
+    let solver = if args.get(3).map(String::as_str) == Some("lean") {
+        model.solver().without_mount_forces()
+    } else {
+        model.solver()
+    };
     let mut ws = solver.workspace();
     let mut out = FrequencyResponse::zeros(vec![0.0], solver.outputs().labels().clone());
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20_000);

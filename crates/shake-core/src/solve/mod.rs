@@ -176,8 +176,8 @@ impl Solver {
 
     /// This solver without the mount-force output (see
     /// [`OutputMaps::without_mount_forces`]): the same displacements, seat
-    /// tracks and hydraulic-mount stiffness for about 16 % less work and 44 %
-    /// fewer bytes per frequency.
+    /// tracks and hydraulic-mount stiffness for 19 % fewer instructions
+    /// (callgrind, `examples/perf_probe.rs`) and 44 % fewer bytes per frequency.
     pub fn without_mount_forces(&self) -> Self {
         Self {
             outputs: self.outputs.without_mount_forces(),

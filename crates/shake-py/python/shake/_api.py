@@ -499,7 +499,7 @@ class Model(_Wrapper):
             Also compute the force of each mount on the body. With False the
             result has no mount outputs (``mount_names`` empty,
             ``mount_force`` of shape ``(n_freq, 0, 3, n_inputs)``) and every
-            other output is identical; the sweep does about 16 % less work
+            other output is identical; the sweep does about 19 % fewer instructions
             and writes 44 % fewer bytes.
 
         Returns
