@@ -1,12 +1,15 @@
 //! `shake-cli compare` end to end: the paper's result, that replacing the
 //! right rubber mount by a hydraulic mount lowers the driver seat-track LF
-//! peak and moves it up in frequency (sedan-rubber 9.404 Hz 628.18 ->
-//! sedan-hem 11.113 Hz 461.14), shows in the table and in comparison.csv;
+//! peak and moves it up in frequency (the reference peaks of
+//! tests/data/reference.json), shows in the table and in comparison.csv;
 //! the default table holds seat tracks and body accelerations, `--all`
 //! every common response; --out also writes the overlay plot.
 
 mod common;
+#[path = "../../../tests/common/reference.rs"]
+mod reference;
 use common::*;
+use reference::Reference;
 
 const A: &str = "example:sedan-rubber";
 const B: &str = "example:sedan-hem";
@@ -37,9 +40,17 @@ fn hydraulic_mount_lowers_and_raises_the_seat_peak() {
     let out = &r.stdout;
     assert!(out.contains("A = sedan-rubber, B = sedan-hem"), "{out}");
     let (df, dm) = changes(out, "accel:seat.driver", "LF");
-    // 100 (11.113 - 9.404) / 9.404 = +18.2 %, 100 (461.14 - 628.18) / 628.18 = -26.6 %.
-    assert!((df - 18.2).abs() < 0.051, "{df}");
-    assert!((dm + 26.6).abs() < 0.051, "{dm}");
+    // The changes of the reference peaks (rubber -> hem), printed to 0.1 %:
+    // half a unit of rounding plus the reference's own tolerance.
+    let reference = Reference::load();
+    let (a, b) = (
+        reference.seat_peak("sedan-rubber", "LF"),
+        reference.seat_peak("sedan-hem", "LF"),
+    );
+    let want_df = 100.0 * (b.frequency_hz - a.frequency_hz) / a.frequency_hz;
+    let want_dm = 100.0 * (b.magnitude - a.magnitude) / a.magnitude;
+    assert!((df - want_df).abs() < 0.07, "{df} vs {want_df}");
+    assert!((dm - want_dm).abs() < 0.07, "{dm} vs {want_dm}");
     let (df, dm) = changes(out, "accel:seat.driver", "RF");
     assert!(df > 0.0 && dm < 0.0, "{df} {dm}");
     // Default rows: seat tracks and body accelerations only, seat tracks first.
@@ -76,10 +87,14 @@ fn all_rows_and_the_csv() {
     // twice, one seat track, 4 mounts x 3 axes; 4 inputs each.
     assert_eq!(csv.rows.len(), (2 * 13 + 1 + 12) * 4);
     let row = csv.row(&[("response", "accel:seat.driver"), ("input", "LF")]);
-    assert!((csv.num(row, "a_frequency_hz") - 9.404).abs() < 1e-3);
-    assert!((csv.num(row, "a_magnitude") - 628.18).abs() < 0.01);
-    assert!((csv.num(row, "b_frequency_hz") - 11.113).abs() < 1e-3);
-    assert!((csv.num(row, "b_magnitude") - 461.14).abs() < 0.01);
+    let reference = Reference::load();
+    for (side, model) in [("a", "sedan-rubber"), ("b", "sedan-hem")] {
+        let want = reference.seat_peak(model, "LF");
+        let f = csv.num(row, &format!("{side}_frequency_hz"));
+        let m = csv.num(row, &format!("{side}_magnitude"));
+        reference.assert_frequency(f, want.frequency_hz, model);
+        reference.assert_magnitude(m, want.magnitude, model);
+    }
     assert!(csv.num(row, "magnitude_change_percent") < 0.0);
     assert!(csv.num(row, "frequency_change_percent") > 0.0);
     assert_eq!(row[csv.col("a_model")], "sedan-rubber");

@@ -7,7 +7,10 @@
 //! a second run into the same directory leaves no stale files of the first.
 
 mod common;
+#[path = "../../../tests/common/reference.rs"]
+mod reference;
 use common::*;
+use reference::Reference;
 use std::path::Path;
 
 const FRF_HEADER: &str = "frequency_hz,response,input,real,imag,magnitude,phase_deg";
@@ -111,13 +114,15 @@ fn seat_peak(dir: &Path, input: &str) -> (f64, f64, String) {
     )
 }
 
-fn assert_peak(dir: &Path, input: &str, f: f64, m: f64) {
+/// Checks the seat-track peak in `dir`'s peaks.csv against the reference
+/// peak of the built-in `model` for `input` (tests/data/reference.json).
+fn assert_peak(dir: &Path, model: &str, input: &str) {
+    let reference = Reference::load();
+    let want = reference.seat_peak(model, input);
     let (pf, pm, edge) = seat_peak(dir, input);
-    assert!(
-        (pf - f).abs() < 1e-3,
-        "{input}: peak at {pf} Hz, expected {f}"
-    );
-    assert!((pm - m).abs() < 0.01, "{input}: peak {pm}, expected {m}");
+    let what = format!("{model} {input}");
+    reference.assert_frequency(pf, want.frequency_hz, &what);
+    reference.assert_magnitude(pm, want.magnitude, &what);
     assert_eq!(edge, "false");
 }
 
@@ -130,10 +135,10 @@ fn peaks_match_the_independent_reference() {
         &["run", "example:sedan-rubber", "--out", "rubber"],
     );
     let (hem, rubber) = (t.path().join("hem"), t.path().join("rubber"));
-    assert_peak(&hem, "LF", 11.113, 461.14);
-    assert_peak(&hem, "RF", 10.818, 211.70);
-    assert_peak(&rubber, "LF", 9.404, 628.18);
-    assert_peak(&rubber, "RF", 9.330, 619.14);
+    assert_peak(&hem, "sedan-hem", "LF");
+    assert_peak(&hem, "sedan-hem", "RF");
+    assert_peak(&rubber, "sedan-rubber", "LF");
+    assert_peak(&rubber, "sedan-rubber", "RF");
 
     let csv = Csv::read(&hem.join("peaks.csv"));
     assert_eq!(
@@ -151,8 +156,13 @@ fn peaks_match_the_independent_reference() {
         .lines()
         .find(|l| l.contains("accel:seat.driver") && l.contains(" LF "))
         .unwrap_or_else(|| panic!("no seat LF line in\n{out}"));
+    let want = Reference::load().seat_peak("sedan-hem", "LF");
+    let (f, m) = (
+        format!("{:.3}", want.frequency_hz),
+        format!("{:.2}", want.magnitude),
+    );
     assert!(
-        lf.contains("11.113") && lf.contains("461.14") && lf.contains("(m/s^2)/m"),
+        lf.contains(&f) && lf.contains(&m) && lf.contains("(m/s^2)/m"),
         "{lf}"
     );
     assert_eq!(
@@ -176,7 +186,7 @@ fn peaks_do_not_depend_on_the_grid_step() {
             "o",
         ],
     );
-    assert_peak(&t.path().join("o"), "LF", 11.113, 461.14);
+    assert_peak(&t.path().join("o"), "sedan-hem", "LF");
 }
 
 #[test]
@@ -293,7 +303,7 @@ fn rerun_replaces_files_and_removes_stale_ones() {
     );
     let run = std::fs::read_to_string(o.join("run.txt")).unwrap();
     assert!(run.contains("model: sedan-rubber"), "{run}");
-    assert_peak(&o, "LF", 9.404, 628.18);
+    assert_peak(&o, "sedan-rubber", "LF");
 }
 
 #[test]
@@ -303,7 +313,7 @@ fn model_from_a_file_and_default_out_dir() {
     write(t.path(), "car.yaml", yaml);
     let out = run_ok(t.path(), &["run", "car.yaml", "--freq", "5:15:0.05"]);
     assert!(out.contains("shake-out"), "{out}");
-    assert_peak(&t.path().join("shake-out"), "LF", 11.113, 461.14);
+    assert_peak(&t.path().join("shake-out"), "sedan-hem", "LF");
     let run = std::fs::read_to_string(t.path().join("shake-out/run.txt")).unwrap();
     assert!(run.contains("model: sedan-hem (car.yaml)"), "{run}");
     assert!(run.contains("grid: 5:15:0.05 Hz, 201 points"), "{run}");
@@ -320,7 +330,7 @@ fn no_frf_skips_only_the_big_file() {
     let files = entries(&t.path().join("o"));
     assert!(!files.contains(&"frf.csv".to_string()), "{files:?}");
     assert!(files.contains(&"peaks.csv".to_string()), "{files:?}");
-    assert_peak(&t.path().join("o"), "LF", 11.113, 461.14);
+    assert_peak(&t.path().join("o"), "sedan-hem", "LF");
 }
 
 #[test]

@@ -1,6 +1,7 @@
-//! The built-in pair against an independent implementation of the contract
-//! (numbers from the project's issue), the paper's qualitative result, and
-//! the grid independence of refined peaks:
+//! The built-in pair against an independent implementation of the model
+//! (numbers, provenance and tolerance in `tests/data/reference.json` at the
+//! repository root), the paper's qualitative result, and the grid
+//! independence of refined peaks:
 //! - undamped natural frequencies of sedan-hem and sedan-rubber,
 //! - seat-track (driver) acceleration peaks 4-25 Hz,
 //! - with the hydraulic mount the front-wheel peaks of body and seat-track
@@ -9,24 +10,22 @@
 //! - refined peaks agree to 1e-4 Hz between unrelated grid steps.
 
 mod common;
+#[path = "../../../tests/common/reference.rs"]
+mod reference;
 
+use reference::Reference;
 use shake_core::{compare, find_peak, Model, ResponseId, SweepOptions};
 
 #[test]
 fn natural_frequencies_match_the_reference() {
-    let hem = [
-        1.217, 1.503, 1.710, 5.898, 6.953, 7.264, 8.169, 9.829, 11.030, 11.972, 11.982, 12.682,
-        12.685, 18.106,
-    ];
-    let rub = [
-        1.217, 1.503, 1.710, 5.906, 6.954, 8.146, 9.287, 9.851, 11.970, 11.978, 12.676, 12.685,
-        12.887,
-    ];
-    for (model, expected) in [(common::hem(), &hem[..]), (common::rubber(), &rub[..])] {
+    let reference = Reference::load();
+    for name in reference.models() {
+        let model = Model::example(&name).unwrap();
+        let expected = reference.natural_frequencies_hz(&name);
         let f = model.natural_frequencies_hz();
-        assert_eq!(f.len(), expected.len());
-        for (a, b) in f.iter().zip(expected) {
-            assert!((a - b).abs() <= 0.0006, "{}: {a} vs {b}", model.name());
+        assert_eq!(f.len(), expected.len(), "{name}");
+        for (i, (a, b)) in f.iter().zip(&expected).enumerate() {
+            reference.assert_frequency(*a, *b, &format!("{name} mode {i}"));
         }
     }
 }
@@ -75,26 +74,22 @@ fn refined_peaks_of_every_kind_of_response_do_not_depend_on_the_grid() {
 
 #[test]
 fn seat_track_peaks_match_the_reference() {
-    for (model, input, f, mag) in [
-        (common::rubber(), "LF", 9.404, 628.18),
-        (common::rubber(), "RF", 9.330, 619.14),
-        (common::hem(), "LF", 11.113, 461.14),
-        (common::hem(), "RF", 10.818, 211.70),
-    ] {
-        let p = seat_peak(&model, input, 0.05);
-        assert!(
-            (p.frequency_hz - f).abs() <= 0.0006,
-            "{} {input}: {} Hz",
-            model.name(),
-            p.frequency_hz
-        );
-        assert!(
-            (p.magnitude - mag).abs() <= 0.006,
-            "{} {input}: {}",
-            model.name(),
-            p.magnitude
-        );
-        assert!(!p.at_band_edge);
+    let reference = Reference::load();
+    let response = format!("accel:seat.{}", reference.seat_track);
+    let peaks = reference.seat_peaks();
+    assert_eq!(peaks.len(), 4, "LF and RF of both models");
+    for want in peaks {
+        let model = Model::example(&want.model).unwrap();
+        let f = common::grid(0.5, 0.05, 591);
+        let solver = model.solver();
+        let r = solver.sweep(&f, SweepOptions::default()).unwrap();
+        let id = ResponseId::parse(&response, &r.labels).unwrap();
+        let j = r.input_index(&want.input).unwrap();
+        let p = find_peak(&solver, &r, id, j, reference.band_hz).unwrap();
+        let what = format!("{} {}", want.model, want.input);
+        reference.assert_frequency(p.frequency_hz, want.frequency_hz, &what);
+        reference.assert_magnitude(p.magnitude, want.magnitude, &what);
+        assert!(!p.at_band_edge, "{what}");
     }
 }
 
@@ -194,7 +189,34 @@ fn peak_arguments_are_checked() {
             .name(&r.labels),
         "force:mount.right.z"
     );
-    // A monotonic band edge is flagged.
-    let p = find_peak(&solver, &r, id, 0, (1.0, 3.0)).unwrap();
-    assert!(p.at_band_edge || p.frequency_hz < 3.0);
+}
+
+#[test]
+fn a_band_without_a_resonance_inside_is_flagged_at_its_edge() {
+    // Body bounce acceleration under LF rises steadily from 3 to 7 Hz (checked
+    // on a fine grid first), so its largest value in that band is the upper
+    // edge; 9-14 Hz holds a resonance inside (about 11 Hz).
+    let model = common::hem();
+    let solver = model.solver();
+    let fine = common::grid(3.0, 0.01, 401);
+    let r = solver.sweep(&fine, SweepOptions::default()).unwrap();
+    let j = r.input_index("LF").unwrap();
+    let id = ResponseId::parse("accel:body.z", &r.labels).unwrap();
+    let mags: Vec<f64> = (0..fine.len()).map(|i| r.value(id, i, j).norm()).collect();
+    assert!(
+        mags.windows(2).all(|w| w[1] > w[0]),
+        "precondition: |accel:body.z| rises over 3-7 Hz"
+    );
+    let r = solver
+        .sweep(&common::grid(1.0, 0.5, 30), SweepOptions::default())
+        .unwrap();
+    let p = find_peak(&solver, &r, id, j, (3.0, 7.0)).unwrap();
+    assert!(p.at_band_edge, "{p:?}");
+    assert!((p.frequency_hz - 7.0).abs() < 1e-6, "{p:?}");
+    let inside = find_peak(&solver, &r, id, j, (9.0, 14.0)).unwrap();
+    assert!(!inside.at_band_edge, "{inside:?}");
+    assert!(
+        inside.frequency_hz > 10.0 && inside.frequency_hz < 12.0,
+        "{inside:?}"
+    );
 }

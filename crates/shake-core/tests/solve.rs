@@ -19,34 +19,40 @@ fn norm_inf(a: &DMatrix<Complex64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Panics unless `solver`'s solution at `f` Hz has an LU residual
+/// `|D X - B| <= 16 n eps (|D| |X| + |B|)`, D and B built here from the
+/// assembled matrices.
+fn assert_residual_at_rounding_level(model: &Model, solver: &shake_core::Solver, f: f64) {
+    let s = assemble(model);
+    let mut ws = solver.workspace();
+    let n = s.k.nrows();
+    solver.solve_in_place(f, &mut ws).unwrap();
+    let w = TAU * f;
+    let d = DMatrix::from_fn(n, n, |i, j| {
+        Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)])
+    });
+    let b = DMatrix::from_fn(n, s.ku.ncols(), |i, j| {
+        Complex64::new(s.ku[(i, j)], w * s.cu[(i, j)])
+    });
+    let x = ws.solution();
+    let x = DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]);
+    let res = norm_inf(&(&d * &x - &b));
+    let bound = 16.0 * n as f64 * f64::EPSILON * (norm_inf(&d) * norm_inf(&x) + norm_inf(&b));
+    assert!(
+        res <= bound,
+        "{} at {f} Hz: residual {res:e} > {bound:e}",
+        model.name()
+    );
+}
+
 #[test]
 fn lu_residuals_are_at_rounding_level() {
     for model in [common::hem(), common::general()] {
-        let s = assemble(&model);
         for condense in [true, false] {
             let mut solver = model.solver();
             solver.set_condensation(condense);
-            let mut ws = solver.workspace();
-            let n = s.k.nrows();
             for f in [0.0, 0.7, 5.9, 9.63, 11.1, 18.1, 29.95, 120.0] {
-                solver.solve_in_place(f, &mut ws).unwrap();
-                let w = TAU * f;
-                let d = DMatrix::from_fn(n, n, |i, j| {
-                    Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)])
-                });
-                let b = DMatrix::from_fn(n, s.ku.ncols(), |i, j| {
-                    Complex64::new(s.ku[(i, j)], w * s.cu[(i, j)])
-                });
-                let x = ws.solution();
-                let x = DMatrix::from_fn(n, b.ncols(), |i, j| x[(i, j)]);
-                let res = norm_inf(&(&d * &x - &b));
-                let bound =
-                    16.0 * n as f64 * f64::EPSILON * (norm_inf(&d) * norm_inf(&x) + norm_inf(&b));
-                assert!(
-                    res <= bound,
-                    "{} at {f} Hz (condensed: {condense}): residual {res:e} > {bound:e}",
-                    model.name()
-                );
+                assert_residual_at_rounding_level(&model, &solver, f);
             }
         }
     }
@@ -183,9 +189,10 @@ fn an_undamped_wheel_hop_resonance_falls_back_to_the_whole_system() {
     // whole system, so both solvers give the same bits.
     assert_eq!(a.displacement, b.displacement);
     assert!(a.displacement.iter().all(|v| v.norm().is_finite()));
-    // Elsewhere the condensed path is taken: same values, other rounding.
-    let (a, b) = sweep_both(&model, &[f_hop * 0.9]);
-    assert_ne!(a.displacement, b.displacement);
+    // And the fallback's result solves the system to rounding (a condensed
+    // solve through the vanishing pivot would not). Agreement of the two
+    // paths away from the resonance is `condensed_and_whole_system_solves_agree`.
+    assert_residual_at_rounding_level(&model, &model.solver(), f_hop);
 }
 
 #[test]

@@ -1,5 +1,8 @@
 """Shared fixtures: the built-in models, a standard grid, the repository
-layout and the CLI binary (built with cargo when not given by $SHAKE_CLI)."""
+layout, the independent reference numbers (their one copy,
+tests/data/reference.json at the repository root, which states their
+provenance and tolerance) and the CLI binary (built with cargo when not
+given by $SHAKE_CLI)."""
 
 from __future__ import annotations
 
@@ -17,6 +20,26 @@ import shake
 PACKAGE_DIR = Path(__file__).resolve().parents[1]  # crates/shake-py
 REPO_ROOT = PACKAGE_DIR.parents[1]
 CORE_EXAMPLES = REPO_ROOT / "crates" / "shake-core" / "src" / "examples"
+
+#: The independent reference numbers of the built-in pair.
+REFERENCE = json.loads((REPO_ROOT / "tests" / "data" / "reference.json").read_text(encoding="utf-8"))
+#: Largest accepted |computed - reference|: frequencies (Hz) and magnitudes ((m/s^2)/m).
+FREQUENCY_TOL_HZ: float = REFERENCE["tolerance"]["frequency_hz"]
+MAGNITUDE_TOL: float = REFERENCE["tolerance"]["magnitude"]
+
+
+def reference_natural_hz(model: str) -> list:
+    """Reference undamped natural frequencies of a built-in model, Hz, ascending."""
+    return REFERENCE["models"][model]["natural_frequencies_hz"]
+
+
+def reference_seat_peaks() -> dict:
+    """{(model, wheel): (frequency_hz, magnitude)} of the reference seat-track peaks."""
+    return {
+        (model, wheel): (p["frequency_hz"], p["magnitude"])
+        for model, data in REFERENCE["models"].items()
+        for wheel, p in data["seat_track_peaks"].items()
+    }
 
 
 @pytest.fixture(scope="session")

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import shake
+from conftest import FREQUENCY_TOL_HZ, MAGNITUDE_TOL, reference_seat_peaks
 
 COLUMNS = [
     "response", "input", "unit",
@@ -59,11 +60,13 @@ def test_values_match_peaks(table, rubber, hem):
 
 def test_reference_rows(table):
     rows = {(r, w): i for i, (r, w) in enumerate(zip(table["response"], table["input"]))}
-    i = rows[("accel:seat.driver", "LF")]
-    assert round(table["a_magnitude"][i], 2) == 628.18 and round(table["b_magnitude"][i], 2) == 461.14
-    assert round(table["a_frequency_hz"][i], 3) == 9.404 and round(table["b_frequency_hz"][i], 3) == 11.113
-    i = rows[("accel:seat.driver", "RF")]
-    assert round(table["a_magnitude"][i], 2) == 619.14 and round(table["b_magnitude"][i], 2) == 211.70
+    peaks = reference_seat_peaks()
+    for wheel in ("LF", "RF"):
+        i = rows[("accel:seat.driver", wheel)]
+        for side, model in (("a", "sedan-rubber"), ("b", "sedan-hem")):
+            f_ref, mag_ref = peaks[(model, wheel)]
+            assert table[f"{side}_frequency_hz"][i] == pytest.approx(f_ref, rel=0, abs=FREQUENCY_TOL_HZ)
+            assert table[f"{side}_magnitude"][i] == pytest.approx(mag_ref, rel=0, abs=MAGNITUDE_TOL)
 
 
 def test_pandas(table):

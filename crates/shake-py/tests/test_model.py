@@ -12,13 +12,7 @@ import numpy as np
 import pytest
 
 import shake
-from conftest import CORE_EXAMPLES
-
-# Natural frequencies of sedan-hem quoted in the issue, Hz (3 decimals).
-SEDAN_HEM_NATURAL_HZ = [
-    1.217, 1.503, 1.710, 5.898, 6.953, 7.264, 8.169,
-    9.829, 11.030, 11.972, 11.982, 12.682, 12.685, 18.106,
-]
+from conftest import CORE_EXAMPLES, FREQUENCY_TOL_HZ, REFERENCE, reference_natural_hz
 
 
 def test_examples_listed():
@@ -86,11 +80,13 @@ def test_matrices(hem):
     assert hem.matrices()["M"][0, 0] > 0
 
 
-def test_natural_frequencies_reference(hem):
-    f = hem.natural_frequencies()
-    assert f.dtype == np.float64 and f.shape == (len(hem.dof_names),)
+@pytest.mark.parametrize("name", sorted(REFERENCE["models"]))
+def test_natural_frequencies_reference(name):
+    m = shake.Model.example(name)
+    f = m.natural_frequencies()
+    assert f.dtype == np.float64 and f.shape == (len(m.dof_names),)
     assert np.all(np.diff(f) >= 0)
-    np.testing.assert_allclose(f, SEDAN_HEM_NATURAL_HZ, atol=5e-4 + 1e-12)
+    np.testing.assert_allclose(f, reference_natural_hz(name), rtol=0, atol=FREQUENCY_TOL_HZ)
 
 
 def test_natural_frequencies_match_matrices(hem, rubber):
@@ -107,7 +103,7 @@ def test_hydraulic_mount_stiffness(hem):
     f = np.array([0.0, 1.0, 9.63, 13.8, 50.0])
     k = hem.hydraulic_mount_stiffness("right", f)
     assert k.dtype == np.complex128 and k.shape == f.shape
-    # CONVENTIONS.md: K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)
+    # docs/theory.md: K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)
     w = 2 * np.pi * f
     a = h["track_area"] / h["piston_area"]
     k1 = h["piston_area"] ** 2 / h["upper_compliance"]
@@ -128,9 +124,16 @@ def test_to_dict_is_plain_and_complete(hem):
     assert d["body"]["cog"] == [1.2, 0.0, 0.55]
     assert d["seat_tracks"][0] == {"name": "driver", "position": [1.4, -0.37]}
     assert len(d["wheels"]) == 4
-    assert d is not hem.to_dict()  # a fresh copy
+    # A fresh copy, nested lists included: editing it leaves the model as it was.
+    before = hem.to_dict()
     d["name"] = "changed"
+    d["body"]["cog"][0] = 9.0
+    d["mounts"][0]["stiffness"][2] = 1.0
+    d["mounts"][0]["hydraulic"]["track_mass"] = 1.0
+    d["wheels"].pop()
     assert hem.name == "sedan-hem"
+    assert hem.to_dict() == before
+    assert shake.Model.from_dict(before) == hem
 
 
 def test_parameter_study_round_trip(hem, grid):

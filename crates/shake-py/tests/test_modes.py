@@ -16,12 +16,10 @@ import numpy as np
 import pytest
 
 import shake
+from conftest import FREQUENCY_TOL_HZ, reference_natural_hz
 
 MODELS = ["sedan-hem", "sedan-rubber"]
 
-#: Undamped natural frequencies of sedan-hem, Hz (reference values, 6e-4 Hz).
-SEDAN_HEM_HZ = [1.217, 1.503, 1.710, 5.898, 6.953, 7.264, 8.169, 9.829,
-                11.030, 11.972, 11.982, 12.682, 12.685, 18.106]
 
 POWERTRAIN_DOFS = [f"powertrain.{a}" for a in ("x", "y", "z", "rx", "ry", "rz")]
 
@@ -123,7 +121,8 @@ def test_mode_names_follow_energy(model):
 
 def test_sedan_hem_reference_frequencies(hem):
     """The 14 undamped frequencies of sedan-hem are the reference values to 6e-4 Hz."""
-    np.testing.assert_allclose(hem.modes().frequency_hz, SEDAN_HEM_HZ, rtol=0, atol=6e-4)
+    np.testing.assert_allclose(hem.modes().frequency_hz, reference_natural_hz("sedan-hem"),
+                               rtol=0, atol=FREQUENCY_TOL_HZ)
     assert hem.modes().names[0] == "body bounce 61%"
 
 

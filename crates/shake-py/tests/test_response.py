@@ -1,7 +1,7 @@
 """A FrequencyResponse has the documented fixed axes, dtypes and units, and
 its arrays satisfy the contract's equations: D(w) X = Ku + j w Cu,
-A = -w^2 X, the seat-track and mount-force formulas of CONVENTIONS.md. The
-peaks match the issue's reference numbers; parallel sweeps equal serial
+A = -w^2 X, the seat-track and mount-force formulas of docs/theory.md. The
+peaks match the reference numbers of tests/data/reference.json; parallel sweeps equal serial
 ones bit for bit; the long table holds exactly the arrays' values."""
 
 from __future__ import annotations
@@ -10,14 +10,12 @@ import numpy as np
 import pytest
 
 import shake
+from conftest import FREQUENCY_TOL_HZ, MAGNITUDE_TOL, REFERENCE, reference_seat_peaks
 
-# Driver's seat-track peaks in 4..25 Hz, (m/s^2)/m, from the issue.
-REFERENCE_PEAKS = {
-    ("sedan-rubber", "LF"): (9.404, 628.18),
-    ("sedan-rubber", "RF"): (9.330, 619.14),
-    ("sedan-hem", "LF"): (11.113, 461.14),
-    ("sedan-hem", "RF"): (10.818, 211.70),
-}
+# Driver's seat-track peaks in 4..25 Hz, (m/s^2)/m, of the reference file.
+REFERENCE_PEAKS = reference_seat_peaks()
+BAND = tuple(REFERENCE["band_hz"])
+SEAT = "accel:seat." + REFERENCE["seat_track"]
 
 
 def test_shapes_and_dtypes(hem, rubber, grid):
@@ -210,11 +208,11 @@ def test_reference_peaks(key):
     model, wheel = key
     f_ref, mag_ref = REFERENCE_PEAKS[key]
     m = shake.Model.example(model)
-    r = m.frequency_response(np.arange(4.0, 25.0 + 1e-9, 0.05))
-    p = r.peak("accel:seat.driver", wheel, band=(4.0, 25.0))
+    r = m.frequency_response(np.arange(BAND[0], BAND[1] + 1e-9, 0.05))
+    p = r.peak(SEAT, wheel, band=BAND)
     assert isinstance(p, shake.Peak) and isinstance(p, tuple)
-    assert round(p.frequency_hz, 3) == pytest.approx(f_ref, abs=1e-9)
-    assert round(p.magnitude, 2) == pytest.approx(mag_ref, abs=1e-9)
+    assert p.frequency_hz == pytest.approx(f_ref, rel=0, abs=FREQUENCY_TOL_HZ)
+    assert p.magnitude == pytest.approx(mag_ref, rel=0, abs=MAGNITUDE_TOL)
     assert p.at_band_edge is False
 
 

@@ -1,15 +1,15 @@
 """Sweeps release the GIL and are safe from many Python threads at once:
 concurrent sweeps (parallel or not, same or different models) give results
-identical to a lone serial sweep, and other Python threads keep running
-during a long sweep. A forked child of a process that used the thread pool
+identical to a lone serial sweep, and other Python threads run Python code
+while a sweep is in progress (the GIL is released). A forked child of a process that used the thread pool
 still sweeps (serially) instead of hanging."""
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import sys
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -68,31 +68,39 @@ def test_concurrent_everything(hem, rubber):
 
 
 def test_sweep_releases_the_gil(hem):
-    """A Python thread keeps running while the main thread sweeps: the
-    longest pause between two of its loop iterations is a small part of the
-    sweep (it would be the whole sweep if the GIL were held)."""
-    f = np.linspace(0.5, 30.0, 100_000)
-    started, stop = threading.Event(), threading.Event()
-    longest = 0.0
+    """Another Python thread runs Python code while a sweep is in progress,
+    which it cannot do if the sweep holds the GIL. The switch interval is
+    raised so that the interpreter never takes the GIL from the main thread
+    by itself: the other thread can run while `in_sweep` is set only if the
+    sweep releases the GIL. (No clock is read: the check is what ran, not
+    how long it took.)"""
+    f = np.linspace(0.5, 30.0, 20_000)
+    state = {"in_sweep": False}
+    seen: list = []
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        # The other thread is woken before the sweep and must then wait for
+        # the GIL; a few attempts cover the OS scheduling it late.
+        for _ in range(10):
+            go = threading.Event()
 
-    def ticker():
-        nonlocal longest
-        last = time.perf_counter()
-        started.set()
-        while not stop.is_set():
-            now = time.perf_counter()
-            longest = max(longest, now - last)
-            last = now
+            def other():
+                go.wait()
+                seen.append(state["in_sweep"])
 
-    t = threading.Thread(target=ticker)
-    t.start()
-    started.wait()
-    t0 = time.perf_counter()
-    hem.frequency_response(f, parallel=False)
-    elapsed = time.perf_counter() - t0
-    stop.set()
-    t.join()
-    assert longest < 0.5 * elapsed, f"the other thread paused {longest:.3f} s during a {elapsed:.3f} s sweep"
+            t = threading.Thread(target=other)
+            t.start()
+            go.set()
+            state["in_sweep"] = True
+            hem.frequency_response(f, parallel=False)
+            state["in_sweep"] = False
+            t.join()
+            if seen[-1]:
+                break
+    finally:
+        sys.setswitchinterval(old)
+    assert True in seen, f"the other thread never ran during a sweep: {seen}"
 
 
 def _child_sweep(queue):
