@@ -1,6 +1,6 @@
 //! The hydraulic mount: its lowering into the generic form, condensed
 //! numerically with the body held fixed, equals the closed-form axial
-//! dynamic stiffness of CONVENTIONS.md; the limits K*(0) = k_w + A_p^2/(C_1+C_2)
+//! dynamic stiffness of docs/theory.md; the limits K*(0) = k_w + A_p^2/(C_1+C_2)
 //! and K*(inf) -> k_w + k1; and the reference mount of sedan-hem has the
 //! measured behaviour its data file states (static 205 kN/m, loss-angle
 //! peak 52.7 deg at 9.63 Hz, stiffness peak 564 kN/m near 13.8 Hz).

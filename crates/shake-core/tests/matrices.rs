@@ -1,7 +1,7 @@
 //! Invariants of the assembled system matrices: M, C, K symmetric; M positive
 //! definite; K positive definite when every part has a path to ground; the
 //! powertrain's mass block is the inertia tensor with the products' signs of
-//! CONVENTIONS.md; and static equilibrium: a unit heave of all four wheels
+//! docs/theory.md; and static equilibrium: a unit heave of all four wheels
 //! moves every mechanical DOF's vertical translation by one, every rotation,
 //! horizontal translation and fluid DOF by zero.
 
@@ -82,7 +82,7 @@ fn powertrain_mass_block_is_the_inertia_tensor() {
             assert_eq!(m[(i, j)], expected[i][j], "M[{i},{j}]");
         }
     }
-    // Kinetic energy 1/2 w^T I w written out as in ERRATA 2 (no factor 1/2 on products).
+    // Kinetic energy 1/2 w^T I w written out as in docs/theory.md (no factor 1/2 on products).
     let w = [0.3, -0.7, 0.5];
     let ke = 0.5 * (11.0 * w[0] * w[0] + 8.0 * w[1] * w[1] + 10.0 * w[2] * w[2])
         - 1.1 * w[0] * w[1]

@@ -1,4 +1,4 @@
-//! Every validation rule of CONVENTIONS.md gives an error that names the
+//! Every validation rule of docs/model-file.md gives an error that names the
 //! field by its path and, for text, its line: unknown and missing fields,
 //! non-finite numbers, non-positive masses, inertias, areas, compliances and
 //! tire stiffness, negative stiffness and damping, an inertia tensor that is

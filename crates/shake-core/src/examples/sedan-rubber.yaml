@@ -1,12 +1,14 @@
 # Built-in example `sedan-rubber`: the `sedan-hem` car with its hydraulic mount
 # replaced by the mount's main rubber (same k, c): the paper's 13-DOF model.
 # A representative front-wheel-drive sedan with a transverse powertrain on four
-# mounts and a hydraulic mount on the right (engine) side. The values are typical
-# of the class, not measured on one car; the seed paper prints no parameter table.
-# The hydraulic mount is tuned to the usual measured behaviour of such mounts:
-# static axial stiffness 205 kN/m, loss-angle peak 52.7 deg at 9.63 Hz,
+# rubber mounts (sedan-hem: a hydraulic mount on the right, engine, side). The
+# values are typical of the class, not measured on one car: the paper the model
+# follows prints no parameter table.
+# sedan-hem's hydraulic mount is tuned to the usual measured behaviour of such
+# mounts: static axial stiffness 205 kN/m, loss-angle peak 52.7 deg at 9.63 Hz,
 # dynamic stiffness peak 564 kN/m near 13.8 Hz (body held fixed).
-# Units SI; frames and fields as in ../CONVENTIONS.md.
+# Units SI. Frames (VCS: X rearward, Y right, Z up), DOFs and equations:
+# docs/theory.md of the shake repository; every field: docs/model-file.md.
 name: sedan-rubber
 description: Front-wheel-drive sedan, transverse powertrain on four rubber mounts (the right mount is the hydraulic mount of sedan-hem without its fluid).
 body:
