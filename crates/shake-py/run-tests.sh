@@ -5,7 +5,8 @@
 #   2. pip-installs ./crates/shake-py[test] into it (a release build of the
 #      extension by maturin, the PEP 517 backend),
 #   3. builds shake-cli (the tests compare with its frf.csv),
-#   4. runs pytest on crates/shake-py/tests; extra arguments go to pytest.
+#   4. runs pytest on crates/shake-py/tests and the repository's top-level
+#      tests/ (cross-face acceptance); extra arguments go to pytest.
 # Exits non-zero if any step or any test fails.
 #
 #   bash crates/shake-py/run-tests.sh [VENV_DIR] [PYTEST_ARGS...]
@@ -45,6 +46,6 @@ if [ -z "${SHAKE_CLI:-}" ]; then
 fi
 echo "   SHAKE_CLI=$SHAKE_CLI"
 
-echo "== pytest crates/shake-py/tests"
+echo "== pytest crates/shake-py/tests and the top-level tests/"
 cd "$here"
-exec "$vpy" -m pytest -ra tests "$@"
+exec "$vpy" -m pytest -ra tests "$repo/tests" "$@"
