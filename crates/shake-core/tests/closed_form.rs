@@ -33,7 +33,15 @@ fn single_dof_base_excitation() {
         let w = TAU * fi;
         let t = Complex64::new(k, w * c) / Complex64::new(k - w * w * m, w * c);
         assert!(close(r.displacement[[i, 0, 0]], t, 1e-12), "{fi} Hz");
-        assert!(close(acceleration[[i, 0, 0]], t * (-w * w), 1e-12) || fi == 0.0);
+        if fi == 0.0 {
+            // A = -w^2 X is exactly zero at rest (no relative tolerance of 0).
+            assert_eq!(acceleration[[i, 0, 0]], Complex64::new(0.0, 0.0));
+        } else {
+            assert!(
+                close(acceleration[[i, 0, 0]], t * (-w * w), 1e-12),
+                "{fi} Hz"
+            );
+        }
     }
     // Resonance of the undamped part: |T| peaks near f_n sqrt(1 - 2 zeta^2)-ish; at f_n exactly
     // |T| = sqrt(1 + (1/(2 zeta))^2).

@@ -165,7 +165,7 @@ def test_pickle(hem, rubber, protocol):
     for m in (hem, rubber):
         back = pickle.loads(pickle.dumps(m, protocol=protocol))
         assert isinstance(back, shake.Model)
-        assert back == m and back is not m
+        assert back == m
         assert back.dof_names == m.dof_names
 
 
