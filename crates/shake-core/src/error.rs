@@ -33,12 +33,33 @@ impl ModelError {
     }
 }
 
+/// `s` on one line: line breaks and other control characters (which keys
+/// and names in a model file may carry into a message) escaped as `\n`,
+/// `\u{7}`. Messages of the library pass through it, so each is one line.
+pub fn one_line(s: &str) -> std::borrow::Cow<'_, str> {
+    let escaped = |c: char| c.is_control() || c == '\u{2028}' || c == '\u{2029}';
+    if !s.chars().any(escaped) {
+        return s.into();
+    }
+    s.chars()
+        .map(|c| {
+            if escaped(c) {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect::<String>()
+        .into()
+}
+
 impl fmt::Display for ModelError {
+    /// One line: `path: message (line L, column C)`, control characters escaped.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if !self.path.is_empty() {
-            write!(f, "{}: ", self.path)?;
+            write!(f, "{}: ", one_line(&self.path))?;
         }
-        write!(f, "{}", self.message)?;
+        write!(f, "{}", one_line(&self.message))?;
         match (self.line, self.column) {
             (Some(l), Some(c)) => write!(f, " (line {l}, column {c})"),
             (Some(l), None) => write!(f, " (line {l})"),

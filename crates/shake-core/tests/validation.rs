@@ -1,10 +1,13 @@
-//! Every validation rule of CONVENTIONS.md gives an error that names the
-//! field by its path and, for text, its line: unknown and missing fields,
-//! non-finite numbers, non-positive masses, inertias, areas, compliances and
-//! tire stiffness, negative stiffness and damping, an inertia tensor that is
-//! not positive definite, zero-length or non-orthogonal mount axes,
-//! duplicate names, fewer than three wheels; also wrong array lengths and
-//! text that is not YAML.
+//! Every validation rule of docs/model-file.md gives an error that names the
+//! field by its path and, for text, its line, on one line: unknown, missing
+//! and repeated fields, non-finite and out-of-range numbers, strings where a
+//! number belongs, non-positive masses, inertias, areas, compliances and tire
+//! stiffness, negative stiffness and damping, an inertia tensor that is not
+//! positive definite, zero-length, non-orthogonal or half-given mount axes,
+//! empty, duplicate or multi-line names, fewer than three wheels,
+//! coefficients beyond what double precision can solve; also wrong array
+//! lengths, text that is not YAML and text nested too deeply. Numbers are
+//! accepted in every YAML notation.
 
 mod common;
 
@@ -262,4 +265,217 @@ fn validation_without_text_names_the_path_without_a_line() {
     file.mounts[1].stiffness[0] = -1.0;
     let e = Model::from_file(file).unwrap_err();
     assert_eq!((e.path.as_str(), e.line), ("mounts[1].stiffness[0]", None));
+}
+
+#[test]
+fn numbers_in_any_yaml_notation() {
+    for mass in [
+        "1150",
+        "+1150",
+        "1150.0",
+        "1.15e3",
+        "0x47E",
+        "0o2176",
+        "0b10001111110",
+    ] {
+        let m = Model::from_yaml_str(&hem_text_with("mass: 1150.0", &format!("mass: {mass}")))
+            .unwrap_or_else(|e| panic!("{mass}: {e}"));
+        assert_eq!(m.body().mass, 1150.0, "{mass}");
+    }
+    // A negative integer reaches the sign rule, not a type error.
+    check(
+        "mass: 1150.0",
+        "mass: -0x47E",
+        "body.mass",
+        "must be > 0, got -1150",
+    );
+}
+
+#[test]
+fn strings_are_not_numbers() {
+    for text in ["!!str 1150", "\"1150\"", "'1150'"] {
+        check(
+            "mass: 1150.0",
+            &format!("mass: {text}"),
+            "body.mass",
+            "expected a number, got the string \"1150\"",
+        );
+    }
+    check(
+        "cog: [1.20, 0.0, 0.55]",
+        "cog: [1.20, !!str 0, 0.55]",
+        "body.cog[1]",
+        "expected a number",
+    );
+}
+
+#[test]
+fn numbers_beyond_double_range() {
+    check(
+        "mass: 1150.0",
+        "mass: 1e309",
+        "body.mass",
+        "1e309 is out of range",
+    );
+    check(
+        "ixx: 12.5",
+        "ixx: -2e400",
+        "powertrain.inertia.ixx",
+        "out of range",
+    );
+}
+
+#[test]
+fn repeated_key_is_reported_where_it_repeats() {
+    let e = err(&hem_text_with(
+        "  pitch_inertia: 1650.0\n",
+        "  pitch_inertia: 1650.0\n  mass: 1.0\n",
+    ));
+    assert_eq!(e.path, "body.mass");
+    assert!(e.message.contains("duplicate field"), "{e}");
+    assert_eq!(e.line, Some(line_of("pitch_inertia: 1650.0") + 1), "{e}");
+}
+
+#[test]
+fn names_must_be_one_line_without_control_characters() {
+    check(
+        "name: sedan-hem",
+        "name: \"sedan\\nfiles:\\n  precious.dat\"",
+        "name",
+        "line breaks or control characters",
+    );
+    check(
+        "- name: left",
+        "- name: \"le\\u0007ft\"",
+        "mounts[1].name",
+        "control characters",
+    );
+    check(
+        "{name: RR,",
+        "{name: \"R\\tR\",",
+        "wheels[3].name",
+        "control",
+    );
+    check(
+        "{name: driver,",
+        "{name: \"dri\\u2028ver\",",
+        "seat_tracks[0].name",
+        "line breaks",
+    );
+    check(
+        "name: sedan-hem",
+        "name: \"  \"",
+        "name",
+        "must not be empty",
+    );
+    // User text in a message (here an unknown key) never breaks the line.
+    let e = err(&hem_text_with(
+        "  pitch_inertia: 1650.0\n",
+        "  pitch_inertia: 1650.0\n  \"a\\nb\": 1\n",
+    ));
+    let shown = e.to_string();
+    assert!(!shown.contains('\n') && shown.contains("a\\nb"), "{shown}");
+}
+
+#[test]
+fn mount_axes_must_be_given_together() {
+    for (given, missing) in [("u: [1.0, 0.0, 0.0]", "w"), ("w: [0.0, 0.0, 1.0]", "u")] {
+        let e = err(&hem_text_with(
+            "axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}",
+            &format!("axes: {{{given}}}"),
+        ));
+        assert_eq!(e.path, format!("mounts[3].axes.{missing}"));
+        assert!(e.message.contains("give both u and w"), "{e}");
+    }
+}
+
+#[test]
+fn axis_direction_is_independent_of_its_scale() {
+    // The norm is taken after scaling by the largest component: no overflow
+    // to infinity, no underflow to zero length.
+    for (u, w) in [
+        ("[1.0e200, 0.0, 0.0]", "[0.0, 0.0, 1.0e300]"),
+        ("[1.0e-200, 0.0, 0.0]", "[0.0, 0.0, 5.0e-324]"),
+        ("[1.0e200, 1.0e200, 0.0]", "[0.0, 0.0, 1.0]"),
+    ] {
+        let m = Model::from_yaml_str(&hem_text_with(
+            "axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}",
+            &format!("axes: {{u: {u}, w: {w}}}"),
+        ))
+        .unwrap_or_else(|e| panic!("{u} {w}: {e}"));
+        let r = m.mounts()[3].axes;
+        assert!((r.transpose() * r - nalgebra::Matrix3::identity()).amax() < 1e-15);
+        assert!((r.column(2) - nalgebra::Vector3::z()).amax() < 1e-15);
+    }
+}
+
+#[test]
+fn coefficients_beyond_double_precision_are_out_of_range() {
+    let limit = "out of the range this model can solve in double precision";
+    check("mass: 1150.0", "mass: 1e308", "body.mass", limit);
+    check(
+        "stiffness: [110.0e3, 110.0e3, 200.0e3]",
+        "stiffness: [1e200, 110.0e3, 200.0e3]",
+        "mounts[0].stiffness[0]",
+        limit,
+    );
+    // In range alone, out of range through its lever arm: the point is blamed.
+    let e = err(&hem_text_with(
+        "stiffness: [110.0e3, 110.0e3, 200.0e3]",
+        "stiffness: [9e99, 110.0e3, 200.0e3]",
+    ));
+    assert_eq!(e.path, "mounts[0].position");
+    assert!(
+        e.message.contains("lever arm") && e.message.contains(limit),
+        "{e}"
+    );
+    assert_eq!(e.line, Some(line_of("position: [-0.05, 0.45, 0.75]")));
+    check(
+        "position: [-0.05, 0.45, 0.75]",
+        "position: [-0.05, 1e60, 0.75]",
+        "mounts[0].position",
+        limit,
+    );
+    let e = err(&hem_text_with(
+        "upper_compliance: 1.25e-10",
+        "upper_compliance: 1e-300",
+    ));
+    assert_eq!(e.path, "mounts[0].hydraulic");
+    assert!(
+        e.message.contains("k1 = A_p^2 / C_1") && e.message.contains(limit),
+        "{e}"
+    );
+    assert_eq!(e.line, Some(line_of("hydraulic:")));
+    check(
+        "{name: LF, position: [0.0, -0.77]",
+        "{name: LF, position: [0.0, -1e55]",
+        "wheels[0].position",
+        limit,
+    );
+    // Large but representable values are the solver's to judge
+    // (conditioning), not validation's.
+    let far = hem_text_with(
+        "position: [-0.05, 0.45, 0.75]",
+        "position: [-0.05, 1.0e8, 0.75]",
+    );
+    assert!(Model::from_yaml_str(&far).is_ok());
+}
+
+#[test]
+fn excessive_nesting_is_rejected_before_parsing() {
+    let model = shake_core::example_yaml("sedan-hem").unwrap();
+    let after = model.lines().count() + 1;
+    for tail in [
+        "x: ".to_string() + &"[".repeat(100_000),
+        "x: ".to_string() + &"{a: ".repeat(50_000),
+        "x:\n".to_string() + &"- ".repeat(100_000),
+    ] {
+        let e = err(&format!("{model}{tail}\n"));
+        assert!(
+            e.message.contains("nest deeper than the limit of 64"),
+            "{e}"
+        );
+        assert!(e.line.is_some_and(|l| l >= after), "{e}");
+    }
+    assert_eq!(shake_core::model_file::MAX_NESTING_DEPTH, 64);
 }

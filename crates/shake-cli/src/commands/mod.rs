@@ -44,8 +44,9 @@ pub fn load_model(spec: &str) -> Result<Loaded> {
         })?;
         (text.to_string(), spec.to_string())
     } else {
-        let text = std::fs::read_to_string(spec)
-            .map_err(|e| CliError::Input(format!("cannot read model file {spec}: {e}")))?;
+        // The error names the file itself (and the limit or byte offset).
+        let text = shake_core::model_file::read_model_text(spec)
+            .map_err(|e| CliError::Input(e.to_string()))?;
         (text, spec.to_string())
     };
     let model = Model::from_yaml_str(&text).map_err(|e| CliError::model(&source, &e))?;

@@ -6,9 +6,11 @@
 //! Positions are VCS (X rearward, Y right, Z up), units SI.
 
 mod dof;
+mod solvable;
 mod validate;
 
 pub use dof::{DofMap, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
 
 use crate::error::ModelError;
 use crate::model_file::{Locations, ModelFile};
@@ -164,16 +166,18 @@ impl Model {
         Self::from_file(file).map_err(located)
     }
 
-    /// Reads, parses and validates a model file.
+    /// Reads, parses and validates a model file. Reading is bounded by
+    /// [`crate::model_file::MAX_MODEL_FILE_BYTES`], and the file must be UTF-8
+    /// (see [`crate::model_file::read_model_text`]).
     pub fn from_path(path: impl AsRef<std::path::Path>) -> Result<Self, ModelError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            ModelError::new(
-                "",
-                format!("cannot read model file {}: {e}", path.display()),
-            )
-        })?;
-        Self::from_yaml_str(&text)
+        Self::from_yaml_str(&crate::model_file::read_model_text(path)?)
+    }
+
+    /// Parses and validates the raw bytes of a model file; `source` names it
+    /// in the errors for oversized or non-UTF-8 input (see
+    /// [`crate::model_file::model_text_from_bytes`]).
+    pub fn from_yaml_bytes(bytes: Vec<u8>, source: &str) -> Result<Self, ModelError> {
+        Self::from_yaml_str(&crate::model_file::model_text_from_bytes(bytes, source)?)
     }
 
     /// The file this model was made from (for round trips and parameter studies).

@@ -1,5 +1,5 @@
-//! Validation: [`ModelFile`] -> [`Model`]. Each rule of CONVENTIONS.md gives
-//! an error naming the field path; the caller adds the line.
+//! Validation: [`ModelFile`] -> [`Model`]. Each rule of `docs/model-file.md`
+//! gives an error naming the field path; the caller adds the line.
 
 use super::{Body, DofMap, Hydraulic, Model, Mount, Powertrain, SeatTrack, SpringDamper, Wheel};
 use crate::error::ModelError;
@@ -51,25 +51,46 @@ fn non_negative_all(path: &str, v: [f64; 3]) -> Result<[f64; 3], ModelError> {
     Ok(v)
 }
 
+/// The direction of `v`. It is scaled by its largest component before the
+/// norm is taken, so `[1e200, 0, 0]` and `[1e-200, 0, 0]` are +X, not overflow
+/// or underflow to a zero length.
 fn unit(path: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
     let v = Vector3::from(finite_all(path, v)?);
-    let n = v.norm();
-    if n > 0.0 && n.is_finite() {
-        Ok(v / n)
-    } else {
-        Err(ModelError::new(path, "must not be a zero-length vector"))
+    let scale = v.amax();
+    if scale == 0.0 {
+        return Err(ModelError::new(path, "must not be a zero-length vector"));
     }
+    Ok((v / scale).normalize())
+}
+
+/// A name: not empty or blank, and free of line breaks and other control
+/// characters (names end up in file names, CSV headers and one-line messages).
+fn name(path: &str, name: &str) -> Result<(), ModelError> {
+    if name.trim().is_empty() {
+        return Err(ModelError::new(path, "must not be empty"));
+    }
+    if let Some(c) = name
+        .chars()
+        .find(|&c| c.is_control() || c == '\u{2028}' || c == '\u{2029}')
+    {
+        return Err(ModelError::new(
+            path,
+            format!(
+                "must not contain line breaks or control characters, found {:?}",
+                c
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn unique<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), ModelError> {
     let mut seen = HashSet::new();
-    for (i, name) in names.enumerate() {
+    for (i, n) in names.enumerate() {
         let path = format!("{list}[{i}].name");
-        if name.trim().is_empty() {
-            return Err(ModelError::new(path, "must not be empty"));
-        }
-        if !seen.insert(name) {
-            return Err(ModelError::new(path, format!("duplicate name `{name}`")));
+        name(&path, n)?;
+        if !seen.insert(n) {
+            return Err(ModelError::new(path, format!("duplicate name `{n}`")));
         }
     }
     Ok(())
@@ -93,9 +114,7 @@ fn spring_damper(
 }
 
 pub(super) fn validate(file: ModelFile) -> Result<Model, ModelError> {
-    if file.name.trim().is_empty() {
-        return Err(ModelError::new("name", "must not be empty"));
-    }
+    name("name", &file.name)?;
     let b = &file.body;
     let body = Body {
         mass: positive("body.mass", b.mass)?,
@@ -222,7 +241,7 @@ pub(super) fn validate(file: ModelFile) -> Result<Model, ModelError> {
             .iter()
             .map(|m| (m.name.as_str(), m.hydraulic.is_some())),
     );
-    Ok(Model {
+    let model = Model {
         file,
         body,
         powertrain,
@@ -230,5 +249,7 @@ pub(super) fn validate(file: ModelFile) -> Result<Model, ModelError> {
         wheels,
         seat_tracks,
         dofs,
-    })
+    };
+    super::solvable::check(&model)?;
+    Ok(model)
 }

@@ -3,6 +3,7 @@
 //! the YAML event stream, so validation errors found after parsing can still
 //! point at the line. Works for block and flow style alike.
 
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
 use yaml_rust2::scanner::Marker;
@@ -11,6 +12,7 @@ use yaml_rust2::scanner::Marker;
 #[derive(Debug, Clone, Default)]
 pub struct Locations {
     map: HashMap<String, (usize, usize)>,
+    repeats: HashMap<String, (usize, usize)>,
 }
 
 enum Frame {
@@ -22,6 +24,8 @@ enum Frame {
 struct Walker {
     stack: Vec<Frame>,
     found: HashMap<String, (usize, usize)>,
+    /// Second occurrence of a mapping key repeated in the same mapping.
+    repeats: HashMap<String, (usize, usize)>,
 }
 
 fn join(parent: &str, key: &str) -> String {
@@ -50,7 +54,15 @@ impl Walker {
                         Event::Scalar(s, ..) => s.clone(),
                         _ => "?".to_string(),
                     };
-                    self.found.entry(join(path, &k)).or_insert(at);
+                    let p = join(path, &k);
+                    match self.found.entry(p) {
+                        Entry::Occupied(e) => {
+                            self.repeats.entry(e.key().clone()).or_insert(at);
+                        }
+                        Entry::Vacant(e) => {
+                            e.insert(at);
+                        }
+                    }
                     *key = Some(k);
                     None
                 }
@@ -92,7 +104,16 @@ impl Locations {
     pub fn of(text: &str) -> Self {
         let mut walker = Walker::default();
         let _ = Parser::new_from_str(text).load(&mut walker, false);
-        Self { map: walker.found }
+        Self {
+            map: walker.found,
+            repeats: walker.repeats,
+        }
+    }
+
+    /// Line and column of the second occurrence of the key `path`, if it is
+    /// repeated in its mapping.
+    pub fn repeat(&self, path: &str) -> Option<(usize, usize)> {
+        self.repeats.get(path).copied()
     }
 
     /// Line and column of `path`, or of its nearest ancestor that is present

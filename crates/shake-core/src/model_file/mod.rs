@@ -1,13 +1,20 @@
-//! The model file: a serde mirror of the YAML of CONVENTIONS.md and nothing
-//! else. Unknown fields are rejected here; physical validity is checked when a
-//! [`ModelFile`] is turned into a [`crate::Model`] (see [`crate::model`]),
-//! and every failure names the field path and, for text, the line.
+//! The model file: a serde mirror of the YAML described in
+//! `docs/model-file.md` and nothing else. Reading is bounded (file size,
+//! nesting depth); unknown and duplicate fields are rejected here; physical
+//! validity is checked when a [`ModelFile`] is turned into a [`crate::Model`]
+//! (see [`crate::model`]), and every failure names the field path and, for
+//! text, the line.
 
 mod locate;
+mod nesting;
+mod number;
+mod read;
 
 pub use locate::Locations;
+pub use nesting::MAX_NESTING_DEPTH;
+pub use read::{model_text_from_bytes, read_model_text, MAX_MODEL_FILE_BYTES};
 
-use crate::error::ModelError;
+use crate::error::{one_line, ModelError};
 use serde::{Deserialize, Serialize};
 
 /// The whole model file.
@@ -37,12 +44,16 @@ pub struct ModelFile {
 #[serde(deny_unknown_fields)]
 pub struct BodyFile {
     /// kg, sprung mass without the powertrain.
+    #[serde(deserialize_with = "number::number")]
     pub mass: f64,
     /// m, VCS.
+    #[serde(deserialize_with = "number::array")]
     pub cog: [f64; 3],
     /// J_x, kg m^2, about the body CoG.
+    #[serde(deserialize_with = "number::number")]
     pub roll_inertia: f64,
     /// J_y, kg m^2, about the body CoG.
+    #[serde(deserialize_with = "number::number")]
     pub pitch_inertia: f64,
 }
 
@@ -51,13 +62,19 @@ pub struct BodyFile {
 #[serde(deny_unknown_fields)]
 pub struct PowertrainFile {
     /// kg.
+    #[serde(deserialize_with = "number::number")]
     pub mass: f64,
     /// m, VCS.
+    #[serde(deserialize_with = "number::array")]
     pub cog: [f64; 3],
     /// kg m^2, about the CoG.
     pub inertia: InertiaFile,
     /// VCS direction of the crankshaft; default +Y (transverse engine).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "number::optional_array"
+    )]
     pub crank_axis: Option<[f64; 3]>,
 }
 
@@ -66,19 +83,22 @@ pub struct PowertrainFile {
 #[serde(deny_unknown_fields)]
 pub struct InertiaFile {
     /// I_xx.
+    #[serde(deserialize_with = "number::number")]
     pub ixx: f64,
     /// I_yy.
+    #[serde(deserialize_with = "number::number")]
     pub iyy: f64,
     /// I_zz.
+    #[serde(deserialize_with = "number::number")]
     pub izz: f64,
     /// I_xy, default 0.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "number::number")]
     pub ixy: f64,
     /// I_yz, default 0.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "number::number")]
     pub iyz: f64,
     /// I_zx, default 0.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "number::number")]
     pub izx: f64,
 }
 
@@ -89,14 +109,20 @@ pub struct MountFile {
     /// Unique among mounts.
     pub name: String,
     /// m, VCS; the powertrain and body points coincide here.
+    #[serde(deserialize_with = "number::array")]
     pub position: [f64; 3],
     /// Local axes; default u = +X, w = +Z.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axes: Option<AxesFile>,
     /// k_u, k_v, k_w, N/m.
+    #[serde(deserialize_with = "number::array")]
     pub stiffness: [f64; 3],
     /// c_u, c_v, c_w, N s/m; default 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "number::optional_array"
+    )]
     pub damping: Option<[f64; 3]>,
     /// Present for a hydraulic mount.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -108,8 +134,10 @@ pub struct MountFile {
 #[serde(deny_unknown_fields)]
 pub struct AxesFile {
     /// u axis.
+    #[serde(deserialize_with = "number::array")]
     pub u: [f64; 3],
     /// w axis (the fluid axis of a hydraulic mount).
+    #[serde(deserialize_with = "number::array")]
     pub w: [f64; 3],
 }
 
@@ -118,16 +146,22 @@ pub struct AxesFile {
 #[serde(deny_unknown_fields)]
 pub struct HydraulicFile {
     /// A_p, m^2.
+    #[serde(deserialize_with = "number::number")]
     pub piston_area: f64,
     /// A_i, m^2.
+    #[serde(deserialize_with = "number::number")]
     pub track_area: f64,
     /// m_i, kg.
+    #[serde(deserialize_with = "number::number")]
     pub track_mass: f64,
     /// b_i, N s/m.
+    #[serde(deserialize_with = "number::number")]
     pub track_damping: f64,
     /// C_1, m^5/N.
+    #[serde(deserialize_with = "number::number")]
     pub upper_compliance: f64,
     /// C_2, m^5/N.
+    #[serde(deserialize_with = "number::number")]
     pub lower_compliance: f64,
 }
 
@@ -138,8 +172,10 @@ pub struct WheelFile {
     /// Unique among wheels; also the name of the road input.
     pub name: String,
     /// m, VCS x and y where suspension and tire act.
+    #[serde(deserialize_with = "number::array")]
     pub position: [f64; 2],
     /// kg.
+    #[serde(deserialize_with = "number::number")]
     pub unsprung_mass: f64,
     /// Suspension spring and damper.
     pub suspension: SpringDamperFile,
@@ -152,9 +188,10 @@ pub struct WheelFile {
 #[serde(deny_unknown_fields)]
 pub struct SpringDamperFile {
     /// N/m.
+    #[serde(deserialize_with = "number::number")]
     pub stiffness: f64,
     /// N s/m; default 0.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "number::number")]
     pub damping: f64,
 }
 
@@ -165,14 +202,26 @@ pub struct SeatTrackFile {
     /// Unique among seat tracks.
     pub name: String,
     /// m, VCS x and y of the body point.
+    #[serde(deserialize_with = "number::array")]
     pub position: [f64; 2],
 }
 
 impl ModelFile {
     /// Parses YAML 1.2 text (JSON is accepted too). Errors name the field path
-    /// and line. The result is not yet validated.
+    /// and line. Text nesting deeper than [`MAX_NESTING_DEPTH`] is rejected
+    /// before it is parsed. The result is not yet validated.
     pub fn from_yaml_str(text: &str) -> Result<Self, ModelError> {
-        serde_yaml::from_str(text).map_err(|e| serde_error(&e))
+        nesting::check_nesting(text)?;
+        serde_yaml::from_str(text).map_err(|e| {
+            let mut e = serde_error(&e);
+            if e.message.starts_with("duplicate field") {
+                // serde places it at the start of the mapping: point at the repeat.
+                let at = Locations::of(text).repeat(&e.path);
+                e.line = at.map(|a| a.0);
+                e.column = at.map(|a| a.1);
+            }
+            e
+        })
     }
 
     /// The file as YAML text.
@@ -202,7 +251,7 @@ fn serde_error(e: &serde_yaml::Error) -> ModelError {
         Some((p, m)) if !p.is_empty() && !p.contains(' ') => (p.to_string(), m.to_string()),
         _ => (String::new(), text.clone()),
     };
-    for prefix in ["missing field `", "unknown field `"] {
+    for prefix in ["missing field `", "unknown field `", "duplicate field `"] {
         if let Some(rest) = message.strip_prefix(prefix) {
             if let Some((field, _)) = rest.split_once('`') {
                 path = if path.is_empty() || path == "." {
@@ -211,15 +260,21 @@ fn serde_error(e: &serde_yaml::Error) -> ModelError {
                     format!("{path}.{field}")
                 };
                 if prefix.starts_with("missing") {
-                    message = "required field is missing".to_string();
+                    message = if path.ends_with(".axes.u") || path.ends_with(".axes.w") {
+                        "required field is missing: give both u and w, or leave out \
+                         axes for the default u = +X, w = +Z"
+                    } else {
+                        "required field is missing"
+                    }
+                    .to_string();
                 }
             }
         }
     }
     ModelError {
-        path,
+        path: one_line(&path).into_owned(),
+        message: one_line(&message).into_owned(),
         line: e.location().map(|l| l.line()),
         column: e.location().map(|l| l.column()),
-        message,
     }
 }
