@@ -184,7 +184,12 @@ impl Model {
     pub fn file(&self) -> &ModelFile {
         &self.file
     }
-    /// The model as YAML text; [`Model::from_yaml_str`] reads it back to an equal model.
+    /// The model as YAML text; [`Model::from_yaml_str`] reads it back to an
+    /// equal model. It is the file as given, not filled in: optional fields
+    /// that were left out (`description`, `crank_axis`, mount `axes`,
+    /// `damping` and `hydraulic`, an empty `seat_tracks`) stay out, while
+    /// numbers with a default (products of inertia, suspension and tire
+    /// damping) are written with their value, 0 when they were left out.
     pub fn to_yaml_string(&self) -> String {
         self.file.to_yaml_string()
     }
