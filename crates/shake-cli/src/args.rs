@@ -46,7 +46,7 @@ pub enum Command {
 }
 
 const RUN_AFTER_HELP: &str = "\
-Files written into --out (created if missing; existing files of the same name are replaced):
+Files of the result in --out (the directory holds one complete result and nothing else):
   frf.csv               frequency_hz,response,input,real,imag,magnitude,phase_deg; one row per
                         frequency (outermost), response (disp:<dof>, accel:<dof>,
                         accel:seat.<seat>, force:mount.<mount>.<x|y|z>) and input (wheel order);
@@ -57,13 +57,17 @@ Files written into --out (created if missing; existing files of the same name ar
   mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
                         stiffness of each hydraulic mount, body held fixed (only when the
                         model has hydraulic mounts)
-  seat_<seat>.svg       seat-track vertical acceleration magnitude, one line per input
+  seat_<seat>.svg       seat-track vertical acceleration magnitude, one line per input (names
+                        other than letters, digits, - _ . are escaped: `b!` -> seat_b+21.svg)
   body_acceleration.svg body bounce, roll and pitch acceleration magnitude per input
   mount_<mount>.svg     hydraulic mount dynamic stiffness magnitude and loss angle
   run.txt               what was run: model, grid, band, files
+  .shake-output.json    the manifest: which shake command wrote the directory, and its files
 
-Nothing is written when the run fails: results are computed first, then written to a staging
-directory inside --out and renamed into place.
+--out must be new, empty or a previous shake output; it is locked while a run writes it (a
+second run into it fails), and replaced as a whole with one rename when the run succeeds:
+readers see the old result or the new one, never a mix, and a failed or interrupted run
+(SIGINT, SIGTERM) leaves it as it was. See docs/output-directory.md.
 
 Examples:
   shake-cli run example:sedan-hem

@@ -3,6 +3,7 @@
 //! an I/O failure while writing output, a plot that cannot be drawn).
 
 use shake_core::ModelError;
+use std::borrow::Cow;
 use std::io;
 use std::path::Path;
 
@@ -28,6 +29,10 @@ pub enum CliError {
         /// The OS error.
         source: io::Error,
     },
+    /// The output directory cannot be used or replaced (locked by another
+    /// run, holding files shake did not write, ...).
+    #[error("{0}")]
+    Output(String),
     /// A plot could not be drawn.
     #[error("cannot draw {file}: {message}")]
     Plot {
@@ -43,7 +48,10 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Input(_) => EXIT_INPUT,
-            CliError::Solve(_) | CliError::Io { .. } | CliError::Plot { .. } => EXIT_FAILURE,
+            CliError::Solve(_)
+            | CliError::Io { .. }
+            | CliError::Output(_)
+            | CliError::Plot { .. } => EXIT_FAILURE,
         }
     }
 
@@ -84,6 +92,24 @@ impl CliError {
     }
 }
 
+/// `s` on one line: control characters (line breaks, tabs, escape
+/// sequences) written as Rust escapes (`\n`, `\u{1b}`), so a name from a
+/// model cannot break the one-line error rule or drive the terminal.
+pub fn printable(s: &str) -> Cow<'_, str> {
+    if !s.chars().any(char::is_control) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
 /// Result with [`CliError`].
 pub type Result<T, E = CliError> = std::result::Result<T, E>;
 
@@ -111,6 +137,16 @@ mod tests {
             CliError::model("a.yaml", &e).to_string(),
             "a.yaml: empty file"
         );
+    }
+
+    #[test]
+    fn control_characters_are_escaped() {
+        assert_eq!(printable("plain `a` b"), "plain `a` b");
+        assert_eq!(
+            printable("evil\nfiles:\t\u{1b}[31m"),
+            "evil\\nfiles:\\t\\u{1b}[31m"
+        );
+        assert_eq!(printable("é ü"), "é ü");
     }
 
     #[test]

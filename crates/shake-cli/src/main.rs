@@ -22,6 +22,7 @@ mod error;
 mod grid;
 mod output;
 mod plot;
+mod signals;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -39,6 +40,8 @@ fn dispatch(command: &Command) -> error::Result<String> {
 }
 
 fn main() -> ExitCode {
+    // First, before any other thread starts (they inherit the signal mask).
+    signals::install();
     // Usage errors exit with code 2.
     let cli = Cli::parse();
     // A panic is a bug; report it as one line and exit 1 rather than with
@@ -47,7 +50,8 @@ fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
         let _ = writeln!(
             std::io::stderr(),
-            "error: internal error, please report it: {info}"
+            "error: internal error, please report it: {}",
+            error::printable(&info.to_string())
         );
     }));
     let result = match std::panic::catch_unwind(|| dispatch(&cli.command)) {
@@ -74,7 +78,11 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             // Never panic, even when stderr is closed.
-            let _ = writeln!(std::io::stderr(), "error: {e}");
+            let _ = writeln!(
+                std::io::stderr(),
+                "error: {}",
+                error::printable(&e.to_string())
+            );
             ExitCode::from(e.exit_code())
         }
     }

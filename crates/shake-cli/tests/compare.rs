@@ -66,7 +66,12 @@ fn all_rows_and_the_csv() {
     let d = t.path().join("cmp");
     assert_eq!(
         entries(&d),
-        ["compare.txt", "compare_seat_driver.svg", "comparison.csv"]
+        [
+            ".shake-output.json",
+            "compare.txt",
+            "compare_seat_driver.svg",
+            "comparison.csv"
+        ]
     );
     let csv = Csv::read(&d.join("comparison.csv"));
     assert!(csv

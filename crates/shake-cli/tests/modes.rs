@@ -36,7 +36,12 @@ fn full_vehicle_and_powertrain_modes() {
     let d = t.path().join("m");
     assert_eq!(
         entries(&d),
-        ["modes.csv", "modes.txt", "powertrain_modes.csv"]
+        [
+            ".shake-output.json",
+            "modes.csv",
+            "modes.txt",
+            "powertrain_modes.csv"
+        ]
     );
     let csv = Csv::read(&d.join("modes.csv"));
     assert_eq!(csv.rows.len(), 14);

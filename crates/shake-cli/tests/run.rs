@@ -202,6 +202,7 @@ fn hydraulic_mount_stiffness_and_plots() {
     assert_eq!(
         entries(&o),
         [
+            ".shake-output.json",
             "body_acceleration.svg",
             "frf.csv",
             "mount_right.svg",
@@ -272,20 +273,18 @@ fn serial_and_parallel_write_identical_files() {
 }
 
 #[test]
-fn rerun_replaces_files_and_removes_stale_ones() {
+fn rerun_replaces_the_whole_result() {
     let t = tmp();
-    std::fs::create_dir(t.path().join("o")).unwrap();
-    write(&t.path().join("o"), "notes.txt", "mine");
     run_ok(t.path(), &["run", "example:sedan-hem", "--out", "o"]);
     run_ok(t.path(), &["run", "example:sedan-rubber", "--out", "o"]);
     let o = t.path().join("o");
-    // No hydraulic mount any more: its files are gone; the user's file stays.
+    // No hydraulic mount any more: its files are gone.
     assert_eq!(
         entries(&o),
         [
+            ".shake-output.json",
             "body_acceleration.svg",
             "frf.csv",
-            "notes.txt",
             "peaks.csv",
             "run.txt",
             "seat_driver.svg"
@@ -294,6 +293,8 @@ fn rerun_replaces_files_and_removes_stale_ones() {
     let run = std::fs::read_to_string(o.join("run.txt")).unwrap();
     assert!(run.contains("model: sedan-rubber"), "{run}");
     assert_peak(&o, "LF", 9.404, 628.18);
+    // Nothing left next to it either.
+    assert_eq!(entries(t.path()), ["o"]);
 }
 
 #[test]
@@ -337,7 +338,7 @@ fn odd_names_make_safe_file_names_and_quoted_fields() {
         &["run", "seats.yaml", "--freq", "5:15:0.1", "--out", "o"],
     );
     let o = t.path().join("o");
-    assert_svg(&o.join("seat_rear_left__outer.svg"));
+    assert_svg(&o.join("seat_rear+2Fleft+2C+20outer.svg"));
     assert_svg(&o.join("seat_driver.svg"));
     let peaks = std::fs::read_to_string(o.join("peaks.csv")).unwrap();
     assert!(

@@ -6,11 +6,11 @@ use super::{load_model, sweep, Loaded};
 use crate::args::CompareArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
-use crate::output::format::{file_stem, percent, sig};
-use crate::output::{manifest, OutputDir};
+use crate::output::format::{percent, sig};
+use crate::output::names::plot_file;
+use crate::output::{summary, OutputDir};
 use crate::plot::{self, Figure, Line, Panel};
 use shake_core::{Comparison, ComparisonRow, FrequencyResponse, ResponseId, Solver, Swept};
-use std::collections::HashSet;
 
 /// Name of the comparison's manifest.
 pub const MANIFEST: &str = "compare.txt";
@@ -28,6 +28,11 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     let grid = args.sweep.freq;
     let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
     let freqs = grid.points();
+    // Locked and checked before the work, so a run that cannot write fails at once.
+    let mut out = match &args.out {
+        Some(dir) => Some(OutputDir::create(dir, "compare")?),
+        None => None,
+    };
     // Sweep each model here first, so a failure names the model it is in
     // and the overlay plots have their data.
     let (sa, sb) = (a.model.solver(), b.model.solver());
@@ -37,10 +42,9 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         shake_core::compare_sweeps(swept(&a, &sa, &ra), swept(&b, &sb, &rb), Some(band.tuple()))
             .map_err(|e| CliError::core(&format!("{} vs {}", a.source, b.source), e))?;
 
-    let written = match &args.out {
-        Some(dir) => {
+    let written = match out.take() {
+        Some(mut out) => {
             let plots = overlays(&a, &b, &ra, &rb)?;
-            let mut out = OutputDir::create(dir)?;
             out.write("comparison.csv", |w| csv::write_comparison(w, &c, band))?;
             for (name, svg) in &plots {
                 out.write_bytes(name, svg.as_bytes())?;
@@ -52,10 +56,10 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                 format!("grid: {grid} Hz, {} points", grid.len()),
                 format!("band: {band} Hz (peaks)"),
             ];
-            let text = manifest(&header, out.files(), MANIFEST);
+            let text = summary(&header, out.files(), MANIFEST);
             out.write_bytes(MANIFEST, text.as_bytes())?;
-            let dir = out.dir().to_path_buf();
-            Some((out.commit(MANIFEST)?.len(), dir))
+            let dir = out.shown().to_path_buf();
+            Some((out.commit()?, dir))
         }
         None => None,
     };
@@ -140,7 +144,6 @@ fn overlays(
     ra: &FrequencyResponse,
     rb: &FrequencyResponse,
 ) -> Result<Vec<(String, String)>> {
-    let mut used = HashSet::new();
     let mut plots = Vec::new();
     for (sa, seat) in ra.labels.seat_tracks.iter().enumerate() {
         let Some(sb) = rb.labels.seat_tracks.iter().position(|s| s == seat) else {
@@ -183,11 +186,7 @@ fn overlays(
         if panels.is_empty() {
             continue;
         }
-        let mut file = format!("compare_seat_{}.svg", file_stem(seat));
-        if !used.insert(file.clone()) {
-            file = format!("compare_seat_{}_{sa}.svg", file_stem(seat));
-            used.insert(file.clone());
-        }
+        let file = plot_file("compare_seat_", seat);
         let fig = Figure {
             title: format!(
                 "{} (A) vs {} (B): seat track `{seat}`, vertical acceleration",

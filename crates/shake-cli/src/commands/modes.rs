@@ -8,7 +8,7 @@ use super::load_model;
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::{field, Num};
-use crate::output::{manifest, OutputDir};
+use crate::output::{summary, OutputDir};
 use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
 use std::io::{self, Write};
@@ -20,6 +20,11 @@ pub const MANIFEST: &str = "modes.txt";
 pub fn modes(args: &ModesArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
+    // Locked and checked before the work, so a run that cannot write fails at once.
+    let dir = match &args.out {
+        Some(dir) => Some(OutputDir::create(dir, "modes")?),
+        None => None,
+    };
     let full = m
         .modes()
         .map_err(|e| CliError::core(&loaded.source, e.into()))?;
@@ -36,8 +41,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         powertrain_table(&mut out, &pt);
     }
 
-    if let Some(dir) = &args.out {
-        let mut o = OutputDir::create(dir)?;
+    if let Some(mut o) = dir {
         o.write("modes.csv", |w| write_modes(w, &full))?;
         o.write("powertrain_modes.csv", |w| write_powertrain_modes(w, &pt))?;
         let header = [
@@ -48,10 +52,10 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
                 None => "powertrain mount stiffness: static".into(),
             },
         ];
-        let text = manifest(&header, o.files(), MANIFEST);
+        let text = summary(&header, o.files(), MANIFEST);
         o.write_bytes(MANIFEST, text.as_bytes())?;
-        let path = o.dir().to_path_buf();
-        let n = o.commit(MANIFEST)?.len();
+        let path = o.shown().to_path_buf();
+        let n = o.commit()?;
         outln!(out, "wrote {n} files to {}", path.display());
     }
     Ok(out)

@@ -8,13 +8,13 @@ use crate::args::RunArgs;
 use crate::error::{CliError, Result};
 use crate::grid::Band;
 use crate::output::csv::{self, PeakRow};
-use crate::output::format::{file_stem, sig};
-use crate::output::{manifest, OutputDir};
+use crate::output::format::sig;
+use crate::output::names::plot_file;
+use crate::output::{summary, OutputDir};
 use crate::plot::{self, Figure, Line, Panel};
 use shake_core::element::hydraulic_mount::loss_angle_deg;
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, ResponseId};
-use std::collections::HashSet;
 
 /// Name of the run's manifest.
 pub const MANIFEST: &str = "run.txt";
@@ -25,6 +25,8 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let grid = args.sweep.freq;
     let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
     let freqs = grid.points();
+    // Locked and checked before the work, so a run that cannot write fails at once.
+    let mut dir = OutputDir::create(&args.out, "run")?;
     let solver = loaded.model.solver();
     let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
 
@@ -42,7 +44,6 @@ pub fn run(args: &RunArgs) -> Result<String> {
     }
     let plots = plots(&loaded, &r)?;
 
-    let mut dir = OutputDir::create(&args.out)?;
     if !args.no_frf {
         dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
     }
@@ -67,28 +68,14 @@ pub fn run(args: &RunArgs) -> Result<String> {
             }
         ),
     ];
-    let text = manifest(&header, dir.files(), MANIFEST);
+    let text = summary(&header, dir.files(), MANIFEST);
     dir.write_bytes(MANIFEST, text.as_bytes())?;
-    let path = dir.dir().to_path_buf();
-    let written = dir.commit(MANIFEST)?;
+    let path = dir.shown().to_path_buf();
+    let written = dir.commit()?;
 
     let mut out = peak_table(&loaded, &r, &peaks, band, grid.len());
-    outln!(out, "wrote {} files to {}", written.len(), path.display());
+    outln!(out, "wrote {written} files to {}", path.display());
     Ok(out)
-}
-
-/// Plot file names, unique within the run.
-struct Names(HashSet<String>);
-
-impl Names {
-    fn unique(&mut self, prefix: &str, name: &str, index: usize) -> String {
-        let mut file = format!("{prefix}{}.svg", file_stem(name));
-        if self.0.contains(&file) {
-            file = format!("{prefix}{}_{index}.svg", file_stem(name));
-        }
-        self.0.insert(file.clone());
-        file
-    }
 }
 
 fn magnitudes(r: &FrequencyResponse, id: ResponseId, input: usize) -> Vec<f64> {
@@ -109,12 +96,11 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
     let name = loaded.model.name();
     let x = &r.frequency_hz;
     let inputs = &r.labels.inputs;
-    let mut names = Names(HashSet::new());
     let mut plots = Vec::new();
 
     for (s, seat) in r.labels.seat_tracks.iter().enumerate() {
         let id = ResponseId::SeatTrack(s);
-        let file = names.unique("seat_", seat, s);
+        let file = plot_file("seat_", seat);
         let fig = Figure {
             title: format!("{name}: seat track `{seat}`, vertical acceleration per road input"),
             x,
@@ -142,7 +128,7 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
             }
         })
         .collect();
-    let file = names.unique("", "body_acceleration", 0);
+    let file = "body_acceleration.svg".to_string();
     let fig = Figure {
         title: format!("{name}: body acceleration per road input"),
         x,
@@ -161,7 +147,7 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
             color: 0,
             dashed: false,
         };
-        let file = names.unique("mount_", mount, m);
+        let file = plot_file("mount_", mount);
         let fig = Figure {
             title: format!(
                 "{name}: hydraulic mount `{mount}`, axial dynamic stiffness (body held fixed)"

@@ -60,26 +60,6 @@ pub fn percent(v: f64) -> String {
     }
 }
 
-/// A name made safe as part of a file name: letters, digits, `-`, `_`, `.`
-/// kept, everything else replaced by `_`.
-pub fn file_stem(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if s.is_empty() || s.starts_with('.') {
-        format!("_{s}")
-    } else {
-        s
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,13 +102,5 @@ mod tests {
         assert_eq!(sig(1.5e7, 3), "1.50e7");
         assert_eq!(percent(-12.345), "-12.3%");
         assert_eq!(percent(3.0), "+3.0%");
-    }
-
-    #[test]
-    fn file_stems() {
-        assert_eq!(file_stem("driver"), "driver");
-        assert_eq!(file_stem("rear left/seat"), "rear_left_seat");
-        assert_eq!(file_stem("..x"), "_..x");
-        assert_eq!(file_stem(""), "_");
     }
 }
