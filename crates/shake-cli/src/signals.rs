@@ -40,10 +40,10 @@ pub fn clean(c: &Cleanup) {
     }
 }
 
-/// Removes every registered item, in registration order, and empties the
-/// registry.
+/// Removes every registered item, the latest first (a staging directory
+/// before the new directory it sits in), and empties the registry.
 pub fn clean_all(registry: &mut Vec<Cleanup>) {
-    for c in registry.drain(..) {
+    while let Some(c) = registry.pop() {
         clean(&c);
     }
 }
