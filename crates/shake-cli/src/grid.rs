@@ -4,6 +4,7 @@
 //! multiplication, never by repeated addition, so the points do not drift.
 //! STOP is included when it lies on the grid (within 1e-9 of a step).
 
+use crate::output::format::{sig, Num};
 use std::fmt;
 
 /// Largest grid accepted; beyond this a sweep writes gigabytes of CSV.
@@ -43,27 +44,32 @@ impl Grid {
     pub fn new(start: f64, stop: f64, step: f64) -> Result<Self, String> {
         for (what, v) in [("START", start), ("STOP", stop), ("STEP", step)] {
             if !v.is_finite() {
-                return Err(format!("{what} must be finite, got {v}"));
+                return Err(format!("{what} must be finite, got {}", Num(v)));
             }
         }
         if start < 0.0 {
-            return Err(format!("START must be >= 0 Hz, got {start}"));
+            return Err(format!("START must be >= 0 Hz, got {}", Num(start)));
         }
         if step <= 0.0 {
-            return Err(format!("STEP must be > 0 Hz, got {step}"));
+            return Err(format!("STEP must be > 0 Hz, got {}", Num(step)));
         }
         if stop <= start {
             return Err(format!(
-                "STOP must be greater than START, got {start}:{stop}"
+                "STOP must be greater than START, got {}:{}",
+                Num(start),
+                Num(stop)
             ));
         }
         let steps = ((stop - start) / step + ON_GRID).floor();
         // Compare as f64 first: a tiny step would overflow a usize cast.
         if steps + 1.0 > MAX_POINTS as f64 {
             return Err(format!(
-                "{start}:{stop}:{step} has {:.0} points, more than the limit of {MAX_POINTS}; \
+                "{}:{}:{} has {} points, more than the limit of {MAX_POINTS}; \
                  use a larger STEP or a narrower range",
-                steps + 1.0
+                Num(start),
+                Num(stop),
+                Num(step),
+                sig(steps + 1.0, 3)
             ));
         }
         Ok(Self {
@@ -119,7 +125,9 @@ impl Grid {
             Some(b) => {
                 if b.lo < g0 - slack || b.hi > g1 + slack {
                     return Err(format!(
-                        "band {b} Hz reaches outside the frequency grid {g0}..{g1} Hz"
+                        "band {b} Hz reaches outside the frequency grid {}..{} Hz",
+                        Num(g0),
+                        Num(g1)
                     ));
                 }
                 if !self.has_point_in(b) {
@@ -148,7 +156,13 @@ impl Grid {
 
 impl fmt::Display for Grid {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}", self.start, self.stop, self.step)
+        write!(
+            f,
+            "{}:{}:{}",
+            Num(self.start),
+            Num(self.stop),
+            Num(self.step)
+        )
     }
 }
 
@@ -170,10 +184,14 @@ impl Band {
         };
         let (lo, hi) = (number("LO", lo)?, number("HI", hi)?);
         if lo < 0.0 {
-            return Err(format!("LO must be >= 0 Hz, got {lo}"));
+            return Err(format!("LO must be >= 0 Hz, got {}", Num(lo)));
         }
         if hi <= lo {
-            return Err(format!("HI must be greater than LO, got {lo}:{hi}"));
+            return Err(format!(
+                "HI must be greater than LO, got {}:{}",
+                Num(lo),
+                Num(hi)
+            ));
         }
         Ok(Self { lo, hi })
     }
@@ -186,7 +204,7 @@ impl Band {
 
 impl fmt::Display for Band {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}", self.lo, self.hi)
+        write!(f, "{}:{}", Num(self.lo), Num(self.hi))
     }
 }
 
@@ -250,7 +268,12 @@ mod tests {
     #[test]
     fn too_large() {
         assert!(err("0:200000:0.5").contains("more than the limit"));
-        assert!(err("0:1:1e-300").contains("more than the limit"));
+        // Numbers in messages stay short, in exponent form when tiny or huge.
+        assert_eq!(
+            err("0:1:1e-300"),
+            "0:1:1e-300 has 1.00e300 points, more than the limit of 200000; \
+             use a larger STEP or a narrower range"
+        );
         // Exactly at the limit is fine.
         assert_eq!(
             Grid::parse("0:199999:1").unwrap().len(),

@@ -39,11 +39,42 @@ fn dispatch(command: &Command) -> error::Result<String> {
     }
 }
 
+/// Prints a clap error: help and version as clap writes them, a usage
+/// error as one `error: ...` line (exit 2).
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind as Kind;
+    if matches!(
+        e.kind(),
+        Kind::DisplayHelp | Kind::DisplayVersion | Kind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+    }
+    let text = e.render().to_string();
+    let message: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let message = message.join(" ");
+    let message = message.strip_prefix("error: ").unwrap_or(&message);
+    let _ = writeln!(
+        std::io::stderr(),
+        "error: {} (see shake-cli --help)",
+        error::printable(message)
+    );
+    ExitCode::from(error::EXIT_INPUT)
+}
+
 fn main() -> ExitCode {
     // First, before any other thread starts (they inherit the signal mask).
     signals::install();
-    // Usage errors exit with code 2.
-    let cli = Cli::parse();
+    // Usage errors exit with code 2, on one line like every other error.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
     // A panic is a bug; report it as one line and exit 1 rather than with
     // Rust's multi-line message and code 101. Output directories are cleaned
     // up as the stack unwinds.

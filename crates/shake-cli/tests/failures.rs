@@ -180,6 +180,22 @@ fn usage_errors_exit_2() {
         "--bogus",
     );
     fails(t.path(), &["compare", "example:sedan-hem"], 2, "<B>");
+    for args in [
+        &["frobnicate"][..],
+        &["run"],
+        &["check"],
+        &["run", "example:sedan-hem", "--freq", "0:1:1e-300"],
+        &["run", "example:sedan-hem", "--band", "a\nb"],
+    ] {
+        one_line(&fails(t.path(), args, 2, "error: "));
+    }
+    // Numbers in messages stay short: no 300-digit step or point count.
+    fails(
+        t.path(),
+        &["run", "example:sedan-hem", "--freq", "0:1:1e-300"],
+        2,
+        "0:1:1e-300 has 1.00e300 points",
+    );
     let r = shake(t.path(), &[]);
     assert_eq!(r.code, 2);
     assert!(entries(t.path()).is_empty());

@@ -3,7 +3,7 @@
 use super::load_model;
 use crate::args::CheckArgs;
 use crate::error::Result;
-use crate::output::format::sig;
+use crate::output::format::{sig, Num};
 
 /// Natural frequencies below this are rigid-body modes, Hz.
 const RIGID_BODY_HZ: f64 = 1e-3;
@@ -67,8 +67,8 @@ pub fn check(args: &CheckArgs) -> Result<String> {
                 out,
                 "  {}  at x = {} m, y = {} m",
                 s.name,
-                s.position[0],
-                s.position[1]
+                Num(s.position[0]),
+                Num(s.position[1])
             );
         }
     }

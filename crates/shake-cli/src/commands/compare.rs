@@ -6,7 +6,7 @@ use super::{load_model, sweep, Loaded};
 use crate::args::CompareArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
-use crate::output::format::{percent, sig};
+use crate::output::format::{percent, sig, Num};
 use crate::output::names::plot_file;
 use crate::output::{summary, OutputDir};
 use crate::plot::{self, Figure, Line, Panel};
@@ -78,8 +78,8 @@ fn table(c: &Comparison, all: bool) -> String {
         "A = {}, B = {}: peaks in {}:{} Hz, change = 100 (B - A) / A",
         c.a_name,
         c.b_name,
-        c.band.0,
-        c.band.1
+        Num(c.band.0),
+        Num(c.band.1)
     );
     let mut rows: Vec<&ComparisonRow> = c
         .rows

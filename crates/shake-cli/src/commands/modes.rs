@@ -48,7 +48,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
             format!("shake-cli {} modes", env!("CARGO_PKG_VERSION")),
             format!("model: {} ({})", m.name(), loaded.source),
             match args.at {
-                Some(f) => format!("powertrain mount stiffness: at {f} Hz"),
+                Some(f) => format!("powertrain mount stiffness: at {} Hz", Num(f)),
                 None => "powertrain mount stiffness: static".into(),
             },
         ];
@@ -107,7 +107,7 @@ fn full_table(out: &mut String, name: &str, modes: &Modes) {
 
 fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
     let stiffness = match pt.at_hz {
-        Some(f) => format!("mount stiffness at {f} Hz"),
+        Some(f) => format!("mount stiffness at {} Hz", Num(f)),
         None => "static mount stiffness".into(),
     };
     outln!(
