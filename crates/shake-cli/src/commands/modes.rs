@@ -7,11 +7,11 @@
 use super::load_model;
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
-use crate::output::format::{field, Num};
+use crate::output::csv;
+use crate::output::format::Num;
 use crate::output::{summary, OutputDir};
 use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
-use std::io::{self, Write};
 
 /// Name of the manifest.
 pub const MANIFEST: &str = "modes.txt";
@@ -42,8 +42,10 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     }
 
     if let Some(mut o) = dir {
-        o.write("modes.csv", |w| write_modes(w, &full))?;
-        o.write("powertrain_modes.csv", |w| write_powertrain_modes(w, &pt))?;
+        o.write("modes.csv", |w| csv::write_modes(w, &full))?;
+        o.write("powertrain_modes.csv", |w| {
+            csv::write_powertrain_modes(w, &pt)
+        })?;
         let header = [
             format!("shake-cli {} modes", env!("CARGO_PKG_VERSION")),
             format!("model: {} ({})", m.name(), loaded.source),
@@ -158,59 +160,6 @@ fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
         pt.frequency_hz[pt.roll_mode],
         pt.roll_axis_angle_deg
     );
-}
-
-/// `modes.csv`: one row per mode, energy shares per DOF in columns.
-fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
-    write!(
-        w,
-        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
-    )?;
-    for dof in &m.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
-    }
-    writeln!(w)?;
-    for j in 0..m.frequency_hz.len() {
-        write!(
-            w,
-            "{},{},{},{},{},{}",
-            j + 1,
-            Num(m.frequency_hz[j]),
-            Num(m.damped_frequency_hz[j]),
-            Num(m.damping_ratio[j]),
-            m.overdamped[j],
-            field(&m.names[j])
-        )?;
-        for i in 0..m.dof_names.len() {
-            write!(w, ",{}", Num(m.energy_percent[(i, j)]))?;
-        }
-        writeln!(w)?;
-    }
-    Ok(())
-}
-
-/// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
-fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
-    write!(w, "mode,frequency_hz,name,roll_mode")?;
-    for dof in &p.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
-    }
-    writeln!(w)?;
-    for j in 0..p.frequency_hz.len() {
-        write!(
-            w,
-            "{},{},{},{}",
-            j + 1,
-            Num(p.frequency_hz[j]),
-            field(&p.names[j]),
-            j == p.roll_mode
-        )?;
-        for i in 0..p.dof_names.len() {
-            write!(w, ",{}", Num(p.energy_percent[(i, j)]))?;
-        }
-        writeln!(w)?;
-    }
-    Ok(())
 }
 
 /// The modes as JSON (non-finite numbers, such as the damped frequency of a

@@ -5,6 +5,7 @@ use super::format::{field, Num};
 use crate::grid::Band;
 use num_complex::Complex64;
 use shake_core::element::hydraulic_mount::loss_angle_deg;
+use shake_core::modes::{Modes, PowertrainModes};
 use shake_core::{Comparison, FrequencyResponse, Peak, ResponseId};
 use std::io::{self, Write};
 
@@ -142,6 +143,59 @@ pub fn write_comparison(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Re
             Num(row.frequency_change_percent),
             Num(row.magnitude_change_percent),
         )?;
+    }
+    Ok(())
+}
+
+/// `modes.csv`: one row per mode, energy shares per DOF in columns.
+pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
+    write!(
+        w,
+        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
+    )?;
+    for dof in &m.dof_names {
+        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+    }
+    writeln!(w)?;
+    for j in 0..m.frequency_hz.len() {
+        write!(
+            w,
+            "{},{},{},{},{},{}",
+            j + 1,
+            Num(m.frequency_hz[j]),
+            Num(m.damped_frequency_hz[j]),
+            Num(m.damping_ratio[j]),
+            m.overdamped[j],
+            field(&m.names[j])
+        )?;
+        for i in 0..m.dof_names.len() {
+            write!(w, ",{}", Num(m.energy_percent[(i, j)]))?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+/// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
+pub fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
+    write!(w, "mode,frequency_hz,name,roll_mode")?;
+    for dof in &p.dof_names {
+        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+    }
+    writeln!(w)?;
+    for j in 0..p.frequency_hz.len() {
+        write!(
+            w,
+            "{},{},{},{}",
+            j + 1,
+            Num(p.frequency_hz[j]),
+            field(&p.names[j]),
+            j == p.roll_mode
+        )?;
+        for i in 0..p.dof_names.len() {
+            write!(w, ",{}", Num(p.energy_percent[(i, j)]))?;
+        }
+        writeln!(w)?;
     }
     Ok(())
 }
