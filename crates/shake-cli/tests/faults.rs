@@ -238,6 +238,23 @@ fn a_blocked_rename_keeps_the_previous_result() {
     assert_eq!(entries(t.path()), ["o"]);
 }
 
+#[test]
+fn without_an_atomic_exchange_the_two_rename_commit_gives_the_same_result() {
+    let t = tmp();
+    let root = t.path();
+    let new = reference(root, "example:sedan-rubber");
+    assert_eq!(run_into(root, "example:sedan-hem", "o").code, 0);
+    let out = Command::new(env!("CARGO_BIN_EXE_shake-cli"))
+        .args(["run", "example:sedan-rubber", "--out", "o"])
+        .current_dir(root)
+        .env("SHAKE_FAULT", "fail:renameat2")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(snapshot(&root.join("o")) == new);
+    assert_eq!(staging_left(root), Vec::<String>::new());
+}
+
 /// Points of a run, in order, and whether the new result is in place there.
 const POINTS: [(&str, bool); 4] = [
     ("pause:write", false),

@@ -3,6 +3,8 @@
 //! pause at a named point, so tests can kill or signal the process there.
 //!
 //! - `fail:exchange`: the commit's rename fails (a blocked rename).
+//! - `fail:renameat2`: no atomic exchange (as on other systems): the commit
+//!   takes the two-rename path.
 //! - `pause:write`: before the first file is created (sweep done).
 //! - `pause:bytes:N`: once N bytes of output have been written.
 //! - `pause:exchange`: everything staged, just before the commit's rename.

@@ -244,7 +244,7 @@ fn exchange(
     registry: &mut Vec<Cleanup>,
 ) -> io::Result<PathBuf> {
     #[cfg(target_os = "linux")]
-    {
+    if !fault::fails("renameat2") {
         use std::os::unix::ffi::OsStrExt;
         let c =
             |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(io::Error::other);
