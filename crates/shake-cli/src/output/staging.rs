@@ -11,7 +11,7 @@
 //! 3. writes every file into a fresh sibling directory `.DIR.shake-staging-*`
 //!    (locked too, as it becomes DIR), flushed to disk;
 //! 4. commits with one atomic exchange of the two directories (Linux
-//!    `renameat2(RENAME_EXCHANGE)`), so a reader sees the old result or the
+//!    `renameat2(RENAME_EXCHANGE)`, macOS `renamex_np(RENAME_SWAP)`), so a reader sees the old result or the
 //!    new one, whole, never a mix; then removes the old one.
 //!
 //! Elsewhere (or on file systems without the exchange) the commit is two
@@ -267,6 +267,22 @@ fn exchange(
             e.raw_os_error(),
             Some(libc::EINVAL | libc::ENOSYS | libc::ENOTSUP)
         ) {
+            return Err(e);
+        }
+    }
+    #[cfg(target_os = "macos")]
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let c =
+            |p: &Path| std::ffi::CString::new(p.as_os_str().as_bytes()).map_err(io::Error::other);
+        let (a, b) = (c(staging)?, c(dir)?);
+        // SAFETY: two valid NUL-terminated paths.
+        let rc = unsafe { libc::renamex_np(a.as_ptr(), b.as_ptr(), libc::RENAME_SWAP) };
+        if rc == 0 {
+            return Ok(staging.to_path_buf());
+        }
+        let e = io::Error::last_os_error();
+        if !matches!(e.raw_os_error(), Some(libc::EINVAL | libc::ENOTSUP)) {
             return Err(e);
         }
     }
