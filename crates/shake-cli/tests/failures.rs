@@ -64,7 +64,11 @@ fn unknown_field_names_its_line() {
         2,
         "body.pitch_inertai: unknown field",
     );
-    assert!(e.contains("typo.yaml:16:3:"), "{e}");
+    let line = 1 + yaml
+        .lines()
+        .position(|l| l.starts_with("  pitch_inertai:"))
+        .unwrap();
+    assert!(e.contains(&format!("typo.yaml:{line}:3:")), "{e}");
     one_line(&e);
     assert_eq!(entries(t.path()), ["typo.yaml"]);
 }
