@@ -82,6 +82,7 @@ fn staging_left(root: &Path) -> Vec<String> {
 #[test]
 fn a_name_cannot_forge_the_files_to_delete() {
     let t = tmp();
+    // A name spanning lines is rejected by validation: nothing is written.
     let yaml = edited_example(
         "sedan-hem",
         "name: sedan-hem",
@@ -90,11 +91,21 @@ fn a_name_cannot_forge_the_files_to_delete() {
     write(t.path(), "evil.yaml", &yaml);
     let o = t.path().join("o");
     let r = run_into(t.path(), "evil.yaml", "o");
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("line breaks"), "{}", r.stderr);
+    assert!(!o.exists());
+    // A one-line name that reads like a manifest entry is data, never a list.
+    let yaml = edited_example(
+        "sedan-hem",
+        "name: sedan-hem",
+        "name: \"evil files: precious.dat\"",
+    );
+    write(t.path(), "evil.yaml", &yaml);
+    let r = run_into(t.path(), "evil.yaml", "o");
     assert_eq!(r.code, 0, "{}", r.stderr);
-    // The summary keeps the name on one (escaped) line.
     let summary = std::fs::read_to_string(o.join("run.txt")).unwrap();
     assert!(
-        summary.contains("model: evil\\nfiles:\\n  precious.dat (evil.yaml)\n"),
+        summary.contains("model: evil files: precious.dat (evil.yaml)\n"),
         "{summary}"
     );
     // The user's file in the directory stops the next run, which changes nothing.
