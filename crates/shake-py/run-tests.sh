@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
 # Tests of the Python package, from a clean checkout:
-#   1. creates a virtual environment (default: .venv-test in the repository,
-#      or the directory given as $1; reused if it exists),
-#   2. pip-installs ./crates/shake-py[test] into it (a release build of the
-#      extension by maturin, the PEP 517 backend),
+#   1. builds the wheel an analyst installs (build-wheel.sh: abi3, release,
+#      manylinux_2_28-checked), unless $SHAKE_WHEEL names one already built,
+#   2. creates a virtual environment (default: .venv-test in the repository,
+#      or the directory given as $1; reused if it exists) and installs that
+#      wheel with its [test] extra into it,
 #   3. builds shake-cli (the tests compare with its frf.csv),
-#   4. runs pytest on crates/shake-py/tests; extra arguments go to pytest.
+#   4. runs pytest on crates/shake-py/tests (with SHAKE_WHEEL set, so
+#      tests/test_wheel.py installs the same wheel into a fresh environment
+#      without cargo); extra arguments go to pytest.
 # Exits non-zero if any step or any test fails.
 #
 #   bash crates/shake-py/run-tests.sh [VENV_DIR] [PYTEST_ARGS...]
 #
-# Environment: PYTHON (interpreter for the venv, default python3),
+# Environment: PYTHON (interpreter for the venvs, default python3),
 # CARGO_TARGET_DIR (honoured by cargo and maturin), SHAKE_CLI (use this
-# binary instead of building one).
+# binary instead of building one), SHAKE_WHEEL (use this wheel instead of
+# building one).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,6 +28,12 @@ python="${PYTHON:-python3}"
 
 cd "$repo"
 
+if [ -z "${SHAKE_WHEEL:-}" ]; then
+    SHAKE_WHEEL="$(bash "$here/build-wheel.sh" | tail -n 1)"
+fi
+export SHAKE_WHEEL
+echo "   SHAKE_WHEEL=$SHAKE_WHEEL"
+
 if [ ! -x "$venv/bin/python" ]; then
     echo "== creating virtual environment $venv"
     "$python" -m venv "$venv"
@@ -32,9 +42,12 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 vpy="$venv/bin/python"
 
-echo "== pip install ./crates/shake-py[test]"
+echo "== pip install the wheel with [test]"
 start=$(date +%s)
-"$vpy" -m pip install --quiet --disable-pip-version-check "./crates/shake-py[test]"
+# The version does not change between builds: remove the installed package
+# (also under its former distribution name) so that this wheel is installed.
+"$vpy" -m pip uninstall --quiet --yes engine-shake shake >/dev/null 2>&1 || true
+"$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL[test]"
 echo "   installed in $(( $(date +%s) - start )) s: $("$vpy" -c 'import shake; print("shake", shake.__version__, "from", shake.__file__)')"
 
 if [ -z "${SHAKE_CLI:-}" ]; then

@@ -147,6 +147,39 @@ impl PyModel {
             .map_err(|e| ShakeError::in_file(e, file))
     }
 
+    /// Reads, parses and validates the model file at `path` (through the
+    /// core's reader: size-capped, UTF-8-checked). A file that cannot be
+    /// opened raises `OSError` (e.g. `FileNotFoundError`); errors in its
+    /// text name the file.
+    #[staticmethod]
+    fn from_path(path: std::path::PathBuf) -> PyResult<Self> {
+        let opened = std::fs::File::open(&path).and_then(|f| f.metadata());
+        let io_error = match opened {
+            Ok(m) if m.is_dir() => Some(std::io::Error::from(std::io::ErrorKind::IsADirectory)),
+            Ok(_) => None,
+            Err(e) => Some(e),
+        };
+        if let Some(e) = io_error {
+            // OSError(errno, strerror, filename) becomes the subclass of the
+            // errno (FileNotFoundError, IsADirectoryError, ...), as open() raises.
+            let errno = e.raw_os_error().unwrap_or(match e.kind() {
+                std::io::ErrorKind::IsADirectory => 21, // EISDIR
+                _ => 0,
+            });
+            let message = e.to_string();
+            let strerror = message.split(" (os error").next().unwrap_or(&message);
+            return Err(pyo3::exceptions::PyOSError::new_err((
+                errno,
+                strerror.to_owned(),
+                path.display().to_string(),
+            )));
+        }
+        let file = path.display().to_string();
+        Ok(Model::from_path(&path)
+            .map(Self::new)
+            .map_err(|e| ShakeError::in_file(e, Some(&file)))?)
+    }
+
     /// Parses JSON made from a dict: errors name the field path, not a line.
     #[staticmethod]
     fn from_json(text: &str) -> ShakeResult<Self> {

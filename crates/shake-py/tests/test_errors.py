@@ -81,8 +81,13 @@ def test_model_error_from_file_names_the_file(tmp_path):
 
 
 def test_missing_file_is_os_error(tmp_path):
-    with pytest.raises(FileNotFoundError):
-        shake.Model.from_yaml(tmp_path / "missing.yaml")
+    missing = tmp_path / "missing.yaml"
+    with pytest.raises(FileNotFoundError) as info:
+        shake.Model.from_yaml(missing)
+    assert info.value.filename == str(missing) and info.value.errno == 2
+    with pytest.raises(IsADirectoryError) as info:
+        shake.Model.from_yaml(tmp_path)
+    assert info.value.filename == str(tmp_path)
 
 
 def test_model_error_from_dict_has_path_but_no_line(hem):
@@ -286,3 +291,59 @@ def test_extreme_but_valid_numbers_do_not_panic(hem, value):
             r.peak("accel:seat.driver", "LF")
         except (ValueError, shake.ShakeError):
             pass
+
+
+@pytest.mark.parametrize("value", ["no", "", 0, 1, None, 1.0])
+def test_flags_must_be_bool(hem, rubber, value):
+    """`parallel="no"` must not be read as True: every flag takes only a bool."""
+    f = [5.0, 10.0]
+    with pytest.raises(TypeError, match="parallel: expected True or False"):
+        hem.frequency_response(f, parallel=value)
+    with pytest.raises(TypeError, match="mount_forces: expected True or False"):
+        hem.frequency_response(f, mount_forces=value)
+    with pytest.raises(TypeError, match="parallel: expected True or False"):
+        shake.compare(rubber, hem, f, parallel=value)
+    assert len(hem.frequency_response(f, parallel=np.bool_(False))) == 2
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        (10**309, "out of range: |value| must be at most 1.798e+308, got an integer of 310 digits"),
+        (-(10**400), "out of range"),
+        (np.float32("nan"), "must be a finite number, got NaN"),
+        (np.float32("inf"), "must be a finite number, got inf"),
+        (np.float16("-inf"), "must be a finite number, got -inf"),
+        (1e309, "must be a finite number, got inf"),  # the literal 1e309 is inf in Python
+    ],
+)
+def test_from_dict_numbers_out_of_range_or_not_finite(hem, value, message):
+    d = hem.to_dict()
+    d["mounts"][0]["hydraulic"]["track_area"] = value
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_dict(d)
+    assert str(info.value).startswith("mounts[0].hydraulic.track_area: "), str(info.value)
+    assert message in str(info.value)
+    assert info.value.path == "mounts[0].hydraulic.track_area" and info.value.line is None
+
+
+def test_from_dict_numpy_values_in_lists(hem):
+    """numpy scalars inside lists are numbers; a non-finite one is named by its index."""
+    d = hem.to_dict()
+    d["mounts"][1]["stiffness"] = [np.float32(1e5), np.int64(80000), np.float64(180000.0)]
+    assert shake.Model.from_dict(d).to_dict()["mounts"][1]["stiffness"] == [1e5, 80000.0, 180000.0]
+    d["mounts"][1]["stiffness"] = np.array([1e5, np.nan, 1e5], dtype=np.float32)
+    with pytest.raises(shake.ModelError, match=r"^mounts\[1\]\.stiffness\[1\]: must be a finite number"):
+        shake.Model.from_dict(d)
+
+
+def test_from_yaml_non_utf8_is_model_error(tmp_path):
+    """A file that is not UTF-8 is a ModelError naming the file, not a UnicodeDecodeError."""
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(SOURCE.replace("Front-wheel-drive", "Fr\xe9d\xe9ric's").encode("latin-1"))
+    with pytest.raises(shake.ModelError) as info:
+        shake.Model.from_yaml(path)
+    assert not isinstance(info.value, UnicodeError)
+    assert str(info.value).startswith(str(path)), str(info.value)
+    assert "UTF-8" in str(info.value)
+    assert "\n" not in str(info.value)

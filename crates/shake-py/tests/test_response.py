@@ -270,3 +270,27 @@ def test_without_mount_forces_the_other_outputs_are_identical(hem, grid):
     with pytest.raises(ValueError):
         lean.response("force:mount.right.z")
     assert lean.peak("accel:seat.driver", "LF", band=(4, 25)) == full.peak("accel:seat.driver", "LF", band=(4, 25))
+
+
+def test_copy_returns_the_same_immutable_object(hem_response):
+    import copy
+
+    assert copy.copy(hem_response) is hem_response
+    assert copy.deepcopy(hem_response) is hem_response
+    assert copy.deepcopy([hem_response])[0] is hem_response
+
+
+@pytest.mark.parametrize("mount_forces", [True, False])
+def test_pickle_sweeps_again_to_identical_numbers(hem, mount_forces):
+    import pickle
+
+    f = np.array([0.5, 3.0, 9.4, 11.1, 20.0])
+    r = hem.frequency_response(f, mount_forces=mount_forces)
+    back = pickle.loads(pickle.dumps(r))
+    assert isinstance(back, shake.FrequencyResponse)
+    assert back.response_names == r.response_names and back.mount_names == r.mount_names
+    for name in ("frequency_hz", "displacement", "seat_track_acceleration", "mount_force",
+                 "hydraulic_stiffness"):
+        a, b = getattr(r, name), getattr(back, name)
+        assert a.shape == b.shape and np.array_equal(a, b), name  # bit for bit, not close
+    assert back.peak("accel:seat.driver", "LF") == r.peak("accel:seat.driver", "LF")

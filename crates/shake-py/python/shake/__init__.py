@@ -37,7 +37,9 @@ Invalid models raise :class:`ModelError`, singular systems
 from __future__ import annotations
 
 import os as _os
+from typing import Any as _Any
 from typing import Optional as _Optional
+from typing import Tuple as _Tuple
 
 __all__ = [
     "EXAMPLES",
@@ -98,7 +100,7 @@ class ModelError(ShakeError, ValueError):
         self.column = column
         self.file = file
 
-    def __reduce__(self):  # keep the attributes through pickling
+    def __reduce__(self) -> _Tuple[_Any, ...]:  # keep the attributes through pickling
         return (type(self), (str(self), self.path, self.line, self.column, self.file))
 
 
@@ -119,7 +121,7 @@ class SolveError(ShakeError, ArithmeticError):
         super().__init__(message)
         self.frequency_hz = frequency_hz
 
-    def __reduce__(self):
+    def __reduce__(self) -> _Tuple[_Any, ...]:
         return (type(self), (str(self), self.frequency_hz))
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import numbers
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, NoReturn, Optional, Tuple, Type, TypeVar, Union
 
 import numpy as np
 
@@ -92,49 +92,71 @@ def _name(value: Any, argument: str) -> str:
     return value
 
 
+def _flag(value: Any, argument: str) -> bool:
+    """``value`` as a bool; only ``True``/``False`` (or numpy booleans) are
+    accepted, so that ``parallel="no"`` is an error rather than true."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{argument}: expected True or False, got {value!r}")
+
+
 # JSON has no NaN or infinity; YAML 1.2, which the core reads, spells them
 # .nan, .inf and -.inf. Non-finite numbers in a dict are written as marker
 # strings, then the markers are replaced, so the core reports them as
-# "must be a finite number" with the field's path.
+# "must be a finite number" with the field's path. numpy scalars become
+# Python numbers first (a float32 NaN too); an integer beyond the range of
+# a double is reported here, with the same path syntax as the core's.
 _NON_FINITE = {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}
 _MARKER = "\u0000shake:{}\u0000"
+_FLOAT_MAX = float(np.finfo(np.float64).max)
 
 
-def _mark_non_finite(value: Any) -> Any:
+def _mark_non_finite(value: Any, path: str = "") -> Any:
     if isinstance(value, dict):
-        return {k: _mark_non_finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_mark_non_finite(v) for v in value]
+        return {
+            k: _mark_non_finite(v, f"{path}.{k}" if path else str(k)) for k, v in value.items()
+        }
     if isinstance(value, np.ndarray):
-        return _mark_non_finite(value.tolist())
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_mark_non_finite(v, f"{path}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _FLOAT_MAX:
+        from . import ModelError
+
+        raise ModelError(
+            f"{path}: out of range: |value| must be at most {_FLOAT_MAX:.4g}, "
+            f"got an integer of {len(str(abs(value)))} digits",
+            path,
+        )
     if isinstance(value, float) and not np.isfinite(value):
         return _MARKER.format(repr(float(value)))
     return value
 
 
 def _model_json(d: Dict[str, Any]) -> str:
-    text = json.dumps(_mark_non_finite(d), default=_json_default)
+    text = json.dumps(_mark_non_finite(d), default=_json_default, allow_nan=False)
     for key, yaml in _NON_FINITE.items():
         text = text.replace(json.dumps(_MARKER.format(key)), yaml)
     return text
 
 
 def _json_default(value: Any) -> Any:
-    """numpy scalars and arrays in a model dict become plain numbers and lists."""
-    if isinstance(value, (np.generic, np.ndarray)):
-        return value.tolist()
+    """Values that are not numbers, strings, lists or dicts are an error."""
     raise TypeError(
         f"model dict: {type(value).__name__} values are not allowed; use numbers, "
         "strings, lists and dicts"
     )
 
 
-def _require_pandas():
+def _require_pandas() -> Any:
     try:
         import pandas
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError(
-            "to_pandas() needs pandas: pip install 'shake[pandas]'"
+            "to_pandas() needs pandas: pip install pandas "
+            "(or install the package with its extra, 'engine-shake[pandas]')"
         ) from None
     return pandas
 
@@ -142,11 +164,15 @@ def _require_pandas():
 # --- Model ---------------------------------------------------------------------
 
 
+_W = TypeVar("_W", bound="_Wrapper")
+
+
 class _Wrapper:
     """Base of the package's classes: a thin, immutable wrapper of one object
     of the Rust module, made only by the package's own factories."""
 
     __slots__ = ("_inner",)
+    _inner: Any  # the object of shake._shake
     _not_constructible = ""
     _immutable = ""
 
@@ -154,12 +180,12 @@ class _Wrapper:
         raise TypeError(self._not_constructible)
 
     @classmethod
-    def _wrap(cls, inner: Any) -> Any:
+    def _wrap(cls: Type[_W], inner: Any) -> _W:
         obj = object.__new__(cls)
         object.__setattr__(obj, "_inner", inner)
         return obj
 
-    def __setattr__(self, name: str, value: Any) -> None:
+    def __setattr__(self, name: str, value: Any) -> NoReturn:
         raise AttributeError(self._immutable)
 
 
@@ -189,6 +215,7 @@ class Model(_Wrapper):
     """
 
     __slots__ = ()
+    _inner: _shake.Model
     _not_constructible = (
         "make a Model with Model.from_yaml(path), Model.from_yaml_str(text), "
         "Model.example(name) or Model.from_dict(d)"
@@ -204,7 +231,8 @@ class Model(_Wrapper):
         Parameters
         ----------
         path : str or os.PathLike
-            A YAML 1.2 model file (see CONVENTIONS.md for the fields).
+            A YAML 1.2 model file (every field is described in the
+            repository's docs/model-file.md).
 
         Returns
         -------
@@ -213,17 +241,13 @@ class Model(_Wrapper):
         Raises
         ------
         ModelError
-            If the file is not a valid model. The message starts with the
-            file name and names the field path and line.
+            If the file is not a valid model, not UTF-8 text or too large
+            for a model file. The message starts with the file name and
+            names the field path and line.
         OSError
-            If the file cannot be read.
+            If the file cannot be opened (e.g. ``FileNotFoundError``).
         """
-        path = os.fspath(path)
-        if isinstance(path, bytes):
-            path = os.fsdecode(path)
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-        return cls._wrap(_shake.Model.from_yaml_str(text, path))
+        return cls._wrap(_shake.Model.from_path(os.fsdecode(path)))
 
     @classmethod
     def from_yaml_str(cls, text: str) -> "Model":
@@ -287,8 +311,9 @@ class Model(_Wrapper):
         Raises
         ------
         ModelError
-            If the fields do not make a valid model; the message names the
-            field path (there is no line: a dict has no text).
+            If the fields do not make a valid model (including numbers that
+            are not finite or beyond the range of a float64); the message
+            names the field path (there is no line: a dict has no text).
         TypeError
             If a value is not a number, string, list or dict.
 
@@ -297,8 +322,8 @@ class Model(_Wrapper):
         >>> import shake
         >>> d = shake.Model.example("sedan-hem").to_dict()
         >>> d["mounts"][0]["hydraulic"]["track_damping"] *= 2
-        >>> stiffer = shake.Model.from_dict(d)
-        >>> stiffer == shake.Model.example("sedan-hem")
+        >>> more_damped = shake.Model.from_dict(d)
+        >>> more_damped == shake.Model.example("sedan-hem")
         False
         """
         if not isinstance(d, dict):
@@ -313,10 +338,13 @@ class Model(_Wrapper):
         Returns
         -------
         dict
-            Every field of the model file, including defaults, so that
+            The fields of the model file as :meth:`to_yaml` writes them:
+            optional fields that the model leaves at their defaults (for
+            example a mount's ``axes``) are omitted. The round trip is exact:
             ``Model.from_dict(m.to_dict()) == m``.
         """
-        return json.loads(self._inner.to_json())
+        d: Dict[str, Any] = json.loads(self._inner.to_json())
+        return d
 
     def to_yaml(self) -> str:
         """The model file as YAML text; :meth:`from_yaml_str` reads it back.
@@ -499,8 +527,7 @@ class Model(_Wrapper):
             Also compute the force of each mount on the body. With False the
             result has no mount outputs (``mount_names`` empty,
             ``mount_force`` of shape ``(n_freq, 0, 3, n_inputs)``) and every
-            other output is identical; the sweep does about 19 % fewer instructions
-            and writes 44 % fewer bytes.
+            other output is identical, for less work per frequency.
 
         Returns
         -------
@@ -522,10 +549,13 @@ class Model(_Wrapper):
         >>> r.displacement.shape, r.displacement.dtype
         ((58, 13, 4), dtype('complex128'))
         """
+        mount_forces = _flag(mount_forces, "mount_forces")
         inner = self._inner.frequency_response(
-            _frequencies(frequency_hz), bool(parallel), bool(mount_forces)
+            _frequencies(frequency_hz), _flag(parallel, "parallel"), mount_forces
         )
-        return FrequencyResponse._wrap(inner)
+        r = FrequencyResponse._wrap(inner)
+        object.__setattr__(r, "_source", (self, mount_forces))
+        return r
 
     # Python protocol
 
@@ -536,7 +566,7 @@ class Model(_Wrapper):
 
     __hash__ = None  # type: ignore[assignment]  # equality is by value; models are not dict keys
 
-    def __reduce__(self):
+    def __reduce__(self) -> Tuple[Any, ...]:
         return (type(self).from_yaml_str, (self.to_yaml(),))
 
     def __repr__(self) -> str:
@@ -580,9 +610,16 @@ class FrequencyResponse(_Wrapper):
     ``accel:<dof>``, ``accel:seat.<seat track>`` and
     ``force:mount.<mount>.<x|y|z>``, e.g. ``accel:seat.driver``,
     ``disp:body.z``, ``force:mount.right.z``.
+
+    Immutable: ``copy.copy`` and ``copy.deepcopy`` return the object itself
+    (as for a tuple). It pickles as its model, frequencies and
+    ``mount_forces``; unpickling sweeps again, which gives the same numbers
+    bit for bit (the sweep is deterministic, serial or parallel).
     """
 
-    __slots__ = ()
+    __slots__ = ("_source",)
+    _inner: _shake.FrequencyResponse
+    _source: Tuple[Model, bool]  # the model swept and mount_forces, for pickling
     _not_constructible = "a FrequencyResponse is made by Model.frequency_response()"
     _immutable = "FrequencyResponse is immutable"
 
@@ -780,6 +817,16 @@ class FrequencyResponse(_Wrapper):
             }
         )
 
+    def __copy__(self) -> "FrequencyResponse":
+        return self
+
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "FrequencyResponse":
+        return self
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        model, mount_forces = self._source
+        return (_sweep_again, (model, self.frequency_hz.copy(), mount_forces))
+
     def __len__(self) -> int:
         return len(self.frequency_hz)
 
@@ -790,6 +837,11 @@ class FrequencyResponse(_Wrapper):
             f"{f.min():g}..{f.max():g} Hz, {len(self.dof_names)} DOF, "
             f"{len(self.input_names)} inputs>"
         )
+
+
+def _sweep_again(model: Model, frequency_hz: np.ndarray, mount_forces: bool) -> FrequencyResponse:
+    """Unpickles a FrequencyResponse: the same sweep of the same model."""
+    return model.frequency_response(frequency_hz, mount_forces=mount_forces)
 
 
 # --- modes -------------------------------------------------------------------------
@@ -816,6 +868,7 @@ class Modes(_Wrapper):
     """
 
     __slots__ = ()
+    _inner: _shake.Modes
     _not_constructible = "Modes are made by Model.modes()"
     _immutable = "Modes is immutable"
 
@@ -925,6 +978,7 @@ class PowertrainModes(_Wrapper):
     """
 
     __slots__ = ()
+    _inner: _shake.PowertrainModes
     _not_constructible = "PowertrainModes are made by Model.powertrain_modes()"
     _immutable = "PowertrainModes is immutable"
 
@@ -1027,7 +1081,7 @@ class PowertrainModes(_Wrapper):
 # --- comparison --------------------------------------------------------------------
 
 
-class Comparison(dict):
+class Comparison(Dict[str, Any]):
     """A comparison table: a dict of equal-length columns, so
     ``pandas.DataFrame(c)`` works directly (or use :meth:`to_pandas`).
 
@@ -1052,7 +1106,7 @@ class Comparison(dict):
         self.b_name = b_name
         self.band = band
 
-    def __reduce__(self):
+    def __reduce__(self) -> Tuple[Any, ...]:
         return (type(self), (self.a_name, self.b_name, self.band, dict(self)))
 
     def to_pandas(self) -> "pandas.DataFrame":
@@ -1131,6 +1185,6 @@ def compare(
         if not isinstance(value, Model):
             raise TypeError(f"compare: {arg} must be a shake.Model, got {type(value).__name__}")
     a_name, b_name, band_used, columns = _shake.compare(
-        a._inner, b._inner, _frequencies(frequency_hz), _band(band), bool(parallel)
+        a._inner, b._inner, _frequencies(frequency_hz), _band(band), _flag(parallel, "parallel")
     )
     return Comparison(a_name, b_name, band_used, columns)
