@@ -454,6 +454,19 @@ impl PyFrequencyResponse {
         })
     }
 
+    /// Every response, `(n_freq, n_responses, n_inputs)`, responses in the
+    /// core's order ([`FrequencyResponse::response_ids`], as in `frf.csv`
+    /// and `response_names`): a new read-only array.
+    fn frf_values<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray<Complex64, ndarray::Ix3>> {
+        let r = &slf.get().r;
+        let ids = r.response_ids();
+        let a = ndarray::Array3::from_shape_fn(
+            (r.frequency_hz.len(), ids.len(), r.labels.inputs.len()),
+            |(i, k, j)| r.value(ids[k], i, j),
+        );
+        read_only(PyArray::from_owned_array(slf.py(), a))
+    }
+
     /// Unit of one response per metre of road input.
     fn response_unit(&self, name: &str) -> ShakeResult<&'static str> {
         Ok(self.id(name)?.unit(&self.r.labels))

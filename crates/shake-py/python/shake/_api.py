@@ -794,11 +794,9 @@ class FrequencyResponse(_Wrapper):
             ``phase_deg`` is ``atan2(imag, real)`` in degrees.
         """
         pd = _require_pandas()
-        d, a = self.displacement, self.acceleration
-        nf, _, ni = d.shape
-        force = self.mount_force
-        blocks = [d, a, self.seat_track_acceleration, force.reshape(nf, -1, ni)]
-        values = np.concatenate(blocks, axis=1).reshape(-1)  # (freq, response, input)
+        table = self._inner.frf_values()  # (freq, response, input), the core's order
+        nf, _, ni = table.shape
+        values = table.reshape(-1)
         responses = self.response_names
         nr = len(responses)
         return pd.DataFrame(
