@@ -6,9 +6,10 @@
 #      or the directory given as $1; reused if it exists) and installs that
 #      wheel with its [test] extra into it,
 #   3. builds shake-cli (the tests compare with its frf.csv),
-#   4. runs pytest on crates/shake-py/tests (with SHAKE_WHEEL set, so
+#   4. runs pytest on crates/shake-py/tests and the repository's top-level
+#      tests/ (cross-face acceptance), with SHAKE_WHEEL set, so that
 #      tests/test_wheel.py installs the same wheel into a fresh environment
-#      without cargo); extra arguments go to pytest.
+#      without cargo; extra arguments go to pytest.
 # Exits non-zero if any step or any test fails.
 #
 #   bash crates/shake-py/run-tests.sh [VENV_DIR] [PYTEST_ARGS...]
@@ -58,6 +59,6 @@ if [ -z "${SHAKE_CLI:-}" ]; then
 fi
 echo "   SHAKE_CLI=$SHAKE_CLI"
 
-echo "== pytest crates/shake-py/tests"
+echo "== pytest crates/shake-py/tests and the top-level tests/"
 cd "$here"
-exec "$vpy" -m pytest -ra tests "$@"
+exec "$vpy" -m pytest -ra tests "$repo/tests" "$@"

@@ -21,6 +21,7 @@ use ndarray::{s, Array1, Array2, ArrayBase, Data, Dimension, ShapeBuilder};
 use numpy::{Complex64, Element, PyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use shake_core::model_file::read_model_text;
 use shake_core::modes::{Modes, PowertrainModes};
 use shake_core::{
     ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions,
@@ -175,7 +176,8 @@ impl PyModel {
             )));
         }
         let file = path.display().to_string();
-        Ok(Model::from_path(&path)
+        let text = read_model_text(&path).map_err(|e| ShakeError::reading(e, &file))?;
+        Ok(Model::from_yaml_str(&text)
             .map(Self::new)
             .map_err(|e| ShakeError::in_file(e, Some(&file)))?)
     }

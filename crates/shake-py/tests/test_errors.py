@@ -343,7 +343,19 @@ def test_from_yaml_non_utf8_is_model_error(tmp_path):
     path.write_bytes(SOURCE.replace("Front-wheel-drive", "Fr\xe9d\xe9ric's").encode("latin-1"))
     with pytest.raises(shake.ModelError) as info:
         shake.Model.from_yaml(path)
-    assert not isinstance(info.value, UnicodeError)
-    assert str(info.value).startswith(str(path)), str(info.value)
-    assert "UTF-8" in str(info.value)
-    assert "\n" not in str(info.value)
+    e = info.value
+    assert not isinstance(e, UnicodeError)
+    assert str(e).count(str(path)) == 1, str(e)  # named once, not prefixed twice
+    assert "is not UTF-8 text" in str(e) and e.file == str(path)
+    assert e.line == line_of(SOURCE, "Front-wheel-drive")
+    assert "\n" not in str(e)
+
+
+def test_from_yaml_file_too_large_is_model_error(tmp_path):
+    """Reading is bounded: a file past the core's size cap is refused, not read to the end."""
+    path = tmp_path / "huge.yaml"
+    with open(path, "wb") as f:
+        f.truncate(17 * 1024 * 1024)  # sparse: 17 MiB of zero bytes
+    with pytest.raises(shake.ModelError, match="larger than the limit") as info:
+        shake.Model.from_yaml(path)
+    assert info.value.file == str(path)

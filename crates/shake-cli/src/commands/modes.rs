@@ -7,11 +7,11 @@
 use super::load_model;
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
-use crate::output::format::{field, Num};
-use crate::output::{manifest, OutputDir};
+use crate::output::csv;
+use crate::output::format::Num;
+use crate::output::{summary, OutputDir};
 use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
-use std::io::{self, Write};
 
 /// Name of the manifest.
 pub const MANIFEST: &str = "modes.txt";
@@ -20,6 +20,11 @@ pub const MANIFEST: &str = "modes.txt";
 pub fn modes(args: &ModesArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
+    // Locked and checked before the work, so a run that cannot write fails at once.
+    let dir = match &args.out {
+        Some(dir) => Some(OutputDir::create(dir, "modes")?),
+        None => None,
+    };
     let full = m
         .modes()
         .map_err(|e| CliError::core(&loaded.source, e.into()))?;
@@ -36,22 +41,23 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         powertrain_table(&mut out, &pt);
     }
 
-    if let Some(dir) = &args.out {
-        let mut o = OutputDir::create(dir)?;
-        o.write("modes.csv", |w| write_modes(w, &full))?;
-        o.write("powertrain_modes.csv", |w| write_powertrain_modes(w, &pt))?;
+    if let Some(mut o) = dir {
+        o.write("modes.csv", |w| csv::write_modes(w, &full))?;
+        o.write("powertrain_modes.csv", |w| {
+            csv::write_powertrain_modes(w, &pt)
+        })?;
         let header = [
             format!("shake-cli {} modes", env!("CARGO_PKG_VERSION")),
             format!("model: {} ({})", m.name(), loaded.source),
             match args.at {
-                Some(f) => format!("powertrain mount stiffness: at {f} Hz"),
+                Some(f) => format!("powertrain mount stiffness: at {} Hz", Num(f)),
                 None => "powertrain mount stiffness: static".into(),
             },
         ];
-        let text = manifest(&header, o.files(), MANIFEST);
+        let text = summary(&header, o.files(), MANIFEST);
         o.write_bytes(MANIFEST, text.as_bytes())?;
-        let path = o.dir().to_path_buf();
-        let n = o.commit(MANIFEST)?.len();
+        let path = o.shown().to_path_buf();
+        let n = o.commit()?;
         outln!(out, "wrote {n} files to {}", path.display());
     }
     Ok(out)
@@ -103,7 +109,7 @@ fn full_table(out: &mut String, name: &str, modes: &Modes) {
 
 fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
     let stiffness = match pt.at_hz {
-        Some(f) => format!("mount stiffness at {f} Hz"),
+        Some(f) => format!("mount stiffness at {} Hz", Num(f)),
         None => "static mount stiffness".into(),
     };
     outln!(
@@ -154,59 +160,6 @@ fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
         pt.frequency_hz[pt.roll_mode],
         pt.roll_axis_angle_deg
     );
-}
-
-/// `modes.csv`: one row per mode, energy shares per DOF in columns.
-fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
-    write!(
-        w,
-        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
-    )?;
-    for dof in &m.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
-    }
-    writeln!(w)?;
-    for j in 0..m.frequency_hz.len() {
-        write!(
-            w,
-            "{},{},{},{},{},{}",
-            j + 1,
-            Num(m.frequency_hz[j]),
-            Num(m.damped_frequency_hz[j]),
-            Num(m.damping_ratio[j]),
-            m.overdamped[j],
-            field(&m.names[j])
-        )?;
-        for i in 0..m.dof_names.len() {
-            write!(w, ",{}", Num(m.energy_percent[(i, j)]))?;
-        }
-        writeln!(w)?;
-    }
-    Ok(())
-}
-
-/// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
-fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
-    write!(w, "mode,frequency_hz,name,roll_mode")?;
-    for dof in &p.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
-    }
-    writeln!(w)?;
-    for j in 0..p.frequency_hz.len() {
-        write!(
-            w,
-            "{},{},{},{}",
-            j + 1,
-            Num(p.frequency_hz[j]),
-            field(&p.names[j]),
-            j == p.roll_mode
-        )?;
-        for i in 0..p.dof_names.len() {
-            write!(w, ",{}", Num(p.energy_percent[(i, j)]))?;
-        }
-        writeln!(w)?;
-    }
-    Ok(())
 }
 
 /// The modes as JSON (non-finite numbers, such as the damped frequency of a
