@@ -21,6 +21,7 @@ use ndarray::{s, Array1, Array2, ArrayBase, Data, Dimension, ShapeBuilder};
 use numpy::{Complex64, Element, PyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use shake_core::model_file::read_model_text;
 use shake_core::modes::{Modes, PowertrainModes};
 use shake_core::{
     ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions,
@@ -145,6 +146,40 @@ impl PyModel {
         Model::from_yaml_str(text)
             .map(Self::new)
             .map_err(|e| ShakeError::in_file(e, file))
+    }
+
+    /// Reads, parses and validates the model file at `path` (through the
+    /// core's reader: size-capped, UTF-8-checked). A file that cannot be
+    /// opened raises `OSError` (e.g. `FileNotFoundError`); errors in its
+    /// text name the file.
+    #[staticmethod]
+    fn from_path(path: std::path::PathBuf) -> PyResult<Self> {
+        let opened = std::fs::File::open(&path).and_then(|f| f.metadata());
+        let io_error = match opened {
+            Ok(m) if m.is_dir() => Some(std::io::Error::from(std::io::ErrorKind::IsADirectory)),
+            Ok(_) => None,
+            Err(e) => Some(e),
+        };
+        if let Some(e) = io_error {
+            // OSError(errno, strerror, filename) becomes the subclass of the
+            // errno (FileNotFoundError, IsADirectoryError, ...), as open() raises.
+            let errno = e.raw_os_error().unwrap_or(match e.kind() {
+                std::io::ErrorKind::IsADirectory => 21, // EISDIR
+                _ => 0,
+            });
+            let message = e.to_string();
+            let strerror = message.split(" (os error").next().unwrap_or(&message);
+            return Err(pyo3::exceptions::PyOSError::new_err((
+                errno,
+                strerror.to_owned(),
+                path.display().to_string(),
+            )));
+        }
+        let file = path.display().to_string();
+        let text = read_model_text(&path).map_err(|e| ShakeError::reading(e, &file))?;
+        Ok(Model::from_yaml_str(&text)
+            .map(Self::new)
+            .map_err(|e| ShakeError::in_file(e, Some(&file)))?)
     }
 
     /// Parses JSON made from a dict: errors name the field path, not a line.
@@ -419,6 +454,19 @@ impl PyFrequencyResponse {
                 view(owner, &r.mount_force.slice(s![.., mount, axis, ..]))
             }
         })
+    }
+
+    /// Every response, `(n_freq, n_responses, n_inputs)`, responses in the
+    /// core's order ([`FrequencyResponse::response_ids`], as in `frf.csv`
+    /// and `response_names`): a new read-only array.
+    fn frf_values<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray<Complex64, ndarray::Ix3>> {
+        let r = &slf.get().r;
+        let ids = r.response_ids();
+        let a = ndarray::Array3::from_shape_fn(
+            (r.frequency_hz.len(), ids.len(), r.labels.inputs.len()),
+            |(i, k, j)| r.value(ids[k], i, j),
+        );
+        read_only(PyArray::from_owned_array(slf.py(), a))
     }
 
     /// Unit of one response per metre of road input.
