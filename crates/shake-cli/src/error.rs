@@ -80,6 +80,9 @@ impl CliError {
             shake_core::Error::Model(e) => Self::model(source, &e),
             shake_core::Error::Argument(e) => CliError::Input(e.to_string()),
             shake_core::Error::Solve(e) => CliError::Solve(format!("{source}: {e}")),
+            e @ (shake_core::Error::OutOfMemory { .. } | shake_core::Error::Interrupted) => {
+                CliError::Solve(format!("{source}: {e}"))
+            }
         }
     }
 }

@@ -52,10 +52,27 @@ impl std::error::Error for ModelError {}
 /// The dynamic stiffness `D(w)` could not be solved.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolveError {
-    /// `D(w)` is singular (for example a model with no path to ground at 0 Hz).
+    /// `D(w)` is singular: at 0 Hz, a part of the model with no stiffness
+    /// path to ground; above, an undamped resonance exactly at this frequency.
     Singular {
         /// Frequency at which the pivot vanished, Hz.
         frequency_hz: f64,
+    },
+    /// An entry of `D(w)`, of the right-hand side or of the factorization is
+    /// not finite: some mass, stiffness, damping or position of the model is
+    /// too large for double precision at this frequency.
+    Overflow {
+        /// Frequency of the solve, Hz.
+        frequency_hz: f64,
+    },
+    /// `D(w)` is nonsingular in exact arithmetic but beyond what double
+    /// precision can answer: its diagonal spans more than `1 / (n eps)`, so
+    /// a pivot fell to rounding level.
+    IllConditioned {
+        /// Frequency of the solve, Hz.
+        frequency_hz: f64,
+        /// Largest over smallest diagonal magnitude of `D(w)`.
+        spread: f64,
     },
     /// An eigenvalue iteration did not converge.
     NoConvergence {
@@ -64,13 +81,46 @@ pub enum SolveError {
     },
 }
 
+impl SolveError {
+    /// The frequency at fault, Hz, when there is one.
+    pub fn frequency_hz(&self) -> Option<f64> {
+        match *self {
+            SolveError::Singular { frequency_hz }
+            | SolveError::Overflow { frequency_hz }
+            | SolveError::IllConditioned { frequency_hz, .. } => Some(frequency_hz),
+            SolveError::NoConvergence { .. } => None,
+        }
+    }
+}
+
 impl fmt::Display for SolveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            SolveError::Singular { frequency_hz } if *frequency_hz == 0.0 => write!(
+                f,
+                "dynamic stiffness K - w^2 M + j w C is singular at 0 Hz \
+                 (is some part of the model free, with no stiffness path to ground?)"
+            ),
             SolveError::Singular { frequency_hz } => write!(
                 f,
                 "dynamic stiffness K - w^2 M + j w C is singular at {} Hz \
-                 (is some part of the model free, with no stiffness path to ground?)",
+                 (an undamped resonance exactly at this frequency?)",
+                Hz(*frequency_hz)
+            ),
+            SolveError::Overflow { frequency_hz } => write!(
+                f,
+                "dynamic stiffness K - w^2 M + j w C overflows double precision at {} Hz: \
+                 a mass, stiffness, damping or position of the model is too large",
+                Hz(*frequency_hz)
+            ),
+            SolveError::IllConditioned {
+                frequency_hz,
+                spread,
+            } => write!(
+                f,
+                "dynamic stiffness K - w^2 M + j w C at {} Hz is too ill-conditioned for \
+                 double precision (its diagonal spans a factor {spread:.1e}): some mass, \
+                 stiffness or position of the model is out of scale with the others",
                 Hz(*frequency_hz)
             ),
             SolveError::NoConvergence { what } => {
@@ -87,7 +137,7 @@ impl std::error::Error for SolveError {}
 
 /// A frequency for messages: plain decimals in the usual range, exponent form
 /// outside it (so 1e200 Hz is not printed with 201 digits).
-struct Hz(f64);
+pub(crate) struct Hz(pub(crate) f64);
 
 impl fmt::Display for Hz {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -139,6 +189,52 @@ pub enum Error {
     /// An argument is invalid.
     #[error(transparent)]
     Argument(#[from] ArgumentError),
+    /// A result too large to allocate: its size in bytes (computed with
+    /// checked arithmetic, saturating at `u128::MAX`).
+    #[error("the result needs {} of memory, more than can be allocated; use fewer frequencies", Bytes(*bytes))]
+    OutOfMemory {
+        /// Bytes the result would take.
+        bytes: u128,
+    },
+    /// A sweep stopped by its control callback before it finished.
+    #[error("interrupted")]
+    Interrupted,
+}
+
+/// A byte count for messages: GB/MB/kB with three significant digits.
+struct Bytes(u128);
+
+impl fmt::Display for Bytes {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let b = self.0 as f64;
+        match b {
+            b if b >= 1e9 => write!(f, "{} GB", Sig3(b / 1e9)),
+            b if b >= 1e6 => write!(f, "{} MB", Sig3(b / 1e6)),
+            b if b >= 1e3 => write!(f, "{} kB", Sig3(b / 1e3)),
+            _ => write!(f, "{} bytes", self.0),
+        }
+    }
+}
+
+/// Three significant digits, exponent form past 1e6 (so no 30-digit numbers).
+struct Sig3(f64);
+
+impl fmt::Display for Sig3 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v < 1e6 {
+            let digits = if v >= 100.0 {
+                0
+            } else if v >= 10.0 {
+                1
+            } else {
+                2
+            };
+            write!(f, "{v:.digits$}")
+        } else {
+            write!(f, "{v:.2e}")
+        }
+    }
 }
 
 /// Result with the library's [`Error`].

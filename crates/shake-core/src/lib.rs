@@ -24,7 +24,7 @@
 //! let r = model.frequency_response(&f).unwrap();
 //! let seat = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
 //! let lf = r.input_index("LF").unwrap();
-//! let peak = shake_core::find_peak(&model.solver(), &r, seat, lf, (4.0, 25.0)).unwrap();
+//! let peak = shake_core::find_peak(&model.solver(), &r, seat, lf, shake_core::DEFAULT_PEAK_BAND_HZ).unwrap();
 //! assert!(peak.frequency_hz > 4.0 && peak.magnitude > 0.0); // (m/s^2)/m
 //! ```
 #![warn(missing_docs)]
@@ -33,6 +33,7 @@ pub mod assembly;
 pub mod element;
 pub mod error;
 pub mod examples;
+pub mod frequency;
 pub mod model;
 pub mod model_file;
 pub mod modes;
@@ -41,11 +42,12 @@ pub mod solve;
 
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, ModelError, Result, SolveError};
-pub use examples::{example_yaml, EXAMPLES};
+pub use examples::{example_yaml, unknown_example, EXAMPLES};
+pub use frequency::{check_frequencies, Frequencies, MAX_FREQUENCY_HZ};
 pub use model::Model;
 pub use model_file::ModelFile;
 pub use response::{
-    compare, compare_sweeps, find_peak, Comparison, ComparisonRow, FrequencyResponse, Labels, Peak,
-    ResponseId, Swept,
+    compare, compare_sweeps, find_peak, phase_deg, Comparison, ComparisonRow, FrequencyResponse,
+    Labels, Peak, ResponseId, Swept, DEFAULT_PEAK_BAND_HZ,
 };
 pub use solve::{Solver, SweepOptions, Workspace};

@@ -6,11 +6,11 @@
 //! first time an error is raised, so importing `shake._shake` never imports
 //! `shake` in a cycle. Argument errors become the built-in `ValueError`.
 
-use pyo3::exceptions::{PyArithmeticError, PyValueError};
+use pyo3::exceptions::{PyArithmeticError, PyKeyboardInterrupt, PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
-use shake_core::{Error, ModelError, SolveError};
+use shake_core::{Error, ModelError};
 
 /// A core error on its way to Python, with the file it came from, if any.
 pub struct ShakeError {
@@ -71,11 +71,10 @@ impl From<ShakeError> for PyErr {
                 Some(ty) => PyErr::from_type(ty, (message, path, line, column, e.file)),
                 None => PyValueError::new_err(message),
             },
-            Error::Solve(SolveError::Singular { frequency_hz }) => {
-                solve_error(py, message, Some(frequency_hz))
-            }
-            Error::Solve(SolveError::NoConvergence { .. }) => solve_error(py, message, None),
+            Error::Solve(e) => solve_error(py, message, e.frequency_hz()),
             Error::Argument(_) => PyValueError::new_err(message),
+            Error::OutOfMemory { .. } => PyMemoryError::new_err(message),
+            Error::Interrupted => PyKeyboardInterrupt::new_err(message),
         })
     }
 }

@@ -160,13 +160,7 @@ impl PyModel {
     /// A built-in model by name.
     #[staticmethod]
     fn example(name: &str) -> ShakeResult<Self> {
-        Model::example(name).map(Self::new).ok_or_else(|| {
-            ArgumentError::new(
-                "name",
-                format!("no built-in model named `{name}`; built-in models: {EXAMPLES:?}"),
-            )
-            .into()
-        })
+        Ok(Model::example(name).map(Self::new)?)
     }
 
     #[getter]

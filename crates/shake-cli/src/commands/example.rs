@@ -28,6 +28,7 @@ pub fn example(args: &ExampleArgs) -> Result<String> {
             let w = EXAMPLES.iter().map(|n| n.len()).max().unwrap_or(0);
             for name in EXAMPLES {
                 let description = Model::example(name)
+                    .ok()
                     .and_then(|m| m.file().description.clone())
                     .unwrap_or_default();
                 outln!(out, "  {name:<w$}  {description}");

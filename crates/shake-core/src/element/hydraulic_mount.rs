@@ -75,7 +75,7 @@ impl Model {
         name: &str,
         frequency_hz: &[f64],
     ) -> Result<Vec<Complex64>, ArgumentError> {
-        crate::solve::check_frequencies(frequency_hz)?;
+        crate::frequency::check_frequencies(frequency_hz)?;
         let (_, mount, h) = self
             .hydraulic_mounts()
             .find(|(_, m, _)| m.name == name)

@@ -2,6 +2,7 @@
 //! a file: `sedan-hem` (14 DOF, a hydraulic mount on the right) and
 //! `sedan-rubber` (the same car with that mount's main rubber only, 13 DOF).
 
+use crate::error::ArgumentError;
 use crate::model::Model;
 
 /// Names of the built-in models.
@@ -16,9 +17,22 @@ pub fn example_yaml(name: &str) -> Option<&'static str> {
     }
 }
 
+/// The one error for an unknown built-in model name: it lists the names.
+pub fn unknown_example(name: &str) -> ArgumentError {
+    ArgumentError::new(
+        "example",
+        format!(
+            "no built-in model named `{name}`; built-in models: {}",
+            EXAMPLES.join(", ")
+        ),
+    )
+}
+
 impl Model {
-    /// A built-in model by name (see [`EXAMPLES`]).
-    pub fn example(name: &str) -> Option<Model> {
-        example_yaml(name).map(|t| Model::from_yaml_str(t).expect("built-in models are valid"))
+    /// A built-in model by name (see [`EXAMPLES`]); [`unknown_example`]'s
+    /// error for any other name.
+    pub fn example(name: &str) -> Result<Model, ArgumentError> {
+        let text = example_yaml(name).ok_or_else(|| unknown_example(name))?;
+        Ok(Model::from_yaml_str(text).expect("built-in models are valid"))
     }
 }

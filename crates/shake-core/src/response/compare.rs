@@ -41,6 +41,30 @@ pub struct Comparison {
     pub rows: Vec<ComparisonRow>,
 }
 
+impl Comparison {
+    /// Column names of the comparison table, in order (the CLI's
+    /// `comparison.csv` header and Python's `Comparison.to_pandas()`):
+    /// the response, input and unit of a row, the band (Hz), then per model
+    /// its name, refined peak frequency (Hz), peak magnitude and whether the
+    /// peak lies at a band edge, then the two changes in percent.
+    pub const COLUMNS: &'static [&'static str] = &[
+        "response",
+        "input",
+        "unit",
+        "band",
+        "a_model",
+        "a_frequency_hz",
+        "a_magnitude",
+        "a_at_band_edge",
+        "b_model",
+        "b_frequency_hz",
+        "b_magnitude",
+        "b_at_band_edge",
+        "frequency_change_percent",
+        "magnitude_change_percent",
+    ];
+}
+
 fn percent(a: f64, b: f64) -> f64 {
     if a == 0.0 {
         if b == 0.0 {

@@ -38,24 +38,54 @@ impl ResponseId {
         v
     }
 
-    /// The response's name.
-    pub fn name(&self, labels: &Labels) -> String {
-        match *self {
-            ResponseId::Displacement(d) => format!("disp:{}", labels.dofs[d]),
-            ResponseId::Acceleration(d) => format!("accel:{}", labels.dofs[d]),
-            ResponseId::SeatTrack(s) => format!("accel:seat.{}", labels.seat_tracks[s]),
-            ResponseId::MountForce { mount, axis } => {
-                format!("force:mount.{}.{}", labels.mounts[mount], AXES[axis])
+    /// This id if its indices lie inside `labels` (and the axis is 0, 1 or
+    /// 2), else an error naming the index and the count. Analyses check ids
+    /// with it before indexing a response.
+    pub fn check(self, labels: &Labels) -> Result<Self, ArgumentError> {
+        let (what, index, count) = match self {
+            ResponseId::Displacement(d) | ResponseId::Acceleration(d) => {
+                ("DOF", d, labels.dofs.len())
             }
+            ResponseId::SeatTrack(s) => ("seat track", s, labels.seat_tracks.len()),
+            ResponseId::MountForce { axis, .. } if axis >= AXES.len() => {
+                ("mount force axis", axis, AXES.len())
+            }
+            ResponseId::MountForce { mount, .. } => ("mount", mount, labels.mounts.len()),
+        };
+        if index < count {
+            Ok(self)
+        } else {
+            Err(ArgumentError::new(
+                "response",
+                format!("{what} index {index} out of range: there are {count}"),
+            ))
+        }
+    }
+
+    /// The response's name (an index outside `labels` is named by its
+    /// number, `disp:#14`, never a panic).
+    pub fn name(&self, labels: &Labels) -> String {
+        let label =
+            |list: &[String], i: usize| list.get(i).cloned().unwrap_or_else(|| format!("#{i}"));
+        match *self {
+            ResponseId::Displacement(d) => format!("disp:{}", label(&labels.dofs, d)),
+            ResponseId::Acceleration(d) => format!("accel:{}", label(&labels.dofs, d)),
+            ResponseId::SeatTrack(s) => format!("accel:seat.{}", label(&labels.seat_tracks, s)),
+            ResponseId::MountForce { mount, axis } => format!(
+                "force:mount.{}.{}",
+                label(&labels.mounts, mount),
+                AXES.get(axis).copied().unwrap_or("#")
+            ),
         }
     }
 
     /// Unit of the response per metre of road input.
     pub fn unit(&self, labels: &Labels) -> &'static str {
         let rotation = |d: usize| {
-            labels.dofs[d].ends_with(".rx")
-                || labels.dofs[d].ends_with(".ry")
-                || labels.dofs[d].ends_with(".rz")
+            labels
+                .dofs
+                .get(d)
+                .is_some_and(|n| n.ends_with(".rx") || n.ends_with(".ry") || n.ends_with(".rz"))
         };
         match *self {
             ResponseId::Displacement(d) if rotation(d) => "rad/m",

@@ -20,11 +20,41 @@ mod peak;
 pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
 pub use id::ResponseId;
 pub use outputs::{FrequencyOutputsMut, OutputMaps};
-pub use peak::{find_peak, Peak};
+pub use peak::{find_peak, Peak, DEFAULT_PEAK_BAND_HZ, MAX_PEAK_ITERATIONS, PEAK_TOLERANCE_HZ};
 
-use ndarray::{Array2, Array3, Array4, Axis};
+use crate::error::Error;
+use ndarray::{Array, Array2, Array3, Array4, Axis, Dimension, Ix2, Ix3, Ix4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
+
+/// Phase (or loss angle) of a complex value, degrees: `atan2(Im, Re)`, in
+/// `(-180, 180]`. The one phase function: `frf.csv`'s `phase_deg` and a
+/// mount's `loss_angle_deg` are both this.
+pub fn phase_deg(z: Complex64) -> f64 {
+    z.im.atan2(z.re).to_degrees()
+}
+
+/// Bytes of a complex array of `shape`, `None` on overflow.
+fn bytes_of(shape: &[usize]) -> Option<u128> {
+    shape
+        .iter()
+        .try_fold(std::mem::size_of::<Complex64>() as u128, |acc, &d| {
+            acc.checked_mul(d as u128)
+        })
+}
+
+/// An all-zero array of `shape`, allocated fallibly (`None` when the element
+/// count overflows `usize` or the allocation fails).
+fn try_zeros_array<D: Dimension>(shape: D) -> Option<Array<Complex64, D>> {
+    let len = shape
+        .slice()
+        .iter()
+        .try_fold(1usize, |acc, &d| acc.checked_mul(d))?;
+    let mut v: Vec<Complex64> = Vec::new();
+    v.try_reserve_exact(len).ok()?;
+    v.resize(len, Complex64::new(0.0, 0.0));
+    Array::from_shape_vec(shape, v).ok()
+}
 
 /// Labels of a response's axes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -60,17 +90,39 @@ pub struct FrequencyResponse {
 
 impl FrequencyResponse {
     /// All-zero arrays for `n_freq` frequencies with these labels.
+    ///
+    /// # Panics
+    /// If the result cannot be allocated; [`FrequencyResponse::try_zeros`]
+    /// returns an error instead.
     pub fn zeros(frequency_hz: Vec<f64>, labels: Labels) -> Self {
+        Self::try_zeros(frequency_hz, labels).expect("the response fits in memory")
+    }
+
+    /// All-zero arrays for `n_freq` frequencies with these labels, allocated
+    /// fallibly: [`Error::OutOfMemory`] (with the total size, computed with
+    /// checked arithmetic) when they do not fit, never an abort.
+    pub fn try_zeros(frequency_hz: Vec<f64>, labels: Labels) -> Result<Self, Error> {
         let nf = frequency_hz.len();
         let (nd, ni) = (labels.dofs.len(), labels.inputs.len());
-        Self {
-            displacement: Array3::zeros((nf, nd, ni)),
-            seat_track_acceleration: Array3::zeros((nf, labels.seat_tracks.len(), ni)),
-            mount_force: Array4::zeros((nf, labels.mounts.len(), 3, ni)),
-            hydraulic_stiffness: Array2::zeros((nf, labels.hydraulic_mounts.len())),
+        let (ns, nm, nh) = (
+            labels.seat_tracks.len(),
+            labels.mounts.len(),
+            labels.hydraulic_mounts.len(),
+        );
+        let shapes: [&[usize]; 4] = [&[nf, nd, ni], &[nf, ns, ni], &[nf, nm, 3, ni], &[nf, nh]];
+        let bytes = shapes
+            .iter()
+            .try_fold(0u128, |acc, s| acc.checked_add(bytes_of(s)?))
+            .unwrap_or(u128::MAX);
+        let oom = || Error::OutOfMemory { bytes };
+        Ok(Self {
+            displacement: try_zeros_array(Ix3(nf, nd, ni)).ok_or_else(oom)?,
+            seat_track_acceleration: try_zeros_array(Ix3(nf, ns, ni)).ok_or_else(oom)?,
+            mount_force: try_zeros_array(Ix4(nf, nm, 3, ni)).ok_or_else(oom)?,
+            hydraulic_stiffness: try_zeros_array(Ix2(nf, nh)).ok_or_else(oom)?,
             frequency_hz,
             labels,
-        }
+        })
     }
 
     /// The writable outputs of frequency `i`.
@@ -89,6 +141,10 @@ impl FrequencyResponse {
     }
 
     /// Value of `response` for input `input` at frequency index `i`.
+    ///
+    /// # Panics
+    /// If an index is out of range, as array indexing does; check ids from
+    /// elsewhere with [`ResponseId::check`].
     pub fn value(&self, response: ResponseId, i: usize, input: usize) -> Complex64 {
         match response {
             ResponseId::Displacement(d) => self.displacement[[i, d, input]],

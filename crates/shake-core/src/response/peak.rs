@@ -8,11 +8,29 @@
 //! which resonance is the largest.
 
 use super::{FrequencyResponse, ResponseId};
-use crate::error::{ArgumentError, Error};
+use crate::error::{ArgumentError, Error, Hz};
 use crate::solve::Solver;
 
-/// Width of the final bracket of a refined peak, Hz.
+/// The default band for peaks, Hz: the engine-shake range (body and
+/// powertrain resonances of a passenger car). CLI and Python use it.
+pub const DEFAULT_PEAK_BAND_HZ: (f64, f64) = (4.0, 25.0);
+
+/// Width of the final bracket of a refined peak, Hz (or a few ulps of the
+/// frequency, when that is wider: see [`MAX_PEAK_ITERATIONS`]).
 pub const PEAK_TOLERANCE_HZ: f64 = 1e-7;
+
+/// Most golden-section steps of one refinement. Each step narrows the
+/// bracket by 0.618, so 200 steps take any bracket of finite frequencies
+/// (<= 1e12 Hz wide) far below `PEAK_TOLERANCE_HZ`; the cap only guarantees
+/// an end when rounding stops the bracket from narrowing.
+pub const MAX_PEAK_ITERATIONS: usize = 200;
+
+/// The bracket width at which refinement stops: [`PEAK_TOLERANCE_HZ`], or
+/// 16 ulps of the larger end when that is wider (above about 5e7 Hz a
+/// bracket cannot be narrowed to 1e-7 Hz in f64).
+fn tolerance(a: f64, b: f64) -> f64 {
+    PEAK_TOLERANCE_HZ.max(16.0 * f64::EPSILON * a.abs().max(b.abs()))
+}
 
 /// A refined peak.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +41,9 @@ pub struct Peak {
     pub magnitude: f64,
     /// True when the largest value is at an edge of the band (no resonance inside).
     pub at_band_edge: bool,
+    /// Model evaluations the refinement made (the work done: bounded by
+    /// [`MAX_PEAK_ITERATIONS`] + 4).
+    pub evaluations: usize,
 }
 
 /// Checks a band `(lo, hi)`: finite, `0 <= lo < hi`.
@@ -31,14 +52,20 @@ pub fn check_band(band: (f64, f64)) -> Result<(), ArgumentError> {
     if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi) {
         return Err(ArgumentError::new(
             "band",
-            format!("must be finite with 0 <= low < high Hz, got ({lo}, {hi})"),
+            format!(
+                "must be finite with 0 <= low < high Hz, got ({}, {})",
+                Hz(lo),
+                Hz(hi)
+            ),
         ));
     }
     Ok(())
 }
 
 /// The peak of `response` for input `input` in `band` (Hz, inclusive), from
-/// the sweep `r` of `solver`'s model (its frequencies ascending).
+/// the sweep `r` of `solver`'s model (its frequencies ascending, at least
+/// two). The band must lie inside the grid's range (to 1e-9 of a mean
+/// step); the solver must be the one whose outputs `r` holds.
 pub fn find_peak(
     solver: &Solver,
     r: &FrequencyResponse,
@@ -49,6 +76,34 @@ pub fn find_peak(
     check_band(band)?;
     let (lo, hi) = band;
     let f = &r.frequency_hz;
+    if solver.outputs().labels() != &r.labels {
+        return Err(ArgumentError::new(
+            "solver",
+            "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
+        )
+        .into());
+    }
+    response.check(&r.labels)?;
+    if input >= r.labels.inputs.len() {
+        return Err(ArgumentError::new(
+            "input",
+            format!(
+                "input index {input} out of range: the model has {} inputs",
+                r.labels.inputs.len()
+            ),
+        )
+        .into());
+    }
+    if f.len() < 2 {
+        return Err(ArgumentError::new(
+            "frequency_hz",
+            format!(
+                "a peak needs a grid of at least two frequencies, got {}",
+                f.len()
+            ),
+        )
+        .into());
+    }
     if f.windows(2).any(|w| w[1] <= w[0]) {
         return Err(ArgumentError::new(
             "frequency_hz",
@@ -56,18 +111,31 @@ pub fn find_peak(
         )
         .into());
     }
-    if input >= r.labels.inputs.len() {
-        return Err(
-            ArgumentError::new("input", format!("input index {input} out of range")).into(),
-        );
+    let (g0, g1) = (f[0], f[f.len() - 1]);
+    // Slack of 1e-9 mean steps: a band given as the grid's written ends
+    // passes although the grid's last point carries rounding.
+    let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
+    if lo < g0 - slack || hi > g1 + slack {
+        return Err(ArgumentError::new(
+            "band",
+            format!(
+                "{}..{} Hz is not inside the grid's range {}..{} Hz",
+                Hz(lo),
+                Hz(hi),
+                Hz(g0),
+                Hz(g1)
+            ),
+        )
+        .into());
     }
+    let (lo, hi) = (lo.max(g0), hi.min(g1));
     let in_band: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= lo && f[i] <= hi).collect();
     let (&first, &last) = match (in_band.first(), in_band.last()) {
         (Some(a), Some(b)) => (a, b),
         _ => {
             return Err(ArgumentError::new(
                 "band",
-                format!("no frequency of the grid lies in {lo}..{hi} Hz"),
+                format!("no frequency of the grid lies in {}..{} Hz", Hz(lo), Hz(hi)),
             )
             .into())
         }
@@ -86,7 +154,9 @@ pub fn find_peak(
 
     let mut ws = solver.workspace();
     let mut point = FrequencyResponse::zeros(vec![0.0], r.labels.clone());
+    let mut evaluations = 0;
     let mut eval = |freq: f64| -> Result<f64, Error> {
+        evaluations += 1;
         // The point's frequency too: derived outputs (acceleration) use it.
         point.frequency_hz[0] = freq;
         solver.solve_frequency(freq, &mut ws, point.at_mut(0))?;
@@ -99,7 +169,9 @@ pub fn find_peak(
     let mut x1 = b - g * (b - a);
     let mut x2 = a + g * (b - a);
     let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
-    while b - a > PEAK_TOLERANCE_HZ {
+    let mut steps = 0;
+    while b - a > tolerance(a, b) && steps < MAX_PEAK_ITERATIONS {
+        steps += 1;
         if f1 < f2 {
             a = x1;
             x1 = x2;
@@ -129,10 +201,11 @@ pub fn find_peak(
         .into_iter()
         .max_by(|x, y| x.1.total_cmp(&y.1))
         .expect("candidates are not empty");
-    let edge = PEAK_TOLERANCE_HZ * 10.0;
+    let edge = 10.0 * tolerance(lo, hi);
     Ok(Peak {
         frequency_hz,
         magnitude,
         at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
+        evaluations,
     })
 }

@@ -20,6 +20,7 @@
 
 use crate::assembly::{assemble, SystemMatrices};
 use crate::error::{ArgumentError, Error, SolveError};
+pub use crate::frequency::check_frequencies;
 use crate::model::Model;
 use crate::response::{FrequencyOutputsMut, FrequencyResponse, OutputMaps};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -30,6 +31,8 @@ use ndarray::{ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How a sweep runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -396,7 +399,8 @@ impl Solver {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<FrequencyResponse, Error> {
         check_frequencies(frequency_hz)?;
-        let mut r = FrequencyResponse::zeros(frequency_hz.to_vec(), self.outputs.labels().clone());
+        let mut r =
+            FrequencyResponse::try_zeros(frequency_hz.to_vec(), self.outputs.labels().clone())?;
         self.sweep_into(&mut r, options, progress)?;
         Ok(r)
     }
@@ -405,27 +409,33 @@ impl Solver {
     /// reusing them (for repeated sweeps of one grid, as in parameter studies
     /// or benchmarks, nothing is allocated but per-block bookkeeping). `r`
     /// must have this solver's labels and matching shapes, e.g. from an
-    /// earlier sweep or [`FrequencyResponse::zeros`].
+    /// earlier sweep or [`FrequencyResponse::try_zeros`].
     pub fn sweep_into(
         &self,
         r: &mut FrequencyResponse,
         options: SweepOptions,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<(), Error> {
+        self.sweep_into_controlled(r, options, &|n| {
+            progress(n);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// As [`Solver::sweep_into`], calling `control(n_done_in_block)` after
+    /// each block of [`BLOCK`] frequencies (from worker threads when
+    /// parallel). When it returns `Break`, blocks not yet started are
+    /// skipped (every worker checks a shared flag before each block, so the
+    /// sweep stops within one block per thread) and the call returns
+    /// [`Error::Interrupted`]; `r` then holds a partial result.
+    pub fn sweep_into_controlled(
+        &self,
+        r: &mut FrequencyResponse,
+        options: SweepOptions,
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    ) -> Result<(), Error> {
         check_frequencies(&r.frequency_hz)?;
-        let nf = r.frequency_hz.len();
-        let shaped = r.labels == *self.outputs.labels()
-            && r.displacement.dim() == (nf, self.n, self.n_in)
-            && r.seat_track_acceleration.shape()[0] == nf
-            && r.mount_force.shape()[0] == nf
-            && r.hydraulic_stiffness.shape()[0] == nf;
-        if !shaped {
-            return Err(ArgumentError::new(
-                "response",
-                "the result to sweep into must have this solver's labels and one entry per frequency",
-            )
-            .into());
-        }
+        self.check_shapes(r)?;
         let FrequencyResponse {
             frequency_hz,
             displacement,
@@ -449,7 +459,11 @@ impl Solver {
             ArrayViewMut4<'a, Complex64>,
             ArrayViewMut2<'a, Complex64>,
         );
+        let stop = AtomicBool::new(false);
         let run = |ws: &mut Workspace, (f, mut d, mut s, mut m, mut h): Block<'_>| {
+            if stop.load(Ordering::Relaxed) {
+                return Err(Error::Interrupted);
+            }
             for (i, &fi) in f.iter().enumerate() {
                 let out = FrequencyOutputsMut {
                     displacement: d.index_axis_mut(Axis(0), i),
@@ -459,10 +473,12 @@ impl Solver {
                 };
                 self.solve_frequency(fi, ws, out)?;
             }
-            progress(f.len());
+            if control(f.len()).is_break() {
+                stop.store(true, Ordering::Relaxed);
+            }
             Ok(())
         };
-        let results: Vec<Result<(), SolveError>> = if options.parallel {
+        let results: Vec<Result<(), Error>> = if options.parallel {
             blocks
                 .into_par_iter()
                 .map_init(|| self.workspace(), run)
@@ -471,8 +487,51 @@ impl Solver {
             let mut ws = self.workspace();
             blocks.into_iter().map(|b| run(&mut ws, b)).collect()
         };
+        if stop.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
         // The first failing block in frequency order, whatever the schedule.
-        results.into_iter().collect::<Result<(), _>>()?;
+        results.into_iter().collect::<Result<(), _>>()
+    }
+
+    /// Checks that `r` has this solver's labels and every axis of every
+    /// array matches them and `r.frequency_hz`.
+    fn check_shapes(&self, r: &FrequencyResponse) -> Result<(), ArgumentError> {
+        let nf = r.frequency_hz.len();
+        let l = self.outputs.labels();
+        let (ni, nd) = (l.inputs.len(), l.dofs.len());
+        let expected: [(&str, &[usize], Vec<usize>); 4] = [
+            ("displacement", r.displacement.shape(), vec![nf, nd, ni]),
+            (
+                "seat_track_acceleration",
+                r.seat_track_acceleration.shape(),
+                vec![nf, l.seat_tracks.len(), ni],
+            ),
+            (
+                "mount_force",
+                r.mount_force.shape(),
+                vec![nf, l.mounts.len(), 3, ni],
+            ),
+            (
+                "hydraulic_stiffness",
+                r.hydraulic_stiffness.shape(),
+                vec![nf, l.hydraulic_mounts.len()],
+            ),
+        ];
+        if r.labels != *l {
+            return Err(ArgumentError::new(
+                "response",
+                "the result to sweep into must have this solver's labels",
+            ));
+        }
+        for (name, got, want) in expected {
+            if got != want.as_slice() {
+                return Err(ArgumentError::new(
+                    "response",
+                    format!("{name} has shape {got:?}, expected {want:?} for this solver and grid"),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -510,27 +569,6 @@ fn lu_solve(
         Par::Seq,
         MemStack::new(mem),
     );
-    Ok(())
-}
-
-/// Checks a frequency list: non-empty, every entry finite and >= 0 Hz.
-pub fn check_frequencies(frequency_hz: &[f64]) -> Result<(), ArgumentError> {
-    if frequency_hz.is_empty() {
-        return Err(ArgumentError::new(
-            "frequency_hz",
-            "needs at least one frequency",
-        ));
-    }
-    if let Some((i, f)) = frequency_hz
-        .iter()
-        .enumerate()
-        .find(|(_, f)| !(f.is_finite() && **f >= 0.0))
-    {
-        return Err(ArgumentError::new(
-            "frequency_hz",
-            format!("entry {i} is {f}: frequencies must be finite and >= 0 Hz"),
-        ));
-    }
     Ok(())
 }
 
