@@ -29,7 +29,9 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod assembly;
+mod convenience;
 pub mod element;
 pub mod error;
 pub mod examples;
@@ -40,14 +42,15 @@ pub mod modes;
 pub mod response;
 pub mod solve;
 
+pub use analysis::{
+    compare, compare_sweeps, find_peak, Comparison, ComparisonRow, Peak, Swept,
+    DEFAULT_PEAK_BAND_HZ,
+};
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, ModelError, Result, SolveError};
 pub use examples::{example_yaml, unknown_example, EXAMPLES};
 pub use frequency::{check_frequencies, Frequencies, MAX_FREQUENCY_HZ};
 pub use model::Model;
 pub use model_file::ModelFile;
-pub use response::{
-    compare, compare_sweeps, find_peak, phase_deg, Comparison, ComparisonRow, FrequencyResponse,
-    Labels, Peak, ResponseId, Swept, DEFAULT_PEAK_BAND_HZ,
-};
+pub use response::{phase_deg, FrequencyResponse, Labels, ResponseId};
 pub use solve::{Solver, SweepOptions, Workspace};

@@ -34,7 +34,7 @@ fn refinement_ends_on_a_grid_at_1e9_hz() {
             .fold(0.0, f64::max);
         assert!(p.magnitude.is_finite() && p.magnitude >= grid_max);
         assert!(p.frequency_hz >= band.0 && p.frequency_hz <= band.1);
-        assert!(p.evaluations <= shake_core::response::MAX_PEAK_ITERATIONS + 4);
+        assert!(p.evaluations <= shake_core::analysis::MAX_PEAK_ITERATIONS + 4);
     }
 }
 

@@ -3,7 +3,6 @@
 //! `sedan-rubber` (the same car with that mount's main rubber only, 13 DOF).
 
 use crate::error::ArgumentError;
-use crate::model::Model;
 
 /// Names of the built-in models.
 pub const EXAMPLES: [&str; 2] = ["sedan-hem", "sedan-rubber"];
@@ -26,13 +25,4 @@ pub fn unknown_example(name: &str) -> ArgumentError {
             EXAMPLES.join(", ")
         ),
     )
-}
-
-impl Model {
-    /// A built-in model by name (see [`EXAMPLES`]); [`unknown_example`]'s
-    /// error for any other name.
-    pub fn example(name: &str) -> Result<Model, ArgumentError> {
-        let text = example_yaml(name).ok_or_else(|| unknown_example(name))?;
-        Ok(Model::from_yaml_str(text).expect("built-in models are valid"))
-    }
 }

@@ -12,15 +12,16 @@
 //! - `hydraulic_stiffness`: each hydraulic mount's axial dynamic stiffness
 //!   with the body held fixed, N/m (input-independent).
 
-mod compare;
+//!
+//! This module holds result data only and solves nothing: the solver
+//! ([`crate::solve`]) writes into it, and analyses that solve again
+//! (peaks, comparisons: [`crate::analysis`]) read it.
+
 mod id;
 mod outputs;
-mod peak;
 
-pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
 pub use id::ResponseId;
-pub use outputs::{FrequencyOutputsMut, OutputMaps};
-pub use peak::{find_peak, Peak, DEFAULT_PEAK_BAND_HZ, MAX_PEAK_ITERATIONS, PEAK_TOLERANCE_HZ};
+pub use outputs::{labels_of, FrequencyOutputsMut, OutputMaps};
 
 use crate::error::Error;
 use ndarray::{Array, Array2, Array3, Array4, Axis, Dimension, Ix2, Ix3, Ix4};

@@ -3,6 +3,7 @@
 //! work is a few short dot products and no allocation.
 
 use super::Labels;
+use super::ResponseId;
 use crate::element::{self, hydraulic_mount, rubber_mount};
 use crate::model::{Hydraulic, Model, Mount, BODY_RX, BODY_RY, BODY_Z};
 use faer::Mat;
@@ -180,6 +181,32 @@ impl OutputMaps {
         }
         for (h, (m, hy)) in self.hydraulic.iter().enumerate() {
             hydraulic_stiffness[h] = hydraulic_mount::axial_dynamic_stiffness(m, hy, omega);
+        }
+    }
+}
+
+impl OutputMaps {
+    /// The one value of `response` at angular frequency `omega` (rad/s) from
+    /// one input's DOF solution `x` (n_dof): only that response is formed.
+    /// `response` must lie inside [`OutputMaps::labels`] (see
+    /// [`ResponseId::check`]). Allocates nothing.
+    pub fn value(&self, omega: f64, response: ResponseId, x: &[Complex64]) -> Complex64 {
+        let w2 = -omega * omega;
+        match response {
+            ResponseId::Displacement(d) => x[d],
+            ResponseId::Acceleration(d) => x[d] * w2,
+            ResponseId::SeatTrack(s) => {
+                let c = self.seat[s];
+                (x[BODY_Z] * c[0] + x[BODY_RX] * c[1] + x[BODY_RY] * c[2]) * w2
+            }
+            ResponseId::MountForce { mount, axis } => {
+                let row = 3 * mount + axis;
+                let (a, b) = (self.force.offsets[row], self.force.offsets[row + 1]);
+                self.force.entries[a..b]
+                    .iter()
+                    .map(|&(d, k, c)| Complex64::new(k, omega * c) * x[d])
+                    .sum()
+            }
         }
     }
 }

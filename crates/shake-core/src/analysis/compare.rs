@@ -3,11 +3,13 @@
 //! `100 (b - a) / a`. The paper's main result is such a table: 13-DOF rubber
 //! (a) against 14-DOF hydraulic (b).
 
-use super::{find_peak, FrequencyResponse, Peak, ResponseId};
+use super::peak::{find_peak, Peak};
 use crate::error::ArgumentError;
 use crate::error::Error;
+use crate::frequency::check_frequencies;
 use crate::model::Model;
-use crate::solve::{check_frequencies, Solver, SweepOptions};
+use crate::response::{FrequencyResponse, ResponseId};
+use crate::solve::{Solver, SweepOptions};
 
 /// One response and input of a comparison.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,7 +151,7 @@ pub fn compare(
     options: SweepOptions,
 ) -> Result<Comparison, Error> {
     check_frequencies(frequency_hz)?;
-    let (sa, sb) = (a.solver(), b.solver());
+    let (sa, sb) = (Solver::new(a), Solver::new(b));
     let (ra, rb) = (
         sa.sweep(frequency_hz, options)?,
         sb.sweep(frequency_hz, options)?,

@@ -3,12 +3,14 @@
 //!
 //! The grid maximum brackets the peak between its neighbours (or the band
 //! edges); a golden-section search on `|H(f)|`, solving the model at each
-//! trial frequency, narrows the bracket to [`PEAK_TOLERANCE_HZ`]. The result
-//! therefore does not depend on the grid step, as long as the grid resolves
-//! which resonance is the largest.
+//! trial frequency for the one asked input and forming the one asked
+//! response, narrows the bracket to [`PEAK_TOLERANCE_HZ`] (or a few ulps of
+//! the frequency, whichever is wider) in at most [`MAX_PEAK_ITERATIONS`]
+//! steps. The result therefore does not depend on the grid step, as long as
+//! the grid resolves which resonance is the largest.
 
-use super::{FrequencyResponse, ResponseId};
 use crate::error::{ArgumentError, Error, Hz};
+use crate::response::{FrequencyResponse, ResponseId};
 use crate::solve::Solver;
 
 /// The default band for peaks, Hz: the engine-shake range (body and
@@ -152,15 +154,14 @@ pub fn find_peak(
     let left = if best == first { lo } else { f[best - 1] };
     let right = if best == last { hi } else { f[best + 1] };
 
+    // Each trial solves the one asked input and forms the one asked
+    // response: the cost does not grow with the model's other inputs and
+    // outputs.
     let mut ws = solver.workspace();
-    let mut point = FrequencyResponse::zeros(vec![0.0], r.labels.clone());
     let mut evaluations = 0;
     let mut eval = |freq: f64| -> Result<f64, Error> {
         evaluations += 1;
-        // The point's frequency too: derived outputs (acceleration) use it.
-        point.frequency_hz[0] = freq;
-        solver.solve_frequency(freq, &mut ws, point.at_mut(0))?;
-        Ok(point.value(response, 0, input).norm())
+        Ok(solver.response_at(freq, response, input, &mut ws)?.norm())
     };
 
     // Golden-section search for the maximum on [a, b].
