@@ -1,7 +1,7 @@
 //! # shake-core: the engine-shake model
 //!
-//! A full-vehicle model for engine shake, after the 14-DOF model of the seed
-//! paper: a 6-DOF powertrain on rubber or hydraulic mounts, a 3-DOF body
+//! A full-vehicle model for engine shake (the 14-DOF full-vehicle model with
+//! hydraulic engine mounts; theory and references in docs/theory.md): a 6-DOF powertrain on rubber or hydraulic mounts, a 3-DOF body
 //! (bounce, roll, pitch), one unsprung mass per wheel on its suspension and
 //! tire, and one fluid DOF in the inertia track of each hydraulic engine
 //! mount. Elements lower into one generic form ([`element`]); the assembler
@@ -14,7 +14,15 @@
 //!
 //! Column `j` of `X` is the response to unit road displacement under wheel
 //! `j`; every output ([`response`]) is formed from it. Units are SI; frames
-//! and the DOF order follow CONVENTIONS.md (VCS: X rearward, Y right, Z up).
+//! and the DOF order are given in docs/theory.md (VCS: X rearward, Y right,
+//! Z up).
+//!
+//! The pipeline is one-way: model file ([`model_file`]) -> model ([`model`])
+//! -> elements -> assembly -> solve ([`solve`], frequencies checked by the
+//! leaf [`frequency`]) -> results ([`response`]) -> analyses ([`analysis`]:
+//! peaks, comparisons; [`modes`]). The `Model` methods that run an analysis
+//! in one call (`solver`, `frequency_response`, ...) are thin wrappers kept
+//! at the top.
 //!
 //! ```
 //! use shake_core::{Model, ResponseId};
@@ -43,7 +51,7 @@ pub mod response;
 pub mod solve;
 
 pub use analysis::{
-    compare, compare_sweeps, find_peak, Comparison, ComparisonRow, Peak, Swept,
+    compare, compare_sweeps, find_peak, find_peaks, Comparison, ComparisonRow, Peak, Swept,
     DEFAULT_PEAK_BAND_HZ,
 };
 pub use assembly::{assemble, SystemMatrices};

@@ -71,3 +71,29 @@ pub fn general() -> Model {
 pub fn grid(start: f64, step: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| start + step * i as f64).collect()
 }
+
+/// sedan-hem with `n` wheels (`w0`, `w1`, ...) spread over the body's
+/// footprint, each with a quarter of the sedan's suspension and tire
+/// stiffness per four wheels, so the body still rides near its usual
+/// frequencies: a model with many inputs, for costs that must not grow
+/// with them.
+pub fn many_wheels(n: usize) -> Model {
+    let text = shake_core::example_yaml("sedan-hem").unwrap();
+    let (head, rest) = text.split_once("wheels:\n").unwrap();
+    let tail = &rest[rest.find("seat_tracks:").unwrap()..];
+    let scale = 4.0 / n as f64;
+    let mut wheels = String::from("wheels:\n");
+    for i in 0..n {
+        let x = 2.7 * (i / 2) as f64 / ((n / 2).max(2) - 1) as f64;
+        let y = if i % 2 == 0 { -0.77 } else { 0.77 };
+        wheels.push_str(&format!(
+            "  - {{name: w{i}, position: [{x}, {y}], unsprung_mass: {m}, \
+             suspension: {{stiffness: {ks}, damping: {cs}}}, tire: {{stiffness: {kt}}}}}\n",
+            m = 40.0 * scale,
+            ks = 26.0e3 * scale,
+            cs = 1800.0 * scale,
+            kt = 200.0e3 * scale,
+        ));
+    }
+    Model::from_yaml_str(&format!("{head}{wheels}{tail}")).unwrap()
+}

@@ -116,3 +116,91 @@ fn indices_outside_the_labels_are_errors() {
     let e = argument(find_peak(&solver, &r, seat, 4, (5.0, 15.0)).unwrap_err());
     assert_eq!(e.argument, "input");
 }
+
+#[test]
+fn a_band_edge_on_a_rising_flank_is_the_peak_and_is_flagged() {
+    let model = common::hem();
+    let solver = model.solver();
+    let f = common::grid(0.5, 0.05, 600);
+    let r = solver.sweep(&f, SweepOptions::default()).unwrap();
+    let id = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
+    let mag = |i: usize| r.value(id, i, 0).norm();
+    // The largest resonance on the grid, and a band ending on its rising
+    // flank: every grid value in the band below the one at the band's end.
+    let top = (0..f.len())
+        .max_by(|&a, &b| mag(a).total_cmp(&mag(b)))
+        .unwrap();
+    let end = top - 10;
+    let start = (0..end)
+        .rev()
+        .take_while(|&i| mag(i) < mag(i + 1))
+        .last()
+        .unwrap();
+    assert!(end - start >= 5, "a rising flank of at least 5 points");
+    let p = find_peak(&solver, &r, id, 0, (f[start], f[end])).unwrap();
+    assert!(p.at_band_edge);
+    assert_eq!(p.frequency_hz, f[end]);
+    assert_eq!(p.magnitude, mag(end));
+    // The band around the resonance: an interior peak, not flagged, above
+    // the grid's maximum.
+    let p = find_peak(&solver, &r, id, 0, (f[top - 10], f[top + 10])).unwrap();
+    assert!(!p.at_band_edge);
+    assert!(p.magnitude >= mag(top));
+    assert!((p.frequency_hz - f[top]).abs() <= 0.05);
+}
+
+#[test]
+fn peaks_of_a_300_wheel_model_cost_one_right_hand_side_each() {
+    // The work of a refinement is its evaluations, each one right-hand
+    // side: a single-input solve leaves a one-column solution equal to
+    // that input's column of the all-input solve.
+    let model = common::many_wheels(300);
+    let solver = model.solver();
+    let f = [5.0, 10.0, 15.0];
+    let r = solver.sweep(&f, SweepOptions::default()).unwrap();
+    let mut ws = solver.workspace();
+    solver.solve_in_place(7.3, &mut ws).unwrap();
+    let all = ws.solution().to_owned();
+    assert_eq!(all.ncols(), 300);
+    let seat = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
+    for input in [0, 151, 299] {
+        let v = solver.response_at(7.3, seat, input, &mut ws).unwrap();
+        assert_eq!(ws.solution().ncols(), 1);
+        let col = ws.solution();
+        for d in 0..all.nrows() {
+            let (a, b) = (col[(d, 0)], all[(d, input)]);
+            assert!(
+                (a - b).norm() <= 1e-12 * b.norm().max(1e-30),
+                "{d}: {a} vs {b}"
+            );
+        }
+        let w2 = (std::f64::consts::TAU * 7.3f64).powi(2);
+        let direct = {
+            let full = solver.sweep(&[7.3, 8.0], SweepOptions::default()).unwrap();
+            full.value(seat, 0, input)
+        };
+        assert!(
+            (v - direct).norm() <= 1e-12 * direct.norm(),
+            "{v} vs {direct}, w2 {w2}"
+        );
+    }
+    // The seat track, body bounce and a mount force for every input: 900
+    // peaks, each bounded in evaluations.
+    let mut requests = Vec::new();
+    for name in ["accel:seat.driver", "accel:body.z", "force:mount.right.z"] {
+        let id = ResponseId::parse(name, &r.labels).unwrap();
+        requests.extend((0..300).map(|i| (id, i)));
+    }
+    let peaks =
+        shake_core::find_peaks(&solver, &r, &requests, (5.0, 15.0), SweepOptions::default())
+            .unwrap();
+    assert_eq!(peaks.len(), requests.len());
+    for (p, &(id, i)) in peaks.iter().zip(&requests) {
+        assert!(p.evaluations <= shake_core::analysis::MAX_PEAK_ITERATIONS + 4);
+        assert!(p.magnitude.is_finite() && p.magnitude > 0.0);
+        // The batch gives what the one-at-a-time call gives.
+        if i % 100 == 0 {
+            assert_eq!(*p, find_peak(&solver, &r, id, i, (5.0, 15.0)).unwrap());
+        }
+    }
+}

@@ -194,7 +194,4 @@ fn peak_arguments_are_checked() {
             .name(&r.labels),
         "force:mount.right.z"
     );
-    // A monotonic band edge is flagged.
-    let p = find_peak(&solver, &r, id, 0, (1.0, 3.0)).unwrap();
-    assert!(p.at_band_edge || p.frequency_hz < 3.0);
 }

@@ -28,18 +28,24 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let solver = loaded.model.solver();
     let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
 
-    let mut peaks = Vec::new();
-    for id in r.response_ids() {
-        for input in 0..r.labels.inputs.len() {
-            let peak = shake_core::find_peak(&solver, &r, id, input, band.tuple())
-                .map_err(|e| CliError::core(&loaded.source, e))?;
-            peaks.push(PeakRow {
-                response: id,
-                input,
-                peak,
-            });
-        }
-    }
+    let requests: Vec<(ResponseId, usize)> = r
+        .response_ids()
+        .into_iter()
+        .flat_map(|id| (0..r.labels.inputs.len()).map(move |input| (id, input)))
+        .collect();
+    let options = shake_core::SweepOptions {
+        parallel: !args.sweep.serial,
+    };
+    let peaks: Vec<PeakRow> = shake_core::find_peaks(&solver, &r, &requests, band.tuple(), options)
+        .map_err(|e| CliError::core(&loaded.source, e))?
+        .into_iter()
+        .zip(&requests)
+        .map(|(peak, &(response, input))| PeakRow {
+            response,
+            input,
+            peak,
+        })
+        .collect();
     let plots = plots(&loaded, &r)?;
 
     let mut dir = OutputDir::create(&args.out)?;

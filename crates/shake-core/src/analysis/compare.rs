@@ -1,9 +1,10 @@
-//! Comparison of two models on the same grid: per response and input present
-//! in both (matched by name), the peak in each and the change in percent,
-//! `100 (b - a) / a`. The paper's main result is such a table: 13-DOF rubber
-//! (a) against 14-DOF hydraulic (b).
+//! Comparison of two models with the same inputs on the same grid: per
+//! response present in both (matched by name) and per input, the peak in
+//! each and the change in percent, `100 (b - a) / a`. The 13-DOF rubber
+//! model (a) against the 14-DOF hydraulic one (b) is such a table (see
+//! docs/theory.md).
 
-use super::peak::{find_peak, Peak};
+use super::peak::{find_peaks, Peak};
 use crate::error::ArgumentError;
 use crate::error::Error;
 use crate::frequency::check_frequencies;
@@ -91,11 +92,23 @@ pub struct Swept<'a> {
 }
 
 /// Compares two sweeps already run on the same grid, peaks in `band`
-/// (default: the whole grid of `a`).
+/// (default: the whole grid of `a`). Both models must have the same inputs
+/// (wheels, by name and order); responses are matched by name and those of
+/// one model only are left out.
 pub fn compare_sweeps(
     a: Swept<'_>,
     b: Swept<'_>,
     band: Option<(f64, f64)>,
+) -> Result<Comparison, Error> {
+    compare_sweeps_with(a, b, band, SweepOptions::default())
+}
+
+/// [`compare_sweeps`], refining peaks serially or in parallel.
+fn compare_sweeps_with(
+    a: Swept<'_>,
+    b: Swept<'_>,
+    band: Option<(f64, f64)>,
+    options: SweepOptions,
 ) -> Result<Comparison, Error> {
     let (ra, rb) = (a.response, b.response);
     if ra.frequency_hz != rb.frequency_hz {
@@ -105,34 +118,71 @@ pub fn compare_sweeps(
         )
         .into());
     }
+    let (ia, ib) = (&ra.labels.inputs, &rb.labels.inputs);
+    if ia != ib {
+        let missing = |x: &[String], y: &[String]| {
+            let v: Vec<&str> = x
+                .iter()
+                .filter(|n| !y.contains(n))
+                .map(String::as_str)
+                .collect();
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        let detail = if ia.len() == ib.len() && ia.iter().all(|n| ib.contains(n)) {
+            "the same inputs in another order".to_string()
+        } else {
+            format!(
+                "missing in `{}`: {}; missing in `{}`: {}",
+                b.name,
+                missing(ia, ib),
+                a.name,
+                missing(ib, ia)
+            )
+        };
+        return Err(ArgumentError::new(
+            "inputs",
+            format!("both models must have the same inputs (wheels) in the same order: {detail}"),
+        )
+        .into());
+    }
     let f = &ra.frequency_hz;
     let band = band.unwrap_or((
         f.iter().copied().fold(f64::INFINITY, f64::min),
         f.iter().copied().fold(0.0, f64::max),
     ));
-    let mut rows = Vec::new();
+    // Every response of a that b has too, each input innermost.
+    let mut pairs = Vec::new();
     for id_a in ra.response_ids() {
-        let name = id_a.name(&ra.labels);
-        let Ok(id_b) = ResponseId::parse(&name, &rb.labels) else {
-            continue;
-        };
-        for (ia, input) in ra.labels.inputs.iter().enumerate() {
-            let Some(ib) = rb.input_index(input) else {
-                continue;
-            };
-            let pa = find_peak(a.solver, ra, id_a, ia, band)?;
-            let pb = find_peak(b.solver, rb, id_b, ib, band)?;
-            rows.push(ComparisonRow {
-                response: name.clone(),
-                input: input.clone(),
-                unit: id_a.unit(&ra.labels),
-                a: pa,
-                b: pb,
-                frequency_change_percent: percent(pa.frequency_hz, pb.frequency_hz),
-                magnitude_change_percent: percent(pa.magnitude, pb.magnitude),
-            });
+        if let Ok(id_b) = ResponseId::parse(&id_a.name(&ra.labels), &rb.labels) {
+            pairs.push((id_a, id_b));
         }
     }
+    let inputs = ra.labels.inputs.len();
+    let requests = |side: fn(&(ResponseId, ResponseId)) -> ResponseId| -> Vec<(ResponseId, usize)> {
+        pairs
+            .iter()
+            .flat_map(|p| (0..inputs).map(move |i| (side(p), i)))
+            .collect()
+    };
+    let peaks_a = find_peaks(a.solver, ra, &requests(|p| p.0), band, options)?;
+    let peaks_b = find_peaks(b.solver, rb, &requests(|p| p.1), band, options)?;
+    let rows = requests(|p| p.0)
+        .into_iter()
+        .zip(peaks_a.into_iter().zip(peaks_b))
+        .map(|((id_a, i), (pa, pb))| ComparisonRow {
+            response: id_a.name(&ra.labels),
+            input: ra.labels.inputs[i].clone(),
+            unit: id_a.unit(&ra.labels),
+            a: pa,
+            b: pb,
+            frequency_change_percent: percent(pa.frequency_hz, pb.frequency_hz),
+            magnitude_change_percent: percent(pa.magnitude, pb.magnitude),
+        })
+        .collect();
     Ok(Comparison {
         a_name: a.name.to_string(),
         b_name: b.name.to_string(),
@@ -156,7 +206,7 @@ pub fn compare(
         sa.sweep(frequency_hz, options)?,
         sb.sweep(frequency_hz, options)?,
     );
-    compare_sweeps(
+    compare_sweeps_with(
         Swept {
             name: a.name(),
             solver: &sa,
@@ -168,5 +218,6 @@ pub fn compare(
             response: &rb,
         },
         band,
+        options,
     )
 }

@@ -1,5 +1,5 @@
 //! Analyses that read a sweep and solve the model again: refined peaks
-//! ([`peak`]) and the comparison of two models ([`compare`]). They sit above
+//! ([`peak`](mod@peak)) and the comparison of two models ([`compare`](mod@compare)). They sit above
 //! the solver and the result data and nothing below imports them.
 
 pub mod compare;
@@ -7,5 +7,6 @@ pub mod peak;
 
 pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
 pub use peak::{
-    check_band, find_peak, Peak, DEFAULT_PEAK_BAND_HZ, MAX_PEAK_ITERATIONS, PEAK_TOLERANCE_HZ,
+    check_band, find_peak, find_peaks, Peak, DEFAULT_PEAK_BAND_HZ, MAX_PEAK_ITERATIONS,
+    PEAK_TOLERANCE_HZ,
 };

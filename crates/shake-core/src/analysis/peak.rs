@@ -11,7 +11,8 @@
 
 use crate::error::{ArgumentError, Error, Hz};
 use crate::response::{FrequencyResponse, ResponseId};
-use crate::solve::Solver;
+use crate::solve::{Solver, SweepOptions, Workspace};
+use rayon::prelude::*;
 
 /// The default band for peaks, Hz: the engine-shake range (body and
 /// powertrain resonances of a passenger car). CLI and Python use it.
@@ -64,27 +65,85 @@ pub fn check_band(band: (f64, f64)) -> Result<(), ArgumentError> {
     Ok(())
 }
 
-/// The peak of `response` for input `input` in `band` (Hz, inclusive), from
-/// the sweep `r` of `solver`'s model (its frequencies ascending, at least
-/// two). The band must lie inside the grid's range (to 1e-9 of a mean
-/// step); the solver must be the one whose outputs `r` holds.
-pub fn find_peak(
-    solver: &Solver,
-    r: &FrequencyResponse,
-    response: ResponseId,
-    input: usize,
-    band: (f64, f64),
-) -> Result<Peak, Error> {
-    check_band(band)?;
-    let (lo, hi) = band;
-    let f = &r.frequency_hz;
-    if solver.outputs().labels() != &r.labels {
-        return Err(ArgumentError::new(
-            "solver",
-            "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
-        )
-        .into());
+/// A band checked against a sweep, ready for any number of refinements.
+struct Search<'a> {
+    f: &'a [f64],
+    lo: f64,
+    hi: f64,
+    /// First and last grid index inside the band.
+    first: usize,
+    last: usize,
+}
+
+impl<'a> Search<'a> {
+    /// Checks `band`, the grid of `r` and that `solver` made `r`.
+    fn new(solver: &Solver, r: &'a FrequencyResponse, band: (f64, f64)) -> Result<Self, Error> {
+        check_band(band)?;
+        let (lo, hi) = band;
+        let f = &r.frequency_hz[..];
+        if solver.outputs().labels() != &r.labels {
+            return Err(ArgumentError::new(
+                "solver",
+                "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
+            )
+            .into());
+        }
+        if f.len() < 2 {
+            return Err(ArgumentError::new(
+                "frequency_hz",
+                format!(
+                    "a peak needs a grid of at least two frequencies, got {}",
+                    f.len()
+                ),
+            )
+            .into());
+        }
+        if f.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(ArgumentError::new(
+                "frequency_hz",
+                "peaks need strictly ascending frequencies",
+            )
+            .into());
+        }
+        let (g0, g1) = (f[0], f[f.len() - 1]);
+        // Slack of 1e-9 mean steps: a band given as the grid's written ends
+        // passes although the grid's last point carries rounding.
+        let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
+        if lo < g0 - slack || hi > g1 + slack {
+            return Err(ArgumentError::new(
+                "band",
+                format!(
+                    "{}..{} Hz is not inside the grid's range {}..{} Hz",
+                    Hz(lo),
+                    Hz(hi),
+                    Hz(g0),
+                    Hz(g1)
+                ),
+            )
+            .into());
+        }
+        let (lo, hi) = (lo.max(g0), hi.min(g1));
+        let first = f.partition_point(|&x| x < lo);
+        let end = f.partition_point(|&x| x <= hi);
+        if first >= end {
+            return Err(ArgumentError::new(
+                "band",
+                format!("no frequency of the grid lies in {}..{} Hz", Hz(lo), Hz(hi)),
+            )
+            .into());
+        }
+        Ok(Self {
+            f,
+            lo,
+            hi,
+            first,
+            last: end - 1,
+        })
     }
+}
+
+/// Checks a response and input index against `r`'s labels.
+fn check_request(r: &FrequencyResponse, response: ResponseId, input: usize) -> Result<(), Error> {
     response.check(&r.labels)?;
     if input >= r.labels.inputs.len() {
         return Err(ArgumentError::new(
@@ -96,55 +155,72 @@ pub fn find_peak(
         )
         .into());
     }
-    if f.len() < 2 {
-        return Err(ArgumentError::new(
-            "frequency_hz",
-            format!(
-                "a peak needs a grid of at least two frequencies, got {}",
-                f.len()
-            ),
-        )
-        .into());
+    Ok(())
+}
+
+/// The peak of `response` for input `input` in `band` (Hz, inclusive), from
+/// the sweep `r` of `solver`'s model (its frequencies ascending, at least
+/// two). The band must lie inside the grid's range (to 1e-9 of a mean
+/// step); the solver must be the one whose outputs `r` holds.
+pub fn find_peak(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    response: ResponseId,
+    input: usize,
+    band: (f64, f64),
+) -> Result<Peak, Error> {
+    let search = Search::new(solver, r, band)?;
+    check_request(r, response, input)?;
+    refine(solver, r, &search, response, input, &mut solver.workspace())
+}
+
+/// [`find_peak`] for each `(response, input)` of `requests`, in order: the
+/// arguments are checked once and each thread reuses one workspace, so the
+/// cost is the refinements' solves alone (spread over rayon's pool when
+/// `options.parallel`). The first failing request's error, in order.
+pub fn find_peaks(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    requests: &[(ResponseId, usize)],
+    band: (f64, f64),
+    options: SweepOptions,
+) -> Result<Vec<Peak>, Error> {
+    let search = Search::new(solver, r, band)?;
+    for &(response, input) in requests {
+        check_request(r, response, input)?;
     }
-    if f.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(ArgumentError::new(
-            "frequency_hz",
-            "peaks need strictly ascending frequencies",
-        )
-        .into());
-    }
-    let (g0, g1) = (f[0], f[f.len() - 1]);
-    // Slack of 1e-9 mean steps: a band given as the grid's written ends
-    // passes although the grid's last point carries rounding.
-    let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
-    if lo < g0 - slack || hi > g1 + slack {
-        return Err(ArgumentError::new(
-            "band",
-            format!(
-                "{}..{} Hz is not inside the grid's range {}..{} Hz",
-                Hz(lo),
-                Hz(hi),
-                Hz(g0),
-                Hz(g1)
-            ),
-        )
-        .into());
-    }
-    let (lo, hi) = (lo.max(g0), hi.min(g1));
-    let in_band: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= lo && f[i] <= hi).collect();
-    let (&first, &last) = match (in_band.first(), in_band.last()) {
-        (Some(a), Some(b)) => (a, b),
-        _ => {
-            return Err(ArgumentError::new(
-                "band",
-                format!("no frequency of the grid lies in {}..{} Hz", Hz(lo), Hz(hi)),
-            )
-            .into())
-        }
+    let one = |ws: &mut Workspace, &(response, input): &(ResponseId, usize)| {
+        refine(solver, r, &search, response, input, ws)
     };
-    let best = in_band
-        .iter()
-        .copied()
+    if options.parallel {
+        requests
+            .par_iter()
+            .with_min_len(16)
+            .map_init(|| solver.workspace(), one)
+            .collect()
+    } else {
+        let mut ws = solver.workspace();
+        requests.iter().map(|q| one(&mut ws, q)).collect()
+    }
+}
+
+/// One refinement (arguments checked by the caller).
+fn refine(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    search: &Search<'_>,
+    response: ResponseId,
+    input: usize,
+    ws: &mut Workspace,
+) -> Result<Peak, Error> {
+    let Search {
+        f,
+        lo,
+        hi,
+        first,
+        last,
+    } = *search;
+    let best = (first..=last)
         .max_by(|&a, &b| {
             r.value(response, a, input)
                 .norm()
@@ -157,11 +233,10 @@ pub fn find_peak(
     // Each trial solves the one asked input and forms the one asked
     // response: the cost does not grow with the model's other inputs and
     // outputs.
-    let mut ws = solver.workspace();
     let mut evaluations = 0;
     let mut eval = |freq: f64| -> Result<f64, Error> {
         evaluations += 1;
-        Ok(solver.response_at(freq, response, input, &mut ws)?.norm())
+        Ok(solver.response_at(freq, response, input, ws)?.norm())
     };
 
     // Golden-section search for the maximum on [a, b].

@@ -1,7 +1,7 @@
 //! Per-frequency solve of `D(w) X = K_u + j w C_u`, `D(w) = K - w^2 M + j w C`,
-//! with faer's partial-pivot LU ([`lu`]), after exact elimination of the
-//! mutually uncoupled DOFs ([`condensation`]), and sweeps over a list of
-//! frequencies ([`sweep`]).
+//! with faer's partial-pivot LU (module `lu`), after exact elimination of the
+//! mutually uncoupled DOFs (module `condensation`), and sweeps over a list of
+//! frequencies (module `sweep`).
 //!
 //! Two levels, as in faer: [`Solver::solve_frequency`] writes one
 //! frequency's outputs into caller buffers using a reusable [`Workspace`]
