@@ -1,0 +1,287 @@
+//! Peaks: the frequency and magnitude of the largest response in a band,
+//! refined off the grid by evaluating the model itself.
+//!
+//! The grid maximum brackets the peak between its neighbours (or the band
+//! edges); a golden-section search on `|H(f)|`, solving the model at each
+//! trial frequency for the one asked input and forming the one asked
+//! response, narrows the bracket to [`PEAK_TOLERANCE_HZ`] (or a few ulps of
+//! the frequency, whichever is wider) in at most [`MAX_PEAK_ITERATIONS`]
+//! steps. The result therefore does not depend on the grid step, as long as
+//! the grid resolves which resonance is the largest.
+
+use crate::error::{ArgumentError, Error, Hz};
+use crate::response::{FrequencyResponse, ResponseId};
+use crate::solve::{Solver, SweepOptions, Workspace};
+use rayon::prelude::*;
+
+/// The default band for peaks, Hz: the engine-shake range (body and
+/// powertrain resonances of a passenger car). CLI and Python use it.
+pub const DEFAULT_PEAK_BAND_HZ: (f64, f64) = (4.0, 25.0);
+
+/// Width of the final bracket of a refined peak, Hz (or a few ulps of the
+/// frequency, when that is wider: see [`MAX_PEAK_ITERATIONS`]).
+pub const PEAK_TOLERANCE_HZ: f64 = 1e-7;
+
+/// Most golden-section steps of one refinement. Each step narrows the
+/// bracket by 0.618, so 200 steps take any bracket of finite frequencies
+/// (<= 1e12 Hz wide) far below `PEAK_TOLERANCE_HZ`; the cap only guarantees
+/// an end when rounding stops the bracket from narrowing.
+pub const MAX_PEAK_ITERATIONS: usize = 200;
+
+/// The bracket width at which refinement stops: [`PEAK_TOLERANCE_HZ`], or
+/// 16 ulps of the larger end when that is wider (above about 5e7 Hz a
+/// bracket cannot be narrowed to 1e-7 Hz in f64).
+fn tolerance(a: f64, b: f64) -> f64 {
+    PEAK_TOLERANCE_HZ.max(16.0 * f64::EPSILON * a.abs().max(b.abs()))
+}
+
+/// A refined peak.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Hz.
+    pub frequency_hz: f64,
+    /// |response|, in the response's unit.
+    pub magnitude: f64,
+    /// True when the largest value is at an edge of the band (no resonance inside).
+    pub at_band_edge: bool,
+    /// Model evaluations the refinement made (the work done: bounded by
+    /// [`MAX_PEAK_ITERATIONS`] + 4).
+    pub evaluations: usize,
+}
+
+/// Checks a band `(lo, hi)`: finite, `0 <= lo < hi`.
+pub fn check_band(band: (f64, f64)) -> Result<(), ArgumentError> {
+    let (lo, hi) = band;
+    if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi) {
+        return Err(ArgumentError::new(
+            "band",
+            format!(
+                "must be finite with 0 <= low < high Hz, got ({}, {})",
+                Hz(lo),
+                Hz(hi)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A band checked against a sweep, ready for any number of refinements.
+struct Search<'a> {
+    f: &'a [f64],
+    lo: f64,
+    hi: f64,
+    /// First and last grid index inside the band.
+    first: usize,
+    last: usize,
+}
+
+impl<'a> Search<'a> {
+    /// Checks `band`, the grid of `r` and that `solver` made `r`.
+    fn new(solver: &Solver, r: &'a FrequencyResponse, band: (f64, f64)) -> Result<Self, Error> {
+        check_band(band)?;
+        let (lo, hi) = band;
+        let f = &r.frequency_hz[..];
+        if solver.outputs().labels() != &r.labels {
+            return Err(ArgumentError::new(
+                "solver",
+                "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
+            )
+            .into());
+        }
+        if f.len() < 2 {
+            return Err(ArgumentError::new(
+                "frequency_hz",
+                format!(
+                    "a peak needs a grid of at least two frequencies, got {}",
+                    f.len()
+                ),
+            )
+            .into());
+        }
+        if f.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(ArgumentError::new(
+                "frequency_hz",
+                "peaks need strictly ascending frequencies",
+            )
+            .into());
+        }
+        let (g0, g1) = (f[0], f[f.len() - 1]);
+        // Slack of 1e-9 mean steps: a band given as the grid's written ends
+        // passes although the grid's last point carries rounding.
+        let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
+        if lo < g0 - slack || hi > g1 + slack {
+            return Err(ArgumentError::new(
+                "band",
+                format!(
+                    "{}..{} Hz is not inside the grid's range {}..{} Hz",
+                    Hz(lo),
+                    Hz(hi),
+                    Hz(g0),
+                    Hz(g1)
+                ),
+            )
+            .into());
+        }
+        let (lo, hi) = (lo.max(g0), hi.min(g1));
+        let first = f.partition_point(|&x| x < lo);
+        let end = f.partition_point(|&x| x <= hi);
+        if first >= end {
+            return Err(ArgumentError::new(
+                "band",
+                format!("no frequency of the grid lies in {}..{} Hz", Hz(lo), Hz(hi)),
+            )
+            .into());
+        }
+        Ok(Self {
+            f,
+            lo,
+            hi,
+            first,
+            last: end - 1,
+        })
+    }
+}
+
+/// Checks a response and input index against `r`'s labels.
+fn check_request(r: &FrequencyResponse, response: ResponseId, input: usize) -> Result<(), Error> {
+    response.check(&r.labels)?;
+    if input >= r.labels.inputs.len() {
+        return Err(ArgumentError::new(
+            "input",
+            format!(
+                "input index {input} out of range: the model has {} inputs",
+                r.labels.inputs.len()
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The peak of `response` for input `input` in `band` (Hz, inclusive), from
+/// the sweep `r` of `solver`'s model (its frequencies ascending, at least
+/// two). The band must lie inside the grid's range (to 1e-9 of a mean
+/// step); the solver must be the one whose outputs `r` holds.
+pub fn find_peak(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    response: ResponseId,
+    input: usize,
+    band: (f64, f64),
+) -> Result<Peak, Error> {
+    let search = Search::new(solver, r, band)?;
+    check_request(r, response, input)?;
+    refine(solver, r, &search, response, input, &mut solver.workspace())
+}
+
+/// [`find_peak`] for each `(response, input)` of `requests`, in order: the
+/// arguments are checked once and each thread reuses one workspace, so the
+/// cost is the refinements' solves alone (spread over rayon's pool when
+/// `options.parallel`). The first failing request's error, in order.
+pub fn find_peaks(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    requests: &[(ResponseId, usize)],
+    band: (f64, f64),
+    options: SweepOptions,
+) -> Result<Vec<Peak>, Error> {
+    let search = Search::new(solver, r, band)?;
+    for &(response, input) in requests {
+        check_request(r, response, input)?;
+    }
+    let one = |ws: &mut Workspace, &(response, input): &(ResponseId, usize)| {
+        refine(solver, r, &search, response, input, ws)
+    };
+    if options.parallel {
+        requests
+            .par_iter()
+            .with_min_len(16)
+            .map_init(|| solver.workspace(), one)
+            .collect()
+    } else {
+        let mut ws = solver.workspace();
+        requests.iter().map(|q| one(&mut ws, q)).collect()
+    }
+}
+
+/// One refinement (arguments checked by the caller).
+fn refine(
+    solver: &Solver,
+    r: &FrequencyResponse,
+    search: &Search<'_>,
+    response: ResponseId,
+    input: usize,
+    ws: &mut Workspace,
+) -> Result<Peak, Error> {
+    let Search {
+        f,
+        lo,
+        hi,
+        first,
+        last,
+    } = *search;
+    let best = (first..=last)
+        .max_by(|&a, &b| {
+            r.value(response, a, input)
+                .norm()
+                .total_cmp(&r.value(response, b, input).norm())
+        })
+        .expect("band is not empty");
+    let left = if best == first { lo } else { f[best - 1] };
+    let right = if best == last { hi } else { f[best + 1] };
+
+    // Each trial solves the one asked input and forms the one asked
+    // response: the cost does not grow with the model's other inputs and
+    // outputs.
+    let mut evaluations = 0;
+    let mut eval = |freq: f64| -> Result<f64, Error> {
+        evaluations += 1;
+        Ok(solver.response_at(freq, response, input, ws)?.norm())
+    };
+
+    // Golden-section search for the maximum on [a, b].
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (left, right);
+    let mut x1 = b - g * (b - a);
+    let mut x2 = a + g * (b - a);
+    let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
+    let mut steps = 0;
+    while b - a > tolerance(a, b) && steps < MAX_PEAK_ITERATIONS {
+        steps += 1;
+        if f1 < f2 {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + g * (b - a);
+            f2 = eval(x2)?;
+        } else {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - g * (b - a);
+            f1 = eval(x1)?;
+        }
+    }
+    let mid = 0.5 * (a + b);
+    let mut candidates = vec![
+        (mid, eval(mid)?),
+        (f[best], r.value(response, best, input).norm()),
+    ];
+    if best == first {
+        candidates.push((lo, eval(lo)?));
+    }
+    if best == last {
+        candidates.push((hi, eval(hi)?));
+    }
+    let (frequency_hz, magnitude) = candidates
+        .into_iter()
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .expect("candidates are not empty");
+    let edge = 10.0 * tolerance(lo, hi);
+    Ok(Peak {
+        frequency_hz,
+        magnitude,
+        at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
+        evaluations,
+    })
+}
