@@ -43,7 +43,7 @@ fn check_lists_the_model() {
     );
 
     // Natural frequencies: the core's values, one line each.
-    let f = model.natural_frequencies_hz();
+    let f = model.natural_frequencies_hz().unwrap();
     assert_eq!(f.len(), 14);
     let section: Vec<&str> = out
         .lines()

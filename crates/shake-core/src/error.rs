@@ -62,6 +62,22 @@ pub enum SolveError {
         /// Which problem, e.g. `damped modes`.
         what: &'static str,
     },
+    /// The mass matrix of a modal analysis is not positive definite.
+    MassNotPositiveDefinite,
+    /// A matrix of a modal analysis has entries that are not finite: the
+    /// model's values are too large for double precision.
+    Overflow {
+        /// Which matrices, e.g. `mass and stiffness matrices`.
+        what: &'static str,
+    },
+    /// The stiffness matrix of a modal analysis has a direction of negative
+    /// stiffness: the system is statically unstable and that mode has no
+    /// real natural frequency.
+    NegativeStiffness {
+        /// The stiffness along that direction, `phi^T K phi / phi^T phi`
+        /// (N/m for translations, N m/rad for rotations, mixed if coupled).
+        stiffness: f64,
+    },
 }
 
 impl fmt::Display for SolveError {
@@ -79,6 +95,19 @@ impl fmt::Display for SolveError {
                     "the eigenvalue iteration for the {what} did not converge"
                 )
             }
+            SolveError::Overflow { what } => write!(
+                f,
+                "the {what} overflow double precision: the model's masses, stiffnesses or \
+                 positions are too large"
+            ),
+            SolveError::MassNotPositiveDefinite => {
+                write!(f, "the mass matrix is not positive definite")
+            }
+            SolveError::NegativeStiffness { stiffness } => write!(
+                f,
+                "the stiffness matrix has a direction of negative stiffness ({stiffness:.6e}): \
+                 the system is statically unstable there and that mode has no real frequency"
+            ),
         }
     }
 }

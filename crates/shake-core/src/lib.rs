@@ -14,7 +14,7 @@
 //!
 //! Column `j` of `X` is the response to unit road displacement under wheel
 //! `j`; every output ([`response`]) is formed from it. Units are SI; frames
-//! and the DOF order follow CONVENTIONS.md (VCS: X rearward, Y right, Z up).
+//! and the DOF order are in docs/theory.md (VCS: X rearward, Y right, Z up).
 //!
 //! ```
 //! use shake_core::{Model, ResponseId};
@@ -30,6 +30,7 @@
 #![warn(missing_docs)]
 
 pub mod assembly;
+mod convenience;
 pub mod element;
 pub mod error;
 pub mod examples;

@@ -1,7 +1,9 @@
 //! The hydraulic mount: its lowering into the generic form, condensed
 //! numerically with the body held fixed, equals the closed-form axial
-//! dynamic stiffness of CONVENTIONS.md; the limits K*(0) = k_w + A_p^2/(C_1+C_2)
-//! and K*(inf) -> k_w + k1; and the reference mount of sedan-hem has the
+//! dynamic stiffness (docs/theory.md); the textbook formula evaluated
+//! directly agrees on both sides of the form's switch at 1 rad/s; the
+//! limits K*(0) = k_w + A_p^2/(C_1+C_2) and K*(w) - j w c_w -> k_w + k1,
+//! reached and kept finite up to the largest double (1e160, 1e300 Hz); and the reference mount of sedan-hem has the
 //! measured behaviour its data file states (static 205 kN/m, loss-angle
 //! peak 52.7 deg at 9.63 Hz, stiffness peak 564 kN/m near 13.8 Hz).
 
@@ -100,4 +102,71 @@ fn unknown_mount_name_is_an_argument_error() {
         .unwrap_err();
     assert_eq!(e.argument, "mount");
     assert!(e.message.contains("right"), "{e}");
+}
+
+/// The textbook closed form, evaluated directly (valid while w^2 is finite).
+fn textbook(
+    mount: &shake_core::model::Mount,
+    h: &shake_core::model::Hydraulic,
+    w: f64,
+) -> Complex64 {
+    let a = h.track_area / h.piston_area;
+    let k1 = h.piston_area.powi(2) / h.upper_compliance;
+    let k2 = h.piston_area.powi(2) / h.lower_compliance;
+    Complex64::new(mount.stiffness[2], w * mount.damping[2]) + k1
+        - (k1 * a).powi(2)
+            / Complex64::new(
+                (k1 + k2) * a * a - w * w * h.track_mass,
+                w * h.track_damping,
+            )
+}
+
+#[test]
+fn matches_the_textbook_form_on_both_sides_of_1_rad_per_s() {
+    for model in [common::hem(), common::general()] {
+        for (_, mount, h) in model.hydraulic_mounts() {
+            for w in [
+                0.0,
+                0.3,
+                0.999_999,
+                1.0,
+                1.000_001,
+                7.0,
+                TAU * 9.63,
+                TAU * 13.8,
+                1e3,
+                1e5,
+            ] {
+                let (got, want) = (axial_dynamic_stiffness(mount, h, w), textbook(mount, h, w));
+                assert!(
+                    (got - want).norm() < 1e-12 * want.norm(),
+                    "{w} rad/s: {got} vs {want}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn saturates_finite_to_the_blocked_fluid_at_any_frequency() {
+    let model = common::general();
+    for (_, mount, h) in model.hydraulic_mounts() {
+        let blocked = mount.stiffness[2] + h.k1();
+        for f in [1e6, 1e9, 1e20, 1e100, 1e160, 1e300] {
+            let w = TAU * f;
+            let k = axial_dynamic_stiffness(mount, h, w);
+            assert!(k.re.is_finite() && k.im.is_finite(), "{f} Hz: {k}");
+            assert!(
+                (k.re - blocked).abs() < 1e-6 * blocked,
+                "{f} Hz: {k} vs {blocked}"
+            );
+            let loss = w * mount.damping[2];
+            assert!((k.im - loss).abs() <= 1e-6 * loss, "{f} Hz: {k}");
+        }
+    }
+    // Through the model: finite at 1e160 Hz (the NaN of a w^2 overflow is gone).
+    let k = common::hem().hydraulic_mount_stiffness("right", &[1e160]);
+    if let Ok(k) = k {
+        assert!(k[0].re.is_finite() && k[0].im.is_finite(), "{k:?}");
+    }
 }

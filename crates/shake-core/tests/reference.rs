@@ -23,7 +23,7 @@ fn natural_frequencies_match_the_reference() {
         12.887,
     ];
     for (model, expected) in [(common::hem(), &hem[..]), (common::rubber(), &rub[..])] {
-        let f = model.natural_frequencies_hz();
+        let f = model.natural_frequencies_hz().unwrap();
         assert_eq!(f.len(), expected.len());
         for (a, b) in f.iter().zip(expected) {
             assert!((a - b).abs() <= 0.0006, "{}: {a} vs {b}", model.name());

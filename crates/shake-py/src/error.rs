@@ -74,7 +74,12 @@ impl From<ShakeError> for PyErr {
             Error::Solve(SolveError::Singular { frequency_hz }) => {
                 solve_error(py, message, Some(frequency_hz))
             }
-            Error::Solve(SolveError::NoConvergence { .. }) => solve_error(py, message, None),
+            Error::Solve(
+                SolveError::NoConvergence { .. }
+                | SolveError::MassNotPositiveDefinite
+                | SolveError::Overflow { .. }
+                | SolveError::NegativeStiffness { .. },
+            ) => solve_error(py, message, None),
             Error::Argument(_) => PyValueError::new_err(message),
         })
     }

@@ -223,9 +223,9 @@ impl PyModel {
     }
 
     /// Undamped natural frequencies, Hz, ascending.
-    fn natural_frequencies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let f = py.detach(|| self.model.natural_frequencies_hz());
-        PyArray1::from_vec(py, f)
+    fn natural_frequencies<'py>(&self, py: Python<'py>) -> ShakeResult<Bound<'py, PyArray1<f64>>> {
+        let f = py.detach(|| self.model.natural_frequencies_hz())?;
+        Ok(PyArray1::from_vec(py, f))
     }
 
     /// Axial dynamic stiffness of hydraulic mount `name`, body fixed, N/m.

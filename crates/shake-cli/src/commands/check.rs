@@ -2,11 +2,11 @@
 
 use super::load_model;
 use crate::args::CheckArgs;
-use crate::error::Result;
+use crate::error::{CliError, Result};
 use crate::output::format::sig;
 
-/// Natural frequencies below this are rigid-body modes, Hz.
-const RIGID_BODY_HZ: f64 = 1e-3;
+/// Natural frequencies below this get a note, Hz.
+const VERY_LOW_HZ: f64 = 1e-3;
 
 /// Runs `shake-cli check`.
 pub fn check(args: &CheckArgs) -> Result<String> {
@@ -73,13 +73,17 @@ pub fn check(args: &CheckArgs) -> Result<String> {
         }
     }
 
-    let f = m.natural_frequencies_hz();
+    let modes = m
+        .undamped_modes()
+        .map_err(|e| CliError::core(&loaded.source, e.into()))?;
     outln!(out, "\nundamped natural frequencies (Hz):");
     let mut rigid = 0;
-    for (i, f) in f.iter().enumerate() {
-        let note = if *f < RIGID_BODY_HZ {
+    for (i, f) in modes.frequency_hz.iter().enumerate() {
+        let note = if modes.rigid_body[i] {
             rigid += 1;
             "  rigid-body mode: no stiffness path to ground"
+        } else if *f < VERY_LOW_HZ {
+            "  not a rigid-body mode (it has stiffness): a very large mass or inertia for its stiffness"
         } else {
             ""
         };

@@ -25,7 +25,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         .map_err(|e| CliError::core(&loaded.source, e.into()))?;
     let pt = m
         .powertrain_modes(args.at)
-        .map_err(|e| CliError::Input(e.to_string()))?;
+        .map_err(|e| CliError::core(&loaded.source, e))?;
 
     let mut out = String::new();
     if args.json {

@@ -9,14 +9,13 @@
 //!
 //! Local coordinates: `(s_u, s_v, s_w, x_f)`, the first three as for a rubber
 //! mount. With the body held fixed the axial dynamic stiffness is
-//! `K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)`.
+//! `K*(w) = k_w + j w c_w + k1 - (k1 a)^2 / ((k1 + k2) a^2 - w^2 m_i + j w b_i)`
+//! (docs/theory.md, "Hydraulic engine mount").
 
 use super::{rubber_mount, Contribution};
-use crate::error::ArgumentError;
 use crate::model::{Hydraulic, Model, Mount};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use std::f64::consts::TAU;
 
 /// Lowers hydraulic mount `i`: main rubber plus the fluid column.
 ///
@@ -50,48 +49,60 @@ pub fn lower(model: &Model, i: usize) -> Contribution {
     c
 }
 
+/// `1 / (kappa - w^2 m_i + j w b_i)`, m/N, with `kappa = (k1 + k2) a^2`: the
+/// dynamic compliance of the fluid column alone at angular frequency `omega`
+/// (rad/s). Formed without `w^2` above 1 rad/s (as `s^2 / (kappa s^2 - m_i +
+/// j b_i s)`, `s = 1/w`), so it is finite for every finite `omega` and tends
+/// to 0 as `omega` grows; infinite at the undamped resonance (`b_i = 0`,
+/// `w^2 = kappa / m_i` to rounding), where it is unbounded.
+pub fn fluid_compliance(h: &Hydraulic, omega: f64) -> Complex64 {
+    let a = h.area_ratio();
+    let kappa = (h.k1() + h.k2()) * a * a;
+    // d = (kappa - w^2 m_i + j w b_i) / w^2 above 1 rad/s, with the size of
+    // its terms: a d at rounding level of them is the resonance itself.
+    let (d, size, factor) = if omega.abs() <= 1.0 {
+        let w2m = omega * omega * h.track_mass;
+        let d = Complex64::new(kappa - w2m, omega * h.track_damping);
+        (d, kappa + w2m, 1.0)
+    } else {
+        let s = 1.0 / omega;
+        let d = Complex64::new(kappa * s * s - h.track_mass, h.track_damping * s);
+        (d, kappa * s * s + h.track_mass, s * s)
+    };
+    if d.re.abs().max(d.im.abs()) <= 4.0 * f64::EPSILON * size {
+        return Complex64::new(f64::INFINITY, 0.0);
+    }
+    recip(d.re, d.im) * factor
+}
+
+/// `1 / (c + j d)` by Smith's method: no `c^2 + d^2` that could overflow.
+fn recip(c: f64, d: f64) -> Complex64 {
+    if c.abs() >= d.abs() {
+        let r = d / c;
+        let den = c + d * r;
+        Complex64::new(1.0 / den, -r / den)
+    } else {
+        let r = c / d;
+        let den = c * r + d;
+        Complex64::new(r / den, -1.0 / den)
+    }
+}
+
 /// Axial dynamic stiffness `K*(w)` of the mount with the body held fixed,
-/// N/m (complex: storage + j loss), at angular frequency `omega` (rad/s).
+/// N/m (complex: storage + j loss), at angular frequency `omega` (rad/s):
+/// `k_w + j w c_w + k1 - (k1 a)^2 / (kappa - w^2 m_i + j w b_i)`, the fluid
+/// part through [`fluid_compliance`], so it stays finite at any finite
+/// frequency: `K*(0) = k_w + k1 k2 / (k1 + k2)`, and `K*(w) - j w c_w -> k_w + k1`
+/// (fluid column blocked) as `w -> inf`.
 pub fn axial_dynamic_stiffness(mount: &Mount, h: &Hydraulic, omega: f64) -> Complex64 {
-    let (a, k1, k2) = (h.area_ratio(), h.k1(), h.k2());
-    let fluid = Complex64::new(
-        (k1 + k2) * a * a - omega * omega * h.track_mass,
-        omega * h.track_damping,
-    );
-    let k_w = Complex64::new(mount.stiffness[2], omega * mount.damping[2]);
-    k_w + k1 - (k1 * a) * (k1 * a) / fluid
+    let k1 = h.k1();
+    let k1a = k1 * h.area_ratio();
+    // (k1 a)^2 g, multiplied in this order so (k1 a)^2 is never formed.
+    let fluid = (fluid_compliance(h, omega) * k1a) * k1a;
+    Complex64::new(mount.stiffness[2] + k1, omega * mount.damping[2]) - fluid
 }
 
 /// Loss angle of a complex stiffness, degrees: `atan2(Im, Re)`.
 pub fn loss_angle_deg(k: Complex64) -> f64 {
     k.im.atan2(k.re).to_degrees()
-}
-
-impl Model {
-    /// Axial dynamic stiffness (N/m, complex) of the hydraulic mount `name`,
-    /// body held fixed, at each of `frequency_hz` (finite, >= 0 Hz).
-    pub fn hydraulic_mount_stiffness(
-        &self,
-        name: &str,
-        frequency_hz: &[f64],
-    ) -> Result<Vec<Complex64>, ArgumentError> {
-        crate::solve::check_frequencies(frequency_hz)?;
-        let (_, mount, h) = self
-            .hydraulic_mounts()
-            .find(|(_, m, _)| m.name == name)
-            .ok_or_else(|| {
-                let names: Vec<_> = self
-                    .hydraulic_mounts()
-                    .map(|(_, m, _)| m.name.as_str())
-                    .collect();
-                ArgumentError::new(
-                    "mount",
-                    format!("no hydraulic mount named `{name}`; hydraulic mounts: {names:?}"),
-                )
-            })?;
-        Ok(frequency_hz
-            .iter()
-            .map(|f| axial_dynamic_stiffness(mount, h, TAU * f))
-            .collect())
-    }
 }

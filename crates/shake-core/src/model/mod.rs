@@ -8,7 +8,7 @@
 mod dof;
 mod validate;
 
-pub use dof::{DofMap, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+pub use dof::{Axis, DofKind, DofMap, RigidBody, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
 
 use crate::error::ModelError;
 use crate::model_file::{Locations, ModelFile};

@@ -52,11 +52,7 @@ impl ResponseId {
 
     /// Unit of the response per metre of road input.
     pub fn unit(&self, labels: &Labels) -> &'static str {
-        let rotation = |d: usize| {
-            labels.dofs[d].ends_with(".rx")
-                || labels.dofs[d].ends_with(".ry")
-                || labels.dofs[d].ends_with(".rz")
-        };
+        let rotation = |d: usize| labels.dof_kinds[d].is_rotation();
         match *self {
             ResponseId::Displacement(d) if rotation(d) => "rad/m",
             ResponseId::Displacement(_) => "m/m",

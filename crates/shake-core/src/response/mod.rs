@@ -22,6 +22,7 @@ pub use id::ResponseId;
 pub use outputs::{FrequencyOutputsMut, OutputMaps};
 pub use peak::{find_peak, Peak};
 
+use crate::model::DofKind;
 use ndarray::{Array2, Array3, Array4, Axis};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -31,6 +32,8 @@ use std::f64::consts::TAU;
 pub struct Labels {
     /// DOF names, axis 1 of `displacement` and `acceleration`.
     pub dofs: Vec<String>,
+    /// Kind of each DOF (rotation or translation, of which body), as `dofs`.
+    pub dof_kinds: Vec<DofKind>,
     /// Wheel names, the last axis of every input-dependent array.
     pub inputs: Vec<String>,
     /// Seat-track names, axis 1 of `seat_track_acceleration`.

@@ -4,7 +4,7 @@
 
 use super::Labels;
 use crate::element::{self, hydraulic_mount, rubber_mount};
-use crate::model::{Hydraulic, Model, Mount, BODY_RX, BODY_RY, BODY_Z};
+use crate::model::{DofKind, Hydraulic, Model, Mount, BODY_RX, BODY_RY, BODY_Z};
 use faer::Mat;
 use ndarray::{ArrayViewMut1, ArrayViewMut2, ArrayViewMut3};
 use num_complex::Complex64;
@@ -92,6 +92,7 @@ impl OutputMaps {
     pub fn bare(dofs: Vec<String>, inputs: Vec<String>) -> Self {
         Self {
             labels: Labels {
+                dof_kinds: vec![DofKind::Generic; dofs.len()],
                 dofs,
                 inputs,
                 seat_tracks: Vec::new(),
@@ -188,6 +189,7 @@ impl OutputMaps {
 pub fn labels_of(model: &Model) -> Labels {
     Labels {
         dofs: model.dofs().names().to_vec(),
+        dof_kinds: model.dofs().kinds().to_vec(),
         inputs: model.input_names(),
         seat_tracks: model.seat_tracks().iter().map(|s| s.name.clone()).collect(),
         mounts: model.mounts().iter().map(|m| m.name.clone()).collect(),

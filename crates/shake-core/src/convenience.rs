@@ -1,0 +1,101 @@
+//! Model-level entry points: the analyses as methods of [`Model`].
+
+// ---------------------------------------------------------------------------
+// modes (core-modes): modes, powertrain mounting system, hydraulic mount K*
+// ---------------------------------------------------------------------------
+
+use crate::element::hydraulic_mount::axial_dynamic_stiffness;
+use crate::error::{ArgumentError, Error, SolveError};
+use crate::model::Model;
+use crate::modes::{powertrain, vehicle, Modes, PowertrainModes, Undamped};
+use nalgebra::{DMatrix, Vector3};
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+impl Model {
+    /// Undamped natural frequencies of the whole model, Hz, ascending (0 for
+    /// a rigid-body mode).
+    pub fn natural_frequencies_hz(&self) -> Result<Vec<f64>, SolveError> {
+        vehicle::natural_frequencies_hz(self)
+    }
+
+    /// Undamped modes of the whole model: frequencies, mass-normalised
+    /// shapes and which are rigid-body modes (no stiffness along the shape,
+    /// judged on the stiffness matrix, not on a small frequency).
+    pub fn undamped_modes(&self) -> Result<Undamped, SolveError> {
+        vehicle::undamped_modes(self)
+    }
+
+    /// Undamped and damped modes of the whole model with energy
+    /// distributions and plain names.
+    pub fn modes(&self) -> Result<Modes, SolveError> {
+        vehicle::vehicle_modes(self)
+    }
+
+    /// The torque roll axis: unit vector along `I^-1 e`, pointing along the crank axis `e`.
+    pub fn torque_roll_axis(&self) -> Vector3<f64> {
+        powertrain::torque_roll_axis(self.powertrain())
+    }
+
+    /// The 6 x 6 mount stiffness seen by the powertrain with the body held
+    /// fixed, fluid DOFs condensed at `at_hz` (`None`: static, `w -> 0`);
+    /// at a frequency, the real (storage) part of the condensed dynamic stiffness.
+    pub fn powertrain_mount_stiffness(
+        &self,
+        at_hz: Option<f64>,
+    ) -> Result<DMatrix<f64>, ArgumentError> {
+        powertrain::mount_stiffness(self, at_hz)
+    }
+
+    /// Modes of the powertrain on its mounts, body held fixed, mount
+    /// stiffness static (`at_hz = None`) or at a reference frequency. An
+    /// `at_hz` at which the condensed stiffness is negative along some
+    /// direction is an argument error.
+    pub fn powertrain_modes(&self, at_hz: Option<f64>) -> Result<PowertrainModes, Error> {
+        powertrain::powertrain_modes(self, at_hz)
+    }
+
+    /// Axial dynamic stiffness (N/m, complex) of the hydraulic mount `name`,
+    /// body held fixed, at each of `frequency_hz` (finite, >= 0 Hz).
+    pub fn hydraulic_mount_stiffness(
+        &self,
+        name: &str,
+        frequency_hz: &[f64],
+    ) -> Result<Vec<Complex64>, ArgumentError> {
+        crate::solve::check_frequencies(frequency_hz)?;
+        let (_, mount, h) = self
+            .hydraulic_mounts()
+            .find(|(_, m, _)| m.name == name)
+            .ok_or_else(|| {
+                let names: Vec<_> = self
+                    .hydraulic_mounts()
+                    .map(|(_, m, _)| m.name.as_str())
+                    .collect();
+                ArgumentError::new(
+                    "mount",
+                    format!("no hydraulic mount named `{name}`; hydraulic mounts: {names:?}"),
+                )
+            })?;
+        frequency_hz
+            .iter()
+            .map(|&f| {
+                let k = axial_dynamic_stiffness(mount, h, TAU * f);
+                if k.re.is_finite() && k.im.is_finite() {
+                    Ok(k)
+                } else {
+                    Err(ArgumentError::new(
+                        "frequency_hz",
+                        format!(
+                            "{f} Hz is the undamped resonance of mount `{name}`'s fluid column: \
+                             its dynamic stiffness is unbounded there"
+                        ),
+                    ))
+                }
+            })
+            .collect()
+    }
+}
+
+// ---------------------------------------------------------------------------
+// end of modes
+// ---------------------------------------------------------------------------

@@ -1,0 +1,23 @@
+//! Modes of the whole vehicle and of the powertrain mounting system
+//! (theory in docs/theory.md, "Modes").
+//!
+//! - [`eigen`]: undamped and damped eigen numerics, rigid-body and unstable
+//!   directions, kinetic-energy distributions;
+//! - [`naming`]: plain names of DOFs and modes (powertrain rotations relative
+//!   to the crank axis) and the `energy_percent:<dof>` table names;
+//! - [`vehicle`]: the full vehicle's undamped modes with their damped partners;
+//! - [`powertrain`]: the powertrain on its mounts, body held fixed; the
+//!   torque roll axis and how the torque-roll mode is chosen.
+//!
+//! The model-level entry points (`Model::modes`, `Model::powertrain_modes`,
+//! ...) are in the crate's convenience layer.
+
+pub mod eigen;
+pub mod naming;
+pub mod powertrain;
+pub mod vehicle;
+
+pub use eigen::{damped, energy_percent, undamped, DampedMode, Undamped};
+pub use naming::{dof_plain_name, energy_percent_name, mode_name, mode_names, CrankFrame};
+pub use powertrain::PowertrainModes;
+pub use vehicle::Modes;
