@@ -105,14 +105,19 @@ def test_energy_percent(model):
 
 def test_mode_names_follow_energy(model):
     """Each name starts with the plain name of the DOF that holds most of the
-    mode's energy and its share, rounded, e.g. 'body bounce 61%'."""
+    mode's energy and its share, rounded, e.g. 'body bounce 61%'. Powertrain
+    rotations are named relative to the crank axis (+Y in both models): roll
+    about it (ry), yaw about the vertical (rz), pitch the third (rx)."""
     md = model.modes()
     plain = {"x": "fore-aft", "y": "lateral", "z": "bounce", "rx": "roll", "ry": "pitch", "rz": "yaw"}
+    crank_y = {"rx": "pitch", "ry": "roll", "rz": "yaw"}
     for j, name in enumerate(md.names):
         i = int(np.argmax(md.energy_percent[:, j]))
         dof = md.dof_names[i]
         head, axis = dof.split(".", 1)[0], dof.rsplit(".", 1)[-1]
-        if head in ("powertrain", "body"):
+        if head == "powertrain" and axis in crank_y:
+            label = f"powertrain {crank_y[axis]}"
+        elif head in ("powertrain", "body"):
             label = f"{head} {plain[axis]}"
         elif head == "wheel":
             label = f"{dof.split('.')[1]} wheel hop"

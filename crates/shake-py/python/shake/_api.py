@@ -447,7 +447,7 @@ class Model(_Wrapper):
         >>> print(" ".join(f"{f:.3f}" for f in pm.frequency_hz))
         5.905 6.951 8.031 8.183 9.842 12.768
         >>> pm.names[pm.roll_mode], pm.torque_roll_axis.round(3).tolist()
-        ('powertrain pitch 57% + powertrain bounce 36%', [0.069, 0.997, 0.043])
+        ('powertrain roll 57% + powertrain bounce 36%', [0.069, 0.997, 0.043])
         """
         return PowertrainModes._wrap(self._inner.powertrain_modes(_optional_hz(at_hz, "at_hz")))
 
