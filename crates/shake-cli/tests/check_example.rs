@@ -129,3 +129,37 @@ fn help_documents_the_choices() {
     let r = shake(t.path(), &["--help"]);
     assert!(r.stdout.contains("Exit codes"), "{}", r.stdout);
 }
+
+#[test]
+fn check_does_not_take_a_huge_mass_for_a_free_body() {
+    // Body mass 1e308 kg: the bounce frequency is ~1e-152 Hz, but the body
+    // has its suspension: not a rigid-body mode. With no suspension stiffness
+    // the body is free: three rigid-body modes (bounce, roll, pitch).
+    let t = tmp();
+    let heavy = write(
+        t.path(),
+        "heavy.yaml",
+        &edited_example("sedan-hem", "mass: 1150.0", "mass: 1.0e308"),
+    );
+    let r = shake(t.path(), &["check", heavy.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stdout.contains("rigid-body mode:"), "{}", r.stdout);
+    assert!(r.stdout.contains("not a rigid-body mode"), "{}", r.stdout);
+    let model = shake_core::Model::example("sedan-hem").unwrap();
+    let mut file = model.file().clone();
+    for w in &mut file.wheels {
+        w.suspension.stiffness = 0.0;
+        w.suspension.damping = 0.0;
+    }
+    let free = write(t.path(), "free.yaml", &file.to_yaml_string());
+    let r = shake(t.path(), &["check", free.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(
+        r.stdout
+            .matches("rigid-body mode: no stiffness path")
+            .count(),
+        3,
+        "{}",
+        r.stdout
+    );
+}
