@@ -64,6 +64,7 @@ fn a_sweep_that_continues_is_the_plain_sweep() {
 fn labels(dofs: usize, inputs: usize) -> Labels {
     Labels {
         dofs: vec![String::new(); dofs],
+        dof_kinds: vec![shake_core::model::DofKind::Generic; dofs],
         inputs: vec![String::new(); inputs],
         seat_tracks: vec![String::new(); 2],
         mounts: vec![String::new(); 4],

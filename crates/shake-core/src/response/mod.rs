@@ -24,6 +24,7 @@ pub use id::ResponseId;
 pub use outputs::{labels_of, FrequencyOutputsMut, OutputMaps};
 
 use crate::error::Error;
+use crate::model::DofKind;
 use ndarray::{Array, Array2, Array3, Array4, Axis, Dimension, Ix2, Ix3, Ix4};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -62,6 +63,8 @@ fn try_zeros_array<D: Dimension>(shape: D) -> Option<Array<Complex64, D>> {
 pub struct Labels {
     /// DOF names, axis 1 of `displacement` and `acceleration`.
     pub dofs: Vec<String>,
+    /// Kind of each DOF (rotation or translation, of which body), as `dofs`.
+    pub dof_kinds: Vec<DofKind>,
     /// Wheel names, the last axis of every input-dependent array.
     pub inputs: Vec<String>,
     /// Seat-track names, axis 1 of `seat_track_acceleration`.
