@@ -391,11 +391,11 @@ fn rigid_body_modes_of_a_model_are_flagged_and_undamped_models_have_no_negative_
 
 #[test]
 fn a_huge_mass_is_not_a_rigid_body_mode() {
-    // Body mass 1e308 kg: the body bounce has stiffness, so it is not a
-    // rigid-body mode, though its frequency (sqrt(k / m_b) / 2 pi, about
-    // 1e-152 Hz) is far below anything double precision resolves next to
-    // the other DOFs.
-    let text = common::hem_text_with("mass: 1150.0", "mass: 1.0e308");
+    // Body mass 1e90 kg (the largest validation accepts is 1e100): the body
+    // bounce has stiffness, so it is not a rigid-body mode, though its
+    // frequency (sqrt(k / m_b) / 2 pi, about 1e-43 Hz) is far below anything
+    // double precision resolves next to the other DOFs.
+    let text = common::hem_text_with("mass: 1150.0", "mass: 1.0e90");
     let model = Model::from_yaml_str(&text).unwrap();
     let u = model.undamped_modes().unwrap();
     assert!(u.rigid_body.iter().all(|r| !r), "{:?}", u.rigid_body);
