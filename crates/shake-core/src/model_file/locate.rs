@@ -100,8 +100,12 @@ impl MarkedEventReceiver for Walker {
 impl Locations {
     /// Reads the positions of every field of `text`. Text that is not valid
     /// YAML yields what was read before the fault (the parse error itself is
-    /// reported by serde).
+    /// reported by serde); text nested deeper than
+    /// [`super::MAX_NESTING_DEPTH`] yields nothing, so the work stays bounded.
     pub fn of(text: &str) -> Self {
+        if super::nesting::check_nesting(text).is_err() {
+            return Self::default();
+        }
         let mut walker = Walker::default();
         let _ = Parser::new_from_str(text).load(&mut walker, false);
         Self {
@@ -146,5 +150,15 @@ mod tests {
         // Missing field: falls back to the parent.
         assert_eq!(l.find("wheels[1].tire.stiffness").map(|a| a.0), Some(7));
         assert_eq!(l.find("nothing"), None);
+    }
+
+    #[test]
+    fn repeated_keys_and_deep_text() {
+        let l = Locations::of("a: 1\nb:\n  c: 2\n  c: 3\n");
+        assert_eq!(l.find("b.c"), Some((3, 3)));
+        assert_eq!(l.repeat("b.c"), Some((4, 3)));
+        assert_eq!(l.repeat("a"), None);
+        let deep = format!("a: {}", "[".repeat(100_000));
+        assert_eq!(Locations::of(&deep).find("a"), None);
     }
 }
