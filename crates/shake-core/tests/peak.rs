@@ -204,3 +204,22 @@ fn peaks_of_a_300_wheel_model_cost_one_right_hand_side_each() {
         }
     }
 }
+
+#[test]
+fn a_resonance_is_refined_in_few_evaluations() {
+    // Golden section alone needs log(0.1 Hz / 1e-7 Hz) / log(1.618) = 29
+    // steps to narrow a two-step bracket of a 0.05 Hz grid; the parabolic
+    // steps on a smooth resonance need far fewer.
+    let model = common::hem();
+    let solver = model.solver();
+    let r = solver
+        .sweep(&common::grid(4.0, 0.05, 421), SweepOptions::default())
+        .unwrap();
+    for name in ["accel:seat.driver", "accel:body.z", "force:mount.right.z"] {
+        let id = ResponseId::parse(name, &r.labels).unwrap();
+        for input in 0..4 {
+            let p = find_peak(&solver, &r, id, input, DEFAULT_PEAK_BAND_HZ).unwrap();
+            assert!(p.evaluations <= 20, "{name} {input}: {}", p.evaluations);
+        }
+    }
+}

@@ -2,7 +2,8 @@
 //! refined off the grid by evaluating the model itself.
 //!
 //! The grid maximum brackets the peak between its neighbours (or the band
-//! edges); a golden-section search on `|H(f)|`, solving the model at each
+//! edges); Brent's search on `|H(f)|` (golden section with parabolic
+//! steps), solving the model at each
 //! trial frequency for the one asked input and forming the one asked
 //! response, narrows the bracket to [`PEAK_TOLERANCE_HZ`] (or a few ulps of
 //! the frequency, whichever is wider) in at most [`MAX_PEAK_ITERATIONS`]
@@ -22,10 +23,11 @@ pub const DEFAULT_PEAK_BAND_HZ: (f64, f64) = (4.0, 25.0);
 /// frequency, when that is wider: see [`MAX_PEAK_ITERATIONS`]).
 pub const PEAK_TOLERANCE_HZ: f64 = 1e-7;
 
-/// Most golden-section steps of one refinement. Each step narrows the
-/// bracket by 0.618, so 200 steps take any bracket of finite frequencies
-/// (<= 1e12 Hz wide) far below `PEAK_TOLERANCE_HZ`; the cap only guarantees
-/// an end when rounding stops the bracket from narrowing.
+/// Most search steps of one refinement (one model evaluation each). A
+/// golden-section step narrows the bracket by 0.618, so 200 steps take any
+/// bracket of accepted frequencies (<= 1e12 Hz wide) far below
+/// `PEAK_TOLERANCE_HZ`; the cap only guarantees an end when rounding stops
+/// the bracket from narrowing.
 pub const MAX_PEAK_ITERATIONS: usize = 200;
 
 /// The bracket width at which refinement stops: [`PEAK_TOLERANCE_HZ`], or
@@ -239,34 +241,8 @@ fn refine(
         Ok(solver.response_at(freq, response, input, ws)?.norm())
     };
 
-    // Golden-section search for the maximum on [a, b].
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (left, right);
-    let mut x1 = b - g * (b - a);
-    let mut x2 = a + g * (b - a);
-    let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
-    let mut steps = 0;
-    while b - a > tolerance(a, b) && steps < MAX_PEAK_ITERATIONS {
-        steps += 1;
-        if f1 < f2 {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = eval(x2)?;
-        } else {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = eval(x1)?;
-        }
-    }
-    let mid = 0.5 * (a + b);
-    let mut candidates = vec![
-        (mid, eval(mid)?),
-        (f[best], r.value(response, best, input).norm()),
-    ];
+    let (x, fx) = brent_max(left, right, &mut eval)?;
+    let mut candidates = vec![(x, fx), (f[best], r.value(response, best, input).norm())];
     if best == first {
         candidates.push((lo, eval(lo)?));
     }
@@ -284,4 +260,87 @@ fn refine(
         at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
         evaluations,
     })
+}
+
+/// Brent's method (golden-section steps with parabolic interpolation) for
+/// the maximum of `g` on `[a, b]`: the bracket narrows to [`tolerance`] in
+/// at most [`MAX_PEAK_ITERATIONS`] steps, one evaluation each; near a
+/// smooth peak the parabolic steps converge superlinearly, so a resonance
+/// takes a dozen evaluations where golden section alone takes forty.
+/// Returns the best point and its value.
+fn brent_max(
+    mut a: f64,
+    mut b: f64,
+    g: &mut impl FnMut(f64) -> Result<f64, Error>,
+) -> Result<(f64, f64), Error> {
+    const CGOLD: f64 = 0.381_966_011_250_105; // (3 - sqrt 5) / 2
+                                              // Minimise -g.
+    let mut x = a + CGOLD * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = -g(x)?;
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..MAX_PEAK_ITERATIONS {
+        let xm = 0.5 * (a + b);
+        let tol1 = 0.25 * tolerance(a, b);
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let golden = |x: f64| if x >= xm { a - x } else { b - x };
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let e_old = e;
+            e = d;
+            if p.abs() >= (0.5 * q * e_old).abs() || p <= q * (a - x) || p >= q * (b - x) {
+                e = golden(x);
+                d = CGOLD * e;
+            } else {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+            }
+        } else {
+            e = golden(x);
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = -g(u)?;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    Ok((x, -fx))
 }
