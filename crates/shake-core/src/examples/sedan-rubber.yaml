@@ -1,12 +1,13 @@
 # Built-in example `sedan-rubber`: the `sedan-hem` car with its hydraulic mount
-# replaced by the mount's main rubber (same k, c): the paper's 13-DOF model.
+# replaced by the mount's main rubber (same k, c): the 13-DOF rubber-mount model.
 # A representative front-wheel-drive sedan with a transverse powertrain on four
 # mounts and a hydraulic mount on the right (engine) side. The values are typical
-# of the class, not measured on one car; the seed paper prints no parameter table.
+# of the class, not measured on one car (the published model gives no parameter table).
 # The hydraulic mount is tuned to the usual measured behaviour of such mounts:
 # static axial stiffness 205 kN/m, loss-angle peak 52.7 deg at 9.63 Hz,
 # dynamic stiffness peak 564 kN/m near 13.8 Hz (body held fixed).
-# Units SI; frames and fields as in ../CONVENTIONS.md.
+# Units SI. Every field is explained in docs/model-file.md, frames and
+# equations in docs/theory.md (in the shake repository).
 name: sedan-rubber
 description: Front-wheel-drive sedan, transverse powertrain on four rubber mounts (the right mount is the hydraulic mount of sedan-hem without its fluid).
 body:
