@@ -135,9 +135,13 @@ impl fmt::Display for SolveError {
 
 impl std::error::Error for SolveError {}
 
-/// A frequency for messages: plain decimals in the usual range, exponent form
-/// outside it (so 1e200 Hz is not printed with 201 digits).
-pub(crate) struct Hz(pub(crate) f64);
+/// A number for messages (a frequency, a band edge, a grid step): plain
+/// decimals in the usual range `1e-3 <= |v| < 1e7`, exponent form outside it,
+/// so 1e200 or 1e-300 is never printed with hundreds of digits (Rust's `{}`
+/// for `f64` never switches to exponent form). Every message that prints a
+/// user's number should use it.
+#[derive(Debug, Clone, Copy)]
+pub struct Hz(pub f64);
 
 impl fmt::Display for Hz {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

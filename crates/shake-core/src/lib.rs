@@ -55,7 +55,7 @@ pub use analysis::{
     DEFAULT_PEAK_BAND_HZ,
 };
 pub use assembly::{assemble, SystemMatrices};
-pub use error::{ArgumentError, Error, ModelError, Result, SolveError};
+pub use error::{ArgumentError, Error, Hz, ModelError, Result, SolveError};
 pub use examples::{example_yaml, unknown_example, EXAMPLES};
 pub use frequency::{check_frequencies, Frequencies, MAX_FREQUENCY_HZ};
 pub use model::Model;

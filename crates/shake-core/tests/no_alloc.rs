@@ -1,6 +1,6 @@
 //! The per-frequency loop allocates nothing: a counting global allocator
 //! sees zero allocations across repeated in-place solves with one
-//! workspace, and a sweep's allocation count does not grow with the number
+//! workspace (all inputs, or one input and one response), and a sweep's allocation count does not grow with the number
 //! of frequencies beyond its per-block bookkeeping.
 
 mod common;
@@ -51,6 +51,17 @@ fn in_place_solve_and_sweep_do_not_allocate_per_frequency() {
         0,
         "allocations in the per-frequency loop"
     );
+
+    // One input, one response (peak refinement's evaluation): nothing either.
+    let seat = shake_core::ResponseId::SeatTrack(0);
+    solver.response_at(1.0, seat, 2, &mut ws).unwrap();
+    let before = allocs();
+    for i in 0..1000 {
+        solver
+            .response_at(0.03 * i as f64 + 0.1, seat, i % 4, &mut ws)
+            .unwrap();
+    }
+    assert_eq!(allocs() - before, 0, "allocations in response_at");
 
     let count = |n: usize| {
         let f = common::grid(0.5, 0.01, n);

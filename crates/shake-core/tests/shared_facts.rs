@@ -2,7 +2,7 @@
 //! example error lists every built-in name; `phase_deg` is `atan2(Im, Re)`
 //! in degrees in all four quadrants (and a mount's loss angle is the same
 //! function); the comparison columns are unique and name both models'
-//! peaks.
+//! peaks; numbers in messages use exponent form outside the usual range.
 
 use num_complex::Complex64;
 use shake_core::element::hydraulic_mount::loss_angle_deg;
@@ -47,4 +47,31 @@ fn comparison_columns_are_unique_and_cover_both_models() {
             assert!(c.contains(&format!("{side}_{field}").as_str()));
         }
     }
+}
+
+#[test]
+fn numbers_in_messages_never_run_to_hundreds_of_digits() {
+    use shake_core::Hz;
+    for (v, text) in [
+        (9.63, "9.63"),
+        (0.0, "0"),
+        (1e-300, "1e-300"),
+        (1e200, "1e200"),
+        (1e12, "1e12"),
+        (f64::NAN, "NaN"),
+    ] {
+        assert_eq!(Hz(v).to_string(), text);
+    }
+    // The message of a tiny band edge, end to end.
+    let model = Model::example("sedan-hem").unwrap();
+    let r = model.frequency_response(&[1.0, 2.0]).unwrap();
+    let e = shake_core::find_peak(
+        &model.solver(),
+        &r,
+        shake_core::ResponseId::SeatTrack(0),
+        0,
+        (1e-300, 2.0),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("1e-300..2 Hz"), "{e}");
 }
