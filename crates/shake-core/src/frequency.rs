@@ -40,25 +40,3 @@ pub fn check_frequencies(frequency_hz: &[f64]) -> Result<(), ArgumentError> {
     }
     Ok(())
 }
-
-/// A frequency list that passed [`check_frequencies`], Hz.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Frequencies(Vec<f64>);
-
-impl Frequencies {
-    /// Checks `frequency_hz` and wraps it.
-    pub fn new(frequency_hz: Vec<f64>) -> Result<Self, ArgumentError> {
-        check_frequencies(&frequency_hz)?;
-        Ok(Self(frequency_hz))
-    }
-
-    /// The frequencies, Hz.
-    pub fn as_slice(&self) -> &[f64] {
-        &self.0
-    }
-
-    /// The frequencies, Hz, by value.
-    pub fn into_vec(self) -> Vec<f64> {
-        self.0
-    }
-}

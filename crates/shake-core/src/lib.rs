@@ -57,7 +57,7 @@ pub use analysis::{
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, Hz, ModelError, Result, SolveError};
 pub use examples::{example_yaml, unknown_example, EXAMPLES};
-pub use frequency::{check_frequencies, Frequencies, MAX_FREQUENCY_HZ};
+pub use frequency::{check_frequencies, MAX_FREQUENCY_HZ};
 pub use model::Model;
 pub use model_file::ModelFile;
 pub use response::{phase_deg, FrequencyResponse, Labels, ResponseId};

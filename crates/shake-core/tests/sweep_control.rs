@@ -4,7 +4,7 @@
 //! allocate is `Error::OutOfMemory` with its true size, never an abort;
 //! sweeping into a result checks every axis of every array; frequencies past
 //! `MAX_FREQUENCY_HZ` are argument errors and those below it give finite
-//! results.
+//! results (the response and a hydraulic mount's K* alike).
 
 mod common;
 
@@ -166,4 +166,17 @@ fn high_frequencies_up_to_the_limit_give_finite_results() {
     let z = r.labels.dofs.iter().position(|d| d == "body.z").unwrap();
     let ratio = r.displacement[[0, z, 0]].norm() / r.displacement[[11, z, 0]].norm();
     assert!((ratio.log10() - 9.0).abs() < 0.01, "{ratio:e}");
+}
+
+#[test]
+fn mount_stiffness_past_the_limit_is_an_error_and_finite_below_it() {
+    let model = common::hem();
+    let e = model
+        .hydraulic_mount_stiffness("right", &[1e160])
+        .unwrap_err();
+    assert_eq!(e.argument, "frequency_hz");
+    let k = model
+        .hydraulic_mount_stiffness("right", &[1e9, MAX_FREQUENCY_HZ])
+        .unwrap();
+    assert!(k.iter().all(|k| k.is_finite()), "{k:?}");
 }
