@@ -3,9 +3,8 @@
 //!
 //! The grid maximum brackets the peak between its neighbours (or the band
 //! edges); Brent's search on `|H(f)|` (golden section with parabolic
-//! steps), solving the model at each
-//! trial frequency for the one asked input and forming the one asked
-//! response, narrows the bracket to [`PEAK_TOLERANCE_HZ`] (or a few ulps of
+//! steps), solving the model at each trial frequency for the one asked
+//! input and forming the one asked response, narrows the bracket to [`PEAK_TOLERANCE_HZ`] (or a few ulps of
 //! the frequency, whichever is wider) in at most [`MAX_PEAK_ITERATIONS`]
 //! steps. The result therefore does not depend on the grid step, as long as
 //! the grid resolves which resonance is the largest.
@@ -31,8 +30,8 @@ pub const PEAK_TOLERANCE_HZ: f64 = 1e-7;
 pub const MAX_PEAK_ITERATIONS: usize = 200;
 
 /// The bracket width at which refinement stops: [`PEAK_TOLERANCE_HZ`], or
-/// 16 ulps of the larger end when that is wider (above about 5e7 Hz a
-/// bracket cannot be narrowed to 1e-7 Hz in f64).
+/// 16 ulps of the larger end when that is wider (above about 3e7 Hz, where
+/// f64 cannot resolve 1e-7 Hz within a few ulps).
 fn tolerance(a: f64, b: f64) -> f64 {
     PEAK_TOLERANCE_HZ.max(16.0 * f64::EPSILON * a.abs().max(b.abs()))
 }
@@ -80,7 +79,6 @@ struct Search<'a> {
 impl<'a> Search<'a> {
     /// Checks `band`, the grid of `r` and that `solver` made `r`.
     fn new(solver: &Solver, r: &'a FrequencyResponse, band: (f64, f64)) -> Result<Self, Error> {
-        check_band(band)?;
         let (lo, hi) = band;
         let f = &r.frequency_hz[..];
         if solver.outputs().labels() != &r.labels {
@@ -107,6 +105,9 @@ impl<'a> Search<'a> {
             )
             .into());
         }
+        // The grid first: a caller's default band made from a bad grid is
+        // not blamed.
+        check_band(band)?;
         let (g0, g1) = (f[0], f[f.len() - 1]);
         // Slack of 1e-9 mean steps: a band given as the grid's written ends
         // passes although the grid's last point carries rounding.
