@@ -1121,7 +1121,7 @@ def compare(
     --------
     >>> import numpy as np, shake
     >>> c = shake.compare(shake.Model.example("sedan-rubber"), shake.Model.example("sedan-hem"),
-    ...                   np.arange(4.0, 25.0, 0.05), band=(4.0, 25.0))
+    ...                   np.arange(4.0, 25.001, 0.05), band=(4.0, 25.0))
     >>> i = [k for k, (r, w) in enumerate(zip(c["response"], c["input"]))
     ...      if r == "accel:seat.driver" and w == "LF"][0]
     >>> print(f'{c["a_magnitude"][i]:.2f} -> {c["b_magnitude"][i]:.2f} (m/s^2)/m')
