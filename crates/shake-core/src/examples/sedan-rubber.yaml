@@ -6,8 +6,7 @@
 # The hydraulic mount is tuned to the usual measured behaviour of such mounts:
 # static axial stiffness 205 kN/m, loss-angle peak 52.7 deg at 9.63 Hz,
 # dynamic stiffness peak 564 kN/m near 13.8 Hz (body held fixed).
-# Units SI. Every field is explained in docs/model-file.md, frames and
-# equations in docs/theory.md (in the shake repository).
+# Units SI; fields in docs/model-file.md, frames and equations in docs/theory.md.
 name: sedan-rubber
 description: Front-wheel-drive sedan, transverse powertrain on four rubber mounts (the right mount is the hydraulic mount of sedan-hem without its fluid).
 body:
