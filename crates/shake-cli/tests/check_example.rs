@@ -132,9 +132,10 @@ fn help_documents_the_choices() {
 
 #[test]
 fn check_does_not_take_a_huge_mass_for_a_free_body() {
-    // Body mass 1e308 kg: the bounce frequency is ~1e-152 Hz, but the body
-    // has its suspension: not a rigid-body mode. With no suspension stiffness
-    // the body is free: three rigid-body modes (bounce, roll, pitch).
+    // Body mass 1e308 kg next to a 0.0325 kg fluid column: beyond what
+    // double precision resolves, and said so (not "rigid-body mode"). With
+    // no suspension stiffness the body is free: three rigid-body modes
+    // (bounce, roll, pitch).
     let t = tmp();
     let heavy = write(
         t.path(),
@@ -143,8 +144,13 @@ fn check_does_not_take_a_huge_mass_for_a_free_body() {
     );
     let r = shake(t.path(), &["check", heavy.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(!r.stdout.contains("rigid-body mode:"), "{}", r.stdout);
-    assert!(r.stdout.contains("not a rigid-body mode"), "{}", r.stdout);
+    assert!(!r.stdout.contains("rigid-body"), "{}", r.stdout);
+    assert!(
+        r.stdout
+            .contains("warning: the mass matrix's diagonal spans 309.5 orders of magnitude"),
+        "{}",
+        r.stdout
+    );
     let model = shake_core::Model::example("sedan-hem").unwrap();
     let mut file = model.file().clone();
     for w in &mut file.wheels {

@@ -64,6 +64,14 @@ pub enum SolveError {
     },
     /// The mass matrix of a modal analysis is not positive definite.
     MassNotPositiveDefinite,
+    /// The diagonal of a modal analysis' mass or stiffness matrix spans more
+    /// than double precision resolves: its modes would be rounding noise.
+    IllConditioned {
+        /// `mass` or `stiffness`.
+        what: &'static str,
+        /// `log10` of the largest over the smallest non-zero diagonal entry.
+        decades: f64,
+    },
     /// A matrix of a modal analysis has entries that are not finite: the
     /// model's values are too large for double precision.
     Overflow {
@@ -99,6 +107,13 @@ impl fmt::Display for SolveError {
                 f,
                 "the {what} overflow double precision: the model's masses, stiffnesses or \
                  positions are too large"
+            ),
+            SolveError::IllConditioned { what, decades } => write!(
+                f,
+                "the {what} matrix's diagonal spans {decades:.1} orders of magnitude between its \
+                 largest and smallest entries, beyond the 12 a modal analysis resolves in double \
+                 precision: its modes would be rounding noise (is a mass, an inertia or a \
+                 stiffness far too large or too small?)"
             ),
             SolveError::MassNotPositiveDefinite => {
                 write!(f, "the mass matrix is not positive definite")

@@ -391,18 +391,44 @@ fn rigid_body_modes_of_a_model_are_flagged_and_undamped_models_have_no_negative_
 
 #[test]
 fn a_huge_mass_is_not_a_rigid_body_mode() {
-    // Body mass 1e308 kg: the body bounce has stiffness, so it is not a
-    // rigid-body mode, though its frequency (sqrt(k / m_b) / 2 pi, about
-    // 1e-152 Hz) is far below anything double precision resolves next to
-    // the other DOFs.
-    let text = common::hem_text_with("mass: 1150.0", "mass: 1.0e308");
-    let model = Model::from_yaml_str(&text).unwrap();
+    // Body mass 1e308 kg next to a 0.0325 kg fluid column, or a 1e307 N/m
+    // mount next to 1e5 N/m tires: modes below double precision's
+    // resolution, an error that says so (not rigid-body modes, not a panic).
+    for (from, to, what) in [
+        ("mass: 1150.0", "mass: 1.0e308", "mass"),
+        ("stiffness: [110.0e3", "stiffness: [1.0e307", "stiffness"),
+    ] {
+        let model = Model::from_yaml_str(&common::hem_text_with(from, to)).unwrap();
+        for e in [
+            model.undamped_modes().unwrap_err(),
+            model.modes().unwrap_err(),
+        ] {
+            assert!(
+                matches!(e, SolveError::IllConditioned { what: w, decades } if w == what && decades > 300.0),
+                "{e:?}"
+            );
+        }
+    }
+    // A heavy body within the resolvable range (1e8 kg): not a rigid-body
+    // mode; its bounce is the Guyan (static) reduction onto body.z,
+    // w^2 = (K_zz - K_zo K_oo^-1 K_oz) / m_b, exact as m_b -> inf.
+    let model =
+        Model::from_yaml_str(&common::hem_text_with("mass: 1150.0", "mass: 1.0e8")).unwrap();
     let u = model.undamped_modes().unwrap();
     assert!(u.rigid_body.iter().all(|r| !r), "{:?}", u.rigid_body);
+    let s = shake_core::assemble(&model);
+    let z = shake_core::model::BODY_Z;
+    let others: Vec<usize> = (0..s.k.nrows()).filter(|&i| i != z).collect();
+    let koo = DMatrix::from_fn(others.len(), others.len(), |i, j| {
+        s.k[(others[i], others[j])]
+    });
+    let koz = nalgebra::DVector::from_fn(others.len(), |i, _| s.k[(others[i], z)]);
+    let k_red = s.k[(z, z)] - koz.dot(&koo.lu().solve(&koz).unwrap());
+    let f_bounce = (k_red / s.m[(z, z)]).sqrt() / TAU;
+    let got = u.frequency_hz[0];
     assert!(
-        u.frequency_hz[0] < 1e-3 && u.frequency_hz[1] > 0.5,
-        "{:?}",
-        u.frequency_hz
+        (got - f_bounce).abs() < 1e-4 * f_bounce,
+        "{got} vs {f_bounce}"
     );
     // The same model with the body free (no suspension): its bounce, roll
     // and pitch are rigid-body modes.
@@ -418,9 +444,6 @@ fn a_huge_mass_is_not_a_rigid_body_mode() {
         "{:?}",
         free.frequency_hz
     );
-    // The damped problem and the names do not fail or print NaN either.
-    let modes = model.modes().unwrap();
-    assert!(modes.names.iter().all(|n| !n.contains("NaN")));
 }
 
 /// sedan-hem with its hydraulic mount's track damping scaled by `scale`.

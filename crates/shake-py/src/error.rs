@@ -77,6 +77,7 @@ impl From<ShakeError> for PyErr {
             Error::Solve(
                 SolveError::NoConvergence { .. }
                 | SolveError::MassNotPositiveDefinite
+                | SolveError::IllConditioned { .. }
                 | SolveError::Overflow { .. }
                 | SolveError::NegativeStiffness { .. },
             ) => solve_error(py, message, None),

@@ -4,6 +4,7 @@ use super::load_model;
 use crate::args::CheckArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::sig;
+use shake_core::SolveError;
 
 /// Natural frequencies below this get a note, Hz.
 const VERY_LOW_HZ: f64 = 1e-3;
@@ -73,9 +74,16 @@ pub fn check(args: &CheckArgs) -> Result<String> {
         }
     }
 
-    let modes = m
-        .undamped_modes()
-        .map_err(|e| CliError::core(&loaded.source, e.into()))?;
+    let modes = match m.undamped_modes() {
+        Ok(modes) => modes,
+        // The model is valid, but its modes are beyond double precision.
+        Err(e @ SolveError::IllConditioned { .. }) => {
+            outln!(out, "\nundamped natural frequencies: not resolvable");
+            outln!(out, "warning: {e}");
+            return Ok(out);
+        }
+        Err(e) => return Err(CliError::core(&loaded.source, e.into())),
+    };
     outln!(out, "\nundamped natural frequencies (Hz):");
     let mut rigid = 0;
     for (i, f) in modes.frequency_hz.iter().enumerate() {

@@ -21,6 +21,12 @@
 //!   (`C = 0`) every real part is 0, so an undamped model has `zeta = 0`
 //!   exactly; otherwise real parts at rounding level (`<= 64 eps
 //!   max|lambda|`) are 0.
+//! - Resolution: a mass or stiffness matrix whose non-zero diagonal entries
+//!   span more than [`MAX_DIAGONAL_RATIO`] (1e12) is an error
+//!   ([`SolveError::IllConditioned`]): a 1e308 kg body next to a 0.03 kg
+//!   fluid column, or a 1e307 N/m mount next to 1e5 N/m tires, has modes
+//!   below what double precision resolves, and a rigid-body verdict relative
+//!   to `max|K_ij|` would mean nothing.
 //! - Kinetic-energy distribution of mode `j` over DOF `i`:
 //!   `100 phi_ij (M phi_j)_i / (phi_j^T M phi_j)`; each column sums to 100.
 //!
@@ -36,6 +42,25 @@ use std::f64::consts::TAU;
 const RIGID_STIFFNESS: f64 = 1e-12;
 /// Relative size below which a damped root is zero.
 const ZERO_ROOT: f64 = 1e-6;
+
+/// Largest ratio of non-zero diagonal entries a modal analysis resolves.
+pub const MAX_DIAGONAL_RATIO: f64 = 1e12;
+
+/// Checks that the non-zero diagonal entries of `m` (`what`) span at most
+/// [`MAX_DIAGONAL_RATIO`].
+fn resolvable(what: &'static str, m: &DMatrix<f64>) -> Result<(), SolveError> {
+    let d = m.diagonal();
+    let nonzero = d.iter().map(|v| v.abs()).filter(|v| *v > 0.0);
+    let (lo, hi) = nonzero.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    let decades = hi.log10() - lo.log10();
+    if hi > 0.0 && decades > MAX_DIAGONAL_RATIO.log10() {
+        Err(SolveError::IllConditioned { what, decades })
+    } else {
+        Ok(())
+    }
+}
 
 /// `v + 0.0`: the same number, with `-0.0` turned into `0.0`.
 pub(crate) fn no_negative_zero(v: f64) -> f64 {
@@ -66,7 +91,7 @@ fn finite(what: &'static str, ms: &[&DMatrix<f64>]) -> Result<(), SolveError> {
 /// `k` symmetric positive semi-definite).
 ///
 /// Errors: [`SolveError::MassNotPositiveDefinite`],
-/// [`SolveError::NegativeStiffness`], [`SolveError::Overflow`] for
+/// [`SolveError::NegativeStiffness`], [`SolveError::IllConditioned`], [`SolveError::Overflow`] for
 /// non-finite entries, [`SolveError::NoConvergence`].
 ///
 /// # Panics
@@ -77,6 +102,8 @@ pub fn undamped(m: &DMatrix<f64>, k: &DMatrix<f64>) -> Result<Undamped, SolveErr
         "m and k: square, one size"
     );
     finite("mass and stiffness matrices", &[m, k])?;
+    resolvable("mass", m)?;
+    resolvable("stiffness", k)?;
     let n = m.nrows();
     let l = m
         .clone()
@@ -157,7 +184,7 @@ pub struct DampedMode {
 /// frequency first).
 ///
 /// Errors: [`SolveError::MassNotPositiveDefinite`], [`SolveError::Overflow`]
-/// for non-finite entries, [`SolveError::NoConvergence`].
+/// for non-finite entries, [`SolveError::IllConditioned`], [`SolveError::NoConvergence`].
 ///
 /// # Panics
 /// If `m`, `c` and `k` are not square matrices of one size.
@@ -172,6 +199,8 @@ pub fn damped(
     );
     let what = "mass, damping and stiffness matrices";
     finite(what, &[m, c, k])?;
+    resolvable("mass", m)?;
+    resolvable("stiffness", k)?;
     let n = m.nrows();
     let m_inv = m
         .clone()
