@@ -66,7 +66,7 @@ pub enum SolveError {
     MassNotPositiveDefinite,
     /// The diagonal of a modal analysis' mass or stiffness matrix spans more
     /// than double precision resolves: its modes would be rounding noise.
-    IllConditioned {
+    MatrixIllConditioned {
         /// `mass` or `stiffness`.
         what: &'static str,
         /// `log10` of the largest over the smallest non-zero diagonal entry.
@@ -108,7 +108,7 @@ impl fmt::Display for SolveError {
                 "the {what} overflow double precision: the model's masses, stiffnesses or \
                  positions are too large"
             ),
-            SolveError::IllConditioned { what, decades } => write!(
+            SolveError::MatrixIllConditioned { what, decades } => write!(
                 f,
                 "the {what} matrix's diagonal spans {decades:.1} orders of magnitude between its \
                  largest and smallest entries, beyond the 12 a modal analysis resolves in double \

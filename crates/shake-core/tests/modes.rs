@@ -404,7 +404,7 @@ fn a_huge_mass_is_not_a_rigid_body_mode() {
             model.modes().unwrap_err(),
         ] {
             assert!(
-                matches!(e, SolveError::IllConditioned { what: w, decades } if w == what && decades > 300.0),
+                matches!(e, SolveError::MatrixIllConditioned { what: w, decades } if w == what && decades > 300.0),
                 "{e:?}"
             );
         }

@@ -77,7 +77,7 @@ impl From<ShakeError> for PyErr {
             Error::Solve(
                 SolveError::NoConvergence { .. }
                 | SolveError::MassNotPositiveDefinite
-                | SolveError::IllConditioned { .. }
+                | SolveError::MatrixIllConditioned { .. }
                 | SolveError::Overflow { .. }
                 | SolveError::NegativeStiffness { .. },
             ) => solve_error(py, message, None),

@@ -77,7 +77,7 @@ pub fn check(args: &CheckArgs) -> Result<String> {
     let modes = match m.undamped_modes() {
         Ok(modes) => modes,
         // The model is valid, but its modes are beyond double precision.
-        Err(e @ SolveError::IllConditioned { .. }) => {
+        Err(e @ SolveError::MatrixIllConditioned { .. }) => {
             outln!(out, "\nundamped natural frequencies: not resolvable");
             outln!(out, "warning: {e}");
             return Ok(out);

@@ -23,7 +23,7 @@
 //!   max|lambda|`) are 0.
 //! - Resolution: a mass or stiffness matrix whose non-zero diagonal entries
 //!   span more than [`MAX_DIAGONAL_RATIO`] (1e12) is an error
-//!   ([`SolveError::IllConditioned`]): a 1e308 kg body next to a 0.03 kg
+//!   ([`SolveError::MatrixIllConditioned`]): a 1e308 kg body next to a 0.03 kg
 //!   fluid column, or a 1e307 N/m mount next to 1e5 N/m tires, has modes
 //!   below what double precision resolves, and a rigid-body verdict relative
 //!   to `max|K_ij|` would mean nothing.
@@ -56,7 +56,7 @@ fn resolvable(what: &'static str, m: &DMatrix<f64>) -> Result<(), SolveError> {
     });
     let decades = hi.log10() - lo.log10();
     if hi > 0.0 && decades > MAX_DIAGONAL_RATIO.log10() {
-        Err(SolveError::IllConditioned { what, decades })
+        Err(SolveError::MatrixIllConditioned { what, decades })
     } else {
         Ok(())
     }
@@ -91,7 +91,7 @@ fn finite(what: &'static str, ms: &[&DMatrix<f64>]) -> Result<(), SolveError> {
 /// `k` symmetric positive semi-definite).
 ///
 /// Errors: [`SolveError::MassNotPositiveDefinite`],
-/// [`SolveError::NegativeStiffness`], [`SolveError::IllConditioned`], [`SolveError::Overflow`] for
+/// [`SolveError::NegativeStiffness`], [`SolveError::MatrixIllConditioned`], [`SolveError::Overflow`] for
 /// non-finite entries, [`SolveError::NoConvergence`].
 ///
 /// # Panics
@@ -184,7 +184,7 @@ pub struct DampedMode {
 /// frequency first).
 ///
 /// Errors: [`SolveError::MassNotPositiveDefinite`], [`SolveError::Overflow`]
-/// for non-finite entries, [`SolveError::IllConditioned`], [`SolveError::NoConvergence`].
+/// for non-finite entries, [`SolveError::MatrixIllConditioned`], [`SolveError::NoConvergence`].
 ///
 /// # Panics
 /// If `m`, `c` and `k` are not square matrices of one size.
