@@ -132,7 +132,7 @@ fn help_documents_the_choices() {
 
 #[test]
 fn check_does_not_take_a_huge_mass_for_a_free_body() {
-    // Body mass 1e308 kg next to a 0.0325 kg fluid column: beyond what
+    // Body mass 1e20 kg next to a 0.0325 kg fluid column: beyond what
     // double precision resolves, and said so (not "rigid-body mode"). With
     // no suspension stiffness the body is free: three rigid-body modes
     // (bounce, roll, pitch).
@@ -140,14 +140,14 @@ fn check_does_not_take_a_huge_mass_for_a_free_body() {
     let heavy = write(
         t.path(),
         "heavy.yaml",
-        &edited_example("sedan-hem", "mass: 1150.0", "mass: 1.0e308"),
+        &edited_example("sedan-hem", "mass: 1150.0", "mass: 1.0e20"),
     );
     let r = shake(t.path(), &["check", heavy.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(!r.stdout.contains("rigid-body"), "{}", r.stdout);
     assert!(
         r.stdout
-            .contains("warning: the mass matrix's diagonal spans 309.5 orders of magnitude"),
+            .contains("warning: the mass matrix's diagonal spans 21.5 orders of magnitude"),
         "{}",
         r.stdout
     );

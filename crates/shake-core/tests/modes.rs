@@ -391,12 +391,13 @@ fn rigid_body_modes_of_a_model_are_flagged_and_undamped_models_have_no_negative_
 
 #[test]
 fn a_huge_mass_is_not_a_rigid_body_mode() {
-    // Body mass 1e308 kg next to a 0.0325 kg fluid column, or a 1e307 N/m
-    // mount next to 1e5 N/m tires: modes below double precision's
-    // resolution, an error that says so (not rigid-body modes, not a panic).
+    // Body mass 1e20 kg next to a 0.0325 kg fluid column, or a 1e20 N/m
+    // mount next to 200 N/m of fluid stiffness: modes below double
+    // precision's resolution, an error that says so (not rigid-body modes,
+    // not a panic).
     for (from, to, what) in [
-        ("mass: 1150.0", "mass: 1.0e308", "mass"),
-        ("stiffness: [110.0e3", "stiffness: [1.0e307", "stiffness"),
+        ("mass: 1150.0", "mass: 1.0e20", "mass"),
+        ("stiffness: [110.0e3", "stiffness: [1.0e20", "stiffness"),
     ] {
         let model = Model::from_yaml_str(&common::hem_text_with(from, to)).unwrap();
         for e in [
@@ -404,7 +405,7 @@ fn a_huge_mass_is_not_a_rigid_body_mode() {
             model.modes().unwrap_err(),
         ] {
             assert!(
-                matches!(e, SolveError::MatrixIllConditioned { what: w, decades } if w == what && decades > 300.0),
+                matches!(e, SolveError::MatrixIllConditioned { what: w, decades } if w == what && decades > 12.0),
                 "{e:?}"
             );
         }

@@ -23,8 +23,8 @@
 //!   max|lambda|`) are 0.
 //! - Resolution: a mass or stiffness matrix whose non-zero diagonal entries
 //!   span more than [`MAX_DIAGONAL_RATIO`] (1e12) is an error
-//!   ([`SolveError::MatrixIllConditioned`]): a 1e308 kg body next to a 0.03 kg
-//!   fluid column, or a 1e307 N/m mount next to 1e5 N/m tires, has modes
+//!   ([`SolveError::MatrixIllConditioned`]): a 1e20 kg body next to a 0.03 kg
+//!   fluid column, or a 1e20 N/m mount next to 1e5 N/m tires, has modes
 //!   below what double precision resolves, and a rigid-body verdict relative
 //!   to `max|K_ij|` would mean nothing.
 //! - Kinetic-energy distribution of mode `j` over DOF `i`:
