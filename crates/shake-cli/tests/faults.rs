@@ -42,12 +42,14 @@ fn run_into(root: &Path, model: &str, out: &str) -> Run {
 }
 
 /// `shake-cli run MODEL --out OUT` with `SHAKE_FAULT=fault`, stopped at its
-/// pause (the announcement has been read).
+/// pause (the announcement has been read); it resumes once `root/resume`
+/// exists.
 fn paused(root: &Path, model: &str, out: &str, fault: &str) -> Child {
     let mut child = Command::new(env!("CARGO_BIN_EXE_shake-cli"))
         .args(["run", model, "--out", out])
         .current_dir(root)
         .env("SHAKE_FAULT", fault)
+        .env("SHAKE_FAULT_RESUME", root.join("resume"))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -208,6 +210,23 @@ fn a_directory_named_like_a_result_file_stops_the_run_first() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert_eq!(entries(&o), before);
     assert_eq!(staging_left(t.path()), Vec::<String>::new());
+}
+
+#[test]
+fn a_file_added_during_the_run_stops_the_commit() {
+    let t = tmp();
+    let root = t.path();
+    let o = root.join("o");
+    assert_eq!(run_into(root, "example:sedan-hem", "o").code, 0);
+    let mut child = paused(root, "example:sedan-rubber", "o", "pause:exchange");
+    write(&o, "notes.txt", "mine");
+    let before = snapshot(&o);
+    write(root, "resume", "");
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(1));
+    assert_eq!(snapshot(&o), before);
+    std::fs::remove_file(root.join("resume")).unwrap();
+    assert_eq!(staging_left(root), Vec::<String>::new());
 }
 
 #[test]

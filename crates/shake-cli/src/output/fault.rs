@@ -11,7 +11,8 @@
 //! - `pause:old`: just after it, before the previous result is removed.
 //!
 //! A pause prints `fault: paused at POINT` on stderr and then sleeps until
-//! the process is killed. In release builds every hook is a no-op.
+//! the process is killed, or until the file named by `SHAKE_FAULT_RESUME`
+//! exists. In release builds every hook is a no-op.
 
 #[cfg(debug_assertions)]
 fn spec() -> Option<String> {
@@ -53,11 +54,15 @@ pub fn pause_after_bytes() -> Option<u64> {
     }
 }
 
-/// Announces the pause and sleeps until killed.
-pub fn hold(point: &str) -> ! {
+/// Announces the pause and sleeps until killed (or told to resume).
+pub fn hold(point: &str) {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "fault: paused at {point}");
+    let resume = std::env::var_os("SHAKE_FAULT_RESUME").map(std::path::PathBuf::from);
     loop {
-        std::thread::sleep(std::time::Duration::from_secs(1));
+        std::thread::sleep(std::time::Duration::from_millis(10));
+        if resume.as_ref().is_some_and(|p| p.exists()) {
+            return;
+        }
     }
 }

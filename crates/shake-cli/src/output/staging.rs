@@ -425,6 +425,8 @@ impl OutputDir {
                 CliError::io("cannot flush a staging directory next to", &self.shown, e)
             })?;
         fault::pause("exchange");
+        // Again, in case a file was added while the run was working.
+        check_ours(&self.dir, &self.shown)?;
         let (parent, name) = match (self.dir.parent(), self.dir.file_name()) {
             (Some(p), Some(n)) => (p.to_path_buf(), n.to_os_string()),
             _ => unreachable!("checked in create"),
@@ -504,6 +506,7 @@ impl Write for Counted {
         let k = self.inner.write(buf)?;
         self.n += k as u64;
         if self.pause_at.is_some_and(|at| self.n >= at) {
+            self.pause_at = None;
             let _ = self.inner.sync_all();
             fault::hold("bytes");
         }
