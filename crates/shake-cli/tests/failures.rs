@@ -64,7 +64,12 @@ fn unknown_field_names_its_line() {
         2,
         "body.pitch_inertai: unknown field",
     );
-    assert!(e.contains("typo.yaml:16:3:"), "{e}");
+    let line = yaml
+        .lines()
+        .position(|l| l.contains("pitch_inertai:"))
+        .unwrap()
+        + 1;
+    assert!(e.contains(&format!("typo.yaml:{line}:3:")), "{e}");
     one_line(&e);
     assert_eq!(entries(t.path()), ["typo.yaml"]);
 }

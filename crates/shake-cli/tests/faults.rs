@@ -84,25 +84,34 @@ fn staging_left(root: &Path) -> Vec<String> {
 #[test]
 fn a_name_cannot_forge_the_files_to_delete() {
     let t = tmp();
-    let yaml = edited_example(
-        "sedan-hem",
-        "name: sedan-hem",
-        "name: \"evil\\nfiles:\\n  precious.dat\"",
-    );
+    let evil = "evil\nfiles:\n  precious.dat";
+    // A model named so is bad input, on one line, and writes nothing.
+    let yaml = edited_example("sedan-hem", "name: sedan-hem", &format!("name: {evil:?}"));
     write(t.path(), "evil.yaml", &yaml);
-    let o = t.path().join("o");
     let r = run_into(t.path(), "evil.yaml", "o");
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert_eq!(entries(t.path()), ["evil.yaml"]);
+    // A model file named so is fine; its summary keeps the path on one
+    // (escaped) line, and shake never reads it back.
+    let path = format!("{evil}.yaml");
+    write(
+        t.path(),
+        &path,
+        shake_core::example_yaml("sedan-hem").unwrap(),
+    );
+    let o = t.path().join("o");
+    let r = run_into(t.path(), &path, "o");
     assert_eq!(r.code, 0, "{}", r.stderr);
-    // The summary keeps the name on one (escaped) line.
     let summary = std::fs::read_to_string(o.join("run.txt")).unwrap();
     assert!(
-        summary.contains("model: evil\\nfiles:\\n  precious.dat (evil.yaml)\n"),
+        summary.contains("model: sedan-hem (evil\\nfiles:\\n  precious.dat.yaml)\n"),
         "{summary}"
     );
     // The user's file in the directory stops the next run, which changes nothing.
     write(&o, "precious.dat", "mine");
     let before = snapshot(&o);
-    for model in ["evil.yaml", "example:sedan-rubber"] {
+    for model in [path.as_str(), "example:sedan-rubber"] {
         let r = run_into(t.path(), model, "o");
         assert_eq!(r.code, 1, "{}", r.stderr);
         assert!(r.stderr.contains("holds `precious.dat`"), "{}", r.stderr);
