@@ -91,6 +91,7 @@ fn a_name_cannot_forge_the_files_to_delete() {
     let r = run_into(t.path(), "evil.yaml", "o");
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.contains("line breaks"), "{}", r.stderr);
     assert_eq!(entries(t.path()), ["evil.yaml"]);
     // A model file named so is fine; its summary keeps the path on one
     // (escaped) line, and shake never reads it back.
