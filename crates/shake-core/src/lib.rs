@@ -1,7 +1,7 @@
 //! # shake-core: the engine-shake model
 //!
-//! A full-vehicle model for engine shake, after the 14-DOF model of the seed
-//! paper: a 6-DOF powertrain on rubber or hydraulic mounts, a 3-DOF body
+//! A full-vehicle model for engine shake (the 14-DOF full-vehicle model with
+//! hydraulic engine mounts; theory and references in docs/theory.md): a 6-DOF powertrain on rubber or hydraulic mounts, a 3-DOF body
 //! (bounce, roll, pitch), one unsprung mass per wheel on its suspension and
 //! tire, and one fluid DOF in the inertia track of each hydraulic engine
 //! mount. Elements lower into one generic form ([`element`]); the assembler
@@ -14,7 +14,15 @@
 //!
 //! Column `j` of `X` is the response to unit road displacement under wheel
 //! `j`; every output ([`response`]) is formed from it. Units are SI; frames
-//! and the DOF order follow CONVENTIONS.md (VCS: X rearward, Y right, Z up).
+//! and the DOF order are given in docs/theory.md (VCS: X rearward, Y right,
+//! Z up).
+//!
+//! The pipeline is one-way: model file ([`model_file`]) -> model ([`model`])
+//! -> elements -> assembly -> solve ([`solve`], frequencies checked by the
+//! leaf [`frequency`]) -> results ([`response`]) -> analyses ([`analysis`]:
+//! peaks, comparisons; [`modes`]). The `Model` methods that run an analysis
+//! in one call (`solver`, `frequency_response`, ...) are thin wrappers kept
+//! at the top.
 //!
 //! ```
 //! use shake_core::{Model, ResponseId};
@@ -24,28 +32,33 @@
 //! let r = model.frequency_response(&f).unwrap();
 //! let seat = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
 //! let lf = r.input_index("LF").unwrap();
-//! let peak = shake_core::find_peak(&model.solver(), &r, seat, lf, (4.0, 25.0)).unwrap();
+//! let peak = shake_core::find_peak(&model.solver(), &r, seat, lf, shake_core::DEFAULT_PEAK_BAND_HZ).unwrap();
 //! assert!(peak.frequency_hz > 4.0 && peak.magnitude > 0.0); // (m/s^2)/m
 //! ```
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod assembly;
+mod convenience;
 pub mod element;
 pub mod error;
 pub mod examples;
+pub mod frequency;
 pub mod model;
 pub mod model_file;
 pub mod modes;
 pub mod response;
 pub mod solve;
 
+pub use analysis::{
+    compare, compare_sweeps, find_peak, find_peaks, Comparison, ComparisonRow, Peak, Swept,
+    DEFAULT_PEAK_BAND_HZ,
+};
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, ModelError, Result, SolveError};
-pub use examples::{example_yaml, EXAMPLES};
+pub use examples::{example_yaml, unknown_example, EXAMPLES};
+pub use frequency::{check_frequencies, Frequencies, MAX_FREQUENCY_HZ};
 pub use model::Model;
 pub use model_file::ModelFile;
-pub use response::{
-    compare, compare_sweeps, find_peak, Comparison, ComparisonRow, FrequencyResponse, Labels, Peak,
-    ResponseId, Swept,
-};
+pub use response::{phase_deg, FrequencyResponse, Labels, ResponseId};
 pub use solve::{Solver, SweepOptions, Workspace};
