@@ -84,9 +84,10 @@ Examples:
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// Frequency grid in Hz: points START + i STEP up to STOP (inclusive when
-    /// STOP lies on the grid); at most 200000 points.
+    /// STOP lies on the grid).
     #[arg(
         long,
+        help = freq_help(),
         value_name = "START:STOP:STEP",
         default_value = "0.5:30:0.05",
         allow_hyphen_values = true,
@@ -94,10 +95,9 @@ pub struct SweepArgs {
     )]
     pub freq: Grid,
     /// Band in Hz in which peaks are searched; must lie within the grid.
-    /// [default: 4:25 clipped to the grid, or the whole grid when no grid
-    /// point lies in 4..25 Hz]
     #[arg(
         long,
+        help = band_help(),
         value_name = "LO:HI",
         allow_hyphen_values = true,
         value_parser = Band::parse
@@ -108,6 +108,23 @@ pub struct SweepArgs {
     pub serial: bool,
 }
 
+fn freq_help() -> String {
+    format!(
+        "Frequency grid in Hz: points START + i STEP up to STOP (inclusive when STOP lies \
+         on the grid); at most {} points",
+        crate::grid::MAX_POINTS
+    )
+}
+
+fn band_help() -> String {
+    let (lo, hi) = shake_core::DEFAULT_PEAK_BAND_HZ;
+    format!(
+        "Band in Hz in which peaks are searched; must lie within the grid. [default: \
+         {lo}:{hi} clipped to the grid, or the whole grid when no grid point lies in \
+         {lo}..{hi} Hz]"
+    )
+}
+
 /// `shake-cli run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -116,7 +133,8 @@ pub struct RunArgs {
     pub model: String,
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Output directory (created if missing).
+    /// Output directory: created if missing, locked while written, replaced
+    /// as a whole on success; must be new, empty or a previous shake output.
     #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
     pub out: PathBuf,
     /// Do not write frf.csv (it has n_freq x n_responses x n_inputs rows,

@@ -10,9 +10,6 @@ use std::fmt;
 /// Largest grid accepted; beyond this a sweep writes gigabytes of CSV.
 pub const MAX_POINTS: usize = 200_000;
 
-/// Default band for peaks, Hz: the engine-shake range of the seed paper.
-pub const DEFAULT_BAND: (f64, f64) = (4.0, 25.0);
-
 /// How close to a grid point STOP must be to count as on the grid, in steps.
 const ON_GRID: f64 = 1e-9;
 
@@ -116,7 +113,7 @@ impl Grid {
     }
 
     /// The band for peaks: `band` checked against the grid, or by default
-    /// [`DEFAULT_BAND`] clipped to the grid, or the whole grid when the grid
+    /// [`shake_core::DEFAULT_PEAK_BAND_HZ`] clipped to the grid, or the whole grid when the grid
     /// lies outside the default band.
     pub fn peak_band(&self, band: Option<Band>) -> Result<Band, String> {
         let (g0, g1) = (self.start, self.last());
@@ -138,7 +135,8 @@ impl Grid {
                 Ok(b)
             }
             None => {
-                let (lo, hi) = (DEFAULT_BAND.0.max(g0), DEFAULT_BAND.1.min(g1));
+                let (d0, d1) = shake_core::DEFAULT_PEAK_BAND_HZ;
+                let (lo, hi) = (d0.max(g0), d1.min(g1));
                 let clipped = Band { lo, hi };
                 Ok(if lo < hi && self.has_point_in(clipped) {
                     clipped

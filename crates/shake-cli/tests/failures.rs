@@ -109,7 +109,7 @@ fn unreadable_or_unknown_model() {
         t.path(),
         &["example", "coupe"],
         2,
-        "unknown built-in model `coupe`",
+        "example: no built-in model named `coupe`; built-in models: sedan-hem, sedan-rubber",
     );
     write(t.path(), "bad.yaml", "name: [\n");
     fails(t.path(), &["check", "bad.yaml"], 2, "bad.yaml:1:");

@@ -2,19 +2,15 @@
 
 use crate::args::ExampleArgs;
 use crate::error::{CliError, Result};
-use shake_core::{example_yaml, Model, EXAMPLES};
+use shake_core::{example_yaml, unknown_example, Model, EXAMPLES};
 
 /// Runs `shake-cli example`.
 pub fn example(args: &ExampleArgs) -> Result<String> {
     let mut out = String::new();
     match &args.name {
         Some(name) => {
-            let yaml = example_yaml(name).ok_or_else(|| {
-                CliError::Input(format!(
-                    "unknown built-in model `{name}`; built-in models: {}",
-                    EXAMPLES.join(", ")
-                ))
-            })?;
+            let yaml = example_yaml(name)
+                .ok_or_else(|| CliError::Input(unknown_example(name).to_string()))?;
             out.push_str(yaml);
             if !yaml.ends_with('\n') {
                 outln!(out);

@@ -36,12 +36,8 @@ pub struct Loaded {
 /// Every failure is bad input (exit 2), and names the file, line and field.
 pub fn load_model(spec: &str) -> Result<Loaded> {
     let (text, source) = if let Some(name) = spec.strip_prefix(EXAMPLE_PREFIX) {
-        let text = shake_core::example_yaml(name).ok_or_else(|| {
-            CliError::Input(format!(
-                "unknown built-in model `{name}`; built-in models: {}",
-                shake_core::EXAMPLES.join(", ")
-            ))
-        })?;
+        let text = shake_core::example_yaml(name)
+            .ok_or_else(|| CliError::Input(shake_core::unknown_example(name).to_string()))?;
         (text.to_string(), spec.to_string())
     } else {
         // The error names the file itself (and the limit or byte offset).

@@ -12,7 +12,6 @@ use crate::output::format::sig;
 use crate::output::names::plot_file;
 use crate::output::{summary, OutputDir};
 use crate::plot::{self, Figure, Line, Panel};
-use shake_core::element::hydraulic_mount::loss_angle_deg;
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, ResponseId};
 
@@ -170,7 +169,10 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
                     title: "Loss angle".into(),
                     y_label: "loss angle (deg)".into(),
                     y_from_zero: true,
-                    lines: vec![line(mount, k.iter().map(|&k| loss_angle_deg(k)).collect())],
+                    lines: vec![line(
+                        mount,
+                        k.iter().map(|&k| shake_core::phase_deg(k)).collect(),
+                    )],
                 },
             ],
             columns: 1,

@@ -3,10 +3,8 @@
 
 use super::format::{field, Num};
 use crate::grid::Band;
-use num_complex::Complex64;
-use shake_core::element::hydraulic_mount::loss_angle_deg;
 use shake_core::modes::{Modes, PowertrainModes};
-use shake_core::{Comparison, FrequencyResponse, Peak, ResponseId};
+use shake_core::{phase_deg, Comparison, FrequencyResponse, Peak, ResponseId};
 use std::io::{self, Write};
 
 /// Header of `frf.csv`.
@@ -15,15 +13,6 @@ pub const FRF_HEADER: &str = "frequency_hz,response,input,real,imag,magnitude,ph
 pub const PEAKS_HEADER: &str = "response,input,unit,frequency_hz,magnitude,at_band_edge,band";
 /// Header of `mount_stiffness.csv`.
 pub const MOUNT_STIFFNESS_HEADER: &str = "frequency_hz,mount,real,imag,magnitude,loss_angle_deg";
-/// Header of `comparison.csv`.
-pub const COMPARISON_HEADER: &str = "response,input,unit,band,\
-a_model,a_frequency_hz,a_magnitude,a_at_band_edge,\
-b_model,b_frequency_hz,b_magnitude,b_at_band_edge,\
-frequency_change_percent,magnitude_change_percent";
-
-fn phase_deg(v: Complex64) -> f64 {
-    v.im.atan2(v.re).to_degrees()
-}
 
 /// `frf.csv`: one row per frequency (outermost), response (in
 /// [`FrequencyResponse::response_ids`] order) and input (wheel order).
@@ -114,7 +103,7 @@ pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Re
                 Num(k.re),
                 Num(k.im),
                 Num(k.norm()),
-                Num(loss_angle_deg(k)),
+                Num(phase_deg(k)),
             )?;
         }
     }
@@ -123,7 +112,8 @@ pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Re
 
 /// `comparison.csv`: every row of the comparison.
 pub fn write_comparison(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Result<()> {
-    writeln!(w, "{COMPARISON_HEADER}")?;
+    // The header is the core's column list, so the CLI and Python agree.
+    writeln!(w, "{}", Comparison::COLUMNS.join(","))?;
     for row in &c.rows {
         writeln!(
             w,
