@@ -132,14 +132,15 @@ fn help_documents_the_choices() {
 
 #[test]
 fn check_does_not_take_a_huge_mass_for_a_free_body() {
-    // Body mass 1e308 kg: the bounce frequency is ~1e-152 Hz, but the body
+    // Body mass 1e99 kg (near the model file's limit): the bounce frequency
+    // is ~1e-47 Hz, far below any rigid-body threshold, but the body
     // has its suspension: not a rigid-body mode. With no suspension stiffness
     // the body is free: three rigid-body modes (bounce, roll, pitch).
     let t = tmp();
     let heavy = write(
         t.path(),
         "heavy.yaml",
-        &edited_example("sedan-hem", "mass: 1150.0", "mass: 1.0e308"),
+        &edited_example("sedan-hem", "mass: 1150.0", "mass: 1.0e99"),
     );
     let r = shake(t.path(), &["check", heavy.to_str().unwrap()]);
     assert_eq!(r.code, 0, "{}", r.stderr);

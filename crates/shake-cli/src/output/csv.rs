@@ -3,7 +3,7 @@
 
 use super::format::{field, Num};
 use crate::grid::Band;
-use shake_core::modes::{Modes, PowertrainModes};
+use shake_core::modes::{energy_percent_name, Modes, PowertrainModes};
 use shake_core::{phase_deg, Comparison, FrequencyResponse, Peak, ResponseId};
 use std::io::{self, Write};
 
@@ -144,7 +144,7 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
         "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
     )?;
     for dof in &m.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+        write!(w, ",{}", field(&energy_percent_name(dof)))?;
     }
     writeln!(w)?;
     for j in 0..m.frequency_hz.len() {
@@ -170,7 +170,7 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
 pub fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
     write!(w, "mode,frequency_hz,name,roll_mode")?;
     for dof in &p.dof_names {
-        write!(w, ",{}", field(&format!("energy_percent:{dof}")))?;
+        write!(w, ",{}", field(&energy_percent_name(dof)))?;
     }
     writeln!(w)?;
     for j in 0..p.frequency_hz.len() {
