@@ -64,10 +64,11 @@ fn unknown_field_names_its_line() {
         2,
         "body.pitch_inertai: unknown field",
     );
-    let line = 1 + yaml
+    let line = yaml
         .lines()
-        .position(|l| l.starts_with("  pitch_inertai:"))
-        .unwrap();
+        .position(|l| l.contains("pitch_inertai:"))
+        .unwrap()
+        + 1;
     assert!(e.contains(&format!("typo.yaml:{line}:3:")), "{e}");
     one_line(&e);
     assert_eq!(entries(t.path()), ["typo.yaml"]);
@@ -108,7 +109,7 @@ fn unreadable_or_unknown_model() {
         t.path(),
         &["example", "coupe"],
         2,
-        "unknown built-in model `coupe`",
+        "example: no built-in model named `coupe`; built-in models: sedan-hem, sedan-rubber",
     );
     write(t.path(), "bad.yaml", "name: [\n");
     fails(t.path(), &["check", "bad.yaml"], 2, "bad.yaml:1:");

@@ -42,12 +42,14 @@ fn run_into(root: &Path, model: &str, out: &str) -> Run {
 }
 
 /// `shake-cli run MODEL --out OUT` with `SHAKE_FAULT=fault`, stopped at its
-/// pause (the announcement has been read).
+/// pause (the announcement has been read); it resumes once `root/resume`
+/// exists.
 fn paused(root: &Path, model: &str, out: &str, fault: &str) -> Child {
     let mut child = Command::new(env!("CARGO_BIN_EXE_shake-cli"))
         .args(["run", model, "--out", out])
         .current_dir(root)
         .env("SHAKE_FAULT", fault)
+        .env("SHAKE_FAULT_RESUME", root.join("resume"))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
@@ -82,36 +84,35 @@ fn staging_left(root: &Path) -> Vec<String> {
 #[test]
 fn a_name_cannot_forge_the_files_to_delete() {
     let t = tmp();
-    // A name spanning lines is rejected by validation: nothing is written.
-    let yaml = edited_example(
-        "sedan-hem",
-        "name: sedan-hem",
-        "name: \"evil\\nfiles:\\n  precious.dat\"",
-    );
+    let evil = "evil\nfiles:\n  precious.dat";
+    // A model named so is bad input, on one line, and writes nothing.
+    let yaml = edited_example("sedan-hem", "name: sedan-hem", &format!("name: {evil:?}"));
     write(t.path(), "evil.yaml", &yaml);
-    let o = t.path().join("o");
     let r = run_into(t.path(), "evil.yaml", "o");
     assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
     assert!(r.stderr.contains("line breaks"), "{}", r.stderr);
-    assert!(!o.exists());
-    // A one-line name that reads like a manifest entry is data, never a list.
-    let yaml = edited_example(
-        "sedan-hem",
-        "name: sedan-hem",
-        "name: \"evil files: precious.dat\"",
+    assert_eq!(entries(t.path()), ["evil.yaml"]);
+    // A model file named so is fine; its summary keeps the path on one
+    // (escaped) line, and shake never reads it back.
+    let path = format!("{evil}.yaml");
+    write(
+        t.path(),
+        &path,
+        shake_core::example_yaml("sedan-hem").unwrap(),
     );
-    write(t.path(), "evil.yaml", &yaml);
-    let r = run_into(t.path(), "evil.yaml", "o");
+    let o = t.path().join("o");
+    let r = run_into(t.path(), &path, "o");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let summary = std::fs::read_to_string(o.join("run.txt")).unwrap();
     assert!(
-        summary.contains("model: evil files: precious.dat (evil.yaml)\n"),
+        summary.contains("model: sedan-hem (evil\\nfiles:\\n  precious.dat.yaml)\n"),
         "{summary}"
     );
     // The user's file in the directory stops the next run, which changes nothing.
     write(&o, "precious.dat", "mine");
     let before = snapshot(&o);
-    for model in ["evil.yaml", "example:sedan-rubber"] {
+    for model in [path.as_str(), "example:sedan-rubber"] {
         let r = run_into(t.path(), model, "o");
         assert_eq!(r.code, 1, "{}", r.stderr);
         assert!(r.stderr.contains("holds `precious.dat`"), "{}", r.stderr);
@@ -219,6 +220,23 @@ fn a_directory_named_like_a_result_file_stops_the_run_first() {
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert_eq!(entries(&o), before);
     assert_eq!(staging_left(t.path()), Vec::<String>::new());
+}
+
+#[test]
+fn a_file_added_during_the_run_stops_the_commit() {
+    let t = tmp();
+    let root = t.path();
+    let o = root.join("o");
+    assert_eq!(run_into(root, "example:sedan-hem", "o").code, 0);
+    let mut child = paused(root, "example:sedan-rubber", "o", "pause:exchange");
+    write(&o, "notes.txt", "mine");
+    let before = snapshot(&o);
+    write(root, "resume", "");
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(1));
+    assert_eq!(snapshot(&o), before);
+    std::fs::remove_file(root.join("resume")).unwrap();
+    assert_eq!(staging_left(root), Vec::<String>::new());
 }
 
 #[test]
