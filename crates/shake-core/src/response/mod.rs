@@ -51,10 +51,29 @@ fn try_zeros_array<D: Dimension>(shape: D) -> Option<Array<Complex64, D>> {
         .slice()
         .iter()
         .try_fold(1usize, |acc, &d| acc.checked_mul(d))?;
-    let mut v: Vec<Complex64> = Vec::new();
-    v.try_reserve_exact(len).ok()?;
-    v.resize(len, Complex64::new(0.0, 0.0));
-    Array::from_shape_vec(shape, v).ok()
+    Array::from_shape_vec(shape, try_zeroed_vec(len)?).ok()
+}
+
+/// `len` zeros in memory from the allocator's `alloc_zeroed` (`None` when it
+/// cannot be had). Large blocks come from the OS already zero, so a result
+/// of gigabytes costs no time until the sweep writes it; writing the zeros
+/// first (`Vec::resize`) took seconds that no Ctrl-C could interrupt.
+fn try_zeroed_vec(len: usize) -> Option<Vec<Complex64>> {
+    let layout = std::alloc::Layout::array::<Complex64>(len).ok()?;
+    if layout.size() == 0 {
+        return Some(Vec::new());
+    }
+    // SAFETY: the layout has a non-zero size. All-zero bytes are a valid
+    // Complex64 (two f64 zeros), so all `len` elements are initialised. The
+    // memory comes from the global allocator with the layout of a
+    // `Vec<Complex64>` of capacity `len`, so the Vec may own and free it.
+    unsafe {
+        let ptr = std::alloc::alloc_zeroed(layout).cast::<Complex64>();
+        if ptr.is_null() {
+            return None;
+        }
+        Some(Vec::from_raw_parts(ptr, len, len))
+    }
 }
 
 /// Labels of a response's axes.
