@@ -15,6 +15,7 @@
 //!   the core.
 
 mod error;
+mod sweep;
 
 use error::{ShakeError, ShakeResult};
 use ndarray::{s, Array1, Array2, ArrayBase, Data, Dimension, ShapeBuilder};
@@ -24,8 +25,8 @@ use pyo3::types::PyDict;
 use shake_core::model_file::read_model_text;
 use shake_core::modes::{Modes, PowertrainModes};
 use shake_core::{
-    ArgumentError, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver, SweepOptions,
-    EXAMPLES,
+    ArgumentError, Comparison, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver,
+    SweepOptions, Swept, EXAMPLES,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -112,6 +113,17 @@ fn read_only<T: Element, D: Dimension>(
         drop(rw.make_nonwriteable());
     }
     array
+}
+
+/// `band`, or by default the whole grid `f` (the Python API's default). On a
+/// grid of fewer than two points there is no such band: any valid band is
+/// passed, so that the core reports the grid (not a band never given).
+fn band_or_grid(band: Option<(f64, f64)>, f: &[f64]) -> (f64, f64) {
+    match (band, f) {
+        (Some(band), _) => band,
+        (None, [first, .., last]) => (first.min(*last), first.max(*last)),
+        (None, _) => (0.0, f64::MAX),
+    }
 }
 
 // --- Model -------------------------------------------------------------------
@@ -270,7 +282,8 @@ impl PyModel {
         Ok(PyArray1::from_vec(py, k))
     }
 
-    /// Sweeps `frequency_hz` with the GIL released.
+    /// Sweeps `frequency_hz` with the GIL released; a signal handler that
+    /// raises (Ctrl-C) stops it (see [`sweep`]).
     #[pyo3(signature = (frequency_hz, parallel = true, mount_forces = true))]
     fn frequency_response(
         &self,
@@ -278,7 +291,7 @@ impl PyModel {
         frequency_hz: PyReadonlyArray1<'_, f64>,
         parallel: bool,
         mount_forces: bool,
-    ) -> ShakeResult<PyFrequencyResponse> {
+    ) -> PyResult<PyFrequencyResponse> {
         let f = frequencies(&frequency_hz);
         let options = sweep_options(parallel);
         let solver = if mount_forces {
@@ -286,7 +299,7 @@ impl PyModel {
         } else {
             &self.lean_solver
         };
-        let r = py.detach(|| solver.sweep(&f, options))?;
+        let r = sweep::sweep(py, solver, f, options)?;
         Ok(PyFrequencyResponse {
             r,
             solver: Arc::clone(solver),
@@ -450,17 +463,33 @@ impl PyFrequencyResponse {
         })
     }
 
-    /// Every response, `(n_freq, n_responses, n_inputs)`, responses in the
-    /// core's order ([`FrequencyResponse::response_ids`], as in `frf.csv`
-    /// and `response_names`): a new read-only array.
-    fn frf_values<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray<Complex64, ndarray::Ix3>> {
+    /// Every response as `frf.csv` has it: `(values, magnitude, phase_deg)`,
+    /// each `(n_freq, n_responses, n_inputs)`, responses in the core's order
+    /// ([`FrequencyResponse::response_ids`], as `response_names`); the
+    /// magnitude is `|z|` and the phase the core's [`shake_core::phase_deg`].
+    /// New read-only arrays.
+    #[allow(clippy::type_complexity)]
+    fn frf_table<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> (
+        Bound<'py, PyArray<Complex64, ndarray::Ix3>>,
+        Bound<'py, PyArray<f64, ndarray::Ix3>>,
+        Bound<'py, PyArray<f64, ndarray::Ix3>>,
+    ) {
         let r = &slf.get().r;
         let ids = r.response_ids();
-        let a = ndarray::Array3::from_shape_fn(
+        let values = ndarray::Array3::from_shape_fn(
             (r.frequency_hz.len(), ids.len(), r.labels.inputs.len()),
             |(i, k, j)| r.value(ids[k], i, j),
         );
-        read_only(PyArray::from_owned_array(slf.py(), a))
+        let magnitude = values.mapv(|z| z.norm());
+        let phase = values.mapv(shake_core::phase_deg);
+        let py = slf.py();
+        (
+            read_only(PyArray::from_owned_array(py, values)),
+            read_only(PyArray::from_owned_array(py, magnitude)),
+            read_only(PyArray::from_owned_array(py, phase)),
+        )
     }
 
     /// Unit of one response per metre of road input.
@@ -488,11 +517,7 @@ impl PyFrequencyResponse {
                 ),
             )
         })?;
-        let f = &self.r.frequency_hz;
-        let band = band.unwrap_or((
-            f.iter().copied().fold(f64::INFINITY, f64::min),
-            f.iter().copied().fold(0.0, f64::max),
-        ));
+        let band = band_or_grid(band, &self.r.frequency_hz);
         let p = py.detach(|| shake_core::find_peak(&self.solver, &self.r, id, index, band))?;
         Ok((p.frequency_hz, p.magnitude, p.at_band_edge))
     }
@@ -678,31 +703,61 @@ fn compare<'py>(
 ) -> PyResult<ComparisonTable<'py>> {
     let f = frequencies(&frequency_hz);
     let options = sweep_options(parallel);
+    let band = Some(band_or_grid(band, &f));
+    let ra = sweep::sweep(py, &a.solver, f.clone(), options)?;
+    let rb = sweep::sweep(py, &b.solver, f, options)?;
     let c = py
-        .detach(|| shake_core::compare(&a.model, &b.model, &f, band, options))
+        .detach(|| {
+            shake_core::compare_sweeps(
+                Swept {
+                    name: a.model.name(),
+                    solver: &a.solver,
+                    response: &ra,
+                },
+                Swept {
+                    name: b.model.name(),
+                    solver: &b.solver,
+                    response: &rb,
+                },
+                band,
+            )
+        })
         .map_err(ShakeError::from)?;
     let rows = &c.rows;
-    let text = |get: fn(&ComparisonRow) -> &str| rows.iter().map(get).collect::<Vec<_>>();
+    let text = |get: &dyn Fn(&ComparisonRow) -> &str| rows.iter().map(get).collect::<Vec<_>>();
     let number = |get: fn(&ComparisonRow) -> f64| PyArray1::from_iter(py, rows.iter().map(get));
     let flag = |get: fn(&ComparisonRow) -> bool| PyArray1::from_iter(py, rows.iter().map(get));
     let columns = PyDict::new(py);
-    columns.set_item("response", text(|r| &r.response))?;
-    columns.set_item("input", text(|r| &r.input))?;
-    columns.set_item("unit", text(|r| r.unit))?;
-    columns.set_item("a_frequency_hz", number(|r| r.a.frequency_hz))?;
-    columns.set_item("a_magnitude", number(|r| r.a.magnitude))?;
-    columns.set_item("a_at_band_edge", flag(|r| r.a.at_band_edge))?;
-    columns.set_item("b_frequency_hz", number(|r| r.b.frequency_hz))?;
-    columns.set_item("b_magnitude", number(|r| r.b.magnitude))?;
-    columns.set_item("b_at_band_edge", flag(|r| r.b.at_band_edge))?;
-    columns.set_item(
-        "frequency_change_percent",
-        number(|r| r.frequency_change_percent),
-    )?;
-    columns.set_item(
-        "magnitude_change_percent",
-        number(|r| r.magnitude_change_percent),
-    )?;
+    // The core's column list, in its order; a column it adds that is not
+    // mapped here is an error, not a silent omission.
+    for &name in Comparison::COLUMNS {
+        let column = match name {
+            "response" => text(&|r| &r.response).into_pyobject(py)?.into_any(),
+            "input" => text(&|r| &r.input).into_pyobject(py)?.into_any(),
+            "unit" => text(&|r| r.unit).into_pyobject(py)?.into_any(),
+            "band" => vec![c.band; rows.len()].into_pyobject(py)?.into_any(),
+            "a_model" => vec![c.a_name.clone(); rows.len()]
+                .into_pyobject(py)?
+                .into_any(),
+            "b_model" => vec![c.b_name.clone(); rows.len()]
+                .into_pyobject(py)?
+                .into_any(),
+            "a_frequency_hz" => number(|r| r.a.frequency_hz).into_any(),
+            "a_magnitude" => number(|r| r.a.magnitude).into_any(),
+            "a_at_band_edge" => flag(|r| r.a.at_band_edge).into_any(),
+            "b_frequency_hz" => number(|r| r.b.frequency_hz).into_any(),
+            "b_magnitude" => number(|r| r.b.magnitude).into_any(),
+            "b_at_band_edge" => flag(|r| r.b.at_band_edge).into_any(),
+            "frequency_change_percent" => number(|r| r.frequency_change_percent).into_any(),
+            "magnitude_change_percent" => number(|r| r.magnitude_change_percent).into_any(),
+            other => {
+                return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
+                    "comparison column `{other}` of the core is not mapped in shake._shake.compare"
+                )))
+            }
+        };
+        columns.set_item(name, column)?;
+    }
     Ok((c.a_name, c.b_name, c.band, columns))
 }
 
@@ -750,6 +805,7 @@ fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_sweep_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(_after_fork_in_child, m)?)?;
     m.add_function(wrap_pyfunction!(_parallel_disabled, m)?)?;
+    m.add("DEFAULT_PEAK_BAND_HZ", shake_core::DEFAULT_PEAK_BAND_HZ)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -65,8 +65,9 @@ def test_frf_csv_equals_to_pandas(cli_run):
     assert list(df["input"].astype(str)) == list(cli["input"])
     np.testing.assert_array_equal(df["real"], cli["real"])
     np.testing.assert_array_equal(df["imag"], cli["imag"])
-    np.testing.assert_allclose(df["magnitude"], cli["magnitude"], rtol=1e-15, atol=0)
-    np.testing.assert_allclose(df["phase_deg"], cli["phase_deg"], rtol=1e-13, atol=1e-13)
+    # one magnitude and one phase function (the core's): equal to the bit
+    np.testing.assert_array_equal(df["magnitude"], cli["magnitude"])
+    np.testing.assert_array_equal(df["phase_deg"], cli["phase_deg"])
 
 
 def test_peaks_csv_equals_peak(cli_run):

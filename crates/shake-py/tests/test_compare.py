@@ -13,12 +13,14 @@ import pytest
 import shake
 from conftest import FREQUENCY_TOL_HZ, MAGNITUDE_TOL, reference_seat_peaks
 
+# The CLI's comparison.csv header (the contract both faces keep).
 COLUMNS = [
-    "response", "input", "unit",
-    "a_frequency_hz", "a_magnitude", "a_at_band_edge",
-    "b_frequency_hz", "b_magnitude", "b_at_band_edge",
+    "response", "input", "unit", "band",
+    "a_model", "a_frequency_hz", "a_magnitude", "a_at_band_edge",
+    "b_model", "b_frequency_hz", "b_magnitude", "b_at_band_edge",
     "frequency_change_percent", "magnitude_change_percent",
 ]
+NUMERIC = [c for c in COLUMNS if c not in ("response", "input", "unit", "band", "a_model", "b_model")]
 F = np.arange(4.0, 25.0 + 1e-9, 0.05)
 
 
@@ -38,8 +40,10 @@ def test_columns_and_rows(table, rubber, hem):
     assert n == len(r.response_names) * len(r.input_names)
     assert list(table["response"][:4]) == [r.response_names[0]] * 4
     assert list(table["input"][:4]) == ["LF", "RF", "LR", "RR"]
-    for key in COLUMNS[3:]:
+    for key in NUMERIC:
         assert isinstance(table[key], np.ndarray), key
+    assert set(table["band"]) == {(4.0, 25.0)}
+    assert set(table["a_model"]) == {"sedan-rubber"} and set(table["b_model"]) == {"sedan-hem"}
     assert table["a_at_band_edge"].dtype == np.bool_
     assert "disp:mount.right.fluid" not in table["response"]
 

@@ -227,6 +227,26 @@ def test_bad_bands(hem, rubber, hem_response, band, error):
         shake.compare(rubber, hem, hem_response.frequency_hz, band=band)
 
 
+@pytest.mark.parametrize("band", [(4.0, 40.0), (0.1, 25.0), (0.1, 40.0)])
+def test_band_partly_outside_the_grid_is_rejected(hem, rubber, hem_response, band):
+    """One rule for every face (the core's): the band lies inside the grid's range."""
+    f = hem_response.frequency_hz
+    with pytest.raises(ValueError, match=r"^band: .* is not inside the grid's range 0\.5\.\.30 Hz"):
+        hem_response.peak("accel:seat.driver", "LF", band=band)
+    with pytest.raises(ValueError, match=r"^band: .* is not inside the grid's range"):
+        shake.compare(rubber, hem, f, band=band)
+    hem_response.peak("accel:seat.driver", "LF", band=(float(f[0]), float(f[-1])))  # the ends pass
+
+
+def test_peak_of_a_one_point_response_names_the_grid(hem):
+    """No band was given: the message is about the grid, not a band."""
+    r = hem.frequency_response([10.0])
+    with pytest.raises(ValueError, match=r"^frequency_hz: a peak needs a grid of at least two frequencies, got 1$"):
+        r.peak("accel:seat.driver", "LF")
+    with pytest.raises(ValueError, match=r"^frequency_hz: a peak needs a grid of at least two"):
+        shake.compare(hem, hem, [10.0])
+
+
 def test_peak_needs_ascending_frequencies(hem):
     r = hem.frequency_response([10.0, 5.0, 12.0])
     with pytest.raises(ValueError, match="ascending"):

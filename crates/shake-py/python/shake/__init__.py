@@ -20,7 +20,7 @@ Examples
 >>> r = m.frequency_response(np.linspace(4.0, 25.0, 2101))
 >>> r.seat_track_acceleration.shape       # (n_freq, n_seat_tracks, n_inputs)
 (2101, 1, 4)
->>> p = r.peak("accel:seat.driver", "LF", band=(4.0, 25.0))
+>>> p = r.peak("accel:seat.driver", "LF", band=shake.DEFAULT_PEAK_BAND_HZ)
 >>> print(f"{p.frequency_hz:.3f} Hz, {p.magnitude:.2f} (m/s^2)/m")
 11.113 Hz, 461.14 (m/s^2)/m
 >>> md = m.modes()                        # modes of the whole vehicle
@@ -42,6 +42,7 @@ from typing import Optional as _Optional
 from typing import Tuple as _Tuple
 
 __all__ = [
+    "DEFAULT_PEAK_BAND_HZ",
     "EXAMPLES",
     "Comparison",
     "FrequencyResponse",
@@ -127,6 +128,7 @@ class SolveError(ShakeError, ArithmeticError):
 
 from . import _shake  # noqa: E402  (the exceptions above must exist first)
 from ._api import (  # noqa: E402
+    DEFAULT_PEAK_BAND_HZ,
     EXAMPLES,
     Comparison,
     FrequencyResponse,

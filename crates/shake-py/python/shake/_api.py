@@ -21,6 +21,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
 __all__ = [
+    "DEFAULT_PEAK_BAND_HZ",
     "EXAMPLES",
     "Comparison",
     "FrequencyResponse",
@@ -33,6 +34,10 @@ __all__ = [
 
 #: Names of the built-in models, for :meth:`Model.example`.
 EXAMPLES: Tuple[str, ...] = tuple(_shake.examples())
+
+#: The engine-shake band, Hz: the default band of the CLI's peaks, and the
+#: band the examples use (``band=shake.DEFAULT_PEAK_BAND_HZ``).
+DEFAULT_PEAK_BAND_HZ: Tuple[float, float] = _shake.DEFAULT_PEAK_BAND_HZ
 
 # --- argument normalisation -------------------------------------------------
 
@@ -541,6 +546,11 @@ class Model(_Wrapper):
             For non-numeric frequencies.
         SolveError
             If the dynamic stiffness is singular at a frequency.
+        MemoryError
+            If the result does not fit in memory (nothing is swept).
+        KeyboardInterrupt
+            On Ctrl-C during the sweep, promptly (signals are checked every
+            50 ms in the main thread).
 
         Examples
         --------
@@ -756,7 +766,9 @@ class FrequencyResponse(_Wrapper):
         input : str or int
             Input (wheel) name, e.g. ``"LF"``, or its index.
         band : (float, float), optional
-            ``(low, high)`` in Hz, inclusive; default the whole grid.
+            ``(low, high)`` in Hz, inclusive, inside the grid's range;
+            default the whole grid. The CLI's engine-shake band is
+            :data:`shake.DEFAULT_PEAK_BAND_HZ`.
 
         Returns
         -------
@@ -766,8 +778,9 @@ class FrequencyResponse(_Wrapper):
         Raises
         ------
         ValueError
-            For an unknown response or input, a band without grid points,
-            or frequencies that are not strictly ascending.
+            For an unknown response or input, a band that is not inside
+            the grid's range or holds no grid point, a grid of fewer than
+            two frequencies, or frequencies that are not strictly ascending.
         TypeError
             For arguments of the wrong type.
         """
@@ -791,10 +804,12 @@ class FrequencyResponse(_Wrapper):
             phase_deg`` as in the CLI's ``frf.csv``; ``response`` and
             ``input`` are categoricals. Rows run over frequency (outer),
             response (in :attr:`response_names` order) and input (inner).
-            ``phase_deg`` is ``atan2(imag, real)`` in degrees.
+            ``phase_deg`` is ``atan2(imag, real)`` in degrees (the core's
+            phase function, as the CLI's). The numbers equal ``frf.csv``'s.
         """
         pd = _require_pandas()
-        table = self._inner.frf_values()  # (freq, response, input), the core's order
+        # (freq, response, input) arrays in the core's response order
+        table, magnitude, phase_deg = self._inner.frf_table()
         nf, _, ni = table.shape
         values = table.reshape(-1)
         responses = self.response_names
@@ -810,8 +825,8 @@ class FrequencyResponse(_Wrapper):
                 ),
                 "real": values.real,
                 "imag": values.imag,
-                "magnitude": np.abs(values),
-                "phase_deg": np.degrees(np.angle(values)),
+                "magnitude": magnitude.reshape(-1),
+                "phase_deg": phase_deg.reshape(-1),
             }
         )
 
@@ -1083,12 +1098,14 @@ class Comparison(Dict[str, Any]):
     """A comparison table: a dict of equal-length columns, so
     ``pandas.DataFrame(c)`` works directly (or use :meth:`to_pandas`).
 
-    One row per response and input present in both models. Columns:
-    ``response``, ``input``, ``unit`` (lists of str); ``a_frequency_hz``,
-    ``a_magnitude``, ``b_frequency_hz``, ``b_magnitude``,
+    One row per response and input present in both models. The columns are
+    those of the CLI's ``comparison.csv``, in its order (one list in the
+    core): ``response``, ``input``, ``unit`` (lists of str), ``band`` (the
+    ``(low, high)`` band in Hz of each row), ``a_model`` (str), then
+    ``a_frequency_hz``, ``a_magnitude`` (float64 arrays), ``a_at_band_edge``
+    (bool array), the same four for ``b``, and
     ``frequency_change_percent`` (``100 (f_b - f_a) / f_a``) and
-    ``magnitude_change_percent`` (float64 arrays); ``a_at_band_edge``,
-    ``b_at_band_edge`` (bool arrays).
+    ``magnitude_change_percent`` (float64 arrays).
 
     Attributes
     ----------
@@ -1150,7 +1167,8 @@ def compare(
     frequency_hz : array_like
         1-D, strictly ascending, finite, >= 0, Hz.
     band : (float, float), optional
-        ``(low, high)`` in Hz; default the whole grid.
+        ``(low, high)`` in Hz, inside the grid's range; default the whole
+        grid. The CLI's engine-shake band is :data:`shake.DEFAULT_PEAK_BAND_HZ`.
     parallel : bool, default True
         Sweep on all cores (same results as serial).
 
@@ -1168,12 +1186,16 @@ def compare(
         If ``a`` or ``b`` is not a Model, or for non-numeric frequencies.
     SolveError
         If either model is singular at a frequency of the grid.
+    MemoryError
+        If a sweep's result does not fit in memory.
+    KeyboardInterrupt
+        On Ctrl-C during the sweeps, promptly.
 
     Examples
     --------
     >>> import numpy as np, shake
     >>> c = shake.compare(shake.Model.example("sedan-rubber"), shake.Model.example("sedan-hem"),
-    ...                   np.arange(4.0, 25.0, 0.05), band=(4.0, 25.0))
+    ...                   np.linspace(4.0, 25.0, 421), band=shake.DEFAULT_PEAK_BAND_HZ)
     >>> i = [k for k, (r, w) in enumerate(zip(c["response"], c["input"]))
     ...      if r == "accel:seat.driver" and w == "LF"][0]
     >>> print(f'{c["a_magnitude"][i]:.2f} -> {c["b_magnitude"][i]:.2f} (m/s^2)/m')

@@ -22,9 +22,11 @@ __all__ = [
     "_sweep_seconds",
     "_after_fork_in_child",
     "_parallel_disabled",
+    "DEFAULT_PEAK_BAND_HZ",
     "__version__",
 ]
 __version__: str
+DEFAULT_PEAK_BAND_HZ: _Band
 
 @final
 class Model:
@@ -90,7 +92,7 @@ class FrequencyResponse:
     @property
     def response_units(self) -> List[str]: ...
     def response(self, name: str) -> _ComplexArray: ...
-    def frf_values(self) -> _ComplexArray: ...
+    def frf_table(self) -> Tuple[_ComplexArray, _FloatArray, _FloatArray]: ...
     def response_unit(self, name: str) -> str: ...
     def peak(
         self, response: str, input: str, band: Optional[_Band] = None

@@ -1,0 +1,71 @@
+//! Sweeps that Ctrl-C stops and that fail cleanly when memory runs out.
+//!
+//! A sweep runs with the GIL released on a scoped worker thread (its blocks
+//! on rayon's pool when parallel), while the calling thread waits for it in
+//! slices of [`POLL`], re-acquiring the GIL between slices to run Python's
+//! signal handlers (`check_signals`; Python delivers signals to the main
+//! thread only, so a sweep called from another thread is not interrupted).
+//! When a handler raises (KeyboardInterrupt for SIGINT), a flag makes the
+//! core's control callback return `Break`: blocks not yet started are
+//! skipped, the worker returns `Error::Interrupted`, and the handler's
+//! exception is raised. The result is allocated fallibly by the core
+//! (`FrequencyResponse::try_zeros`): too large is `Error::OutOfMemory`,
+//! raised as MemoryError, never an abort.
+
+use crate::error::ShakeError;
+use pyo3::prelude::*;
+use shake_core::{FrequencyResponse, Solver, SweepOptions};
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// How often the waiting thread checks for signals.
+const POLL: Duration = Duration::from_millis(50);
+
+/// `solver`'s response at `frequency_hz`, stopped by a Python signal handler
+/// that raises (the exception is returned as is).
+pub fn sweep(
+    py: Python<'_>,
+    solver: &Solver,
+    frequency_hz: Vec<f64>,
+    options: SweepOptions,
+) -> PyResult<FrequencyResponse> {
+    let stop = AtomicBool::new(false);
+    let control = |_: usize| {
+        if stop.load(Ordering::Relaxed) {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let mut raised: Option<PyErr> = None;
+    let result = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (done, finished) = mpsc::channel::<()>();
+            let worker = scope.spawn(|| {
+                let _done = done; // dropped when the worker ends (even by a panic): wakes the waiter
+                shake_core::check_frequencies(&frequency_hz)?;
+                let labels = solver.outputs().labels().clone();
+                let mut r = FrequencyResponse::try_zeros(frequency_hz, labels)?;
+                solver.sweep_into_controlled(&mut r, options, &control)?;
+                Ok::<_, shake_core::Error>(r)
+            });
+            while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(POLL) {
+                if raised.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        raised = Some(e);
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+            worker
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        })
+    });
+    match (raised, result) {
+        (Some(e), _) => Err(e),
+        (None, result) => Ok(result.map_err(ShakeError::from)?),
+    }
+}
