@@ -9,7 +9,7 @@ mod dof;
 mod solvable;
 mod validate;
 
-pub use dof::{DofMap, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+pub use dof::{Axis, DofKind, DofMap, RigidBody, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
 
 use crate::error::ModelError;
