@@ -23,7 +23,7 @@ use numpy::{Complex64, Element, PyArray, PyArray1, PyArray2, PyArrayMethods, PyR
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shake_core::model_file::read_model_text;
-use shake_core::modes::{Modes, PowertrainModes};
+use shake_core::modes::{energy_percent_name, Modes, PowertrainModes};
 use shake_core::{
     ArgumentError, Comparison, ComparisonRow, FrequencyResponse, Model, ResponseId, Solver,
     SweepOptions, Swept, EXAMPLES,
@@ -569,6 +569,16 @@ impl PyModes {
         self.names.clone()
     }
 
+    /// The energy table's column names, one per DOF (`energy_percent:<dof>`,
+    /// the core's naming, as in the CLI's CSVs).
+    #[getter]
+    fn energy_columns(&self) -> Vec<String> {
+        self.dof_names
+            .iter()
+            .map(|d| energy_percent_name(d))
+            .collect()
+    }
+
     #[getter]
     fn frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
         view(slf.as_any(), &slf.get().frequency_hz)
@@ -647,6 +657,16 @@ impl PyPowertrainModes {
     #[getter]
     fn names(&self) -> Vec<String> {
         self.names.clone()
+    }
+
+    /// The energy table's column names, one per DOF (`energy_percent:<dof>`,
+    /// the core's naming, as in the CLI's CSVs).
+    #[getter]
+    fn energy_columns(&self) -> Vec<String> {
+        self.dof_names
+            .iter()
+            .map(|d| energy_percent_name(d))
+            .collect()
     }
 
     #[getter]

@@ -860,9 +860,10 @@ def _sweep_again(model: Model, frequency_hz: np.ndarray, mount_forces: bool) -> 
 # --- modes -------------------------------------------------------------------------
 
 
-def _energy_columns(dof_names: List[str], energy_percent: np.ndarray) -> Dict[str, np.ndarray]:
-    """``energy_percent:<dof>`` columns, one value per mode."""
-    return {f"energy_percent:{dof}": energy_percent[i].copy() for i, dof in enumerate(dof_names)}
+def _energy_columns(names: List[str], energy_percent: np.ndarray) -> Dict[str, np.ndarray]:
+    """The energy table's columns (names from the core, one per DOF row of
+    ``energy_percent``), one value per mode."""
+    return {name: energy_percent[i].copy() for i, name in enumerate(names)}
 
 
 class Modes(_Wrapper):
@@ -963,7 +964,7 @@ class Modes(_Wrapper):
             "overdamped": self.overdamped.copy(),
             "name": self.names,
         }
-        columns.update(_energy_columns(self.dof_names, self.energy_percent))
+        columns.update(_energy_columns(self._inner.energy_columns, self.energy_percent))
         return pd.DataFrame(columns)
 
     def __len__(self) -> int:
@@ -1070,7 +1071,7 @@ class PowertrainModes(_Wrapper):
             "name": self.names,
             "roll_mode": np.arange(n) == self.roll_mode,
         }
-        columns.update(_energy_columns(self.dof_names, self.energy_percent))
+        columns.update(_energy_columns(self._inner.energy_columns, self.energy_percent))
         df = pd.DataFrame(columns)
         df.attrs.update(
             at_hz=self.at_hz,
