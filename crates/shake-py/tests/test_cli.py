@@ -76,7 +76,7 @@ def test_peaks_csv_equals_peak(cli_run):
     assert len(peaks) > 0
     r = m.frequency_response(np.arange(1.0, 30.0 + 1e-9, 0.25))
     for row in peaks.itertuples(index=False):
-        assert row.band == "4:25"
+        assert row.band == "4:25" == "{:g}:{:g}".format(*shake.DEFAULT_PEAK_BAND_HZ)  # one default
         p = r.peak(row.response, row.input, band=(4.0, 25.0))
         assert r.response_unit(row.response) == row.unit
         assert p.frequency_hz == pytest.approx(row.frequency_hz, rel=1e-12), row
