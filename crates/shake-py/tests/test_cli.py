@@ -65,8 +65,9 @@ def test_frf_csv_equals_to_pandas(cli_run):
     assert list(df["input"].astype(str)) == list(cli["input"])
     np.testing.assert_array_equal(df["real"], cli["real"])
     np.testing.assert_array_equal(df["imag"], cli["imag"])
-    np.testing.assert_allclose(df["magnitude"], cli["magnitude"], rtol=1e-15, atol=0)
-    np.testing.assert_allclose(df["phase_deg"], cli["phase_deg"], rtol=1e-13, atol=1e-13)
+    # one magnitude and one phase function (the core's): equal to the bit
+    np.testing.assert_array_equal(df["magnitude"], cli["magnitude"])
+    np.testing.assert_array_equal(df["phase_deg"], cli["phase_deg"])
 
 
 def test_peaks_csv_equals_peak(cli_run):
@@ -75,7 +76,7 @@ def test_peaks_csv_equals_peak(cli_run):
     assert len(peaks) > 0
     r = m.frequency_response(np.arange(1.0, 30.0 + 1e-9, 0.25))
     for row in peaks.itertuples(index=False):
-        assert row.band == "4:25"
+        assert row.band == "4:25" == "{:g}:{:g}".format(*shake.DEFAULT_PEAK_BAND_HZ)  # one default
         p = r.peak(row.response, row.input, band=(4.0, 25.0))
         assert r.response_unit(row.response) == row.unit
         assert p.frequency_hz == pytest.approx(row.frequency_hz, rel=1e-12), row

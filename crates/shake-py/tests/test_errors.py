@@ -227,6 +227,26 @@ def test_bad_bands(hem, rubber, hem_response, band, error):
         shake.compare(rubber, hem, hem_response.frequency_hz, band=band)
 
 
+@pytest.mark.parametrize("band", [(4.0, 40.0), (0.1, 25.0), (0.1, 40.0)])
+def test_band_partly_outside_the_grid_is_rejected(hem, rubber, hem_response, band):
+    """One rule for every face (the core's): the band lies inside the grid's range."""
+    f = hem_response.frequency_hz
+    with pytest.raises(ValueError, match=r"^band: .* is not inside the grid's range 0\.5\.\.30 Hz"):
+        hem_response.peak("accel:seat.driver", "LF", band=band)
+    with pytest.raises(ValueError, match=r"^band: .* is not inside the grid's range"):
+        shake.compare(rubber, hem, f, band=band)
+    hem_response.peak("accel:seat.driver", "LF", band=(float(f[0]), float(f[-1])))  # the ends pass
+
+
+def test_peak_of_a_one_point_response_names_the_grid(hem):
+    """No band was given: the message is about the grid, not a band."""
+    r = hem.frequency_response([10.0])
+    with pytest.raises(ValueError, match=r"^frequency_hz: a peak needs a grid of at least two frequencies, got 1$"):
+        r.peak("accel:seat.driver", "LF")
+    with pytest.raises(ValueError, match=r"^frequency_hz: a peak needs a grid of at least two"):
+        shake.compare(hem, hem, [10.0])
+
+
 def test_peak_needs_ascending_frequencies(hem):
     r = hem.frequency_response([10.0, 5.0, 12.0])
     with pytest.raises(ValueError, match="ascending"):
@@ -359,3 +379,19 @@ def test_from_yaml_file_too_large_is_model_error(tmp_path):
     with pytest.raises(shake.ModelError, match="larger than the limit") as info:
         shake.Model.from_yaml(path)
     assert info.value.file == str(path)
+
+
+def test_high_frequencies_are_rejected_or_finite(hem):
+    """Frequencies past the core's documented limit are argument errors (no NaN
+    stiffness); powertrain modes at a huge reference frequency stay finite and
+    equal the high-frequency limit of the hydraulic mount (fluid column decoupled:
+    the storage stiffness saturates), here taken at 1e9 Hz."""
+    for call in (lambda: hem.frequency_response([5.0, 1e160]),
+                 lambda: hem.hydraulic_mount_stiffness("right", [1e160])):
+        with pytest.raises(ValueError, match=r"^frequency_hz: entry \d+ is 1e160 Hz: frequencies must be at most"):
+            call()
+    huge = hem.powertrain_modes(at_hz=1e300).frequency_hz
+    limit = hem.powertrain_modes(at_hz=1e9).frequency_hz
+    assert np.all(np.isfinite(huge)) and np.all(huge > 0)
+    np.testing.assert_allclose(huge, limit, rtol=1e-9)
+    assert not np.allclose(huge, hem.powertrain_modes().frequency_hz, rtol=1e-3)  # not the static ones
