@@ -1,8 +1,9 @@
 //! The figures the documentation quotes are the reference numbers: the
 //! README's seat-track peaks of the built-in pair (rounded as printed) and
 //! the Python docstring examples' printed peaks are formed here from
-//! `tests/data/reference.json` and must appear verbatim. The docs' links to
-//! the theory and the model-file pages resolve.
+//! `tests/data/reference.json` and must appear verbatim. The README links the
+//! theory and the model-file pages, and every relative link of the README
+//! files and docs/ resolves to a file (and heading, for `#anchor` links).
 
 #[path = "common/reference.rs"]
 mod reference;
@@ -81,4 +82,74 @@ fn readme_points_to_the_theory_and_the_model_file() {
             "{page} exists"
         );
     }
+}
+
+/// GitHub's anchor of a Markdown heading: lower case, punctuation dropped,
+/// spaces to hyphens.
+fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-' || *c == '_')
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// The relative link targets `](target)` of a Markdown text.
+fn links(text: &str) -> Vec<String> {
+    text.split("](")
+        .skip(1)
+        .filter_map(|rest| rest.split(')').next())
+        .filter(|t| !t.contains("://") && !t.is_empty())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn relative_links_of_the_docs_resolve_to_files_and_headings() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut docs: Vec<std::path::PathBuf> = vec![
+        root.join("README.md"),
+        root.join("crates/shake-py/README.md"),
+    ];
+    for e in std::fs::read_dir(root.join("docs")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            docs.push(p);
+        }
+    }
+    let mut checked = 0;
+    for doc in &docs {
+        let text = std::fs::read_to_string(doc).unwrap();
+        for link in links(&text) {
+            let (file, anchor) = link.split_once('#').unwrap_or((&link, ""));
+            let target = if file.is_empty() {
+                doc.clone()
+            } else {
+                doc.parent().unwrap().join(file)
+            };
+            assert!(
+                target.exists(),
+                "{}: link {link} has no target",
+                doc.display()
+            );
+            if !anchor.is_empty() {
+                let headings: Vec<String> = std::fs::read_to_string(&target)
+                    .unwrap()
+                    .lines()
+                    .filter(|l| l.starts_with('#'))
+                    .map(|l| slug(l.trim_start_matches('#')))
+                    .collect();
+                assert!(
+                    headings.iter().any(|h| h == anchor),
+                    "{}: no heading #{anchor} in {}",
+                    doc.display(),
+                    target.display()
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 10, "only {checked} links found");
 }
