@@ -1,19 +1,17 @@
 //! Sweep throughput on the built-in `sedan-hem` (14 DOF, 4 inputs, every
 //! output computed): frequencies per second, serial and parallel, plus the
 //! in-place single-frequency solve and the time to assemble a model.
+//! Figures and what bounds them: docs/performance.md.
 
+mod common;
+
+use common::{grid, sedan_hem};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use shake_core::{FrequencyResponse, Model, Solver, SweepOptions};
 use std::hint::black_box;
 
-fn grid(n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| 0.5 + 29.5 * i as f64 / (n - 1) as f64)
-        .collect()
-}
-
 fn sweep(c: &mut Criterion) {
-    let model = Model::example("sedan-hem").unwrap();
+    let model = sedan_hem();
     let solver = model.solver();
     let mut g = c.benchmark_group("sweep/sedan-hem");
     for n in [591usize, 20_000] {
@@ -65,7 +63,7 @@ fn sweep(c: &mut Criterion) {
 }
 
 fn assemble(c: &mut Criterion) {
-    let model = Model::example("sedan-hem").unwrap();
+    let model = sedan_hem();
     c.bench_function("assemble/sedan-hem (Solver::new)", |b| {
         b.iter(|| black_box(Solver::new(black_box(&model))))
     });
@@ -77,7 +75,7 @@ fn assemble(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
+    config = common::config();
     targets = sweep, assemble
 }
 criterion_main!(benches);
