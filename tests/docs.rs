@@ -3,7 +3,9 @@
 //! the Python docstring examples' printed peaks are formed here from
 //! `tests/data/reference.json` and must appear verbatim. The README links the
 //! theory and the model-file pages, and every relative link of the README
-//! files and docs/ resolves to a file (and heading, for `#anchor` links).
+//! files and docs/ resolves to a file (and heading, for `#anchor` links). The
+//! README names every package the test command installs (the Python
+//! package's build backend, runtime and test dependencies).
 
 #[path = "common/reference.rs"]
 mod reference;
@@ -152,4 +154,38 @@ fn relative_links_of_the_docs_resolve_to_files_and_headings() {
         }
     }
     assert!(checked >= 10, "only {checked} links found");
+}
+
+/// The package names of a TOML string-array line `key = ["a>=1", "b"]`.
+fn names_in_array(toml: &str, key: &str) -> Vec<String> {
+    let line = toml
+        .lines()
+        .find(|l| l.trim_start().starts_with(&format!("{key} = [")))
+        .unwrap_or_else(|| panic!("pyproject.toml has no `{key} = [...]` line"));
+    line.split('"')
+        .skip(1)
+        .step_by(2)
+        .map(|spec| {
+            spec.split(|c: char| !(c.is_alphanumeric() || c == '-' || c == '_' || c == '.'))
+                .next()
+                .unwrap()
+                .to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn readme_names_what_the_test_command_installs() {
+    let pyproject = read("crates/shake-py/pyproject.toml");
+    let readme = read("README.md");
+    let mut names = names_in_array(&pyproject, "requires");
+    names.extend(names_in_array(&pyproject, "dependencies"));
+    names.extend(names_in_array(&pyproject, "test"));
+    assert!(names.len() >= 4, "{names:?}");
+    for name in names {
+        assert!(
+            readme.contains(&name),
+            "README.md does not name {name}, which the test command installs"
+        );
+    }
 }
