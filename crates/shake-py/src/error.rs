@@ -16,14 +16,27 @@ use shake_core::{Error, ModelError, SolveError};
 pub struct ShakeError {
     error: Error,
     file: Option<String>,
+    /// Whether the message starts with `file` (the core's reading errors
+    /// name the file themselves).
+    prefix_file: bool,
 }
 
 impl ShakeError {
-    /// A model error found reading `file`, named in the message.
+    /// A model error found in the text of `file`, named in the message.
     pub fn in_file(error: ModelError, file: Option<&str>) -> Self {
         Self {
             error: error.into(),
             file: file.map(str::to_owned),
+            prefix_file: true,
+        }
+    }
+
+    /// A model error reading `file` whose message already names it.
+    pub fn reading(error: ModelError, file: &str) -> Self {
+        Self {
+            error: error.into(),
+            file: Some(file.to_owned()),
+            prefix_file: false,
         }
     }
 }
@@ -33,6 +46,7 @@ impl<E: Into<Error>> From<E> for ShakeError {
         Self {
             error: error.into(),
             file: None,
+            prefix_file: false,
         }
     }
 }
@@ -61,8 +75,8 @@ fn solve_error(py: Python<'_>, message: String, frequency_hz: Option<f64>) -> Py
 impl From<ShakeError> for PyErr {
     fn from(e: ShakeError) -> PyErr {
         let message = match &e.file {
-            Some(file) => format!("{file}: {}", e.error),
-            None => e.error.to_string(),
+            Some(file) if e.prefix_file => format!("{file}: {}", e.error),
+            _ => e.error.to_string(),
         };
         Python::attach(|py| match e.error {
             Error::Model(ModelError {
