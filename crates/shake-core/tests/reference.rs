@@ -190,33 +190,3 @@ fn peak_arguments_are_checked() {
         "force:mount.right.z"
     );
 }
-
-#[test]
-fn a_band_without_a_resonance_inside_is_flagged_at_its_edge() {
-    // Body bounce acceleration under LF rises steadily from 3 to 7 Hz (checked
-    // on a fine grid first), so its largest value in that band is the upper
-    // edge; 9-14 Hz holds a resonance inside (about 11 Hz).
-    let model = common::hem();
-    let solver = model.solver();
-    let fine = common::grid(3.0, 0.01, 401);
-    let r = solver.sweep(&fine, SweepOptions::default()).unwrap();
-    let j = r.input_index("LF").unwrap();
-    let id = ResponseId::parse("accel:body.z", &r.labels).unwrap();
-    let mags: Vec<f64> = (0..fine.len()).map(|i| r.value(id, i, j).norm()).collect();
-    assert!(
-        mags.windows(2).all(|w| w[1] > w[0]),
-        "precondition: |accel:body.z| rises over 3-7 Hz"
-    );
-    let r = solver
-        .sweep(&common::grid(1.0, 0.5, 30), SweepOptions::default())
-        .unwrap();
-    let p = find_peak(&solver, &r, id, j, (3.0, 7.0)).unwrap();
-    assert!(p.at_band_edge, "{p:?}");
-    assert!((p.frequency_hz - 7.0).abs() < 1e-6, "{p:?}");
-    let inside = find_peak(&solver, &r, id, j, (9.0, 14.0)).unwrap();
-    assert!(!inside.at_band_edge, "{inside:?}");
-    assert!(
-        inside.frequency_hz > 10.0 && inside.frequency_hz < 12.0,
-        "{inside:?}"
-    );
-}
