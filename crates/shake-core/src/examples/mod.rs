@@ -2,7 +2,7 @@
 //! a file: `sedan-hem` (14 DOF, a hydraulic mount on the right) and
 //! `sedan-rubber` (the same car with that mount's main rubber only, 13 DOF).
 
-use crate::model::Model;
+use crate::error::ArgumentError;
 
 /// Names of the built-in models.
 pub const EXAMPLES: [&str; 2] = ["sedan-hem", "sedan-rubber"];
@@ -16,9 +16,13 @@ pub fn example_yaml(name: &str) -> Option<&'static str> {
     }
 }
 
-impl Model {
-    /// A built-in model by name (see [`EXAMPLES`]).
-    pub fn example(name: &str) -> Option<Model> {
-        example_yaml(name).map(|t| Model::from_yaml_str(t).expect("built-in models are valid"))
-    }
+/// The one error for an unknown built-in model name: it lists the names.
+pub fn unknown_example(name: &str) -> ArgumentError {
+    ArgumentError::new(
+        "example",
+        format!(
+            "no built-in model named `{name}`; built-in models: {}",
+            EXAMPLES.join(", ")
+        ),
+    )
 }
