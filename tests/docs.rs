@@ -5,7 +5,9 @@
 //! theory and the model-file pages, and every relative link of the README
 //! files and docs/ resolves to a file (and heading, for `#anchor` links). The
 //! README names every package the test command installs (the Python
-//! package's build backend, runtime and test dependencies).
+//! package's build backend, runtime and test dependencies). The constants
+//! docs/theory.md quotes (default band, peak tolerance and step cap,
+//! frequency limit) are the code's.
 
 #[path = "common/reference.rs"]
 mod reference;
@@ -186,6 +188,29 @@ fn readme_names_what_the_test_command_installs() {
         assert!(
             readme.contains(&name),
             "README.md does not name {name}, which the test command installs"
+        );
+    }
+}
+
+#[test]
+fn theory_quotes_the_code_constants() {
+    let theory = squeeze(&read("docs/theory.md"));
+    let (lo, hi) = shake_core::DEFAULT_PEAK_BAND_HZ;
+    for quoted in [
+        format!("`DEFAULT_PEAK_BAND_HZ` = {lo}-{hi} Hz"),
+        format!(
+            "`PEAK_TOLERANCE_HZ` = {:e} Hz",
+            shake_core::analysis::PEAK_TOLERANCE_HZ
+        ),
+        format!(
+            "`MAX_PEAK_ITERATIONS` = {}",
+            shake_core::analysis::MAX_PEAK_ITERATIONS
+        ),
+        format!("`MAX_FREQUENCY_HZ` = {:e} Hz", shake_core::MAX_FREQUENCY_HZ),
+    ] {
+        assert!(
+            theory.contains(&quoted),
+            "docs/theory.md should say {quoted}"
         );
     }
 }
