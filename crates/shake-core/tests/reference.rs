@@ -22,7 +22,7 @@ fn natural_frequencies_match_the_reference() {
     for name in reference.models() {
         let model = Model::example(&name).unwrap();
         let expected = reference.natural_frequencies_hz(&name);
-        let f = model.natural_frequencies_hz();
+        let f = model.natural_frequencies_hz().unwrap();
         assert_eq!(f.len(), expected.len(), "{name}");
         for (i, (a, b)) in f.iter().zip(&expected).enumerate() {
             reference.assert_frequency(*a, *b, &format!("{name} mode {i}"));

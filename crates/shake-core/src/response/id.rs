@@ -81,12 +81,7 @@ impl ResponseId {
 
     /// Unit of the response per metre of road input.
     pub fn unit(&self, labels: &Labels) -> &'static str {
-        let rotation = |d: usize| {
-            labels
-                .dofs
-                .get(d)
-                .is_some_and(|n| n.ends_with(".rx") || n.ends_with(".ry") || n.ends_with(".rz"))
-        };
+        let rotation = |d: usize| labels.dof_kinds.get(d).is_some_and(|k| k.is_rotation());
         match *self {
             ResponseId::Displacement(d) if rotation(d) => "rad/m",
             ResponseId::Displacement(_) => "m/m",
