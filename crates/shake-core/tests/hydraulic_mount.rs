@@ -10,8 +10,9 @@
 mod common;
 
 use num_complex::Complex64;
-use shake_core::element::hydraulic_mount::{axial_dynamic_stiffness, loss_angle_deg};
+use shake_core::element::hydraulic_mount::axial_dynamic_stiffness;
 use shake_core::element::lower_mount;
+use shake_core::phase_deg;
 use std::f64::consts::TAU;
 
 /// Force on the body along w for a unit powertrain displacement along w,
@@ -73,7 +74,7 @@ fn reference_mount_has_its_stated_behaviour() {
     assert!((k0 - 205e3).abs() < 0.5e3, "static {k0}");
     let (i_loss, loss) = k
         .iter()
-        .map(|k| loss_angle_deg(*k))
+        .map(|k| phase_deg(*k))
         .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap();

@@ -294,11 +294,11 @@ fn non_positive_definite_mass_and_negative_stiffness_are_errors() {
         let k = diag(&[bad, 1.0]);
         assert!(matches!(
             undamped(&diag(&[1.0, 1.0]), &k),
-            Err(SolveError::Overflow { .. })
+            Err(SolveError::MatrixOverflow { .. })
         ));
         assert!(matches!(
             damped(&diag(&[1.0, 1.0]), &DMatrix::zeros(2, 2), &k),
-            Err(SolveError::Overflow { .. })
+            Err(SolveError::MatrixOverflow { .. })
         ));
     }
 }

@@ -1,11 +1,10 @@
 //! Facts kept in one place and shared by the CLI and Python: the unknown
 //! example error lists every built-in name; `phase_deg` is `atan2(Im, Re)`
-//! in degrees in all four quadrants (and a mount's loss angle is the same
-//! function); the comparison columns are unique and name both models'
+//! in degrees in all four quadrants (a mount's loss angle is this function
+//! too: there is no second one); the comparison columns are unique and name both models'
 //! peaks; numbers in messages use exponent form outside the usual range.
 
 use num_complex::Complex64;
-use shake_core::element::hydraulic_mount::loss_angle_deg;
 use shake_core::{phase_deg, Comparison, Error, Model, EXAMPLES};
 
 #[test]
@@ -32,7 +31,6 @@ fn phase_is_atan2_in_degrees_in_every_quadrant() {
     ];
     for (z, deg) in cases {
         assert!((phase_deg(z) - deg).abs() < 1e-12, "{z}: {}", phase_deg(z));
-        assert_eq!(loss_angle_deg(z), phase_deg(z));
     }
 }
 

@@ -101,8 +101,3 @@ pub fn axial_dynamic_stiffness(mount: &Mount, h: &Hydraulic, omega: f64) -> Comp
     let fluid = (fluid_compliance(h, omega) * k1a) * k1a;
     Complex64::new(mount.stiffness[2] + k1, omega * mount.damping[2]) - fluid
 }
-
-/// Loss angle of a complex stiffness, degrees: `atan2(Im, Re)`.
-pub fn loss_angle_deg(k: Complex64) -> f64 {
-    k.im.atan2(k.re).to_degrees()
-}
