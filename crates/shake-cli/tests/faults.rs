@@ -8,7 +8,8 @@
 //!
 //! The pauses come from the debug-build hook `SHAKE_FAULT=pause:POINT`,
 //! which announces itself on stderr; no test depends on timing.
-#![cfg(unix)]
+// The fault hooks (SHAKE_FAULT) exist only in debug builds.
+#![cfg(all(unix, debug_assertions))]
 
 mod common;
 use common::*;

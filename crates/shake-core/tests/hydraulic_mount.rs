@@ -165,9 +165,15 @@ fn saturates_finite_to_the_blocked_fluid_at_any_frequency() {
             assert!((k.im - loss).abs() <= 1e-6 * loss, "{f} Hz: {k}");
         }
     }
-    // Through the model: finite at 1e160 Hz (the NaN of a w^2 overflow is gone).
-    let k = common::hem().hydraulic_mount_stiffness("right", &[1e160]);
-    if let Ok(k) = k {
-        assert!(k[0].re.is_finite() && k[0].im.is_finite(), "{k:?}");
-    }
+    // Through the model: finite up to the frequency limit, and beyond it an
+    // argument error (never a NaN).
+    let hem = common::hem();
+    let k = hem
+        .hydraulic_mount_stiffness("right", &[shake_core::MAX_FREQUENCY_HZ])
+        .unwrap();
+    assert!(k[0].re.is_finite() && k[0].im.is_finite(), "{k:?}");
+    let e = hem
+        .hydraulic_mount_stiffness("right", &[1e160])
+        .unwrap_err();
+    assert_eq!(e.argument, "frequency_hz", "{e}");
 }

@@ -66,7 +66,12 @@ fn sedan_rubber_is_sedan_hem_without_fluid() {
 fn endless_and_oversized_files_stop_at_the_size_limit() {
     assert_eq!(MAX_MODEL_FILE_BYTES, 16 * 1024 * 1024);
     if std::path::Path::new("/dev/zero").exists() {
+        // Bounded work: the read stops at the limit, well under a second (a
+        // wide margin for a loaded machine; unbounded, it never ends).
+        let started = std::time::Instant::now();
         let e = read_model_text("/dev/zero").unwrap_err();
+        let took = started.elapsed();
+        assert!(took.as_secs_f64() < 2.0, "{took:?}");
         assert!(
             e.message.contains("/dev/zero") && e.message.contains("16 MiB"),
             "{e}"

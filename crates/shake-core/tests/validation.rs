@@ -470,7 +470,13 @@ fn excessive_nesting_is_rejected_before_parsing() {
         "x: ".to_string() + &"{a: ".repeat(50_000),
         "x:\n".to_string() + &"- ".repeat(100_000),
     ] {
+        // Bounded work: linear in the text, so well under a second (the bound
+        // leaves a wide margin for a loaded machine; the quadratic parse this
+        // guards against took 8-38 s).
+        let started = std::time::Instant::now();
         let e = err(&format!("{model}{tail}\n"));
+        let took = started.elapsed();
+        assert!(took.as_secs_f64() < 2.0, "{took:?}");
         assert!(
             e.message.contains("nest deeper than the limit of 64"),
             "{e}"

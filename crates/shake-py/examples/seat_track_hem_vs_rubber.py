@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 import shake  # noqa: E402
 
 SEAT = "accel:seat.driver"
-BAND = (4.0, 25.0)
+BAND = shake.DEFAULT_PEAK_BAND_HZ
 
 
 def plot(out: str, frequency_hz: np.ndarray) -> None:

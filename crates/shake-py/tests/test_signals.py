@@ -5,8 +5,8 @@ serial or parallel), and a sweep whose result cannot be allocated raises
 MemoryError instead of aborting the process. Each case runs in a child
 interpreter, which then sweeps again to show that it is alive.
 
-The latency is a bound the package promises (issue: "KeyboardInterrupt
-within 1 s"), measured on CLOCK_MONOTONIC, which parent and child share:
+The latency is a bound the package promises (KeyboardInterrupt within 1 s
+of the signal, as the `frequency_response` docstring says), measured on CLOCK_MONOTONIC, which parent and child share:
 the parent reads it just before sending the signal, the child when it
 catches the exception."""
 

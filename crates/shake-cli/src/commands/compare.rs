@@ -66,7 +66,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
 
     let mut out = table(&c, args.all);
     if let Some((n, dir)) = written {
-        outln!(out, "wrote {n} files to {}", dir.display());
+        outln!(out, "{}", super::wrote(n, &dir));
     }
     Ok(out)
 }

@@ -58,7 +58,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         o.write_bytes(MANIFEST, text.as_bytes())?;
         let path = o.shown().to_path_buf();
         let n = o.commit()?;
-        outln!(out, "wrote {n} files to {}", path.display());
+        outln!(out, "{}", super::wrote(n, &path));
     }
     Ok(out)
 }

@@ -79,7 +79,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let written = dir.commit()?;
 
     let mut out = peak_table(&loaded, &r, &peaks, band, grid.len());
-    outln!(out, "wrote {written} files to {}", path.display());
+    outln!(out, "{}", super::wrote(written, &path));
     Ok(out)
 }
 

@@ -328,7 +328,18 @@ impl OutputDir {
                  choose a subdirectory",
             ));
         }
-        let dir_lock = lock_dir(&abs, &shown)?;
+        let dir_lock = match lock_dir(&abs, &shown) {
+            Ok(lock) => lock,
+            Err(e) => {
+                // Another run holds DIR (perhaps the one we just created):
+                // it is that run's now, so leave it, empty or not.
+                let mut registry = signals::guard();
+                for d in guard.created.drain(..) {
+                    signals::forget(&mut registry, &d);
+                }
+                return Err(e);
+            }
+        };
         check_ours(&abs, &shown)?;
         remove_stale(parent, name);
         let staging = fresh_sibling(parent, &sibling_prefix(name, "staging"), &shown)?;
