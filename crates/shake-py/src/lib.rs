@@ -126,6 +126,11 @@ fn band_or_grid(band: Option<(f64, f64)>, f: &[f64]) -> (f64, f64) {
     }
 }
 
+/// The energy table's column names of these DOFs (the core's naming).
+fn energy_columns(dof_names: &[String]) -> Vec<String> {
+    dof_names.iter().map(|d| energy_percent_name(d)).collect()
+}
+
 // --- Model -------------------------------------------------------------------
 
 /// A validated model and its assembled solver (see `shake.Model`).
@@ -573,10 +578,7 @@ impl PyModes {
     /// the core's naming, as in the CLI's CSVs).
     #[getter]
     fn energy_columns(&self) -> Vec<String> {
-        self.dof_names
-            .iter()
-            .map(|d| energy_percent_name(d))
-            .collect()
+        energy_columns(&self.dof_names)
     }
 
     #[getter]
@@ -663,10 +665,7 @@ impl PyPowertrainModes {
     /// the core's naming, as in the CLI's CSVs).
     #[getter]
     fn energy_columns(&self) -> Vec<String> {
-        self.dof_names
-            .iter()
-            .map(|d| energy_percent_name(d))
-            .collect()
+        energy_columns(&self.dof_names)
     }
 
     #[getter]
