@@ -7,7 +7,8 @@
 //! README names every package the test command installs (the Python
 //! package's build backend, runtime and test dependencies). The constants
 //! docs/theory.md quotes (default band, peak tolerance and step cap,
-//! frequency limit) are the code's.
+//! frequency limit) are the code's, and every `cargo bench --bench NAME` the
+//! README and docs/performance.md name is a bench of the root package.
 
 #[path = "common/reference.rs"]
 mod reference;
@@ -213,4 +214,26 @@ fn theory_quotes_the_code_constants() {
             "docs/theory.md should say {quoted}"
         );
     }
+}
+
+#[test]
+fn the_bench_commands_the_docs_name_exist() {
+    let mut named = 0;
+    for doc in ["README.md", "docs/performance.md"] {
+        let text = squeeze(&read(doc));
+        assert!(
+            !text.contains("cargo bench -p"),
+            "{doc}: benches live at the root"
+        );
+        for rest in text.split("cargo bench --bench ").skip(1) {
+            let name: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
+                .collect();
+            let bench = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("benches/{name}.rs"));
+            assert!(bench.is_file(), "{doc} names `cargo bench --bench {name}`");
+            named += 1;
+        }
+    }
+    assert!(named > 0, "the README names the bench command");
 }
