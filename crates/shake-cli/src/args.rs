@@ -191,7 +191,7 @@ pub struct ModesArgs {
     pub at: Option<f64>,
     /// Print the modes as JSON instead of tables:
     /// `{"modes": [{"frequency_hz", "damped_frequency_hz", "damping_ratio",
-    /// "overdamped", "name", "energy_percent": {dof: pct}}, ...],
+    /// "overdamped", "rigid_body", "name", "energy_percent": {dof: pct}}, ...],
     /// "powertrain": {"frequency_hz": [6], "energy_percent": [[6 modes] per
     /// dof], "torque_roll_axis": [3], ...}}`.
     #[arg(long)]

@@ -45,7 +45,7 @@ fn full_vehicle_and_powertrain_modes() {
     );
     let csv = Csv::read(&d.join("modes.csv"));
     assert_eq!(csv.rows.len(), 14);
-    assert!(csv.header.starts_with("mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name,energy_percent:powertrain.x"));
+    assert!(csv.header.starts_with("mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,rigid_body,name,energy_percent:powertrain.x"));
     for (j, row) in csv.rows.iter().enumerate() {
         assert_eq!(
             csv.num(row, "frequency_hz").to_bits(),

@@ -541,6 +541,7 @@ struct PyModes {
     damped_frequency_hz: Array1<f64>,
     damping_ratio: Array1<f64>,
     overdamped: Array1<bool>,
+    rigid_body: Array1<bool>,
     damped_shapes: Array2<Complex64>,
     energy_percent: Array2<f64>,
 }
@@ -556,6 +557,7 @@ impl From<Modes> for PyModes {
             damped_frequency_hz: Array1::from(m.damped_frequency_hz),
             damping_ratio: Array1::from(m.damping_ratio),
             overdamped: Array1::from(m.overdamped),
+            rigid_body: Array1::from(m.rigid_body),
             dof_names: m.dof_names,
             names: m.names,
         }
@@ -607,6 +609,11 @@ impl PyModes {
     }
 
     #[getter]
+    fn rigid_body<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<bool>> {
+        view(slf.as_any(), &slf.get().rigid_body)
+    }
+
+    #[getter]
     fn damped_shapes<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
         view(slf.as_any(), &slf.get().damped_shapes)
     }
@@ -627,6 +634,7 @@ struct PyPowertrainModes {
     shapes: Array2<f64>,
     energy_percent: Array2<f64>,
     torque_roll_axis: Array1<f64>,
+    rigid_body: Array1<bool>,
     roll_mode: usize,
     roll_axis_angle_deg: f64,
     at_hz: Option<f64>,
@@ -640,6 +648,7 @@ impl From<PowertrainModes> for PyPowertrainModes {
             energy_percent: c_order(n, k, p.energy_percent.as_slice()),
             frequency_hz: Array1::from(p.frequency_hz),
             torque_roll_axis: Array1::from(p.torque_roll_axis.to_vec()),
+            rigid_body: Array1::from(p.rigid_body),
             roll_mode: p.roll_mode,
             roll_axis_angle_deg: p.roll_axis_angle_deg,
             at_hz: p.at_hz,
@@ -686,6 +695,11 @@ impl PyPowertrainModes {
     #[getter]
     fn torque_roll_axis<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
         view(slf.as_any(), &slf.get().torque_roll_axis)
+    }
+
+    #[getter]
+    fn rigid_body<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<bool>> {
+        view(slf.as_any(), &slf.get().rigid_body)
     }
 
     #[getter]

@@ -56,6 +56,7 @@ def test_modes_shapes_dtypes_and_read_only(model):
         ("damped_frequency_hz", (n,), np.float64),
         ("damping_ratio", (n,), np.float64),
         ("overdamped", (n,), np.bool_),
+        ("rigid_body", (n,), np.bool_),
         ("shapes", (n, n), np.float64),
         ("damped_shapes", (n, n), np.complex128),
         ("energy_percent", (n, n), np.float64),
@@ -151,7 +152,8 @@ def test_modes_to_pandas(model):
     df = md.to_pandas()
     assert isinstance(df, pd.DataFrame)
     assert list(df.columns) == [
-        "mode", "frequency_hz", "damped_frequency_hz", "damping_ratio", "overdamped", "name",
+        "mode", "frequency_hz", "damped_frequency_hz", "damping_ratio", "overdamped",
+        "rigid_body", "name",
     ] + [f"energy_percent:{d}" for d in md.dof_names]
     assert df["mode"].tolist() == list(range(1, len(md) + 1))
     np.testing.assert_array_equal(df["frequency_hz"], md.frequency_hz)
@@ -303,7 +305,7 @@ def test_powertrain_to_pandas(hem):
     pd = pytest.importorskip("pandas")
     pm = hem.powertrain_modes(7.5)
     df = pm.to_pandas()
-    assert list(df.columns) == ["mode", "frequency_hz", "name", "roll_mode"] + [
+    assert list(df.columns) == ["mode", "frequency_hz", "name", "roll_mode", "rigid_body"] + [
         f"energy_percent:{d}" for d in POWERTRAIN_DOFS]
     assert isinstance(df, pd.DataFrame) and len(df) == 6
     np.testing.assert_array_equal(df["frequency_hz"], pm.frequency_hz)
@@ -390,6 +392,7 @@ def test_cli_json_equals_python(shake_cli, name, at_hz):
         assert same(md.damped_frequency_hz[j], mode["damped_frequency_hz"]), j
         assert same(md.damping_ratio[j], mode["damping_ratio"]), j
         assert mode["overdamped"] == bool(md.overdamped[j]), j
+        assert mode["rigid_body"] == bool(md.rigid_body[j]), j
         assert mode["name"] == md.names[j], j
         assert set(mode["energy_percent"]) == set(md.dof_names)
         for i, dof in enumerate(md.dof_names):
@@ -401,6 +404,7 @@ def test_cli_json_equals_python(shake_cli, name, at_hz):
     assert p["torque_roll_axis"] == pm.torque_roll_axis.tolist()
     assert p["names"] == pm.names
     assert p["roll_mode"] == pm.roll_mode
+    assert p["rigid_body"] == pm.rigid_body.tolist()
     assert p["roll_axis_angle_deg"] == pm.roll_axis_angle_deg
     assert p["at_hz"] == pm.at_hz
 
@@ -432,3 +436,24 @@ def test_cli_csv_equals_to_pandas(shake_cli, tmp_path, name):
                     assert text == value, (file, col)
                 else:
                     assert same(float(value), None if text == "NaN" else float(text)), (file, col, text)
+
+
+def test_a_free_body_has_three_rigid_body_modes_none_overdamped():
+    """With no suspension the body floats: its bounce, roll and pitch are
+    rigid-body modes (zero stiffness along the shape), flagged as such, with
+    frequency 0 and damping ratio NaN, and never called overdamped; the
+    vehicle's other modes and the powertrain's are not rigid."""
+    d = shake.Model.example("sedan-hem").to_dict()
+    for w in d["wheels"]:
+        w["suspension"]["stiffness"] = 0.0
+        w["suspension"]["damping"] = 0.0
+    m = shake.Model.from_dict(d)
+    md = m.modes()
+    assert md.rigid_body.sum() == 3
+    assert not (md.overdamped & md.rigid_body).any()
+    np.testing.assert_array_equal(md.frequency_hz[md.rigid_body], 0.0)
+    assert np.isnan(md.damping_ratio[md.rigid_body]).all()
+    assert all(n.endswith("(rigid body)") for n, r in zip(md.names, md.rigid_body) if r)
+    assert md.to_pandas()["rigid_body"].tolist() == md.rigid_body.tolist()
+    assert not shake.Model.example("sedan-hem").modes().rigid_body.any()
+    assert not m.powertrain_modes().rigid_body.any()

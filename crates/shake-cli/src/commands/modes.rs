@@ -178,6 +178,7 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
                 "damped_frequency_hz": full.damped_frequency_hz[j],
                 "damping_ratio": full.damping_ratio[j],
                 "overdamped": full.overdamped[j],
+                "rigid_body": full.rigid_body[j],
                 "name": full.names[j],
                 "energy_percent": energy,
             })
@@ -193,6 +194,7 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
             "dof_names": pt.dof_names,
             "frequency_hz": pt.frequency_hz,
             "names": pt.names,
+            "rigid_body": pt.rigid_body,
             "energy_percent": energy,
             "torque_roll_axis": pt.torque_roll_axis,
             "roll_mode": pt.roll_mode,

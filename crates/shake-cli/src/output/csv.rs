@@ -141,7 +141,7 @@ pub fn write_comparison(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Re
 pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
     write!(
         w,
-        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,name"
+        "mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,rigid_body,name"
     )?;
     for dof in &m.dof_names {
         write!(w, ",{}", field(&energy_percent_name(dof)))?;
@@ -150,12 +150,13 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
     for j in 0..m.frequency_hz.len() {
         write!(
             w,
-            "{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{}",
             j + 1,
             Num(m.frequency_hz[j]),
             Num(m.damped_frequency_hz[j]),
             Num(m.damping_ratio[j]),
             m.overdamped[j],
+            m.rigid_body[j],
             field(&m.names[j])
         )?;
         for i in 0..m.dof_names.len() {
@@ -168,7 +169,7 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
 
 /// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
 pub fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
-    write!(w, "mode,frequency_hz,name,roll_mode")?;
+    write!(w, "mode,frequency_hz,name,roll_mode,rigid_body")?;
     for dof in &p.dof_names {
         write!(w, ",{}", field(&energy_percent_name(dof)))?;
     }
@@ -176,11 +177,12 @@ pub fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Res
     for j in 0..p.frequency_hz.len() {
         write!(
             w,
-            "{},{},{},{}",
+            "{},{},{},{},{}",
             j + 1,
             Num(p.frequency_hz[j]),
             field(&p.names[j]),
-            j == p.roll_mode
+            j == p.roll_mode,
+            p.rigid_body[j]
         )?;
         for i in 0..p.dof_names.len() {
             write!(w, ",{}", Num(p.energy_percent[(i, j)]))?;

@@ -915,8 +915,15 @@ class Modes(_Wrapper):
     @property
     def overdamped(self) -> np.ndarray:
         """``(n_modes,)`` bool: whether the matching damped mode is a pair of
-        real roots."""
+        real roots (never for a rigid-body mode)."""
         return self._inner.overdamped
+
+    @property
+    def rigid_body(self) -> np.ndarray:
+        """``(n_modes,)`` bool: whether the mode is a rigid-body mode (no
+        stiffness along its shape, judged on the stiffness matrix): its
+        frequency is 0, its damped frequency 0 and its damping ratio NaN."""
+        return self._inner.rigid_body
 
     @property
     def damped_shapes(self) -> np.ndarray:
@@ -953,7 +960,8 @@ class Modes(_Wrapper):
         pandas.DataFrame
             Columns ``mode`` (1-based number), ``frequency_hz``,
             ``damped_frequency_hz``, ``damping_ratio``, ``overdamped``,
-            ``name``, then ``energy_percent:<dof>`` per DOF (percent).
+            ``rigid_body``, ``name``, then ``energy_percent:<dof>`` per DOF
+            (percent).
         """
         pd = _require_pandas()
         columns: Dict[str, Any] = {
@@ -962,6 +970,7 @@ class Modes(_Wrapper):
             "damped_frequency_hz": self.damped_frequency_hz.copy(),
             "damping_ratio": self.damping_ratio.copy(),
             "overdamped": self.overdamped.copy(),
+            "rigid_body": self.rigid_body.copy(),
             "name": self.names,
         }
         columns.update(_energy_columns(self._inner.energy_columns, self.energy_percent))
@@ -1035,6 +1044,12 @@ class PowertrainModes(_Wrapper):
         return self._inner.roll_axis_angle_deg
 
     @property
+    def rigid_body(self) -> np.ndarray:
+        """``(6,)`` bool: whether the mode is a rigid-body mode of the
+        powertrain on its mounts (no mount stiffness along its shape)."""
+        return self._inner.rigid_body
+
+    @property
     def at_hz(self) -> Optional[float]:
         """Reference frequency of the mount stiffness, Hz; ``None`` for static."""
         return self._inner.at_hz
@@ -1058,7 +1073,8 @@ class PowertrainModes(_Wrapper):
         -------
         pandas.DataFrame
             Columns ``mode`` (1-based number), ``frequency_hz``, ``name``,
-            ``roll_mode`` (bool, True for the torque-roll mode), then
+            ``roll_mode`` (bool, True for the torque-roll mode),
+            ``rigid_body`` (bool), then
             ``energy_percent:<dof>`` per DOF (percent). ``.attrs`` holds
             ``at_hz``, ``torque_roll_axis`` (a tuple) and
             ``roll_axis_angle_deg``.
@@ -1070,6 +1086,7 @@ class PowertrainModes(_Wrapper):
             "frequency_hz": self.frequency_hz.copy(),
             "name": self.names,
             "roll_mode": np.arange(n) == self.roll_mode,
+            "rigid_body": self.rigid_body.copy(),
         }
         columns.update(_energy_columns(self._inner.energy_columns, self.energy_percent))
         df = pd.DataFrame(columns)
