@@ -1174,9 +1174,10 @@ def compare(
 
     Both models are swept on ``frequency_hz``; for each response and input
     present in both (matched by name) the refined peak in ``band`` is found
-    in each, with the change from ``a`` to ``b`` in percent. The seed
-    paper's main result is such a table: rubber mount (a) against
-    hydraulic mount (b).
+    in each, with the change from ``a`` to ``b`` in percent. The main
+    result of the paper the model comes from (see the repository's
+    docs/theory.md) is such a table: rubber mount (a) against hydraulic
+    mount (b).
 
     Parameters
     ----------
