@@ -97,20 +97,10 @@ impl CliError {
 
 /// `s` on one line: control characters (line breaks, tabs, escape
 /// sequences) written as Rust escapes (`\n`, `\u{1b}`), so a name from a
-/// model cannot break the one-line error rule or drive the terminal.
+/// model cannot break the one-line error rule or drive the terminal (the
+/// core's escaping, applied to text the CLI prints).
 pub fn printable(s: &str) -> Cow<'_, str> {
-    if !s.chars().any(char::is_control) {
-        return Cow::Borrowed(s);
-    }
-    let mut out = String::with_capacity(s.len() + 8);
-    for c in s.chars() {
-        if c.is_control() {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    Cow::Owned(out)
+    shake_core::error::one_line(s)
 }
 
 /// Result with [`CliError`].

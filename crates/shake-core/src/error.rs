@@ -33,17 +33,22 @@ impl ModelError {
     }
 }
 
+/// Whether `c` would break a one-line message: a control character (line
+/// feeds, tabs, escape sequences) or a Unicode line or paragraph separator.
+pub fn breaks_line(c: char) -> bool {
+    c.is_control() || c == '\u{2028}' || c == '\u{2029}'
+}
+
 /// `s` on one line: line breaks and other control characters (which keys
 /// and names in a model file may carry into a message) escaped as `\n`,
 /// `\u{7}`. Messages of the library pass through it, so each is one line.
 pub fn one_line(s: &str) -> std::borrow::Cow<'_, str> {
-    let escaped = |c: char| c.is_control() || c == '\u{2028}' || c == '\u{2029}';
-    if !s.chars().any(escaped) {
+    if !s.chars().any(breaks_line) {
         return s.into();
     }
     s.chars()
         .map(|c| {
-            if escaped(c) {
+            if breaks_line(c) {
                 c.escape_default().to_string()
             } else {
                 c.to_string()

@@ -14,6 +14,20 @@ use crate::error::{ArgumentError, Hz};
 /// Largest accepted frequency, Hz (see the module docs for why 1e12).
 pub const MAX_FREQUENCY_HZ: f64 = 1e12;
 
+/// Why `f` is not a valid frequency, or `None` when it is.
+fn fault(f: f64) -> Option<String> {
+    if f.is_finite() && (0.0..=MAX_FREQUENCY_HZ).contains(&f) {
+        None
+    } else if f.is_finite() && f > MAX_FREQUENCY_HZ {
+        Some(format!(
+            "frequencies must be at most {} Hz",
+            Hz(MAX_FREQUENCY_HZ)
+        ))
+    } else {
+        Some("frequencies must be finite and >= 0 Hz".to_string())
+    }
+}
+
 /// Checks a frequency list: non-empty, every entry finite, `>= 0` Hz and
 /// `<= MAX_FREQUENCY_HZ`. The error names the first bad entry.
 pub fn check_frequencies(frequency_hz: &[f64]) -> Result<(), ArgumentError> {
@@ -23,20 +37,22 @@ pub fn check_frequencies(frequency_hz: &[f64]) -> Result<(), ArgumentError> {
             "needs at least one frequency",
         ));
     }
-    if let Some((i, &f)) = frequency_hz
-        .iter()
-        .enumerate()
-        .find(|(_, f)| !(f.is_finite() && **f >= 0.0 && **f <= MAX_FREQUENCY_HZ))
-    {
-        let why = if f.is_finite() && f > MAX_FREQUENCY_HZ {
-            format!("frequencies must be at most {} Hz", Hz(MAX_FREQUENCY_HZ))
-        } else {
-            "frequencies must be finite and >= 0 Hz".to_string()
-        };
-        return Err(ArgumentError::new(
-            "frequency_hz",
-            format!("entry {i} is {} Hz: {why}", Hz(f)),
-        ));
+    for (i, &f) in frequency_hz.iter().enumerate() {
+        if let Some(why) = fault(f) {
+            return Err(ArgumentError::new(
+                "frequency_hz",
+                format!("entry {i} is {} Hz: {why}", Hz(f)),
+            ));
+        }
     }
     Ok(())
+}
+
+/// Checks one frequency given as the argument `argument` (e.g. a modal
+/// analysis's reference frequency `at_hz`), by the same rule.
+pub fn check_frequency(argument: &str, f: f64) -> Result<(), ArgumentError> {
+    match fault(f) {
+        None => Ok(()),
+        Some(why) => Err(ArgumentError::new(argument, format!("{} Hz: {why}", Hz(f)))),
+    }
 }

@@ -501,14 +501,16 @@ fn negative_storage_stiffness_below_a_fluid_resonance_is_reported() {
 #[test]
 fn at_very_high_frequency_the_fluid_is_blocked() {
     // As w -> inf the fluid column stops moving: the condensed mount is a
-    // rubber mount of axial stiffness k_w + k1. Exact at 1e9 and 1e300 Hz,
-    // no 0 Hz modes and no NaN energies.
+    // rubber mount of axial stiffness k_w + k1. Exact at 1e9 Hz and at the
+    // frequency limit, no 0 Hz modes and no NaN energies; past the limit an
+    // argument error, by the rule every frequency follows.
     let hem = common::hem();
     let (_, mount, h) = hem.hydraulic_mounts().next().unwrap();
     let blocked = rubber_equivalent(mount.stiffness[2] + h.k1());
     let want = blocked.powertrain_modes(None).unwrap();
-    for f in [1e9, 1e300, f64::MAX] {
+    for f in [1e9, shake_core::MAX_FREQUENCY_HZ] {
         let p = hem.powertrain_modes(Some(f)).unwrap();
+        assert_eq!(p.frequency_hz.len(), want.frequency_hz.len());
         for (got, want) in p.frequency_hz.iter().zip(&want.frequency_hz) {
             assert!(
                 (got - want).abs() < 1e-9 * want,
@@ -517,6 +519,14 @@ fn at_very_high_frequency_the_fluid_is_blocked() {
         }
         assert!(p.energy_percent.iter().all(|e| e.is_finite()));
         assert_eq!(p.names, want.names);
+    }
+    for f in [1e300, f64::MAX, -1.0, f64::NAN] {
+        let e = hem.powertrain_modes(Some(f)).unwrap_err();
+        let shake_core::Error::Argument(e) = e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(e.argument, "at_hz", "{e}");
+        assert!(e.message.len() < 120, "{e}");
     }
 }
 

@@ -23,16 +23,26 @@ fn refinement_ends_on_a_grid_at_1e9_hz() {
     let f = common::grid(1e9, 1e5, 11); // 1e9:1.001e9:1e5
     let r = solver.sweep(&f, SweepOptions::default()).unwrap();
     let band = (f[0], f[10]);
+    let mut ws = solver.workspace();
     for id in [
         ResponseId::parse("accel:seat.driver", &r.labels).unwrap(),
         ResponseId::parse("disp:body.z", &r.labels).unwrap(),
         ResponseId::parse("force:mount.right.z", &r.labels).unwrap(),
     ] {
         let p = find_peak(&solver, &r, id, 0, band).unwrap();
-        let grid_max = (0..f.len())
-            .map(|i| r.value(id, i, 0).norm())
+        // The refined value is the band's maximum: no point of a 100 times
+        // finer sweep exceeds it, and it is the response at its frequency.
+        let fine_max = (0..=1000)
+            .map(|i| solver.response_at(band.0 + i as f64 * 1e3, id, 0, &mut ws))
+            .map(|v| v.unwrap().norm())
             .fold(0.0, f64::max);
-        assert!(p.magnitude.is_finite() && p.magnitude >= grid_max);
+        assert!(p.magnitude.is_finite(), "{p:?}");
+        assert!(
+            p.magnitude >= fine_max * (1.0 - 1e-12),
+            "{p:?} vs {fine_max}"
+        );
+        let at = solver.response_at(p.frequency_hz, id, 0, &mut ws).unwrap();
+        assert_eq!(at.norm(), p.magnitude);
         assert!(p.frequency_hz >= band.0 && p.frequency_hz <= band.1);
         assert!(p.evaluations <= shake_core::analysis::MAX_PEAK_ITERATIONS + 4);
     }
@@ -141,12 +151,24 @@ fn a_band_edge_on_a_rising_flank_is_the_peak_and_is_flagged() {
     assert!(p.at_band_edge);
     assert_eq!(p.frequency_hz, f[end]);
     assert_eq!(p.magnitude, mag(end));
-    // The band around the resonance: an interior peak, not flagged, above
-    // the grid's maximum.
+    // The band around the resonance: an interior peak, not flagged, found
+    // to the accuracy of a 0.0005 Hz sweep of the grid bracket around it
+    // (a refinement that stopped early or wandered off fails here).
     let p = find_peak(&solver, &r, id, 0, (f[top - 10], f[top + 10])).unwrap();
     assert!(!p.at_band_edge);
-    assert!(p.magnitude >= mag(top));
-    assert!((p.frequency_hz - f[top]).abs() <= 0.05);
+    let mut ws = solver.workspace();
+    let (fine_f, fine_max) = (0..=200)
+        .map(|i| f[top - 1] + i as f64 * 0.0005)
+        .map(|x| (x, solver.response_at(x, id, 0, &mut ws).unwrap().norm()))
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    assert!(
+        p.magnitude >= fine_max * (1.0 - 1e-12),
+        "{p:?} vs {fine_max}"
+    );
+    assert!(
+        (p.frequency_hz - fine_f).abs() <= 0.0005,
+        "{p:?} vs {fine_f} Hz"
+    );
 }
 
 #[test]

@@ -19,6 +19,7 @@ use shake_core::{compare, find_peak, Model, ResponseId, SweepOptions};
 #[test]
 fn natural_frequencies_match_the_reference() {
     let reference = Reference::load();
+    assert_eq!(reference.models(), ["sedan-hem", "sedan-rubber"]);
     for name in reference.models() {
         let model = Model::example(&name).unwrap();
         let expected = reference.natural_frequencies_hz(&name);

@@ -383,14 +383,17 @@ def test_from_yaml_file_too_large_is_model_error(tmp_path):
 
 def test_high_frequencies_are_rejected_or_finite(hem):
     """Frequencies past the core's documented limit are argument errors (no NaN
-    stiffness); powertrain modes at a huge reference frequency stay finite and
+    stiffness), a reference frequency of the modes included; powertrain modes at
+    the limit stay finite and
     equal the high-frequency limit of the hydraulic mount (fluid column decoupled:
     the storage stiffness saturates), here taken at 1e9 Hz."""
     for call in (lambda: hem.frequency_response([5.0, 1e160]),
                  lambda: hem.hydraulic_mount_stiffness("right", [1e160])):
         with pytest.raises(ValueError, match=r"^frequency_hz: entry \d+ is 1e160 Hz: frequencies must be at most"):
             call()
-    huge = hem.powertrain_modes(at_hz=1e300).frequency_hz
+    with pytest.raises(ValueError, match=r"^at_hz: 1e300 Hz: frequencies must be at most 1e12 Hz"):
+        hem.powertrain_modes(at_hz=1e300)
+    huge = hem.powertrain_modes(at_hz=1e12).frequency_hz  # the limit itself
     limit = hem.powertrain_modes(at_hz=1e9).frequency_hz
     assert np.all(np.isfinite(huge)) and np.all(huge > 0)
     np.testing.assert_allclose(huge, limit, rtol=1e-9)

@@ -10,6 +10,7 @@
 //! the grid resolves which resonance is the largest.
 
 use crate::error::{ArgumentError, Error, Hz};
+use crate::frequency::check_frequencies;
 use crate::response::{FrequencyResponse, ResponseId};
 use crate::solve::{Solver, SweepOptions, Workspace};
 use rayon::prelude::*;
@@ -98,6 +99,7 @@ impl<'a> Search<'a> {
             )
             .into());
         }
+        check_frequencies(f)?;
         if f.windows(2).any(|w| w[1] <= w[0]) {
             return Err(ArgumentError::new(
                 "frequency_hz",
@@ -145,22 +147,6 @@ impl<'a> Search<'a> {
     }
 }
 
-/// Checks a response and input index against `r`'s labels.
-fn check_request(r: &FrequencyResponse, response: ResponseId, input: usize) -> Result<(), Error> {
-    response.check(&r.labels)?;
-    if input >= r.labels.inputs.len() {
-        return Err(ArgumentError::new(
-            "input",
-            format!(
-                "input index {input} out of range: the model has {} inputs",
-                r.labels.inputs.len()
-            ),
-        )
-        .into());
-    }
-    Ok(())
-}
-
 /// The peak of `response` for input `input` in `band` (Hz, inclusive), from
 /// the sweep `r` of `solver`'s model (its frequencies ascending, at least
 /// two). The band must lie inside the grid's range (to 1e-9 of a mean
@@ -173,7 +159,7 @@ pub fn find_peak(
     band: (f64, f64),
 ) -> Result<Peak, Error> {
     let search = Search::new(solver, r, band)?;
-    check_request(r, response, input)?;
+    solver.check_request(response, input)?;
     refine(solver, r, &search, response, input, &mut solver.workspace())
 }
 
@@ -190,7 +176,7 @@ pub fn find_peaks(
 ) -> Result<Vec<Peak>, Error> {
     let search = Search::new(solver, r, band)?;
     for &(response, input) in requests {
-        check_request(r, response, input)?;
+        solver.check_request(response, input)?;
     }
     let one = |ws: &mut Workspace, &(response, input): &(ResponseId, usize)| {
         refine(solver, r, &search, response, input, ws)
@@ -239,7 +225,7 @@ fn refine(
     let mut evaluations = 0;
     let mut eval = |freq: f64| -> Result<f64, Error> {
         evaluations += 1;
-        Ok(solver.response_at(freq, response, input, ws)?.norm())
+        Ok(solver.value_at(freq, response, input, ws)?.norm())
     };
 
     let (x, fx) = brent_max(left, right, &mut eval)?;

@@ -69,10 +69,7 @@ fn name(path: &str, name: &str) -> Result<(), ModelError> {
     if name.trim().is_empty() {
         return Err(ModelError::new(path, "must not be empty"));
     }
-    if let Some(c) = name
-        .chars()
-        .find(|&c| c.is_control() || c == '\u{2028}' || c == '\u{2029}')
-    {
+    if let Some(c) = name.chars().find(|&c| crate::error::breaks_line(c)) {
         return Err(ModelError::new(
             path,
             format!(

@@ -31,6 +31,7 @@ use super::naming::{mode_names, CrankFrame};
 use crate::assembly::assemble;
 use crate::element::hydraulic_mount::fluid_compliance;
 use crate::error::{ArgumentError, Error, SolveError};
+use crate::frequency::check_frequency;
 use crate::model::{Model, Powertrain, POWERTRAIN};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::TAU;
@@ -82,11 +83,7 @@ pub fn torque_roll_axis(pt: &Powertrain) -> Vector3<f64> {
 fn omega(at_hz: Option<f64>) -> Result<f64, ArgumentError> {
     match at_hz {
         None => Ok(0.0),
-        Some(f) if f.is_finite() && f >= 0.0 => Ok(TAU * f),
-        Some(f) => Err(ArgumentError::new(
-            "at_hz",
-            format!("must be finite and >= 0 Hz, got {f}"),
-        )),
+        Some(f) => check_frequency("at_hz", f).map(|()| TAU * f),
     }
 }
 

@@ -39,7 +39,10 @@ impl SparseRows {
         self.offsets.push(self.entries.len());
     }
     fn rows(&self) -> impl Iterator<Item = &[(usize, f64, f64)]> {
-        self.offsets.windows(2).map(|w| &self.entries[w[0]..w[1]])
+        (0..self.offsets.len().saturating_sub(1)).map(|r| self.row(r))
+    }
+    fn row(&self, r: usize) -> &[(usize, f64, f64)] {
+        &self.entries[self.offsets[r]..self.offsets[r + 1]]
     }
 }
 
@@ -200,14 +203,12 @@ impl OutputMaps {
                 let c = self.seat[s];
                 (x[BODY_Z] * c[0] + x[BODY_RX] * c[1] + x[BODY_RY] * c[2]) * w2
             }
-            ResponseId::MountForce { mount, axis } => {
-                let row = 3 * mount + axis;
-                let (a, b) = (self.force.offsets[row], self.force.offsets[row + 1]);
-                self.force.entries[a..b]
-                    .iter()
-                    .map(|&(d, k, c)| Complex64::new(k, omega * c) * x[d])
-                    .sum()
-            }
+            ResponseId::MountForce { mount, axis } => self
+                .force
+                .row(3 * mount + axis)
+                .iter()
+                .map(|&(d, k, c)| Complex64::new(k, omega * c) * x[d])
+                .sum(),
         }
     }
 }

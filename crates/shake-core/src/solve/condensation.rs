@@ -90,10 +90,9 @@ impl Solver {
         inputs: Range<usize>,
         ws: &mut Workspace,
     ) -> Result<Condensed, PivotFailure> {
-        let w2 = w * w;
         let (n, na, nb) = (self.n, cond.kept.len(), inputs.len());
         let (tol, scale) = self.pivot_tolerance(w);
-        let entry = |k: f64, m: f64, c: f64| Complex64::new(k - w2 * m, w * c);
+        let entry = |k: f64, m: f64, c: f64| super::dynamic_stiffness(w, k, m, c);
         let rhs = |i: usize, j: usize| Complex64::new(self.ku[i + j * n], w * self.cu[i + j * n]);
         for (ja, &j) in cond.kept.iter().enumerate() {
             let col = ws.s.col_as_slice_mut(ja);

@@ -215,7 +215,7 @@ impl Solver {
         let (lo, hi) = (0..self.n)
             .map(|i| {
                 let at = i + i * self.n;
-                Complex64::new(self.k[at] - w * w * self.m[at], w * self.c[at]).norm()
+                dynamic_stiffness(w, self.k[at], self.m[at], self.c[at]).norm()
             })
             .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
                 (lo.min(d), hi.max(d))
@@ -238,7 +238,6 @@ impl Solver {
         inputs: Range<usize>,
         ws: &mut Workspace,
     ) -> Result<(), PivotFailure> {
-        let w2 = w * w;
         let (n, nb) = (self.n, inputs.len());
         for j in 0..n {
             let range = j * n..(j + 1) * n;
@@ -248,7 +247,7 @@ impl Solver {
                 &self.c[range],
             );
             for (((d, &k), &m), &c) in ws.d.col_as_slice_mut(j).iter_mut().zip(k).zip(m).zip(c) {
-                *d = Complex64::new(k - w2 * m, w * c);
+                *d = dynamic_stiffness(w, k, m, c);
             }
         }
         for (jb, j) in inputs.enumerate() {
@@ -293,6 +292,12 @@ impl Solver {
         ws: &mut Workspace,
     ) -> Result<Complex64, Error> {
         check_frequencies(std::slice::from_ref(&frequency_hz))?;
+        self.check_request(response, input)?;
+        Ok(self.value_at(frequency_hz, response, input, ws)?)
+    }
+
+    /// Checks a response and an input index against this solver's outputs.
+    pub(crate) fn check_request(&self, response: ResponseId, input: usize) -> Result<(), Error> {
         response.check(self.outputs.labels())?;
         if input >= self.n_in {
             return Err(ArgumentError::new(
@@ -304,9 +309,28 @@ impl Solver {
             )
             .into());
         }
+        Ok(())
+    }
+
+    /// [`Solver::response_at`] with its arguments already checked (by
+    /// [`Solver::check_request`] and the frequency check), for the many
+    /// evaluations of one refinement.
+    pub(crate) fn value_at(
+        &self,
+        frequency_hz: f64,
+        response: ResponseId,
+        input: usize,
+        ws: &mut Workspace,
+    ) -> Result<Complex64, SolveError> {
         self.solve_input_in_place(frequency_hz, input, ws)?;
         Ok(self
             .outputs
             .value(TAU * frequency_hz, response, ws.x.col_as_slice(0)))
     }
+}
+
+/// One entry of `D(w) = K - w^2 M + j w C` from the entries `k`, `m`, `c`.
+#[inline]
+fn dynamic_stiffness(w: f64, k: f64, m: f64, c: f64) -> Complex64 {
+    Complex64::new(k - w * w * m, w * c)
 }
