@@ -17,7 +17,7 @@ import pytest
 import shake
 from conftest import CORE_EXAMPLES
 
-pd = pytest.importorskip("pandas")
+import pandas as pd  # a test dependency: never skipped
 
 CASES = {
     "sedan-hem (file)": (str(CORE_EXAMPLES / "sedan-hem.yaml"), lambda: shake.Model.from_yaml(CORE_EXAMPLES / "sedan-hem.yaml")),

@@ -74,7 +74,7 @@ def test_reference_rows(table):
 
 
 def test_pandas(table):
-    pd = pytest.importorskip("pandas")
+    import pandas as pd  # a test dependency: never skipped
     df = table.to_pandas()
     assert list(df.columns) == COLUMNS and len(df) == len(table["response"])
     assert df.attrs == {"a_name": "sedan-rubber", "b_name": "sedan-hem", "band": (4.0, 25.0)}

@@ -24,7 +24,7 @@ def readme_blocks():
 
 
 def test_readme_python_blocks_run(tmp_path, monkeypatch, capsys):
-    pytest.importorskip("pandas")
+    import pandas  # noqa: F401  (a test dependency: never skipped)
     blocks = readme_blocks()
     assert len(blocks) >= 4
     monkeypatch.chdir(tmp_path)
@@ -52,7 +52,7 @@ def run_script(*args, timeout=600):
 
 
 def test_example_script_writes_png(tmp_path):
-    pytest.importorskip("matplotlib")
+    import matplotlib  # noqa: F401  (a test dependency: never skipped)
     out = tmp_path / "seat.png"
     p = run_script(PACKAGE_DIR / "examples" / "seat_track_hem_vs_rubber.py", out, "--step", "0.05")
     assert p.returncode == 0, p.stderr

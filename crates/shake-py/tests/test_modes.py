@@ -147,7 +147,7 @@ def test_sedan_hem_damped_modes(hem):
 
 def test_modes_to_pandas(model):
     """One row per mode; the columns of modes.csv, equal to the attributes."""
-    pd = pytest.importorskip("pandas")
+    import pandas as pd  # a test dependency: never skipped
     md = model.modes()
     df = md.to_pandas()
     assert isinstance(df, pd.DataFrame)
@@ -302,7 +302,7 @@ def test_at_hz_hydraulic_vs_rubber(hem, rubber):
 def test_powertrain_to_pandas(hem):
     """One row per mode, the columns of powertrain_modes.csv; the axis, the
     angle and at_hz are in .attrs."""
-    pd = pytest.importorskip("pandas")
+    import pandas as pd  # a test dependency: never skipped
     pm = hem.powertrain_modes(7.5)
     df = pm.to_pandas()
     assert list(df.columns) == ["mode", "frequency_hz", "name", "roll_mode", "rigid_body"] + [
@@ -419,7 +419,7 @@ def read_csv(path):
 def test_cli_csv_equals_to_pandas(shake_cli, tmp_path, name):
     """`shake-cli modes --out DIR` writes modes.csv and powertrain_modes.csv
     with the columns of to_pandas() and the same numbers (exact round trip)."""
-    pytest.importorskip("pandas")
+    import pandas  # noqa: F401  (a test dependency: never skipped)
     cli(shake_cli, "modes", f"example:{name}", "--at-hz", "9", "--out", str(tmp_path))
     m = shake.Model.example(name)
     for file, df in [("modes.csv", m.modes().to_pandas()),

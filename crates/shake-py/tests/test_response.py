@@ -178,7 +178,7 @@ def test_response_by_name(hem_response):
 
 
 def test_to_pandas(hem_response):
-    pd = pytest.importorskip("pandas")
+    import pandas as pd  # a test dependency: never skipped
     r = hem_response
     df = r.to_pandas()
     assert list(df.columns) == ["frequency_hz", "response", "input", "real", "imag", "magnitude", "phase_deg"]

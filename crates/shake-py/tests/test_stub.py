@@ -23,7 +23,7 @@ PACKAGE = Path(shake.__file__).parent
 SOURCE = PACKAGE_DIR / "python"
 CONFIG = PACKAGE_DIR / "pyproject.toml"
 
-pytest.importorskip("mypy")
+import mypy  # noqa: F401  (a test dependency: never skipped)
 
 # A user's script: the public API as an analyst calls it, types as documented.
 USER_SCRIPT = """

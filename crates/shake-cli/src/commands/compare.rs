@@ -8,12 +8,9 @@ use crate::error::{CliError, Result};
 use crate::output::csv;
 use crate::output::format::{percent, sig, Num};
 use crate::output::names::plot_file;
-use crate::output::{summary, OutputDir};
+use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use shake_core::{Comparison, ComparisonRow, FrequencyResponse, ResponseId, Solver, Swept};
-
-/// Name of the comparison's manifest.
-pub const MANIFEST: &str = "compare.txt";
 
 /// Responses shown by default: seat tracks and body accelerations.
 fn shown_by_default(response: &str) -> bool {
@@ -50,23 +47,19 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                 out.write_bytes(name, svg.as_bytes())?;
             }
             let header = [
-                format!("shake-cli {} compare", env!("CARGO_PKG_VERSION")),
                 format!("a: {} ({})", a.model.name(), a.source),
                 format!("b: {} ({})", b.model.name(), b.source),
                 format!("grid: {grid} Hz, {} points", grid.len()),
                 format!("band: {band} Hz (peaks)"),
             ];
-            let text = summary(&header, out.files(), MANIFEST);
-            out.write_bytes(MANIFEST, text.as_bytes())?;
-            let dir = out.shown().to_path_buf();
-            Some((out.commit()?, dir))
+            Some(out.finish(&header)?)
         }
         None => None,
     };
 
     let mut out = table(&c, args.all);
-    if let Some((n, dir)) = written {
-        outln!(out, "{}", super::wrote(n, &dir));
+    if let Some(wrote) = written {
+        outln!(out, "{wrote}");
     }
     Ok(out)
 }

@@ -80,12 +80,3 @@ pub fn sweep(
     }
     result.map_err(|e| CliError::core(&loaded.source, e))
 }
-
-/// The last line of a command that wrote `n` files into `dir` (control
-/// characters of the path escaped, so it stays one line).
-pub fn wrote(n: usize, dir: &std::path::Path) -> String {
-    format!(
-        "wrote {n} files to {}",
-        crate::error::printable(&dir.display().to_string())
-    )
-}

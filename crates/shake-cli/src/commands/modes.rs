@@ -9,12 +9,9 @@ use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
 use crate::output::format::Num;
-use crate::output::{summary, OutputDir};
+use crate::output::OutputDir;
 use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
-
-/// Name of the manifest.
-pub const MANIFEST: &str = "modes.txt";
 
 /// Runs `shake-cli modes`.
 pub fn modes(args: &ModesArgs) -> Result<String> {
@@ -47,18 +44,14 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
             csv::write_powertrain_modes(w, &pt)
         })?;
         let header = [
-            format!("shake-cli {} modes", env!("CARGO_PKG_VERSION")),
             format!("model: {} ({})", m.name(), loaded.source),
             match args.at {
                 Some(f) => format!("powertrain mount stiffness: at {} Hz", Num(f)),
                 None => "powertrain mount stiffness: static".into(),
             },
         ];
-        let text = summary(&header, o.files(), MANIFEST);
-        o.write_bytes(MANIFEST, text.as_bytes())?;
-        let path = o.shown().to_path_buf();
-        let n = o.commit()?;
-        outln!(out, "{}", super::wrote(n, &path));
+        let wrote = o.finish(&header)?;
+        outln!(out, "{wrote}");
     }
     Ok(out)
 }

@@ -10,13 +10,10 @@ use crate::grid::Band;
 use crate::output::csv::{self, PeakRow};
 use crate::output::format::sig;
 use crate::output::names::plot_file;
-use crate::output::{summary, OutputDir};
+use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, ResponseId};
-
-/// Name of the run's manifest.
-pub const MANIFEST: &str = "run.txt";
 
 /// Runs `shake-cli run`.
 pub fn run(args: &RunArgs) -> Result<String> {
@@ -60,7 +57,6 @@ pub fn run(args: &RunArgs) -> Result<String> {
         dir.write_bytes(name, svg.as_bytes())?;
     }
     let header = [
-        format!("shake-cli {} run", env!("CARGO_PKG_VERSION")),
         format!("model: {} ({})", loaded.model.name(), loaded.source),
         format!("grid: {grid} Hz, {} points", grid.len()),
         format!("band: {band} Hz (peaks)"),
@@ -73,13 +69,10 @@ pub fn run(args: &RunArgs) -> Result<String> {
             }
         ),
     ];
-    let text = summary(&header, dir.files(), MANIFEST);
-    dir.write_bytes(MANIFEST, text.as_bytes())?;
-    let path = dir.shown().to_path_buf();
-    let written = dir.commit()?;
+    let wrote = dir.finish(&header)?;
 
     let mut out = peak_table(&loaded, &r, &peaks, band, grid.len());
-    outln!(out, "{}", super::wrote(written, &path));
+    outln!(out, "{wrote}");
     Ok(out)
 }
 

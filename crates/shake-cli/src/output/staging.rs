@@ -424,6 +424,26 @@ impl OutputDir {
         &self.files
     }
 
+    /// Ends a command's output: writes its summary for people,
+    /// `<command>.txt` (the shake-cli version and command, the `header`
+    /// lines, then the files), commits, and returns the closing line of the
+    /// command's standard output, `wrote N files to DIR` (DIR escaped).
+    pub fn finish(mut self, header: &[String]) -> Result<String> {
+        let name = format!("{}.txt", self.command);
+        debug_assert!(super::names::FIXED.contains(&name.as_str()));
+        let mut lines = vec![format!(
+            "shake-cli {} {}",
+            env!("CARGO_PKG_VERSION"),
+            self.command
+        )];
+        lines.extend_from_slice(header);
+        let text = super::summary(&lines, self.files(), &name);
+        self.write_bytes(&name, text.as_bytes())?;
+        let shown = crate::error::printable(&self.shown().display().to_string()).into_owned();
+        let n = self.commit()?;
+        Ok(format!("wrote {n} files to {shown}"))
+    }
+
     /// Writes the manifest and swaps the staged result in as DIR, whole;
     /// returns the number of files of the result (the manifest not counted).
     pub fn commit(mut self) -> Result<usize> {
