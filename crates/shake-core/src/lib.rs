@@ -60,6 +60,7 @@ pub mod pchip;
 pub mod response;
 pub mod ride;
 pub mod solve;
+pub mod study;
 pub mod text_file;
 
 pub use analysis::{
@@ -77,3 +78,4 @@ pub use model_file::ModelFile;
 pub use modes::ModeStiffness;
 pub use response::{phase_deg, FrequencyResponse, InputKind, Labels, Quantity, ResponseId};
 pub use solve::{Solver, SweepOptions, Workspace};
+pub use study::{DesignError, Metric, Parameter, Study};

@@ -1,0 +1,565 @@
+//! The study: a base model, parameters, metrics, a grid and a band; the
+//! evaluation of many designs in parallel. A design is a row of absolute SI
+//! values, one per parameter. A design that makes an invalid model, or
+//! whose solve fails, gets a row of NaN and a [`DesignError`] naming it and
+//! why; it never stops the others. Each design is computed by the same code
+//! on the same data whether alone, in a batch, serially or in parallel, so
+//! the results agree to the bit.
+
+use super::fast::Fast;
+use super::metric::{check_units, Metric, ModePick, RIDE_GRID_HZ};
+use super::param::{apply, Parameter};
+use crate::analysis::peak::{check_band, find_peak, Peak};
+use crate::analysis::Amplitude;
+use crate::assembly::SystemMatrices;
+use crate::error::{ArgumentError, Error, Hz};
+use crate::frequency::check_frequencies;
+use crate::model::Model;
+use crate::response::{OutputMaps, ResponseId};
+use crate::solve::{Solver, SweepOptions};
+use rayon::prelude::*;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Most designs x grid frequencies one call evaluates (about a minute of
+/// work at the direct solve's rate): beyond it, an argument error asking
+/// for smaller batches.
+pub const MAX_WORK: u128 = 2_000_000_000;
+
+/// Designs per block of an evaluation (one control call each).
+pub const DESIGN_BLOCK: usize = 64;
+
+/// A failed design: its index in the batch and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("design {design}: {error}")]
+pub struct DesignError {
+    /// 0-based row of the design array.
+    pub design: usize,
+    /// Why it failed (an invalid model names the field and the parameter).
+    pub error: Error,
+}
+
+/// The metrics of many designs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// Rows.
+    pub n_designs: usize,
+    /// Columns.
+    pub n_metrics: usize,
+    /// Row-major n_designs x n_metrics; NaN in the rows of failed designs.
+    pub values: Vec<f64>,
+    /// (design index, why) for each failed design, ascending.
+    pub errors: Vec<DesignError>,
+}
+
+/// A design study (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Study {
+    base: Model,
+    params: Vec<Parameter>,
+    metrics: Vec<Metric>,
+    frequency_hz: Vec<f64>,
+    band: (f64, f64),
+    ride_grid: Vec<f64>,
+    fast: Fast,
+}
+
+fn arg(argument: &str, m: impl Into<String>) -> Error {
+    ArgumentError::new(argument, m).into()
+}
+
+impl Study {
+    /// A study of `base` over `params` (paths, docs/study.md) and `metrics`
+    /// (names), peaks searched in `band` (Hz, inside `frequency_hz`, whose
+    /// frequencies ascend strictly).
+    pub fn new(
+        base: &Model,
+        params: &[&str],
+        metrics: &[&str],
+        frequency_hz: &[f64],
+        band: (f64, f64),
+    ) -> Result<Study, Error> {
+        if metrics.is_empty() {
+            return Err(arg("metrics", "at least one metric is required"));
+        }
+        let parsed_params = params
+            .iter()
+            .map(|p| Parameter::parse(p, base))
+            .collect::<Result<Vec<_>, _>>()?;
+        for (i, p) in parsed_params.iter().enumerate() {
+            if parsed_params[..i].iter().any(|q| q.target() == p.target()) {
+                return Err(arg("params", format!("`{}` is given twice", p.path())));
+            }
+        }
+        let parsed_metrics = metrics
+            .iter()
+            .map(|m| {
+                let metric = Metric::parse(m, base)?;
+                check_units(&metric, base, m)?;
+                Ok(metric)
+            })
+            .collect::<Result<Vec<_>, ArgumentError>>()?;
+        if parsed_metrics.iter().any(Metric::uses_band) {
+            check_grid_and_band(frequency_hz, band)?;
+        } else {
+            check_frequencies(frequency_hz)?;
+        }
+        let (a, b, step) = RIDE_GRID_HZ;
+        let n = ((b - a) / step).round() as usize;
+        let ride_grid = (0..=n).map(|i| a + step * i as f64).collect();
+        let fast = Fast::new(base, &parsed_params);
+        Ok(Study {
+            base: base.clone(),
+            params: parsed_params,
+            metrics: parsed_metrics,
+            frequency_hz: frequency_hz.to_vec(),
+            band,
+            ride_grid,
+            fast,
+        })
+    }
+
+    /// The base model.
+    pub fn base(&self) -> &Model {
+        &self.base
+    }
+    /// The parameters, in order (the columns of a design).
+    pub fn params(&self) -> &[Parameter] {
+        &self.params
+    }
+    /// The metrics, in order (the columns of a result).
+    pub fn metrics(&self) -> &[Metric] {
+        &self.metrics
+    }
+    /// Canonical metric names.
+    pub fn metric_names(&self) -> Vec<String> {
+        self.metrics.iter().map(|m| m.name(&self.base)).collect()
+    }
+    /// The grid, Hz.
+    pub fn frequency_hz(&self) -> &[f64] {
+        &self.frequency_hz
+    }
+    /// The band of the peaks, Hz.
+    pub fn band(&self) -> (f64, f64) {
+        self.band
+    }
+    /// The base model's value of each parameter, SI.
+    pub fn base_values(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.value(&self.base)).collect()
+    }
+    /// Absolute values from factors on the base values (`value = factor x base`).
+    pub fn values_from_factors(&self, factors: &[f64]) -> Vec<f64> {
+        self.base_values()
+            .iter()
+            .zip(factors)
+            .map(|(b, f)| b * f)
+            .collect()
+    }
+
+    /// Checks one design's width and numbers.
+    fn check_design(&self, values: &[f64]) -> Result<(), ArgumentError> {
+        if values.len() != self.params.len() {
+            return Err(ArgumentError::new(
+                "designs",
+                format!(
+                    "a design has one value per parameter ({}), got {}",
+                    self.params.len(),
+                    values.len()
+                ),
+            ));
+        }
+        if let Some((j, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(ArgumentError::new(
+                "designs",
+                format!(
+                    "the value of `{}` must be a finite number, got {v}",
+                    self.params[j].path()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The model of a design (validated like a file).
+    pub fn model_at(&self, values: &[f64]) -> Result<Model, DesignError> {
+        let e = |error: Error| DesignError { design: 0, error };
+        self.check_design(values).map_err(|a| e(a.into()))?;
+        apply(&self.base, &self.params, values).map_err(|m| e(m.into()))
+    }
+
+    /// One design: its metrics, in order (the fast path when it applies).
+    pub fn evaluate_one(&self, values: &[f64]) -> Result<Vec<f64>, DesignError> {
+        self.check_design(values).map_err(|a| DesignError {
+            design: 0,
+            error: a.into(),
+        })?;
+        self.design(values, false)
+            .map_err(|error| DesignError { design: 0, error })
+    }
+
+    /// One checked design; `direct`: by the direct path only.
+    fn design(&self, values: &[f64], direct: bool) -> Result<Vec<f64>, Error> {
+        if !direct {
+            if let Some(r) = self.fast.evaluate(self, values) {
+                return r;
+            }
+        }
+        let model = apply(&self.base, &self.params, values)?;
+        self.metrics_of(&Design::new(model), direct)
+    }
+
+    /// Many designs, `designs` row-major (n_designs x n_params), in parallel (rayon).
+    pub fn evaluate(&self, designs: &[f64]) -> Result<Evaluation, Error> {
+        self.run(
+            designs,
+            SweepOptions { parallel: true },
+            &|_| ControlFlow::Continue(()),
+            false,
+        )
+    }
+
+    /// As [`Study::evaluate`], serial unless `options.parallel`, calling
+    /// `control(n_done_in_block)` after each block of [`DESIGN_BLOCK`]
+    /// designs (from worker threads when parallel): `Break` stops the
+    /// blocks not yet started and returns [`Error::Interrupted`].
+    pub fn evaluate_controlled(
+        &self,
+        designs: &[f64],
+        options: SweepOptions,
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    ) -> Result<Evaluation, Error> {
+        self.run(designs, options, control, false)
+    }
+
+    /// As [`Study::evaluate`] by the direct solve only: each design's model
+    /// rebuilt from its file and swept by LU per frequency (the reference
+    /// of the fast path, for tests and the bench).
+    pub fn evaluate_direct(&self, designs: &[f64]) -> Result<Evaluation, Error> {
+        self.run(
+            designs,
+            SweepOptions { parallel: true },
+            &|_| ControlFlow::Continue(()),
+            true,
+        )
+    }
+
+    fn run(
+        &self,
+        designs: &[f64],
+        options: SweepOptions,
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+        direct: bool,
+    ) -> Result<Evaluation, Error> {
+        let n_p = self.params.len();
+        let n_m = self.metrics.len();
+        if designs.is_empty() {
+            return Err(arg("designs", "at least one design is required"));
+        }
+        if n_p == 0 || !designs.len().is_multiple_of(n_p) {
+            return Err(arg(
+                "designs",
+                format!(
+                    "{} values do not make rows of {n_p} (one value per parameter)",
+                    designs.len()
+                ),
+            ));
+        }
+        let n_d = designs.len() / n_p;
+        for (i, row) in designs.chunks(n_p).enumerate() {
+            self.check_design(row)
+                .map_err(|e| arg("designs", format!("design {i}: {}", e.message)))?;
+        }
+        let work = n_d as u128 * self.frequency_hz.len().max(1) as u128;
+        if work > MAX_WORK {
+            return Err(arg(
+                "designs",
+                format!(
+                    "{n_d} designs x {} frequencies is more than the {MAX_WORK} one call \
+                     evaluates; split the designs into smaller batches",
+                    self.frequency_hz.len()
+                ),
+            ));
+        }
+        let len = n_d
+            .checked_mul(n_m)
+            .ok_or(Error::OutOfMemory { bytes: u128::MAX })?;
+        let mut values: Vec<f64> = Vec::new();
+        values
+            .try_reserve_exact(len)
+            .map_err(|_| Error::OutOfMemory {
+                bytes: len as u128 * 8,
+            })?;
+        values.resize(len, f64::NAN);
+        let stop = AtomicBool::new(false);
+        let block =
+            |(b, (rows, out)): (usize, (&[f64], &mut [f64]))| -> Result<Vec<DesignError>, Error> {
+                if stop.load(Ordering::Relaxed) {
+                    return Err(Error::Interrupted);
+                }
+                let mut errors = Vec::new();
+                for (i, (row, out)) in rows.chunks(n_p).zip(out.chunks_mut(n_m)).enumerate() {
+                    match self.design(row, direct) {
+                        Ok(v) => out.copy_from_slice(&v),
+                        Err(error) => errors.push(DesignError {
+                            design: b * DESIGN_BLOCK + i,
+                            error,
+                        }),
+                    }
+                }
+                if control(rows.len() / n_p).is_break() {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(Error::Interrupted);
+                }
+                Ok(errors)
+            };
+        let blocks = designs
+            .chunks(DESIGN_BLOCK * n_p)
+            .zip(values.chunks_mut(DESIGN_BLOCK * n_m))
+            .enumerate();
+        let per_block: Vec<Result<Vec<DesignError>, Error>> = if options.parallel {
+            blocks
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(block)
+                .collect()
+        } else {
+            blocks.map(block).collect()
+        };
+        let mut errors = Vec::new();
+        for r in per_block {
+            errors.extend(r?);
+        }
+        Ok(Evaluation {
+            n_designs: n_d,
+            n_metrics: n_m,
+            values,
+            errors,
+        })
+    }
+
+    /// Every metric of one design by the direct solve (the model's own
+    /// analyses); `matrices` and `outputs` reused when given.
+    pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
+        let _ = direct;
+        let model = &d.model;
+        let mut peaks = PeakCache::default();
+        let mut out = Vec::with_capacity(self.metrics.len());
+        let mut pt_modes = None;
+        for m in &self.metrics {
+            let v = match m {
+                Metric::Peak { response, inputs } => {
+                    peaks.max(self, d, *response, inputs)?.magnitude
+                }
+                Metric::PeakHz { response, inputs } => {
+                    peaks.max(self, d, *response, inputs)?.frequency_hz
+                }
+                Metric::NaturalHz { index } => {
+                    let s = d.matrices();
+                    crate::modes::undamped(&s.m, &s.k)?.frequency_hz[*index]
+                }
+                Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
+                    if pt_modes.is_none() {
+                        pt_modes = Some(model.powertrain_modes(None)?);
+                    }
+                    let pm = pt_modes.as_ref().expect("just computed");
+                    let (j, share) = pick_mode(pm, *mode);
+                    if matches!(m, Metric::PowertrainHz { .. }) {
+                        pm.frequency_hz[j]
+                    } else {
+                        share
+                    }
+                }
+                Metric::LossAnglePeakHz { mount } => {
+                    super::fast::loss_angle_peak_hz(model, *mount, &self.frequency_hz, self.band)?
+                }
+                Metric::RideAw {
+                    seat,
+                    road,
+                    speed_m_s,
+                    ..
+                } => {
+                    let road = crate::ride::Road::iso8608(road)?;
+                    model
+                        .ride(
+                            &road,
+                            *speed_m_s,
+                            &self.ride_grid,
+                            crate::ride::Coherence::Isotropic,
+                        )?
+                        .weighted_rms(ResponseId::SeatTrack(*seat), crate::ride::Weighting::Wk)?
+                }
+                Metric::Idle {
+                    response,
+                    excitation,
+                    rpm,
+                    order,
+                } => {
+                    let name = excitation.map(|e| model.excitations()[e].name.clone());
+                    let r = model.order_response(
+                        &[*rpm],
+                        *order,
+                        &Amplitude::Constant(1.0),
+                        name.as_deref(),
+                    )?;
+                    r.response(*response)[0].norm()
+                }
+            };
+            out.push(v);
+        }
+        Ok(out)
+    }
+}
+
+/// The mode `pick` names and its energy share (percent) in its main DOF:
+/// for a DOF, the mode with the largest share in it; for the torque-roll
+/// mode, its largest share in any DOF.
+pub(crate) fn pick_mode(pm: &crate::modes::PowertrainModes, pick: ModePick) -> (usize, f64) {
+    let e = &pm.energy_percent;
+    match pick {
+        ModePick::Dof(d) => {
+            let j = (0..6)
+                .max_by(|&a, &b| e[(d, a)].total_cmp(&e[(d, b)]))
+                .unwrap_or(0);
+            (j, e[(d, j)])
+        }
+        ModePick::Roll => {
+            let j = pm.roll_mode;
+            let share = (0..6).map(|i| e[(i, j)]).fold(0.0, f64::max);
+            (j, share)
+        }
+    }
+}
+
+/// Checks the grid (ascending, at least two) and that the band lies in it.
+fn check_grid_and_band(f: &[f64], band: (f64, f64)) -> Result<(), Error> {
+    if f.len() < 2 {
+        return Err(arg(
+            "frequency_hz",
+            format!(
+                "peaks need a grid of at least two frequencies, got {}",
+                f.len()
+            ),
+        ));
+    }
+    check_frequencies(f)?;
+    if f.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(arg(
+            "frequency_hz",
+            "peaks need strictly ascending frequencies",
+        ));
+    }
+    check_band(band)?;
+    let (g0, g1) = (f[0], f[f.len() - 1]);
+    let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
+    if band.0 < g0 - slack || band.1 > g1 + slack {
+        return Err(arg(
+            "band",
+            format!(
+                "{}..{} Hz is not inside the grid's range {}..{} Hz",
+                Hz(band.0),
+                Hz(band.1),
+                Hz(g0),
+                Hz(g1)
+            ),
+        ));
+    }
+    if !f.iter().any(|&x| x >= band.0 && x <= band.1) {
+        return Err(arg(
+            "band",
+            format!(
+                "no frequency of the grid lies in {}..{} Hz",
+                Hz(band.0),
+                Hz(band.1)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// One design's model, its matrices made once when a metric needs them.
+pub(crate) struct Design {
+    pub(crate) model: Model,
+    matrices: std::cell::OnceCell<(SystemMatrices, OutputMaps)>,
+}
+
+impl Design {
+    pub(crate) fn new(model: Model) -> Self {
+        Self {
+            model,
+            matrices: std::cell::OnceCell::new(),
+        }
+    }
+    fn both(&self) -> &(SystemMatrices, OutputMaps) {
+        self.matrices.get_or_init(|| {
+            (
+                crate::assembly::assemble(&self.model),
+                OutputMaps::new(&self.model),
+            )
+        })
+    }
+    fn matrices(&self) -> &SystemMatrices {
+        &self.both().0
+    }
+}
+
+/// Peaks of one design by the direct solve: one sweep per input (that input
+/// alone), one refinement per (response, input), each made once.
+#[derive(Default)]
+struct PeakCache {
+    solvers: Vec<(usize, bool, Solver, crate::response::FrequencyResponse)>,
+    peaks: Vec<((ResponseId, usize), Peak)>,
+}
+
+impl PeakCache {
+    fn peak(
+        &mut self,
+        study: &Study,
+        d: &Design,
+        response: ResponseId,
+        input: usize,
+    ) -> Result<Peak, Error> {
+        if let Some((_, p)) = self.peaks.iter().find(|(k, _)| *k == (response, input)) {
+            return Ok(*p);
+        }
+        let forces = matches!(response, ResponseId::MountForce { .. });
+        let at = match self
+            .solvers
+            .iter()
+            .position(|(i, f, _, _)| *i == input && *f == forces)
+        {
+            Some(at) => at,
+            None => {
+                let (s, o) = d.both();
+                let mut solver = Solver::from_matrices(s, o.clone()).for_input(input);
+                if !forces {
+                    solver = solver.without_mount_forces();
+                }
+                let r = solver.sweep(&study.frequency_hz, SweepOptions { parallel: false })?;
+                self.solvers.push((input, forces, solver, r));
+                self.solvers.len() - 1
+            }
+        };
+        let (_, _, solver, r) = &self.solvers[at];
+        let p = find_peak(solver, r, response, 0, study.band)?;
+        self.peaks.push(((response, input), p));
+        Ok(p)
+    }
+
+    /// The largest peak over `inputs` (the first input's on a tie).
+    fn max(
+        &mut self,
+        study: &Study,
+        d: &Design,
+        response: ResponseId,
+        inputs: &[usize],
+    ) -> Result<Peak, Error> {
+        let mut best: Option<Peak> = None;
+        for &i in inputs {
+            let p = self.peak(study, d, response, i)?;
+            if best.is_none_or(|b| p.magnitude > b.magnitude) {
+                best = Some(p);
+            }
+        }
+        Ok(best.expect("a peak metric has at least one input"))
+    }
+}
