@@ -18,7 +18,7 @@ pub use dof::{Axis, DofKind, DofMap, RigidBody, BODY_RX, BODY_RY, BODY_Z, POWERT
 pub use excitation::{Excitation, ExcitationKind};
 pub use note::Note;
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
-pub(crate) use validate::{finite, positive, unit};
+pub(crate) use validate::{finite, inertia_tensor, non_negative, positive, unit};
 pub use validate::{AXES_NOTE_TOL, AXES_ORTHOGONALITY_TOL};
 
 use crate::error::ModelError;

@@ -37,7 +37,7 @@ pub(crate) fn positive(path: &str, v: f64) -> Result<f64, ModelError> {
     }
 }
 
-fn non_negative(path: &str, v: f64) -> Result<f64, ModelError> {
+pub(crate) fn non_negative(path: &str, v: f64) -> Result<f64, ModelError> {
     if finite(path, v)? >= 0.0 {
         Ok(v)
     } else {
@@ -101,6 +101,37 @@ fn unique<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), Mo
     Ok(())
 }
 
+/// The powertrain's inertia tensor about its CoG from the converted file's
+/// moments and products `[ixy, iyz, izx]` (conversion has checked that the
+/// moments are given): each moment > 0, each product finite, the tensor
+/// `[[Ixx, -Ixy, -Izx], [-Ixy, Iyy, -Iyz], [-Izx, -Iyz, Izz]]` positive definite.
+pub(crate) fn inertia_tensor(
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    [ixy, iyz, izx]: [f64; 3],
+) -> Result<Matrix3<f64>, ModelError> {
+    let ixx = positive("powertrain.inertia.ixx", ixx)?;
+    let iyy = positive("powertrain.inertia.iyy", iyy)?;
+    let izz = positive("powertrain.inertia.izz", izz)?;
+    let ixy = finite("powertrain.inertia.ixy", ixy)?;
+    let iyz = finite("powertrain.inertia.iyz", iyz)?;
+    let izx = finite("powertrain.inertia.izx", izx)?;
+    #[rustfmt::skip]
+    let inertia = Matrix3::new(
+        ixx, -ixy, -izx,
+        -ixy, iyy, -iyz,
+        -izx, -iyz, izz,
+    );
+    if inertia.cholesky().is_none() {
+        return Err(ModelError::new(
+            "powertrain.inertia",
+            "inertia tensor is not positive definite (products of inertia too large for the moments)",
+        ));
+    }
+    Ok(inertia)
+}
+
 fn spring_damper(
     path: &str,
     sd: &SpringDamperFile,
@@ -139,24 +170,12 @@ pub(super) fn validate(
     let p = &file.powertrain;
     let i = &p.inertia;
     // Conversion has checked that the moments are given.
-    let ixx = positive("powertrain.inertia.ixx", i.ixx.unwrap_or(f64::NAN))?;
-    let iyy = positive("powertrain.inertia.iyy", i.iyy.unwrap_or(f64::NAN))?;
-    let izz = positive("powertrain.inertia.izz", i.izz.unwrap_or(f64::NAN))?;
-    let ixy = finite("powertrain.inertia.ixy", i.ixy)?;
-    let iyz = finite("powertrain.inertia.iyz", i.iyz)?;
-    let izx = finite("powertrain.inertia.izx", i.izx)?;
-    #[rustfmt::skip]
-    let inertia = Matrix3::new(
-        ixx, -ixy, -izx,
-        -ixy, iyy, -iyz,
-        -izx, -iyz, izz,
-    );
-    if inertia.cholesky().is_none() {
-        return Err(ModelError::new(
-            "powertrain.inertia",
-            "inertia tensor is not positive definite (products of inertia too large for the moments)",
-        ));
-    }
+    let inertia = inertia_tensor(
+        i.ixx.unwrap_or(f64::NAN),
+        i.iyy.unwrap_or(f64::NAN),
+        i.izz.unwrap_or(f64::NAN),
+        [i.ixy, i.iyz, i.izx],
+    )?;
     let powertrain = Powertrain {
         mass: positive("powertrain.mass", p.mass)?,
         cog: Vector3::from(finite_all("powertrain.cog", p.cog)?),

@@ -107,7 +107,7 @@ impl Study {
         let (a, b, step) = RIDE_GRID_HZ;
         let n = ((b - a) / step).round() as usize;
         let ride_grid = (0..=n).map(|i| a + step * i as f64).collect();
-        let fast = Fast::new(base, &parsed_params);
+        let fast = Fast::new(base, &parsed_params, &parsed_metrics);
         Ok(Study {
             base: base.clone(),
             params: parsed_params,
@@ -146,6 +146,13 @@ impl Study {
     /// The base model's value of each parameter, SI.
     pub fn base_values(&self) -> Vec<f64> {
         self.params.iter().map(|p| p.value(&self.base)).collect()
+    }
+    /// Whether designs take the matrix increments instead of a rebuilt
+    /// model (docs/study.md, "Fast path"): every parameter enters the
+    /// matrices linearly, the model has no frequency-dependent terms and
+    /// no metric needs mount forces.
+    pub fn uses_increments(&self) -> bool {
+        self.fast.applies()
     }
     /// Absolute values from factors on the base values (`value = factor x base`).
     pub fn values_from_factors(&self, factors: &[f64]) -> Vec<f64> {
@@ -200,12 +207,12 @@ impl Study {
     /// One checked design; `direct`: by the direct path only.
     fn design(&self, values: &[f64], direct: bool) -> Result<Vec<f64>, Error> {
         if !direct {
-            if let Some(r) = self.fast.evaluate(self, values) {
-                return r;
+            if let Some(d) = self.fast.design(self, values) {
+                return self.metrics_of(&d, direct);
             }
         }
         let model = apply(&self.base, &self.params, values)?;
-        self.metrics_of(&Design::new(model), direct)
+        self.metrics_of(&Design::rebuilt(model), direct)
     }
 
     /// Many designs, `designs` row-major (n_designs x n_params), in parallel (rayon).
@@ -341,7 +348,6 @@ impl Study {
     /// analyses); `matrices` and `outputs` reused when given.
     pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
         let _ = direct;
-        let model = &d.model;
         let mut peaks = PeakCache::default();
         let mut out = Vec::with_capacity(self.metrics.len());
         let mut pt_modes = None;
@@ -354,12 +360,12 @@ impl Study {
                     peaks.max(self, d, *response, inputs)?.frequency_hz
                 }
                 Metric::NaturalHz { index } => {
-                    let s = d.matrices();
+                    let s = &d.both(self)?.0;
                     crate::modes::undamped(&s.m, &s.k)?.frequency_hz[*index]
                 }
                 Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
                     if pt_modes.is_none() {
-                        pt_modes = Some(model.powertrain_modes(None)?);
+                        pt_modes = Some(d.model(self)?.powertrain_modes(None)?);
                     }
                     let pm = pt_modes.as_ref().expect("just computed");
                     let (j, share) = pick_mode(pm, *mode);
@@ -369,9 +375,12 @@ impl Study {
                         share
                     }
                 }
-                Metric::LossAnglePeakHz { mount } => {
-                    super::fast::loss_angle_peak_hz(model, *mount, &self.frequency_hz, self.band)?
-                }
+                Metric::LossAnglePeakHz { mount } => super::fast::loss_angle_peak_hz(
+                    d.model(self)?,
+                    *mount,
+                    &self.frequency_hz,
+                    self.band,
+                )?,
                 Metric::RideAw {
                     seat,
                     road,
@@ -379,7 +388,7 @@ impl Study {
                     ..
                 } => {
                     let road = crate::ride::Road::iso8608(road)?;
-                    model
+                    d.model(self)?
                         .ride(
                             &road,
                             *speed_m_s,
@@ -394,6 +403,7 @@ impl Study {
                     rpm,
                     order,
                 } => {
+                    let model = d.model(self)?;
                     let name = excitation.map(|e| model.excitations()[e].name.clone());
                     let r = model.order_response(
                         &[*rpm],
@@ -476,29 +486,51 @@ fn check_grid_and_band(f: &[f64], band: (f64, f64)) -> Result<(), Error> {
     Ok(())
 }
 
-/// One design's model, its matrices made once when a metric needs them.
+/// One design: its model (rebuilt from the file, made when a metric needs
+/// it) and its matrices with output maps (made once).
 pub(crate) struct Design {
-    pub(crate) model: Model,
+    values: Vec<f64>,
+    model: std::cell::OnceCell<Model>,
     matrices: std::cell::OnceCell<(SystemMatrices, OutputMaps)>,
 }
 
 impl Design {
-    pub(crate) fn new(model: Model) -> Self {
-        Self {
-            model,
+    /// A design whose model is known.
+    pub(crate) fn rebuilt(model: Model) -> Self {
+        let d = Self {
+            values: Vec::new(),
+            model: std::cell::OnceCell::new(),
             matrices: std::cell::OnceCell::new(),
+        };
+        let _ = d.model.set(model);
+        d
+    }
+    /// A design given by its matrices (the increments); its model is
+    /// rebuilt from `values` only if a metric needs it.
+    pub(crate) fn from_matrices(s: SystemMatrices, outputs: OutputMaps, values: Vec<f64>) -> Self {
+        let d = Self {
+            values,
+            model: std::cell::OnceCell::new(),
+            matrices: std::cell::OnceCell::new(),
+        };
+        let _ = d.matrices.set((s, outputs));
+        d
+    }
+    /// The model (rebuilt from the file when the design came by increments).
+    pub(crate) fn model(&self, study: &Study) -> Result<&Model, Error> {
+        if let Some(m) = self.model.get() {
+            return Ok(m);
         }
+        let m = apply(&study.base, &study.params, &self.values)?;
+        Ok(self.model.get_or_init(|| m))
     }
-    fn both(&self) -> &(SystemMatrices, OutputMaps) {
-        self.matrices.get_or_init(|| {
-            (
-                crate::assembly::assemble(&self.model),
-                OutputMaps::new(&self.model),
-            )
-        })
-    }
-    fn matrices(&self) -> &SystemMatrices {
-        &self.both().0
+    pub(crate) fn both(&self, study: &Study) -> Result<&(SystemMatrices, OutputMaps), Error> {
+        if let Some(b) = self.matrices.get() {
+            return Ok(b);
+        }
+        let m = self.model(study)?;
+        let b = (crate::assembly::assemble(m), OutputMaps::new(m));
+        Ok(self.matrices.get_or_init(|| b))
     }
 }
 
@@ -529,7 +561,7 @@ impl PeakCache {
         {
             Some(at) => at,
             None => {
-                let (s, o) = d.both();
+                let (s, o) = d.both(study)?;
                 let mut solver = Solver::from_matrices(s, o.clone()).for_input(input);
                 if !forces {
                     solver = solver.without_mount_forces();

@@ -1,32 +1,234 @@
 //! The per-design fast evaluator. For parameters on which `M`, `C`, `K`,
-//! `K_u`, `C_u` and `F_u` depend linearly (stiffness, damping, masses,
-//! inertias of a model without frequency-dependent terms), a design's
-//! matrices are the base matrices plus exact increments, `S(p) = S(p0) +
-//! sum_j (p_j - p0_j) dS_j`, instead of a file rebuilt, re-validated and
-//! re-assembled.
+//! `K_u`, `C_u` and `F_u` depend linearly (stiffness and damping of mounts,
+//! links, suspensions and tires; masses and inertias) of a model without
+//! frequency-dependent terms, a design's matrices are the base matrices
+//! plus increments, `S(p) = S(p0) + sum_j (p_j - p0_j) dS_j`, instead of a
+//! file rebuilt, re-validated and re-assembled. `dS_j` is the difference of
+//! two assemblies (`p0_j` and `p0_j + h`) over `h`; the study checks the
+//! linearity at a third point (`p0_j + 2h`, to 1e-12 of the largest entry)
+//! and uses the increments only when it holds.
+//!
+//! A design's values are checked by the validator's own field rules
+//! (`positive`, `non_negative`, the inertia tensor's) and the solvable range
+//! before the increments are used; a value that fails any of them takes
+//! the rebuilt path, so its error is the file validator's, word for word.
 
-use super::evaluate::Study;
-use super::param::Parameter;
+use super::evaluate::{Design, Study};
+use super::metric::Metric;
+use super::param::{apply, Parameter, Target};
+use crate::assembly::{assemble, SystemMatrices};
 use crate::error::{ArgumentError, Error};
-use crate::model::Model;
+use crate::model::{Model, MAX_COEFFICIENT};
+use crate::response::{OutputMaps, ResponseId};
+use nalgebra::DMatrix;
+
+/// One parameter's increment: per matrix (m, c, k, ku, cu, fu), the
+/// non-zero entries of `dS/dp` (column-major index, value).
+#[derive(Debug, Clone)]
+struct Increment {
+    entries: [Vec<(usize, f64)>; 6],
+}
+
+/// The base of the fast path.
+#[derive(Debug, Clone)]
+struct Linear {
+    s0: SystemMatrices,
+    outputs: OutputMaps,
+    p0: Vec<f64>,
+    increments: Vec<Increment>,
+    /// Square of a bound on every lever arm of the model (m^2, >= 1).
+    lever2: f64,
+}
 
 /// What a study precomputes for its fast path.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct Fast {}
+pub(crate) struct Fast {
+    linear: Option<Box<Linear>>,
+}
 
-impl Fast {
-    pub(crate) fn new(_base: &Model, _params: &[Parameter]) -> Fast {
-        Fast {}
+fn mats(s: &SystemMatrices) -> [&DMatrix<f64>; 6] {
+    [&s.m, &s.c, &s.k, &s.ku, &s.cu, &s.fu]
+}
+
+fn mats_mut(s: &mut SystemMatrices) -> [&mut DMatrix<f64>; 6] {
+    [
+        &mut s.m, &mut s.c, &mut s.k, &mut s.ku, &mut s.cu, &mut s.fu,
+    ]
+}
+
+/// Whether the matrices of a target depend on it linearly (checked again
+/// numerically).
+fn is_linear(t: Target) -> bool {
+    !matches!(
+        t,
+        Target::MountPosition { .. }
+            | Target::Hydraulic { .. }
+            | Target::PowertrainCog { .. }
+            | Target::BodyCog { .. }
+    )
+}
+
+impl Linear {
+    fn new(base: &Model, params: &[Parameter]) -> Option<Linear> {
+        if base.is_frequency_dependent() || !params.iter().all(|p| is_linear(p.target())) {
+            return None;
+        }
+        let s0 = assemble(base);
+        let p0: Vec<f64> = params.iter().map(|p| p.value(base)).collect();
+        let mut increments = Vec::with_capacity(params.len());
+        for (p, &v0) in params.iter().zip(&p0) {
+            let h = v0.abs().max(1.0);
+            let at = |v: f64| -> Option<SystemMatrices> {
+                let m = apply(base, std::slice::from_ref(p), &[v]).ok()?;
+                Some(assemble(&m))
+            };
+            let s1 = at(v0 + h)?;
+            let s2 = at(v0 + 2.0 * h)?;
+            let mut entries: [Vec<(usize, f64)>; 6] = Default::default();
+            for (k, ((a0, a1), a2)) in mats(&s0)
+                .into_iter()
+                .zip(mats(&s1))
+                .zip(mats(&s2))
+                .enumerate()
+            {
+                let scale = a0.amax().max(a1.amax()).max(a2.amax());
+                for (i, ((&x0, &x1), &x2)) in a0.iter().zip(a1.iter()).zip(a2.iter()).enumerate() {
+                    let d = (x1 - x0) / h;
+                    if (x0 + 2.0 * h * d - x2).abs() > 1e-12 * scale {
+                        return None;
+                    }
+                    if d != 0.0 {
+                        entries[k].push((i, d));
+                    }
+                }
+            }
+            increments.push(Increment { entries });
+        }
+        let f = base.file();
+        let mut far: f64 = 1.0;
+        let mut see = |v: &[f64]| far = v.iter().fold(far, |a, x| a.max(x.abs()));
+        if let Some(b) = &f.body {
+            see(&b.cog);
+        }
+        see(&f.powertrain.cog);
+        for m in &f.mounts {
+            see(&m.position);
+        }
+        for w in &f.wheels {
+            see(&w.position);
+        }
+        for l in &f.links {
+            see(&l.powertrain_point);
+            see(&l.body_point);
+        }
+        for s in &f.seat_tracks {
+            see(&s.position);
+        }
+        let lever = 2.0 * far;
+        Some(Linear {
+            s0,
+            outputs: OutputMaps::new(base).without_mount_forces(),
+            p0,
+            increments,
+            lever2: lever * lever,
+        })
     }
 
-    /// The metrics of a design by the fast path, or `None` when it does not
-    /// apply (the caller then rebuilds the model).
-    pub(crate) fn evaluate(
-        &self,
-        _study: &Study,
-        _values: &[f64],
-    ) -> Option<Result<Vec<f64>, Error>> {
-        None
+    /// Whether `v` on `t` certainly passes the file validator: its field
+    /// rule (the validator's own function) and the solvable range.
+    fn passes(&self, study: &Study, t: Target, v: f64, values: &[f64]) -> bool {
+        use crate::model::{non_negative, positive};
+        if v.abs() * self.lever2 > MAX_COEFFICIENT {
+            return false;
+        }
+        let path = "";
+        match t {
+            Target::MountStiffness { .. }
+            | Target::MountDamping { .. }
+            | Target::SuspensionStiffness { .. }
+            | Target::SuspensionDamping { .. }
+            | Target::TireDamping { .. }
+            | Target::LinkStiffness { .. }
+            | Target::LinkDamping { .. } => non_negative(path, v).is_ok(),
+            Target::TireStiffness { .. }
+            | Target::PowertrainMass
+            | Target::BodyMass
+            | Target::BodyRollInertia
+            | Target::BodyPitchInertia
+            | Target::UnsprungMass { .. } => positive(path, v).is_ok(),
+            Target::PowertrainInertia { .. } => {
+                let f = super::param::edit(study.base().file(), study.params(), values);
+                let i = &f.powertrain.inertia;
+                crate::model::inertia_tensor(
+                    i.ixx.unwrap_or(f64::NAN),
+                    i.iyy.unwrap_or(f64::NAN),
+                    i.izz.unwrap_or(f64::NAN),
+                    [i.ixy, i.iyz, i.izx],
+                )
+                .is_ok()
+            }
+            Target::MountPosition { .. }
+            | Target::Hydraulic { .. }
+            | Target::PowertrainCog { .. }
+            | Target::BodyCog { .. } => false,
+        }
+    }
+
+    /// The design's matrices by increments.
+    fn matrices(&self, values: &[f64]) -> SystemMatrices {
+        let mut s = self.s0.clone();
+        for ((inc, &v), &v0) in self.increments.iter().zip(values).zip(&self.p0) {
+            let dv = v - v0;
+            if dv == 0.0 {
+                continue;
+            }
+            for (a, entries) in mats_mut(&mut s).into_iter().zip(&inc.entries) {
+                let a = a.as_mut_slice();
+                for &(i, d) in entries {
+                    a[i] += dv * d;
+                }
+            }
+        }
+        s
+    }
+}
+
+impl Fast {
+    pub(crate) fn new(base: &Model, params: &[Parameter], metrics: &[Metric]) -> Fast {
+        let forces = metrics.iter().any(|m| match m {
+            Metric::Peak { response, .. }
+            | Metric::PeakHz { response, .. }
+            | Metric::Idle { response, .. } => matches!(response, ResponseId::MountForce { .. }),
+            _ => false,
+        });
+        Fast {
+            linear: if forces {
+                None
+            } else {
+                Linear::new(base, params).map(Box::new)
+            },
+        }
+    }
+
+    /// Whether designs take the increments.
+    pub(crate) fn applies(&self) -> bool {
+        self.linear.is_some()
+    }
+
+    /// The design by increments, or `None` when they do not apply to it
+    /// (the caller then rebuilds the model from its file).
+    pub(crate) fn design(&self, study: &Study, values: &[f64]) -> Option<Design> {
+        let lin = self.linear.as_ref()?;
+        for (p, &v) in study.params().iter().zip(values) {
+            if !lin.passes(study, p.target(), v, values) {
+                return None;
+            }
+        }
+        Some(Design::from_matrices(
+            lin.matrices(values),
+            lin.outputs.clone(),
+            values.to_vec(),
+        ))
     }
 }
 

@@ -356,10 +356,11 @@ fn all_targets(model: &Model) -> Vec<Target> {
         for axis in 0..3 {
             v.push(Target::MountPosition { mount, axis });
         }
-        if m.hydraulic.is_some() {
-            for field in HydraulicField::ALL {
-                v.push(Target::Hydraulic { mount, field });
-            }
+        // Every mount's, so that a non-hydraulic one is refused with the
+        // reason rather than unknown; `Parameter::all` leaves them out.
+        let _ = m;
+        for field in HydraulicField::ALL {
+            v.push(Target::Hydraulic { mount, field });
         }
     }
     v.push(Target::PowertrainMass);
