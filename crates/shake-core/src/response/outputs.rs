@@ -306,6 +306,35 @@ impl OutputMaps {
     }
 }
 
+impl OutputMaps {
+    /// `response` as linear rows of one input's DOF solution `x` times
+    /// powers of `s = j w`: its value is `sum_p s^p (rows[p] . x)`, each row
+    /// sparse `(dof, coefficient)` (displacement: `p = 0`; accelerations and
+    /// seat tracks: `p = 2`; a mount force: its `k` row at `p = 0` and its
+    /// `c` row at `p = 1`). `None` for a mount force with
+    /// frequency-dependent terms. `response` must lie inside the labels.
+    pub fn polynomial_rows(&self, response: ResponseId) -> Option<[Vec<(usize, f64)>; 3]> {
+        let mut rows: [Vec<(usize, f64)>; 3] = Default::default();
+        match response {
+            ResponseId::Displacement(d) => rows[0].push((d, 1.0)),
+            ResponseId::Acceleration(d) => rows[2].push((d, 1.0)),
+            ResponseId::SeatTrack(s) => {
+                rows[2].extend([BODY_Z, BODY_RX, BODY_RY].into_iter().zip(self.seat[s]))
+            }
+            ResponseId::MountForce { mount, axis } => {
+                if self.force_terms.iter().any(|t| t.mount == mount) {
+                    return None;
+                }
+                for &(d, k, c) in self.force.row(3 * mount + axis) {
+                    rows[0].push((d, k));
+                    rows[1].push((d, c));
+                }
+            }
+        }
+        Some(rows)
+    }
+}
+
 /// The labels of `model`'s outputs.
 pub fn labels_of(model: &Model) -> Labels {
     Labels {

@@ -26,12 +26,14 @@
 mod condensation;
 mod frequency_dependent;
 mod lu;
+pub mod modal;
 mod select;
 mod sweep;
 mod workspace;
 
 pub use crate::frequency::check_frequencies;
 pub use condensation::CONDENSATION_GROWTH;
+pub use modal::{ModalFailure, ModalForm, Projected};
 pub use sweep::{SweepOptions, BLOCK};
 pub use workspace::Workspace;
 

@@ -1,0 +1,774 @@
+//! The modal form of `D(w)^-1`: exact modal superposition over the 2n poles
+//! of the quadratic eigenproblem, for models whose `D(w) = K - w^2 M + j w C`
+//! does not depend on frequency otherwise.
+//!
+//! With `Q(s) = s^2 M + s C + K` (so `D(w) = Q(j w)`), symmetric `M`, `C`,
+//! `K` and `M` positive definite, the 2n eigenvalues `l_k` of the
+//! state-space matrix `[[0, I], [-M^-1 K, -M^-1 C]]` are the poles of
+//! `Q(s)^-1`; when they are simple, the right and left eigenvectors of
+//! `Q(l_k)` coincide (`Q(l_k) x_k = 0`, `x_k^T Q(l_k) = 0`) and
+//!
+//! ```text
+//! X(w) = sum_k x_k x_k^T R(w) / ((j w - l_k) x_k^T Q'(l_k) x_k),
+//! Q'(l) = 2 l M + C,   R(w) = K_u + F_u + j w C_u
+//! ```
+//!
+//! exactly: no mode is truncated (the partial fractions of `Q(s)^-1`, whose
+//! polynomial part is zero since `Q(s)^-1 -> 0` as `s -> inf`).
+//!
+//! Numerics: the eigenvalues come from nalgebra's real Schur form of the
+//! state-space matrix scaled to `s = alpha t` (`alpha^2` the largest
+//! diagonal entry of `M^-1 K`, so its blocks are of order one), with a
+//! bounded iteration count. Each eigenvector is one step of inverse
+//! iteration on the n x n complex `Q(l_k)` (partial-pivot LU, Wilkinson's
+//! start `U x = 1`), then the pole is corrected by one Newton step on the
+//! two-sided Rayleigh functional, `l <- l - x^T Q(l) x / x^T Q'(l) x`
+//! (error of second order in the vector's). The poles of a real system are
+//! real or come in conjugate pairs with conjugate vectors: each pair (and
+//! each pair of real poles) is summed as one term with real coefficients,
+//! `N(s) / (s^2 + d1 s + d0)`, so a frequency costs one complex reciprocal
+//! per pair and a real polynomial per output.
+//!
+//! Checks (a [`ModalFailure`] names the reason; the caller then solves
+//! directly):
+//! - the model must not be frequency-dependent, its matrices finite, `M`
+//!   positive definite, every pole and vector finite;
+//! - no pole near defective: `|x|^2 |Q'(l)|_F / |x^T Q'(l) x|` at most
+//!   [`MAX_MODAL_CONDITION`];
+//! - no two poles closer than [`MIN_POLE_SEPARATION`] relative to the larger
+//!   (inverse iteration cannot separate the vectors of a near-double pole);
+//! - the backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of the modal
+//!   `X` at the check frequencies (half the smallest pole magnitude, the
+//!   poles' geometric mean, twice the largest, and any the caller adds)
+//!   at most [`RESIDUAL_BOUND`].
+
+use crate::assembly::SystemMatrices;
+use crate::error::{ArgumentError, Error};
+use crate::response::{OutputMaps, ResponseId};
+use faer::Mat;
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+/// Largest accepted `|x|^2 |Q'(l)|_F / |x^T Q'(l) x|` of a pole: a pole
+/// `delta` away from a defective double pole has about `2 |l| / delta`, and
+/// its residue `x x^T / x^T Q' x` loses that factor in accuracy; at 1e6 six
+/// of sixteen digits are gone, which still leaves the 1e-9 the modal form
+/// is held to.
+pub const MAX_MODAL_CONDITION: f64 = 1e6;
+
+/// Smallest accepted `|l_i - l_j| / max(|l_i|, |l_j|)` of two poles: inverse
+/// iteration started `eps |l|` from one pole mixes in the vector of a pole
+/// `delta` away by about `eps |l| / delta`, 2e-10 at this bound.
+pub const MIN_POLE_SEPARATION: f64 = 1e-6;
+
+/// Largest accepted backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of
+/// the modal solution at a check frequency. The LU's is about `n eps`
+/// (3e-15 for 14 DOFs); the modal form reaches 1e-14 on the models here,
+/// so 1e-11 refuses only a form that has lost accuracy.
+pub const RESIDUAL_BOUND: f64 = 1e-11;
+
+/// Why the modal form does not apply; the caller solves directly.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModalFailure {
+    /// `D(w)` has frequency-dependent terms (loss factors, measured tables).
+    #[error("the model has frequency-dependent stiffness terms: D(w) is not K - w^2 M + j w C")]
+    FrequencyDependent,
+    /// An entry of `M`, `C`, `K` or the input matrices is not finite.
+    #[error("a system matrix has a non-finite entry")]
+    NonFinite,
+    /// `M` is not positive definite (no state-space form).
+    #[error("the mass matrix is not positive definite")]
+    MassNotPositiveDefinite,
+    /// The Schur iteration did not converge.
+    #[error("the eigenvalue iteration did not converge")]
+    NoConvergence,
+    /// A pole or its vector is not finite, or the poles are not real or
+    /// conjugate pairs.
+    #[error("pole {pole} is not finite or has no conjugate partner")]
+    BadPole {
+        /// Index of the pole.
+        pole: usize,
+    },
+    /// A pole is near defective: `|x|^2 |Q'| / |x^T Q' x|` is `condition`.
+    #[error("pole {pole} ({value}) is near defective: modal condition {condition:e} > {MAX_MODAL_CONDITION:e}")]
+    NearDefective {
+        /// Index of the pole.
+        pole: usize,
+        /// The pole, rad/s.
+        value: Complex64,
+        /// Its modal condition.
+        condition: f64,
+    },
+    /// Two poles are closer than [`MIN_POLE_SEPARATION`].
+    #[error(
+        "poles {a} and {b} ({value_a}, {value_b}) are closer than {MIN_POLE_SEPARATION:e} relative"
+    )]
+    ClosePoles {
+        /// Index of the first pole.
+        a: usize,
+        /// Index of the second pole.
+        b: usize,
+        /// The first pole, rad/s.
+        value_a: Complex64,
+        /// The second pole, rad/s.
+        value_b: Complex64,
+    },
+    /// The backward error at a check frequency exceeds [`RESIDUAL_BOUND`].
+    #[error("modal residual {residual:e} at {frequency_hz} Hz exceeds {RESIDUAL_BOUND:e}")]
+    Residual {
+        /// The check frequency, Hz.
+        frequency_hz: f64,
+        /// The backward error found there.
+        residual: f64,
+    },
+}
+
+/// One pole with its vector and `x^T Q'(l) x`.
+#[derive(Debug, Clone)]
+struct Pole {
+    l: Complex64,
+    x: Vec<Complex64>,
+    a: Complex64,
+}
+
+impl Pole {
+    fn conj(&self) -> Pole {
+        Pole {
+            l: self.l.conj(),
+            x: self.x.iter().map(|v| v.conj()).collect(),
+            a: self.a.conj(),
+        }
+    }
+}
+
+/// Two poles summed as one real term `N(s) / (s^2 + d1 s + d0)`: a
+/// conjugate pair or two real poles.
+#[derive(Debug, Clone)]
+struct Term {
+    pa: Pole,
+    pb: Pole,
+    d0: f64,
+    d1: f64,
+}
+
+impl Term {
+    fn new(pa: Pole, pb: Pole) -> Self {
+        Self {
+            d0: (pa.l * pb.l).re,
+            d1: -(pa.l + pb.l).re,
+            pa,
+            pb,
+        }
+    }
+
+    /// The real coefficients of `N(s) = Pa(s) (s - lb) + Pb(s) (s - la)`
+    /// from the complex coefficients of `Pa`, `Pb` (lowest power first).
+    fn numerator<const P: usize, const N: usize>(
+        &self,
+        pa: [Complex64; P],
+        pb: [Complex64; P],
+    ) -> [f64; N] {
+        debug_assert_eq!(N, P + 1);
+        let z = Complex64::new(0.0, 0.0);
+        let at = |p: &[Complex64; P], m: usize| if m < P { p[m] } else { z };
+        std::array::from_fn(|m| {
+            let below = |p: &[Complex64; P]| if m == 0 { z } else { at(p, m - 1) };
+            (below(&pa) - self.pb.l * at(&pa, m) + below(&pb) - self.pa.l * at(&pb, m)).re
+        })
+    }
+
+    /// `1 / (s^2 + d1 s + d0)` at `s = j w`.
+    #[inline]
+    fn inverse_denominator(&self, w: f64) -> Complex64 {
+        let (re, im) = (self.d0 - w * w, self.d1 * w);
+        let r = 1.0 / (re * re + im * im);
+        Complex64::new(re * r, -im * r)
+    }
+}
+
+/// `D(w)^-1` of a frequency-independent model as a modal sum (module docs).
+#[derive(Debug, Clone)]
+pub struct ModalForm {
+    n: usize,
+    n_in: usize,
+    terms: Vec<Term>,
+    /// Full-X numerators `[n0, n1, n2]`, index `(t * n_in + j) * n + i`.
+    full: Vec<[f64; 3]>,
+    /// `K_u + F_u` and `C_u`, column-major n x n_in.
+    rr: Vec<f64>,
+    ri: Vec<f64>,
+}
+
+impl ModalForm {
+    /// The modal form of `s`, checked at its default frequencies (module docs).
+    pub fn new(s: &SystemMatrices) -> Result<ModalForm, ModalFailure> {
+        Self::with_check(s, &[])
+    }
+
+    /// As [`ModalForm::new`], checking the residual at `frequency_hz` too
+    /// (e.g. the ends and the middle of a band).
+    pub fn with_check(s: &SystemMatrices, frequency_hz: &[f64]) -> Result<ModalForm, ModalFailure> {
+        if s.is_frequency_dependent() {
+            return Err(ModalFailure::FrequencyDependent);
+        }
+        let all = [&s.k, &s.m, &s.c, &s.ku, &s.cu, &s.fu];
+        if !all.iter().all(|a| a.iter().all(|v| v.is_finite())) {
+            return Err(ModalFailure::NonFinite);
+        }
+        let n = s.k.nrows();
+        let n_in = s.ku.ncols();
+        let poles = poles(s)?;
+        let terms = pair_up(poles)?;
+        let rr = (&s.ku + &s.fu).as_slice().to_vec();
+        let ri = s.cu.as_slice().to_vec();
+        let mut form = ModalForm {
+            n,
+            n_in,
+            terms,
+            full: Vec::new(),
+            rr,
+            ri,
+        };
+        form.full = form.full_numerators();
+        let magnitudes: Vec<f64> = form.poles().iter().map(|l| l.norm()).collect();
+        let (lo, hi) = magnitudes
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let mut check: Vec<f64> = if n == 0 {
+            Vec::new()
+        } else {
+            vec![0.5 * lo, (lo * hi).sqrt(), 2.0 * hi]
+                .into_iter()
+                .map(|w| w / TAU)
+                .collect()
+        };
+        check.extend_from_slice(frequency_hz);
+        for &f in &check {
+            let residual = form.residual(s, f);
+            if residual.is_nan() || residual > RESIDUAL_BOUND {
+                return Err(ModalFailure::Residual {
+                    frequency_hz: f,
+                    residual,
+                });
+            }
+        }
+        Ok(form)
+    }
+
+    /// Number of DOFs.
+    pub fn n_dof(&self) -> usize {
+        self.n
+    }
+
+    /// Number of inputs.
+    pub fn n_inputs(&self) -> usize {
+        self.n_in
+    }
+
+    /// The 2n poles `l_k`, rad/s (`Re < 0` for a damped mode; a conjugate
+    /// pair or a pair of real roots per term).
+    pub fn poles(&self) -> Vec<Complex64> {
+        self.terms.iter().flat_map(|t| [t.pa.l, t.pb.l]).collect()
+    }
+
+    /// The full solution `X(w)` (n_dof x n_inputs) at angular frequency
+    /// `omega` (rad/s) into `x`. Allocates nothing.
+    ///
+    /// # Panics
+    /// If `x` is not n_dof x n_inputs.
+    pub fn solve_into(&self, omega: f64, x: &mut Mat<Complex64>) {
+        assert!(
+            x.nrows() == self.n && x.ncols() == self.n_in,
+            "x has shape (n_dof, n_inputs)"
+        );
+        let w2 = omega * omega;
+        for j in 0..self.n_in {
+            x.col_as_slice_mut(j).fill(Complex64::new(0.0, 0.0));
+        }
+        for (t, term) in self.terms.iter().enumerate() {
+            let inv = term.inverse_denominator(omega);
+            for j in 0..self.n_in {
+                let coef = &self.full[(t * self.n_in + j) * self.n..][..self.n];
+                for (o, c) in x.col_as_slice_mut(j).iter_mut().zip(coef) {
+                    *o += Complex64::new(c[0] - c[2] * w2, c[1] * omega) * inv;
+                }
+            }
+        }
+    }
+
+    /// The backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of the modal
+    /// solution at `frequency_hz` (`s` the matrices the form was made of).
+    pub fn residual(&self, s: &SystemMatrices, frequency_hz: f64) -> f64 {
+        let (n, n_in) = (self.n, self.n_in);
+        let w = TAU * frequency_hz;
+        let mut x = Mat::<Complex64>::zeros(n, n_in);
+        self.solve_into(w, &mut x);
+        let d =
+            |i: usize, k: usize| Complex64::new(s.k[(i, k)] - w * w * s.m[(i, k)], w * s.c[(i, k)]);
+        let mut d_norm = 0.0;
+        for i in 0..n {
+            for k in 0..n {
+                d_norm += d(i, k).norm_sqr();
+            }
+        }
+        let (mut r_norm, mut x_norm, mut res) = (0.0, 0.0, 0.0);
+        for j in 0..n_in {
+            for i in 0..n {
+                let r = Complex64::new(self.rr[j * n + i], w * self.ri[j * n + i]);
+                let dx: Complex64 = (0..n).map(|k| d(i, k) * x[(k, j)]).sum();
+                res += (dx - r).norm_sqr();
+                r_norm += r.norm_sqr();
+                x_norm += x[(i, j)].norm_sqr();
+            }
+        }
+        let den = d_norm.sqrt() * x_norm.sqrt() + r_norm.sqrt();
+        if den == 0.0 {
+            0.0
+        } else {
+            res.sqrt() / den
+        }
+    }
+
+    /// The numerators of every entry of `X` per term.
+    fn full_numerators(&self) -> Vec<[f64; 3]> {
+        let (n, n_in) = (self.n, self.n_in);
+        let mut out = Vec::with_capacity(self.terms.len() * n_in * n);
+        for term in &self.terms {
+            let (ra, rb) = (self.right(&term.pa), self.right(&term.pb));
+            for j in 0..n_in {
+                for i in 0..n {
+                    let p = |pole: &Pole, r: &[(Complex64, Complex64)]| {
+                        let xa = pole.x[i] / pole.a;
+                        [xa * r[j].0, xa * r[j].1]
+                    };
+                    out.push(term.numerator::<2, 3>(p(&term.pa, &ra), p(&term.pb, &rb)));
+                }
+            }
+        }
+        out
+    }
+
+    /// `(x^T (K_u + F_u), x^T C_u)` per input.
+    fn right(&self, pole: &Pole) -> Vec<(Complex64, Complex64)> {
+        let n = self.n;
+        (0..self.n_in)
+            .map(|j| {
+                let dot = |a: &[f64]| -> Complex64 {
+                    pole.x
+                        .iter()
+                        .zip(&a[j * n..(j + 1) * n])
+                        .map(|(x, &v)| x * v)
+                        .sum()
+                };
+                (dot(&self.rr), dot(&self.ri))
+            })
+            .collect()
+    }
+
+    /// The one response `response` for the model inputs `inputs` as modal
+    /// sums (the study's hot loop): `c^T x_k` and `x_k^T R` are folded into
+    /// real coefficients once, so a frequency costs O(n_poles x n_inputs).
+    /// `outputs` must be the output maps of the model the form was made of.
+    /// Errors: a response outside `outputs`' labels, an input out of range
+    /// or repeated, maps of another size, or a mount force with
+    /// frequency-dependent terms.
+    pub fn projected(
+        &self,
+        outputs: &OutputMaps,
+        response: ResponseId,
+        inputs: &[usize],
+    ) -> Result<Projected, Error> {
+        response.check(outputs.labels())?;
+        if outputs.labels().dofs.len() != self.n {
+            return Err(ArgumentError::new(
+                "outputs",
+                format!(
+                    "the output maps have {} DOFs, the modal form {}",
+                    outputs.labels().dofs.len(),
+                    self.n
+                ),
+            )
+            .into());
+        }
+        for (k, &j) in inputs.iter().enumerate() {
+            if j >= self.n_in || inputs[..k].contains(&j) {
+                return Err(ArgumentError::new(
+                    "inputs",
+                    format!(
+                        "input index {j} is out of range or repeated: the model has {} inputs",
+                        self.n_in
+                    ),
+                )
+                .into());
+            }
+        }
+        let rows = outputs.polynomial_rows(response).ok_or_else(|| {
+            ArgumentError::new(
+                "response",
+                "a mount force with frequency-dependent terms has no modal form",
+            )
+        })?;
+        let nt = self.terms.len();
+        let mut coef = Vec::with_capacity(nt * inputs.len());
+        let rights: Vec<_> = self
+            .terms
+            .iter()
+            .map(|t| (self.right(&t.pa), self.right(&t.pb)))
+            .collect();
+        let gamma = |pole: &Pole| -> [Complex64; 3] {
+            std::array::from_fn(|p| rows[p].iter().map(|&(d, v)| pole.x[d] * v).sum())
+        };
+        let gammas: Vec<_> = self
+            .terms
+            .iter()
+            .map(|t| (gamma(&t.pa), gamma(&t.pb)))
+            .collect();
+        for &j in inputs {
+            for (t, term) in self.terms.iter().enumerate() {
+                let p = |pole: &Pole, g: &[Complex64; 3], r: &[(Complex64, Complex64)]| {
+                    let (rho, iota) = (r[j].0 / pole.a, r[j].1 / pole.a);
+                    [
+                        g[0] * rho,
+                        g[0] * iota + g[1] * rho,
+                        g[1] * iota + g[2] * rho,
+                        g[2] * iota,
+                    ]
+                };
+                let pa = p(&term.pa, &gammas[t].0, &rights[t].0);
+                let pb = p(&term.pb, &gammas[t].1, &rights[t].1);
+                coef.push(term.numerator::<4, 5>(pa, pb));
+            }
+        }
+        Ok(Projected {
+            inputs: inputs.to_vec(),
+            den: self.terms.iter().map(|t| (t.d0, t.d1)).collect(),
+            coef,
+        })
+    }
+}
+
+/// One response for a few inputs as modal sums (see [`ModalForm::projected`]).
+#[derive(Debug, Clone)]
+pub struct Projected {
+    inputs: Vec<usize>,
+    /// `(d0, d1)` per term.
+    den: Vec<(f64, f64)>,
+    /// `[n0..n4]`, index `k * n_terms + t` for the k-th input.
+    coef: Vec<[f64; 5]>,
+}
+
+impl Projected {
+    /// The model inputs, in the order of [`Projected::values`].
+    pub fn inputs(&self) -> &[usize] {
+        &self.inputs
+    }
+
+    /// The response at `omega` (rad/s) for model input `input`. Allocates nothing.
+    ///
+    /// # Panics
+    /// If `input` is not one of [`Projected::inputs`].
+    pub fn value(&self, omega: f64, input: usize) -> Complex64 {
+        let k = self
+            .inputs
+            .iter()
+            .position(|&j| j == input)
+            .expect("the input was projected");
+        let nt = self.den.len();
+        let (w2, mut sum) = (omega * omega, Complex64::new(0.0, 0.0));
+        for (&(d0, d1), c) in self.den.iter().zip(&self.coef[k * nt..(k + 1) * nt]) {
+            sum += numerator(c, omega, w2) * inverse(d0, d1, omega, w2);
+        }
+        sum
+    }
+
+    /// The response at `omega` (rad/s) for every input of
+    /// [`Projected::inputs`] into `out` (one reciprocal per term for all
+    /// inputs). Allocates nothing.
+    ///
+    /// # Panics
+    /// If `out` is not as long as [`Projected::inputs`].
+    pub fn values(&self, omega: f64, out: &mut [Complex64]) {
+        assert_eq!(out.len(), self.inputs.len(), "one value per input");
+        let nt = self.den.len();
+        let w2 = omega * omega;
+        out.fill(Complex64::new(0.0, 0.0));
+        for (t, &(d0, d1)) in self.den.iter().enumerate() {
+            let inv = inverse(d0, d1, omega, w2);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o += numerator(&self.coef[k * nt + t], omega, w2) * inv;
+            }
+        }
+    }
+
+    /// `|H|` at each of `frequency_hz` (Hz) for every input, row-major
+    /// (frequency, input) into `out`. Allocates nothing.
+    ///
+    /// # Panics
+    /// If `out` is not `frequency_hz.len() * inputs().len()` long.
+    pub fn magnitudes_into(&self, frequency_hz: &[f64], out: &mut [f64]) {
+        let ni = self.inputs.len();
+        assert_eq!(
+            out.len(),
+            frequency_hz.len() * ni,
+            "one value per frequency and input"
+        );
+        let nt = self.den.len();
+        for (&f, row) in frequency_hz.iter().zip(out.chunks_exact_mut(ni.max(1))) {
+            let w = TAU * f;
+            let w2 = w * w;
+            let mut acc = [Complex64::new(0.0, 0.0); 8];
+            if ni <= acc.len() {
+                for (t, &(d0, d1)) in self.den.iter().enumerate() {
+                    let inv = inverse(d0, d1, w, w2);
+                    for k in 0..ni {
+                        acc[k] += numerator(&self.coef[k * nt + t], w, w2) * inv;
+                    }
+                }
+                for k in 0..ni {
+                    row[k] = acc[k].norm();
+                }
+            } else {
+                for (k, r) in row.iter_mut().enumerate() {
+                    *r = self.value(w, self.inputs[k]).norm();
+                }
+            }
+        }
+    }
+}
+
+/// `N(j w)` from the real coefficients `[n0..n4]`.
+#[inline]
+fn numerator(c: &[f64; 5], w: f64, w2: f64) -> Complex64 {
+    Complex64::new(c[0] - w2 * (c[2] - w2 * c[4]), w * (c[1] - w2 * c[3]))
+}
+
+/// `1 / (d0 - w^2 + j d1 w)`.
+#[inline]
+fn inverse(d0: f64, d1: f64, w: f64, w2: f64) -> Complex64 {
+    let (re, im) = (d0 - w2, d1 * w);
+    let r = 1.0 / (re * re + im * im);
+    Complex64::new(re * r, -im * r)
+}
+
+/// `Q(l) = l^2 M + l C + K`, column-major.
+fn q_of(s: &SystemMatrices, l: Complex64, out: &mut [Complex64]) {
+    let n = s.k.nrows();
+    let l2 = l * l;
+    for j in 0..n {
+        for i in 0..n {
+            out[j * n + i] = l2 * s.m[(i, j)] + l * s.c[(i, j)] + s.k[(i, j)];
+        }
+    }
+}
+
+/// `x^T A x` for a real symmetric `a` combined as `l2 M + l C + K`-like:
+/// here the bilinear form `x^T (p M + q C + r K) x`.
+fn form(
+    s: &SystemMatrices,
+    x: &[Complex64],
+    p: Complex64,
+    q: Complex64,
+    r: Complex64,
+) -> Complex64 {
+    let n = x.len();
+    let mut sum = Complex64::new(0.0, 0.0);
+    for j in 0..n {
+        let mut col = Complex64::new(0.0, 0.0);
+        for i in 0..n {
+            col += x[i] * (p * s.m[(i, j)] + q * s.c[(i, j)] + r * s.k[(i, j)]);
+        }
+        sum += col * x[j];
+    }
+    sum
+}
+
+/// The null vector of `Q(l)`: one step of inverse iteration, `U y = 1` after
+/// a partial-pivot LU of `Q(l)` (an exactly zero pivot is replaced by
+/// `eps max|Q|`), normalised to unit 2-norm.
+fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Complex64> {
+    let n = s.k.nrows();
+    q_of(s, l, q);
+    let scale = q.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let tiny = f64::EPSILON * scale.max(f64::MIN_POSITIVE);
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&a, &b| q[k * n + a].norm().total_cmp(&q[k * n + b].norm()))
+            .expect("k < n");
+        if p != k {
+            for j in 0..n {
+                q.swap(j * n + k, j * n + p);
+            }
+        }
+        if q[k * n + k].norm() == 0.0 {
+            q[k * n + k] = Complex64::new(tiny, 0.0);
+        }
+        let pivot = q[k * n + k];
+        for i in k + 1..n {
+            q[k * n + i] /= pivot;
+        }
+        for j in k + 1..n {
+            let u = q[j * n + k];
+            if u.norm() != 0.0 {
+                for i in k + 1..n {
+                    let lik = q[k * n + i];
+                    q[j * n + i] -= lik * u;
+                }
+            }
+        }
+    }
+    let mut y = vec![Complex64::new(1.0, 0.0); n];
+    for i in (0..n).rev() {
+        let mut v = y[i];
+        for j in i + 1..n {
+            v -= q[j * n + i] * y[j];
+        }
+        y[i] = v / q[i * n + i];
+    }
+    let norm = y.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+    // Make a real pole's vector real (it is, up to rounding) and every
+    // vector's largest component positive real, for reproducibility.
+    let imax = (0..n)
+        .max_by(|&a, &b| y[a].norm().total_cmp(&y[b].norm()))
+        .unwrap_or(0);
+    let phase = if n > 0 && y[imax].norm() > 0.0 {
+        y[imax].conj() / y[imax].norm()
+    } else {
+        Complex64::new(1.0, 0.0)
+    };
+    y.iter()
+        .map(|v| {
+            let v = v * phase / norm;
+            if l.im == 0.0 {
+                Complex64::new(v.re, 0.0)
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
+/// The 2n poles with vectors and `x^T Q' x`, refined, checked for
+/// finiteness and near-defectiveness.
+fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
+    let n = s.k.nrows();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let chol =
+        s.m.clone()
+            .cholesky()
+            .ok_or(ModalFailure::MassNotPositiveDefinite)?;
+    let (mk, mc) = (chol.solve(&s.k), chol.solve(&s.c));
+    let alpha2 = (0..n).map(|i| mk[(i, i)].abs()).fold(0.0, f64::max);
+    let alpha = if alpha2 > 0.0 { alpha2.sqrt() } else { 1.0 };
+    let a = DMatrix::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(i == j - n)),
+        (false, true) => -mk[(i - n, j)] / (alpha * alpha),
+        (false, false) => -mc[(i - n, j - n)] / alpha,
+    });
+    if !a.iter().all(|v| v.is_finite()) {
+        return Err(ModalFailure::NonFinite);
+    }
+    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 100 * 2 * n)
+        .ok_or(ModalFailure::NoConvergence)?;
+    let eig = schur.complex_eigenvalues();
+    let mut q = vec![Complex64::new(0.0, 0.0); n * n];
+    let mut out = Vec::with_capacity(2 * n);
+    let upper = eig.iter().filter(|l| l.im > 0.0).count();
+    let lower = eig.iter().filter(|l| l.im < 0.0).count();
+    if upper != lower {
+        return Err(ModalFailure::BadPole { pole: 0 });
+    }
+    for (k, t) in eig.iter().enumerate() {
+        if t.im < 0.0 {
+            continue; // the conjugate of an upper pole
+        }
+        let l0 = t * alpha;
+        if !(l0.re.is_finite() && l0.im.is_finite()) {
+            return Err(ModalFailure::BadPole { pole: k });
+        }
+        let x = null_vector(s, l0, &mut q);
+        let one = Complex64::new(1.0, 0.0);
+        let f = form(s, &x, l0 * l0, l0, one);
+        let fp = form(s, &x, 2.0 * l0, one, Complex64::new(0.0, 0.0));
+        let l = if fp.norm() > 0.0 { l0 - f / fp } else { l0 };
+        let l = if t.im == 0.0 {
+            Complex64::new(l.re, 0.0)
+        } else {
+            l
+        };
+        let a = form(s, &x, 2.0 * l, one, Complex64::new(0.0, 0.0));
+        let finite = |z: Complex64| z.re.is_finite() && z.im.is_finite();
+        if !(finite(l) && finite(a) && x.iter().all(|&v| finite(v))) {
+            return Err(ModalFailure::BadPole { pole: k });
+        }
+        let qp_norm = (0..n)
+            .flat_map(|j| (0..n).map(move |i| (i, j)))
+            .map(|(i, j)| (2.0 * l * s.m[(i, j)] + s.c[(i, j)]).norm_sqr())
+            .sum::<f64>()
+            .sqrt();
+        let condition = qp_norm / a.norm(); // |x| = 1
+        if condition.is_nan() || condition > MAX_MODAL_CONDITION {
+            return Err(ModalFailure::NearDefective {
+                pole: k,
+                value: l,
+                condition,
+            });
+        }
+        out.push(Pole { l, x, a });
+    }
+    Ok(out)
+}
+
+/// Pairs the poles into real terms (each upper pole with its conjugate,
+/// the real poles in ascending order two by two) after checking their
+/// separation.
+fn pair_up(poles: Vec<Pole>) -> Result<Vec<Term>, ModalFailure> {
+    let all: Vec<Complex64> = poles
+        .iter()
+        .flat_map(|p| {
+            if p.l.im == 0.0 {
+                vec![p.l]
+            } else {
+                vec![p.l, p.l.conj()]
+            }
+        })
+        .collect();
+    for i in 0..all.len() {
+        for j in i + 1..all.len() {
+            let gap = (all[i] - all[j]).norm();
+            if gap.is_nan() || gap <= MIN_POLE_SEPARATION * all[i].norm().max(all[j].norm()) {
+                return Err(ModalFailure::ClosePoles {
+                    a: i,
+                    b: j,
+                    value_a: all[i],
+                    value_b: all[j],
+                });
+            }
+        }
+    }
+    let (mut real, complex): (Vec<Pole>, Vec<Pole>) =
+        poles.into_iter().partition(|p| p.l.im == 0.0);
+    if real.len() % 2 != 0 {
+        return Err(ModalFailure::BadPole {
+            pole: all.len() - 1,
+        });
+    }
+    real.sort_by(|a, b| a.l.re.total_cmp(&b.l.re));
+    let mut terms: Vec<Term> = complex
+        .into_iter()
+        .map(|p| {
+            let c = p.conj();
+            Term::new(p, c)
+        })
+        .collect();
+    let mut it = real.into_iter();
+    while let (Some(a), Some(b)) = (it.next(), it.next()) {
+        terms.push(Term::new(a, b));
+    }
+    Ok(terms)
+}
