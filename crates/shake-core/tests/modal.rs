@@ -312,3 +312,75 @@ fn frequency_dependent_models_are_refused() {
         ModalFailure::FrequencyDependent
     );
 }
+
+/// The driver seat-track peak over LF and RF in 4-25 Hz of every model: the
+/// one refinement (`refine_with`) on the direct solve is `find_peak` to the
+/// bit, and on the projected modal response it finds the same peak (the
+/// magnitude to 1e-9; the frequency to 1e-4 Hz, the flat top's resolution
+/// for values that agree to 1e-10).
+#[test]
+fn modal_peak_refinement_finds_the_direct_peak() {
+    let f: Vec<f64> = (10..=600).map(|i| i as f64 * 0.05).collect();
+    let band = shake_core::DEFAULT_PEAK_BAND_HZ;
+    for (name, model) in models() {
+        let solver = model.solver();
+        let r = solver
+            .sweep(&f, shake_core::SweepOptions::default())
+            .unwrap();
+        let form = ModalForm::new(&assemble(&model)).unwrap();
+        let responses = [ResponseId::SeatTrack(0), ResponseId::Acceleration(2)];
+        for response in responses {
+            if response.check(&r.labels).is_err() {
+                continue;
+            }
+            let inputs = [0usize, 1];
+            let p = form.projected(solver.outputs(), response, &inputs).unwrap();
+            for &j in &inputs {
+                let direct = shake_core::find_peak(&solver, &r, response, j, band).unwrap();
+                let grid: Vec<f64> = (0..f.len())
+                    .map(|i| r.value(response, i, j).norm())
+                    .collect();
+                let mut ws = solver.workspace();
+                let same = shake_core::analysis::refine_with(
+                    &f,
+                    &grid,
+                    band,
+                    |x| -> Result<f64, shake_core::Error> {
+                        Ok(solver.response_at(x, response, j, &mut ws)?.norm())
+                    },
+                )
+                .unwrap();
+                assert_eq!(same, direct, "{name}: one refinement for both paths");
+                let mut modal_grid = vec![0.0; f.len() * inputs.len()];
+                p.magnitudes_into(&f, &mut modal_grid);
+                let k = inputs.iter().position(|&i| i == j).unwrap();
+                let grid: Vec<f64> = modal_grid
+                    .iter()
+                    .skip(k)
+                    .step_by(inputs.len())
+                    .copied()
+                    .collect();
+                let modal = shake_core::analysis::refine_with(
+                    &f,
+                    &grid,
+                    band,
+                    |x| -> Result<f64, shake_core::Error> { Ok(p.value(TAU * x, j).norm()) },
+                )
+                .unwrap();
+                let dm = (modal.magnitude - direct.magnitude).abs() / direct.magnitude;
+                assert!(
+                    dm < TOL,
+                    "{name} input {j}: peak {} vs {} ({dm:e})",
+                    modal.magnitude,
+                    direct.magnitude
+                );
+                assert!(
+                    (modal.frequency_hz - direct.frequency_hz).abs() < 1e-4,
+                    "{name} input {j}: peak at {} vs {} Hz",
+                    modal.frequency_hz,
+                    direct.frequency_hz
+                );
+            }
+        }
+    }
+}

@@ -67,8 +67,11 @@ pub fn check_band(band: (f64, f64)) -> Result<(), ArgumentError> {
     Ok(())
 }
 
-/// A band checked against a sweep, ready for any number of refinements.
-struct Search<'a> {
+/// A frequency grid and a band checked for peak searches, ready for any
+/// number of refinements: the one refinement of the direct and the modal
+/// paths (same bracket, same tolerance), on any `|H(f)|`.
+#[derive(Debug, Clone, Copy)]
+pub struct PeakGrid<'a> {
     f: &'a [f64],
     lo: f64,
     hi: f64,
@@ -77,18 +80,13 @@ struct Search<'a> {
     last: usize,
 }
 
-impl<'a> Search<'a> {
-    /// Checks `band`, the grid of `r` and that `solver` made `r`.
-    fn new(solver: &Solver, r: &'a FrequencyResponse, band: (f64, f64)) -> Result<Self, Error> {
+impl<'a> PeakGrid<'a> {
+    /// Checks the grid `frequency_hz` (at least two frequencies, valid,
+    /// strictly ascending) and `band` (inside the grid's range to 1e-9 of
+    /// a mean step, holding at least one grid frequency).
+    pub fn new(frequency_hz: &'a [f64], band: (f64, f64)) -> Result<Self, ArgumentError> {
         let (lo, hi) = band;
-        let f = &r.frequency_hz[..];
-        if solver.outputs().labels() != &r.labels {
-            return Err(ArgumentError::new(
-                "solver",
-                "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
-            )
-            .into());
-        }
+        let f = frequency_hz;
         if f.len() < 2 {
             return Err(ArgumentError::new(
                 "frequency_hz",
@@ -96,16 +94,14 @@ impl<'a> Search<'a> {
                     "a peak needs a grid of at least two frequencies, got {}",
                     f.len()
                 ),
-            )
-            .into());
+            ));
         }
         check_frequencies(f)?;
         if f.windows(2).any(|w| w[1] <= w[0]) {
             return Err(ArgumentError::new(
                 "frequency_hz",
                 "peaks need strictly ascending frequencies",
-            )
-            .into());
+            ));
         }
         // The grid first: a caller's default band made from a bad grid is
         // not blamed.
@@ -124,8 +120,7 @@ impl<'a> Search<'a> {
                     Hz(g0),
                     Hz(g1)
                 ),
-            )
-            .into());
+            ));
         }
         let (lo, hi) = (lo.max(g0), hi.min(g1));
         let first = f.partition_point(|&x| x < lo);
@@ -134,8 +129,7 @@ impl<'a> Search<'a> {
             return Err(ArgumentError::new(
                 "band",
                 format!("no frequency of the grid lies in {}..{} Hz", Hz(lo), Hz(hi)),
-            )
-            .into());
+            ));
         }
         Ok(Self {
             f,
@@ -145,6 +139,106 @@ impl<'a> Search<'a> {
             last: end - 1,
         })
     }
+
+    /// The grid.
+    pub fn frequency_hz(&self) -> &'a [f64] {
+        self.f
+    }
+
+    /// The refined peak of `|H|`: `grid(i)` is `|H|` at grid frequency `i`
+    /// (only the indices in the band are read), `eval(f)` is `|H(f)|` at
+    /// any frequency of the band (the model solved there). The grid maximum
+    /// brackets the peak between its neighbours (or the band edges); Brent's
+    /// search narrows the bracket (module docs). Allocates nothing.
+    pub fn refine<E>(
+        &self,
+        grid: impl Fn(usize) -> f64,
+        mut eval: impl FnMut(f64) -> Result<f64, E>,
+    ) -> Result<Peak, E> {
+        let PeakGrid {
+            f,
+            lo,
+            hi,
+            first,
+            last,
+        } = *self;
+        let best = (first..=last)
+            .max_by(|&a, &b| grid(a).total_cmp(&grid(b)))
+            .expect("band is not empty");
+        let left = if best == first { lo } else { f[best - 1] };
+        let right = if best == last { hi } else { f[best + 1] };
+
+        let mut evaluations = 0;
+        let mut eval = |freq: f64| -> Result<f64, E> {
+            evaluations += 1;
+            eval(freq)
+        };
+
+        let (x, fx) = brent_max(left, right, &mut eval)?;
+        let low = if best == first {
+            Some((lo, eval(lo)?))
+        } else {
+            None
+        };
+        let high = if best == last {
+            Some((hi, eval(hi)?))
+        } else {
+            None
+        };
+        let candidates = [Some((x, fx)), Some((f[best], grid(best))), low, high];
+        let (frequency_hz, magnitude) = candidates
+            .into_iter()
+            .flatten()
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .expect("candidates are not empty");
+        let edge = 10.0 * tolerance(lo, hi);
+        Ok(Peak {
+            frequency_hz,
+            magnitude,
+            at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
+            evaluations,
+        })
+    }
+}
+
+/// The refined peak of `|H|` in `band` from its values `magnitude` on the
+/// grid `frequency_hz` and `eval(f) = |H(f)|` (see [`PeakGrid::refine`]):
+/// the refinement of [`find_peak`] on any response, e.g. a modal one.
+pub fn refine_with<E: From<ArgumentError>>(
+    frequency_hz: &[f64],
+    magnitude: &[f64],
+    band: (f64, f64),
+    eval: impl FnMut(f64) -> Result<f64, E>,
+) -> Result<Peak, E> {
+    let grid = PeakGrid::new(frequency_hz, band)?;
+    if magnitude.len() != frequency_hz.len() {
+        return Err(ArgumentError::new(
+            "magnitude",
+            format!(
+                "{} values for a grid of {} frequencies",
+                magnitude.len(),
+                frequency_hz.len()
+            ),
+        )
+        .into());
+    }
+    grid.refine(|i| magnitude[i], eval)
+}
+
+/// Checks that `solver` made `r` and the grid and band (see [`PeakGrid::new`]).
+fn search<'a>(
+    solver: &Solver,
+    r: &'a FrequencyResponse,
+    band: (f64, f64),
+) -> Result<PeakGrid<'a>, Error> {
+    if solver.outputs().labels() != &r.labels {
+        return Err(ArgumentError::new(
+            "solver",
+            "the solver's outputs differ from the response's (a solver of another model, or with other output maps); refine with the solver that made the sweep",
+        )
+        .into());
+    }
+    Ok(PeakGrid::new(&r.frequency_hz, band)?)
 }
 
 /// The peak of `response` for input `input` in `band` (Hz, inclusive), from
@@ -158,7 +252,7 @@ pub fn find_peak(
     input: usize,
     band: (f64, f64),
 ) -> Result<Peak, Error> {
-    let search = Search::new(solver, r, band)?;
+    let search = search(solver, r, band)?;
     solver.check_request(response, input)?;
     refine(solver, r, &search, response, input, &mut solver.workspace())
 }
@@ -174,7 +268,7 @@ pub fn find_peaks(
     band: (f64, f64),
     options: SweepOptions,
 ) -> Result<Vec<Peak>, Error> {
-    let search = Search::new(solver, r, band)?;
+    let search = search(solver, r, band)?;
     for &(response, input) in requests {
         solver.check_request(response, input)?;
     }
@@ -193,60 +287,21 @@ pub fn find_peaks(
     }
 }
 
-/// One refinement (arguments checked by the caller).
+/// One refinement by the direct solve (arguments checked by the caller):
+/// each trial solves the one asked input and forms the one asked response,
+/// so the cost does not grow with the model's other inputs and outputs.
 fn refine(
     solver: &Solver,
     r: &FrequencyResponse,
-    search: &Search<'_>,
+    search: &PeakGrid<'_>,
     response: ResponseId,
     input: usize,
     ws: &mut Workspace,
 ) -> Result<Peak, Error> {
-    let Search {
-        f,
-        lo,
-        hi,
-        first,
-        last,
-    } = *search;
-    let best = (first..=last)
-        .max_by(|&a, &b| {
-            r.value(response, a, input)
-                .norm()
-                .total_cmp(&r.value(response, b, input).norm())
-        })
-        .expect("band is not empty");
-    let left = if best == first { lo } else { f[best - 1] };
-    let right = if best == last { hi } else { f[best + 1] };
-
-    // Each trial solves the one asked input and forms the one asked
-    // response: the cost does not grow with the model's other inputs and
-    // outputs.
-    let mut evaluations = 0;
-    let mut eval = |freq: f64| -> Result<f64, Error> {
-        evaluations += 1;
-        Ok(solver.value_at(freq, response, input, ws)?.norm())
-    };
-
-    let (x, fx) = brent_max(left, right, &mut eval)?;
-    let mut candidates = vec![(x, fx), (f[best], r.value(response, best, input).norm())];
-    if best == first {
-        candidates.push((lo, eval(lo)?));
-    }
-    if best == last {
-        candidates.push((hi, eval(hi)?));
-    }
-    let (frequency_hz, magnitude) = candidates
-        .into_iter()
-        .max_by(|x, y| x.1.total_cmp(&y.1))
-        .expect("candidates are not empty");
-    let edge = 10.0 * tolerance(lo, hi);
-    Ok(Peak {
-        frequency_hz,
-        magnitude,
-        at_band_edge: (frequency_hz - lo).abs() < edge || (hi - frequency_hz).abs() < edge,
-        evaluations,
-    })
+    search.refine(
+        |i| r.value(response, i, input).norm(),
+        |freq| -> Result<f64, Error> { Ok(solver.value_at(freq, response, input, ws)?.norm()) },
+    )
 }
 
 /// Brent's method (golden-section steps with parabolic interpolation) for
@@ -255,11 +310,11 @@ fn refine(
 /// smooth peak the parabolic steps converge superlinearly, so a resonance
 /// takes a dozen evaluations where golden section alone takes forty.
 /// Returns the best point and its value.
-fn brent_max(
+fn brent_max<E>(
     mut a: f64,
     mut b: f64,
-    g: &mut impl FnMut(f64) -> Result<f64, Error>,
-) -> Result<(f64, f64), Error> {
+    g: &mut impl FnMut(f64) -> Result<f64, E>,
+) -> Result<(f64, f64), E> {
     const CGOLD: f64 = 0.381_966_011_250_105; // (3 - sqrt 5) / 2
                                               // Minimise -g.
     let mut x = a + CGOLD * (b - a);
