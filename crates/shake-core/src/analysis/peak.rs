@@ -145,6 +145,12 @@ impl<'a> PeakGrid<'a> {
         self.f
     }
 
+    /// The grid indices in the band, `first..end` (the ones
+    /// [`PeakGrid::refine`] reads).
+    pub fn band_indices(&self) -> (usize, usize) {
+        (self.first, self.last + 1)
+    }
+
     /// The refined peak of `|H|`: `grid(i)` is `|H|` at grid frequency `i`
     /// (only the indices in the band are read), `eval(f)` is `|H(f)|` at
     /// any frequency of the band (the model solved there). The grid maximum

@@ -9,13 +9,14 @@
 use super::fast::Fast;
 use super::metric::{check_units, Metric, ModePick, RIDE_GRID_HZ};
 use super::param::{apply, Parameter};
-use crate::analysis::peak::{check_band, find_peak, Peak};
+use crate::analysis::peak::{find_peak, Peak, PeakGrid};
 use crate::analysis::Amplitude;
 use crate::assembly::SystemMatrices;
-use crate::error::{ArgumentError, Error, Hz};
+use crate::error::{ArgumentError, Error};
 use crate::frequency::check_frequencies;
 use crate::model::Model;
 use crate::response::{OutputMaps, ResponseId};
+use crate::solve::modal::ModalForm;
 use crate::solve::{Solver, SweepOptions};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
@@ -100,7 +101,7 @@ impl Study {
             })
             .collect::<Result<Vec<_>, ArgumentError>>()?;
         if parsed_metrics.iter().any(Metric::uses_band) {
-            check_grid_and_band(frequency_hz, band)?;
+            PeakGrid::new(frequency_hz, band)?;
         } else {
             check_frequencies(frequency_hz)?;
         }
@@ -153,6 +154,21 @@ impl Study {
     /// no metric needs mount forces.
     pub fn uses_increments(&self) -> bool {
         self.fast.applies()
+    }
+    /// Whether the peaks of the design `values` go through the modal form
+    /// (else the direct solve: a frequency-dependent model, or the modal
+    /// form's checks refused it).
+    pub fn uses_modal(&self, values: &[f64]) -> Result<bool, DesignError> {
+        let e = |error: Error| DesignError { design: 0, error };
+        self.check_design(values).map_err(|a| e(a.into()))?;
+        let d = match self.fast.design(self, values) {
+            Some(d) => d,
+            None => {
+                Design::rebuilt(apply(&self.base, &self.params, values).map_err(|m| e(m.into()))?)
+            }
+        };
+        let mut cache = PeakCache::new(false);
+        Ok(cache.modal(self, &d).map_err(e)?.is_some())
     }
     /// Absolute values from factors on the base values (`value = factor x base`).
     pub fn values_from_factors(&self, factors: &[f64]) -> Vec<f64> {
@@ -347,8 +363,7 @@ impl Study {
     /// Every metric of one design by the direct solve (the model's own
     /// analyses); `matrices` and `outputs` reused when given.
     pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
-        let _ = direct;
-        let mut peaks = PeakCache::default();
+        let mut peaks = PeakCache::new(direct);
         let mut out = Vec::with_capacity(self.metrics.len());
         let mut pt_modes = None;
         for m in &self.metrics {
@@ -440,52 +455,6 @@ pub(crate) fn pick_mode(pm: &crate::modes::PowertrainModes, pick: ModePick) -> (
     }
 }
 
-/// Checks the grid (ascending, at least two) and that the band lies in it.
-fn check_grid_and_band(f: &[f64], band: (f64, f64)) -> Result<(), Error> {
-    if f.len() < 2 {
-        return Err(arg(
-            "frequency_hz",
-            format!(
-                "peaks need a grid of at least two frequencies, got {}",
-                f.len()
-            ),
-        ));
-    }
-    check_frequencies(f)?;
-    if f.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(arg(
-            "frequency_hz",
-            "peaks need strictly ascending frequencies",
-        ));
-    }
-    check_band(band)?;
-    let (g0, g1) = (f[0], f[f.len() - 1]);
-    let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
-    if band.0 < g0 - slack || band.1 > g1 + slack {
-        return Err(arg(
-            "band",
-            format!(
-                "{}..{} Hz is not inside the grid's range {}..{} Hz",
-                Hz(band.0),
-                Hz(band.1),
-                Hz(g0),
-                Hz(g1)
-            ),
-        ));
-    }
-    if !f.iter().any(|&x| x >= band.0 && x <= band.1) {
-        return Err(arg(
-            "band",
-            format!(
-                "no frequency of the grid lies in {}..{} Hz",
-                Hz(band.0),
-                Hz(band.1)
-            ),
-        ));
-    }
-    Ok(())
-}
-
 /// One design: its model (rebuilt from the file, made when a metric needs
 /// it) and its matrices with output maps (made once).
 pub(crate) struct Design {
@@ -534,25 +503,90 @@ impl Design {
     }
 }
 
-/// Peaks of one design by the direct solve: one sweep per input (that input
-/// alone), one refinement per (response, input), each made once.
-#[derive(Default)]
+/// Peaks of one design: by the modal form of its matrices where it
+/// applies (not `direct`, a frequency-independent model, the form's checks
+/// passed), else by the direct solve (one sweep per input, that input
+/// alone); one refinement per (response, input), each made once.
 struct PeakCache {
+    direct: bool,
+    /// The modal form: not yet tried, refused, or made.
+    modal: Option<Option<ModalForm>>,
     solvers: Vec<(usize, bool, Solver, crate::response::FrequencyResponse)>,
     peaks: Vec<((ResponseId, usize), Peak)>,
 }
 
 impl PeakCache {
-    fn peak(
+    fn new(direct: bool) -> Self {
+        Self {
+            direct,
+            modal: None,
+            solvers: Vec::new(),
+            peaks: Vec::new(),
+        }
+    }
+
+    fn modal(&mut self, study: &Study, d: &Design) -> Result<Option<&ModalForm>, Error> {
+        if self.modal.is_none() {
+            let form = if self.direct {
+                None
+            } else {
+                let (s, _) = d.both(study)?;
+                super::fast::modal_form(s, study.band)
+            };
+            self.modal = Some(form);
+        }
+        Ok(self.modal.as_ref().and_then(Option::as_ref))
+    }
+
+    /// The refined peaks of `response` for each of `inputs` (cached).
+    fn peaks(
+        &mut self,
+        study: &Study,
+        d: &Design,
+        response: ResponseId,
+        inputs: &[usize],
+    ) -> Result<Vec<Peak>, Error> {
+        let todo: Vec<usize> = inputs
+            .iter()
+            .copied()
+            .filter(|&i| !self.peaks.iter().any(|(k, _)| *k == (response, i)))
+            .collect();
+        if !todo.is_empty() {
+            let grid = PeakGrid::new(&study.frequency_hz, study.band)?;
+            let forces = matches!(response, ResponseId::MountForce { .. });
+            let modal = if forces { None } else { self.modal(study, d)? };
+            if let Some(form) = modal {
+                let (_, outputs) = d.both(study)?;
+                let found = super::fast::modal_peaks(form, outputs, &grid, response, &todo)?;
+                for (&i, p) in todo.iter().zip(found) {
+                    self.peaks.push(((response, i), p));
+                }
+            } else {
+                for &i in &todo {
+                    let p = self.direct_peak(study, d, response, i)?;
+                    self.peaks.push(((response, i), p));
+                }
+            }
+        }
+        Ok(inputs
+            .iter()
+            .map(|&i| {
+                self.peaks
+                    .iter()
+                    .find(|(k, _)| *k == (response, i))
+                    .expect("made above")
+                    .1
+            })
+            .collect())
+    }
+
+    fn direct_peak(
         &mut self,
         study: &Study,
         d: &Design,
         response: ResponseId,
         input: usize,
     ) -> Result<Peak, Error> {
-        if let Some((_, p)) = self.peaks.iter().find(|(k, _)| *k == (response, input)) {
-            return Ok(*p);
-        }
         let forces = matches!(response, ResponseId::MountForce { .. });
         let at = match self
             .solvers
@@ -572,9 +606,7 @@ impl PeakCache {
             }
         };
         let (_, _, solver, r) = &self.solvers[at];
-        let p = find_peak(solver, r, response, 0, study.band)?;
-        self.peaks.push(((response, input), p));
-        Ok(p)
+        find_peak(solver, r, response, 0, study.band)
     }
 
     /// The largest peak over `inputs` (the first input's on a tie).
@@ -585,13 +617,13 @@ impl PeakCache {
         response: ResponseId,
         inputs: &[usize],
     ) -> Result<Peak, Error> {
-        let mut best: Option<Peak> = None;
-        for &i in inputs {
-            let p = self.peak(study, d, response, i)?;
-            if best.is_none_or(|b| p.magnitude > b.magnitude) {
-                best = Some(p);
+        let peaks = self.peaks(study, d, response, inputs)?;
+        let mut best = peaks[0];
+        for p in &peaks[1..] {
+            if p.magnitude > best.magnitude {
+                best = *p;
             }
         }
-        Ok(best.expect("a peak metric has at least one input"))
+        Ok(best)
     }
 }
