@@ -1,0 +1,144 @@
+//! Design-study throughput on the built-in `sedan-hem`: the u, v, w rates
+//! of mounts `right` and `left` as SI values, metric
+//! `peak:accel:seat.driver:LF+RF` (refined peaks), grid 0.5:30:0.05 Hz,
+//! band 4-25 Hz; batches of 1000 and 10 000 designs scattered +-30 %
+//! around the base, the fast path (increments + modal form) against the
+//! direct solve (model rebuilt from its file, LU per frequency). Then the
+//! parts of one fast design (what bounds the figure): the modal form, the
+//! grid of modal sums, the refinement, and the rebuild the increments
+//! avoid. Figures: docs/performance.md, "Design studies".
+
+mod common;
+
+use common::sedan_hem;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use shake_core::analysis::peak::PeakGrid;
+use shake_core::response::OutputMaps;
+use shake_core::solve::modal::ModalForm;
+use shake_core::{assemble, ResponseId, Study};
+use std::f64::consts::TAU;
+use std::hint::black_box;
+use std::time::Duration;
+
+const PARAMS: [&str; 6] = [
+    "mounts.right.stiffness.u",
+    "mounts.right.stiffness.v",
+    "mounts.right.stiffness.w",
+    "mounts.left.stiffness.u",
+    "mounts.left.stiffness.v",
+    "mounts.left.stiffness.w",
+];
+
+fn study() -> Study {
+    let f: Vec<f64> = (0..=590).map(|i| 0.5 + 0.05 * i as f64).collect();
+    Study::new(
+        &sedan_hem(),
+        &PARAMS,
+        &["peak:accel:seat.driver:LF+RF"],
+        &f,
+        (4.0, 25.0),
+    )
+    .unwrap()
+}
+
+/// `n` designs scattered +-30 % around the base values (a fixed LCG).
+fn designs(s: &Study, n: usize) -> Vec<f64> {
+    let base = s.base_values();
+    let mut x = 12345u64;
+    let mut out = Vec::with_capacity(n * base.len());
+    for _ in 0..n {
+        for b in &base {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            out.push(b * (0.7 + 0.6 * ((x >> 11) as f64 / (1u64 << 53) as f64)));
+        }
+    }
+    out
+}
+
+fn throughput(c: &mut Criterion) {
+    let s = study();
+    let mut g = c.benchmark_group("study/sedan-hem");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    for n in [1000usize, 10_000] {
+        let d = designs(&s, n);
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_with_input(BenchmarkId::new("fast", n), &d, |b, d| {
+            b.iter(|| black_box(s.evaluate(d).unwrap()))
+        });
+    }
+    let d = designs(&s, 1000);
+    g.throughput(Throughput::Elements(1000));
+    g.bench_with_input(BenchmarkId::new("direct", 1000), &d, |b, d| {
+        b.iter(|| black_box(s.evaluate_direct(d).unwrap()))
+    });
+    g.finish();
+}
+
+fn parts(c: &mut Criterion) {
+    let s = study();
+    let d = designs(&s, 1);
+    let model = s.model_at(&d).unwrap();
+    let m = assemble(&model);
+    let outputs = OutputMaps::new(&model).without_mount_forces();
+    let seat = ResponseId::parse("accel:seat.driver", outputs.labels()).unwrap();
+    let form = ModalForm::with_check(&m, &[4.0, 25.0]).unwrap();
+    let proj = form.projected(&outputs, seat, &[0, 1]).unwrap();
+    let f = s.frequency_hz().to_vec();
+    let grid = PeakGrid::new(&f, (4.0, 25.0)).unwrap();
+    let (first, end) = grid.band_indices();
+    let mut buf = [num_complex::Complex64::new(0.0, 0.0); 2];
+    let mags: Vec<f64> = f.iter().map(|&fi| proj.value(TAU * fi, 0).norm()).collect();
+
+    let mut g = c.benchmark_group("study-design/sedan-hem");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("evaluate_one (fast)", |b| {
+        b.iter(|| black_box(s.evaluate_one(&d).unwrap()))
+    });
+    g.bench_function("rebuild: model_at (apply + validate)", |b| {
+        b.iter(|| black_box(s.model_at(&d).unwrap()))
+    });
+    g.bench_function("rebuild: assemble", |b| {
+        b.iter(|| black_box(assemble(&model)))
+    });
+    g.bench_function("modal form (with residual checks)", |b| {
+        b.iter(|| black_box(ModalForm::with_check(&m, &[4.0, 25.0]).unwrap()))
+    });
+    g.bench_function("modal form (default checks only)", |b| {
+        b.iter(|| black_box(ModalForm::new(&m).unwrap()))
+    });
+    g.bench_function("one residual check", |b| {
+        b.iter(|| black_box(form.residual(&m, 10.0)))
+    });
+    g.bench_function("projected (seat, LF+RF)", |b| {
+        b.iter(|| black_box(form.projected(&outputs, seat, &[0, 1]).unwrap()))
+    });
+    g.bench_function("grid: modal sums in the band, 2 inputs", |b| {
+        b.iter(|| {
+            for &fi in &f[first..end] {
+                proj.values(TAU * fi, &mut buf);
+                black_box(&buf);
+            }
+        })
+    });
+    g.bench_function("refine one input", |b| {
+        b.iter(|| {
+            black_box(
+                grid.refine(
+                    |i| mags[i],
+                    |fr| Ok::<f64, shake_core::Error>(proj.value(TAU * fr, 0).norm()),
+                )
+                .unwrap(),
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = common::config();
+    targets = throughput, parts
+}
+criterion_main!(benches);
