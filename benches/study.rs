@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::sedan_hem;
+use common::{grid, sedan_hem};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use shake_core::analysis::peak::PeakGrid;
 use shake_core::response::OutputMaps;
@@ -30,7 +30,7 @@ const PARAMS: [&str; 6] = [
 ];
 
 fn study() -> Study {
-    let f: Vec<f64> = (0..=590).map(|i| 0.5 + 0.05 * i as f64).collect();
+    let f = grid(591); // 0.5:30:0.05 Hz
     Study::new(
         &sedan_hem(),
         &PARAMS,
