@@ -505,13 +505,12 @@ impl Design {
 
 /// Peaks of one design: by the modal form of its matrices where it
 /// applies (not `direct`, a frequency-independent model, the form's checks
-/// passed), else by the direct solve (one sweep per input, that input
-/// alone); one refinement per (response, input), each made once.
+/// passed), else by the direct solve (one sweep of all inputs); one refinement per (response, input), each made once.
 struct PeakCache {
     direct: bool,
     /// The modal form: not yet tried, refused, or made.
     modal: Option<Option<ModalForm>>,
-    solvers: Vec<(usize, bool, Solver, crate::response::FrequencyResponse)>,
+    solvers: Vec<(bool, Solver, crate::response::FrequencyResponse)>,
     peaks: Vec<((ResponseId, usize), Peak)>,
 }
 
@@ -580,6 +579,8 @@ impl PeakCache {
             .collect())
     }
 
+    /// One peak by the direct solve: one sweep of all inputs (one LU per
+    /// frequency), with mount forces only when the response is one.
     fn direct_peak(
         &mut self,
         study: &Study,
@@ -588,25 +589,21 @@ impl PeakCache {
         input: usize,
     ) -> Result<Peak, Error> {
         let forces = matches!(response, ResponseId::MountForce { .. });
-        let at = match self
-            .solvers
-            .iter()
-            .position(|(i, f, _, _)| *i == input && *f == forces)
-        {
+        let at = match self.solvers.iter().position(|(f, _, _)| *f == forces) {
             Some(at) => at,
             None => {
                 let (s, o) = d.both(study)?;
-                let mut solver = Solver::from_matrices(s, o.clone()).for_input(input);
+                let mut solver = Solver::from_matrices(s, o.clone());
                 if !forces {
                     solver = solver.without_mount_forces();
                 }
                 let r = solver.sweep(&study.frequency_hz, SweepOptions { parallel: false })?;
-                self.solvers.push((input, forces, solver, r));
+                self.solvers.push((forces, solver, r));
                 self.solvers.len() - 1
             }
         };
-        let (_, _, solver, r) = &self.solvers[at];
-        find_peak(solver, r, response, 0, study.band)
+        let (_, solver, r) = &self.solvers[at];
+        find_peak(solver, r, response, input, study.band)
     }
 
     /// The largest peak over `inputs` (the first input's on a tie).
