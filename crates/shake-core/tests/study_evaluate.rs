@@ -139,6 +139,13 @@ fn argument_errors_are_for_the_whole_call() {
     );
     d[2] = f64::INFINITY;
     assert!(arg(s.evaluate(&d)).contains("finite"));
+    // Bounded work: designs x frequencies (with the ride grid) capped.
+    let ride = Study::new(&m, &RATES, &["ride_aw:driver:C:60"], &grid(), (4.0, 25.0)).unwrap();
+    let per_design = 591 + 1993;
+    let n = (shake_core::study::evaluate::MAX_WORK as usize) / per_design + 1;
+    let many: Vec<f64> = s.base_values().into_iter().cycle().take(6 * n).collect();
+    let msg = arg(ride.evaluate(&many));
+    assert!(msg.contains("smaller batches"), "{msg}");
     // Study arguments.
     let new = |metrics: &[&str], f: &[f64], band| Study::new(&m, &RATES, metrics, f, band);
     let e = new(&["peak:accel:seat.driver:LF"], &grid(), (4.0, 40.0)).unwrap_err();
@@ -250,6 +257,20 @@ fn fast_path_equals_direct() {
             ],
         ),
         (
+            common::general(),
+            vec![
+                "mounts.c.position.z",
+                "mounts.a.hydraulic.track_damping",
+                "body.cog.x",
+            ],
+            vec![
+                "peak:accel:seat.driver:LF+RF",
+                "peak_hz:accel:seat.driver:LF+RF",
+                "natural_hz:5",
+                "loss_angle_peak_hz:a",
+            ],
+        ),
+        (
             reference,
             vec!["mounts.right.stiffness.w", "powertrain.inertia.ixy"],
             vec!["peak:accel:seat.driver:LF", "peak_hz:accel:seat.driver:LF"],
@@ -257,7 +278,12 @@ fn fast_path_equals_direct() {
     ];
     for (m, params, metrics) in cases {
         let s = Study::new(&m, &params, &metrics, &grid(), (4.0, 25.0)).unwrap();
-        assert!(s.uses_increments(), "{}", m.name());
+        // Positions, a CoG and hydraulic fields rebuild each design's model.
+        let linear = !params
+            .iter()
+            .any(|p| p.contains("position") || p.contains("cog") || p.contains("hydraulic"));
+        assert_eq!(s.uses_increments(), linear, "{}", m.name());
+        assert!(s.uses_modal(&s.base_values()).unwrap());
         let d = scattered(&s, 6, 5);
         let fast = s.evaluate(&d).unwrap();
         let direct = s.evaluate_direct(&d).unwrap();

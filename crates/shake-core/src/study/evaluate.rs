@@ -22,10 +22,11 @@ use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Most designs x grid frequencies one call evaluates (about a minute of
-/// work at the direct solve's rate): beyond it, an argument error asking
-/// for smaller batches.
-pub const MAX_WORK: u128 = 2_000_000_000;
+/// Most designs x frequencies one call evaluates (the study's grid, plus
+/// the ride grid when a metric is `ride_aw`): 5e8, e.g. 846 000 designs
+/// on a 591-point grid, several minutes of work on two cores. Beyond it,
+/// an argument error asking for smaller batches.
+pub const MAX_WORK: u128 = 500_000_000;
 
 /// Designs per block of an evaluation (one control call each).
 pub const DESIGN_BLOCK: usize = 64;
@@ -292,14 +293,23 @@ impl Study {
             self.check_design(row)
                 .map_err(|e| arg("designs", format!("design {i}: {}", e.message)))?;
         }
-        let work = n_d as u128 * self.frequency_hz.len().max(1) as u128;
+        let per_design = self.frequency_hz.len().max(1)
+            + if self
+                .metrics
+                .iter()
+                .any(|m| matches!(m, Metric::RideAw { .. }))
+            {
+                self.ride_grid.len()
+            } else {
+                0
+            };
+        let work = n_d as u128 * per_design as u128;
         if work > MAX_WORK {
             return Err(arg(
                 "designs",
                 format!(
-                    "{n_d} designs x {} frequencies is more than the {MAX_WORK} one call \
-                     evaluates; split the designs into smaller batches",
-                    self.frequency_hz.len()
+                    "{n_d} designs x {per_design} frequencies is more than the {MAX_WORK:e} \
+                     one call evaluates; split the designs into smaller batches"
                 ),
             ));
         }
