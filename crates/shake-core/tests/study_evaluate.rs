@@ -259,6 +259,20 @@ fn fast_path_equals_direct() {
         (
             common::general(),
             vec![
+                "mounts.a.stiffness.w",
+                "mounts.b.damping.u",
+                "mounts.c.stiffness.v",
+            ],
+            vec![
+                "peak:accel:seat.driver:LF+RF+LR",
+                "peak_hz:accel:seat.driver:LF+RF+LR",
+                "peak:disp:powertrain.ry:RR",
+                "peak_hz:disp:powertrain.ry:RR",
+            ],
+        ),
+        (
+            common::general(),
+            vec![
                 "mounts.c.position.z",
                 "mounts.a.hydraulic.track_damping",
                 "body.cog.x",
