@@ -4,6 +4,8 @@
 //! response), and a sweep's allocation count does not grow with the number
 //! of frequencies beyond its per-block bookkeeping. The same holds with
 //! frequency-dependent mounts (a measured table, loss factors, a link).
+//! The modal form's full and projected evaluations and a peak refinement
+//! on the projected response allocate nothing either.
 
 mod common;
 
@@ -119,4 +121,37 @@ fn excitation_columns_do_not_allocate_per_frequency() {
         }
         assert_eq!(allocs() - before, 0, "allocations with excitation columns");
     }
+}
+
+#[test]
+fn modal_form_does_not_allocate_per_frequency() {
+    use shake_core::solve::ModalForm;
+    use std::f64::consts::TAU;
+    let model = shake_core::Model::example("sedan-hem").unwrap();
+    let solver = model.solver();
+    let form = ModalForm::new(&shake_core::assemble(&model)).unwrap();
+    let seat = shake_core::ResponseId::SeatTrack(0);
+    let p = form.projected(solver.outputs(), seat, &[0, 1]).unwrap();
+    let mut x = faer::Mat::zeros(form.n_dof(), form.n_inputs());
+    let mut values = [num_complex::Complex64::new(0.0, 0.0); 2];
+    let f = common::grid(0.5, 0.05, 591);
+    let mut magnitudes = vec![0.0; 2 * f.len()];
+    let before = allocs();
+    for i in 0..1000 {
+        let w = TAU * (0.03 * i as f64 + 0.1);
+        form.solve_into(w, &mut x);
+        p.values(w, &mut values);
+        std::hint::black_box(p.value(w, 1));
+    }
+    p.magnitudes_into(&f, &mut magnitudes);
+    // The refinement on the modal response: nothing either.
+    let grid = shake_core::analysis::PeakGrid::new(&f, (4.0, 25.0)).unwrap();
+    let peak = grid
+        .refine(
+            |i| magnitudes[2 * i],
+            |x| -> Result<f64, ()> { Ok(p.value(TAU * x, 0).norm()) },
+        )
+        .unwrap();
+    assert_eq!(allocs() - before, 0, "allocations in the modal evaluation");
+    assert!(peak.magnitude > 0.0 && peak.evaluations > 0);
 }
