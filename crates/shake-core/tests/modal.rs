@@ -123,6 +123,18 @@ fn projected_responses_equal_direct_solve_on_every_model() {
         for response in ResponseId::all(maps.labels()) {
             let p = form.projected(&maps, response, &inputs).unwrap();
             let mut values = vec![Complex64::new(0.0, 0.0); inputs.len()];
+            let mut magnitudes = vec![0.0; f.len() * inputs.len()];
+            p.magnitudes_into(&f, &mut magnitudes);
+            for (i, &fi) in f.iter().enumerate() {
+                for &j in &inputs {
+                    let m = magnitudes[i * inputs.len() + j];
+                    assert_eq!(
+                        m,
+                        p.value(TAU * fi, j).norm(),
+                        "magnitudes_into is value, to the bit"
+                    );
+                }
+            }
             for &j in &inputs {
                 let direct: Vec<Complex64> = f
                     .iter()

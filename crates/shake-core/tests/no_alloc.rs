@@ -136,6 +136,7 @@ fn modal_form_does_not_allocate_per_frequency() {
     let mut values = [num_complex::Complex64::new(0.0, 0.0); 2];
     let f = common::grid(0.5, 0.05, 591);
     let mut magnitudes = vec![0.0; 2 * f.len()];
+    form.solve_into(1.0, &mut x); // folds the full-X coefficients once
     let before = allocs();
     for i in 0..1000 {
         let w = TAU * (0.03 * i as f64 + 0.1);

@@ -49,6 +49,9 @@ use faer::Mat;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
+use std::sync::OnceLock;
+
+mod eigenvalues;
 
 /// Largest accepted `|x|^2 |Q'(l)|_F / |x^T Q'(l) x|` of a pole: a pole
 /// `delta` away from a defective double pole has about `2 |l| / delta`, and
@@ -124,12 +127,14 @@ pub enum ModalFailure {
     },
 }
 
-/// One pole with its vector and `x^T Q'(l) x`.
+/// One pole with its vector, `x^T Q'(l) x` and, per input,
+/// `(x^T (K_u + F_u), x^T C_u)`.
 #[derive(Debug, Clone)]
 struct Pole {
     l: Complex64,
     x: Vec<Complex64>,
     a: Complex64,
+    right: Vec<(Complex64, Complex64)>,
 }
 
 impl Pole {
@@ -138,6 +143,11 @@ impl Pole {
             l: self.l.conj(),
             x: self.x.iter().map(|v| v.conj()).collect(),
             a: self.a.conj(),
+            right: self
+                .right
+                .iter()
+                .map(|(r, i)| (r.conj(), i.conj()))
+                .collect(),
         }
     }
 }
@@ -177,14 +187,6 @@ impl Term {
             (below(&pa) - self.pb.l * at(&pa, m) + below(&pb) - self.pa.l * at(&pb, m)).re
         })
     }
-
-    /// `1 / (s^2 + d1 s + d0)` at `s = j w`.
-    #[inline]
-    fn inverse_denominator(&self, w: f64) -> Complex64 {
-        let (re, im) = (self.d0 - w * w, self.d1 * w);
-        let r = 1.0 / (re * re + im * im);
-        Complex64::new(re * r, -im * r)
-    }
 }
 
 /// `D(w)^-1` of a frequency-independent model as a modal sum (module docs).
@@ -193,11 +195,9 @@ pub struct ModalForm {
     n: usize,
     n_in: usize,
     terms: Vec<Term>,
-    /// Full-X numerators `[n0, n1, n2]`, index `(t * n_in + j) * n + i`.
-    full: Vec<[f64; 3]>,
-    /// `K_u + F_u` and `C_u`, column-major n x n_in.
-    rr: Vec<f64>,
-    ri: Vec<f64>,
+    /// Full-X numerators `[n0, n1, n2]`, index `(t * n_in + j) * n + i`,
+    /// made by the first [`ModalForm::solve_into`].
+    full: OnceLock<Vec<[f64; 3]>>,
 }
 
 impl ModalForm {
@@ -218,19 +218,27 @@ impl ModalForm {
         }
         let n = s.k.nrows();
         let n_in = s.ku.ncols();
-        let poles = poles(s)?;
-        let terms = pair_up(poles)?;
-        let rr = (&s.ku + &s.fu).as_slice().to_vec();
-        let ri = s.cu.as_slice().to_vec();
-        let mut form = ModalForm {
+        let mut poles = poles(s)?;
+        let rr = &s.ku + &s.fu;
+        for p in &mut poles {
+            p.right = (0..n_in)
+                .map(|j| {
+                    let dot = |a: &DMatrix<f64>| -> Complex64 {
+                        p.x.iter()
+                            .zip(a.column(j).iter())
+                            .map(|(x, &v)| x * v)
+                            .sum()
+                    };
+                    (dot(&rr), dot(&s.cu))
+                })
+                .collect();
+        }
+        let form = ModalForm {
             n,
             n_in,
-            terms,
-            full: Vec::new(),
-            rr,
-            ri,
+            terms: pair_up(poles)?,
+            full: OnceLock::new(),
         };
-        form.full = form.full_numerators();
         let magnitudes: Vec<f64> = form.poles().iter().map(|l| l.norm()).collect();
         let (lo, hi) = magnitudes
             .iter()
@@ -275,7 +283,9 @@ impl ModalForm {
     }
 
     /// The full solution `X(w)` (n_dof x n_inputs) at angular frequency
-    /// `omega` (rad/s) into `x`. Allocates nothing.
+    /// `omega` (rad/s) into `x`, one real term per pair of poles. Allocates
+    /// nothing after the first call (which folds the coefficients: n_dof x
+    /// n_inputs per pair).
     ///
     /// # Panics
     /// If `x` is not n_dof x n_inputs.
@@ -284,14 +294,15 @@ impl ModalForm {
             x.nrows() == self.n && x.ncols() == self.n_in,
             "x has shape (n_dof, n_inputs)"
         );
+        let full = self.full.get_or_init(|| self.full_numerators());
         let w2 = omega * omega;
         for j in 0..self.n_in {
             x.col_as_slice_mut(j).fill(Complex64::new(0.0, 0.0));
         }
         for (t, term) in self.terms.iter().enumerate() {
-            let inv = term.inverse_denominator(omega);
+            let inv = inverse(term.d0, term.d1, omega, w2);
             for j in 0..self.n_in {
-                let coef = &self.full[(t * self.n_in + j) * self.n..][..self.n];
+                let coef = &full[(t * self.n_in + j) * self.n..][..self.n];
                 for (o, c) in x.col_as_slice_mut(j).iter_mut().zip(coef) {
                     *o += Complex64::new(c[0] - c[2] * w2, c[1] * omega) * inv;
                 }
@@ -300,26 +311,42 @@ impl ModalForm {
     }
 
     /// The backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of the modal
-    /// solution at `frequency_hz` (`s` the matrices the form was made of).
+    /// solution at `frequency_hz` (`s` the matrices the form was made of),
+    /// `X` summed pole by pole, `x_k (x_k^T R) / ((j w - l_k) x_k^T Q' x_k)`.
     pub fn residual(&self, s: &SystemMatrices, frequency_hz: f64) -> f64 {
         let (n, n_in) = (self.n, self.n_in);
         let w = TAU * frequency_hz;
+        let jw = Complex64::new(0.0, w);
         let mut x = Mat::<Complex64>::zeros(n, n_in);
-        self.solve_into(w, &mut x);
-        let d =
-            |i: usize, k: usize| Complex64::new(s.k[(i, k)] - w * w * s.m[(i, k)], w * s.c[(i, k)]);
-        let mut d_norm = 0.0;
-        for i in 0..n {
-            for k in 0..n {
-                d_norm += d(i, k).norm_sqr();
+        for pole in self.terms.iter().flat_map(|t| [&t.pa, &t.pb]) {
+            let f = 1.0 / ((jw - pole.l) * pole.a);
+            for j in 0..n_in {
+                let r = (pole.right[j].0 + jw * pole.right[j].1) * f;
+                for (o, &xi) in x.col_as_slice_mut(j).iter_mut().zip(&pole.x) {
+                    *o += xi * r;
+                }
             }
         }
+        // D(w), column-major.
+        let d: Vec<Complex64> =
+            s.k.iter()
+                .zip(s.m.iter())
+                .zip(s.c.iter())
+                .map(|((&k, &m), &c)| Complex64::new(k - w * w * m, w * c))
+                .collect();
+        let d_norm: f64 = d.iter().map(|v| v.norm_sqr()).sum();
         let (mut r_norm, mut x_norm, mut res) = (0.0, 0.0, 0.0);
+        let mut dx = vec![Complex64::new(0.0, 0.0); n];
         for j in 0..n_in {
+            dx.fill(Complex64::new(0.0, 0.0));
+            for (col, &xk) in d.chunks_exact(n).zip(x.col_as_slice(j)) {
+                for (o, &dik) in dx.iter_mut().zip(col) {
+                    *o += dik * xk;
+                }
+            }
             for i in 0..n {
-                let r = Complex64::new(self.rr[j * n + i], w * self.ri[j * n + i]);
-                let dx: Complex64 = (0..n).map(|k| d(i, k) * x[(k, j)]).sum();
-                res += (dx - r).norm_sqr();
+                let r = Complex64::new(s.ku[(i, j)] + s.fu[(i, j)], w * s.cu[(i, j)]);
+                res += (dx[i] - r).norm_sqr();
                 r_norm += r.norm_sqr();
                 x_norm += x[(i, j)].norm_sqr();
             }
@@ -337,35 +364,17 @@ impl ModalForm {
         let (n, n_in) = (self.n, self.n_in);
         let mut out = Vec::with_capacity(self.terms.len() * n_in * n);
         for term in &self.terms {
-            let (ra, rb) = (self.right(&term.pa), self.right(&term.pb));
             for j in 0..n_in {
                 for i in 0..n {
-                    let p = |pole: &Pole, r: &[(Complex64, Complex64)]| {
+                    let p = |pole: &Pole| {
                         let xa = pole.x[i] / pole.a;
-                        [xa * r[j].0, xa * r[j].1]
+                        [xa * pole.right[j].0, xa * pole.right[j].1]
                     };
-                    out.push(term.numerator::<2, 3>(p(&term.pa, &ra), p(&term.pb, &rb)));
+                    out.push(term.numerator::<2, 3>(p(&term.pa), p(&term.pb)));
                 }
             }
         }
         out
-    }
-
-    /// `(x^T (K_u + F_u), x^T C_u)` per input.
-    fn right(&self, pole: &Pole) -> Vec<(Complex64, Complex64)> {
-        let n = self.n;
-        (0..self.n_in)
-            .map(|j| {
-                let dot = |a: &[f64]| -> Complex64 {
-                    pole.x
-                        .iter()
-                        .zip(&a[j * n..(j + 1) * n])
-                        .map(|(x, &v)| x * v)
-                        .sum()
-                };
-                (dot(&self.rr), dot(&self.ri))
-            })
-            .collect()
     }
 
     /// The one response `response` for the model inputs `inputs` as modal
@@ -413,11 +422,6 @@ impl ModalForm {
         })?;
         let nt = self.terms.len();
         let mut coef = Vec::with_capacity(nt * inputs.len());
-        let rights: Vec<_> = self
-            .terms
-            .iter()
-            .map(|t| (self.right(&t.pa), self.right(&t.pb)))
-            .collect();
         let gamma = |pole: &Pole| -> [Complex64; 3] {
             std::array::from_fn(|p| rows[p].iter().map(|&(d, v)| pole.x[d] * v).sum())
         };
@@ -428,8 +432,8 @@ impl ModalForm {
             .collect();
         for &j in inputs {
             for (t, term) in self.terms.iter().enumerate() {
-                let p = |pole: &Pole, g: &[Complex64; 3], r: &[(Complex64, Complex64)]| {
-                    let (rho, iota) = (r[j].0 / pole.a, r[j].1 / pole.a);
+                let p = |pole: &Pole, g: &[Complex64; 3]| {
+                    let (rho, iota) = (pole.right[j].0 / pole.a, pole.right[j].1 / pole.a);
                     [
                         g[0] * rho,
                         g[0] * iota + g[1] * rho,
@@ -437,8 +441,8 @@ impl ModalForm {
                         g[2] * iota,
                     ]
                 };
-                let pa = p(&term.pa, &gammas[t].0, &rights[t].0);
-                let pb = p(&term.pb, &gammas[t].1, &rights[t].1);
+                let pa = p(&term.pa, &gammas[t].0);
+                let pb = p(&term.pb, &gammas[t].1);
                 coef.push(term.numerator::<4, 5>(pa, pb));
             }
         }
@@ -504,7 +508,10 @@ impl Projected {
     }
 
     /// `|H|` at each of `frequency_hz` (Hz) for every input, row-major
-    /// (frequency, input) into `out`. Allocates nothing.
+    /// (frequency, input) into `out`: the same numbers as
+    /// `value(2 pi f, input).norm()`, to the bit, computed for [`LANES`]
+    /// frequencies at a time (one reciprocal per term for all inputs).
+    /// Allocates nothing.
     ///
     /// # Panics
     /// If `out` is not `frequency_hz.len() * inputs().len()` long.
@@ -515,29 +522,60 @@ impl Projected {
             frequency_hz.len() * ni,
             "one value per frequency and input"
         );
-        let nt = self.den.len();
-        for (&f, row) in frequency_hz.iter().zip(out.chunks_exact_mut(ni.max(1))) {
-            let w = TAU * f;
-            let w2 = w * w;
-            let mut acc = [Complex64::new(0.0, 0.0); 8];
-            if ni <= acc.len() {
-                for (t, &(d0, d1)) in self.den.iter().enumerate() {
-                    let inv = inverse(d0, d1, w, w2);
-                    for k in 0..ni {
-                        acc[k] += numerator(&self.coef[k * nt + t], w, w2) * inv;
-                    }
-                }
-                for k in 0..ni {
-                    row[k] = acc[k].norm();
-                }
-            } else {
-                for (k, r) in row.iter_mut().enumerate() {
-                    *r = self.value(w, self.inputs[k]).norm();
+        if ni == 0 {
+            return;
+        }
+        let blocks = frequency_hz.chunks(LANES).zip(out.chunks_mut(LANES * ni));
+        for (f, rows) in blocks {
+            for k0 in (0..ni).step_by(GROUP) {
+                let k1 = ni.min(k0 + GROUP);
+                let mag = self.block(f, k0..k1);
+                for (i, row) in rows.chunks_exact_mut(ni).enumerate() {
+                    row[k0..k1].copy_from_slice(&mag[i][..k1 - k0]);
                 }
             }
         }
     }
+
+    /// `|H|` at up to [`LANES`] frequencies for the inputs `ks` (at most
+    /// [`GROUP`]), lane by lane the arithmetic of [`Projected::value`].
+    #[inline]
+    fn block(&self, f: &[f64], ks: std::ops::Range<usize>) -> [[f64; GROUP]; LANES] {
+        let nt = self.den.len();
+        let mut w = [0.0; LANES];
+        for (w, &f) in w.iter_mut().zip(f) {
+            *w = TAU * f;
+        }
+        let w2: [f64; LANES] = std::array::from_fn(|i| w[i] * w[i]);
+        let mut re = [[0.0; LANES]; GROUP];
+        let mut im = [[0.0; LANES]; GROUP];
+        for (t, &(d0, d1)) in self.den.iter().enumerate() {
+            let mut inv_re = [0.0; LANES];
+            let mut inv_im = [0.0; LANES];
+            for i in 0..LANES {
+                let (a, b) = (d0 - w2[i], d1 * w[i]);
+                let r = 1.0 / (a * a + b * b);
+                inv_re[i] = a * r;
+                inv_im[i] = -b * r;
+            }
+            for (g, k) in ks.clone().enumerate() {
+                let c = &self.coef[k * nt + t];
+                for i in 0..LANES {
+                    let n_re = c[0] - w2[i] * (c[2] - w2[i] * c[4]);
+                    let n_im = w[i] * (c[1] - w2[i] * c[3]);
+                    re[g][i] += n_re * inv_re[i] - n_im * inv_im[i];
+                    im[g][i] += n_re * inv_im[i] + n_im * inv_re[i];
+                }
+            }
+        }
+        std::array::from_fn(|i| std::array::from_fn(|g| re[g][i].hypot(im[g][i])))
+    }
 }
+
+/// Frequencies evaluated together by [`Projected::magnitudes_into`].
+pub const LANES: usize = 4;
+/// Inputs evaluated together by [`Projected::magnitudes_into`].
+const GROUP: usize = 4;
 
 /// `N(j w)` from the real coefficients `[n0..n4]`.
 #[inline]
@@ -555,34 +593,30 @@ fn inverse(d0: f64, d1: f64, w: f64, w2: f64) -> Complex64 {
 
 /// `Q(l) = l^2 M + l C + K`, column-major.
 fn q_of(s: &SystemMatrices, l: Complex64, out: &mut [Complex64]) {
-    let n = s.k.nrows();
     let l2 = l * l;
-    for j in 0..n {
-        for i in 0..n {
-            out[j * n + i] = l2 * s.m[(i, j)] + l * s.c[(i, j)] + s.k[(i, j)];
-        }
+    let (m, c, k) = (s.m.as_slice(), s.c.as_slice(), s.k.as_slice());
+    for (((o, &m), &c), &k) in out.iter_mut().zip(m).zip(c).zip(k) {
+        *o = l2 * m + l * c + k;
     }
 }
 
-/// `x^T A x` for a real symmetric `a` combined as `l2 M + l C + K`-like:
-/// here the bilinear form `x^T (p M + q C + r K) x`.
-fn form(
-    s: &SystemMatrices,
-    x: &[Complex64],
-    p: Complex64,
-    q: Complex64,
-    r: Complex64,
-) -> Complex64 {
+/// `x^T A x` for a real symmetric n x n `a` (column-major).
+fn quadratic(a: &DMatrix<f64>, x: &[Complex64]) -> Complex64 {
     let n = x.len();
-    let mut sum = Complex64::new(0.0, 0.0);
-    for j in 0..n {
-        let mut col = Complex64::new(0.0, 0.0);
-        for i in 0..n {
-            col += x[i] * (p * s.m[(i, j)] + q * s.c[(i, j)] + r * s.k[(i, j)]);
-        }
-        sum += col * x[j];
-    }
-    sum
+    a.as_slice()
+        .chunks_exact(n.max(1))
+        .zip(x)
+        .map(|(col, &xj)| {
+            let ax: Complex64 = col.iter().zip(x).map(|(&v, &xi)| xi * v).sum();
+            ax * xj
+        })
+        .sum()
+}
+
+/// `|re| + |im|`: a cheap magnitude for pivoting and scaling.
+#[inline]
+fn l1(z: Complex64) -> f64 {
+    z.re.abs() + z.im.abs()
 }
 
 /// The null vector of `Q(l)`: one step of inverse iteration, `U y = 1` after
@@ -591,30 +625,32 @@ fn form(
 fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Complex64> {
     let n = s.k.nrows();
     q_of(s, l, q);
-    let scale = q.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let scale = q.iter().map(|&v| l1(v)).fold(0.0, f64::max);
     let tiny = f64::EPSILON * scale.max(f64::MIN_POSITIVE);
+    let zero = Complex64::new(0.0, 0.0);
     for k in 0..n {
         let p = (k..n)
-            .max_by(|&a, &b| q[k * n + a].norm().total_cmp(&q[k * n + b].norm()))
+            .max_by(|&a, &b| l1(q[k * n + a]).total_cmp(&l1(q[k * n + b])))
             .expect("k < n");
         if p != k {
             for j in 0..n {
                 q.swap(j * n + k, j * n + p);
             }
         }
-        if q[k * n + k].norm() == 0.0 {
+        if q[k * n + k] == zero {
             q[k * n + k] = Complex64::new(tiny, 0.0);
         }
-        let pivot = q[k * n + k];
-        for i in k + 1..n {
-            q[k * n + i] /= pivot;
+        let (done, rest) = q.split_at_mut((k + 1) * n);
+        let col_k = &mut done[k * n..];
+        let inv = 1.0 / col_k[k];
+        for v in &mut col_k[k + 1..] {
+            *v *= inv;
         }
-        for j in k + 1..n {
-            let u = q[j * n + k];
-            if u.norm() != 0.0 {
-                for i in k + 1..n {
-                    let lik = q[k * n + i];
-                    q[j * n + i] -= lik * u;
+        for col_j in rest.chunks_exact_mut(n) {
+            let u = col_j[k];
+            if u != zero {
+                for (v, &lik) in col_j[k + 1..].iter_mut().zip(&col_k[k + 1..]) {
+                    *v -= lik * u;
                 }
             }
         }
@@ -664,20 +700,21 @@ fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
     let (mk, mc) = (chol.solve(&s.k), chol.solve(&s.c));
     let alpha2 = (0..n).map(|i| mk[(i, i)].abs()).fold(0.0, f64::max);
     let alpha = if alpha2 > 0.0 { alpha2.sqrt() } else { 1.0 };
-    let a = DMatrix::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(i == j - n)),
-        (false, true) => -mk[(i - n, j)] / (alpha * alpha),
-        (false, false) => -mc[(i - n, j - n)] / alpha,
-    });
-    if !a.iter().all(|v| v.is_finite()) {
-        return Err(ModalFailure::NonFinite);
+    let n2 = 2 * n;
+    let mut a = vec![0.0; n2 * n2];
+    for i in 0..n {
+        a[i * n2 + n + i] = 1.0;
+        for j in 0..n {
+            a[(n + i) * n2 + j] = -mk[(i, j)] / (alpha * alpha);
+            a[(n + i) * n2 + n + j] = -mc[(i, j)] / alpha;
+        }
     }
-    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 100 * 2 * n)
-        .ok_or(ModalFailure::NoConvergence)?;
-    let eig = schur.complex_eigenvalues();
+    let eig = eigenvalues::eigenvalues(&mut a, n2).ok_or(ModalFailure::NoConvergence)?;
     let mut q = vec![Complex64::new(0.0, 0.0); n * n];
     let mut out = Vec::with_capacity(2 * n);
+    let mm = s.m.norm_squared();
+    let cc = s.c.norm_squared();
+    let mc_dot = s.m.dot(&s.c);
     let upper = eig.iter().filter(|l| l.im > 0.0).count();
     let lower = eig.iter().filter(|l| l.im < 0.0).count();
     if upper != lower {
@@ -692,24 +729,32 @@ fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
             return Err(ModalFailure::BadPole { pole: k });
         }
         let x = null_vector(s, l0, &mut q);
-        let one = Complex64::new(1.0, 0.0);
-        let f = form(s, &x, l0 * l0, l0, one);
-        let fp = form(s, &x, 2.0 * l0, one, Complex64::new(0.0, 0.0));
-        let l = if fp.norm() > 0.0 { l0 - f / fp } else { l0 };
+        let (xm, xc, xk) = (
+            quadratic(&s.m, &x),
+            quadratic(&s.c, &x),
+            quadratic(&s.k, &x),
+        );
+        // Newton on x^T Q(l) x = 0.
+        let f = l0 * l0 * xm + l0 * xc + xk;
+        let fp = 2.0 * l0 * xm + xc;
+        let l = if fp != Complex64::new(0.0, 0.0) {
+            l0 - f / fp
+        } else {
+            l0
+        };
         let l = if t.im == 0.0 {
             Complex64::new(l.re, 0.0)
         } else {
             l
         };
-        let a = form(s, &x, 2.0 * l, one, Complex64::new(0.0, 0.0));
+        let a = 2.0 * l * xm + xc;
         let finite = |z: Complex64| z.re.is_finite() && z.im.is_finite();
         if !(finite(l) && finite(a) && x.iter().all(|&v| finite(v))) {
             return Err(ModalFailure::BadPole { pole: k });
         }
-        let qp_norm = (0..n)
-            .flat_map(|j| (0..n).map(move |i| (i, j)))
-            .map(|(i, j)| (2.0 * l * s.m[(i, j)] + s.c[(i, j)]).norm_sqr())
-            .sum::<f64>()
+        // |2 l M + C|_F^2 = 4 |l|^2 |M|_F^2 + 4 Re(l) <M, C> + |C|_F^2 (M, C real).
+        let qp_norm = (4.0 * l.norm_sqr() * mm + 4.0 * l.re * mc_dot + cc)
+            .max(0.0)
             .sqrt();
         let condition = qp_norm / a.norm(); // |x| = 1
         if condition.is_nan() || condition > MAX_MODAL_CONDITION {
@@ -719,7 +764,12 @@ fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
                 condition,
             });
         }
-        out.push(Pole { l, x, a });
+        out.push(Pole {
+            l,
+            x,
+            a,
+            right: Vec::new(),
+        });
     }
     Ok(out)
 }
@@ -740,8 +790,9 @@ fn pair_up(poles: Vec<Pole>) -> Result<Vec<Term>, ModalFailure> {
         .collect();
     for i in 0..all.len() {
         for j in i + 1..all.len() {
-            let gap = (all[i] - all[j]).norm();
-            if gap.is_nan() || gap <= MIN_POLE_SEPARATION * all[i].norm().max(all[j].norm()) {
+            let gap2 = (all[i] - all[j]).norm_sqr();
+            let size2 = all[i].norm_sqr().max(all[j].norm_sqr());
+            if gap2.is_nan() || gap2 <= MIN_POLE_SEPARATION * MIN_POLE_SEPARATION * size2 {
                 return Err(ModalFailure::ClosePoles {
                     a: i,
                     b: j,
