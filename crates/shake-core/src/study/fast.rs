@@ -24,7 +24,6 @@ use crate::model::{Model, MAX_COEFFICIENT};
 use crate::response::{OutputMaps, ResponseId};
 use crate::solve::modal::ModalForm;
 use nalgebra::DMatrix;
-use num_complex::Complex64;
 use std::f64::consts::TAU;
 
 /// One parameter's increment: per matrix (m, c, k, ku, cu, fu), the
@@ -258,22 +257,16 @@ pub(crate) fn modal_peaks(
     let proj = form.projected(outputs, response, inputs)?;
     let f = grid.frequency_hz();
     let (first, end) = grid.band_indices();
-    let nf = f.len();
     let ni = inputs.len();
-    let mut mags = vec![0.0; nf * ni];
-    let mut buf = vec![Complex64::new(0.0, 0.0); ni];
-    for (i, &fi) in f.iter().enumerate().take(end).skip(first) {
-        proj.values(TAU * fi, &mut buf);
-        for (k, b) in buf.iter().enumerate() {
-            mags[k * nf + i] = b.norm();
-        }
-    }
+    // Row-major (band frequency, input): the same numbers as `value().norm()`.
+    let mut mags = vec![0.0; (end - first) * ni];
+    proj.magnitudes_into(&f[first..end], &mut mags);
     inputs
         .iter()
         .enumerate()
         .map(|(k, &input)| {
             grid.refine(
-                |i| mags[k * nf + i],
+                |i| mags[(i - first) * ni + k],
                 |fr| Ok::<f64, Error>(proj.value(TAU * fr, input).norm()),
             )
         })
