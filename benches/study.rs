@@ -88,7 +88,6 @@ fn parts(c: &mut Criterion) {
     let f = s.frequency_hz().to_vec();
     let grid = PeakGrid::new(&f, (4.0, 25.0)).unwrap();
     let (first, end) = grid.band_indices();
-    let mut buf = [num_complex::Complex64::new(0.0, 0.0); 2];
     let mags: Vec<f64> = f.iter().map(|&fi| proj.value(TAU * fi, 0).norm()).collect();
 
     let mut g = c.benchmark_group("study-design/sedan-hem");
@@ -114,12 +113,11 @@ fn parts(c: &mut Criterion) {
     g.bench_function("projected (seat, LF+RF)", |b| {
         b.iter(|| black_box(form.projected(&outputs, seat, &[0, 1]).unwrap()))
     });
-    g.bench_function("grid: modal sums in the band, 2 inputs", |b| {
+    let mut band_mags = vec![0.0; 2 * (end - first)];
+    g.bench_function("grid: modal magnitudes in the band, 2 inputs", |b| {
         b.iter(|| {
-            for &fi in &f[first..end] {
-                proj.values(TAU * fi, &mut buf);
-                black_box(&buf);
-            }
+            proj.magnitudes_into(&f[first..end], &mut band_mags);
+            black_box(&band_mags);
         })
     });
     g.bench_function("refine one input", |b| {
