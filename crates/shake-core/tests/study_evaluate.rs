@@ -154,6 +154,8 @@ fn argument_errors_are_for_the_whole_call() {
     assert!(e.to_string().contains("unknown input `XX`"), "{e}");
     let e = new(&[], &grid(), (4.0, 25.0)).unwrap_err();
     assert!(e.to_string().contains("metric"), "{e}");
+    let e = Study::new(&m, &[], &["natural_hz:1"], &grid(), (4.0, 25.0)).unwrap_err();
+    assert!(e.to_string().contains("at least one parameter"), "{e}");
     let e = Study::new(
         &m,
         &["mounts.right.stiffness.u", "mounts.right.stiffness.u"],

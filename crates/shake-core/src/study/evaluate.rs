@@ -84,6 +84,12 @@ impl Study {
         if metrics.is_empty() {
             return Err(arg("metrics", "at least one metric is required"));
         }
+        if params.is_empty() {
+            return Err(arg(
+                "params",
+                "at least one parameter is required (e.g. `mounts.<name>.stiffness.w`)",
+            ));
+        }
         let parsed_params = params
             .iter()
             .map(|p| Parameter::parse(p, base))
@@ -279,7 +285,7 @@ impl Study {
         if designs.is_empty() {
             return Err(arg("designs", "at least one design is required"));
         }
-        if n_p == 0 || !designs.len().is_multiple_of(n_p) {
+        if !designs.len().is_multiple_of(n_p) {
             return Err(arg(
                 "designs",
                 format!(
