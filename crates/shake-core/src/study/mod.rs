@@ -1,0 +1,3 @@
+//! Design studies.
+
+pub mod doe;
