@@ -1,3 +1,4 @@
 //! Design studies.
 
 pub mod doe;
+pub mod optimize;
