@@ -27,6 +27,7 @@
 //! the study's parameter order. The numbers are whatever the caller says
 //! they are (SI values, or factors of the base values under `scale`).
 
+use super::Parameter;
 use crate::csv::{self, CsvError, Format};
 use crate::error::{ArgumentError, Hz};
 use rand_chacha::ChaCha8Rng;
@@ -160,6 +161,13 @@ fn below(rng: &mut ChaCha8Rng, m: u64) -> u64 {
             return v % m;
         }
     }
+}
+
+/// The designs of a CSV table whose header names the paths of `params`
+/// (module docs), row-major in the order of `params`.
+pub fn read_design_table(text: &str, params: &[Parameter]) -> Result<Vec<f64>, ArgumentError> {
+    let paths: Vec<&str> = params.iter().map(Parameter::path).collect();
+    read_table(text, &paths)
 }
 
 /// The designs of a CSV table whose header names the parameter `paths`

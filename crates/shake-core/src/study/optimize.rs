@@ -36,6 +36,7 @@
 //! Seeded (ChaCha): the same seed gives the same designs, in parallel or not.
 //! History: one row per generation.
 
+use super::Study;
 use crate::error::{ArgumentError, Error, Hz};
 use metaheuristics_nature as mh;
 use optimization_engine::alm::{AlmCache, AlmFactory, AlmOptimizer, AlmProblem};
@@ -71,6 +72,43 @@ pub trait Problem: Sync {
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, Error>;
     /// The metrics at `x` and their gradients, row-major `n_metrics x n_params`.
     fn gradient(&self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error>;
+}
+
+impl Problem for Study {
+    fn n_metrics(&self) -> usize {
+        self.metrics().len()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
+        self.evaluate_one(x).map_err(|e| e.error)
+    }
+    fn gradient(&self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
+        study_gradient(self, x)
+    }
+}
+
+/// Relative step of the central differences of [`study_gradient`].
+const FD_STEP: f64 = 1e-5;
+
+/// The metrics of a design and their gradient, row-major n_metrics x
+/// n_params: central differences of `evaluate_one`, step `FD_STEP` times
+/// the value (times 1 when the value is 0).
+fn study_gradient(study: &Study, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
+    let m = study.evaluate_one(x).map_err(|e| e.error)?;
+    let (nm, np) = (m.len(), x.len());
+    let mut jac = vec![0.0; nm * np];
+    let mut xp = x.to_vec();
+    for j in 0..np {
+        let h = FD_STEP * if x[j] != 0.0 { x[j].abs() } else { 1.0 };
+        xp[j] = x[j] + h;
+        let up = study.evaluate_one(&xp).map_err(|e| e.error)?;
+        xp[j] = x[j] - h;
+        let down = study.evaluate_one(&xp).map_err(|e| e.error)?;
+        xp[j] = x[j];
+        for i in 0..nm {
+            jac[i * np + j] = (up[i] - down[i]) / (2.0 * h);
+        }
+    }
+    Ok((m, jac))
 }
 
 /// The metric to minimise (or maximise).
