@@ -66,6 +66,11 @@ pub enum Command {
     /// measured or random road.
     #[command(after_help = crate::ride_args::RIDE_AFTER_HELP)]
     Ride(RideArgs),
+    /// Design study: a design of experiments (full factorial, Latin
+    /// hypercube, design table) or an optimisation of metrics over
+    /// parameters, with sensitivities (STUDY.yaml, docs/study-cli.md).
+    #[command(after_help = crate::commands::STUDY_AFTER_HELP)]
+    Study(crate::commands::StudyArgs),
 }
 
 const RUN_AFTER_HELP: &str = "\

@@ -23,9 +23,11 @@ mod error;
 mod grid;
 mod output;
 mod plot;
+mod plot_study;
 mod ride_args;
 mod signals;
 mod speed;
+mod study_file;
 mod table_file;
 
 use args::{Cli, Command};
@@ -44,6 +46,7 @@ fn dispatch(command: &Command) -> error::Result<String> {
         Command::Example(a) => commands::example(a),
         Command::FitMount(a) => commands::fit_mount(a),
         Command::Ride(a) => commands::ride(a),
+        Command::Study(a) => commands::study(a),
     }
 }
 

@@ -13,6 +13,7 @@ mod modes;
 pub mod ride;
 mod ride_time;
 mod run;
+mod study;
 
 pub use check::check;
 pub use compare::compare;
@@ -23,6 +24,7 @@ pub use idle::idle;
 pub use modes::modes;
 pub use ride::ride;
 pub use run::run;
+pub use study::{study, StudyArgs, STUDY_AFTER_HELP};
 
 use crate::error::{CliError, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

@@ -8,6 +8,7 @@ mod manifest;
 pub mod names;
 pub mod ride_csv;
 mod staging;
+pub mod study_csv;
 
 pub use staging::{remove_shake_dir, OutputDir};
 

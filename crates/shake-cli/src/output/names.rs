@@ -43,11 +43,19 @@ pub const FIXED: &[&str] = &[
     "idle_transmitted_force.svg",
     "idle.txt",
     "compare_idle.svg",
+    "designs.csv",
+    "best.yaml",
+    "sensitivity.csv",
+    "history.csv",
+    "tornado.svg",
+    "history.svg",
+    "study.txt",
 ];
 
-/// Prefixes of the plot files named after a seat track or mount (followed
+/// Prefixes of the plot files named after a seat track, a mount or a study
+/// parameter (followed
 /// by [`file_stem`] of the name and `.svg`).
-pub const PLOT_PREFIXES: &[&str] = &["seat_", "mount_", "compare_seat_"];
+pub const PLOT_PREFIXES: &[&str] = &["seat_", "mount_", "compare_seat_", "param_"];
 
 const ESCAPE: char = '+';
 

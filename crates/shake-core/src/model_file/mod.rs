@@ -369,17 +369,7 @@ impl ModelFile {
     /// and line. Text nesting deeper than [`MAX_NESTING_DEPTH`] is rejected
     /// before it is parsed. The result is not yet validated.
     pub fn from_yaml_str(text: &str) -> Result<Self, ModelError> {
-        nesting::check_nesting(text)?;
-        serde_yaml::from_str(text).map_err(|e| {
-            let mut e = serde_error(&e);
-            if e.message.starts_with("duplicate field") {
-                // serde places it at the start of the mapping: point at the repeat.
-                let at = Locations::of(text).repeat(&e.path);
-                e.line = at.map(|a| a.0);
-                e.column = at.map(|a| a.1);
-            }
-            e
-        })
+        parse_yaml(text)
     }
 
     /// The file as YAML text whose every number reads back as a number in
@@ -394,6 +384,23 @@ impl ModelFile {
     pub fn to_json_string(&self) -> String {
         serde_json::to_string(self).expect("a model file always serialises")
     }
+}
+
+/// Parses YAML 1.2 text into any serde type by the model file's rules
+/// (nesting bounded, errors naming the field path and line; a study file
+/// uses it too).
+pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ModelError> {
+    nesting::check_nesting(text)?;
+    serde_yaml::from_str(text).map_err(|e| {
+        let mut e = serde_error(&e);
+        if e.message.starts_with("duplicate field") {
+            // serde places it at the start of the mapping: point at the repeat.
+            let at = Locations::of(text).repeat(&e.path);
+            e.line = at.map(|a| a.0);
+            e.column = at.map(|a| a.1);
+        }
+        e
+    })
 }
 
 /// Turns a serde_yaml error (`path: message at line L column C`) into a

@@ -251,39 +251,11 @@ impl Setup<'_> {
     }
 
     fn violation(&self, metrics: &[f64]) -> f64 {
-        let mut v: f64 = 0.0;
-        for c in self.constraints {
-            let g = metrics[c.metric];
-            let s = scale(c);
-            if let Some(lo) = c.lo {
-                v = v.max((lo - g) / s);
-            }
-            if let Some(hi) = c.hi {
-                v = v.max((g - hi) / s);
-            }
-        }
-        if v.is_nan() {
-            f64::INFINITY
-        } else {
-            v
-        }
+        violation(metrics, self.constraints)
     }
 
     fn rank(&self, metrics: &[f64]) -> Rank {
-        let objective = self.sign() * metrics[self.objective.metric];
-        if !objective.is_finite() {
-            return Rank::FAILED;
-        }
-        let violation = self.violation(metrics);
-        // Deb's rule: all feasible designs share violation 0.
-        Rank {
-            violation: if violation <= FEASIBILITY_TOLERANCE {
-                0.0
-            } else {
-                violation
-            },
-            objective,
-        }
+        rank(metrics, self.objective, self.constraints)
     }
 
     /// Counts an evaluation (asking `control`), keeps the best design, and
@@ -351,6 +323,60 @@ impl Setup<'_> {
             history,
         })
     }
+}
+
+/// The violation of a design with `metrics` (module docs; infinite when a
+/// constrained metric is NaN).
+pub fn violation(metrics: &[f64], constraints: &[Constraint]) -> f64 {
+    let mut v: f64 = 0.0;
+    for c in constraints {
+        let g = metrics[c.metric];
+        let s = scale(c);
+        if let Some(lo) = c.lo {
+            v = v.max((lo - g) / s);
+        }
+        if let Some(hi) = c.hi {
+            v = v.max((g - hi) / s);
+        }
+    }
+    if v.is_nan() {
+        f64::INFINITY
+    } else {
+        v
+    }
+}
+
+fn rank(metrics: &[f64], objective: Objective, constraints: &[Constraint]) -> Rank {
+    let sign = if objective.maximize { -1.0 } else { 1.0 };
+    let o = sign * metrics[objective.metric];
+    if !o.is_finite() {
+        return Rank::FAILED;
+    }
+    let v = violation(metrics, constraints);
+    // Deb's rule: all feasible designs share violation 0.
+    Rank {
+        violation: if v <= FEASIBILITY_TOLERANCE { 0.0 } else { v },
+        objective: o,
+    }
+}
+
+/// The best of designs whose metrics are `rows` (row-major, `n_metrics`
+/// each; NaN rows for failed designs) by Deb's rule (module docs), the
+/// first of equals; `None` when every design failed.
+pub fn best_design(
+    rows: &[f64],
+    n_metrics: usize,
+    objective: Objective,
+    constraints: &[Constraint],
+) -> Option<usize> {
+    let mut best: Option<(usize, Rank)> = None;
+    for (i, m) in rows.chunks_exact(n_metrics.max(1)).enumerate() {
+        let r = rank(m, objective, constraints);
+        if r != Rank::FAILED && best.is_none_or(|(_, b)| r < b) {
+            best = Some((i, r));
+        }
+    }
+    best.map(|b| b.0)
 }
 
 /// The scale of a constraint: its largest bound's magnitude (1 when both are 0).
