@@ -50,7 +50,7 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
     };
     bars.sort_by(|a, b| len(b).total_cmp(&len(a)));
     let n = bars.len().max(1);
-    let h = 120 + 36 * n as u32;
+    let h = 140 + 40 * n as u32;
     let (x0, x1) = range(
         bars.iter()
             .flat_map(|b| [b.at_lo, b.at_hi])
@@ -61,27 +61,24 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
     {
         let root = SVGBackend::with_string(&mut svg, (900 + label_w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        // Bar k (from the top) fills segment n - 1 - k of the y axis.
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(14)
             .x_label_area_size(45)
             .y_label_area_size(label_w)
-            .build_cartesian_2d(x0..x1, 0f64..n as f64)
+            .build_cartesian_2d(x0..x1, (0..n).into_segmented())
             .map_err(|e| e.to_string())?;
         let labels: Vec<String> = bars.iter().map(|b| b.label.clone()).collect();
         chart
             .configure_mesh()
             .x_desc(x_label)
-            .y_labels(n)
-            .y_label_formatter(&|y| {
-                // Bar k (from the top) is centred at n - k - 0.5.
-                let k = n as f64 - y - 0.5;
-                let i = k.round();
-                if (k - i).abs() < 0.25 && i >= 0.0 && (i as usize) < labels.len() {
-                    labels[i as usize].clone()
-                } else {
-                    String::new()
+            .y_labels(n + 1)
+            .y_label_formatter(&|y| match *y {
+                SegmentValue::CenterOf(s) if s < n => {
+                    labels.get(n - 1 - s).cloned().unwrap_or_default()
                 }
+                _ => String::new(),
             })
             .disable_y_mesh()
             .label_style(("sans-serif", 13))
@@ -90,21 +87,26 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
             .draw()
             .map_err(|e| e.to_string())?;
         for (k, b) in bars.iter().enumerate() {
-            let yc = n as f64 - k as f64 - 0.5;
+            let s = n - 1 - k;
             for (v, color) in [(b.at_lo, ORANGE), (b.at_hi, BLUE)] {
                 if v.is_finite() {
+                    let mut r = Rectangle::new(
+                        [
+                            (base.min(v), SegmentValue::Exact(s)),
+                            (base.max(v), SegmentValue::Exact(s + 1)),
+                        ],
+                        color.mix(0.8).filled(),
+                    );
+                    r.set_margin(6, 6, 0, 0);
                     chart
-                        .draw_series(std::iter::once(Rectangle::new(
-                            [(base.min(v), yc - 0.35), (base.max(v), yc + 0.35)],
-                            color.mix(0.8).filled(),
-                        )))
+                        .draw_series(std::iter::once(r))
                         .map_err(|e| e.to_string())?;
                 }
             }
         }
         chart
             .draw_series(std::iter::once(PathElement::new(
-                vec![(base, 0.0), (base, n as f64)],
+                vec![(base, SegmentValue::Exact(0)), (base, SegmentValue::Last)],
                 BLACK.stroke_width(1),
             )))
             .map_err(|e| e.to_string())?;
@@ -112,7 +114,7 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
         for (text, color) in [("parameter at lo", ORANGE), ("parameter at hi", BLUE)] {
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, 0.0), (x0, 0.0)],
+                    [(x0, SegmentValue::Exact(0)), (x0, SegmentValue::Exact(0))],
                     color.filled(),
                 )))
                 .map_err(|e| e.to_string())?
