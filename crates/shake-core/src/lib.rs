@@ -60,6 +60,7 @@ pub mod pchip;
 pub mod response;
 pub mod ride;
 pub mod solve;
+pub mod study;
 pub mod text_file;
 
 pub use analysis::{

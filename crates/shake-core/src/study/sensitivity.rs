@@ -1,0 +1,502 @@
+//! Analytic sensitivities: derivatives of FRFs and of study metrics with
+//! respect to model parameters (docs/sensitivity.md has every formula).
+//!
+//! FRFs by direct differentiation of `D(w) X = R(w)`:
+//!
+//! ```text
+//! dX/dp = D^-1 (dR - dD X),   dD = dK - w^2 dM + j w dC + sum b^T d(k* - k_s) b,
+//! dR = dK_u + dF_u + j w dC_u,
+//! ```
+//!
+//! the matrix derivatives exact ([`super::derivative`]), one LU of `D(w)` per
+//! frequency reused for `X`, every parameter's `dX` and the frequency
+//! derivatives `X' = dX/dw = D^-1 (R' - D' X)`, `X'' = D^-1 (-2 D' X' - D'' X)`
+//! (`D' = -2 w M + j C`, `D'' = -2 M`, `R' = j C_u`) and the mixed
+//! `dX'/dp = D^-1 (dR' - dD' X - D' dX - dD X')`. A response is
+//! `H = c(w) . X` with `c(w) = c0 + j w c1 - w^2 c2` (displacements,
+//! accelerations, seat tracks, mount forces), so `dH = dc . X + c . dX`.
+//! Buffers are allocated once per [`Engine`] (per sweep); the per-frequency
+//! work allocates nothing.
+//!
+//! Invariant: every derivative here equals the central finite difference of
+//! the quantity it differentiates to the accuracy of the difference
+//! (tests/study_sensitivity.rs).
+
+use super::derivative::{
+    element_tangents, matrix_derivative, mount_force_derivative, seat_map_derivative,
+    ElementTangent,
+};
+use super::param::Target;
+use crate::assembly::{assemble, FrequencyDependentTerm, SystemMatrices};
+use crate::element::{self, rubber_mount};
+use crate::error::{ArgumentError, Error, SolveError};
+use crate::model::{Model, BODY_RX, BODY_RY, BODY_Z};
+use crate::response::ResponseId;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::{Mat, MatMut, MatRef, Par};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+const ZERO: Complex64 = Complex64::new(0.0, 0.0);
+const J: Complex64 = Complex64::new(0.0, 1.0);
+
+/// One response as a row over the DOFs: `H = (c0 + j w c1 - w^2 c2) . X`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ResponseRow {
+    pub c0: DVector<f64>,
+    pub c1: DVector<f64>,
+    pub c2: DVector<f64>,
+}
+
+impl ResponseRow {
+    fn zeros(n: usize) -> Self {
+        Self {
+            c0: DVector::zeros(n),
+            c1: DVector::zeros(n),
+            c2: DVector::zeros(n),
+        }
+    }
+
+    /// `c(w) . x` and, with `dc(w)/dw = j c1 - 2 w c2`, `dc/dw . x`.
+    fn dot(&self, w: f64, x: &[Complex64]) -> (Complex64, Complex64) {
+        let (mut v, mut dv) = (ZERO, ZERO);
+        for (i, &xi) in x.iter().enumerate() {
+            let (a, b, c) = (self.c0[i], self.c1[i], self.c2[i]);
+            v += Complex64::new(a - w * w * c, w * b) * xi;
+            dv += Complex64::new(-2.0 * w * c, b) * xi;
+        }
+        (v, dv)
+    }
+}
+
+/// The row of `response` in `model` and its derivative for each parameter.
+/// Mount forces of a mount with a complex stiffness (loss factor, table)
+/// are not of this polynomial form: an argument error.
+pub(crate) fn response_rows(
+    model: &Model,
+    response: ResponseId,
+    tangents: &[Vec<ElementTangent>],
+    targets: &[Target],
+) -> Result<(ResponseRow, Vec<ResponseRow>), ArgumentError> {
+    let n = model.dofs().len();
+    let mut row = ResponseRow::zeros(n);
+    let mut drows = vec![ResponseRow::zeros(n); targets.len()];
+    match response {
+        ResponseId::Displacement(d) => row.c0[d] = 1.0,
+        ResponseId::Acceleration(d) => row.c2[d] = 1.0,
+        ResponseId::SeatTrack(s) => {
+            let (p, b) = (
+                model.seat_tracks()[s].position,
+                model.body().expect("a seat track is on the body"),
+            );
+            row.c2[BODY_Z] = 1.0;
+            row.c2[BODY_RX] = p[1] - b.cog.y;
+            row.c2[BODY_RY] = -(p[0] - b.cog.x);
+            for (dr, &t) in drows.iter_mut().zip(targets) {
+                let d = seat_map_derivative(t);
+                dr.c2[BODY_Z] = d[0];
+                dr.c2[BODY_RX] = d[1];
+                dr.c2[BODY_RY] = d[2];
+            }
+        }
+        ResponseId::MountForce { mount, axis } => {
+            let m = &model.mounts()[mount];
+            if m.complex_stiffness.iter().any(Option::is_some) {
+                return Err(ArgumentError::new(
+                    "response",
+                    format!(
+                        "the force of mount `{}` depends on frequency through its loss factor \
+                         or table: its analytic derivative is not available",
+                        m.name
+                    ),
+                ));
+            }
+            let (fk, fc) = rubber_mount::body_force(&m.axes, &element::lower_mount(model, mount));
+            row.c0 = fk.row(axis).transpose();
+            row.c1 = fc.row(axis).transpose();
+            for (dr, t) in drows.iter_mut().zip(tangents) {
+                let (dk, dc) = mount_force_derivative(model, t, mount);
+                dr.c0 = dk.row(axis).transpose();
+                dr.c1 = dc.row(axis).transpose();
+            }
+        }
+    }
+    Ok((row, drows))
+}
+
+/// One parameter's matrix derivatives, dense, and its element tangents.
+#[derive(Debug, Clone)]
+struct ParamMatrices {
+    ds: SystemMatrices,
+    /// `dK_u + dF_u`.
+    dr0: DMatrix<f64>,
+}
+
+/// The direct-differentiation solver of one model for a set of parameters:
+/// one LU of `D(w)` per frequency, reused for `X`, its frequency
+/// derivatives and every parameter's `dX`. Buffers are allocated here once.
+pub(crate) struct Engine {
+    n: usize,
+    n_in: usize,
+    s: SystemMatrices,
+    /// `K_u + F_u`.
+    r0: DMatrix<f64>,
+    params: Vec<ParamMatrices>,
+    d: Mat<Complex64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    mem: MemBuffer,
+    /// `X`, `X'`, `X''` (n x n_in).
+    pub x: Mat<Complex64>,
+    pub x1: Mat<Complex64>,
+    pub x2: Mat<Complex64>,
+    /// Per parameter `dX` and `dX'`.
+    pub dx: Vec<Mat<Complex64>>,
+    pub dx1: Vec<Mat<Complex64>>,
+    /// Whether the frequency derivatives are wanted (`x1`, `x2`, `dx1`).
+    with_omega: bool,
+}
+
+/// `out[:, j] -= scale * a * x[:, j]` for a real `a`.
+fn sub_real(
+    out: &mut Mat<Complex64>,
+    a: &DMatrix<f64>,
+    scale: Complex64,
+    x: MatRef<'_, Complex64>,
+) {
+    if scale == ZERO {
+        return;
+    }
+    let n = a.nrows();
+    for j in 0..x.ncols() {
+        for k in 0..a.ncols() {
+            let xv = x[(k, j)] * scale;
+            if xv == ZERO {
+                continue;
+            }
+            let col = &a.as_slice()[k * n..(k + 1) * n];
+            for (i, &aik) in col.iter().enumerate() {
+                if aik != 0.0 {
+                    out[(i, j)] -= xv * aik;
+                }
+            }
+        }
+    }
+}
+
+/// `out[:, j] -= sum_t b_t (k*_t(f) - k_s,t) (b_t . x[:, j])` (scaled).
+fn sub_terms(
+    out: &mut Mat<Complex64>,
+    terms: &[FrequencyDependentTerm],
+    f: f64,
+    scale: f64,
+    x: MatRef<'_, Complex64>,
+) {
+    for t in terms {
+        let beta = t.stiffness.beyond_static(f) * scale;
+        for j in 0..x.ncols() {
+            let s: Complex64 = t.b.iter().map(|&(d, v)| x[(d, j)] * v).sum();
+            for &(i, v) in &t.b {
+                out[(i, j)] -= beta * s * v;
+            }
+        }
+    }
+}
+
+impl Engine {
+    /// The engine of `model` for `targets`; `with_omega` also computes the
+    /// frequency derivatives (peak frequencies need them). Models with a
+    /// measured table have no analytic frequency derivative here (the
+    /// table's slope): `with_omega` is refused for them.
+    pub(crate) fn new(model: &Model, targets: &[Target], with_omega: bool) -> Result<Self, Error> {
+        let s = assemble(model);
+        if with_omega
+            && s.frequency_dependent
+                .iter()
+                .any(|t| t.stiffness.table().is_some())
+        {
+            return Err(ArgumentError::new(
+                "metrics",
+                "a peak frequency's derivative needs dD/dw, which a measured table's \
+                 interpolated slope does not give analytically: use gradient_fd",
+            )
+            .into());
+        }
+        let (n, n_in) = (s.k.nrows(), s.ku.ncols());
+        let params = targets
+            .iter()
+            .map(|&t| {
+                let ds = matrix_derivative(model, t);
+                let dr0 = &ds.ku + &ds.fu;
+                ParamMatrices { ds, dr0 }
+            })
+            .collect::<Vec<_>>();
+        let req = StackReq::any_of(&[
+            factor::lu_in_place_scratch::<usize, Complex64>(n, n, Par::Seq, Default::default()),
+            solve::solve_in_place_scratch::<usize, Complex64>(n, n_in, Par::Seq),
+        ]);
+        let np = targets.len();
+        Ok(Self {
+            n,
+            n_in,
+            r0: &s.ku + &s.fu,
+            s,
+            d: Mat::zeros(n, n),
+            perm: vec![0; n],
+            perm_inv: vec![0; n],
+            mem: MemBuffer::new(req),
+            x: Mat::zeros(n, n_in),
+            x1: Mat::zeros(n, n_in),
+            x2: Mat::zeros(n, n_in),
+            dx: (0..np).map(|_| Mat::zeros(n, n_in)).collect(),
+            dx1: (0..np)
+                .map(|_| Mat::zeros(n, if with_omega { n_in } else { 0 }))
+                .collect(),
+            params,
+            with_omega,
+        })
+    }
+
+    /// Number of inputs.
+    pub(crate) fn n_inputs(&self) -> usize {
+        self.n_in
+    }
+
+    /// Solves at `frequency_hz`: `X`, (with omega) `X'`, `X''`, and per
+    /// parameter `dX` (and `dX'`). Allocates nothing.
+    pub(crate) fn solve(&mut self, frequency_hz: f64) -> Result<(), SolveError> {
+        let w = TAU * frequency_hz;
+        let (n, s) = (self.n, &self.s);
+        for j in 0..n {
+            for i in 0..n {
+                self.d[(i, j)] = Complex64::new(s.k[(i, j)] - w * w * s.m[(i, j)], w * s.c[(i, j)]);
+            }
+        }
+        for t in &s.frequency_dependent {
+            let beta = t.stiffness.beyond_static(frequency_hz);
+            for &(i, bi) in &t.b {
+                for &(j, bj) in &t.b {
+                    self.d[(i, j)] += beta * (bi * bj);
+                }
+            }
+        }
+        let scale = s.k.amax() + w * w * s.m.amax() + w * s.c.amax();
+        let tol = n as f64 * f64::EPSILON * scale;
+        let (_, perm) = factor::lu_in_place(
+            self.d.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+            Default::default(),
+        );
+        for i in 0..n {
+            let p = self.d[(i, i)];
+            let size = p.re.abs().max(p.im.abs());
+            if !size.is_finite() {
+                return Err(SolveError::Overflow { frequency_hz });
+            }
+            if size <= tol {
+                return Err(SolveError::Singular { frequency_hz });
+            }
+        }
+        let lu = self.d.as_ref();
+        let mem = &mut self.mem;
+        let mut solve_in = |b: MatMut<'_, Complex64>| {
+            solve::solve_in_place(lu, lu, perm, b, Par::Seq, MemStack::new(mem));
+        };
+        // X = D^-1 (K_u + F_u + j w C_u).
+        for j in 0..self.n_in {
+            for i in 0..n {
+                self.x[(i, j)] = Complex64::new(self.r0[(i, j)], w * s.cu[(i, j)]);
+            }
+        }
+        solve_in(self.x.as_mut());
+        if self.with_omega {
+            // X' = D^-1 (j C_u - D' X), D' = -2 w M + j C.
+            for j in 0..self.n_in {
+                for i in 0..n {
+                    self.x1[(i, j)] = J * s.cu[(i, j)];
+                }
+            }
+            sub_real(&mut self.x1, &s.m, (-2.0 * w).into(), self.x.as_ref());
+            sub_real(&mut self.x1, &s.c, J, self.x.as_ref());
+            solve_in(self.x1.as_mut());
+            // X'' = D^-1 (-2 D' X' - D'' X), D'' = -2 M.
+            self.x2.fill(ZERO);
+            sub_real(&mut self.x2, &s.m, (-4.0 * w).into(), self.x1.as_ref());
+            sub_real(&mut self.x2, &s.c, 2.0 * J, self.x1.as_ref());
+            sub_real(&mut self.x2, &s.m, (-2.0).into(), self.x.as_ref());
+            solve_in(self.x2.as_mut());
+        }
+        for (p, (dx, dx1)) in self
+            .params
+            .iter()
+            .zip(self.dx.iter_mut().zip(self.dx1.iter_mut()))
+        {
+            let ds = &p.ds;
+            // dX = D^-1 (dR - dD X).
+            for j in 0..self.n_in {
+                for i in 0..n {
+                    dx[(i, j)] = Complex64::new(p.dr0[(i, j)], w * ds.cu[(i, j)]);
+                }
+            }
+            sub_real(dx, &ds.k, 1.0.into(), self.x.as_ref());
+            sub_real(dx, &ds.m, (-w * w).into(), self.x.as_ref());
+            sub_real(dx, &ds.c, J * w, self.x.as_ref());
+            sub_terms(
+                dx,
+                &ds.frequency_dependent,
+                frequency_hz,
+                1.0,
+                self.x.as_ref(),
+            );
+            solve_in(dx.as_mut());
+            if self.with_omega {
+                // dX' = D^-1 (j dC_u - dD' X - D' dX - dD X').
+                for j in 0..self.n_in {
+                    for i in 0..n {
+                        dx1[(i, j)] = J * ds.cu[(i, j)];
+                    }
+                }
+                sub_real(dx1, &ds.m, (-2.0 * w).into(), self.x.as_ref());
+                sub_real(dx1, &ds.c, J, self.x.as_ref());
+                sub_real(dx1, &s.m, (-2.0 * w).into(), dx.as_ref());
+                sub_real(dx1, &s.c, J, dx.as_ref());
+                sub_real(dx1, &ds.k, 1.0.into(), self.x1.as_ref());
+                sub_real(dx1, &ds.m, (-w * w).into(), self.x1.as_ref());
+                sub_real(dx1, &ds.c, J * w, self.x1.as_ref());
+                sub_terms(
+                    dx1,
+                    &ds.frequency_dependent,
+                    frequency_hz,
+                    1.0,
+                    self.x1.as_ref(),
+                );
+                solve_in(dx1.as_mut());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `H`, its frequency derivatives and its parameter derivatives at one
+/// frequency for one input, from a solved [`Engine`].
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ResponseJet {
+    pub h: Complex64,
+    /// `dH/dw`, `d^2H/dw^2` (zero without omega).
+    pub h1: Complex64,
+    pub h2: Complex64,
+    /// Per parameter `dH/dp`, `d^2H/(dw dp)`.
+    pub dh: Vec<Complex64>,
+    pub dh1: Vec<Complex64>,
+}
+
+impl Engine {
+    /// The jet of the response `row` (with derivative rows `drows`) for `input`.
+    pub(crate) fn jet(
+        &self,
+        frequency_hz: f64,
+        row: &ResponseRow,
+        drows: &[ResponseRow],
+        input: usize,
+    ) -> ResponseJet {
+        let w = TAU * frequency_hz;
+        let col =
+            |m: &Mat<Complex64>| -> Vec<Complex64> { (0..self.n).map(|i| m[(i, input)]).collect() };
+        let x = col(&self.x);
+        let (h, hw) = row.dot(w, &x);
+        let (mut h1, mut h2) = (ZERO, ZERO);
+        let mut x1 = Vec::new();
+        if self.with_omega {
+            x1 = col(&self.x1);
+            let x2 = col(&self.x2);
+            let (cx1, cwx1) = row.dot(w, &x1);
+            let (cx2, _) = row.dot(w, &x2);
+            // c'' = -2 c2.
+            let c2x: Complex64 = (0..self.n).map(|i| x[i] * row.c2[i]).sum();
+            h1 = hw + cx1;
+            h2 = -2.0 * c2x + 2.0 * cwx1 + cx2;
+        }
+        let mut dh = Vec::with_capacity(drows.len());
+        let mut dh1 = Vec::with_capacity(drows.len());
+        for (p, dr) in drows.iter().enumerate() {
+            let dxp = col(&self.dx[p]);
+            let (dcx, dcwx) = dr.dot(w, &x);
+            let (cdx, cwdx) = row.dot(w, &dxp);
+            dh.push(dcx + cdx);
+            if self.with_omega {
+                let dx1p = col(&self.dx1[p]);
+                let (dcx1, _) = dr.dot(w, &x1);
+                let (cdx1, _) = row.dot(w, &dx1p);
+                dh1.push(dcwx + dcx1 + cwdx + cdx1);
+            } else {
+                dh1.push(ZERO);
+            }
+        }
+        ResponseJet { h, h1, h2, dh, dh1 }
+    }
+}
+
+/// `dX/dp` of `model` at each frequency of `frequency_hz` for each target:
+/// per target an array (n_freq, n_dof, n_inputs), complex, SI per unit of
+/// the parameter. One LU per frequency serves every target.
+pub fn frf_derivative_targets(
+    model: &Model,
+    frequency_hz: &[f64],
+    targets: &[Target],
+) -> Result<Vec<ndarray::Array3<Complex64>>, Error> {
+    model.solver().check_grid(frequency_hz)?;
+    let mut engine = Engine::new(model, targets, false)?;
+    let (n, n_in) = (model.dofs().len(), engine.n_inputs());
+    let mut out: Vec<ndarray::Array3<Complex64>> = targets
+        .iter()
+        .map(|_| ndarray::Array3::zeros((frequency_hz.len(), n, n_in)))
+        .collect();
+    for (k, &f) in frequency_hz.iter().enumerate() {
+        engine.solve(f)?;
+        for (o, dx) in out.iter_mut().zip(&engine.dx) {
+            for i in 0..n {
+                for j in 0..n_in {
+                    o[(k, i, j)] = dx[(i, j)];
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `(H, dH/dp per target)` of `response` for `input` at each frequency:
+/// `H` (n_freq) and `dH` (n_targets x n_freq, row-major), in the
+/// response's SI unit per unit input (and per unit parameter).
+pub fn response_derivative_targets(
+    model: &Model,
+    frequency_hz: &[f64],
+    response: ResponseId,
+    input: usize,
+    targets: &[Target],
+) -> Result<(Vec<Complex64>, Vec<Complex64>), Error> {
+    let solver = model.solver();
+    solver.check_grid(frequency_hz)?;
+    solver.check_request(response, input)?;
+    let tangents: Vec<_> = targets
+        .iter()
+        .map(|&t| element_tangents(model, t))
+        .collect();
+    let (row, drows) = response_rows(model, response, &tangents, targets)?;
+    let mut engine = Engine::new(model, targets, false)?;
+    let mut h = Vec::with_capacity(frequency_hz.len());
+    let mut dh = vec![ZERO; targets.len() * frequency_hz.len()];
+    for (k, &f) in frequency_hz.iter().enumerate() {
+        engine.solve(f)?;
+        let jet = engine.jet(f, &row, &drows, input);
+        h.push(jet.h);
+        for (p, v) in jet.dh.iter().enumerate() {
+            dh[p * frequency_hz.len() + k] = *v;
+        }
+    }
+    Ok((h, dh))
+}
