@@ -340,6 +340,23 @@ pub(crate) fn element_tangents(model: &Model, target: Target) -> Vec<ElementTang
         Target::TireDamping { wheel } => vec![plain(element::tire::lower(model, wheel), &|t| {
             t.damping[(0, 0)] = 1.0
         })],
+        Target::LinkStiffness { link } => {
+            vec![plain(
+                element::link::lower(model, link),
+                &|t| match &model.links()[link].complex_stiffness {
+                    Some(k) => {
+                        if let Some(unit) = unit_loss(k) {
+                            t.stiffness[(0, 0)] = 1.0;
+                            t.complex.push((0, unit));
+                        }
+                    }
+                    None => t.stiffness[(0, 0)] = 1.0,
+                },
+            )]
+        }
+        Target::LinkDamping { link } => vec![plain(element::link::lower(model, link), &|t| {
+            t.damping[(0, 0)] = 1.0
+        })],
     }
 }
 
