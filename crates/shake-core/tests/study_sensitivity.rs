@@ -181,3 +181,85 @@ fn response_derivatives_of_every_kind_match_central_differences() {
         }
     }
 }
+
+// ---- Metric gradients: analytic against central differences ----
+
+fn grid() -> Vec<f64> {
+    (0..=590).map(|i| 0.5 + 0.05 * i as f64).collect()
+}
+
+/// One metric of every analytic kind (the powertrain picks by DOF and the
+/// roll mode; the idle response of the default crank torque; a body mode).
+const METRICS: [&str; 10] = [
+    "peak:accel:seat.driver:LF+RF",
+    "peak_hz:accel:seat.driver:LF+RF",
+    "peak:force:mount.left.z:LF",
+    "natural_hz:1",
+    "natural_hz:9",
+    "powertrain_hz:z",
+    "powertrain_hz:roll",
+    "decoupling:z",
+    "decoupling:roll",
+    "idle:accel:seat.driver:800",
+];
+
+/// Relative agreement of each analytic metric derivative with the central
+/// difference, in elasticity units `(p / m) dm/dp` against the larger of 1
+/// and the elasticity itself. No one step suits every entry: close modes
+/// (the two front wheel hops 8 mHz apart) curve the difference at large
+/// steps, and the peak refinement's tolerance (1e-7 Hz) is noise in a peak
+/// frequency's difference at small ones; so each entry must agree with the
+/// difference at one of the relative steps [`FD_STEPS`] (a wrong analytic
+/// derivative agrees with none).
+const METRIC_TOL: f64 = 1e-5;
+const FD_STEPS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
+
+fn check_gradient(model: &Model, name: &str) {
+    let paths = shake_core::Parameter::all(model);
+    let paths: Vec<&str> = paths.iter().map(String::as_str).collect();
+    let study = shake_core::Study::new(model, &paths, &METRICS, &grid(), (4.0, 25.0)).unwrap();
+    let v = study.base_values();
+    let a = study.gradient(&v).unwrap();
+    let fds: Vec<_> = FD_STEPS
+        .iter()
+        .map(|&h| study.gradient_fd(&v, h).unwrap())
+        .collect();
+    assert_eq!(a.metrics, fds[0].metrics);
+    let np = paths.len();
+    let mut worst = (0.0f64, String::new());
+    for (i, metric) in study.metric_names().iter().enumerate() {
+        let m = a.metrics[i];
+        for (j, p) in study.params().iter().enumerate() {
+            let scale = if v[j] == 0.0 { 1.0 } else { v[j].abs() };
+            let an = a.values[i * np + j];
+            let ea = an * scale / m;
+            let (err, f) = fds
+                .iter()
+                .map(|fd| {
+                    let f = fd.values[i * np + j];
+                    ((ea - f * scale / m).abs() / ea.abs().max(1.0), f)
+                })
+                .fold((f64::INFINITY, 0.0), |b, e| if e.0 < b.0 { e } else { b });
+            let ef = f * scale / m;
+            if err > worst.0 {
+                worst = (err, format!("{metric} by {}: {an:e} vs {f:e}", p.path()));
+            }
+            assert!(
+                err <= METRIC_TOL,
+                "{name}: d {metric} / d {}: analytic {an:e}, fd {f:e} (elasticities {ea:e}, {ef:e})",
+                p.path()
+            );
+        }
+    }
+    eprintln!("{name}: worst relative error {:.2e} ({})", worst.0, worst.1);
+}
+
+#[test]
+fn metric_gradients_match_central_differences_sedan_hem() {
+    check_gradient(&common::hem(), "sedan-hem");
+}
+
+#[test]
+fn metric_gradients_match_central_differences_sedan_rubber() {
+    check_gradient(&common::rubber(), "sedan-rubber");
+}

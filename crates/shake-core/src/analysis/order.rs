@@ -418,7 +418,7 @@ pub fn order_response(
 
 /// `model` with a unit torque about its crank axis, [`DEFAULT_EXCITATION`],
 /// as its one excitation.
-fn crank_torque_model(model: &Model) -> Result<Model, Error> {
+pub(crate) fn crank_torque_model(model: &Model) -> Result<Model, Error> {
     let mut file = model.file().clone();
     file.excitations.push(ExcitationFile {
         name: DEFAULT_EXCITATION.to_string(),

@@ -26,12 +26,18 @@ use super::derivative::{
     element_tangents, matrix_derivative, mount_force_derivative, seat_map_derivative,
     ElementTangent,
 };
-use super::param::Target;
+use super::evaluate::{pick_mode, DesignError, Study};
+use super::metric::{Metric, ModePick};
+use super::param::{Parameter, Target};
+use crate::analysis::order::crank_torque_model;
+use crate::analysis::{find_peak, Peak};
 use crate::assembly::{assemble, FrequencyDependentTerm, SystemMatrices};
 use crate::element::{self, rubber_mount};
 use crate::error::{ArgumentError, Error, SolveError};
 use crate::model::{Model, BODY_RX, BODY_RY, BODY_Z};
+use crate::response::OutputMaps;
 use crate::response::ResponseId;
+use crate::solve::{Solver, SweepOptions};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, MatMut, MatRef, Par};
@@ -499,4 +505,346 @@ pub fn response_derivative_targets(
         }
     }
     Ok((h, dh))
+}
+
+// ---- Metric gradients ----
+
+/// A design's metrics and their gradient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gradient {
+    /// The metrics at the design, as [`Study::evaluate_one`] gives them.
+    pub metrics: Vec<f64>,
+    /// `d metric_i / d param_j`, row-major n_metrics x n_params, in the
+    /// metric's unit per the parameter's SI unit.
+    pub values: Vec<f64>,
+}
+
+/// `d|H|/dp = Re(conj(H) dH/dp) / |H|` (0 where `H = 0`).
+fn magnitude_derivative(h: Complex64, dh: Complex64) -> f64 {
+    let m = h.norm();
+    if m > 0.0 {
+        (h.conj() * dh).re / m
+    } else {
+        0.0
+    }
+}
+
+/// The refined peak of `response` over `inputs` in the study's band, as
+/// the study evaluates it (each input swept alone, the largest refined
+/// magnitude, the first input on a tie): `(peak, input)`.
+fn active_peak(
+    study: &Study,
+    s: &SystemMatrices,
+    outputs: &OutputMaps,
+    response: ResponseId,
+    inputs: &[usize],
+) -> Result<(Peak, usize), Error> {
+    let mut best: Option<(Peak, usize)> = None;
+    for &input in inputs {
+        let mut solver = Solver::from_matrices(s, outputs.clone()).for_input(input);
+        if !matches!(response, ResponseId::MountForce { .. }) {
+            solver = solver.without_mount_forces();
+        }
+        let r = solver.sweep(study.frequency_hz(), SweepOptions { parallel: false })?;
+        let p = find_peak(&solver, &r, response, 0, study.band())?;
+        if best.is_none_or(|(b, _)| p.magnitude > b.magnitude) {
+            best = Some((p, input));
+        }
+    }
+    Ok(best.expect("a peak metric has at least one input"))
+}
+
+/// Mass-normalised `phi` (`phi^T M phi = 1`).
+fn mass_normalised(m: &DMatrix<f64>, phi: DVector<f64>) -> DVector<f64> {
+    let s = phi.dot(&(m * &phi)).sqrt();
+    phi / s
+}
+
+/// `d f / dp` of an undamped mode `k phi = w^2 m phi` at `f` Hz with
+/// mass-normalised `phi`: `d(w^2) = phi^T (dK - w^2 dM) phi`, `df = d(w^2) /
+/// (8 pi^2 f)`; 0 for a rigid-body mode (f = 0).
+fn frequency_derivative(f: f64, phi: &DVector<f64>, dk: &DMatrix<f64>, dm: &DMatrix<f64>) -> f64 {
+    if f <= 0.0 {
+        return 0.0;
+    }
+    let lambda = (TAU * f).powi(2);
+    let dl = phi.dot(&((dk - dm * lambda) * phi));
+    dl / (2.0 * TAU * TAU * f)
+}
+
+/// The powertrain's 6 x 6 problem (body fixed, fluid condensed statically)
+/// and its derivative: `K6 = K_pp - K_pf K_ff^-1 K_fp` over the fluid DOFs
+/// `f`, `dK6 = dK_pp - dK_pf G - G^T dK_fp + G^T dK_ff G`, `G = K_ff^-1 K_fp`.
+fn powertrain_stiffness_derivative(
+    model: &Model,
+    s: &SystemMatrices,
+    ds: &SystemMatrices,
+) -> DMatrix<f64> {
+    let p: Vec<usize> = crate::model::POWERTRAIN.collect();
+    let mut dk = DMatrix::from_fn(6, 6, |i, j| ds.k[(p[i], p[j])]);
+    for (i, _, _) in model.hydraulic_mounts() {
+        let f = model
+            .dofs()
+            .fluid(i)
+            .expect("a hydraulic mount has a fluid DOF");
+        let kff = s.k[(f, f)];
+        let g = DVector::from_fn(6, |r, _| s.k[(p[r], f)] / kff);
+        let dg = DVector::from_fn(6, |r, _| ds.k[(p[r], f)]);
+        dk -= &dg * g.transpose() + &g * dg.transpose();
+        dk += &g * g.transpose() * ds.k[(f, f)];
+    }
+    dk
+}
+
+/// The derivative of the energy share (percent) of DOF `i` in mode `j` of
+/// `(m, k)` with mass-normalised modes `phi` (all of them: the expansion
+/// is over the complete basis), `dphi_j = sum_{k != j} phi_k phi_k^T (dK -
+/// l_j dM) phi_j / (l_j - l_k) - 1/2 (phi_j^T dM phi_j) phi_j`, and
+/// `E_i = 100 phi_i (M phi)_i` (`phi^T M phi = 1` held by the expansion).
+fn share_derivative(
+    m: &DMatrix<f64>,
+    phi: &DMatrix<f64>,
+    lambda: &[f64],
+    j: usize,
+    i: usize,
+    dk: &DMatrix<f64>,
+    dm: &DMatrix<f64>,
+) -> f64 {
+    let pj = phi.column(j).into_owned();
+    let rhs = (dk - dm * lambda[j]) * &pj;
+    let mut dphi = &pj * (-0.5 * pj.dot(&(dm * &pj)));
+    for k in 0..phi.ncols() {
+        if k != j {
+            let pk = phi.column(k);
+            dphi += pk * (pk.dot(&rhs) / (lambda[j] - lambda[k]));
+        }
+    }
+    let mp = m * &pj;
+    let dmp = dm * &pj + m * &dphi;
+    100.0 * (dphi[i] * mp[i] + pj[i] * dmp[i])
+}
+
+impl Study {
+    /// `d metric_i / d param_j` at `values` (absolute, SI): row-major
+    /// n_metrics x n_params, analytic (docs/sensitivity.md): peaks by the
+    /// envelope theorem at the refined peak and active input, peak
+    /// frequencies by the implicit function theorem on `d|H|^2/dw = 0`,
+    /// mode frequencies and energy shares by eigenvalue and eigenvector
+    /// derivatives, the idle response directly. Metrics without an analytic
+    /// derivative here (the ride a_w, the loss-angle peak) are central
+    /// differences of [`Study::evaluate_one`] at a relative step of 1e-6,
+    /// said so in docs/sensitivity.md.
+    ///
+    /// Where a metric is not differentiable (a peak switching inputs or
+    /// resonances, a mode pick switching modes, repeated frequencies) the
+    /// value is the one-sided derivative of the branch active at `values`.
+    pub fn gradient(&self, values: &[f64]) -> Result<Gradient, DesignError> {
+        let metrics = self.evaluate_one(values)?;
+        let e = |error: Error| DesignError { design: 0, error };
+        let model = self.model_at(values)?;
+        let values_out = self.analytic_gradient(&model, values).map_err(e)?;
+        Ok(Gradient {
+            metrics,
+            values: values_out,
+        })
+    }
+
+    fn analytic_gradient(&self, model: &Model, values: &[f64]) -> Result<Vec<f64>, Error> {
+        let targets: Vec<Target> = self.params().iter().map(|p| p.target()).collect();
+        let np = targets.len();
+        let s = assemble(model);
+        let ds: Vec<SystemMatrices> = targets
+            .iter()
+            .map(|&t| matrix_derivative(model, t))
+            .collect();
+        let tangents: Vec<_> = targets
+            .iter()
+            .map(|&t| element_tangents(model, t))
+            .collect();
+        let with_omega = self
+            .metrics()
+            .iter()
+            .any(|m| matches!(m, Metric::PeakHz { .. }));
+        let outputs = OutputMaps::new(model);
+        let mut engine: Option<Engine> = None;
+        let mut out = Vec::with_capacity(self.metrics().len() * np);
+        for metric in self.metrics() {
+            let row: Vec<f64> = match metric {
+                Metric::Peak { response, inputs } | Metric::PeakHz { response, inputs } => {
+                    let (peak, input) = active_peak(self, &s, &outputs, *response, inputs)?;
+                    if engine.is_none() {
+                        engine = Some(Engine::new(model, &targets, with_omega)?);
+                    }
+                    let eng = engine.as_mut().expect("just made");
+                    eng.solve(peak.frequency_hz)?;
+                    let (r, dr) = response_rows(model, *response, &tangents, &targets)?;
+                    let jet = eng.jet(peak.frequency_hz, &r, &dr, input);
+                    if matches!(metric, Metric::Peak { .. }) {
+                        jet.dh
+                            .iter()
+                            .map(|&d| magnitude_derivative(jet.h, d))
+                            .collect()
+                    } else if peak.at_band_edge {
+                        // The largest value sits at the band's edge, which no parameter moves.
+                        vec![0.0; np]
+                    } else {
+                        // g = Re(conj(H) H') = 0 at the peak: dw/dp = -g_p / g_w.
+                        let g_w = jet.h1.norm_sqr() + (jet.h.conj() * jet.h2).re;
+                        jet.dh
+                            .iter()
+                            .zip(&jet.dh1)
+                            .map(|(&dh, &dh1)| {
+                                let g_p = (dh.conj() * jet.h1).re + (jet.h.conj() * dh1).re;
+                                -g_p / g_w / TAU
+                            })
+                            .collect()
+                    }
+                }
+                Metric::NaturalHz { index } => {
+                    let und = crate::modes::undamped(&s.m, &s.k)?;
+                    let f = und.frequency_hz[*index];
+                    let phi = mass_normalised(&s.m, und.shapes.column(*index).into_owned());
+                    ds.iter()
+                        .map(|d| frequency_derivative(f, &phi, &d.k, &d.m))
+                        .collect()
+                }
+                Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
+                    let pm = model.powertrain_modes(None)?;
+                    let (j, _) = pick_mode(&pm, *mode);
+                    let m6 = s.m.view((0, 0), (6, 6)).into_owned();
+                    let phi = DMatrix::from_columns(
+                        &(0..6)
+                            .map(|k| mass_normalised(&m6, pm.shapes.column(k).into_owned()))
+                            .collect::<Vec<_>>(),
+                    );
+                    let lambda: Vec<f64> =
+                        pm.frequency_hz.iter().map(|f| (TAU * f).powi(2)).collect();
+                    // The DOF whose share the metric reports.
+                    let e = &pm.energy_percent;
+                    let i = match mode {
+                        ModePick::Dof(d) => *d,
+                        ModePick::Roll => (0..6)
+                            .max_by(|&a, &b| e[(a, j)].total_cmp(&e[(b, j)]))
+                            .unwrap_or(0),
+                    };
+                    ds.iter()
+                        .map(|d| {
+                            let dk6 = powertrain_stiffness_derivative(model, &s, d);
+                            let dm6 = d.m.view((0, 0), (6, 6)).into_owned();
+                            if matches!(metric, Metric::PowertrainHz { .. }) {
+                                frequency_derivative(
+                                    pm.frequency_hz[j],
+                                    &phi.column(j).into_owned(),
+                                    &dk6,
+                                    &dm6,
+                                )
+                            } else {
+                                share_derivative(&m6, &phi, &lambda, j, i, &dk6, &dm6)
+                            }
+                        })
+                        .collect()
+                }
+                Metric::Idle {
+                    response,
+                    excitation,
+                    rpm,
+                    order,
+                } => {
+                    let with_default;
+                    let (m, k) = match (excitation, model.excitations().len()) {
+                        (Some(k), _) => (model, *k),
+                        (None, 0) => {
+                            with_default = crank_torque_model(model)?;
+                            (&with_default, 0)
+                        }
+                        (None, _) => (model, 0),
+                    };
+                    let f = order * rpm / 60.0;
+                    let input = m.wheels().len() + k;
+                    let (h, dh) = response_derivative_targets(m, &[f], *response, input, &targets)?;
+                    dh.iter().map(|&d| magnitude_derivative(h[0], d)).collect()
+                }
+                Metric::LossAnglePeakHz { .. } | Metric::RideAw { .. } => {
+                    self.fd_row(metric, values, 1e-6)?
+                }
+            };
+            out.extend(row);
+        }
+        Ok(out)
+    }
+
+    /// One metric's central differences (the fallback of [`Study::gradient`]).
+    fn fd_row(&self, metric: &Metric, values: &[f64], rel_step: f64) -> Result<Vec<f64>, Error> {
+        let i = self
+            .metrics()
+            .iter()
+            .position(|m| m == metric)
+            .expect("a metric of this study");
+        let g = self.gradient_fd(values, rel_step).map_err(|e| e.error)?;
+        let np = self.params().len();
+        Ok(g.values[i * np..(i + 1) * np].to_vec())
+    }
+
+    /// Central differences of [`Study::evaluate_one`] at steps `h_j =
+    /// rel_step |v_j|` (`rel_step` for a parameter at zero, in its SI unit):
+    /// `(m(v + h e_j) - m(v - h e_j)) / (2 h)`; where `v - h` is not a valid
+    /// design (a damping at zero) the one-sided second-order difference
+    /// `(-3 m(v) + 4 m(v + h) - m(v + 2h)) / (2 h)`. For tests and checks.
+    pub fn gradient_fd(&self, values: &[f64], rel_step: f64) -> Result<Gradient, DesignError> {
+        if !(rel_step.is_finite() && rel_step > 0.0) {
+            return Err(DesignError {
+                design: 0,
+                error: ArgumentError::new(
+                    "rel_step",
+                    format!("must be a finite number > 0, got {rel_step}"),
+                )
+                .into(),
+            });
+        }
+        let metrics = self.evaluate_one(values)?;
+        let (nm, np) = (metrics.len(), values.len());
+        let mut g = vec![0.0; nm * np];
+        for j in 0..np {
+            let h = if values[j] == 0.0 {
+                rel_step
+            } else {
+                rel_step * values[j].abs()
+            };
+            let at = |d: f64| {
+                let mut v = values.to_vec();
+                v[j] += d;
+                self.evaluate_one(&v)
+            };
+            let plus = at(h)?;
+            let col: Vec<f64> = match at(-h) {
+                Ok(minus) => plus
+                    .iter()
+                    .zip(&minus)
+                    .map(|(p, m)| (p - m) / (2.0 * h))
+                    .collect(),
+                Err(_) => {
+                    let plus2 = at(2.0 * h)?;
+                    (0..nm)
+                        .map(|i| (-3.0 * metrics[i] + 4.0 * plus[i] - plus2[i]) / (2.0 * h))
+                        .collect()
+                }
+            };
+            for (i, v) in col.into_iter().enumerate() {
+                g[i * np + j] = v;
+            }
+        }
+        Ok(Gradient { metrics, values: g })
+    }
+}
+
+/// `dX/dp` of `model` over a grid for each parameter: per parameter an
+/// array (n_freq, n_dof, n_inputs), complex, SI per unit of the parameter
+/// (see [`frf_derivative_targets`]).
+pub fn frf_derivative(
+    model: &Model,
+    frequency_hz: &[f64],
+    params: &[Parameter],
+) -> Result<Vec<ndarray::Array3<Complex64>>, Error> {
+    let targets: Vec<Target> = params.iter().map(Parameter::target).collect();
+    frf_derivative_targets(model, frequency_hz, &targets)
 }
