@@ -9,13 +9,14 @@
 use super::fast::Fast;
 use super::metric::{check_units, Metric, ModePick, RIDE_GRID_HZ};
 use super::param::{apply, Parameter};
-use crate::analysis::peak::{check_band, find_peak, Peak};
+use crate::analysis::peak::{find_peak, Peak, PeakGrid};
 use crate::analysis::Amplitude;
 use crate::assembly::SystemMatrices;
-use crate::error::{ArgumentError, Error, Hz};
+use crate::error::{ArgumentError, Error};
 use crate::frequency::check_frequencies;
 use crate::model::Model;
 use crate::response::{OutputMaps, ResponseId};
+use crate::solve::modal::ModalForm;
 use crate::solve::{Solver, SweepOptions};
 use rayon::prelude::*;
 use std::ops::ControlFlow;
@@ -100,14 +101,14 @@ impl Study {
             })
             .collect::<Result<Vec<_>, ArgumentError>>()?;
         if parsed_metrics.iter().any(Metric::uses_band) {
-            check_grid_and_band(frequency_hz, band)?;
+            PeakGrid::new(frequency_hz, band)?;
         } else {
             check_frequencies(frequency_hz)?;
         }
         let (a, b, step) = RIDE_GRID_HZ;
         let n = ((b - a) / step).round() as usize;
         let ride_grid = (0..=n).map(|i| a + step * i as f64).collect();
-        let fast = Fast::new(base, &parsed_params);
+        let fast = Fast::new(base, &parsed_params, &parsed_metrics);
         Ok(Study {
             base: base.clone(),
             params: parsed_params,
@@ -146,6 +147,28 @@ impl Study {
     /// The base model's value of each parameter, SI.
     pub fn base_values(&self) -> Vec<f64> {
         self.params.iter().map(|p| p.value(&self.base)).collect()
+    }
+    /// Whether designs take the matrix increments instead of a rebuilt
+    /// model (docs/study.md, "Fast path"): every parameter enters the
+    /// matrices linearly, the model has no frequency-dependent terms and
+    /// no metric needs mount forces.
+    pub fn uses_increments(&self) -> bool {
+        self.fast.applies()
+    }
+    /// Whether the peaks of the design `values` go through the modal form
+    /// (else the direct solve: a frequency-dependent model, or the modal
+    /// form's checks refused it).
+    pub fn uses_modal(&self, values: &[f64]) -> Result<bool, DesignError> {
+        let e = |error: Error| DesignError { design: 0, error };
+        self.check_design(values).map_err(|a| e(a.into()))?;
+        let d = match self.fast.design(self, values) {
+            Some(d) => d,
+            None => {
+                Design::rebuilt(apply(&self.base, &self.params, values).map_err(|m| e(m.into()))?)
+            }
+        };
+        let mut cache = PeakCache::new(false);
+        Ok(cache.modal(self, &d).map_err(e)?.is_some())
     }
     /// Absolute values from factors on the base values (`value = factor x base`).
     pub fn values_from_factors(&self, factors: &[f64]) -> Vec<f64> {
@@ -200,12 +223,12 @@ impl Study {
     /// One checked design; `direct`: by the direct path only.
     fn design(&self, values: &[f64], direct: bool) -> Result<Vec<f64>, Error> {
         if !direct {
-            if let Some(r) = self.fast.evaluate(self, values) {
-                return r;
+            if let Some(d) = self.fast.design(self, values) {
+                return self.metrics_of(&d, direct);
             }
         }
         let model = apply(&self.base, &self.params, values)?;
-        self.metrics_of(&Design::new(model), direct)
+        self.metrics_of(&Design::rebuilt(model), direct)
     }
 
     /// Many designs, `designs` row-major (n_designs x n_params), in parallel (rayon).
@@ -340,9 +363,7 @@ impl Study {
     /// Every metric of one design by the direct solve (the model's own
     /// analyses); `matrices` and `outputs` reused when given.
     pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
-        let _ = direct;
-        let model = &d.model;
-        let mut peaks = PeakCache::default();
+        let mut peaks = PeakCache::new(direct);
         let mut out = Vec::with_capacity(self.metrics.len());
         let mut pt_modes = None;
         for m in &self.metrics {
@@ -354,12 +375,12 @@ impl Study {
                     peaks.max(self, d, *response, inputs)?.frequency_hz
                 }
                 Metric::NaturalHz { index } => {
-                    let s = d.matrices();
+                    let s = &d.both(self)?.0;
                     crate::modes::undamped(&s.m, &s.k)?.frequency_hz[*index]
                 }
                 Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
                     if pt_modes.is_none() {
-                        pt_modes = Some(model.powertrain_modes(None)?);
+                        pt_modes = Some(d.model(self)?.powertrain_modes(None)?);
                     }
                     let pm = pt_modes.as_ref().expect("just computed");
                     let (j, share) = pick_mode(pm, *mode);
@@ -369,9 +390,12 @@ impl Study {
                         share
                     }
                 }
-                Metric::LossAnglePeakHz { mount } => {
-                    super::fast::loss_angle_peak_hz(model, *mount, &self.frequency_hz, self.band)?
-                }
+                Metric::LossAnglePeakHz { mount } => super::fast::loss_angle_peak_hz(
+                    d.model(self)?,
+                    *mount,
+                    &self.frequency_hz,
+                    self.band,
+                )?,
                 Metric::RideAw {
                     seat,
                     road,
@@ -379,7 +403,7 @@ impl Study {
                     ..
                 } => {
                     let road = crate::ride::Road::iso8608(road)?;
-                    model
+                    d.model(self)?
                         .ride(
                             &road,
                             *speed_m_s,
@@ -394,6 +418,7 @@ impl Study {
                     rpm,
                     order,
                 } => {
+                    let model = d.model(self)?;
                     let name = excitation.map(|e| model.excitations()[e].name.clone());
                     let r = model.order_response(
                         &[*rpm],
@@ -430,97 +455,138 @@ pub(crate) fn pick_mode(pm: &crate::modes::PowertrainModes, pick: ModePick) -> (
     }
 }
 
-/// Checks the grid (ascending, at least two) and that the band lies in it.
-fn check_grid_and_band(f: &[f64], band: (f64, f64)) -> Result<(), Error> {
-    if f.len() < 2 {
-        return Err(arg(
-            "frequency_hz",
-            format!(
-                "peaks need a grid of at least two frequencies, got {}",
-                f.len()
-            ),
-        ));
-    }
-    check_frequencies(f)?;
-    if f.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(arg(
-            "frequency_hz",
-            "peaks need strictly ascending frequencies",
-        ));
-    }
-    check_band(band)?;
-    let (g0, g1) = (f[0], f[f.len() - 1]);
-    let slack = 1e-9 * (g1 - g0) / (f.len() - 1) as f64;
-    if band.0 < g0 - slack || band.1 > g1 + slack {
-        return Err(arg(
-            "band",
-            format!(
-                "{}..{} Hz is not inside the grid's range {}..{} Hz",
-                Hz(band.0),
-                Hz(band.1),
-                Hz(g0),
-                Hz(g1)
-            ),
-        ));
-    }
-    if !f.iter().any(|&x| x >= band.0 && x <= band.1) {
-        return Err(arg(
-            "band",
-            format!(
-                "no frequency of the grid lies in {}..{} Hz",
-                Hz(band.0),
-                Hz(band.1)
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// One design's model, its matrices made once when a metric needs them.
+/// One design: its model (rebuilt from the file, made when a metric needs
+/// it) and its matrices with output maps (made once).
 pub(crate) struct Design {
-    pub(crate) model: Model,
+    values: Vec<f64>,
+    model: std::cell::OnceCell<Model>,
     matrices: std::cell::OnceCell<(SystemMatrices, OutputMaps)>,
 }
 
 impl Design {
-    pub(crate) fn new(model: Model) -> Self {
-        Self {
-            model,
+    /// A design whose model is known.
+    pub(crate) fn rebuilt(model: Model) -> Self {
+        let d = Self {
+            values: Vec::new(),
+            model: std::cell::OnceCell::new(),
             matrices: std::cell::OnceCell::new(),
+        };
+        let _ = d.model.set(model);
+        d
+    }
+    /// A design given by its matrices (the increments); its model is
+    /// rebuilt from `values` only if a metric needs it.
+    pub(crate) fn from_matrices(s: SystemMatrices, outputs: OutputMaps, values: Vec<f64>) -> Self {
+        let d = Self {
+            values,
+            model: std::cell::OnceCell::new(),
+            matrices: std::cell::OnceCell::new(),
+        };
+        let _ = d.matrices.set((s, outputs));
+        d
+    }
+    /// The model (rebuilt from the file when the design came by increments).
+    pub(crate) fn model(&self, study: &Study) -> Result<&Model, Error> {
+        if let Some(m) = self.model.get() {
+            return Ok(m);
         }
+        let m = apply(&study.base, &study.params, &self.values)?;
+        Ok(self.model.get_or_init(|| m))
     }
-    fn both(&self) -> &(SystemMatrices, OutputMaps) {
-        self.matrices.get_or_init(|| {
-            (
-                crate::assembly::assemble(&self.model),
-                OutputMaps::new(&self.model),
-            )
-        })
-    }
-    fn matrices(&self) -> &SystemMatrices {
-        &self.both().0
+    pub(crate) fn both(&self, study: &Study) -> Result<&(SystemMatrices, OutputMaps), Error> {
+        if let Some(b) = self.matrices.get() {
+            return Ok(b);
+        }
+        let m = self.model(study)?;
+        let b = (crate::assembly::assemble(m), OutputMaps::new(m));
+        Ok(self.matrices.get_or_init(|| b))
     }
 }
 
-/// Peaks of one design by the direct solve: one sweep per input (that input
-/// alone), one refinement per (response, input), each made once.
-#[derive(Default)]
+/// Peaks of one design: by the modal form of its matrices where it
+/// applies (not `direct`, a frequency-independent model, the form's checks
+/// passed), else by the direct solve (one sweep per input, that input
+/// alone); one refinement per (response, input), each made once.
 struct PeakCache {
+    direct: bool,
+    /// The modal form: not yet tried, refused, or made.
+    modal: Option<Option<ModalForm>>,
     solvers: Vec<(usize, bool, Solver, crate::response::FrequencyResponse)>,
     peaks: Vec<((ResponseId, usize), Peak)>,
 }
 
 impl PeakCache {
-    fn peak(
+    fn new(direct: bool) -> Self {
+        Self {
+            direct,
+            modal: None,
+            solvers: Vec::new(),
+            peaks: Vec::new(),
+        }
+    }
+
+    fn modal(&mut self, study: &Study, d: &Design) -> Result<Option<&ModalForm>, Error> {
+        if self.modal.is_none() {
+            let form = if self.direct {
+                None
+            } else {
+                let (s, _) = d.both(study)?;
+                super::fast::modal_form(s, study.band)
+            };
+            self.modal = Some(form);
+        }
+        Ok(self.modal.as_ref().and_then(Option::as_ref))
+    }
+
+    /// The refined peaks of `response` for each of `inputs` (cached).
+    fn peaks(
+        &mut self,
+        study: &Study,
+        d: &Design,
+        response: ResponseId,
+        inputs: &[usize],
+    ) -> Result<Vec<Peak>, Error> {
+        let todo: Vec<usize> = inputs
+            .iter()
+            .copied()
+            .filter(|&i| !self.peaks.iter().any(|(k, _)| *k == (response, i)))
+            .collect();
+        if !todo.is_empty() {
+            let grid = PeakGrid::new(&study.frequency_hz, study.band)?;
+            let forces = matches!(response, ResponseId::MountForce { .. });
+            let modal = if forces { None } else { self.modal(study, d)? };
+            if let Some(form) = modal {
+                let (_, outputs) = d.both(study)?;
+                let found = super::fast::modal_peaks(form, outputs, &grid, response, &todo)?;
+                for (&i, p) in todo.iter().zip(found) {
+                    self.peaks.push(((response, i), p));
+                }
+            } else {
+                for &i in &todo {
+                    let p = self.direct_peak(study, d, response, i)?;
+                    self.peaks.push(((response, i), p));
+                }
+            }
+        }
+        Ok(inputs
+            .iter()
+            .map(|&i| {
+                self.peaks
+                    .iter()
+                    .find(|(k, _)| *k == (response, i))
+                    .expect("made above")
+                    .1
+            })
+            .collect())
+    }
+
+    fn direct_peak(
         &mut self,
         study: &Study,
         d: &Design,
         response: ResponseId,
         input: usize,
     ) -> Result<Peak, Error> {
-        if let Some((_, p)) = self.peaks.iter().find(|(k, _)| *k == (response, input)) {
-            return Ok(*p);
-        }
         let forces = matches!(response, ResponseId::MountForce { .. });
         let at = match self
             .solvers
@@ -529,7 +595,7 @@ impl PeakCache {
         {
             Some(at) => at,
             None => {
-                let (s, o) = d.both();
+                let (s, o) = d.both(study)?;
                 let mut solver = Solver::from_matrices(s, o.clone()).for_input(input);
                 if !forces {
                     solver = solver.without_mount_forces();
@@ -540,9 +606,7 @@ impl PeakCache {
             }
         };
         let (_, _, solver, r) = &self.solvers[at];
-        let p = find_peak(solver, r, response, 0, study.band)?;
-        self.peaks.push(((response, input), p));
-        Ok(p)
+        find_peak(solver, r, response, 0, study.band)
     }
 
     /// The largest peak over `inputs` (the first input's on a tie).
@@ -553,13 +617,13 @@ impl PeakCache {
         response: ResponseId,
         inputs: &[usize],
     ) -> Result<Peak, Error> {
-        let mut best: Option<Peak> = None;
-        for &i in inputs {
-            let p = self.peak(study, d, response, i)?;
-            if best.is_none_or(|b| p.magnitude > b.magnitude) {
-                best = Some(p);
+        let peaks = self.peaks(study, d, response, inputs)?;
+        let mut best = peaks[0];
+        for p in &peaks[1..] {
+            if p.magnitude > best.magnitude {
+                best = *p;
             }
         }
-        Ok(best.expect("a peak metric has at least one input"))
+        Ok(best)
     }
 }
