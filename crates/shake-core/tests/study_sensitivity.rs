@@ -214,10 +214,11 @@ const METRICS: [&str; 10] = [
 const METRIC_TOL: f64 = 1e-5;
 const FD_STEPS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
 
-fn check_gradient(model: &Model, name: &str) {
+fn check_gradient(model: &Model, name: &str, extra: &[&str]) {
     let paths = shake_core::Parameter::all(model);
     let paths: Vec<&str> = paths.iter().map(String::as_str).collect();
-    let study = shake_core::Study::new(model, &paths, &METRICS, &grid(), (4.0, 25.0)).unwrap();
+    let metrics: Vec<&str> = METRICS.iter().chain(extra).copied().collect();
+    let study = shake_core::Study::new(model, &paths, &metrics, &grid(), (4.0, 25.0)).unwrap();
     let v = study.base_values();
     let a = study.gradient(&v).unwrap();
     let fds: Vec<_> = FD_STEPS
@@ -256,10 +257,10 @@ fn check_gradient(model: &Model, name: &str) {
 
 #[test]
 fn metric_gradients_match_central_differences_sedan_hem() {
-    check_gradient(&common::hem(), "sedan-hem");
+    check_gradient(&common::hem(), "sedan-hem", &["loss_angle_peak_hz:right"]);
 }
 
 #[test]
 fn metric_gradients_match_central_differences_sedan_rubber() {
-    check_gradient(&common::rubber(), "sedan-rubber");
+    check_gradient(&common::rubber(), "sedan-rubber", &[]);
 }

@@ -45,7 +45,7 @@
 
 use super::param::{HydraulicField, InertiaComponent, Target};
 use crate::assembly::{FrequencyDependentTerm, SystemMatrices};
-use crate::element::{self, excitation, hydraulic_mount, Contribution};
+use crate::element::{self, excitation, Contribution};
 use crate::model::{
     ComplexStiffness, ExcitationKind, Model, StiffnessTable, BODY_RX, BODY_RY, POWERTRAIN,
 };
@@ -171,7 +171,7 @@ fn negated(k: &ComplexStiffness) -> ComplexStiffness {
 
 /// The hydraulic chain rule: `(da, dk1, dk2)` by `field`, and the direct
 /// derivatives of the track mass and damping.
-fn hydraulic_partials(h: &crate::model::Hydraulic, field: HydraulicField) -> [f64; 5] {
+pub(crate) fn hydraulic_partials(h: &crate::model::Hydraulic, field: HydraulicField) -> [f64; 5] {
     let (a, k1, k2) = (h.area_ratio(), h.k1(), h.k2());
     let ap = h.piston_area;
     // [da, dk1, dk2, dm_i, db_i]
@@ -477,46 +477,6 @@ pub(crate) fn mount_force_derivative(
     let fk = &r * (t.stiffness.rows(0, 3) * &c.b + c.stiffness.rows(0, 3) * &t.b);
     let fc = &r * (t.damping.rows(0, 3) * &c.b + c.damping.rows(0, 3) * &t.b);
     (fk, fc)
-}
-
-/// `d K*(w) / dp` of hydraulic mount `i`'s axial dynamic stiffness with
-/// the body held fixed ([`hydraulic_mount::axial_dynamic_stiffness`]):
-/// `K* = k_w + j w c_w + k1 - (k1 a)^2 g`, `g = 1 / (kappa - w^2 m_i + j w b_i)`,
-/// `kappa = (k1 + k2) a^2`, so
-/// `dK* = dk_w + j w dc_w + dk1 - 2 (k1 a) d(k1 a) g + (k1 a)^2 g^2 (dkappa - w^2 dm_i + j w db_i)`.
-pub fn axial_stiffness_derivative(
-    model: &Model,
-    i: usize,
-    target: Target,
-    omega: f64,
-) -> Complex64 {
-    let m = &model.mounts()[i];
-    let Some(h) = &m.hydraulic else {
-        return Complex64::new(0.0, 0.0);
-    };
-    let (a, k1, k2) = (h.area_ratio(), h.k1(), h.k2());
-    let g = hydraulic_mount::fluid_compliance(h, omega);
-    let k1a = k1 * a;
-    match target {
-        Target::MountStiffness { mount, axis: 2 } if mount == i => match &m.complex_stiffness[2] {
-            Some(k) => unit_loss(k).map_or(Complex64::new(0.0, 0.0), |u| {
-                Complex64::new(1.0, 0.0) + u.beyond_static(omega / std::f64::consts::TAU)
-            }),
-            None => Complex64::new(1.0, 0.0),
-        },
-        Target::MountDamping { mount, axis: 2 } if mount == i => Complex64::new(0.0, omega),
-        Target::Hydraulic { mount, field } if mount == i => {
-            let [da, dk1, dk2, dm, db] = hydraulic_partials(h, field);
-            let dk1a = dk1 * a + k1 * da;
-            let dkappa = (dk1 + dk2) * a * a + 2.0 * (k1 + k2) * a * da;
-            let dden = Complex64::new(dkappa - omega * omega * dm, omega * db);
-            Complex64::new(dk1, 0.0) - g * (2.0 * k1a * dk1a) + g * g * dden * (k1a * k1a)
-        }
-        _ => {
-            let _ = k2;
-            Complex64::new(0.0, 0.0)
-        }
-    }
 }
 
 /// Derivative of the seat-track map coefficients `(1, y - y_b, -(x - x_b))`

@@ -624,14 +624,85 @@ fn share_derivative(
     100.0 * (dphi[i] * mp[i] + pj[i] * dmp[i])
 }
 
+/// `K*`, `dK*/dw`, `d^2K*/dw^2`, `dK*/dp` and `d^2K*/(dw dp)` of the lumped
+/// hydraulic mount `i`'s axial dynamic stiffness at `omega` (rad/s):
+/// `K* = k_w (1 + j eta) + j w c_w + k1 - (k1 a)^2 g`, `g = 1 / den`,
+/// `den = kappa - w^2 m_i + j w b_i`, so `g' = -g^2 den'`, `g'' = 2 g^3 den'^2 - g^2 den''`
+/// (`den' = -2 w m_i + j b_i`, `den'' = -2 m_i`), and by the parameter
+/// `dg = -g^2 dden`, `dg' = -2 g dg den' - g^2 dden'`.
+fn hydraulic_jet(model: &Model, i: usize, target: Target, omega: f64) -> [Complex64; 5] {
+    let m = &model.mounts()[i];
+    let h = m.hydraulic.as_ref().expect("a lumped hydraulic mount");
+    let w = omega;
+    let (a, k1, k2) = (h.area_ratio(), h.k1(), h.k2());
+    let (mi, bi) = (h.track_mass, h.track_damping);
+    let kappa = (k1 + k2) * a * a;
+    let den = Complex64::new(kappa - w * w * mi, w * bi);
+    let den1 = Complex64::new(-2.0 * w * mi, bi);
+    let den2 = Complex64::new(-2.0 * mi, 0.0);
+    let g = den.inv();
+    let g1 = -g * g * den1;
+    let g2 = 2.0 * g * g * g * den1 * den1 - g * g * den2;
+    let k1a = k1 * a;
+    let loss = m.complex_stiffness[2]
+        .as_ref()
+        .map_or(ZERO, |k| k.beyond_static(w / TAU));
+    let k = Complex64::new(m.stiffness[2] + k1, w * m.damping[2]) + loss - g * (k1a * k1a);
+    let kw = J * m.damping[2] - g1 * (k1a * k1a);
+    let kww = -g2 * (k1a * k1a);
+    let (dk, dkw) = match target {
+        Target::MountStiffness { mount, axis: 2 } if mount == i => {
+            let unit = m.complex_stiffness[2]
+                .as_ref()
+                .and_then(|k| match k {
+                    crate::model::ComplexStiffness::LossFactor { loss_factor, .. } => {
+                        Some(Complex64::new(1.0, *loss_factor))
+                    }
+                    crate::model::ComplexStiffness::Table(_) => None,
+                })
+                .unwrap_or(Complex64::new(1.0, 0.0));
+            (unit, ZERO)
+        }
+        Target::MountDamping { mount, axis: 2 } if mount == i => (J * w, J),
+        Target::Hydraulic { mount, field } if mount == i => {
+            let [da, dk1, dk2, dm, db] = super::derivative::hydraulic_partials(h, field);
+            let dk1a = dk1 * a + k1 * da;
+            let dkappa = (dk1 + dk2) * a * a + 2.0 * (k1 + k2) * a * da;
+            let dden = Complex64::new(dkappa - w * w * dm, w * db);
+            let dden1 = Complex64::new(-2.0 * w * dm, db);
+            let dg = -g * g * dden;
+            let dg1 = -2.0 * g * dg * den1 - g * g * dden1;
+            (
+                Complex64::new(dk1, 0.0) - g * (2.0 * k1a * dk1a) - dg * (k1a * k1a),
+                -g1 * (2.0 * k1a * dk1a) - dg1 * (k1a * k1a),
+            )
+        }
+        _ => (ZERO, ZERO),
+    };
+    [k, kw, kww, dk, dkw]
+}
+
+/// `d f* / dp` of the loss-angle peak `f*` (Hz) of hydraulic mount `i`:
+/// `delta = arg K*`, `delta' = Im(K'/K)`, `delta'' = Im(K''/K - (K'/K)^2)`,
+/// `d delta'/dp = Im(dK'/K - K' dK / K^2)`, and at the peak (`delta' = 0`)
+/// `dw*/dp = -(d delta'/dp) / delta''`.
+fn loss_angle_peak_derivative(model: &Model, i: usize, target: Target, f: f64) -> f64 {
+    let [k, kw, kww, dk, dkw] = hydraulic_jet(model, i, target, TAU * f);
+    let r = kw / k;
+    let d2 = (kww / k - r * r).im;
+    let dp = (dkw / k - kw * dk / (k * k)).im;
+    -dp / d2 / TAU
+}
+
 impl Study {
     /// `d metric_i / d param_j` at `values` (absolute, SI): row-major
     /// n_metrics x n_params, analytic (docs/sensitivity.md): peaks by the
     /// envelope theorem at the refined peak and active input, peak
     /// frequencies by the implicit function theorem on `d|H|^2/dw = 0`,
     /// mode frequencies and energy shares by eigenvalue and eigenvector
-    /// derivatives, the idle response directly. Metrics without an analytic
-    /// derivative here (the ride a_w, the loss-angle peak) are central
+    /// derivatives, the idle response directly, the loss-angle peak by the
+    /// implicit function theorem on the closed-form `K*(w)`. The ride a_w
+    /// has no analytic derivative here: its row is central
     /// differences of [`Study::evaluate_one`] at a relative step of 1e-6,
     /// said so in docs/sensitivity.md.
     ///
@@ -764,9 +835,26 @@ impl Study {
                     let (h, dh) = response_derivative_targets(m, &[f], *response, input, &targets)?;
                     dh.iter().map(|&d| magnitude_derivative(h[0], d)).collect()
                 }
-                Metric::LossAnglePeakHz { .. } | Metric::RideAw { .. } => {
-                    self.fd_row(metric, values, 1e-6)?
+                Metric::LossAnglePeakHz { mount } => {
+                    let f = super::fast::loss_angle_peak_hz(
+                        model,
+                        *mount,
+                        self.frequency_hz(),
+                        self.band(),
+                    )?;
+                    let (lo, hi) = self.band();
+                    let edge = 1e-6 * (hi - lo);
+                    if f - lo <= edge || hi - f <= edge {
+                        // The largest angle sits at the band's edge, which no parameter moves.
+                        vec![0.0; np]
+                    } else {
+                        targets
+                            .iter()
+                            .map(|&t| loss_angle_peak_derivative(model, *mount, t, f))
+                            .collect()
+                    }
                 }
+                Metric::RideAw { .. } => self.fd_row(metric, values, 1e-6)?,
             };
             out.extend(row);
         }
