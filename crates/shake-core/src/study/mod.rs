@@ -10,12 +10,14 @@
 //! row and a [`DesignError`] and never stops the others; the fast path
 //! agrees with the direct solve (`evaluate_direct`) to rounding.
 
+pub mod derivative;
 pub mod doe;
 pub mod evaluate;
 pub(crate) mod fast;
 pub mod metric;
 pub mod optimize;
 pub mod param;
+pub mod sensitivity;
 
 pub use evaluate::{DesignError, Evaluation, Study};
 pub use metric::{Metric, ModePick};

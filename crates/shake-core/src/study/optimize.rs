@@ -24,8 +24,8 @@
 //! (proximal averaged Newton-type, L-BFGS directions) as its inner solver
 //! (`optimization_engine`): box bounds by projection, metric constraints as
 //! `F_1(z) in C` with `C` the box of scaled intervals. It uses the metrics'
-//! gradients `dg/dx` (the caller's [`Problem::gradient`]; analytic for a
-//! study) times `hi - lo`. A local method: it finds the optimum of the basin
+//! gradients `dg/dx` (the caller's [`Problem::gradient`]; for a study the
+//! analytic [`Study::gradient`]) times `hi - lo`. A local method: it finds the optimum of the basin
 //! of its start point `x0`. History: one row per gradient evaluation (about
 //! one per PANOC iteration).
 //!
@@ -81,34 +81,11 @@ impl Problem for Study {
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
         self.evaluate_one(x).map_err(|e| e.error)
     }
+    /// The analytic gradient ([`Study::gradient`]).
     fn gradient(&self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
-        study_gradient(self, x)
+        let g = Study::gradient(self, x).map_err(|e| e.error)?;
+        Ok((g.metrics, g.values))
     }
-}
-
-/// Relative step of the central differences of [`study_gradient`].
-const FD_STEP: f64 = 1e-5;
-
-/// The metrics of a design and their gradient, row-major n_metrics x
-/// n_params: central differences of `evaluate_one`, step `FD_STEP` times
-/// the value (times 1 when the value is 0).
-fn study_gradient(study: &Study, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
-    let m = study.evaluate_one(x).map_err(|e| e.error)?;
-    let (nm, np) = (m.len(), x.len());
-    let mut jac = vec![0.0; nm * np];
-    let mut xp = x.to_vec();
-    for j in 0..np {
-        let h = FD_STEP * if x[j] != 0.0 { x[j].abs() } else { 1.0 };
-        xp[j] = x[j] + h;
-        let up = study.evaluate_one(&xp).map_err(|e| e.error)?;
-        xp[j] = x[j] - h;
-        let down = study.evaluate_one(&xp).map_err(|e| e.error)?;
-        xp[j] = x[j];
-        for i in 0..nm {
-            jac[i * np + j] = (up[i] - down[i]) / (2.0 * h);
-        }
-    }
-    Ok((m, jac))
 }
 
 /// The metric to minimise (or maximise).
