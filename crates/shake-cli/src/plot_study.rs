@@ -61,7 +61,8 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
     {
         let root = SVGBackend::with_string(&mut svg, (900 + label_w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        // Bar k (from the top) fills segment n - 1 - k of the y axis.
+        // Bar k (from the top) fills segment n - 1 - k of the y axis; the
+        // top segment (n) is left for the legend.
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 20))
             .margin(14)
@@ -125,7 +126,7 @@ pub fn tornado(title: &str, x_label: &str, base: f64, bars: &[Bar]) -> Result<St
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font(("sans-serif", 13))

@@ -345,3 +345,55 @@ fn the_gradient_method_lowers_the_objective_within_the_bounds() {
     assert!((0.6 * 1.8e5 * (1.0 - 1e-12)..=1.4 * 1.8e5 * (1.0 + 1e-12)).contains(&k));
     assert_eq!(json["best"]["feasible"], true);
 }
+
+#[test]
+fn full_factorial_and_a_table_of_factors_give_the_designs_they_name() {
+    let t = tmp();
+    // Full factorial: 3 x 2 levels, both bounds exact, last parameter fastest.
+    let study = study_file(
+        t.path(),
+        "parameters:\n  - path: mounts.left.stiffness.w\n    lo: 1.2e5\n    hi: 2.4e5\n\
+         \x20 - path: powertrain.mass\n    scale: [0.9, 1.1]\n    levels: 2\n\
+         metrics: [natural_hz:1]\ndoe: full_factorial\nsensitivity: false\n",
+    );
+    let r = shake(
+        t.path(),
+        &["study", "example:sedan-hem", &study, "--out", "o"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let csv = Csv::read(&t.path().join("o/designs.csv"));
+    let got: Vec<(f64, f64)> = csv.rows.iter().map(|r| (num(&r[1]), num(&r[2]))).collect();
+    let m = 180.0; // the base powertrain mass, kg
+    let want = [
+        (1.2e5, 0.9 * m),
+        (1.2e5, 1.1 * m),
+        (1.8e5, 0.9 * m),
+        (1.8e5, 1.1 * m),
+        (2.4e5, 0.9 * m),
+        (2.4e5, 1.1 * m),
+    ];
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(want) {
+        assert!(close(g.0, w.0, 1e-15) && close(g.1, w.1, 1e-15), "{got:?}");
+    }
+    // A heavier powertrain on the same mounts has a lower first mode.
+    let f = |i: usize| num(&csv.rows[i][3]);
+    assert!(f(1) < f(0) && f(3) < f(2) && f(5) < f(4));
+
+    // A table column of a `scale` parameter holds factors.
+    let t = tmp();
+    std::fs::write(t.path().join("d.csv"), "powertrain.mass\n1.0\n1.5\n").unwrap();
+    let study = study_file(
+        t.path(),
+        "parameters:\n  - path: powertrain.mass\n    scale: [0.5, 2]\n\
+         metrics: [natural_hz:1]\ndoe: {table: d.csv}\n",
+    );
+    let r = shake(
+        t.path(),
+        &["study", "example:sedan-hem", &study, "--out", "o"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let csv = Csv::read(&t.path().join("o/designs.csv"));
+    assert_eq!(num(&csv.rows[0][1]), m);
+    assert_eq!(num(&csv.rows[1][1]), 1.5 * m);
+}
