@@ -397,3 +397,61 @@ fn full_factorial_and_a_table_of_factors_give_the_designs_they_name() {
     assert_eq!(num(&csv.rows[0][1]), m);
     assert_eq!(num(&csv.rows[1][1]), 1.5 * m);
 }
+
+/// SIGINT at each point of the write leaves the previous result whole (the
+/// pauses come from the debug-build hook `SHAKE_FAULT=pause:POINT`).
+#[cfg(all(unix, debug_assertions))]
+#[test]
+fn sigint_while_writing_leaves_the_previous_result() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let t = tmp();
+    let root = t.path();
+    let args = [
+        "study",
+        "example:sedan-hem",
+        &data("doe.yaml"),
+        "--out",
+        "o",
+    ];
+    assert_eq!(shake(root, &args).code, 0);
+    let snapshot = |dir: &Path| -> Vec<(String, Vec<u8>)> {
+        entries(dir)
+            .into_iter()
+            .map(|f| {
+                let b = std::fs::read(dir.join(&f)).unwrap();
+                (f, b)
+            })
+            .collect()
+    };
+    let before = snapshot(&root.join("o"));
+    for point in ["pause:write", "pause:exchange"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_shake-cli"))
+            .args(args)
+            .current_dir(root)
+            .env("SHAKE_FAULT", point)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut err = BufReader::new(child.stderr.take().unwrap());
+        let mut line = String::new();
+        err.read_line(&mut line).unwrap();
+        assert!(line.starts_with("fault: paused at"), "{point}: {line}");
+        // SAFETY: a signal to our own child.
+        assert_eq!(
+            unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+            0
+        );
+        assert_eq!(child.wait().unwrap().code(), Some(130), "{point}");
+        assert!(
+            snapshot(&root.join("o")) == before,
+            "{point}: result changed"
+        );
+        let staging: Vec<String> = entries(root)
+            .into_iter()
+            .filter(|e| e.contains(".shake-"))
+            .collect();
+        assert!(staging.is_empty(), "{point}: {staging:?}");
+    }
+}

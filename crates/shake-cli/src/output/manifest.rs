@@ -47,7 +47,7 @@ pub fn parse(text: &str) -> Result<Vec<String>, String> {
     }
     if !matches!(
         map["command"].as_str(),
-        Some("run" | "compare" | "modes" | "fit-mount")
+        Some("run" | "compare" | "modes" | "fit-mount" | "study")
     ) {
         return Err("unknown command".into());
     }
