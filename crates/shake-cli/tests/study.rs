@@ -168,7 +168,7 @@ fn differential_evolution_honours_its_constraints_and_best_yaml_reproduces_it() 
         }
     }
     assert!(out.join("history.svg").is_file());
-    // Same seed, same result.
+    // Same seed, same result (and a study replaces its own previous result).
     let again = shake(
         t.path(),
         &[
@@ -176,10 +176,11 @@ fn differential_evolution_honours_its_constraints_and_best_yaml_reproduces_it() 
             "example:sedan-hem",
             &data("optimize.yaml"),
             "--out",
-            "p",
+            "o",
             "--json",
         ],
     );
+    assert_eq!(again.code, 0, "{}", again.stderr);
     let j2: serde_json::Value = serde_json::from_str(&again.stdout).unwrap();
     assert_eq!(json["best"], j2["best"]);
 }
