@@ -264,3 +264,80 @@ fn metric_gradients_match_central_differences_sedan_hem() {
 fn metric_gradients_match_central_differences_sedan_rubber() {
     check_gradient(&common::rubber(), "sedan-rubber", &[]);
 }
+
+/// A model symmetric about its centre plane with the seat on it: the seat
+/// peak under LF equals the one under RF, so `peak:...:LF+RF` is the
+/// maximum of two equal branches and has a kink in the LF tire rate. The
+/// analytic gradient is the one-sided derivative of the branch the peak
+/// search picked; the central difference is the mean of both sides and
+/// disagrees with it (docs/sensitivity.md, "Where a metric is not
+/// differentiable").
+#[test]
+fn a_peak_switching_inputs_is_a_kink() {
+    let text = r#"
+name: symmetric
+body: {mass: 1150.0, cog: [1.2, 0.0, 0.55], roll_inertia: 420.0, pitch_inertia: 1650.0}
+powertrain:
+  mass: 180.0
+  cog: [0.0, 0.0, 0.6]
+  inertia: {ixx: 12.5, iyy: 7.2, izz: 11.6}
+mounts:
+  - {name: right, position: [0.0, 0.4, 0.7], stiffness: [1.0e+5, 8.0e+4, 1.8e+5], damping: [60.0, 60.0, 100.0]}
+  - {name: left, position: [0.0, -0.4, 0.7], stiffness: [1.0e+5, 8.0e+4, 1.8e+5], damping: [60.0, 60.0, 100.0]}
+  - {name: front, position: [-0.35, 0.0, 0.4], stiffness: [6.0e+4, 3.0e+4, 4.0e+4], damping: [40.0, 30.0, 30.0]}
+  - {name: rear, position: [0.3, 0.0, 0.35], stiffness: [8.0e+4, 3.0e+4, 4.0e+4], damping: [50.0, 30.0, 30.0]}
+wheels:
+  - {name: LF, position: [0.0, -0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}
+  - {name: RF, position: [0.0, 0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}
+  - {name: LR, position: [2.70, -0.76], unsprung_mass: 35.0, suspension: {stiffness: 22.0e+3, damping: 1600.0}, tire: {stiffness: 200.0e+3}}
+  - {name: RR, position: [2.70, 0.76], unsprung_mass: 35.0, suspension: {stiffness: 22.0e+3, damping: 1600.0}, tire: {stiffness: 200.0e+3}}
+seat_tracks:
+  - {name: centre, position: [1.40, 0.0]}
+"#;
+    let model = Model::from_yaml_str(text).unwrap();
+    let study = shake_core::Study::new(
+        &model,
+        &["wheels.LF.tire.stiffness"],
+        &["peak:accel:seat.centre:LF+RF", "peak:accel:seat.centre:LF"],
+        &grid(),
+        (4.0, 25.0),
+    )
+    .unwrap();
+    let v = study.base_values();
+    let g = study.gradient(&v).unwrap();
+    // The two branches are equal at the design.
+    let rf = shake_core::Study::new(
+        &model,
+        &["wheels.LF.tire.stiffness"],
+        &["peak:accel:seat.centre:RF"],
+        &grid(),
+        (4.0, 25.0),
+    )
+    .unwrap();
+    let m_rf = rf.evaluate_one(&v).unwrap()[0];
+    assert!(
+        (g.metrics[1] - m_rf).abs() <= 1e-9 * m_rf,
+        "{} vs {m_rf}",
+        g.metrics[1]
+    );
+    let h = 1e-6 * v[0];
+    let at = |x: f64| study.evaluate_one(&[x]).unwrap()[0];
+    let (m0, plus, minus) = (at(v[0]), at(v[0] + h), at(v[0] - h));
+    let (forward, backward) = ((plus - m0) / h, (m0 - minus) / h);
+    let central = (plus - minus) / (2.0 * h);
+    // A kink: the one-sided derivatives differ by far more than their own error.
+    assert!(
+        (forward - backward).abs() > 0.1 * forward.abs().max(backward.abs()),
+        "no kink: forward {forward:e}, backward {backward:e}"
+    );
+    let a = g.values[0];
+    let near = |x: f64, y: f64| (x - y).abs() <= 1e-3 * y.abs();
+    assert!(
+        near(a, forward) || near(a, backward),
+        "analytic {a:e} is neither one-sided derivative ({forward:e}, {backward:e})"
+    );
+    assert!(
+        !near(a, central),
+        "the central difference {central:e} should not match {a:e}"
+    );
+}

@@ -936,3 +936,125 @@ pub fn frf_derivative(
     let targets: Vec<Target> = params.iter().map(Parameter::target).collect();
     frf_derivative_targets(model, frequency_hz, &targets)
 }
+
+// ---- Tornado ----
+
+/// One bar of a tornado chart: a parameter moved alone to its low and high
+/// values, the others held at the design's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TornadoBar {
+    /// Parameter path.
+    pub param: String,
+    /// The parameter's SI unit.
+    pub unit: &'static str,
+    /// The parameter's value at the design, and its low and high values.
+    pub value: f64,
+    /// Low value.
+    pub lo: f64,
+    /// High value.
+    pub hi: f64,
+    /// The metric at the design.
+    pub metric: f64,
+    /// The metric with this parameter at `lo`.
+    pub metric_lo: f64,
+    /// The metric with this parameter at `hi`.
+    pub metric_hi: f64,
+    /// `dm/dp` at the design (analytic), metric unit per parameter unit.
+    pub derivative: f64,
+    /// `(p / m) dm/dp`: the relative change of the metric per relative
+    /// change of the parameter (dimensionless).
+    pub elasticity: f64,
+}
+
+impl TornadoBar {
+    /// `|metric_hi - metric_lo|`, the bar's length.
+    pub fn swing(&self) -> f64 {
+        (self.metric_hi - self.metric_lo).abs()
+    }
+}
+
+/// Tornado data of metric `metric` of `study` about the design `values`:
+/// per parameter the metric at `lo[j]` and at `hi[j]` (the others at
+/// `values`), the analytic derivative and the elasticity, sorted by swing,
+/// largest first (ties in parameter order). `lo`, `hi` and `values` have
+/// one entry per parameter, finite, `lo <= hi`.
+pub fn tornado(
+    study: &Study,
+    values: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    metric: usize,
+) -> Result<Vec<TornadoBar>, Error> {
+    let np = study.params().len();
+    let nm = study.metrics().len();
+    if metric >= nm {
+        return Err(ArgumentError::new(
+            "metric",
+            format!("metric index {metric} out of range: the study has {nm} metrics"),
+        )
+        .into());
+    }
+    for (name, v) in [("values", values), ("lo", lo), ("hi", hi)] {
+        if v.len() != np {
+            return Err(ArgumentError::new(
+                name,
+                format!("one value per parameter ({np}), got {}", v.len()),
+            )
+            .into());
+        }
+        if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+            return Err(ArgumentError::new(
+                name,
+                format!(
+                    "the value of `{}` must be a finite number, got {}",
+                    study.params()[j].path(),
+                    v[j]
+                ),
+            )
+            .into());
+        }
+    }
+    if let Some(j) = (0..np).find(|&j| lo[j] > hi[j]) {
+        return Err(ArgumentError::new(
+            "lo",
+            format!(
+                "`{}`: low value {} above high value {}",
+                study.params()[j].path(),
+                lo[j],
+                hi[j]
+            ),
+        )
+        .into());
+    }
+    let g = study.gradient(values).map_err(|e| e.error)?;
+    let m0 = g.metrics[metric];
+    let mut bars = Vec::with_capacity(np);
+    for (j, p) in study.params().iter().enumerate() {
+        let at = |x: f64, name: &str| -> Result<f64, Error> {
+            let mut v = values.to_vec();
+            v[j] = x;
+            study.evaluate_one(&v).map(|m| m[metric]).map_err(|e| {
+                ArgumentError::new(name, format!("`{}` = {x}: {}", p.path(), e.error)).into()
+            })
+        };
+        let derivative = g.values[metric * np + j];
+        bars.push(TornadoBar {
+            param: p.path().to_string(),
+            unit: p.unit(),
+            value: values[j],
+            lo: lo[j],
+            hi: hi[j],
+            metric: m0,
+            metric_lo: at(lo[j], "lo")?,
+            metric_hi: at(hi[j], "hi")?,
+            derivative,
+            elasticity: if m0 != 0.0 {
+                values[j] / m0 * derivative
+            } else {
+                f64::NAN
+            },
+        });
+    }
+    bars.sort_by(|a, b| b.swing().total_cmp(&a.swing()));
+    Ok(bars)
+}
