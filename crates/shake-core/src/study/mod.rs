@@ -20,3 +20,4 @@ pub mod sensitivity;
 pub use evaluate::{DesignError, Evaluation, Study};
 pub use metric::{Metric, ModePick};
 pub use param::{apply, HydraulicField, InertiaComponent, Parameter, Target};
+pub use sensitivity::{frf_derivative, tornado, Gradient, TornadoBar};
