@@ -189,8 +189,9 @@ fn grid() -> Vec<f64> {
 }
 
 /// One metric of every analytic kind (the powertrain picks by DOF and the
-/// roll mode; the idle response of the default crank torque; a body mode).
-const METRICS: [&str; 10] = [
+/// roll mode; the idle response of the default crank torque; a body mode;
+/// the ride a_w).
+const METRICS: [&str; 11] = [
     "peak:accel:seat.driver:LF+RF",
     "peak_hz:accel:seat.driver:LF+RF",
     "peak:force:mount.left.z:LF",
@@ -201,6 +202,7 @@ const METRICS: [&str; 10] = [
     "decoupling:z",
     "decoupling:roll",
     "idle:accel:seat.driver:800",
+    "ride_aw:driver:C:60",
 ];
 
 /// Relative agreement of each analytic metric derivative with the central

@@ -682,6 +682,67 @@ fn hydraulic_jet(model: &Model, i: usize, target: Target, omega: f64) -> [Comple
     [k, kw, kww, dk, dkw]
 }
 
+/// The ride grid of a study ([`super::metric::RIDE_GRID_HZ`], as the study makes it).
+fn ride_grid() -> Vec<f64> {
+    let (a, b, step) = super::metric::RIDE_GRID_HZ;
+    let n = ((b - a) / step).round() as usize;
+    (0..=n).map(|i| a + step * i as f64).collect()
+}
+
+/// `d a_w / dp` of the Wk-weighted RMS seat acceleration on an ISO 8608
+/// road (isotropic coherence) over the ride grid: `a_w^2 = int |W|^2 S_r df`
+/// (trapezoidal rule), `S_r = h S h^H` over the road inputs, so
+/// `d a_w = (1 / (2 a_w)) int |W|^2 2 Re(dh S h^H) df` with `dh` the road
+/// FRFs' derivatives (one LU per frequency for all inputs and parameters).
+fn ride_aw_gradient(
+    model: &Model,
+    seat: usize,
+    road: &str,
+    speed_m_s: f64,
+    targets: &[Target],
+) -> Result<Vec<f64>, Error> {
+    use crate::ride::{spectral, Coherence, Road, Weighting};
+    let f = ride_grid();
+    let road = Road::iso8608(road)?;
+    let s = spectral::input_psd(
+        &model.wheel_layout(),
+        &road,
+        speed_m_s,
+        &f,
+        Coherence::Isotropic,
+    )?;
+    let response = ResponseId::SeatTrack(seat);
+    let tangents: Vec<_> = targets
+        .iter()
+        .map(|&t| element_tangents(model, t))
+        .collect();
+    let (row, drows) = response_rows(model, response, &tangents, targets)?;
+    let mut engine = Engine::new(model, targets, false)?;
+    let nw = model.wheels().len();
+    let np = targets.len();
+    let mut psd = vec![0.0; f.len()];
+    let mut dpsd = vec![0.0; f.len() * np];
+    for (k, &fk) in f.iter().enumerate() {
+        engine.solve(fk)?;
+        let jets: Vec<ResponseJet> = (0..nw).map(|i| engine.jet(fk, &row, &drows, i)).collect();
+        let w2 = Weighting::Wk.response(fk).norm_sqr();
+        for i in 0..nw {
+            for j in 0..nw {
+                let sij = s[[k, i, j]];
+                let hj = jets[j].h.conj();
+                psd[k] += w2 * (jets[i].h * sij * hj).re;
+                for p in 0..np {
+                    dpsd[p * f.len() + k] += w2 * 2.0 * (jets[i].dh[p] * sij * hj).re;
+                }
+            }
+        }
+    }
+    let a_w = spectral::trapezoid(&f, &psd).sqrt();
+    Ok((0..np)
+        .map(|p| spectral::trapezoid(&f, &dpsd[p * f.len()..(p + 1) * f.len()]) / (2.0 * a_w))
+        .collect())
+}
+
 /// `d f* / dp` of the loss-angle peak `f*` (Hz) of hydraulic mount `i`:
 /// `delta = arg K*`, `delta' = Im(K'/K)`, `delta'' = Im(K''/K - (K'/K)^2)`,
 /// `d delta'/dp = Im(dK'/K - K' dK / K^2)`, and at the peak (`delta' = 0`)
@@ -701,10 +762,8 @@ impl Study {
     /// frequencies by the implicit function theorem on `d|H|^2/dw = 0`,
     /// mode frequencies and energy shares by eigenvalue and eigenvector
     /// derivatives, the idle response directly, the loss-angle peak by the
-    /// implicit function theorem on the closed-form `K*(w)`. The ride a_w
-    /// has no analytic derivative here: its row is central
-    /// differences of [`Study::evaluate_one`] at a relative step of 1e-6,
-    /// said so in docs/sensitivity.md.
+    /// implicit function theorem on the closed-form `K*(w)`, the ride a_w
+    /// through the road FRFs' derivatives.
     ///
     /// Where a metric is not differentiable (a peak switching inputs or
     /// resonances, a mode pick switching modes, repeated frequencies) the
@@ -713,14 +772,14 @@ impl Study {
         let metrics = self.evaluate_one(values)?;
         let e = |error: Error| DesignError { design: 0, error };
         let model = self.model_at(values)?;
-        let values_out = self.analytic_gradient(&model, values).map_err(e)?;
+        let values_out = self.analytic_gradient(&model).map_err(e)?;
         Ok(Gradient {
             metrics,
             values: values_out,
         })
     }
 
-    fn analytic_gradient(&self, model: &Model, values: &[f64]) -> Result<Vec<f64>, Error> {
+    fn analytic_gradient(&self, model: &Model) -> Result<Vec<f64>, Error> {
         let targets: Vec<Target> = self.params().iter().map(|p| p.target()).collect();
         let np = targets.len();
         let s = assemble(model);
@@ -854,23 +913,16 @@ impl Study {
                             .collect()
                     }
                 }
-                Metric::RideAw { .. } => self.fd_row(metric, values, 1e-6)?,
+                Metric::RideAw {
+                    seat,
+                    road,
+                    speed_m_s,
+                    ..
+                } => ride_aw_gradient(model, *seat, road, *speed_m_s, &targets)?,
             };
             out.extend(row);
         }
         Ok(out)
-    }
-
-    /// One metric's central differences (the fallback of [`Study::gradient`]).
-    fn fd_row(&self, metric: &Metric, values: &[f64], rel_step: f64) -> Result<Vec<f64>, Error> {
-        let i = self
-            .metrics()
-            .iter()
-            .position(|m| m == metric)
-            .expect("a metric of this study");
-        let g = self.gradient_fd(values, rel_step).map_err(|e| e.error)?;
-        let np = self.params().len();
-        Ok(g.values[i * np..(i + 1) * np].to_vec())
     }
 
     /// Central differences of [`Study::evaluate_one`] at steps `h_j =
