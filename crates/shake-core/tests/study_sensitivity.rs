@@ -212,9 +212,12 @@ const METRICS: [&str; 11] = [
 /// steps, and the peak refinement's tolerance (1e-7 Hz) is noise in a peak
 /// frequency's difference at small ones; so each entry must agree with the
 /// difference at one of the relative steps [`FD_STEPS`] (a wrong analytic
-/// derivative agrees with none).
+/// derivative agrees with none). A parameter at zero (a damping) is
+/// stepped by the same numbers in its SI unit, where only the largest, 0.1
+/// N s/m, lifts a tiny peak-frequency derivative above the refinement's
+/// noise.
 const METRIC_TOL: f64 = 1e-5;
-const FD_STEPS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
+const FD_STEPS: [f64; 5] = [1e-1, 1e-3, 1e-4, 1e-5, 1e-6];
 
 fn check_gradient(model: &Model, name: &str, extra: &[&str]) {
     let paths = shake_core::Parameter::all(model);
@@ -260,6 +263,53 @@ fn check_gradient(model: &Model, name: &str, extra: &[&str]) {
 #[test]
 fn metric_gradients_match_central_differences_sedan_hem() {
     check_gradient(&common::hem(), "sedan-hem", &["loss_angle_peak_hz:right"]);
+}
+
+/// The general model with a loss-factor mount, a link with a loss factor
+/// and a force excitation (whose idle response is its own input): the
+/// loss-factor terms enter `dD` and the frequency derivatives.
+#[test]
+fn metric_gradients_match_central_differences_with_loss_factors() {
+    let model = rich();
+    let paths = shake_core::Parameter::all(&model);
+    let paths: Vec<&str> = paths.iter().map(String::as_str).collect();
+    let metrics = [
+        "peak:accel:seat.driver:LF+RF",
+        "peak_hz:accel:seat.rear:LR",
+        "natural_hz:5",
+        "powertrain_hz:z",
+        "decoupling:roll",
+        "idle:accel:seat.driver:900",
+    ];
+    let study = shake_core::Study::new(&model, &paths, &metrics, &grid(), (4.0, 25.0)).unwrap();
+    let v = study.base_values();
+    let a = study.gradient(&v).unwrap();
+    let fds: Vec<_> = FD_STEPS
+        .iter()
+        .map(|&h| study.gradient_fd(&v, h).unwrap())
+        .collect();
+    let np = paths.len();
+    for (i, metric) in study.metric_names().iter().enumerate() {
+        for j in 0..np {
+            let scale = if v[j] == 0.0 { 1.0 } else { v[j].abs() };
+            let ea = a.values[i * np + j] * scale / a.metrics[i];
+            let err = fds
+                .iter()
+                .map(|fd| {
+                    (ea - fd.values[i * np + j] * scale / a.metrics[i]).abs() / ea.abs().max(1.0)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                err <= METRIC_TOL,
+                "d {metric} / d {}: {err:e}: analytic {:e}, differences {:?}",
+                paths[j],
+                a.values[i * np + j],
+                fds.iter()
+                    .map(|fd| fd.values[i * np + j])
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
 }
 
 #[test]
