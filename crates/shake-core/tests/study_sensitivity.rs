@@ -189,8 +189,9 @@ fn grid() -> Vec<f64> {
 }
 
 /// One metric of every analytic kind (the powertrain picks by DOF and the
-/// roll mode; the idle response of the default crank torque; a body mode).
-const METRICS: [&str; 10] = [
+/// roll mode; the idle response of the default crank torque; a body mode;
+/// the ride a_w).
+const METRICS: [&str; 11] = [
     "peak:accel:seat.driver:LF+RF",
     "peak_hz:accel:seat.driver:LF+RF",
     "peak:force:mount.left.z:LF",
@@ -201,6 +202,7 @@ const METRICS: [&str; 10] = [
     "decoupling:z",
     "decoupling:roll",
     "idle:accel:seat.driver:800",
+    "ride_aw:driver:C:60",
 ];
 
 /// Relative agreement of each analytic metric derivative with the central
@@ -210,9 +212,12 @@ const METRICS: [&str; 10] = [
 /// steps, and the peak refinement's tolerance (1e-7 Hz) is noise in a peak
 /// frequency's difference at small ones; so each entry must agree with the
 /// difference at one of the relative steps [`FD_STEPS`] (a wrong analytic
-/// derivative agrees with none).
+/// derivative agrees with none). A parameter at zero (a damping) is
+/// stepped by the same numbers in its SI unit, where only the largest, 0.1
+/// N s/m, lifts a tiny peak-frequency derivative above the refinement's
+/// noise.
 const METRIC_TOL: f64 = 1e-5;
-const FD_STEPS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
+const FD_STEPS: [f64; 5] = [1e-1, 1e-3, 1e-4, 1e-5, 1e-6];
 
 fn check_gradient(model: &Model, name: &str, extra: &[&str]) {
     let paths = shake_core::Parameter::all(model);
@@ -260,7 +265,131 @@ fn metric_gradients_match_central_differences_sedan_hem() {
     check_gradient(&common::hem(), "sedan-hem", &["loss_angle_peak_hz:right"]);
 }
 
+/// The general model with a loss-factor mount, a link with a loss factor
+/// and a force excitation (whose idle response is its own input): the
+/// loss-factor terms enter `dD` and the frequency derivatives.
+#[test]
+fn metric_gradients_match_central_differences_with_loss_factors() {
+    let model = rich();
+    let paths = shake_core::Parameter::all(&model);
+    let paths: Vec<&str> = paths.iter().map(String::as_str).collect();
+    let metrics = [
+        "peak:accel:seat.driver:LF+RF",
+        "peak_hz:accel:seat.rear:LR",
+        "natural_hz:5",
+        "powertrain_hz:z",
+        "decoupling:roll",
+        "idle:accel:seat.driver:900",
+    ];
+    let study = shake_core::Study::new(&model, &paths, &metrics, &grid(), (4.0, 25.0)).unwrap();
+    let v = study.base_values();
+    let a = study.gradient(&v).unwrap();
+    let fds: Vec<_> = FD_STEPS
+        .iter()
+        .map(|&h| study.gradient_fd(&v, h).unwrap())
+        .collect();
+    let np = paths.len();
+    for (i, metric) in study.metric_names().iter().enumerate() {
+        for j in 0..np {
+            let scale = if v[j] == 0.0 { 1.0 } else { v[j].abs() };
+            let ea = a.values[i * np + j] * scale / a.metrics[i];
+            let err = fds
+                .iter()
+                .map(|fd| {
+                    (ea - fd.values[i * np + j] * scale / a.metrics[i]).abs() / ea.abs().max(1.0)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                err <= METRIC_TOL,
+                "d {metric} / d {}: {err:e}: analytic {:e}, differences {:?}",
+                paths[j],
+                a.values[i * np + j],
+                fds.iter()
+                    .map(|fd| fd.values[i * np + j])
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
+}
+
 #[test]
 fn metric_gradients_match_central_differences_sedan_rubber() {
     check_gradient(&common::rubber(), "sedan-rubber", &[]);
+}
+
+/// A model symmetric about its centre plane with the seat on it: the seat
+/// peak under LF equals the one under RF, so `peak:...:LF+RF` is the
+/// maximum of two equal branches and has a kink in the LF tire rate. The
+/// analytic gradient is the one-sided derivative of the branch the peak
+/// search picked; the central difference is the mean of both sides and
+/// disagrees with it (docs/sensitivity.md, "Where a metric is not
+/// differentiable").
+#[test]
+fn a_peak_switching_inputs_is_a_kink() {
+    let text = r#"
+name: symmetric
+body: {mass: 1150.0, cog: [1.2, 0.0, 0.55], roll_inertia: 420.0, pitch_inertia: 1650.0}
+powertrain:
+  mass: 180.0
+  cog: [0.0, 0.0, 0.6]
+  inertia: {ixx: 12.5, iyy: 7.2, izz: 11.6}
+mounts:
+  - {name: right, position: [0.0, 0.4, 0.7], stiffness: [1.0e+5, 8.0e+4, 1.8e+5], damping: [60.0, 60.0, 100.0]}
+  - {name: left, position: [0.0, -0.4, 0.7], stiffness: [1.0e+5, 8.0e+4, 1.8e+5], damping: [60.0, 60.0, 100.0]}
+  - {name: front, position: [-0.35, 0.0, 0.4], stiffness: [6.0e+4, 3.0e+4, 4.0e+4], damping: [40.0, 30.0, 30.0]}
+  - {name: rear, position: [0.3, 0.0, 0.35], stiffness: [8.0e+4, 3.0e+4, 4.0e+4], damping: [50.0, 30.0, 30.0]}
+wheels:
+  - {name: LF, position: [0.0, -0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}
+  - {name: RF, position: [0.0, 0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}
+  - {name: LR, position: [2.70, -0.76], unsprung_mass: 35.0, suspension: {stiffness: 22.0e+3, damping: 1600.0}, tire: {stiffness: 200.0e+3}}
+  - {name: RR, position: [2.70, 0.76], unsprung_mass: 35.0, suspension: {stiffness: 22.0e+3, damping: 1600.0}, tire: {stiffness: 200.0e+3}}
+seat_tracks:
+  - {name: centre, position: [1.40, 0.0]}
+"#;
+    let model = Model::from_yaml_str(text).unwrap();
+    let study = shake_core::Study::new(
+        &model,
+        &["wheels.LF.tire.stiffness"],
+        &["peak:accel:seat.centre:LF+RF", "peak:accel:seat.centre:LF"],
+        &grid(),
+        (4.0, 25.0),
+    )
+    .unwrap();
+    let v = study.base_values();
+    let g = study.gradient(&v).unwrap();
+    // The two branches are equal at the design.
+    let rf = shake_core::Study::new(
+        &model,
+        &["wheels.LF.tire.stiffness"],
+        &["peak:accel:seat.centre:RF"],
+        &grid(),
+        (4.0, 25.0),
+    )
+    .unwrap();
+    let m_rf = rf.evaluate_one(&v).unwrap()[0];
+    assert!(
+        (g.metrics[1] - m_rf).abs() <= 1e-9 * m_rf,
+        "{} vs {m_rf}",
+        g.metrics[1]
+    );
+    let h = 1e-6 * v[0];
+    let at = |x: f64| study.evaluate_one(&[x]).unwrap()[0];
+    let (m0, plus, minus) = (at(v[0]), at(v[0] + h), at(v[0] - h));
+    let (forward, backward) = ((plus - m0) / h, (m0 - minus) / h);
+    let central = (plus - minus) / (2.0 * h);
+    // A kink: the one-sided derivatives differ by far more than their own error.
+    assert!(
+        (forward - backward).abs() > 0.1 * forward.abs().max(backward.abs()),
+        "no kink: forward {forward:e}, backward {backward:e}"
+    );
+    let a = g.values[0];
+    let near = |x: f64, y: f64| (x - y).abs() <= 1e-3 * y.abs();
+    assert!(
+        near(a, forward) || near(a, backward),
+        "analytic {a:e} is neither one-sided derivative ({forward:e}, {backward:e})"
+    );
+    assert!(
+        !near(a, central),
+        "the central difference {central:e} should not match {a:e}"
+    );
 }
