@@ -256,28 +256,18 @@ fn sensitivity(
     // Tornado: each parameter alone at its bounds.
     let bounds = spec.bounds().unwrap_or_else(|| {
         // A table study without ranges: +-10 % of the value.
-        x.iter().map(|&v| (0.9 * v, 1.1 * v)).collect()
+        x.iter()
+            .map(|&v| ((0.9 * v).min(1.1 * v), (0.9 * v).max(1.1 * v)))
+            .collect()
     });
-    let mut designs = Vec::with_capacity(2 * np * np);
-    for (j, &(lo, hi)) in bounds.iter().enumerate() {
-        for v in [lo, hi] {
-            let mut d = x.to_vec();
-            d[j] = v;
-            designs.extend_from_slice(&d);
-        }
-    }
-    let eval = spec
-        .study
-        .evaluate(&designs)
-        .map_err(|e| CliError::core(&loaded.source, e))?;
-    let nm = eval.n_metrics;
-    let bars = params
-        .iter()
-        .enumerate()
-        .map(|(j, p)| Bar {
-            label: p.path().to_string(),
-            at_lo: eval.values[(2 * j) * nm + metric],
-            at_hi: eval.values[(2 * j + 1) * nm + metric],
+    let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
+    let bars = shake_core::study::tornado(&spec.study, x, &lo, &hi, metric)
+        .map_err(|e| CliError::core(&loaded.source, e))?
+        .into_iter()
+        .map(|b| Bar {
+            label: b.param,
+            at_lo: b.metric_lo,
+            at_hi: b.metric_hi,
         })
         .collect();
     Ok((rows, m[metric], bars))
