@@ -29,8 +29,10 @@
 //! of its start point `x0`. History: one row per gradient evaluation (about
 //! one per PANOC iteration).
 //!
-//! **Differential evolution** (`metaheuristics-nature`, DE/rand/1/bin-type
-//! strategy with its default F and crossover): a population of designs,
+//! **Differential evolution** (`metaheuristics-nature`, its default
+//! strategy: DE/best/1 with exponential crossover, trial `v_n = x_best,n +
+//! F (x_r0,n - x_r1,n)`, `F = 0.6`, crossover rate 0.9, kept in the box; a
+//! trial replaces its parent when strictly better): a population of designs,
 //! initially uniform in the bounds, improved generation by generation, with
 //! fitness `(violation, objective)` compared lexicographically (Deb's rule).
 //! Seeded (ChaCha): the same seed gives the same designs, in parallel or not.
