@@ -328,10 +328,15 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         (Some(_), Some(x)) => x.clone(),
         _ => spec.study.base_values(),
     };
-    let sens = if spec.sensitivity {
-        Some(sensitivity(&spec, &loaded, &at, found.objective.metric)?)
+    // A design whose sensitivities cannot be computed (say, a base model
+    // whose solve fails) does not cost the designs: the files are left out.
+    let (sens, sens_note) = if spec.sensitivity {
+        match sensitivity(&spec, &loaded, &at, found.objective.metric) {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(format!("no sensitivities: {e}"))),
+        }
     } else {
-        None
+        (None, None)
     };
 
     // Plots.
@@ -456,13 +461,14 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             ),
         },
     };
-    let header = [
+    let mut header = vec![
         format!("model: {name} ({})", loaded.source),
         format!("study: {} ({what})", args.study.display()),
         format!("grid: {} Hz, {} points", spec.grid, spec.grid.len()),
         format!("band: {} Hz", spec.band),
         format!("designs: {n}, failed: {n_failed}"),
     ];
+    header.extend(sens_note.iter().cloned());
     let files: Vec<String> = dir.files().to_vec();
     let wrote = dir.finish(&header)?;
 
@@ -491,6 +497,9 @@ pub fn study(args: &StudyArgs) -> Result<String> {
                 "values": obj(&param_names, x),
                 "metrics": obj(&metric_names, m),
             });
+        }
+        if let Some(note) = &sens_note {
+            summary["note"] = note.clone().into();
         }
         if let Some(o) = &found.optimum {
             summary["best"]["feasible"] = o.feasible.into();
@@ -536,6 +545,9 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         for ((k, v), u) in metric_names.iter().zip(m).zip(&units) {
             outln!(out, "  {:<40} {:>14} {u}", printable(k), sig(*v, 6));
         }
+    }
+    if let Some(note) = &sens_note {
+        outln!(out, "{}", printable(note));
     }
     outln!(out, "{wrote}");
     Ok(out)
