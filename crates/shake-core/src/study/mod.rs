@@ -30,11 +30,16 @@
 //! assert!(e.values[2].is_nan() && e.errors[0].design == 1);
 //! ```
 
+pub mod derivative;
+pub mod doe;
 pub mod evaluate;
 pub(crate) mod fast;
 pub mod metric;
+pub mod optimize;
 pub mod param;
+pub mod sensitivity;
 
 pub use evaluate::{DesignError, Evaluation, Study};
 pub use metric::{Metric, ModePick};
 pub use param::{apply, HydraulicField, InertiaComponent, Parameter, Target};
+pub use sensitivity::{frf_derivative, tornado, Gradient, TornadoBar};
