@@ -393,3 +393,15 @@ fn model_file_errors_name_the_field() {
         assert!(!t.path().join("o").exists());
     }
 }
+
+#[test]
+fn a_second_run_replaces_the_first() {
+    // The manifest of the first run names `idle`: the second run must
+    // recognise the directory as its own and replace it.
+    let t = tmp();
+    let args = ["idle", HEM, "--out", "o"];
+    ok(t.path(), &args);
+    let first = std::fs::read(t.path().join("o/order.csv")).unwrap();
+    ok(t.path(), &args);
+    assert_eq!(std::fs::read(t.path().join("o/order.csv")).unwrap(), first);
+}

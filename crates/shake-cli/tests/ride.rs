@@ -626,3 +626,29 @@ fn a_random_time_history_is_reproducible_from_its_seed() {
     }
     assert!(m["weighted_rms"].as_f64() < m["rms"].as_f64());
 }
+
+#[test]
+fn a_second_run_replaces_the_first() {
+    // The manifest of the first run names `ride`: the second run must
+    // recognise the directory as its own and replace it as a whole.
+    let t = tmp();
+    let run = |speed: &str| {
+        let args = [
+            "ride",
+            HEM,
+            "--road",
+            "B",
+            "--speed-kmh",
+            speed,
+            "--out",
+            "o",
+        ];
+        let r = shake(t.path(), &args);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        std::fs::read(t.path().join("o/ride.csv")).unwrap()
+    };
+    let at_80 = run("80");
+    let at_60 = run("60");
+    assert_ne!(at_60, at_80);
+    assert_eq!(run("80"), at_80);
+}

@@ -20,10 +20,22 @@ pub const MANIFEST_FILE: &str = ".shake-output.json";
 /// The format tag.
 const FORMAT: &str = "shake-output/1";
 
+/// The commands that write an output directory: the one list a manifest's
+/// `command` is checked against (and [`super::OutputDir::create`] asserts).
+pub const COMMANDS: [&str; 7] = [
+    "run",
+    "compare",
+    "modes",
+    "fit-mount",
+    "ride",
+    "idle",
+    "study",
+];
+
 /// A manifest larger than this is not one of ours.
 const MAX_BYTES: u64 = 1 << 20;
 
-/// The manifest's text for `command` (`run`, `compare`, `modes`) and `files`.
+/// The manifest's text for `command` (one of [`COMMANDS`]) and `files`.
 pub fn text(command: &str, files: &[String]) -> String {
     let doc = json!({ "format": FORMAT, "command": command, "files": files });
     let mut s = serde_json::to_string_pretty(&doc).expect("JSON values always serialise");
@@ -45,10 +57,10 @@ pub fn parse(text: &str) -> Result<Vec<String>, String> {
     if map["format"] != FORMAT {
         return Err("unknown format".into());
     }
-    if !matches!(
-        map["command"].as_str(),
-        Some("run" | "compare" | "modes" | "fit-mount" | "study")
-    ) {
+    if !map["command"]
+        .as_str()
+        .is_some_and(|c| COMMANDS.contains(&c))
+    {
         return Err("unknown command".into());
     }
     let Value::Array(list) = &map["files"] else {

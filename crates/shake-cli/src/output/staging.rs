@@ -302,10 +302,15 @@ fn exchange(
 }
 
 impl OutputDir {
-    /// Opens `dir` for `command` (`run`, `compare`, `modes`): creates it if
-    /// needed, locks it, checks that it holds nothing but a previous shake
-    /// result, removes stale staging data and creates the staging directory.
+    /// Opens `dir` for `command` (one of [`super::manifest::COMMANDS`], so
+    /// that the next run can read the manifest back): creates it if needed,
+    /// locks it, checks that it holds nothing but a previous shake result,
+    /// removes stale staging data and creates the staging directory.
     pub fn create(dir: &Path, command: &'static str) -> Result<Self> {
+        assert!(
+            manifest::COMMANDS.contains(&command),
+            "`{command}` is missing from manifest::COMMANDS"
+        );
         let shown = dir.to_path_buf();
         if let Ok(m) = fs::metadata(dir) {
             if !m.is_dir() {
