@@ -18,9 +18,17 @@
 //! Buffers are allocated once per [`Engine`] (per sweep); the per-frequency
 //! work allocates nothing.
 //!
+//! Metric gradients ([`Study::gradient`]) build on these: peaks by the
+//! envelope theorem at the refined peak, peak frequencies by the implicit
+//! function theorem on `d|H|^2/dw = 0`, mode frequencies and energy shares
+//! by eigenvalue and eigenvector derivatives, the loss-angle peak on the
+//! closed-form `K*(w)`, the ride a_w through the road FRFs, the idle
+//! response directly; [`tornado`] gives the one-at-a-time swings.
+//!
 //! Invariant: every derivative here equals the central finite difference of
 //! the quantity it differentiates to the accuracy of the difference
-//! (tests/study_sensitivity.rs).
+//! (tests/study_sensitivity.rs); where a metric is not differentiable (a
+//! maximum switching branches) the gradient is the active branch's.
 
 use super::derivative::{
     element_tangents, matrix_derivative, mount_force_derivative, seat_map_derivative,
