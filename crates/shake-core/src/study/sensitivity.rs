@@ -1022,7 +1022,8 @@ pub struct TornadoBar {
     /// `dm/dp` at the design (analytic), metric unit per parameter unit.
     pub derivative: f64,
     /// `(p / m) dm/dp`: the relative change of the metric per relative
-    /// change of the parameter (dimensionless).
+    /// change of the parameter (dimensionless); NaN, not defined, where the
+    /// metric at the design is 0.
     pub elasticity: f64,
 }
 
