@@ -83,13 +83,7 @@ fn every_target_matches_central_differences_of_the_assembly() {
 fn linear_coefficients_are_exact_differences() {
     let model = rich();
     for target in targets(&model) {
-        if matches!(
-            target,
-            Target::MountPosition { .. }
-                | Target::PowertrainCog { .. }
-                | Target::BodyCog { .. }
-                | Target::Hydraulic { .. }
-        ) {
+        if !target.enters_linearly() {
             continue;
         }
         // A step of 1 SI unit: the assembly is affine in these coefficients.

@@ -3,19 +3,20 @@
 //! links, suspensions and tires; masses and inertias) of a model without
 //! frequency-dependent terms, a design's matrices are the base matrices
 //! plus increments, `S(p) = S(p0) + sum_j (p_j - p0_j) dS_j`, instead of a
-//! file rebuilt, re-validated and re-assembled. `dS_j` is the difference of
-//! two assemblies (`p0_j` and `p0_j + h`) over `h`; the study checks the
-//! linearity at a third point (`p0_j + 2h`, to 1e-12 of the largest entry)
-//! and uses the increments only when it holds.
+//! file rebuilt, re-validated and re-assembled. `dS_j` is the exact,
+//! constant derivative of the lowered elements
+//! ([`super::derivative::matrix_derivative`]), so the sum is exact to
+//! rounding.
 //!
 //! A design's values are checked by the validator's own field rules
 //! (`positive`, `non_negative`, the inertia tensor's) and the solvable range
 //! before the increments are used; a value that fails any of them takes
 //! the rebuilt path, so its error is the file validator's, word for word.
 
+use super::derivative::matrix_derivative;
 use super::evaluate::{Design, Study};
 use super::metric::Metric;
-use super::param::{apply, Parameter, Target};
+use super::param::{Parameter, Target};
 use crate::analysis::peak::{Peak, PeakGrid};
 use crate::assembly::{assemble, SystemMatrices};
 use crate::element::hydraulic_mount::axial_dynamic_stiffness;
@@ -60,51 +61,24 @@ fn mats_mut(s: &mut SystemMatrices) -> [&mut DMatrix<f64>; 6] {
     ]
 }
 
-/// Whether the matrices of a target depend on it linearly (checked again
-/// numerically).
-fn is_linear(t: Target) -> bool {
-    !matches!(
-        t,
-        Target::MountPosition { .. }
-            | Target::Hydraulic { .. }
-            | Target::PowertrainCog { .. }
-            | Target::BodyCog { .. }
-    )
-}
-
 impl Linear {
     fn new(base: &Model, params: &[Parameter]) -> Option<Linear> {
-        if base.is_frequency_dependent() || !params.iter().all(|p| is_linear(p.target())) {
+        if base.is_frequency_dependent() || !params.iter().all(|p| p.target().enters_linearly()) {
             return None;
         }
         let s0 = assemble(base);
         let p0: Vec<f64> = params.iter().map(|p| p.value(base)).collect();
         let mut increments = Vec::with_capacity(params.len());
-        for (p, &v0) in params.iter().zip(&p0) {
-            let h = v0.abs().max(1.0);
-            let at = |v: f64| -> Option<SystemMatrices> {
-                let m = apply(base, std::slice::from_ref(p), &[v]).ok()?;
-                Some(assemble(&m))
-            };
-            let s1 = at(v0 + h)?;
-            let s2 = at(v0 + 2.0 * h)?;
+        for p in params {
+            let ds = matrix_derivative(base, p.target());
             let mut entries: [Vec<(usize, f64)>; 6] = Default::default();
-            for (k, ((a0, a1), a2)) in mats(&s0)
-                .into_iter()
-                .zip(mats(&s1))
-                .zip(mats(&s2))
-                .enumerate()
-            {
-                let scale = a0.amax().max(a1.amax()).max(a2.amax());
-                for (i, ((&x0, &x1), &x2)) in a0.iter().zip(a1.iter()).zip(a2.iter()).enumerate() {
-                    let d = (x1 - x0) / h;
-                    if (x0 + 2.0 * h * d - x2).abs() > 1e-12 * scale {
-                        return None;
-                    }
-                    if d != 0.0 {
-                        entries[k].push((i, d));
-                    }
-                }
+            for (k, a) in mats(&ds).into_iter().enumerate() {
+                entries[k] = a
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &d)| d != 0.0)
+                    .map(|(i, &d)| (i, d))
+                    .collect();
             }
             increments.push(Increment { entries });
         }

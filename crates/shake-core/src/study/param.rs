@@ -118,6 +118,22 @@ pub enum Target {
     },
 }
 
+impl Target {
+    /// Whether `M`, `C`, `K`, `K_u`, `C_u` and `F_u` depend on this number
+    /// linearly (rates, dampings, masses, inertias), so their derivative
+    /// is constant; positions, CoGs and hydraulic fields enter through
+    /// lever arms or ratios.
+    pub fn enters_linearly(self) -> bool {
+        !matches!(
+            self,
+            Target::MountPosition { .. }
+                | Target::Hydraulic { .. }
+                | Target::PowertrainCog { .. }
+                | Target::BodyCog { .. }
+        )
+    }
+}
+
 /// The six fields of a lumped hydraulic mount (`mounts[i].hydraulic.*`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum HydraulicField {
