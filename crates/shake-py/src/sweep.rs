@@ -10,7 +10,9 @@
 //! skipped, the worker returns `Error::Interrupted`, and the handler's
 //! exception is raised. The result is allocated fallibly by the core
 //! (`FrequencyResponse::try_zeros`): too large is `Error::OutOfMemory`,
-//! raised as MemoryError, never an abort.
+//! raised as MemoryError, never an abort. [`interruptible`] is the same
+//! machinery for any core call that takes the control callback (design
+//! studies use it).
 
 use crate::error::ShakeError;
 use pyo3::prelude::*;
@@ -23,6 +25,10 @@ use std::time::Duration;
 /// How often the waiting thread checks for signals.
 const POLL: Duration = Duration::from_millis(50);
 
+/// The core's control callback of an interruptible call: `Break` once a
+/// signal handler has raised (the same type as `Solver::sweep_into_controlled`'s).
+pub type Control<'a> = &'a (dyn Fn(usize) -> ControlFlow<()> + Sync);
+
 /// `solver`'s response at `frequency_hz`, stopped by a Python signal handler
 /// that raises (the exception is returned as is).
 pub fn sweep(
@@ -31,6 +37,24 @@ pub fn sweep(
     frequency_hz: Vec<f64>,
     options: SweepOptions,
 ) -> PyResult<FrequencyResponse> {
+    interruptible(py, |control| {
+        shake_core::check_frequencies(&frequency_hz)?;
+        let labels = solver.outputs().labels().clone();
+        let mut r = FrequencyResponse::try_zeros(frequency_hz, labels)?;
+        solver.sweep_into_controlled(&mut r, options, control)?;
+        Ok(r)
+    })
+}
+
+/// Runs `work` with the GIL released on a scoped worker thread, checking
+/// Python's signal handlers every [`POLL`] meanwhile; `work` passes the
+/// control it is given to the core, which stops between blocks once a
+/// handler has raised. The handler's exception is returned as is; core
+/// errors go through the one mapping.
+pub fn interruptible<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(Control<'_>) -> Result<T, shake_core::Error> + Send,
+) -> PyResult<T> {
     let stop = AtomicBool::new(false);
     let control = |_: usize| {
         if stop.load(Ordering::Relaxed) {
@@ -45,11 +69,7 @@ pub fn sweep(
             let (done, finished) = mpsc::channel::<()>();
             let worker = scope.spawn(|| {
                 let _done = done; // dropped when the worker ends (even by a panic): wakes the waiter
-                shake_core::check_frequencies(&frequency_hz)?;
-                let labels = solver.outputs().labels().clone();
-                let mut r = FrequencyResponse::try_zeros(frequency_hz, labels)?;
-                solver.sweep_into_controlled(&mut r, options, &control)?;
-                Ok::<_, shake_core::Error>(r)
+                work(&control)
             });
             while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(POLL) {
                 if raised.is_none() {
