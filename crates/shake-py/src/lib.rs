@@ -18,6 +18,7 @@ mod error;
 mod fit;
 mod order;
 mod ride;
+mod study;
 mod sweep;
 
 use error::{ShakeError, ShakeResult};
@@ -963,6 +964,7 @@ fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_after_fork_in_child, m)?)?;
     m.add_function(wrap_pyfunction!(_parallel_disabled, m)?)?;
     ride::register(m)?;
+    study::register(m)?;
     m.add("DEFAULT_PEAK_BAND_HZ", shake_core::DEFAULT_PEAK_BAND_HZ)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

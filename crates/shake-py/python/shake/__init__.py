@@ -47,11 +47,14 @@ __all__ = [
     "EXAMPLES",
     "WEIGHTINGS",
     "Comparison",
+    "DesignError",
+    "DesignWarning",
     "FrequencyResponse",
     "Model",
     "ModelError",
     "Modes",
     "MountFit",
+    "Optimum",
     "OrderResponse",
     "Peak",
     "PowertrainModes",
@@ -59,6 +62,7 @@ __all__ = [
     "Road",
     "ShakeError",
     "SolveError",
+    "Study",
     "TimeHistory",
     "compare",
     "fit_hydraulic_mount",
@@ -150,6 +154,8 @@ from ._api import (  # noqa: E402
 from ._fit import MountFit, fit_hydraulic_mount  # noqa: E402
 from ._order import OrderResponse  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
+from ._study import DesignError, DesignWarning, Study  # noqa: E402
+from ._optimize import Optimum  # noqa: E402
 
 __version__: str = _shake.__version__
 
@@ -157,15 +163,19 @@ __version__: str = _shake.__version__
 # repr, pickle) under their public name.
 for _obj in (
     Comparison,
+    DesignError,
+    DesignWarning,
     FrequencyResponse,
     Model,
     Modes,
     MountFit,
+    Optimum,
     OrderResponse,
     Peak,
     PowertrainModes,
     RideResponse,
     Road,
+    Study,
     TimeHistory,
     compare,
     fit_hydraulic_mount,

@@ -12,6 +12,7 @@ _ComplexArray = npt.NDArray[np.complex128]
 _BoolArray = npt.NDArray[np.bool_]
 _IntArray = npt.NDArray[np.int64]
 _Band = Tuple[float, float]
+_Failures = List[Tuple[int, str]]
 
 __all__ = [
     "Model",
@@ -39,6 +40,7 @@ __all__ = [
     "speed_m_s_from_kmh",
     "ride",
     "ride_time_history",
+    "Study",
 ]
 __version__: str
 DEFAULT_PEAK_BAND_HZ: _Band
@@ -370,3 +372,36 @@ def ride_time_history(
     seed: int = 0,
     coherence: str = "isotropic",
 ) -> TimeHistory: ...
+
+# --- design studies (src/study.rs) ---
+
+@final
+class Study:
+    def __new__(
+        cls,
+        model: Model,
+        params: List[str],
+        metrics: List[str],
+        frequency_hz: _FloatArray,
+        band: _Band,
+    ) -> Study: ...
+    @property
+    def param_names(self) -> List[str]: ...
+    @property
+    def param_units(self) -> List[str]: ...
+    @property
+    def metric_names(self) -> List[str]: ...
+    @property
+    def metric_units(self) -> List[str]: ...
+    @property
+    def base_values(self) -> _FloatArray: ...
+    @property
+    def frequency_hz(self) -> _FloatArray: ...
+    @property
+    def band(self) -> _Band: ...
+    def base(self) -> Model: ...
+    def evaluate(
+        self, designs: _FloatArray, parallel: bool = True
+    ) -> Tuple[_FloatArray, _Failures]: ...
+    def model_at(self, design: _FloatArray) -> Model: ...
+    def values_from_factors(self, factors: _FloatArray) -> _FloatArray: ...

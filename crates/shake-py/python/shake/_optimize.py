@@ -1,0 +1,356 @@
+"""Optimisation of a :class:`~shake.Study` with scipy: :meth:`Study.optimize`.
+
+Minimise (or maximise) one metric ``g_0(p)`` over the parameters ``p``
+within bounds ``lo <= p <= hi``, subject to ``c_lo <= g_k(p) <= c_hi`` on
+other metrics. The search runs on the unit cube ``u = (p - lo) / (hi - lo)``
+(parameters of very different sizes, N/m and m, on one scale); the
+objective is divided by its magnitude at the start and each constraint by
+the magnitude of its bound, so that scipy's tolerances are relative.
+
+- ``"slsqp"``: scipy's SLSQP from ``x0``, with the analytic gradients of
+  :meth:`Study.gradient` (``dg/du = dg/dp (hi - lo)``).
+- ``"differential_evolution"``: scipy's differential evolution (global,
+  seeded, no polishing), each generation evaluated in one batched call
+  (``vectorized``), the constraints as a ``NonlinearConstraint``; a failed
+  design is infinitely bad.
+
+scipy is an optional dependency (``pip install 'engine-shake[optimize]'``),
+imported only here, when an optimisation starts.
+"""
+
+from __future__ import annotations
+
+import inspect
+import numbers
+from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
+
+import numpy as np
+
+from ._api import Model, _require_pandas
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+
+    from ._study import Study
+
+__all__ = ["HistoryEntry", "Optimum", "optimize"]
+
+_METHODS = ("slsqp", "differential_evolution")
+
+
+class HistoryEntry(NamedTuple):
+    """One iteration (SLSQP) or generation (differential evolution) of an optimisation."""
+
+    #: 0-based iteration or generation.
+    iteration: int
+    #: The current (best) design, SI.
+    design: np.ndarray
+    #: Its objective metric (in the metric's unit, not negated when maximising).
+    objective: float
+    #: Its largest constraint violation, in the constraint metrics' units (0 when feasible).
+    violation: float
+
+
+class Optimum:
+    """The result of :meth:`Study.optimize`.
+
+    Attributes
+    ----------
+    x : numpy.ndarray
+        The best design, SI, ``(n_params,)`` in :attr:`param_names` order.
+    param_names : list of str
+        The parameters, as the study's.
+    metrics : dict of str to float
+        The objective's and the constraints' metrics at ``x``.
+    objective : float
+        The objective metric at ``x``.
+    feasible : bool
+        Whether ``x`` honours every constraint (within 1e-6 relative).
+    violation : float
+        The largest constraint violation at ``x`` (metric units; 0 if feasible).
+    success : bool
+        scipy's success flag.
+    message : str
+        scipy's message.
+    n_evaluations : int
+        Designs evaluated.
+    history : list of HistoryEntry
+        One entry per iteration or generation.
+    model : Model
+        The model of the best design (``model.to_yaml()`` is its model file).
+    scipy_result : scipy.optimize.OptimizeResult
+        scipy's own result (on the unit cube).
+    """
+
+    def __init__(self, **fields: Any) -> None:
+        self.x: np.ndarray = fields["x"]
+        self.param_names: List[str] = fields["param_names"]
+        self.metrics: Dict[str, float] = fields["metrics"]
+        self.objective: float = fields["objective"]
+        self.feasible: bool = fields["feasible"]
+        self.violation: float = fields["violation"]
+        self.success: bool = fields["success"]
+        self.message: str = fields["message"]
+        self.n_evaluations: int = fields["n_evaluations"]
+        self.history: List[HistoryEntry] = fields["history"]
+        self.model: Model = fields["model"]
+        self.scipy_result: Any = fields["scipy_result"]
+
+    def history_to_pandas(self) -> "pandas.DataFrame":
+        """The history as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``iteration, objective, violation`` and one per parameter.
+        """
+        pd = _require_pandas()
+        columns: Dict[str, Any] = {
+            "iteration": [h.iteration for h in self.history],
+            "objective": [h.objective for h in self.history],
+            "violation": [h.violation for h in self.history],
+        }
+        for j, name in enumerate(self.param_names):
+            columns[name] = [float(h.design[j]) for h in self.history]
+        return pd.DataFrame(columns)
+
+    def __repr__(self) -> str:
+        state = "feasible" if self.feasible else f"infeasible (violation {self.violation:.3g})"
+        return (
+            f"<shake.Optimum objective {self.objective:.6g}, {state}, "
+            f"{len(self.history)} iterations, {self.n_evaluations} designs>"
+        )
+
+
+def _bounds(bounds: Any, n: int) -> Tuple[np.ndarray, np.ndarray]:
+    try:
+        b = np.asarray(bounds, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"bounds: expected {n} pairs (lo, hi) of numbers, got {bounds!r}") from None
+    if b.shape != (n, 2):
+        raise ValueError(f"bounds: expected {n} pairs (lo, hi), one per parameter, got shape {b.shape}")
+    for j, (lo, hi) in enumerate(b):
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            raise ValueError(f"bounds[{j}]: must be finite, got ({lo}, {hi})")
+        if lo > hi:
+            raise ValueError(f"bounds[{j}]: lo > hi: ({lo}, {hi})")
+    return b[:, 0].copy(), b[:, 1].copy()
+
+
+def _limits(constraints: Any) -> List[Tuple[str, Optional[float], Optional[float]]]:
+    if constraints is None:
+        return []
+    if not isinstance(constraints, dict):
+        raise TypeError(
+            "constraints: expected a dict {metric: (lo, hi)}, got " + type(constraints).__name__
+        )
+    out = []
+    for name, pair in constraints.items():
+        if not isinstance(name, str):
+            raise TypeError(f"constraints: expected metric names (str) as keys, got {name!r}")
+        try:
+            lo, hi = pair
+        except (TypeError, ValueError):
+            raise TypeError(f"constraints[{name!r}]: expected (lo, hi) with None for an open side") from None
+        side = []
+        for v in (lo, hi):
+            if v is None:
+                side.append(None)
+            elif isinstance(v, bool) or not isinstance(v, numbers.Real) or not np.isfinite(v):
+                raise ValueError(f"constraints[{name!r}]: bounds must be finite numbers or None, got {pair!r}")
+            else:
+                side.append(float(v))
+        if side[0] is None and side[1] is None:
+            raise ValueError(f"constraints[{name!r}]: give lo, hi or both")
+        if side[0] is not None and side[1] is not None and side[0] > side[1]:
+            raise ValueError(f"constraints[{name!r}]: lo > hi: {pair!r}")
+        out.append((name, side[0], side[1]))
+    return out
+
+
+def _scipy() -> Any:
+    try:
+        import scipy.optimize
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "Study.optimize needs scipy: pip install scipy "
+            "(or install the package with its extra, 'engine-shake[optimize]')"
+        ) from None
+    return scipy.optimize
+
+
+class _Problem:
+    """The objective and constraints on the unit cube, with a cache of the
+    last designs evaluated (scipy asks for the objective, the constraints
+    and their gradients at the same point separately)."""
+
+    def __init__(self, study: "Study", lo: np.ndarray, hi: np.ndarray, sign: float,
+                 limits: List[Tuple[str, Optional[float], Optional[float]]]) -> None:
+        self.study = study
+        self.lo, self.span = lo, hi - lo
+        self.sign = sign
+        # rows of g(u) >= 0: (metric column, bound, +1 for a lower bound / -1 for an upper)
+        self.rows: List[Tuple[int, float, float]] = []
+        for k, (_, c_lo, c_hi) in enumerate(limits, start=1):
+            if c_lo is not None:
+                self.rows.append((k, c_lo, 1.0))
+            if c_hi is not None:
+                self.rows.append((k, c_hi, -1.0))
+        self.scale_g = np.array([max(abs(b), 1e-12) for _, b, _ in self.rows])
+        self.scale_f = 1.0
+        self.n_evaluations = 0
+        self._values: Dict[bytes, np.ndarray] = {}
+        self._gradients: Dict[bytes, np.ndarray] = {}
+
+    def design(self, u: np.ndarray) -> np.ndarray:
+        return self.lo + np.clip(u, 0.0, 1.0) * self.span
+
+    def metrics(self, u: np.ndarray) -> np.ndarray:
+        key = u.tobytes()
+        if key not in self._values:
+            if len(self._values) > 64:
+                self._values.clear()
+            self._values[key] = self.study.evaluate(self.design(u)[None, :], errors="ignore")[0]
+            self.n_evaluations += 1
+        return self._values[key]
+
+    def metrics_many(self, u: np.ndarray) -> np.ndarray:
+        """``(S, n_metrics)`` for ``u`` of shape ``(N, S)`` (one batched call)."""
+        key = u.tobytes()
+        if key not in self._values:
+            self._values.clear()
+            designs = self.lo[None, :] + np.clip(u.T, 0.0, 1.0) * self.span[None, :]
+            self._values[key] = self.study.evaluate(designs, errors="ignore")
+            self.n_evaluations += designs.shape[0]
+        return self._values[key]
+
+    def gradient(self, u: np.ndarray) -> np.ndarray:
+        """``(n_metrics, n_params)`` on the unit cube."""
+        key = u.tobytes()
+        if key not in self._gradients:
+            if len(self._gradients) > 64:
+                self._gradients.clear()
+            self._gradients[key] = self.study.gradient(self.design(u)) * self.span[None, :]
+        return self._gradients[key]
+
+    def violation(self, m: np.ndarray) -> float:
+        """Largest violation of the constraints by metrics ``m``, in metric units."""
+        v = [max(0.0, -s * (m[k] - b)) for k, b, s in self.rows]
+        worst = max(v, default=0.0)
+        return float("inf") if not np.all(np.isfinite(m)) else worst
+
+    # SLSQP
+    def f(self, u: np.ndarray) -> float:
+        return float(self.sign * self.metrics(u)[0] / self.scale_f)
+
+    def df(self, u: np.ndarray) -> np.ndarray:
+        return self.sign * self.gradient(u)[0] / self.scale_f
+
+    def g(self, u: np.ndarray) -> np.ndarray:
+        m = self.metrics(u)
+        return np.array([s * (m[k] - b) for k, b, s in self.rows]) / self.scale_g
+
+    def dg(self, u: np.ndarray) -> np.ndarray:
+        d = self.gradient(u)
+        return np.array([s * d[k] for k, _, s in self.rows]) / self.scale_g[:, None]
+
+    # differential evolution (vectorized: u is (N, S))
+    def f_many(self, u: np.ndarray) -> np.ndarray:
+        m = self.metrics_many(u)[:, 0]
+        out = self.sign * m
+        return np.where(np.isfinite(out), out, np.inf)
+
+    def g_many(self, u: np.ndarray) -> np.ndarray:
+        m = self.metrics_many(u)
+        rows = [s * (m[:, k] - b) / sc for (k, b, s), sc in zip(self.rows, self.scale_g)]
+        g = np.array(rows).reshape(len(self.rows), u.shape[1])
+        return np.where(np.isfinite(g), g, -np.inf)
+
+
+def optimize(
+    study: "Study",
+    objective: str,
+    bounds: Any,
+    constraints: Any,
+    method: str,
+    seed: Optional[int],
+    maxiter: int,
+    maximize: bool,
+    x0: Any,
+) -> Optimum:
+    """:meth:`Study.optimize` (documented there)."""
+    from ._study import Study, _count
+
+    if not isinstance(objective, str):
+        raise TypeError(f"objective: expected a metric name (str), got {type(objective).__name__}")
+    if method not in _METHODS:
+        raise ValueError(f"method: expected one of {list(_METHODS)}, got {method!r}")
+    maxiter = _count(maxiter, "maxiter")
+    if maxiter < 1:
+        raise ValueError(f"maxiter: must be >= 1, got {maxiter}")
+    if seed is not None:
+        seed = _count(seed, "seed")
+    n = len(study.param_names)
+    lo, hi = _bounds(bounds, n)
+    limits = _limits(constraints)
+    opt = _scipy()
+    # The metrics the optimisation needs: objective first, then the constraints'.
+    p, _, f, b = study._spec
+    inner = Study(study.model, p, [objective] + [name for name, _, _ in limits], f, b)
+    problem = _Problem(inner, lo, hi, -1.0 if maximize else 1.0, limits)
+    span = np.where(problem.span > 0, problem.span, 1.0)
+    history: List[HistoryEntry] = []
+
+    def record(u: np.ndarray) -> None:
+        m = problem.metrics(np.asarray(u, dtype=np.float64))
+        history.append(HistoryEntry(len(history), problem.design(u), float(m[0]), problem.violation(m)))
+
+    if method == "slsqp":
+        start = study.base_values if x0 is None else np.asarray(x0, dtype=np.float64)
+        if start.shape != (n,):
+            raise ValueError(f"x0: expected {n} values, got shape {start.shape}")
+        u0 = np.clip((start - lo) / span, 0.0, 1.0)
+        m0 = problem.metrics(u0)
+        if not np.all(np.isfinite(m0)):
+            inner.evaluate(problem.design(u0)[None, :], errors="raise")  # raises DesignError with the reason
+        problem.scale_f = max(abs(float(m0[0])), 1e-12)
+        cons = [{"type": "ineq", "fun": problem.g, "jac": problem.dg}] if problem.rows else []
+        record(u0)
+        res = opt.minimize(
+            problem.f, u0, jac=problem.df, bounds=[(0.0, 1.0)] * n, constraints=cons,
+            method="SLSQP", callback=record, options={"maxiter": maxiter},
+        )
+    else:
+        kwargs: Dict[str, Any] = {}
+        if problem.rows:
+            kwargs["constraints"] = opt.NonlinearConstraint(problem.g_many, 0.0, np.inf)
+        # scipy >= 1.15 names the seed `rng` (an int seeds it as `seed` did).
+        seed_name = "rng" if "rng" in inspect.signature(opt.differential_evolution).parameters else "seed"
+        kwargs[seed_name] = seed
+
+        def generation(xk: np.ndarray, convergence: Any = None) -> None:
+            record(xk)
+
+        res = opt.differential_evolution(
+            problem.f_many, [(0.0, 1.0)] * n, maxiter=maxiter, polish=False,
+            vectorized=True, updating="deferred", callback=generation, **kwargs,
+        )
+    u = np.asarray(res.x, dtype=np.float64)
+    m = problem.metrics(u)
+    violation = problem.violation(m)
+    tolerance = max([1e-6 * abs(bnd) for _, bnd, _ in problem.rows], default=0.0)
+    x = problem.design(u)
+    return Optimum(
+        x=x,
+        param_names=list(study.param_names),
+        metrics=dict(zip(inner.metric_names, (float(v) for v in m))),
+        objective=float(m[0]),
+        feasible=bool(np.all(np.isfinite(m)) and violation <= tolerance),
+        violation=violation,
+        success=bool(res.success),
+        message=str(res.message),
+        n_evaluations=problem.n_evaluations,
+        history=history,
+        model=inner.model_at(x),
+        scipy_result=res,
+    )

@@ -1,0 +1,164 @@
+//! Bindings of shake-core's design studies ([`shake_core::study`]): a
+//! study (a base model, parameters, metrics, a grid and a band) evaluated
+//! on many designs in one call.
+//!
+//! Thin and mechanical, as the rest of the module: the Python layer
+//! (`shake/_study.py`) normalises arguments (designs to a C-ordered
+//! `(n_designs, n_params)` float64 array); the core checks them (empty,
+//! wrong width, NaN: an `ArgumentError` naming `designs`). An evaluation
+//! runs with the GIL released through [`crate::sweep::interruptible`], so
+//! Ctrl-C stops it between blocks of designs; a design that fails (an
+//! invalid model, a failed solve) is a NaN row and an entry
+//! `(design, reason)` of the error list, never an exception: the other
+//! designs keep their values. Errors of whole calls go through the one
+//! mapping in [`crate::error`] (the core allocates the result fallibly:
+//! too large is MemoryError).
+
+use crate::error::{ShakeError, ShakeResult};
+use crate::{sweep_options, values, PyModel};
+use ndarray::Array2;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use shake_core::study::{Evaluation, Study};
+
+/// A design study (see `shake.Study`). Immutable.
+#[pyclass(module = "shake._shake", name = "Study", frozen)]
+pub struct PyStudy {
+    study: Study,
+}
+
+/// The designs of a `(n_designs, n_params)` array, row-major.
+fn rows(designs: &PyReadonlyArray2<'_, f64>) -> Vec<f64> {
+    // `iter` runs in logical (C) order whatever the memory layout.
+    designs.as_array().iter().copied().collect()
+}
+
+/// `(values (n_designs, n_metrics), [(design, reason), ...])`.
+type Evaluated<'py> = (Bound<'py, PyArray2<f64>>, Vec<(usize, String)>);
+
+fn evaluated(py: Python<'_>, e: Evaluation) -> PyResult<Evaluated<'_>> {
+    let errors = e
+        .errors
+        .iter()
+        .map(|d| (d.design, d.error.to_string()))
+        .collect();
+    let values = Array2::from_shape_vec((e.n_designs, e.n_metrics), e.values).map_err(|_| {
+        pyo3::exceptions::PyRuntimeError::new_err("the core's evaluation has the wrong size")
+    })?;
+    Ok((PyArray2::from_owned_array(py, values), errors))
+}
+
+#[pymethods]
+impl PyStudy {
+    /// The study of `model` over `params` (paths) and `metrics` (names) on
+    /// the grid `frequency_hz` (Hz) with peaks searched in `band` (Hz).
+    #[new]
+    fn new(
+        model: &PyModel,
+        params: Vec<String>,
+        metrics: Vec<String>,
+        frequency_hz: PyReadonlyArray1<'_, f64>,
+        band: (f64, f64),
+    ) -> ShakeResult<Self> {
+        let params: Vec<&str> = params.iter().map(String::as_str).collect();
+        let metrics: Vec<&str> = metrics.iter().map(String::as_str).collect();
+        let f = values(&frequency_hz);
+        Ok(Self {
+            study: Study::new(&model.model, &params, &metrics, &f, band)?,
+        })
+    }
+
+    /// The parameters' paths, in column order.
+    #[getter]
+    fn param_names(&self) -> Vec<String> {
+        self.study
+            .params()
+            .iter()
+            .map(|p| p.path().to_owned())
+            .collect()
+    }
+
+    /// The parameters' SI units.
+    #[getter]
+    fn param_units(&self) -> Vec<&'static str> {
+        self.study.params().iter().map(|p| p.unit()).collect()
+    }
+
+    /// The metrics' canonical names, in column order.
+    #[getter]
+    fn metric_names(&self) -> Vec<String> {
+        self.study.metric_names()
+    }
+
+    /// The metrics' units.
+    #[getter]
+    fn metric_units(&self) -> Vec<String> {
+        let base = self.study.base();
+        self.study.metrics().iter().map(|m| m.unit(base)).collect()
+    }
+
+    /// The base model's values of the parameters, SI.
+    #[getter]
+    fn base_values<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.study.base_values())
+    }
+
+    /// The grid, Hz.
+    #[getter]
+    fn frequency_hz<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.study.frequency_hz())
+    }
+
+    /// The band of the peaks, Hz.
+    #[getter]
+    fn band(&self) -> (f64, f64) {
+        self.study.band()
+    }
+
+    /// The base model (a new `Model`).
+    fn base(&self) -> PyModel {
+        PyModel::new(self.study.base().clone())
+    }
+
+    /// Every design of `designs` (`(n_designs, n_params)`, SI, absolute),
+    /// with the GIL released; a signal handler that raises stops it.
+    #[pyo3(signature = (designs, parallel = true))]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        designs: PyReadonlyArray2<'py, f64>,
+        parallel: bool,
+    ) -> PyResult<Evaluated<'py>> {
+        let d = rows(&designs);
+        let options = sweep_options(parallel);
+        let study = &self.study;
+        let e = crate::sweep::interruptible(py, |control| {
+            study.evaluate_controlled(&d, options, control)
+        })?;
+        evaluated(py, e)
+    }
+
+    /// The model of one design (validated like a file).
+    fn model_at(&self, py: Python<'_>, design: PyReadonlyArray1<'_, f64>) -> ShakeResult<PyModel> {
+        let d = values(&design);
+        let m = py
+            .detach(|| self.study.model_at(&d))
+            .map_err(|e| ShakeError::from(e.error))?;
+        Ok(PyModel::new(m))
+    }
+
+    /// Absolute values (SI) of the factors `factors` of the base values.
+    fn values_from_factors<'py>(
+        &self,
+        py: Python<'py>,
+        factors: PyReadonlyArray1<'py, f64>,
+    ) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.study.values_from_factors(&values(&factors)))
+    }
+}
+
+/// Registers the study classes and functions in the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyStudy>()?;
+    Ok(())
+}

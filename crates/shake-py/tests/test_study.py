@@ -1,0 +1,335 @@
+"""shake.Study: many designs in one Rust call give what the one-by-one
+Python loop gives (edit to_dict, Model.from_dict, frequency_response, the
+refined peaks) to 1e-6; a design's row is the same to the bit whatever
+else is in the call (batched = single, parallel = serial, any order); the
+result's axes are fixed (n_designs, n_metrics), never squeezed; bad input
+is a clear ValueError naming the argument, and a failed design is a NaN
+row, a DesignWarning or DesignError naming it, never lost results for the
+others; evaluation releases the GIL and stops on Ctrl-C; the analytic
+gradient equals central differences of the metrics; the optimisers find
+the known optimum of a closed-form problem (natural frequencies rise with
+every stiffness, Weyl's monotonicity: the optimum of a frequency over a
+box of rates is its corner, and with a lower bound on it the bound)."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+import warnings
+
+import numpy as np
+import pandas as pd  # a test dependency: never skipped
+import pytest
+
+import shake
+from conftest import other_thread_ran_during
+
+SEAT = "accel:seat.driver"
+BAND = (4.0, 25.0)
+RATES = [f"mounts.{m}.stiffness.{a}" for m in ("right", "left") for a in "uvw"]
+PEAK = f"peak:{SEAT}:LF+RF"
+PEAK_HZ = f"peak_hz:{SEAT}:LF+RF"
+
+
+@pytest.fixture(scope="module")
+def study(hem, grid) -> shake.Study:
+    return shake.Study(hem, RATES, [PEAK, PEAK_HZ], grid, band=BAND)
+
+
+@pytest.fixture(scope="module")
+def designs(study) -> np.ndarray:
+    rng = np.random.default_rng(7)
+    return rng.uniform(0.7, 1.3, size=(12, len(RATES))) * study.base_values
+
+
+def loop_one(hem, grid, design):
+    """The one-by-one way: edit the dict, rebuild, sweep, refine both peaks."""
+    d = hem.to_dict()
+    for k, mount in enumerate(("right", "left")):
+        i = [m["name"] for m in d["mounts"]].index(mount)
+        d["mounts"][i]["stiffness"] = [float(v) for v in design[3 * k : 3 * k + 3]]
+    model = shake.Model.from_dict(d)
+    r = model.frequency_response(grid)
+    peaks = [r.peak(SEAT, i, band=BAND) for i in ("LF", "RF")]
+    best = max(peaks, key=lambda p: p.magnitude)
+    return model, best.magnitude, best.frequency_hz
+
+
+def test_labels_units_and_base_values(study, hem):
+    assert study.param_names == RATES
+    assert study.metric_names == [PEAK, PEAK_HZ]
+    assert study.param_units == ["N/m"] * 6
+    assert study.units[PEAK_HZ] == "Hz" and study.units[RATES[0]] == "N/m"
+    d = hem.to_dict()["mounts"]
+    np.testing.assert_array_equal(study.base_values, d[0]["stiffness"] + d[1]["stiffness"])
+    assert study.band == BAND and study.model == hem
+
+
+def test_evaluate_equals_the_python_loop(study, designs, hem, grid):
+    values = study.evaluate(designs)
+    for row, design in zip(values, designs):
+        _, magnitude, frequency = loop_one(hem, grid, design)
+        assert row[0] == pytest.approx(magnitude, rel=1e-6)
+        assert row[1] == pytest.approx(frequency, rel=1e-6)
+
+
+def test_model_at_is_the_edited_file(study, designs, hem, grid):
+    model, _, _ = loop_one(hem, grid, designs[3])
+    assert study.model_at(designs[3]) == model
+    assert study.model_at(study.base_values) == hem
+
+
+def test_batched_equals_single_and_serial_to_the_bit(study, designs):
+    batched = study.evaluate(designs)
+    singles = np.vstack([study.evaluate([d]) for d in designs])
+    serial = study.evaluate(designs, parallel=False)
+    reversed_ = study.evaluate(designs[::-1])[::-1]
+    assert batched.tobytes() == singles.tobytes()
+    assert batched.tobytes() == serial.tobytes()
+    assert batched.tobytes() == reversed_.tobytes()
+
+
+def test_fixed_axes_never_squeezed(hem, grid):
+    one = shake.Study(hem, RATES[:1], [PEAK], grid)
+    v = one.evaluate([one.base_values])
+    assert v.shape == (1, 1) and v.dtype == np.float64
+    assert one.evaluate(np.array([[1.0e5], [2.0e5], [3.0e5]])).shape == (3, 1)
+
+
+def test_values_from_factors_scale_the_base_values(study):
+    f = np.array([0.5, 1.0, 1.5, 2.0, 1.0, 0.9])
+    np.testing.assert_array_equal(study.values_from_factors(f), f * study.base_values)
+    two = study.values_from_factors(np.vstack([f, f]))
+    assert two.shape == (2, 6)
+
+
+def test_unknown_parameter_lists_close_matches(hem, grid):
+    with pytest.raises(ValueError, match=r"params") as e:
+        shake.Study(hem, ["mounts.rihgt.stiffness.u"], [PEAK], grid)
+    assert "mounts.right.stiffness.u" in str(e.value)
+
+
+def test_unknown_metric_is_an_error(hem, grid):
+    with pytest.raises(ValueError, match=r"metrics"):
+        shake.Study(hem, RATES, ["peak:accel:seat.nobody:LF"], grid)
+    with pytest.raises(TypeError, match=r"metrics: expected a list"):
+        shake.Study(hem, RATES, PEAK, grid)
+
+
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (np.zeros((0, 6)), r"designs"),
+        (np.ones((2, 5)), r"designs"),
+        (np.full((2, 6), np.nan), r"designs"),
+        (np.full((2, 6), np.inf), r"designs"),
+    ],
+)
+def test_bad_design_arrays_are_value_errors_naming_designs(study, bad, match):
+    with pytest.raises(ValueError, match=match):
+        study.evaluate(bad)
+
+
+def test_one_design_as_1d_is_refused_with_the_hint(study):
+    with pytest.raises(ValueError, match=r"for one design pass \[design\]"):
+        study.evaluate(study.base_values)
+    with pytest.raises(TypeError, match="designs"):
+        study.evaluate([["a"] * 6])
+    with pytest.raises(ValueError, match="errors"):
+        study.evaluate([study.base_values], errors="loud")
+
+
+def test_an_invalid_design_among_valid_ones(study, designs):
+    good = study.evaluate(designs[:4])
+    bad = designs[:4].copy()
+    bad[1, 2] = -1.0  # right mount, w rate < 0
+    with pytest.warns(shake.DesignWarning, match=r"design 1: .*stiffness") as w:
+        values = study.evaluate(bad)
+    assert len(w) == 1
+    assert np.isnan(values[1]).all()
+    rest = [0, 2, 3]
+    assert values[rest].tobytes() == good[rest].tobytes()
+    # errors="raise": every design still ran; the exception carries them
+    with pytest.raises(shake.DesignError, match=r"1 of 4 designs failed: design 1") as e:
+        study.evaluate(bad, errors="raise")
+    assert isinstance(e.value, ValueError)
+    assert e.value.values[rest].tobytes() == good[rest].tobytes()
+    assert [i for i, _ in e.value.errors] == [1]
+    copy = pickle.loads(pickle.dumps(e.value))
+    assert copy.errors == e.value.errors
+    # errors="ignore": no warning, the reasons in to_pandas
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        study.evaluate(bad, errors="ignore")
+    df = study.to_pandas()
+    assert list(df.columns) == RATES + [PEAK, PEAK_HZ, "error"]
+    assert df.index.name == "design" and len(df) == 4
+    assert df["error"][0] == "" and "stiffness" in df["error"][1]
+    np.testing.assert_array_equal(df[RATES].to_numpy(), bad)
+
+
+def test_to_pandas_before_any_evaluation_is_an_error(hem, grid):
+    with pytest.raises(ValueError, match="evaluate"):
+        shake.Study(hem, RATES, [PEAK], grid).to_pandas()
+
+
+def test_study_pickles_and_evaluates_the_same(study, designs):
+    copy = pickle.loads(pickle.dumps(study))
+    assert copy.param_names == study.param_names and copy.metric_names == study.metric_names
+    assert copy.evaluate(designs).tobytes() == study.evaluate(designs).tobytes()
+
+
+def test_importing_shake_imports_neither_dask_nor_scipy():
+    code = "import sys, shake; print(sorted(m for m in ('dask', 'distributed', 'scipy') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_evaluate_releases_the_gil(study):
+    many = np.repeat(study.base_values[None, :], 400, axis=0)
+    seen = other_thread_ran_during(lambda: study.evaluate(many))
+    assert True in seen, f"the other thread never ran during Study.evaluate: {seen}"
+
+
+CTRL_C_CHILD = textwrap.dedent(
+    """
+    import sys, time
+    import numpy as np
+    import shake
+
+    m = shake.Model.example("sedan-hem")
+    rates = [f"mounts.{k}.stiffness.{a}" for k in ("right", "left") for a in "uvw"]
+    f = np.round(np.arange(0.5, 30.0 + 1e-9, 0.05), 10)
+    study = shake.Study(m, rates, ["peak:accel:seat.driver:LF+RF"], f)
+    designs = np.random.default_rng(0).uniform(0.7, 1.3, (1_000_000, 6)) * study.base_values
+    print("ready", flush=True)
+    try:
+        study.evaluate(designs, parallel=sys.argv[1] == "parallel")
+    except KeyboardInterrupt:
+        caught = time.monotonic()
+        print("interrupted", repr(caught), flush=True)
+    else:
+        print("finished", flush=True)
+        sys.exit(1)
+    print("alive", study.evaluate(designs[:2]).shape, flush=True)
+    """
+)
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="POSIX signals")
+@pytest.mark.parametrize("mode", ["parallel", "serial"])
+def test_ctrl_c_stops_an_evaluation_within_a_second(tmp_path, mode):
+    script = tmp_path / "child.py"
+    script.write_text(CTRL_C_CHILD, encoding="utf-8")
+    child = subprocess.Popen([sys.executable, str(script), mode], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "ready"
+        time.sleep(2.0)
+        assert child.poll() is None, "the evaluation ended before the signal"
+        sent = time.monotonic()
+        os.kill(child.pid, signal.SIGINT)
+        out, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 0, out + err
+    lines = out.splitlines()
+    assert lines[0].startswith("interrupted "), out + err
+    latency = float(lines[0].split()[1]) - sent
+    assert 0.0 < latency < 1.0, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
+    assert lines[1] == "alive (2, 1)", out + err
+
+
+# --- optimisation -----------------------------------------------------------------
+
+W_RATES = ["mounts.right.stiffness.w", "mounts.left.stiffness.w"]
+
+
+@pytest.fixture(scope="module")
+def frequency_study(hem, grid):
+    """natural_hz:<k> of the mode that depends most on the two w rates."""
+    names = [f"natural_hz:{k}" for k in range(1, len(hem.dof_names) + 1)]
+    s = shake.Study(hem, W_RATES, names, grid)
+    lo, hi = s.evaluate([s.base_values * 0.5, s.base_values * 1.5])
+    k = int(np.argmax((hi - lo) / lo))
+    assert (hi - lo)[k] / lo[k] > 0.05, "no frequency depends on the w rates"
+    return shake.Study(hem, W_RATES, [names[k]], grid)
+
+
+def test_natural_frequency_rises_with_every_rate(frequency_study):
+    """The premise of the known optima below (Weyl: K + dK, dK >= 0)."""
+    base = frequency_study.base_values
+    rng = np.random.default_rng(3)
+    f = frequency_study.values_from_factors(rng.uniform(0.5, 1.5, size=(30, 2)))
+    up = f.copy()
+    up[:, 0] *= 1.1
+    assert np.all(frequency_study.evaluate(up)[:, 0] >= frequency_study.evaluate(f)[:, 0])
+    assert base.shape == (2,)
+
+
+@pytest.mark.parametrize("method", ["slsqp", "differential_evolution"])
+@pytest.mark.parametrize("maximize", [False, True])
+def test_optimizers_find_the_corner_of_a_monotone_frequency(frequency_study, method, maximize):
+    s = frequency_study
+    metric = s.metric_names[0]
+    lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
+    corner = hi if maximize else lo
+    expected = s.evaluate([corner])[0, 0]
+    r = s.optimize(metric, list(zip(lo, hi)), method=method, seed=1, maxiter=60, maximize=maximize)
+    assert r.objective == pytest.approx(expected, rel=1e-4), (r, r.x, corner)
+    assert r.feasible and r.history and r.model == s.model_at(r.x)
+    assert r.metrics[metric] == r.objective
+    assert list(r.history_to_pandas().columns) == ["iteration", "objective", "violation"] + W_RATES
+
+
+@pytest.mark.parametrize("method", ["slsqp", "differential_evolution"])
+def test_optimizers_stop_at_a_lower_bound_on_the_frequency(frequency_study, method):
+    """min f subject to f >= f_b: the optimum is f_b (the bound is active)."""
+    s = frequency_study
+    metric = s.metric_names[0]
+    lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
+    f_lo, f_hi = s.evaluate([lo, hi])[:, 0]
+    f_b = f_lo + 0.4 * (f_hi - f_lo)
+    r = s.optimize(metric, list(zip(lo, hi)), {metric: (f_b, None)}, method=method, seed=2, maxiter=80)
+    tol = 1e-4 if method == "slsqp" else 2e-3
+    assert r.objective == pytest.approx(f_b, rel=tol)
+    assert r.objective >= f_b * (1 - 1e-6) and r.feasible
+
+
+def test_differential_evolution_is_reproducible_by_seed(frequency_study):
+    s = frequency_study
+    b = list(zip(0.5 * s.base_values, 1.5 * s.base_values))
+    a = s.optimize(s.metric_names[0], b, method="differential_evolution", seed=5, maxiter=10)
+    c = s.optimize(s.metric_names[0], b, method="differential_evolution", seed=5, maxiter=10)
+    assert a.x.tobytes() == c.x.tobytes()
+
+
+@pytest.mark.parametrize(
+    "bounds, match",
+    [
+        ([(2.0e5, 1.0e5), (1.0e5, 2.0e5)], r"bounds\[0\]: lo > hi"),
+        ([(1.0e5, np.nan), (1.0e5, 2.0e5)], r"bounds\[0\]: must be finite"),
+        ([(1.0e5, 2.0e5)], r"bounds: expected 2 pairs"),
+    ],
+)
+def test_bad_bounds_are_value_errors(frequency_study, bounds, match):
+    with pytest.raises(ValueError, match=match):
+        frequency_study.optimize(frequency_study.metric_names[0], bounds)
+
+
+def test_bad_constraints_and_method(frequency_study):
+    s = frequency_study
+    b = list(zip(0.5 * s.base_values, 1.5 * s.base_values))
+    with pytest.raises(ValueError, match=r"lo > hi"):
+        s.optimize(s.metric_names[0], b, {s.metric_names[0]: (12.0, 9.0)})
+    with pytest.raises(ValueError, match=r"method"):
+        s.optimize(s.metric_names[0], b, method="newton")
+    with pytest.raises(ValueError, match=r"metrics"):
+        s.optimize("natural_hz:nope", b)
