@@ -35,7 +35,7 @@ def designs(study):
     rng = np.random.default_rng(11)
     d = rng.uniform(0.7, 1.3, size=(41, len(RATES))) * study.base_values
     d[5, 0] = -1.0  # an invalid design among valid ones
-    d[30, 4] = 0.0
+    d[30, 4] = -2.0
     return d
 
 

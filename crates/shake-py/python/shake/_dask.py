@@ -63,7 +63,7 @@ def evaluate_on(
     # task: an argument error names the array's own rows, not a chunk's.
     if n == 0 or designs.shape[1] != len(study.param_names) or not np.isfinite(designs).all():
         study._evaluate_local(designs, parallel)  # raises the core's ValueError
-    remote = client.scatter(study, broadcast=True)
+    remote = client.scatter(study, broadcast=True, hash=False)
     starts = list(range(0, n, chunk))
     futures = [
         client.submit(_chunk_of, remote, designs[s : s + chunk], parallel, pure=False)

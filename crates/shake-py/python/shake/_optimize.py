@@ -12,7 +12,10 @@ the magnitude of its bound, so that scipy's tolerances are relative.
 - ``"differential_evolution"``: scipy's differential evolution (global,
   seeded, no polishing), each generation evaluated in one batched call
   (``vectorized``), the constraints as a ``NonlinearConstraint``; a failed
-  design is infinitely bad.
+  design is infinitely bad. It stops after ``maxiter`` generations or when
+  the spread of the population's objectives is below ``DE_TOL`` of their
+  mean (scipy's default, 1e-2, stops far from the optimum of a metric that
+  varies by a few percent over the bounds).
 
 scipy is an optional dependency (``pip install 'engine-shake[optimize]'``),
 imported only here, when an optimisation starts.
@@ -36,6 +39,9 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["HistoryEntry", "Optimum", "optimize"]
 
 _METHODS = ("slsqp", "differential_evolution")
+
+#: Relative convergence tolerance of differential evolution (scipy's ``tol``).
+DE_TOL = 1e-7
 
 
 class HistoryEntry(NamedTuple):
@@ -206,7 +212,7 @@ class _Problem:
         return self.lo + np.clip(u, 0.0, 1.0) * self.span
 
     def metrics(self, u: np.ndarray) -> np.ndarray:
-        key = u.tobytes()
+        key = b"1" + u.tobytes()
         if key not in self._values:
             if len(self._values) > 64:
                 self._values.clear()
@@ -216,9 +222,10 @@ class _Problem:
 
     def metrics_many(self, u: np.ndarray) -> np.ndarray:
         """``(S, n_metrics)`` for ``u`` of shape ``(N, S)`` (one batched call)."""
-        key = u.tobytes()
+        key = b"S" + u.tobytes()
         if key not in self._values:
-            self._values.clear()
+            if len(self._values) > 64:
+                self._values.clear()
             designs = self.lo[None, :] + np.clip(u.T, 0.0, 1.0) * self.span[None, :]
             self._values[key] = self.study.evaluate(designs, errors="ignore")
             self.n_evaluations += designs.shape[0]
@@ -256,15 +263,17 @@ class _Problem:
 
     # differential evolution (vectorized: u is (N, S))
     def f_many(self, u: np.ndarray) -> np.ndarray:
-        m = self.metrics_many(u)[:, 0]
+        m = self.metrics_many(u.reshape(len(self.lo), -1))[:, 0]
         out = self.sign * m
         return np.where(np.isfinite(out), out, np.inf)
 
     def g_many(self, u: np.ndarray) -> np.ndarray:
-        m = self.metrics_many(u)
+        """``(M, S)`` for ``u`` of shape ``(N, S)``; ``(M,)`` for one design ``(N,)``."""
+        m = self.metrics_many(u.reshape(len(self.lo), -1))
         rows = [s * (m[:, k] - b) / sc for (k, b, s), sc in zip(self.rows, self.scale_g)]
-        g = np.array(rows).reshape(len(self.rows), u.shape[1])
-        return np.where(np.isfinite(g), g, -np.inf)
+        g = np.array(rows).reshape(len(self.rows), m.shape[0])
+        g = np.where(np.isfinite(g), g, -np.inf)
+        return g[:, 0] if u.ndim == 1 else g
 
 
 def optimize(
@@ -333,7 +342,7 @@ def optimize(
 
         res = opt.differential_evolution(
             problem.f_many, [(0.0, 1.0)] * n, maxiter=maxiter, polish=False,
-            vectorized=True, updating="deferred", callback=generation, **kwargs,
+            vectorized=True, updating="deferred", callback=generation, tol=DE_TOL, **kwargs,
         )
     u = np.asarray(res.x, dtype=np.float64)
     m = problem.metrics(u)
