@@ -10,10 +10,12 @@
 //! row and a [`DesignError`] and never stops the others; the fast path
 //! agrees with the direct solve (`evaluate_direct`) to rounding.
 
+pub mod derivative;
 pub mod evaluate;
 pub(crate) mod fast;
 pub mod metric;
 pub mod param;
+pub mod sensitivity;
 
 pub use evaluate::{DesignError, Evaluation, Study};
 pub use metric::{Metric, ModePick};
