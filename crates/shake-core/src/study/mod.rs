@@ -11,9 +11,11 @@
 //! agrees with the direct solve (`evaluate_direct`) to rounding.
 
 pub mod derivative;
+pub mod doe;
 pub mod evaluate;
 pub(crate) mod fast;
 pub mod metric;
+pub mod optimize;
 pub mod param;
 pub mod sensitivity;
 
