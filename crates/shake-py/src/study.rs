@@ -1,6 +1,7 @@
 //! Bindings of shake-core's design studies ([`shake_core::study`]): a
 //! study (a base model, parameters, metrics, a grid and a band) evaluated
-//! on many designs in one call.
+//! on many designs in one call, its analytic gradient, and the core's
+//! designs of experiments (`study::doe`, the CLI's generators).
 //!
 //! Thin and mechanical, as the rest of the module: the Python layer
 //! (`shake/_study.py`) normalises arguments (designs to a C-ordered
@@ -19,7 +20,8 @@ use crate::{sweep_options, values, PyModel};
 use ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use shake_core::study::{Evaluation, Study};
+use shake_core::study::{doe, Evaluation, Study};
+use shake_core::ArgumentError;
 
 /// A design study (see `shake.Study`). Immutable.
 #[pyclass(module = "shake._shake", name = "Study", frozen)]
@@ -147,6 +149,28 @@ impl PyStudy {
         Ok(PyModel::new(m))
     }
 
+    /// `(metrics (n_metrics,), d metric_i / d param_j (n_metrics, n_params))`
+    /// at one design, analytic, with the GIL released.
+    #[allow(clippy::type_complexity)]
+    fn gradient<'py>(
+        &self,
+        py: Python<'py>,
+        design: PyReadonlyArray1<'py, f64>,
+    ) -> ShakeResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+        let d = values(&design);
+        let g = py
+            .detach(|| self.study.gradient(&d))
+            .map_err(|e| ShakeError::from(e.error))?;
+        let n_p = self.study.params().len();
+        let n_m = g.metrics.len();
+        let jac = Array2::from_shape_vec((n_m, n_p), g.values)
+            .map_err(|_| ArgumentError::new("design", "the core's gradient has the wrong size"))?;
+        Ok((
+            PyArray1::from_vec(py, g.metrics),
+            PyArray2::from_owned_array(py, jac),
+        ))
+    }
+
     /// Absolute values (SI) of the factors `factors` of the base values.
     fn values_from_factors<'py>(
         &self,
@@ -157,8 +181,66 @@ impl PyStudy {
     }
 }
 
+/// `designs` (row-major, `n_params` columns) as a `(n_designs, n_params)` array.
+fn design_array(
+    py: Python<'_>,
+    n_params: usize,
+    designs: Vec<f64>,
+) -> PyResult<Bound<'_, PyArray2<f64>>> {
+    let n = designs.len().checked_div(n_params).unwrap_or(0);
+    let a = Array2::from_shape_vec((n, n_params), designs).map_err(|_| {
+        pyo3::exceptions::PyRuntimeError::new_err("the core's designs have the wrong size")
+    })?;
+    Ok(PyArray2::from_owned_array(py, a))
+}
+
+/// Full factorial over `bounds` with `levels` per parameter (the core's `doe`).
+#[pyfunction]
+fn full_factorial<'py>(
+    py: Python<'py>,
+    bounds: Vec<(f64, f64)>,
+    levels: Vec<usize>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let d = py
+        .detach(|| doe::full_factorial(&bounds, &levels))
+        .map_err(ShakeError::from)?;
+    design_array(py, bounds.len(), d)
+}
+
+/// Latin hypercube of `n` designs over `bounds`, seeded (the core's `doe`).
+#[pyfunction]
+fn latin_hypercube<'py>(
+    py: Python<'py>,
+    bounds: Vec<(f64, f64)>,
+    n: usize,
+    seed: u64,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let d = py
+        .detach(|| doe::latin_hypercube(&bounds, n, seed))
+        .map_err(ShakeError::from)?;
+    design_array(py, bounds.len(), d)
+}
+
+/// The designs of a CSV table `text` whose header names `params` (the core's `doe`).
+#[pyfunction]
+fn read_design_table<'py>(
+    py: Python<'py>,
+    text: &str,
+    params: Vec<String>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let paths: Vec<&str> = params.iter().map(String::as_str).collect();
+    let d = py
+        .detach(|| doe::read_table(text, &paths))
+        .map_err(ShakeError::from)?;
+    design_array(py, paths.len(), d)
+}
+
 /// Registers the study classes and functions in the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyStudy>()?;
+    m.add_function(wrap_pyfunction!(full_factorial, m)?)?;
+    m.add_function(wrap_pyfunction!(latin_hypercube, m)?)?;
+    m.add_function(wrap_pyfunction!(read_design_table, m)?)?;
+    m.add("DOE_MAX_DESIGNS", doe::MAX_DESIGNS)?;
     Ok(())
 }

@@ -66,6 +66,9 @@ __all__ = [
     "TimeHistory",
     "compare",
     "fit_hydraulic_mount",
+    "full_factorial",
+    "latin_hypercube",
+    "read_design_table",
     "weighting",
     "__version__",
 ]
@@ -156,6 +159,7 @@ from ._order import OrderResponse  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
 from ._study import DesignError, DesignWarning, Study  # noqa: E402
 from ._optimize import Optimum  # noqa: E402
+from ._doe import full_factorial, latin_hypercube, read_design_table  # noqa: E402
 
 __version__: str = _shake.__version__
 
@@ -179,6 +183,9 @@ for _obj in (
     TimeHistory,
     compare,
     fit_hydraulic_mount,
+    full_factorial,
+    latin_hypercube,
+    read_design_table,
     weighting,
 ):
     _obj.__module__ = __name__
