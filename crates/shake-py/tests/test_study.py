@@ -333,3 +333,38 @@ def test_bad_constraints_and_method(frequency_study):
         s.optimize(s.metric_names[0], b, method="newton")
     with pytest.raises(ValueError, match=r"metrics"):
         s.optimize("natural_hz:nope", b)
+
+
+# --- gradient -------------------------------------------------------------------
+
+
+def test_gradient_equals_central_differences(hem, grid):
+    """Study.gradient (analytic) against central differences of evaluate,
+    entry by entry, in the (n_metrics, n_params) layout."""
+    params = ["mounts.right.stiffness.w", "mounts.left.stiffness.u", "powertrain.mass",
+              "mounts.left.position.z"]
+    metrics = [PEAK, PEAK_HZ, "natural_hz:7", "decoupling:roll"]
+    s = shake.Study(hem, params, metrics, grid, band=BAND)
+    x = s.base_values * np.array([1.1, 0.9, 1.05, 1.0])
+    g = s.gradient(x)
+    assert g.shape == (len(metrics), len(params)) and g.dtype == np.float64
+    h = 1e-4 * np.abs(x)
+    rows = []
+    for j in range(len(params)):
+        e = np.zeros(len(params))
+        e[j] = h[j]
+        rows.append(s.evaluate([x + e, x - e]))
+    fd = np.array([(p[0] - p[1]) / (2 * h[j]) for j, p in enumerate(rows)]).T
+    for i in range(len(metrics)):
+        scale = np.max(np.abs(fd[i] * x))  # the row's largest elasticity x metric
+        np.testing.assert_allclose(g[i] * x, fd[i] * x, rtol=1e-4, atol=1e-5 * scale,
+                                   err_msg=metrics[i])
+
+
+def test_gradient_of_an_invalid_design_names_the_field(study):
+    bad = study.base_values.copy()
+    bad[0] = -5.0
+    with pytest.raises(shake.ModelError, match="stiffness"):
+        study.gradient(bad)
+    with pytest.raises(ValueError, match="design"):
+        study.gradient(study.base_values[:3])

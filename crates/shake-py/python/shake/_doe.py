@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numbers
 import os
-from typing import TYPE_CHECKING, Any, List, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, List, Tuple, Union
 
 import numpy as np
 
@@ -51,7 +51,7 @@ def _count(value: Any, argument: str) -> int:
     return int(value)
 
 
-def full_factorial(bounds: Any, levels: Union[int, Sequence[int]]) -> np.ndarray:
+def full_factorial(bounds: Any, levels: Any) -> np.ndarray:
     """Every combination of evenly spaced levels of each parameter.
 
     Parameters
@@ -73,7 +73,7 @@ def full_factorial(bounds: Any, levels: Union[int, Sequence[int]]) -> np.ndarray
         levels < 2, or more than :data:`MAX_DESIGNS` designs.
     """
     b = _pairs(bounds)
-    if isinstance(levels, numbers.Integral) and not isinstance(levels, (bool, np.bool_)):
+    if isinstance(levels, (int, np.integer)) and not isinstance(levels, bool):
         lv = [_count(levels, "levels")] * len(b)
     else:
         lv = [_count(v, "levels") for v in levels]

@@ -150,7 +150,7 @@ def _limits(constraints: Any) -> List[Tuple[str, Optional[float], Optional[float
         raise TypeError(
             "constraints: expected a dict {metric: (lo, hi)}, got " + type(constraints).__name__
         )
-    out = []
+    out: List[Tuple[str, Optional[float], Optional[float]]] = []
     for name, pair in constraints.items():
         if not isinstance(name, str):
             raise TypeError(f"constraints: expected metric names (str) as keys, got {name!r}")
@@ -158,19 +158,20 @@ def _limits(constraints: Any) -> List[Tuple[str, Optional[float], Optional[float
             lo, hi = pair
         except (TypeError, ValueError):
             raise TypeError(f"constraints[{name!r}]: expected (lo, hi) with None for an open side") from None
-        side = []
+        side: List[Optional[float]] = []
         for v in (lo, hi):
             if v is None:
                 side.append(None)
-            elif isinstance(v, bool) or not isinstance(v, numbers.Real) or not np.isfinite(v):
+                continue
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not np.isfinite(float(v)):
                 raise ValueError(f"constraints[{name!r}]: bounds must be finite numbers or None, got {pair!r}")
-            else:
-                side.append(float(v))
-        if side[0] is None and side[1] is None:
+            side.append(float(v))
+        c_lo, c_hi = side
+        if c_lo is None and c_hi is None:
             raise ValueError(f"constraints[{name!r}]: give lo, hi or both")
-        if side[0] is not None and side[1] is not None and side[0] > side[1]:
+        if c_lo is not None and c_hi is not None and c_lo > c_hi:
             raise ValueError(f"constraints[{name!r}]: lo > hi: {pair!r}")
-        out.append((name, side[0], side[1]))
+        out.append((name, c_lo, c_hi))
     return out
 
 
@@ -209,7 +210,8 @@ class _Problem:
         self._gradients: Dict[bytes, np.ndarray] = {}
 
     def design(self, u: np.ndarray) -> np.ndarray:
-        return self.lo + np.clip(u, 0.0, 1.0) * self.span
+        p: np.ndarray = self.lo + np.clip(u, 0.0, 1.0) * self.span
+        return p
 
     def metrics(self, u: np.ndarray) -> np.ndarray:
         key = b"1" + u.tobytes()
@@ -251,15 +253,18 @@ class _Problem:
         return float(self.sign * self.metrics(u)[0] / self.scale_f)
 
     def df(self, u: np.ndarray) -> np.ndarray:
-        return self.sign * self.gradient(u)[0] / self.scale_f
+        d: np.ndarray = self.sign * self.gradient(u)[0] / self.scale_f
+        return d
 
     def g(self, u: np.ndarray) -> np.ndarray:
         m = self.metrics(u)
-        return np.array([s * (m[k] - b) for k, b, s in self.rows]) / self.scale_g
+        g: np.ndarray = np.array([s * (m[k] - b) for k, b, s in self.rows]) / self.scale_g
+        return g
 
     def dg(self, u: np.ndarray) -> np.ndarray:
         d = self.gradient(u)
-        return np.array([s * d[k] for k, _, s in self.rows]) / self.scale_g[:, None]
+        dg: np.ndarray = np.array([s * d[k] for k, _, s in self.rows]) / self.scale_g[:, None]
+        return dg
 
     # differential evolution (vectorized: u is (N, S))
     def f_many(self, u: np.ndarray) -> np.ndarray:
