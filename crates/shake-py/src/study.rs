@@ -20,6 +20,7 @@ use crate::{sweep_options, values, PyModel};
 use ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
+use std::borrow::Cow;
 use shake_core::study::{doe, Evaluation, Study};
 use shake_core::ArgumentError;
 
@@ -29,10 +30,15 @@ pub struct PyStudy {
     study: Study,
 }
 
-/// The designs of a `(n_designs, n_params)` array, row-major.
-fn rows(designs: &PyReadonlyArray2<'_, f64>) -> Vec<f64> {
-    // `iter` runs in logical (C) order whatever the memory layout.
-    designs.as_array().iter().copied().collect()
+/// The designs of a `(n_designs, n_params)` array, row-major: the array's
+/// own buffer when it is C-contiguous (as the Python layer passes it: no
+/// copy, so a large batch never needs twice its memory), else a copy.
+fn rows<'a>(designs: &'a PyReadonlyArray2<'_, f64>) -> Cow<'a, [f64]> {
+    match designs.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        // `iter` runs in logical (C) order whatever the memory layout.
+        Err(_) => Cow::Owned(designs.as_array().iter().copied().collect()),
+    }
 }
 
 /// `(values (n_designs, n_metrics), [(design, reason), ...])`.

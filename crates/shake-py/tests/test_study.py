@@ -368,3 +368,43 @@ def test_gradient_of_an_invalid_design_names_the_field(study):
         study.gradient(bad)
     with pytest.raises(ValueError, match="design"):
         study.gradient(study.base_values[:3])
+
+
+MEMORY_CHILD = textwrap.dedent(
+    """
+    import resource
+    import numpy as np
+    import shake
+
+    m = shake.Model.example("sedan-hem")
+    metrics = [f"natural_hz:{k}" for k in range(1, 15)]
+    study = shake.Study(m, ["powertrain.mass"], metrics, [1.0])
+    study.evaluate([study.base_values])                 # thread pool and caches made before the limit
+    designs = np.full((50_000_000, 1), study.base_values[0])   # 400 MB, made before the limit
+    with open("/proc/self/statm") as s:
+        in_use = int(s.read().split()[0]) * resource.getpagesize()
+    # Address space for what the process has plus 1 GiB: the result
+    # (50 million x 14 float64, 5.6 GB) cannot be allocated.
+    limit = in_use + (1 << 30)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    try:
+        study.evaluate(designs)
+    except MemoryError as e:
+        print("MemoryError", e, flush=True)
+    else:
+        print("no error")
+        raise SystemExit(1)
+    print("alive", study.evaluate(designs[:2]).shape, flush=True)
+    """
+)
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_AS")
+def test_evaluation_too_large_for_memory_is_memory_error(tmp_path):
+    script = tmp_path / "child.py"
+    script.write_text(MEMORY_CHILD, encoding="utf-8")
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, f"exit {p.returncode}\n{p.stdout}{p.stderr}"  # not SIGABRT (-6)
+    lines = p.stdout.splitlines()
+    assert lines[0].startswith("MemoryError "), p.stdout + p.stderr
+    assert lines[1] == "alive (2, 14)", p.stdout + p.stderr
