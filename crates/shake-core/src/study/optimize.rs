@@ -24,8 +24,8 @@
 //! (proximal averaged Newton-type, L-BFGS directions) as its inner solver
 //! (`optimization_engine`): box bounds by projection, metric constraints as
 //! `F_1(z) in C` with `C` the box of scaled intervals. It uses the metrics'
-//! gradients `dg/dx` (the caller's [`Problem::gradient`]; analytic for a
-//! study) times `hi - lo`. A local method: it finds the optimum of the basin
+//! gradients `dg/dx` (the caller's [`Problem::gradient`]; for a study the
+//! analytic [`Study::gradient`]) times `hi - lo`. A local method: it finds the optimum of the basin
 //! of its start point `x0`. History: one row per gradient evaluation (about
 //! one per PANOC iteration).
 //!
@@ -81,34 +81,11 @@ impl Problem for Study {
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, Error> {
         self.evaluate_one(x).map_err(|e| e.error)
     }
+    /// The analytic gradient ([`Study::gradient`]).
     fn gradient(&self, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
-        study_gradient(self, x)
+        let g = Study::gradient(self, x).map_err(|e| e.error)?;
+        Ok((g.metrics, g.values))
     }
-}
-
-/// Relative step of the central differences of [`study_gradient`].
-const FD_STEP: f64 = 1e-5;
-
-/// The metrics of a design and their gradient, row-major n_metrics x
-/// n_params: central differences of `evaluate_one`, step `FD_STEP` times
-/// the value (times 1 when the value is 0).
-fn study_gradient(study: &Study, x: &[f64]) -> Result<(Vec<f64>, Vec<f64>), Error> {
-    let m = study.evaluate_one(x).map_err(|e| e.error)?;
-    let (nm, np) = (m.len(), x.len());
-    let mut jac = vec![0.0; nm * np];
-    let mut xp = x.to_vec();
-    for j in 0..np {
-        let h = FD_STEP * if x[j] != 0.0 { x[j].abs() } else { 1.0 };
-        xp[j] = x[j] + h;
-        let up = study.evaluate_one(&xp).map_err(|e| e.error)?;
-        xp[j] = x[j] - h;
-        let down = study.evaluate_one(&xp).map_err(|e| e.error)?;
-        xp[j] = x[j];
-        for i in 0..nm {
-            jac[i * np + j] = (up[i] - down[i]) / (2.0 * h);
-        }
-    }
-    Ok((m, jac))
 }
 
 /// The metric to minimise (or maximise).
@@ -251,39 +228,11 @@ impl Setup<'_> {
     }
 
     fn violation(&self, metrics: &[f64]) -> f64 {
-        let mut v: f64 = 0.0;
-        for c in self.constraints {
-            let g = metrics[c.metric];
-            let s = scale(c);
-            if let Some(lo) = c.lo {
-                v = v.max((lo - g) / s);
-            }
-            if let Some(hi) = c.hi {
-                v = v.max((g - hi) / s);
-            }
-        }
-        if v.is_nan() {
-            f64::INFINITY
-        } else {
-            v
-        }
+        violation(metrics, self.constraints)
     }
 
     fn rank(&self, metrics: &[f64]) -> Rank {
-        let objective = self.sign() * metrics[self.objective.metric];
-        if !objective.is_finite() {
-            return Rank::FAILED;
-        }
-        let violation = self.violation(metrics);
-        // Deb's rule: all feasible designs share violation 0.
-        Rank {
-            violation: if violation <= FEASIBILITY_TOLERANCE {
-                0.0
-            } else {
-                violation
-            },
-            objective,
-        }
+        rank(metrics, self.objective, self.constraints)
     }
 
     /// Counts an evaluation (asking `control`), keeps the best design, and
@@ -351,6 +300,60 @@ impl Setup<'_> {
             history,
         })
     }
+}
+
+/// The violation of a design with `metrics` (module docs; infinite when a
+/// constrained metric is NaN).
+pub fn violation(metrics: &[f64], constraints: &[Constraint]) -> f64 {
+    let mut v: f64 = 0.0;
+    for c in constraints {
+        let g = metrics[c.metric];
+        let s = scale(c);
+        if let Some(lo) = c.lo {
+            v = v.max((lo - g) / s);
+        }
+        if let Some(hi) = c.hi {
+            v = v.max((g - hi) / s);
+        }
+    }
+    if v.is_nan() {
+        f64::INFINITY
+    } else {
+        v
+    }
+}
+
+fn rank(metrics: &[f64], objective: Objective, constraints: &[Constraint]) -> Rank {
+    let sign = if objective.maximize { -1.0 } else { 1.0 };
+    let o = sign * metrics[objective.metric];
+    if !o.is_finite() {
+        return Rank::FAILED;
+    }
+    let v = violation(metrics, constraints);
+    // Deb's rule: all feasible designs share violation 0.
+    Rank {
+        violation: if v <= FEASIBILITY_TOLERANCE { 0.0 } else { v },
+        objective: o,
+    }
+}
+
+/// The best of designs whose metrics are `rows` (row-major, `n_metrics`
+/// each; NaN rows for failed designs) by Deb's rule (module docs), the
+/// first of equals; `None` when every design failed.
+pub fn best_design(
+    rows: &[f64],
+    n_metrics: usize,
+    objective: Objective,
+    constraints: &[Constraint],
+) -> Option<usize> {
+    let mut best: Option<(usize, Rank)> = None;
+    for (i, m) in rows.chunks_exact(n_metrics.max(1)).enumerate() {
+        let r = rank(m, objective, constraints);
+        if r != Rank::FAILED && best.is_none_or(|(_, b)| r < b) {
+            best = Some((i, r));
+        }
+    }
+    best.map(|b| b.0)
 }
 
 /// The scale of a constraint: its largest bound's magnitude (1 when both are 0).
