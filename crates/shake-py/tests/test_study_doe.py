@@ -69,3 +69,52 @@ def test_design_table_in_the_study_order(tmp_path, hem, grid):
     table.write_text("mounts.left.stiffness.w,mounts.front.stiffness.w\n1,2\n", encoding="utf-8")
     with pytest.raises(ValueError, match="table"):
         shake.read_design_table(table, s)
+
+
+STUDY_FILE = """
+parameters:
+  - path: mounts.left.stiffness.w
+    lo: 1.2e5
+    hi: 2.4e5
+    levels: 3
+  - path: mounts.front.stiffness.w
+    lo: 3.0e4
+    hi: 5.0e4
+    levels: 2
+metrics:
+  - peak:accel:seat.driver:LF+RF
+  - powertrain_hz:z
+grid: "0.5:30:0.05"
+band: "4:25"
+sensitivity: false
+doe:
+  {doe}
+"""
+
+
+@pytest.mark.parametrize("doe", ["latin_hypercube: {n: 20, seed: 7}", "full_factorial: {}"])
+def test_the_designs_and_metrics_are_those_of_shake_cli_study(tmp_path, shake_cli, hem, doe):
+    """Same designs, bit for bit (the CLI writes shortest round-trip
+    numbers), and the same metrics from Study.evaluate."""
+    import subprocess
+
+    import pandas as pd  # a test dependency: never skipped
+
+    spec = tmp_path / "study.yaml"
+    spec.write_text(STUDY_FILE.format(doe=doe), encoding="utf-8")
+    out = tmp_path / "out"
+    p = subprocess.run([str(shake_cli), "study", "example:sedan-hem", str(spec), "--out", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    table = pd.read_csv(out / "designs.csv", keep_default_na=False, engine="python")  # exact floats
+    params = ["mounts.left.stiffness.w", "mounts.front.stiffness.w"]
+    bounds = [(1.2e5, 2.4e5), (3.0e4, 5.0e4)]
+    if doe.startswith("latin"):
+        designs = shake.latin_hypercube(bounds, 20, seed=7)
+    else:
+        designs = shake.full_factorial(bounds, [3, 2])
+    assert table[params].to_numpy(dtype=np.float64).tobytes() == designs.tobytes()
+    metrics = ["peak:accel:seat.driver:LF+RF", "powertrain_hz:z"]
+    cli_grid = 0.5 + 0.05 * np.arange(591)  # the CLI's "0.5:30:0.05": start + i step
+    study = shake.Study(hem, params, metrics, cli_grid, band=(4, 25))
+    assert table[metrics].to_numpy(dtype=np.float64).tobytes() == study.evaluate(designs).tobytes()
