@@ -22,10 +22,11 @@ use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Most designs x grid frequencies one call evaluates (about a minute of
-/// work at the direct solve's rate): beyond it, an argument error asking
-/// for smaller batches.
-pub const MAX_WORK: u128 = 2_000_000_000;
+/// Most designs x frequencies one call evaluates (the study's grid, plus
+/// the ride grid when a metric is `ride_aw`): 5e8, e.g. 846 000 designs
+/// on a 591-point grid, several minutes of work on two cores. Beyond it,
+/// an argument error asking for smaller batches.
+pub const MAX_WORK: u128 = 500_000_000;
 
 /// Designs per block of an evaluation (one control call each).
 pub const DESIGN_BLOCK: usize = 64;
@@ -292,14 +293,23 @@ impl Study {
             self.check_design(row)
                 .map_err(|e| arg("designs", format!("design {i}: {}", e.message)))?;
         }
-        let work = n_d as u128 * self.frequency_hz.len().max(1) as u128;
+        let per_design = self.frequency_hz.len().max(1)
+            + if self
+                .metrics
+                .iter()
+                .any(|m| matches!(m, Metric::RideAw { .. }))
+            {
+                self.ride_grid.len()
+            } else {
+                0
+            };
+        let work = n_d as u128 * per_design as u128;
         if work > MAX_WORK {
             return Err(arg(
                 "designs",
                 format!(
-                    "{n_d} designs x {} frequencies is more than the {MAX_WORK} one call \
-                     evaluates; split the designs into smaller batches",
-                    self.frequency_hz.len()
+                    "{n_d} designs x {per_design} frequencies is more than the {MAX_WORK:e} \
+                     one call evaluates; split the designs into smaller batches"
                 ),
             ));
         }
@@ -505,13 +515,12 @@ impl Design {
 
 /// Peaks of one design: by the modal form of its matrices where it
 /// applies (not `direct`, a frequency-independent model, the form's checks
-/// passed), else by the direct solve (one sweep per input, that input
-/// alone); one refinement per (response, input), each made once.
+/// passed), else by the direct solve (one sweep of all inputs); one refinement per (response, input), each made once.
 struct PeakCache {
     direct: bool,
     /// The modal form: not yet tried, refused, or made.
     modal: Option<Option<ModalForm>>,
-    solvers: Vec<(usize, bool, Solver, crate::response::FrequencyResponse)>,
+    solvers: Vec<(bool, Solver, crate::response::FrequencyResponse)>,
     peaks: Vec<((ResponseId, usize), Peak)>,
 }
 
@@ -580,6 +589,8 @@ impl PeakCache {
             .collect())
     }
 
+    /// One peak by the direct solve: one sweep of all inputs (one LU per
+    /// frequency), with mount forces only when the response is one.
     fn direct_peak(
         &mut self,
         study: &Study,
@@ -588,25 +599,21 @@ impl PeakCache {
         input: usize,
     ) -> Result<Peak, Error> {
         let forces = matches!(response, ResponseId::MountForce { .. });
-        let at = match self
-            .solvers
-            .iter()
-            .position(|(i, f, _, _)| *i == input && *f == forces)
-        {
+        let at = match self.solvers.iter().position(|(f, _, _)| *f == forces) {
             Some(at) => at,
             None => {
                 let (s, o) = d.both(study)?;
-                let mut solver = Solver::from_matrices(s, o.clone()).for_input(input);
+                let mut solver = Solver::from_matrices(s, o.clone());
                 if !forces {
                     solver = solver.without_mount_forces();
                 }
                 let r = solver.sweep(&study.frequency_hz, SweepOptions { parallel: false })?;
-                self.solvers.push((input, forces, solver, r));
+                self.solvers.push((forces, solver, r));
                 self.solvers.len() - 1
             }
         };
-        let (_, _, solver, r) = &self.solvers[at];
-        find_peak(solver, r, response, 0, study.band)
+        let (_, solver, r) = &self.solvers[at];
+        find_peak(solver, r, response, input, study.band)
     }
 
     /// The largest peak over `inputs` (the first input's on a tie).
