@@ -20,9 +20,9 @@ use crate::{sweep_options, values, PyModel};
 use ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use std::borrow::Cow;
 use shake_core::study::{doe, Evaluation, Study};
 use shake_core::ArgumentError;
+use std::borrow::Cow;
 
 /// A design study (see `shake.Study`). Immutable.
 #[pyclass(module = "shake._shake", name = "Study", frozen)]

@@ -206,7 +206,8 @@ CTRL_C_CHILD = textwrap.dedent(
     rates = [f"mounts.{k}.stiffness.{a}" for k in ("right", "left") for a in "uvw"]
     f = np.round(np.arange(0.5, 30.0 + 1e-9, 0.05), 10)
     study = shake.Study(m, rates, ["peak:accel:seat.driver:LF+RF"], f)
-    designs = np.random.default_rng(0).uniform(0.7, 1.3, (1_000_000, 6)) * study.base_values
+    # 400 000 designs x 591 frequencies: under the core's work cap, minutes of work
+    designs = np.random.default_rng(0).uniform(0.7, 1.3, (400_000, 6)) * study.base_values
     print("ready", flush=True)
     try:
         study.evaluate(designs, parallel=sys.argv[1] == "parallel")
