@@ -18,9 +18,17 @@
 //! Buffers are allocated once per [`Engine`] (per sweep); the per-frequency
 //! work allocates nothing.
 //!
+//! Metric gradients ([`Study::gradient`]) build on these: peaks by the
+//! envelope theorem at the refined peak, peak frequencies by the implicit
+//! function theorem on `d|H|^2/dw = 0`, mode frequencies and energy shares
+//! by eigenvalue and eigenvector derivatives, the loss-angle peak on the
+//! closed-form `K*(w)`, the ride a_w through the road FRFs, the idle
+//! response directly; [`tornado`] gives the one-at-a-time swings.
+//!
 //! Invariant: every derivative here equals the central finite difference of
 //! the quantity it differentiates to the accuracy of the difference
-//! (tests/study_sensitivity.rs).
+//! (tests/study_sensitivity.rs); where a metric is not differentiable (a
+//! maximum switching branches) the gradient is the active branch's.
 
 use super::derivative::{
     element_tangents, matrix_derivative, mount_force_derivative, seat_map_derivative,
@@ -682,6 +690,67 @@ fn hydraulic_jet(model: &Model, i: usize, target: Target, omega: f64) -> [Comple
     [k, kw, kww, dk, dkw]
 }
 
+/// The ride grid of a study ([`super::metric::RIDE_GRID_HZ`], as the study makes it).
+fn ride_grid() -> Vec<f64> {
+    let (a, b, step) = super::metric::RIDE_GRID_HZ;
+    let n = ((b - a) / step).round() as usize;
+    (0..=n).map(|i| a + step * i as f64).collect()
+}
+
+/// `d a_w / dp` of the Wk-weighted RMS seat acceleration on an ISO 8608
+/// road (isotropic coherence) over the ride grid: `a_w^2 = int |W|^2 S_r df`
+/// (trapezoidal rule), `S_r = h S h^H` over the road inputs, so
+/// `d a_w = (1 / (2 a_w)) int |W|^2 2 Re(dh S h^H) df` with `dh` the road
+/// FRFs' derivatives (one LU per frequency for all inputs and parameters).
+fn ride_aw_gradient(
+    model: &Model,
+    seat: usize,
+    road: &str,
+    speed_m_s: f64,
+    targets: &[Target],
+) -> Result<Vec<f64>, Error> {
+    use crate::ride::{spectral, Coherence, Road, Weighting};
+    let f = ride_grid();
+    let road = Road::iso8608(road)?;
+    let s = spectral::input_psd(
+        &model.wheel_layout(),
+        &road,
+        speed_m_s,
+        &f,
+        Coherence::Isotropic,
+    )?;
+    let response = ResponseId::SeatTrack(seat);
+    let tangents: Vec<_> = targets
+        .iter()
+        .map(|&t| element_tangents(model, t))
+        .collect();
+    let (row, drows) = response_rows(model, response, &tangents, targets)?;
+    let mut engine = Engine::new(model, targets, false)?;
+    let nw = model.wheels().len();
+    let np = targets.len();
+    let mut psd = vec![0.0; f.len()];
+    let mut dpsd = vec![0.0; f.len() * np];
+    for (k, &fk) in f.iter().enumerate() {
+        engine.solve(fk)?;
+        let jets: Vec<ResponseJet> = (0..nw).map(|i| engine.jet(fk, &row, &drows, i)).collect();
+        let w2 = Weighting::Wk.response(fk).norm_sqr();
+        for i in 0..nw {
+            for j in 0..nw {
+                let sij = s[[k, i, j]];
+                let hj = jets[j].h.conj();
+                psd[k] += w2 * (jets[i].h * sij * hj).re;
+                for p in 0..np {
+                    dpsd[p * f.len() + k] += w2 * 2.0 * (jets[i].dh[p] * sij * hj).re;
+                }
+            }
+        }
+    }
+    let a_w = spectral::trapezoid(&f, &psd).sqrt();
+    Ok((0..np)
+        .map(|p| spectral::trapezoid(&f, &dpsd[p * f.len()..(p + 1) * f.len()]) / (2.0 * a_w))
+        .collect())
+}
+
 /// `d f* / dp` of the loss-angle peak `f*` (Hz) of hydraulic mount `i`:
 /// `delta = arg K*`, `delta' = Im(K'/K)`, `delta'' = Im(K''/K - (K'/K)^2)`,
 /// `d delta'/dp = Im(dK'/K - K' dK / K^2)`, and at the peak (`delta' = 0`)
@@ -701,10 +770,8 @@ impl Study {
     /// frequencies by the implicit function theorem on `d|H|^2/dw = 0`,
     /// mode frequencies and energy shares by eigenvalue and eigenvector
     /// derivatives, the idle response directly, the loss-angle peak by the
-    /// implicit function theorem on the closed-form `K*(w)`. The ride a_w
-    /// has no analytic derivative here: its row is central
-    /// differences of [`Study::evaluate_one`] at a relative step of 1e-6,
-    /// said so in docs/sensitivity.md.
+    /// implicit function theorem on the closed-form `K*(w)`, the ride a_w
+    /// through the road FRFs' derivatives.
     ///
     /// Where a metric is not differentiable (a peak switching inputs or
     /// resonances, a mode pick switching modes, repeated frequencies) the
@@ -713,14 +780,14 @@ impl Study {
         let metrics = self.evaluate_one(values)?;
         let e = |error: Error| DesignError { design: 0, error };
         let model = self.model_at(values)?;
-        let values_out = self.analytic_gradient(&model, values).map_err(e)?;
+        let values_out = self.analytic_gradient(&model).map_err(e)?;
         Ok(Gradient {
             metrics,
             values: values_out,
         })
     }
 
-    fn analytic_gradient(&self, model: &Model, values: &[f64]) -> Result<Vec<f64>, Error> {
+    fn analytic_gradient(&self, model: &Model) -> Result<Vec<f64>, Error> {
         let targets: Vec<Target> = self.params().iter().map(|p| p.target()).collect();
         let np = targets.len();
         let s = assemble(model);
@@ -854,23 +921,16 @@ impl Study {
                             .collect()
                     }
                 }
-                Metric::RideAw { .. } => self.fd_row(metric, values, 1e-6)?,
+                Metric::RideAw {
+                    seat,
+                    road,
+                    speed_m_s,
+                    ..
+                } => ride_aw_gradient(model, *seat, road, *speed_m_s, &targets)?,
             };
             out.extend(row);
         }
         Ok(out)
-    }
-
-    /// One metric's central differences (the fallback of [`Study::gradient`]).
-    fn fd_row(&self, metric: &Metric, values: &[f64], rel_step: f64) -> Result<Vec<f64>, Error> {
-        let i = self
-            .metrics()
-            .iter()
-            .position(|m| m == metric)
-            .expect("a metric of this study");
-        let g = self.gradient_fd(values, rel_step).map_err(|e| e.error)?;
-        let np = self.params().len();
-        Ok(g.values[i * np..(i + 1) * np].to_vec())
     }
 
     /// Central differences of [`Study::evaluate_one`] at steps `h_j =
@@ -935,4 +995,126 @@ pub fn frf_derivative(
 ) -> Result<Vec<ndarray::Array3<Complex64>>, Error> {
     let targets: Vec<Target> = params.iter().map(Parameter::target).collect();
     frf_derivative_targets(model, frequency_hz, &targets)
+}
+
+// ---- Tornado ----
+
+/// One bar of a tornado chart: a parameter moved alone to its low and high
+/// values, the others held at the design's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TornadoBar {
+    /// Parameter path.
+    pub param: String,
+    /// The parameter's SI unit.
+    pub unit: &'static str,
+    /// The parameter's value at the design, and its low and high values.
+    pub value: f64,
+    /// Low value.
+    pub lo: f64,
+    /// High value.
+    pub hi: f64,
+    /// The metric at the design.
+    pub metric: f64,
+    /// The metric with this parameter at `lo`.
+    pub metric_lo: f64,
+    /// The metric with this parameter at `hi`.
+    pub metric_hi: f64,
+    /// `dm/dp` at the design (analytic), metric unit per parameter unit.
+    pub derivative: f64,
+    /// `(p / m) dm/dp`: the relative change of the metric per relative
+    /// change of the parameter (dimensionless).
+    pub elasticity: f64,
+}
+
+impl TornadoBar {
+    /// `|metric_hi - metric_lo|`, the bar's length.
+    pub fn swing(&self) -> f64 {
+        (self.metric_hi - self.metric_lo).abs()
+    }
+}
+
+/// Tornado data of metric `metric` of `study` about the design `values`:
+/// per parameter the metric at `lo[j]` and at `hi[j]` (the others at
+/// `values`), the analytic derivative and the elasticity, sorted by swing,
+/// largest first (ties in parameter order). `lo`, `hi` and `values` have
+/// one entry per parameter, finite, `lo <= hi`.
+pub fn tornado(
+    study: &Study,
+    values: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    metric: usize,
+) -> Result<Vec<TornadoBar>, Error> {
+    let np = study.params().len();
+    let nm = study.metrics().len();
+    if metric >= nm {
+        return Err(ArgumentError::new(
+            "metric",
+            format!("metric index {metric} out of range: the study has {nm} metrics"),
+        )
+        .into());
+    }
+    for (name, v) in [("values", values), ("lo", lo), ("hi", hi)] {
+        if v.len() != np {
+            return Err(ArgumentError::new(
+                name,
+                format!("one value per parameter ({np}), got {}", v.len()),
+            )
+            .into());
+        }
+        if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+            return Err(ArgumentError::new(
+                name,
+                format!(
+                    "the value of `{}` must be a finite number, got {}",
+                    study.params()[j].path(),
+                    v[j]
+                ),
+            )
+            .into());
+        }
+    }
+    if let Some(j) = (0..np).find(|&j| lo[j] > hi[j]) {
+        return Err(ArgumentError::new(
+            "lo",
+            format!(
+                "`{}`: low value {} above high value {}",
+                study.params()[j].path(),
+                lo[j],
+                hi[j]
+            ),
+        )
+        .into());
+    }
+    let g = study.gradient(values).map_err(|e| e.error)?;
+    let m0 = g.metrics[metric];
+    let mut bars = Vec::with_capacity(np);
+    for (j, p) in study.params().iter().enumerate() {
+        let at = |x: f64, name: &str| -> Result<f64, Error> {
+            let mut v = values.to_vec();
+            v[j] = x;
+            study.evaluate_one(&v).map(|m| m[metric]).map_err(|e| {
+                ArgumentError::new(name, format!("`{}` = {x}: {}", p.path(), e.error)).into()
+            })
+        };
+        let derivative = g.values[metric * np + j];
+        bars.push(TornadoBar {
+            param: p.path().to_string(),
+            unit: p.unit(),
+            value: values[j],
+            lo: lo[j],
+            hi: hi[j],
+            metric: m0,
+            metric_lo: at(lo[j], "lo")?,
+            metric_hi: at(hi[j], "hi")?,
+            derivative,
+            elasticity: if m0 != 0.0 {
+                values[j] / m0 * derivative
+            } else {
+                f64::NAN
+            },
+        });
+    }
+    bars.sort_by(|a, b| b.swing().total_cmp(&a.swing()));
+    Ok(bars)
 }
