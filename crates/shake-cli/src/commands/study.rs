@@ -256,28 +256,18 @@ fn sensitivity(
     // Tornado: each parameter alone at its bounds.
     let bounds = spec.bounds().unwrap_or_else(|| {
         // A table study without ranges: +-10 % of the value.
-        x.iter().map(|&v| (0.9 * v, 1.1 * v)).collect()
+        x.iter()
+            .map(|&v| ((0.9 * v).min(1.1 * v), (0.9 * v).max(1.1 * v)))
+            .collect()
     });
-    let mut designs = Vec::with_capacity(2 * np * np);
-    for (j, &(lo, hi)) in bounds.iter().enumerate() {
-        for v in [lo, hi] {
-            let mut d = x.to_vec();
-            d[j] = v;
-            designs.extend_from_slice(&d);
-        }
-    }
-    let eval = spec
-        .study
-        .evaluate(&designs)
-        .map_err(|e| CliError::core(&loaded.source, e))?;
-    let nm = eval.n_metrics;
-    let bars = params
-        .iter()
-        .enumerate()
-        .map(|(j, p)| Bar {
-            label: p.path().to_string(),
-            at_lo: eval.values[(2 * j) * nm + metric],
-            at_hi: eval.values[(2 * j + 1) * nm + metric],
+    let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
+    let bars = shake_core::study::tornado(&spec.study, x, &lo, &hi, metric)
+        .map_err(|e| CliError::core(&loaded.source, e))?
+        .into_iter()
+        .map(|b| Bar {
+            label: b.param,
+            at_lo: b.metric_lo,
+            at_hi: b.metric_hi,
         })
         .collect();
     Ok((rows, m[metric], bars))
@@ -338,10 +328,15 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         (Some(_), Some(x)) => x.clone(),
         _ => spec.study.base_values(),
     };
-    let sens = if spec.sensitivity {
-        Some(sensitivity(&spec, &loaded, &at, found.objective.metric)?)
+    // A design whose sensitivities cannot be computed (say, a base model
+    // whose solve fails) does not cost the designs: the files are left out.
+    let (sens, sens_note) = if spec.sensitivity {
+        match sensitivity(&spec, &loaded, &at, found.objective.metric) {
+            Ok(s) => (Some(s), None),
+            Err(e) => (None, Some(format!("no sensitivities: {e}"))),
+        }
     } else {
-        None
+        (None, None)
     };
 
     // Plots.
@@ -466,13 +461,14 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             ),
         },
     };
-    let header = [
+    let mut header = vec![
         format!("model: {name} ({})", loaded.source),
         format!("study: {} ({what})", args.study.display()),
         format!("grid: {} Hz, {} points", spec.grid, spec.grid.len()),
         format!("band: {} Hz", spec.band),
         format!("designs: {n}, failed: {n_failed}"),
     ];
+    header.extend(sens_note.iter().cloned());
     let files: Vec<String> = dir.files().to_vec();
     let wrote = dir.finish(&header)?;
 
@@ -501,6 +497,9 @@ pub fn study(args: &StudyArgs) -> Result<String> {
                 "values": obj(&param_names, x),
                 "metrics": obj(&metric_names, m),
             });
+        }
+        if let Some(note) = &sens_note {
+            summary["note"] = note.clone().into();
         }
         if let Some(o) = &found.optimum {
             summary["best"]["feasible"] = o.feasible.into();
@@ -546,6 +545,9 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         for ((k, v), u) in metric_names.iter().zip(m).zip(&units) {
             outln!(out, "  {:<40} {:>14} {u}", printable(k), sig(*v, 6));
         }
+    }
+    if let Some(note) = &sens_note {
+        outln!(out, "{}", printable(note));
     }
     outln!(out, "{wrote}");
     Ok(out)
