@@ -10,7 +10,7 @@
 //! README names every package the test command installs (the Python
 //! package's build backend, runtime and test dependencies). The constants
 //! docs/theory.md quotes (default band, peak tolerance and step cap,
-//! frequency limit) are the code's, and every `cargo bench --bench NAME` the
+//! frequency limit, the modal form's bounds) are the code's, and every `cargo bench --bench NAME` the
 //! README and docs/performance.md name is a bench of the root package.
 
 #[path = "common/reference.rs"]
@@ -254,6 +254,19 @@ fn theory_quotes_the_code_constants() {
             shake_core::analysis::MAX_PEAK_ITERATIONS
         ),
         format!("`MAX_FREQUENCY_HZ` = {:e} Hz", shake_core::MAX_FREQUENCY_HZ),
+        format!(
+            "`MAX_MODAL_CONDITION` = {:e}",
+            shake_core::solve::modal::MAX_MODAL_CONDITION
+        ),
+        format!(
+            "`MIN_POLE_SEPARATION` = {:e}",
+            shake_core::solve::modal::MIN_POLE_SEPARATION
+        ),
+        format!("`ZERO_POLE` = {:e}", shake_core::solve::modal::ZERO_POLE),
+        format!(
+            "`RESIDUAL_BOUND` = {:e}",
+            shake_core::solve::modal::RESIDUAL_BOUND
+        ),
     ] {
         assert!(
             theory.contains(&quoted),

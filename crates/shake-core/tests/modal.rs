@@ -396,3 +396,26 @@ fn modal_peak_refinement_finds_the_direct_peak() {
         }
     }
 }
+
+#[test]
+fn a_free_part_is_refused() {
+    // Mass 2 on a damper only (no stiffness path to ground): a zero pole,
+    // D(0) singular. The direct solve refuses 0 Hz; the modal form refuses
+    // the model.
+    let s = system(
+        &[50.0, 0.0, 0.0, 2.0],
+        &[40.0, 0.0, 0.0, 30.0],
+        &[4.0e5, 0.0, 0.0, 0.0],
+        &[4.0e5, 0.0, 0.0, 0.0],
+        &[40.0, 0.0, 0.0, 30.0],
+        2,
+    );
+    let failure = ModalForm::new(&s).unwrap_err();
+    assert!(
+        matches!(failure, ModalFailure::ZeroPole { .. }),
+        "{failure}"
+    );
+    let maps = OutputMaps::bare(vec!["a".into(), "b".into()], vec!["za".into(), "zb".into()]);
+    let solver = Solver::from_matrices(&s, maps);
+    assert!(solver.solve_in_place(0.0, &mut solver.workspace()).is_err());
+}

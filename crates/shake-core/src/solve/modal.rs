@@ -16,10 +16,12 @@
 //! exactly: no mode is truncated (the partial fractions of `Q(s)^-1`, whose
 //! polynomial part is zero since `Q(s)^-1 -> 0` as `s -> inf`).
 //!
-//! Numerics: the eigenvalues come from nalgebra's real Schur form of the
-//! state-space matrix scaled to `s = alpha t` (`alpha^2` the largest
-//! diagonal entry of `M^-1 K`, so its blocks are of order one), with a
-//! bounded iteration count. Each eigenvector is one step of inverse
+//! Numerics: the eigenvalues are those of the state-space matrix scaled to
+//! `s = alpha t` (`alpha^2` the largest diagonal entry of `M^-1 K`, so its
+//! blocks are of order one), by balancing, Hessenberg reduction and
+//! Francis' double-shift QR without Schur vectors (module `eigenvalues`:
+//! bounded work, and a backward error ten times below the unbalanced Schur
+//! form's on the vehicle models). Each eigenvector is one step of inverse
 //! iteration on the n x n complex `Q(l_k)` (partial-pivot LU, Wilkinson's
 //! start `U x = 1`), then the pole is corrected by one Newton step on the
 //! two-sided Rayleigh functional, `l <- l - x^T Q(l) x / x^T Q'(l) x`
@@ -35,6 +37,7 @@
 //!   positive definite, every pole and vector finite;
 //! - no pole near defective: `|x|^2 |Q'(l)|_F / |x^T Q'(l) x|` at most
 //!   [`MAX_MODAL_CONDITION`];
+//! - no zero pole ([`ZERO_POLE`]: a part without stiffness to ground);
 //! - no two poles closer than [`MIN_POLE_SEPARATION`] relative to the larger
 //!   (inverse iteration cannot separate the vectors of a near-double pole);
 //! - the backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of the modal
@@ -65,10 +68,18 @@ pub const MAX_MODAL_CONDITION: f64 = 1e6;
 /// `delta` away by about `eps |l| / delta`, 2e-10 at this bound.
 pub const MIN_POLE_SEPARATION: f64 = 1e-6;
 
+/// Largest `|l_k| / max |l|` of a zero pole, refused: a part of the model
+/// with no stiffness path to ground (as for a rigid-body mode in
+/// [`crate::modes`]), whose computed pole is rounding noise, so the modal
+/// sum near 0 Hz would be too.
+pub const ZERO_POLE: f64 = 1e-6;
+
 /// Largest accepted backward error `|D X - R|_F / (|D|_F |X|_F + |R|_F)` of
 /// the modal solution at a check frequency. The LU's is about `n eps`
-/// (3e-15 for 14 DOFs); the modal form reaches 1e-14 on the models here,
-/// so 1e-11 refuses only a form that has lost accuracy.
+/// (3e-15 for 14 DOFs); the modal form reaches 3e-15 to 6e-14 on the
+/// models here (0.1 to 100 Hz), so 1e-11 refuses only a form that has lost
+/// accuracy (the forward error is at most the condition of `D(w)` times
+/// the backward error).
 pub const RESIDUAL_BOUND: f64 = 1e-11;
 
 /// Why the modal form does not apply; the caller solves directly.
@@ -102,6 +113,14 @@ pub enum ModalFailure {
         value: Complex64,
         /// Its modal condition.
         condition: f64,
+    },
+    /// A pole is zero to [`ZERO_POLE`]: a part without stiffness to ground.
+    #[error("pole {pole} ({value}) is zero to rounding: a part of the model has no stiffness path to ground")]
+    ZeroPole {
+        /// Index of the pole.
+        pole: usize,
+        /// The pole, rad/s.
+        value: Complex64,
     },
     /// Two poles are closer than [`MIN_POLE_SEPARATION`].
     #[error(
@@ -788,6 +807,16 @@ fn pair_up(poles: Vec<Pole>) -> Result<Vec<Term>, ModalFailure> {
             }
         })
         .collect();
+    let largest = all.iter().map(|l| l.norm_sqr()).fold(0.0, f64::max);
+    if let Some(k) = all
+        .iter()
+        .position(|l| l.norm_sqr() <= ZERO_POLE * ZERO_POLE * largest)
+    {
+        return Err(ModalFailure::ZeroPole {
+            pole: k,
+            value: all[k],
+        });
+    }
     for i in 0..all.len() {
         for j in i + 1..all.len() {
             let gap2 = (all[i] - all[j]).norm_sqr();
