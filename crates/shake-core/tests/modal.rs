@@ -3,8 +3,8 @@
 //! the modal `X(w)` and the projected responses equal the LU solution to
 //! 1e-9 of the largest |X| of each column over 0.1-100 Hz; closed forms
 //! (SDOF, 2-DOF) hold; the poles are the damped modes of `Model::modes()`;
-//! a critically damped DOF (a defective double pole) is refused while the
-//! direct solve stays right.
+//! a critically damped DOF (a defective double pole) and a free part (a
+//! zero pole) are refused while the direct solve stays right.
 
 mod common;
 
@@ -58,6 +58,15 @@ fn models() -> Vec<(String, Model)> {
         }
     }
     v.push(("general".into(), common::general()));
+    // Engine excitations: force inputs (F_u), six inputs in all.
+    let text = format!(
+        "{}excitations:\n  - {{name: crank, torque: crank}}\n  - {{name: f, force: [0, 0, 1], at: [0.2, 0.1, 0.7]}}\n",
+        common::GENERAL
+    );
+    v.push((
+        "general with excitations".into(),
+        Model::from_yaml_str(&text).unwrap(),
+    ));
     assert!(v.len() >= 4, "models found: {}", v.len());
     v
 }
@@ -418,4 +427,25 @@ fn a_free_part_is_refused() {
     let maps = OutputMaps::bare(vec!["a".into(), "b".into()], vec!["za".into(), "zb".into()]);
     let solver = Solver::from_matrices(&s, maps);
     assert!(solver.solve_in_place(0.0, &mut solver.workspace()).is_err());
+}
+
+#[test]
+fn the_forms_are_shared_between_threads() {
+    fn send_sync<T: Send + Sync + Clone>() {}
+    send_sync::<ModalForm>();
+    send_sync::<shake_core::solve::Projected>();
+}
+
+#[test]
+fn extra_check_frequencies_are_checked() {
+    let s = assemble(&common::hem());
+    let form = ModalForm::with_check(&s, &[4.0, 14.5, 25.0]).unwrap();
+    for f in [4.0, 14.5, 25.0] {
+        assert!(form.residual(&s, f) <= shake_core::solve::modal::RESIDUAL_BOUND);
+    }
+    // A non-finite check frequency cannot pass.
+    assert!(matches!(
+        ModalForm::with_check(&s, &[f64::NAN]),
+        Err(ModalFailure::Residual { .. })
+    ));
 }
