@@ -94,7 +94,7 @@ pub enum ModalFailure {
     /// `M` is not positive definite (no state-space form).
     #[error("the mass matrix is not positive definite")]
     MassNotPositiveDefinite,
-    /// The Schur iteration did not converge.
+    /// The QR iteration for the eigenvalues did not converge.
     #[error("the eigenvalue iteration did not converge")]
     NoConvergence,
     /// A pole or its vector is not finite, or the poles are not real or
@@ -227,7 +227,17 @@ impl ModalForm {
 
     /// As [`ModalForm::new`], checking the residual at `frequency_hz` too
     /// (e.g. the ends and the middle of a band).
+    ///
+    /// # Panics
+    /// If `M`, `C`, `K` are not n x n or the input matrices not n x n_in
+    /// (as [`crate::assemble`] makes them).
     pub fn with_check(s: &SystemMatrices, frequency_hz: &[f64]) -> Result<ModalForm, ModalFailure> {
+        let (n, n_in) = (s.k.nrows(), s.ku.ncols());
+        assert!(
+            [&s.k, &s.m, &s.c].iter().all(|a| a.shape() == (n, n))
+                && [&s.ku, &s.cu, &s.fu].iter().all(|a| a.shape() == (n, n_in)),
+            "M, C, K n x n and K_u, C_u, F_u n x n_in"
+        );
         if s.is_frequency_dependent() {
             return Err(ModalFailure::FrequencyDependent);
         }
@@ -235,8 +245,6 @@ impl ModalForm {
         if !all.iter().all(|a| a.iter().all(|v| v.is_finite())) {
             return Err(ModalFailure::NonFinite);
         }
-        let n = s.k.nrows();
-        let n_in = s.ku.ncols();
         let mut poles = poles(s)?;
         let rr = &s.ku + &s.fu;
         for p in &mut poles {
