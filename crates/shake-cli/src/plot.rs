@@ -196,23 +196,12 @@ pub fn render_over(fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<St
         let areas = root.split_evenly((rows, columns));
         for (area, panel) in areas.iter().zip(&fig.panels) {
             let (y0, y1) = y_range(panel);
-            let mut chart = ChartBuilder::on(area)
-                .caption(&panel.title, ("sans-serif", 17))
-                .margin(12)
-                .margin_right(28)
-                .x_label_area_size(45)
-                .y_label_area_size(75)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(panel.y_label.as_str())
-                .label_style(("sans-serif", 13))
-                .axis_desc_style(("sans-serif", 15))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let mut chart = panel_chart(
+                area,
+                (&panel.title, 17),
+                (x0..x1, y0..y1),
+                (x_label, &panel.y_label),
+            )?;
             let ys: Vec<&[f64]> = panel.lines.iter().map(|l| l.y.as_slice()).collect();
             let keep = thin(fig.x, &ys, PANEL_W as usize);
             for line in &panel.lines {
@@ -250,6 +239,42 @@ pub fn render_over(fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<St
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+/// One panel's chart on `area`, in the style every plot shares: its
+/// caption `(text, size)`, margins, the `(x, y)` ranges and a light mesh
+/// with the axis labels `(x_label, y_label)`.
+pub fn panel_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
+    (caption, caption_size): (&str, u32),
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    (x_label, y_label): (&str, &str),
+) -> Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", caption_size))
+        .margin(12)
+        .margin_right(28)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
 }
 
 #[cfg(test)]

@@ -162,23 +162,12 @@ pub fn scatter(title: &str, x_label: &str, panels: &[Scatter]) -> Result<String,
             .map_err(|e| e.to_string())?;
         for (area, p) in root.split_evenly((rows, 1)).iter().zip(panels) {
             let (y0, y1) = range(p.points.iter().map(|q| q.1));
-            let mut chart = ChartBuilder::on(area)
-                .caption(&p.title, ("sans-serif", 16))
-                .margin(12)
-                .margin_right(28)
-                .x_label_area_size(45)
-                .y_label_area_size(75)
-                .build_cartesian_2d(x0..x1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(p.y_label.as_str())
-                .label_style(("sans-serif", 13))
-                .axis_desc_style(("sans-serif", 15))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let mut chart = crate::plot::panel_chart(
+                area,
+                (&p.title, 16),
+                (x0..x1, y0..y1),
+                (x_label, &p.y_label),
+            )?;
             chart
                 .draw_series(
                     p.points

@@ -5,9 +5,15 @@
 //! of frequencies beyond its per-block bookkeeping. The same holds with
 //! frequency-dependent mounts (a measured table, loss factors, a link).
 //! The modal form's full and projected evaluations and a peak refinement
-//! on the projected response allocate nothing either.
+//! on the projected response allocate nothing either. The FRF derivative
+//! makes its buffers once per call (one LU per frequency serves every
+//! parameter): its allocation count is the same for 10 frequencies as for
+//! 400 (only the result arrays grow, not their count).
 
 mod common;
+mod study_common;
+
+use shake_core::study::sensitivity::frf_derivative_targets;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -155,4 +161,24 @@ fn modal_form_does_not_allocate_per_frequency() {
         .unwrap();
     assert_eq!(allocs() - before, 0, "allocations in the modal evaluation");
     assert!(peak.magnitude > 0.0 && peak.evaluations > 0);
+}
+
+fn frf_derivative_allocations(model: &shake_core::Model, n: usize) -> usize {
+    let f = common::grid(0.5, 0.07, n);
+    let targets = study_common::targets(model);
+    let before = allocs();
+    let d = frf_derivative_targets(model, &f, &targets).unwrap();
+    let after = allocs();
+    assert_eq!(d.len(), targets.len());
+    after - before
+}
+
+#[test]
+fn frf_derivative_allocates_per_call_not_per_frequency() {
+    for model in [common::hem(), study_common::rich()] {
+        assert_eq!(
+            frf_derivative_allocations(&model, 10),
+            frf_derivative_allocations(&model, 400)
+        );
+    }
 }

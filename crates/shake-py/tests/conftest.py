@@ -9,8 +9,13 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import signal
 import subprocess
+import sys
+import textwrap
+import time
 from pathlib import Path
+from typing import List, Tuple
 
 import numpy as np
 import pytest
@@ -127,3 +132,87 @@ def other_thread_ran_during(work) -> list:
     finally:
         sys.setswitchinterval(old)
     return seen
+
+
+def lines_of_memory_limited_child(tmp_path: Path, prepare: str, too_large: str, after: str) -> List[str]:
+    """Runs a child Python that runs `prepare`, limits its address space to
+    what it then holds plus 1 GiB (RLIMIT_AS, Linux), runs the statement
+    `too_large` and prints ``MemoryError <message>`` if it raises
+    MemoryError (else exits 1), then runs `after`. Asserts a clean exit (not
+    SIGABRT: nothing panicked or aborted) and returns the child's stdout lines."""
+    script = tmp_path / "child.py"
+    script.write_text(
+        textwrap.dedent(prepare)
+        + textwrap.dedent(
+            """
+            import resource
+            with open("/proc/self/statm") as s:
+                in_use = int(s.read().split()[0]) * resource.getpagesize()
+            limit = in_use + (1 << 30)
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+            try:
+                {too_large}
+            except MemoryError as e:
+                print("MemoryError", e, flush=True)
+            else:
+                print("no error")
+                raise SystemExit(1)
+            """
+        ).format(too_large=too_large)
+        + textwrap.dedent(after),
+        encoding="utf-8",
+    )
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, f"exit {p.returncode}\n{p.stdout}{p.stderr}"  # not SIGABRT (-6)
+    lines = p.stdout.splitlines()
+    assert lines and lines[0].startswith("MemoryError "), p.stdout + p.stderr
+    return lines
+
+
+def lines_after_ctrl_c(tmp_path: Path, mode: str, prepare: str, long_call: str, after: str,
+                       wait_s: float) -> Tuple[List[str], float]:
+    """Runs a child Python (``parallel`` is True when `mode` is
+    ``"parallel"``) that runs `prepare`, prints ``ready`` and starts the
+    statement `long_call`; `wait_s` seconds after ``ready`` it gets SIGINT.
+    Asserts that `long_call` raised KeyboardInterrupt (it must not have
+    finished) and that the child then ran `after` and exited cleanly.
+    Returns the lines `after` printed and the seconds from the signal to the
+    KeyboardInterrupt."""
+    script = tmp_path / "child.py"
+    script.write_text(
+        'import sys, time\nparallel = sys.argv[1] == "parallel"\n'
+        + textwrap.dedent(prepare)
+        + textwrap.dedent(
+            """
+            print("ready", flush=True)
+            try:
+                {long_call}
+            except KeyboardInterrupt:
+                print("interrupted", repr(time.monotonic()), flush=True)
+            else:
+                print("finished", flush=True)
+                sys.exit(1)
+            """
+        ).format(long_call=long_call)
+        + textwrap.dedent(after),
+        encoding="utf-8",
+    )
+    child = subprocess.Popen([sys.executable, str(script), mode], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout is not None and child.stdout.readline().strip() == "ready"
+        time.sleep(wait_s)
+        assert child.poll() is None, "the call ended before the signal"
+        sent = time.monotonic()
+        os.kill(child.pid, signal.SIGINT)
+        out, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 0, out + err
+    lines = out.splitlines()
+    assert lines and lines[0].startswith("interrupted "), out + err
+    latency = float(lines[0].split()[1]) - sent
+    assert 0.0 < latency < 1.0, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
+    return lines[1:], latency

@@ -13,13 +13,9 @@ box of rates is its corner, and with a lower bound on it the bound)."""
 
 from __future__ import annotations
 
-import os
 import pickle
-import signal
 import subprocess
 import sys
-import textwrap
-import time
 import warnings
 
 import numpy as np
@@ -27,7 +23,7 @@ import pandas as pd  # a test dependency: never skipped
 import pytest
 
 import shake
-from conftest import other_thread_ran_during
+from conftest import lines_after_ctrl_c, lines_of_memory_limited_child, other_thread_ran_during
 
 SEAT = "accel:seat.driver"
 BAND = (4.0, 25.0)
@@ -196,56 +192,26 @@ def test_evaluate_releases_the_gil(study):
     assert True in seen, f"the other thread never ran during Study.evaluate: {seen}"
 
 
-CTRL_C_CHILD = textwrap.dedent(
-    """
-    import sys, time
-    import numpy as np
-    import shake
-
-    m = shake.Model.example("sedan-hem")
-    rates = [f"mounts.{k}.stiffness.{a}" for k in ("right", "left") for a in "uvw"]
-    f = np.round(np.arange(0.5, 30.0 + 1e-9, 0.05), 10)
-    study = shake.Study(m, rates, ["peak:accel:seat.driver:LF+RF"], f)
-    # 400 000 designs x 591 frequencies: under the core's work cap, minutes of work
-    designs = np.random.default_rng(0).uniform(0.7, 1.3, (400_000, 6)) * study.base_values
-    print("ready", flush=True)
-    try:
-        study.evaluate(designs, parallel=sys.argv[1] == "parallel")
-    except KeyboardInterrupt:
-        caught = time.monotonic()
-        print("interrupted", repr(caught), flush=True)
-    else:
-        print("finished", flush=True)
-        sys.exit(1)
-    print("alive", study.evaluate(designs[:2]).shape, flush=True)
-    """
-)
-
-
 @pytest.mark.skipif(sys.platform != "linux", reason="POSIX signals")
 @pytest.mark.parametrize("mode", ["parallel", "serial"])
 def test_ctrl_c_stops_an_evaluation_within_a_second(tmp_path, mode):
-    script = tmp_path / "child.py"
-    script.write_text(CTRL_C_CHILD, encoding="utf-8")
-    child = subprocess.Popen([sys.executable, str(script), mode], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
-    try:
-        assert child.stdout.readline().strip() == "ready"
-        time.sleep(2.0)
-        assert child.poll() is None, "the evaluation ended before the signal"
-        sent = time.monotonic()
-        os.kill(child.pid, signal.SIGINT)
-        out, err = child.communicate(timeout=120)
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.wait()
-    assert child.returncode == 0, out + err
-    lines = out.splitlines()
-    assert lines[0].startswith("interrupted "), out + err
-    latency = float(lines[0].split()[1]) - sent
-    assert 0.0 < latency < 1.0, f"KeyboardInterrupt {latency:.3f} s after SIGINT"
-    assert lines[1] == "alive (2, 1)", out + err
+    prepare = """
+        import numpy as np
+        import shake
+
+        m = shake.Model.example("sedan-hem")
+        rates = [f"mounts.{k}.stiffness.{a}" for k in ("right", "left") for a in "uvw"]
+        f = np.round(np.arange(0.5, 30.0 + 1e-9, 0.05), 10)
+        study = shake.Study(m, rates, ["peak:accel:seat.driver:LF+RF"], f)
+        # 400 000 designs x 591 frequencies: under the core's work cap, minutes of work
+        designs = np.random.default_rng(0).uniform(0.7, 1.3, (400_000, 6)) * study.base_values
+    """
+    after = """
+        print("alive", study.evaluate(designs[:2]).shape, flush=True)
+    """
+    lines, _ = lines_after_ctrl_c(tmp_path, mode, prepare, "study.evaluate(designs, parallel=parallel)",
+                                  after, wait_s=2.0)
+    assert lines == ["alive (2, 1)"], lines
 
 
 # --- optimisation -----------------------------------------------------------------
@@ -371,41 +337,22 @@ def test_gradient_of_an_invalid_design_names_the_field(study):
         study.gradient(study.base_values[:3])
 
 
-MEMORY_CHILD = textwrap.dedent(
-    """
-    import resource
-    import numpy as np
-    import shake
-
-    m = shake.Model.example("sedan-hem")
-    metrics = [f"natural_hz:{k}" for k in range(1, 15)]
-    study = shake.Study(m, ["powertrain.mass"], metrics, [1.0])
-    study.evaluate([study.base_values])                 # thread pool and caches made before the limit
-    designs = np.full((50_000_000, 1), study.base_values[0])   # 400 MB, made before the limit
-    with open("/proc/self/statm") as s:
-        in_use = int(s.read().split()[0]) * resource.getpagesize()
-    # Address space for what the process has plus 1 GiB: the result
-    # (50 million x 14 float64, 5.6 GB) cannot be allocated.
-    limit = in_use + (1 << 30)
-    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-    try:
-        study.evaluate(designs)
-    except MemoryError as e:
-        print("MemoryError", e, flush=True)
-    else:
-        print("no error")
-        raise SystemExit(1)
-    print("alive", study.evaluate(designs[:2]).shape, flush=True)
-    """
-)
-
-
 @pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_AS")
 def test_evaluation_too_large_for_memory_is_memory_error(tmp_path):
-    script = tmp_path / "child.py"
-    script.write_text(MEMORY_CHILD, encoding="utf-8")
-    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, f"exit {p.returncode}\n{p.stdout}{p.stderr}"  # not SIGABRT (-6)
-    lines = p.stdout.splitlines()
-    assert lines[0].startswith("MemoryError "), p.stdout + p.stderr
-    assert lines[1] == "alive (2, 14)", p.stdout + p.stderr
+    # The result of 50 million designs x 14 metrics (5.6 GB of float64)
+    # cannot be allocated within 1 GiB more than the child holds.
+    prepare = """
+        import numpy as np
+        import shake
+
+        m = shake.Model.example("sedan-hem")
+        metrics = [f"natural_hz:{k}" for k in range(1, 15)]
+        study = shake.Study(m, ["powertrain.mass"], metrics, [1.0])
+        study.evaluate([study.base_values])    # thread pool and caches made before the limit
+        designs = np.full((50_000_000, 1), study.base_values[0])   # 400 MB, made before the limit
+    """
+    after = """
+        print("alive", study.evaluate(designs[:2]).shape, flush=True)
+    """
+    lines = lines_of_memory_limited_child(tmp_path, prepare, "study.evaluate(designs)", after)
+    assert lines[1] == "alive (2, 14)", lines

@@ -219,6 +219,21 @@ fn sub_terms(
     }
 }
 
+/// `out -= dD(w) x`, `dD = dK - w^2 dM + j w dC` plus the derivative's
+/// frequency-dependent terms, for the derivative matrices `ds`.
+fn sub_dd(
+    out: &mut Mat<Complex64>,
+    ds: &SystemMatrices,
+    frequency_hz: f64,
+    x: MatRef<'_, Complex64>,
+) {
+    let w = TAU * frequency_hz;
+    sub_real(out, &ds.k, 1.0.into(), x);
+    sub_real(out, &ds.m, (-w * w).into(), x);
+    sub_real(out, &ds.c, J * w, x);
+    sub_terms(out, &ds.frequency_dependent, frequency_hz, 1.0, x);
+}
+
 impl Engine {
     /// The engine of `model` for `targets`; `with_omega` also computes the
     /// frequency derivatives (peak frequencies need them). Models with a
@@ -357,16 +372,7 @@ impl Engine {
                     dx[(i, j)] = Complex64::new(p.dr0[(i, j)], w * ds.cu[(i, j)]);
                 }
             }
-            sub_real(dx, &ds.k, 1.0.into(), self.x.as_ref());
-            sub_real(dx, &ds.m, (-w * w).into(), self.x.as_ref());
-            sub_real(dx, &ds.c, J * w, self.x.as_ref());
-            sub_terms(
-                dx,
-                &ds.frequency_dependent,
-                frequency_hz,
-                1.0,
-                self.x.as_ref(),
-            );
+            sub_dd(dx, ds, frequency_hz, self.x.as_ref());
             solve_in(dx.as_mut());
             if self.with_omega {
                 // dX' = D^-1 (j dC_u - dD' X - D' dX - dD X').
@@ -379,16 +385,7 @@ impl Engine {
                 sub_real(dx1, &ds.c, J, self.x.as_ref());
                 sub_real(dx1, &s.m, (-2.0 * w).into(), dx.as_ref());
                 sub_real(dx1, &s.c, J, dx.as_ref());
-                sub_real(dx1, &ds.k, 1.0.into(), self.x1.as_ref());
-                sub_real(dx1, &ds.m, (-w * w).into(), self.x1.as_ref());
-                sub_real(dx1, &ds.c, J * w, self.x1.as_ref());
-                sub_terms(
-                    dx1,
-                    &ds.frequency_dependent,
-                    frequency_hz,
-                    1.0,
-                    self.x1.as_ref(),
-                );
+                sub_dd(dx1, ds, frequency_hz, self.x1.as_ref());
                 solve_in(dx1.as_mut());
             }
         }

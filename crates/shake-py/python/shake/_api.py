@@ -8,6 +8,7 @@ no physics here.
 
 from __future__ import annotations
 
+import importlib
 import json
 import numbers
 import os
@@ -172,15 +173,19 @@ def _json_default(value: Any) -> Any:
     )
 
 
-def _require_pandas() -> Any:
+def _require(module: str, needed_by: str, package: str, extra: str) -> Any:
+    """Imports the optional `module`, or says which call needs it and how to install it."""
     try:
-        import pandas
+        return importlib.import_module(module)
     except ImportError:  # pragma: no cover - depends on the environment
         raise ImportError(
-            "to_pandas() needs pandas: pip install pandas "
-            "(or install the package with its extra, 'engine-shake[pandas]')"
+            f"{needed_by} needs {package}: pip install {package} "
+            f"(or install the package with its extra, 'engine-shake[{extra}]')"
         ) from None
-    return pandas
+
+
+def _require_pandas() -> Any:
+    return _require("pandas", "to_pandas()", "pandas", "pandas")
 
 
 # --- Model ---------------------------------------------------------------------

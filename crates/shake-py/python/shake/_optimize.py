@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
-from ._api import Model, _require_pandas
+from ._api import Model, _require, _require_pandas
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -176,14 +176,7 @@ def _limits(constraints: Any) -> List[Tuple[str, Optional[float], Optional[float
 
 
 def _scipy() -> Any:
-    try:
-        import scipy.optimize
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise ImportError(
-            "Study.optimize needs scipy: pip install scipy "
-            "(or install the package with its extra, 'engine-shake[optimize]')"
-        ) from None
-    return scipy.optimize
+    return _require("scipy.optimize", "Study.optimize", "scipy", "optimize")
 
 
 class _Problem:
