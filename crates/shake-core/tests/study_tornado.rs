@@ -12,7 +12,7 @@ use shake_core::{Error, Model, Parameter, Study};
 
 const METRIC: &str = "peak:accel:seat.driver:LF+RF";
 
-/// The grid, 0.5 to 30 Hz in 0.05 Hz steps.
+/// The design-study grid, 0.5 to 30 Hz in 0.05 Hz steps.
 fn grid() -> Vec<f64> {
     (0..=590).map(|i| 0.5 + 0.05 * i as f64).collect()
 }
