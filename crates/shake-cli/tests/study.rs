@@ -456,3 +456,46 @@ fn sigint_while_writing_leaves_the_previous_result() {
         assert!(staging.is_empty(), "{point}: {staging:?}");
     }
 }
+
+#[test]
+fn the_tornado_of_every_mount_parameter_is_the_core_tornado() {
+    // docs/sensitivity.md's tornado: 42 mount parameters of sedan-hem. The
+    // CLI's sensitivity.csv holds the core's analytic gradient at the base
+    // design, and the docs' figure is the SVG this study writes.
+    let t = tmp();
+    let r = shake(
+        t.path(),
+        &[
+            "study",
+            "example:sedan-hem",
+            &data("tornado.yaml"),
+            "--out",
+            "o",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let out = t.path().join("o");
+    assert_svg(&out.join("tornado.svg"));
+    let csv = std::fs::read_to_string(out.join("sensitivity.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 42);
+    let model = Model::example("sedan-hem").unwrap();
+    let params: Vec<&str> = rows.iter().map(|r| r[1]).collect();
+    let f: Vec<f64> = (0..=590).map(|i| 0.5 + 0.05 * i as f64).collect();
+    let study = Study::new(
+        &model,
+        &params,
+        &["peak:accel:seat.driver:LF+RF"],
+        &f,
+        (4.0, 25.0),
+    )
+    .unwrap();
+    let g = study.gradient(&study.base_values()).unwrap();
+    for (row, d) in rows.iter().zip(&g.values) {
+        assert_eq!(num(row[4]), *d, "{}", row[1]);
+    }
+}
