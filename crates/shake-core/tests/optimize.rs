@@ -241,39 +241,18 @@ fn bad_arguments_are_errors_naming_the_entry() {
         )),
         "bounds[0]"
     );
-    assert_eq!(
-        arg(optimize(
+    // lo > hi, neither side, a NaN side.
+    for (lo, hi) in [(Some(2.0), Some(1.0)), (None, None), (Some(f64::NAN), None)] {
+        let r = optimize(
             &Absorber,
             objective,
             &BOUNDS,
-            &c(Some(2.0), Some(1.0)),
+            &c(lo, hi),
             Method::Gradient,
-            &X0
-        )),
-        "constraints[0]"
-    );
-    assert_eq!(
-        arg(optimize(
-            &Absorber,
-            objective,
-            &BOUNDS,
-            &c(None, None),
-            Method::Gradient,
-            &X0
-        )),
-        "constraints[0]"
-    );
-    assert_eq!(
-        arg(optimize(
-            &Absorber,
-            objective,
-            &BOUNDS,
-            &c(Some(f64::NAN), None),
-            Method::Gradient,
-            &X0
-        )),
-        "constraints[0]"
-    );
+            &X0,
+        );
+        assert_eq!(arg(r), "constraints[0]", "lo {lo:?}, hi {hi:?}");
+    }
     assert_eq!(
         arg(optimize(
             &Absorber,
