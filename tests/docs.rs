@@ -296,3 +296,29 @@ fn the_bench_commands_the_docs_name_exist() {
     }
     assert!(named > 0, "the README names the bench command");
 }
+
+#[test]
+fn every_package_is_licensed_mit_or_apache_and_carries_both_texts() {
+    let root_toml = read("Cargo.toml");
+    assert!(
+        root_toml.contains("license = \"MIT OR Apache-2.0\""),
+        "the workspace licence expression"
+    );
+    let (mit, apache) = (read("LICENSE-MIT"), read("LICENSE-APACHE"));
+    assert!(mit.starts_with("Copyright (c)") && mit.contains("Permission is hereby granted"));
+    assert!(apache.contains("Apache License") && apache.contains("Version 2.0, January 2004"));
+    for krate in ["crates/shake-core", "crates/shake-cli", "crates/shake-py"] {
+        let toml = read(&format!("{krate}/Cargo.toml"));
+        assert!(
+            toml.contains("license.workspace = true"),
+            "{krate}: license from the workspace"
+        );
+        // `cargo package` takes files from the crate's own directory only.
+        assert_eq!(read(&format!("{krate}/LICENSE-MIT")), mit, "{krate}");
+        assert_eq!(read(&format!("{krate}/LICENSE-APACHE")), apache, "{krate}");
+    }
+    let pyproject = read("crates/shake-py/pyproject.toml");
+    assert!(pyproject.contains("license = \"MIT OR Apache-2.0\""));
+    assert!(pyproject.contains("license-files = [\"LICENSE-MIT\", \"LICENSE-APACHE\"]"));
+    assert!(read("README.md").contains("## Licence"));
+}

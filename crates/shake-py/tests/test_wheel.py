@@ -43,6 +43,19 @@ def test_wheel_is_abi3_manylinux_and_ships_types():
     assert not any(f.endswith("__init__.pyi") for f in files)
 
 
+def test_wheel_carries_the_licence():
+    """MIT OR Apache-2.0: both texts inside the wheel, the expression in its metadata."""
+    wheel = zipfile.ZipFile(WHEEL)
+    names = wheel.namelist()
+    for licence in ("LICENSE-MIT", "LICENSE-APACHE"):
+        inside = [f for f in names if f.endswith(f".dist-info/licenses/{licence}")]
+        assert len(inside) == 1, (licence, names)
+        assert wheel.read(inside[0]) == (REPO_ROOT / licence).read_bytes()
+    metadata = next(f for f in names if f.endswith(".dist-info/METADATA"))
+    text = wheel.read(metadata).decode()
+    assert "License-Expression: MIT OR Apache-2.0" in text, text[:800]
+
+
 def test_wheel_quick_start_without_cargo(tmp_path):
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
