@@ -182,6 +182,31 @@ fn inertia_tensor_not_positive_definite() {
 }
 
 #[test]
+fn principal_moments_no_body_can_have() {
+    // Each principal moment of a body is at most the sum of the other two:
+    // I_z = integral (x^2 + y^2) dm <= I_x + I_y = integral (x^2 + y^2 + 2 z^2) dm.
+    let inertia = "inertia: {ixx: 12.5, iyy: 7.2, izz: 11.6, ixy: 0.8, iyz: 0.4, izx: 1.5}";
+    for bad in [
+        "inertia: {ixx: 1, iyy: 1, izz: 3}",
+        "inertia: {principal_moments: [1, 1, 5], principal_axes: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}",
+        "inertia: {principal_moments: [5, 1, 1], principal_axes: [[0, 0.6, 0.8], [0, -0.8, 0.6], [1, 0, 0]]}",
+    ] {
+        let e = err(&hem_text_with(inertia, bad));
+        assert_eq!(e.path, "powertrain.inertia", "{e}");
+        assert!(e.message.contains("triangle inequality"), "{e}");
+        assert_eq!(e.line, Some(line_of("ixx: 12.5")), "{e}");
+    }
+    // A flat plate meets it with equality (I_z = I_x + I_y), a thin rod
+    // nearly: both are bodies.
+    for good in [
+        "inertia: {ixx: 1, iyy: 2, izz: 3}",
+        "inertia: {principal_moments: [1.0, 1.0, 1.9999999], principal_axes: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}",
+    ] {
+        Model::from_yaml_str(&hem_text_with(inertia, good)).unwrap();
+    }
+}
+
+#[test]
 fn mount_axes_zero_or_not_orthogonal() {
     check(
         "axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}",
@@ -368,13 +393,23 @@ fn names_must_be_one_line_without_control_characters() {
         "name",
         "must not be empty",
     );
-    // User text in a message (here an unknown key) never breaks the line.
+    // User text in a message (here an unknown key) never breaks the line:
+    // a key that is no field name is not shown, a misspelt one is.
     let e = err(&hem_text_with(
         "  pitch_inertia: 1650.0\n",
         "  pitch_inertia: 1650.0\n  \"a\\nb\": 1\n",
     ));
     let shown = e.to_string();
-    assert!(!shown.contains('\n') && shown.contains("a\\nb"), "{shown}");
+    assert!(
+        !shown.contains('\n') && shown.contains("unknown field a text of 3 characters (not shown)"),
+        "{shown}"
+    );
+    let e = err(&hem_text_with(
+        "  pitch_inertia: 1650.0\n",
+        "  pitch_inertia: 1650.0\n  pitch_inertai: 1\n",
+    ));
+    assert_eq!(e.path, "body.pitch_inertai", "{e}");
+    assert!(e.message.contains("unknown field `pitch_inertai`"), "{e}");
 }
 
 #[test]

@@ -105,6 +105,10 @@ fn unique<'a>(list: &str, names: impl Iterator<Item = &'a str>) -> Result<(), Mo
 /// moments and products `[ixy, iyz, izx]` (conversion has checked that the
 /// moments are given): each moment > 0, each product finite, the tensor
 /// `[[Ixx, -Ixy, -Izx], [-Ixy, Iyy, -Iyz], [-Izx, -Iyz, Izz]]` positive definite.
+/// Relative slack of the triangle inequality of principal moments (a flat
+/// plate meets it with equality; rounding must not refuse one).
+const TRIANGLE_TOL: f64 = 1e-9;
+
 pub(crate) fn inertia_tensor(
     ixx: f64,
     iyy: f64,
@@ -127,6 +131,21 @@ pub(crate) fn inertia_tensor(
         return Err(ModelError::new(
             "powertrain.inertia",
             "inertia tensor is not positive definite (products of inertia too large for the moments)",
+        ));
+    }
+    // A body's principal moments are integrals of squared distances, so
+    // each is at most the sum of the other two (equal for a flat plate).
+    let mut p: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
+    p.sort_by(f64::total_cmp);
+    if p[2] > (p[0] + p[1]) * (1.0 + TRIANGLE_TOL) {
+        return Err(ModelError::new(
+            "powertrain.inertia",
+            format!(
+                "principal moments {:.6e}, {:.6e}, {:.6e} kg m^2 are not those of a rigid body: \
+                 the largest must be at most the sum of the other two (triangle inequality); \
+                 check the moments and their units",
+                p[0], p[1], p[2]
+            ),
         ));
     }
     Ok(inertia)
