@@ -11,6 +11,7 @@
 
 use crate::error::{CliError, Result};
 use crate::output::format::Num;
+use shake_core::error::quote_found;
 use shake_core::{csv, text_file};
 use std::path::Path;
 
@@ -68,7 +69,7 @@ pub fn parse(text: &str) -> std::result::Result<AmplitudeTable, (Option<usize>, 
         csv::CsvError::NoHeader => (None, format!("empty file; expected the header `{HEADER}`")),
         csv::CsvError::Header { line, text } => (
             Some(line),
-            format!("expected the header `{HEADER}`, got `{}`", text.trim()),
+            format!("expected the header `{HEADER}`, got {}", quote_found(&text)),
         ),
         csv::CsvError::TooManyRows { line } => (Some(line), format!("more than {MAX_ROWS} rows")),
         csv::CsvError::Fields { line, text, .. } if text.trim().is_empty() => (
@@ -77,11 +78,17 @@ pub fn parse(text: &str) -> std::result::Result<AmplitudeTable, (Option<usize>, 
         ),
         csv::CsvError::Fields { line, got, text } => (
             Some(line),
-            format!("expected 2 fields `{HEADER}`, got {got}: `{}`", text.trim()),
+            format!(
+                "expected 2 fields `{HEADER}`, got {got}: {}",
+                quote_found(&text)
+            ),
         ),
         csv::CsvError::NotANumber {
             line, name, text, ..
-        } => (Some(line), format!("{name} `{text}` is not a number")),
+        } => (
+            Some(line),
+            format!("{name} {} is not a number", quote_found(&text)),
+        ),
         csv::CsvError::NotFinite {
             line, name, text, ..
         } => (Some(line), format!("{name} must be finite, got {text}")),

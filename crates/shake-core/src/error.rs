@@ -58,6 +58,73 @@ pub fn one_line(s: &str) -> std::borrow::Cow<'_, str> {
         .into()
 }
 
+/// Most characters of a file's text an error quotes.
+pub const MAX_QUOTED_CHARS: usize = 32;
+
+/// What an error may show of text found in a data file: the text in
+/// backticks when it is short and made only of the characters of a CSV
+/// header or number (letters, digits, `_ . , + -` and spaces), a prefix of
+/// at most [`MAX_QUOTED_CHARS`] of them marked `...` when longer, and no
+/// content at all otherwise (its length only). So an error about a file
+/// that is not what was expected (`/etc/shadow`, `/proc/self/environ`)
+/// never echoes its contents.
+pub fn quote_found(text: &str) -> String {
+    let text = text.trim();
+    let allowed = |c: char| c.is_ascii_alphanumeric() || "_.,+- ".contains(c);
+    if !text.chars().all(allowed) {
+        return format!("a text of {} characters (not shown)", text.chars().count());
+    }
+    if text.chars().count() <= MAX_QUOTED_CHARS {
+        format!("`{text}`")
+    } else {
+        let prefix: String = text.chars().take(MAX_QUOTED_CHARS).collect();
+        format!("`{prefix}...`")
+    }
+}
+
+/// `message` with every text in backticks or double quotes that
+/// [`quote_found`] would not show replaced by its description: for messages
+/// of a parser that quote what they found (`unknown field `...``,
+/// `invalid type: string "..."`), so that a file that is not a model file
+/// does not have its contents printed. Field names (letters, digits, `_`,
+/// up to 64 characters) are kept.
+pub fn redact_quoted(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find(['`', '"']) {
+        let quote = rest[open..].chars().next().unwrap_or('`');
+        let after = &rest[open + 1..];
+        let Some(close) = after.find(quote) else {
+            break;
+        };
+        out.push_str(&rest[..open]);
+        let inner = &after[..close];
+        if is_field_name(inner) {
+            out.push(quote);
+            out.push_str(inner);
+            out.push(quote);
+        } else {
+            let shown = quote_found(inner);
+            if shown.starts_with('`') && quote == '"' {
+                out.push('"');
+                out.push_str(&shown[1..shown.len() - 1]);
+                out.push('"');
+            } else {
+                out.push_str(&shown);
+            }
+        }
+        rest = &after[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A name a model or study file's field can have: letters, digits and `_`,
+/// at most 64 characters.
+pub fn is_field_name(s: &str) -> bool {
+    !s.is_empty() && s.len() <= 64 && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
 impl fmt::Display for ModelError {
     /// One line: `path: message (line L, column C)`, control characters escaped.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -268,16 +335,27 @@ pub enum Error {
     #[error(transparent)]
     Argument(#[from] ArgumentError),
     /// A result too large to allocate: its size in bytes (computed with
-    /// checked arithmetic, saturating at `u128::MAX`).
-    #[error("the result needs {} of memory, more than can be allocated; use fewer frequencies", Bytes(*bytes))]
+    /// checked arithmetic, saturating at `u128::MAX`) and what to make
+    /// smaller (one of the `OOM_*` texts).
+    #[error("the result needs {} of memory, more than can be allocated; {advice}", Bytes(*bytes))]
     OutOfMemory {
         /// Bytes the result would take.
         bytes: u128,
+        /// What the caller can make smaller, e.g. [`OOM_FREQUENCIES`].
+        advice: &'static str,
     },
     /// A sweep stopped by its control callback before it finished.
     #[error("interrupted")]
     Interrupted,
 }
+
+/// [`Error::OutOfMemory`]'s advice for a frequency sweep.
+pub const OOM_FREQUENCIES: &str = "use fewer frequencies";
+/// [`Error::OutOfMemory`]'s advice for a time history.
+pub const OOM_TIME_HISTORY: &str =
+    "shorten the duration or take a longer time step (fewer samples)";
+/// [`Error::OutOfMemory`]'s advice for a batch of designs.
+pub const OOM_DESIGNS: &str = "evaluate fewer designs per call";
 
 /// A byte count for messages: GB/MB/kB with three significant digits.
 struct Bytes(u128);
@@ -317,3 +395,42 @@ impl fmt::Display for Sig3 {
 
 /// Result with the library's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    //! Invariant: what an error quotes of a file is short and of the
+    //! characters of a CSV header or number; anything else is described.
+    use super::*;
+
+    #[test]
+    fn only_short_csv_like_text_is_quoted() {
+        assert_eq!(quote_found("abc"), "`abc`");
+        assert_eq!(quote_found(" 1.5e-3 "), "`1.5e-3`");
+        assert_eq!(
+            quote_found("frequency_hz,storage_n_per_mm,loss_angle_deg"),
+            "`frequency_hz,storage_n_per_mm,lo...`"
+        );
+        for secret in [
+            "root:$6$hash:1:0",
+            "PATH=/usr/bin\u{0}TOKEN=1",
+            "a\nb",
+            "x;y",
+        ] {
+            let q = quote_found(secret);
+            assert!(q.ends_with("(not shown)") && !q.contains("root"), "{q}");
+        }
+    }
+
+    #[test]
+    fn parser_messages_keep_field_names_only() {
+        assert_eq!(
+            redact_quoted("unknown field `stifness`, expected `stiffness`"),
+            "unknown field `stifness`, expected `stiffness`"
+        );
+        assert_eq!(
+            redact_quoted("invalid type: string \"root:x:0:0:root:/root\", expected struct"),
+            "invalid type: string a text of 21 characters (not shown), expected struct"
+        );
+        assert_eq!(redact_quoted("an unclosed `quote"), "an unclosed `quote");
+    }
+}

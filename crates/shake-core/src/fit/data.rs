@@ -123,8 +123,8 @@ impl MeasuredStiffness {
             ArgumentError::new(
                 format!("{source}:{line}"),
                 format!(
-                    "the header must be `{STORAGE_LOSS_HEADER}` or `{REAL_IMAG_HEADER}`, got `{}`",
-                    crate::error::one_line(got)
+                    "the header must be `{STORAGE_LOSS_HEADER}` or `{REAL_IMAG_HEADER}`, got {}",
+                    crate::error::quote_found(got)
                 ),
             )
         };
@@ -160,7 +160,10 @@ impl MeasuredStiffness {
                 } => at(
                     line,
                     &name,
-                    format!("`{}` is not a finite number", crate::error::one_line(&text)),
+                    format!(
+                        "{} is not a finite number",
+                        crate::error::quote_found(&text)
+                    ),
                 ),
                 csv::CsvError::NoHeader | csv::CsvError::Header { .. } => header(1, ""),
             })?;

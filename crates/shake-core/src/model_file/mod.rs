@@ -365,6 +365,36 @@ pub struct SeatTrackFile {
 }
 
 impl ModelFile {
+    /// Every measured table of the file (mount axes, hydraulic tables,
+    /// links), in file order, for rewriting their `file` paths.
+    pub fn tables_mut(&mut self) -> impl Iterator<Item = &mut TableFile> {
+        let mounts = self.mounts.iter_mut().flat_map(|m| {
+            let axes = m
+                .measured
+                .as_mut()
+                .into_iter()
+                .flat_map(|a| [a.u.as_mut(), a.v.as_mut(), a.w.as_mut()]);
+            axes.chain([m.hydraulic_table.as_mut()]).flatten()
+        });
+        mounts.chain(self.links.iter_mut().filter_map(|l| l.table.as_mut()))
+    }
+
+    /// The `file` of every table read from a CSV file, in file order (after
+    /// loading from a file: absolute paths).
+    pub fn table_files(&self) -> impl Iterator<Item = &str> {
+        let mounts = self.mounts.iter().flat_map(|m| {
+            let axes = m
+                .measured
+                .as_ref()
+                .into_iter()
+                .flat_map(|a| [a.u.as_ref(), a.v.as_ref(), a.w.as_ref()]);
+            axes.chain([m.hydraulic_table.as_ref()]).flatten()
+        });
+        mounts
+            .chain(self.links.iter().filter_map(|l| l.table.as_ref()))
+            .filter_map(|t| t.file.as_deref())
+    }
+
     /// Parses YAML 1.2 text (JSON is accepted too). Errors name the field path
     /// and line. Text nesting deeper than [`MAX_NESTING_DEPTH`] is rejected
     /// before it is parsed. The result is not yet validated.
@@ -418,9 +448,21 @@ fn serde_error(e: &serde_yaml::Error) -> ModelError {
         Some((p, m)) if !p.is_empty() && !p.contains(' ') => (p.to_string(), m.to_string()),
         _ => (String::new(), text.clone()),
     };
+    // A path of keys that are not field names (a file that is not a model
+    // file: `/etc/shadow`) is not shown.
+    if !path
+        .split(['.', '[', ']'])
+        .all(|k| k.is_empty() || crate::error::is_field_name(k))
+    {
+        path = String::new();
+    }
+    message = crate::error::redact_quoted(&message);
     for prefix in ["missing field `", "unknown field `", "duplicate field `"] {
         if let Some(rest) = message.strip_prefix(prefix) {
-            if let Some((field, _)) = rest.split_once('`') {
+            if let Some((field, _)) = rest
+                .split_once('`')
+                .filter(|(f, _)| crate::error::is_field_name(f))
+            {
                 path = if path.is_empty() || path == "." {
                     field.to_string()
                 } else {

@@ -287,8 +287,8 @@ fn read_csv(file: &str, path: &str, base_dir: Option<&Path>) -> Result<TableColu
         csv::CsvError::Header { line, text } => at(
             line,
             format!(
-                "the header must be `{STORAGE_LOSS_HEADER}` or `{REAL_IMAG_HEADER}`, got `{}`",
-                crate::error::one_line(text.trim())
+                "the header must be `{STORAGE_LOSS_HEADER}` or `{REAL_IMAG_HEADER}`, got {}",
+                crate::error::quote_found(&text)
             ),
         ),
         csv::CsvError::TooManyRows { line } => at(line, format!("at most {MAX_TABLE_POINTS} rows")),
@@ -298,7 +298,7 @@ fn read_csv(file: &str, path: &str, base_dir: Option<&Path>) -> Result<TableColu
         ),
         csv::CsvError::NotANumber { line, text, .. } => at(
             line,
-            format!("`{}` is not a number", crate::error::one_line(&text)),
+            format!("{} is not a number", crate::error::quote_found(&text)),
         ),
         csv::CsvError::NotFinite {
             line, name, value, ..

@@ -193,10 +193,16 @@ pub fn read_table(text: &str, paths: &[&str]) -> Result<Vec<f64>, ArgumentError>
     for name in &names {
         match paths.iter().position(|p| p == name) {
             Some(j) if !order.contains(&j) => order.push(j),
-            Some(_) => return Err(err(format!("column `{name}` appears twice"))),
+            Some(_) => {
+                return Err(err(format!(
+                    "column {} appears twice",
+                    crate::error::quote_found(name)
+                )))
+            }
             None => {
                 return Err(err(format!(
-                    "column `{name}` is not a parameter of the study ({})",
+                    "the header's column {} is not a parameter of the study ({})",
+                    crate::error::quote_found(name),
                     paths.join(", ")
                 )))
             }
@@ -227,8 +233,9 @@ pub fn read_table(text: &str, paths: &[&str]) -> Result<Vec<f64>, ArgumentError>
             text,
             ..
         } => err(format!(
-            "line {line}, column `{}`: `{text}` is not a number",
-            column(c)
+            "line {line}, column `{}`: {} is not a number",
+            column(c),
+            crate::error::quote_found(&text)
         )),
         CsvError::NotFinite {
             line,
