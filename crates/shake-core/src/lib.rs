@@ -53,6 +53,7 @@ pub mod error;
 pub mod examples;
 pub mod fit;
 pub mod frequency;
+pub mod memory;
 pub mod model;
 pub mod model_file;
 pub mod modes;

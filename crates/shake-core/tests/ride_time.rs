@@ -295,3 +295,34 @@ fn random_lines_are_correlated_by_the_coherence() {
         );
     }
 }
+
+#[test]
+fn a_controlled_time_history_stops_when_told_and_equals_the_plain_one_otherwise() {
+    use shake_core::ride::time::Run;
+    use std::ops::ControlFlow;
+    let m = shake_core::Model::example("sedan-hem").unwrap();
+    let road = Road::iso8608("C").unwrap();
+    let run = Run {
+        road: &road,
+        speed_m_s: 15.0,
+        duration_s: 20.0,
+        dt_s: 0.01,
+        seed: 3,
+        coherence: Coherence::Isotropic,
+    };
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let stop = |_: usize| {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        ControlFlow::Break(())
+    };
+    let e = m.ride_time_history_controlled(&run, &stop).unwrap_err();
+    assert_eq!(e, Error::Interrupted);
+    assert!(calls.load(std::sync::atomic::Ordering::Relaxed) >= 1);
+    let go = |_: usize| ControlFlow::Continue(());
+    let a = m.ride_time_history_controlled(&run, &go).unwrap();
+    let b = m
+        .ride_time_history(&road, 15.0, 20.0, 0.01, 3, Coherence::Isotropic)
+        .unwrap();
+    let seat = ResponseId::SeatTrack(0);
+    assert_eq!(a.response(seat).unwrap(), b.response(seat).unwrap());
+}

@@ -81,7 +81,13 @@ fn a_result_too_large_for_memory_is_out_of_memory() {
     let f = vec![1.0; nf as usize];
     let e = FrequencyResponse::try_zeros(f, labels(nd as usize, ni as usize)).unwrap_err();
     let bytes = 16 * (nf * nd * ni + nf * 2 * ni + nf * 4 * 3 * ni + nf);
-    assert_eq!(e, Error::OutOfMemory { bytes });
+    assert_eq!(
+        e,
+        Error::OutOfMemory {
+            bytes,
+            advice: shake_core::error::OOM_FREQUENCIES
+        }
+    );
     let message = e.to_string();
     assert!(message.contains("GB"), "{message}");
     assert!(message.len() < 120, "{message}");

@@ -365,6 +365,14 @@ fn ride(
     let coherence = Coherence::parse(coherence).map_err(ShakeError::from)?;
     let v = speed_m_s(speed_kmh).map_err(ShakeError::from)?;
     let layout = model.model.wheel_layout();
+    // The ride's peak memory reserved first: too many frequencies is a
+    // MemoryError before any work, never an abort half-way.
+    let labels = model.solver.outputs().labels();
+    shake_core::memory::probe(
+        shake_core::ride::spectral::ride_peak_bytes(labels, layout.n_wheels(), f.len()),
+        shake_core::error::OOM_FREQUENCIES,
+    )
+    .map_err(ShakeError::from)?;
     // Checked before the sweep: a grid or road that cannot ride fails at once.
     py.detach(|| {
         shake_core::ride::spectral::input_psd(&layout, &road.road, v, &f, coherence).map(|_| ())
@@ -490,13 +498,20 @@ fn ride_time_history(
     dt_s: f64,
     seed: u64,
     coherence: &str,
-) -> ShakeResult<PyTimeHistory> {
-    let coherence = Coherence::parse(coherence)?;
-    let v = speed_m_s(speed_kmh)?;
-    let h = py.detach(|| {
-        model
-            .model
-            .ride_time_history(&road.road, v, duration_s, dt_s, seed, coherence)
+) -> PyResult<PyTimeHistory> {
+    let coherence = Coherence::parse(coherence).map_err(ShakeError::from)?;
+    let v = speed_m_s(speed_kmh).map_err(ShakeError::from)?;
+    let run = shake_core::ride::time::Run {
+        road: &road.road,
+        speed_m_s: v,
+        duration_s,
+        dt_s,
+        seed,
+        coherence,
+    };
+    // Ctrl-C stops the solves between blocks (KeyboardInterrupt).
+    let h = crate::sweep::interruptible(py, |control| {
+        model.model.ride_time_history_controlled(&run, control)
     })?;
     Ok(PyTimeHistory {
         time_s: Array1::from(h.time_s.clone()),

@@ -145,7 +145,10 @@ impl FrequencyResponse {
             .iter()
             .try_fold(0u128, |acc, s| acc.checked_add(bytes_of(s)?))
             .unwrap_or(u128::MAX);
-        let oom = || Error::OutOfMemory { bytes };
+        let oom = || Error::OutOfMemory {
+            bytes,
+            advice: crate::error::OOM_FREQUENCIES,
+        };
         Ok(Self {
             displacement: try_zeros_array(Ix3(nf, nd, ni)).ok_or_else(oom)?,
             seat_track_acceleration: try_zeros_array(Ix3(nf, ns, ni)).ok_or_else(oom)?,

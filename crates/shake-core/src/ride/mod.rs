@@ -123,6 +123,16 @@ impl Model {
         )
     }
 
+    /// As [`Model::ride_time_history`], stopped by `control` between blocks
+    /// of frequencies ([`TimeHistory::simulate_controlled`]).
+    pub fn ride_time_history_controlled(
+        &self,
+        run: &time::Run<'_>,
+        control: &(dyn Fn(usize) -> std::ops::ControlFlow<()> + Sync),
+    ) -> Result<TimeHistory, Error> {
+        TimeHistory::simulate_controlled(&self.solver(), &self.wheel_layout(), run, control)
+    }
+
     /// The longest time history a measured profile `road` gives at
     /// `speed_m_s`: `(L - wheelbase) / v`, s. Errors: not a profile, a bad
     /// speed, a profile no longer than the wheelbase.

@@ -281,6 +281,24 @@ pub struct RideResponse {
     pub frequency_response: FrequencyResponse,
 }
 
+/// Bytes a ride over `n_frequencies` takes at its peak for a system with
+/// `labels` and `n_wheels` road inputs: the frequency response, two input
+/// cross-spectral matrices (the check and the ride's own) and the seat-track
+/// PSDs; for [`crate::memory::probe`] before the sweep.
+pub fn ride_peak_bytes(labels: &Labels, n_wheels: usize, n_frequencies: usize) -> u128 {
+    let nf = n_frequencies as u128;
+    let c = 16u128;
+    let (nd, ni) = (labels.dofs.len() as u128, labels.inputs.len() as u128);
+    let (ns, nm) = (
+        labels.seat_tracks.len() as u128,
+        labels.mounts.len() as u128,
+    );
+    let nh = labels.hydraulic_mounts.len() as u128;
+    let nw = n_wheels as u128;
+    let frf = c * nf * (nd * ni + ns * ni + nm * 3 * ni + nh);
+    frf + 2 * c * nf * nw * nw + 8 * nf * (ns + 1)
+}
+
 impl RideResponse {
     /// The ride from a frequency response (on a ride grid) and the wheels' layout.
     pub fn new(

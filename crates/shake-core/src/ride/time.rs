@@ -61,6 +61,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Most samples of one time history (2^22: 70 min at 1 ms).
 pub const MAX_TIME_SAMPLES: usize = 1 << 22;
@@ -211,7 +213,36 @@ pub fn profile_duration_s(
 fn out_of_memory(bytes: usize) -> Error {
     Error::OutOfMemory {
         bytes: bytes as u128,
+        advice: crate::error::OOM_TIME_HISTORY,
     }
+}
+
+/// A vector of `len` copies of `value`, allocated fallibly.
+fn try_vec<T: Clone>(len: usize, value: T) -> Result<Vec<T>, Error> {
+    crate::memory::try_vec(len, value, crate::error::OOM_TIME_HISTORY)
+}
+
+/// Bytes a time history of `n` samples on an `n_fft`-point FFT takes at
+/// its peak, for `nd` DOFs and `nw` wheels: the DOF and input amplitudes,
+/// the input histories, and the FFT's buffers (planner and signal).
+fn peak_bytes(n: usize, n_fft: usize, nd: usize, nw: usize) -> usize {
+    let nk = n_fft / 2 + 1;
+    let c = std::mem::size_of::<Complex64>();
+    let terms = [
+        nk.saturating_mul(nd).saturating_mul(c),
+        nk.saturating_mul(nw).saturating_mul(c),
+        n.saturating_mul(nw + 2).saturating_mul(8),
+        n_fft.saturating_mul(4).saturating_mul(c),
+    ];
+    terms.iter().fold(0usize, |a, &b| a.saturating_add(b))
+}
+
+/// Refuses, as [`Error::OutOfMemory`], a time history that could not be
+/// held: `bytes` are reserved once (and released) before any work, so that
+/// running out of memory is an error at the start, not an abort half-way
+/// (the FFT library allocates its own buffers infallibly).
+fn probe_memory(bytes: usize) -> Result<(), Error> {
+    crate::memory::probe(bytes as u128, crate::error::OOM_TIME_HISTORY)
 }
 
 /// An all-zero array allocated fallibly.
@@ -334,7 +365,7 @@ fn profile_inputs(
     let mut buf = Vec::new();
     buf.try_reserve_exact(n_fft)
         .map_err(|_| out_of_memory(n_fft * 16))?;
-    let mut col = vec![Complex64::new(0.0, 0.0); nk];
+    let mut col = try_vec(nk, Complex64::new(0.0, 0.0))?;
     for i in 0..nw {
         let side = layout.lines[layout.line_of[i]].side;
         let start = d0 + (x_max - layout.x_m[i]);
@@ -356,7 +387,8 @@ fn profile_inputs(
     Ok(u)
 }
 
-/// Real samples `0..n` of `x(t) = sum_k Re(R_k e^(j 2 pi k t / (N dt)))`.
+/// Real samples `0..n` of `x(t) = sum_k Re(R_k e^(j 2 pi k t / (N dt)))`
+/// (the sizes were reserved by the simulation's memory probe).
 fn synthesise(r: &[Complex64], n_fft: usize, n: usize) -> Vec<f64> {
     let mut buf = vec![Complex64::new(0.0, 0.0); n_fft];
     for (k, &v) in r.iter().enumerate() {
@@ -371,6 +403,24 @@ fn synthesise(r: &[Complex64], n_fft: usize, n: usize) -> Vec<f64> {
         .plan_fft_inverse(n_fft)
         .process(&mut buf);
     buf[..n].iter().map(|c| c.re).collect()
+}
+
+/// What a time history is of: the road, speed (m/s), record (s) and step
+/// (s), and for a random road its seed and lateral coherence.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a> {
+    /// The road: spectral (a random realisation) or a measured profile.
+    pub road: &'a Road,
+    /// m/s.
+    pub speed_m_s: f64,
+    /// s.
+    pub duration_s: f64,
+    /// s.
+    pub dt_s: f64,
+    /// Seed of a random road.
+    pub seed: u64,
+    /// Lateral coherence of a random road.
+    pub coherence: Coherence,
 }
 
 impl TimeHistory {
@@ -388,6 +438,38 @@ impl TimeHistory {
         seed: u64,
         coherence: Coherence,
     ) -> Result<Self, Error> {
+        let go_on = |_: usize| ControlFlow::Continue(());
+        let run = Run {
+            road,
+            speed_m_s,
+            duration_s,
+            dt_s,
+            seed,
+            coherence,
+        };
+        Self::simulate_controlled(solver, layout, &run, &go_on)
+    }
+
+    /// As [`TimeHistory::simulate`], calling `control(n_done)` after each
+    /// block of FFT frequencies solved; `Break` stops the solves (every
+    /// worker checks between blocks) with [`Error::Interrupted`]. Memory
+    /// for the whole record is reserved first ([`Error::OutOfMemory`] with
+    /// the advice to shorten it), and every frequency solved must lie in
+    /// the range of the model's measured tables (as in the frequency domain).
+    pub fn simulate_controlled(
+        solver: &Solver,
+        layout: &WheelLayout,
+        run: &Run<'_>,
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    ) -> Result<Self, Error> {
+        let Run {
+            road,
+            speed_m_s,
+            duration_s,
+            dt_s,
+            seed,
+            coherence,
+        } = *run;
         check_speed(speed_m_s)?;
         let n = time_samples(duration_s, dt_s)?;
         let maps = solver.outputs().clone();
@@ -402,6 +484,11 @@ impl TimeHistory {
             )
             .into());
         }
+        let n_fft = match road.measured_profile() {
+            Some(_) => 2 * (n - 1),
+            None => n,
+        };
+        probe_memory(peak_bytes(n, n_fft, maps.labels().dofs.len(), nw))?;
         let (n_fft, u) = match road.measured_profile() {
             Some(p) => {
                 let max = profile_duration_s(p, layout.span_m(), speed_m_s)?;
@@ -426,9 +513,27 @@ impl TimeHistory {
         };
         let df = 1.0 / (n_fft as f64 * dt_s);
         let nk = n_fft / 2 + 1;
-        let fft_frequency_hz: Vec<f64> = (0..nk).map(|k| k as f64 * df).collect();
+        let mut fft_frequency_hz = try_vec(nk, 0.0)?;
+        for (k, f) in fft_frequency_hz.iter_mut().enumerate() {
+            *f = k as f64 * df;
+        }
+        // The frequencies solved (those with road input) obey the tables'
+        // ranges, as a frequency-domain grid does.
+        let zero = Complex64::new(0.0, 0.0);
+        let mut solved = Vec::new();
+        solved
+            .try_reserve_exact(nk)
+            .map_err(|_| out_of_memory(nk * 8))?;
+        solved.extend(
+            (0..nk)
+                .filter(|&k| u.row(k).iter().any(|v| *v != zero))
+                .map(|k| fft_frequency_hz[k]),
+        );
+        solver.check_grid(&solved)?;
+        drop(solved);
         let nd = maps.labels().dofs.len();
         let mut q = try_zeros(nk, nd)?;
+        let stop = AtomicBool::new(false);
         let block = 256;
         let blocks: Vec<_> = q
             .axis_chunks_iter_mut(ndarray::Axis(0), block)
@@ -439,6 +544,9 @@ impl TimeHistory {
             .map_init(
                 || solver.workspace(),
                 |ws, (b, mut rows)| {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(Error::Interrupted);
+                    }
                     for (r, mut row) in rows.outer_iter_mut().enumerate() {
                         let k = b * block + r;
                         let uk = u.row(k);
@@ -451,10 +559,16 @@ impl TimeHistory {
                             row[d] = (0..nw).map(|i| x[(d, i)] * uk[i]).sum();
                         }
                     }
+                    if control(rows.nrows()).is_break() {
+                        stop.store(true, Ordering::Relaxed);
+                    }
                     Ok(())
                 },
             )
             .collect();
+        if stop.load(Ordering::Relaxed) {
+            return Err(Error::Interrupted);
+        }
         results.into_iter().collect::<Result<(), _>>()?;
         let mut input_m = try_zeros(n, nw)?;
         for i in 0..nw {
@@ -462,8 +576,12 @@ impl TimeHistory {
             let x = synthesise(&col, n_fft, n);
             input_m.column_mut(i).assign(&ndarray::Array1::from(x));
         }
+        let mut time_s = try_vec(n, 0.0)?;
+        for (m, t) in time_s.iter_mut().enumerate() {
+            *t = m as f64 * dt_s;
+        }
         Ok(Self {
-            time_s: (0..n).map(|m| m as f64 * dt_s).collect(),
+            time_s,
             dt_s,
             speed_m_s,
             seed: (!road.is_profile()).then_some(seed),

@@ -7,7 +7,7 @@
 //! the results agree to the bit.
 
 use super::fast::Fast;
-use super::metric::{check_units, Metric, ModePick, RIDE_GRID_HZ};
+use super::metric::{check_units, Metric, ModePick};
 use super::param::{apply, Parameter};
 use crate::analysis::peak::{find_peak, Peak, PeakGrid};
 use crate::analysis::Amplitude;
@@ -112,9 +112,7 @@ impl Study {
         } else {
             check_frequencies(frequency_hz)?;
         }
-        let (a, b, step) = RIDE_GRID_HZ;
-        let n = ((b - a) / step).round() as usize;
-        let ride_grid = (0..=n).map(|i| a + step * i as f64).collect();
+        let ride_grid = super::metric::ride_grid_hz();
         let fast = Fast::new(base, &parsed_params, &parsed_metrics);
         Ok(Study {
             base: base.clone(),
@@ -319,14 +317,16 @@ impl Study {
                 ),
             ));
         }
-        let len = n_d
-            .checked_mul(n_m)
-            .ok_or(Error::OutOfMemory { bytes: u128::MAX })?;
+        let len = n_d.checked_mul(n_m).ok_or(Error::OutOfMemory {
+            bytes: u128::MAX,
+            advice: crate::error::OOM_DESIGNS,
+        })?;
         let mut values: Vec<f64> = Vec::new();
         values
             .try_reserve_exact(len)
             .map_err(|_| Error::OutOfMemory {
                 bytes: len as u128 * 8,
+                advice: crate::error::OOM_DESIGNS,
             })?;
         values.resize(len, f64::NAN);
         let stop = AtomicBool::new(false);
