@@ -325,15 +325,9 @@ fn bad_areas_are_refused() {
     );
 }
 
-#[test]
-fn the_snippet_reproduces_the_fit_through_the_model() {
-    let (mount, h) = sedan_mount();
-    let data = data_of(&HemGroups::of(&mount, &h), &grid(), 0.01, 11);
-    let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
-    let snippet = fit.to_yaml("test data");
-    assert!(snippet.contains("# Hydraulic mount identified by shake fit-mount from test data"));
-    // Placed into the sedan in place of its hydraulic mount, with the
-    // placeholders filled in, the model's K* is the fit's.
+/// sedan-hem with `snippet` in place of its hydraulic mount `right`, the
+/// placeholders (position, radial rates) filled in.
+fn placed(snippet: &str) -> String {
     let filled = snippet
         .replace("[X, Y, Z]", "[-0.05, 0.45, 0.75]")
         .replace("K_U, K_V", "110.0e+3, 110.0e+3")
@@ -346,7 +340,86 @@ fn the_snippet_reproduces_the_fit_through_the_model() {
     let base = shake_core::example_yaml("sedan-hem").unwrap();
     let start = base.find("  - name: right").unwrap();
     let end = base.find("  - name: left").unwrap();
-    let text = format!("{}{}{}", &base[..start], entry, &base[end..]);
+    format!("{}{}{}", &base[..start], entry, &base[end..])
+}
+
+#[test]
+fn every_snippet_the_fit_gives_loads_as_a_model() {
+    // Over areas from absurdly small to absurdly large and chamber ratios
+    // up to their bound, the fit either refuses the options (naming them)
+    // or gives a snippet that loads; never `.inf` or a value out of range.
+    let (mount, h) = sedan_mount();
+    let data = data_of(&HemGroups::of(&mount, &h), &grid(), 0.0, 0);
+    let base = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
+    let q = base.characteristic;
+    let rho_max = q.static_stiffness / q.fluid_stiffness;
+    let areas = [1e-300, 1e-60, 1e-6, 5e-3, 1e3, 1e300];
+    let ratios = [1e-300, 1e-6, 0.04, rho_max * (1.0 - 1e-9)];
+    let (mut loaded, mut refused) = (0, 0);
+    for &piston_area in &areas {
+        for &track_area in &areas {
+            for &chamber_ratio in &ratios {
+                let options = FitOptions {
+                    piston_area,
+                    track_area,
+                    chamber_ratio,
+                };
+                match fit::fit_hydraulic_mount(&data, options) {
+                    Ok(f) => {
+                        let snippet = f.to_yaml("d.csv");
+                        let fields = snippet.lines().filter(|l| !l.starts_with('#'));
+                        assert!(
+                            fields
+                                .clone()
+                                .all(|l| !l.contains("inf") && !l.contains("nan")),
+                            "{snippet}"
+                        );
+                        Model::from_yaml_str(&placed(&snippet))
+                            .unwrap_or_else(|e| panic!("{options:?}: {e}\n{snippet}"));
+                        loaded += 1;
+                    }
+                    Err(e) => {
+                        assert!(
+                            ["areas", "chamber_ratio"].contains(&e.argument.as_str()),
+                            "{options:?}: {e}"
+                        );
+                        refused += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        loaded > 0 && refused > 0,
+        "{loaded} loaded, {refused} refused"
+    );
+    // Near the ratio's bound the main rubber is almost gone: said.
+    let near = FitOptions {
+        chamber_ratio: rho_max * (1.0 - 1e-9),
+        ..FitOptions::default()
+    };
+    let f = fit::fit_hydraulic_mount(&data, near).unwrap();
+    assert!(
+        f.warnings.iter().any(|w| w.contains("almost no stiffness")),
+        "{:?}",
+        f.warnings
+    );
+    assert!(base
+        .warnings
+        .iter()
+        .all(|w| !w.contains("almost no stiffness")));
+}
+
+#[test]
+fn the_snippet_reproduces_the_fit_through_the_model() {
+    let (mount, h) = sedan_mount();
+    let data = data_of(&HemGroups::of(&mount, &h), &grid(), 0.01, 11);
+    let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
+    let snippet = fit.to_yaml("test data");
+    assert!(snippet.contains("# Hydraulic mount identified by shake fit-mount from test data"));
+    // Placed into the sedan in place of its hydraulic mount, with the
+    // placeholders filled in, the model's K* is the fit's.
+    let text = placed(&snippet);
     let model = Model::from_yaml_str(&text).unwrap();
     let (_, m, hm) = model.hydraulic_mounts().next().unwrap();
     for f in [1.0, 9.6, 25.0] {
@@ -355,6 +428,11 @@ fn the_snippet_reproduces_the_fit_through_the_model() {
         assert!((a - b).norm() <= 1e-12 * b.norm(), "{a} vs {b}");
     }
     // With the placeholders left in, the model is refused at the field.
+    let base = shake_core::example_yaml("sedan-hem").unwrap();
+    let (start, end) = (
+        base.find("  - name: right").unwrap(),
+        base.find("  - name: left").unwrap(),
+    );
     let raw: String = snippet
         .lines()
         .filter(|l| !l.starts_with('#'))

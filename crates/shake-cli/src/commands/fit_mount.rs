@@ -6,7 +6,7 @@
 //! against the fit and a plot of both.
 
 use crate::error::{CliError, Result};
-use crate::output::format::{field, sig, Num};
+use crate::output::format::{field, json_f64, sig, Num};
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use clap::Args;
@@ -45,7 +45,7 @@ Examples:
 /// `shake-cli fit-mount`.
 #[derive(Debug, Args)]
 pub struct FitMountArgs {
-    /// Measured dynamic stiffness, CSV (see below).
+    /// Measured dynamic stiffness, CSV (see below); `-` reads standard input.
     #[arg(value_name = "DATA.csv")]
     pub data: PathBuf,
     /// Equivalent piston area A_p, m^2.
@@ -67,7 +67,7 @@ pub struct FitMountArgs {
 
 /// Runs `shake-cli fit-mount`.
 pub fn fit_mount(args: &FitMountArgs) -> Result<String> {
-    let source = args.data.display().to_string();
+    let source = crate::table_file::shown(&args.data);
     let data = read_data(&args.data, &source)?;
     let options = FitOptions {
         chamber_ratio: args.chamber_ratio,
@@ -76,7 +76,11 @@ pub fn fit_mount(args: &FitMountArgs) -> Result<String> {
     };
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
-        Some(dir) => Some(OutputDir::create(dir, "fit-mount")?),
+        Some(dir) => Some(OutputDir::create(
+            dir,
+            "fit-mount",
+            std::slice::from_ref(&args.data),
+        )?),
         None => None,
     };
     let fit = fit::fit_hydraulic_mount(&data, options).map_err(|e| {
@@ -85,13 +89,14 @@ pub fn fit_mount(args: &FitMountArgs) -> Result<String> {
             "piston_area" => "--piston-area".to_string(),
             "track_area" => "--track-area".to_string(),
             "chamber_ratio" => "--chamber-ratio".to_string(),
+            "areas" => "--piston-area, --track-area, --chamber-ratio".to_string(),
             _ => format!("{source}: {}", e.argument),
         };
         CliError::Input(format!("{argument}: {}", e.message))
     })?;
     let snippet = fit.to_yaml(&source);
     for w in &fit.warnings {
-        let _ = writeln!(io::stderr(), "warning: {}", crate::error::printable(w));
+        crate::quiet::warn(&format!("warning: {w}"));
     }
     let mut out = String::new();
     if args.json {
@@ -195,7 +200,7 @@ fn json_doc(fit: &MountFit, snippet: &str) -> String {
             .map(|(i, n)| {
                 (
                     n.to_string(),
-                    json!({"value": v[i], "uncertainty": s[i], "unit": units[i]}),
+                    json!({"value": json_f64(v[i]), "uncertainty": json_f64(s[i]), "unit": units[i]}),
                 )
             })
             .collect();
@@ -215,12 +220,12 @@ fn json_doc(fit: &MountFit, snippet: &str) -> String {
             "upper_compliance": h.upper_compliance,
             "lower_compliance": h.lower_compliance,
         },
-        "rms_storage_percent": fit.rms_storage_percent,
-        "rms_loss_angle_deg": fit.rms_loss_angle_deg,
+        "rms_storage_percent": json_f64(fit.rms_storage_percent),
+        "rms_loss_angle_deg": json_f64(fit.rms_loss_angle_deg),
         "warnings": fit.warnings,
         "yaml": snippet,
     });
-    // Infinite uncertainties become null.
+    // An undetermined (infinite) uncertainty is the string "inf".
     serde_json::to_string_pretty(&doc).expect("JSON values always serialise")
 }
 
@@ -250,7 +255,13 @@ fn write_parameters(w: &mut dyn Write, fit: &MountFit) -> io::Result<()> {
                 .zip(GROUP_UNITS)
                 .zip(g.iter().zip(&fit.uncertainty)),
         );
+    // A quantity that is both identified and a group (c_w) is one row.
+    let mut written: Vec<&str> = Vec::new();
     for ((name, unit), (v, s)) in rows {
+        if written.contains(name) {
+            continue;
+        }
+        written.push(name);
         writeln!(w, "{},{},{},{}", field(name), Num(*v), Num(*s), field(unit))?;
     }
     Ok(())

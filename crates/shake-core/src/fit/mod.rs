@@ -125,6 +125,46 @@ pub struct MountFit {
     pub data: MeasuredStiffness,
 }
 
+/// A main-rubber stiffness `k_w` below this fraction of `K_0` (a chamber
+/// ratio near its bound) is warned about.
+pub const SOFT_RUBBER_FRACTION: f64 = 1e-3;
+
+/// Refuses areas (or a chamber ratio) that make a field of the snippet a
+/// number no model file can hold (`track_mass: .inf` from a piston area of
+/// 1e-300 m^2): every group and field must be finite, positive (the track
+/// damping may be 0) and within the model's range
+/// ([`crate::model::MAX_COEFFICIENT`] and its inverse).
+fn check_representable(
+    groups: &HemGroups,
+    h: &crate::model::Hydraulic,
+) -> Result<(), ArgumentError> {
+    let max = crate::model::MAX_COEFFICIENT;
+    let values = [
+        ("k_w", groups.k_w),
+        ("c_w", groups.c_w),
+        ("k1", groups.k1),
+        ("k2", groups.k2),
+    ]
+    .into_iter()
+    .chain(h.fields());
+    for (name, v) in values {
+        let zero_ok = matches!(name, "track_damping" | "c_w") && v == 0.0;
+        if !(zero_ok || (v.is_finite() && v >= 1.0 / max && v <= max)) {
+            return Err(ArgumentError::new(
+                "areas",
+                format!(
+                    "the piston area, track area and chamber ratio give {name} = {}, which no \
+                     model can hold (finite, between {:e} and {max:e} in SI units): give the \
+                     mount's real areas (about 1e-3 m^2 for the piston, 1e-4 m^2 for the track)",
+                    Hz(v),
+                    1.0 / max
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Fits the lumped hydraulic mount to `data` (see the module docs).
 pub fn fit_hydraulic_mount(
     data: &MeasuredStiffness,
@@ -200,9 +240,21 @@ pub fn fit_hydraulic_mount(
         v.abs().sqrt()
     });
     let hydraulic = groups.hydraulic(options.piston_area, options.track_area);
+    check_representable(&groups, &hydraulic)?;
     let (rms_storage_percent, rms_loss_angle_deg) = rms_errors(&groups, data);
 
     let mut warnings = Vec::new();
+    if groups.k_w < SOFT_RUBBER_FRACTION * q.static_stiffness {
+        warnings.push(format!(
+            "the chamber ratio {} leaves the main rubber almost no stiffness (k_w = {} N/m, \
+             {:.2e} of K_0 = {} N/m; at most {:.6} is possible): check the chamber ratio",
+            Hz(rho),
+            Hz(groups.k_w),
+            groups.k_w / q.static_stiffness,
+            Hz(q.static_stiffness),
+            rho_max
+        ));
+    }
     if !best.converged {
         warnings.push(format!(
             "the optimiser stopped before its convergence test was met ({} evaluations)",

@@ -57,10 +57,19 @@ pub fn features(data: &MeasuredStiffness) -> Result<Features, ArgumentError> {
     let range = format!("{}..{} Hz", Hz(f[0]), Hz(f[n - 1]));
     let drop = PEAK_DROP * peak;
     if ip == 0 || ip == n - 1 || phi[0] > peak - drop || phi[n - 1] > peak - drop {
-        let where_ = if phi[0] > phi[n - 1] {
-            "falls from the lowest frequency"
+        // Say what the data do: no maximum inside, or one that does not
+        // fall far enough towards an end of the range.
+        let where_ = if ip == 0 {
+            "falls from the lowest frequency".to_string()
+        } else if ip == n - 1 {
+            "rises towards the highest frequency".to_string()
         } else {
-            "rises towards the highest frequency"
+            let side = if phi[0] > peak - drop {
+                "lowest"
+            } else {
+                "highest"
+            };
+            format!("has its maximum inside the range but does not fall off towards the {side} frequency")
         };
         return Err(ArgumentError::new(
             "stiffness",
