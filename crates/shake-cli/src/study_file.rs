@@ -13,6 +13,7 @@ use crate::error::{CliError, Result};
 use crate::grid::{Band, Grid};
 use serde::Deserialize;
 use shake_core::model_file::{parse_yaml, Locations};
+use shake_core::study::doe::MAX_DESIGNS;
 use shake_core::study::optimize::{Constraint, Method, Objective};
 use shake_core::study::{Metric, Parameter, Study};
 use shake_core::{Model, ModelError};
@@ -403,11 +404,34 @@ pub fn parse(text: &str, source: &str, dir: &Path, model: &Model) -> Result<Spec
             ))
         }
         (Some(doe), None) => match doe {
-            DoeFile::FullFactorial => Plan::FullFactorial,
-            DoeFile::LatinHypercube(l) => Plan::LatinHypercube {
-                n: l.n,
-                seed: l.seed,
-            },
+            DoeFile::FullFactorial => {
+                let designs = params
+                    .iter()
+                    .try_fold(1usize, |n, p| n.checked_mul(p.levels))
+                    .filter(|&n| n <= MAX_DESIGNS);
+                if designs.is_none() {
+                    return Err(err(
+                        "doe",
+                        format!(
+                            "the full factorial of the parameters' levels has more than \
+                             {MAX_DESIGNS} designs: fewer `levels`, or a latin_hypercube"
+                        ),
+                    ));
+                }
+                Plan::FullFactorial
+            }
+            DoeFile::LatinHypercube(l) => {
+                if l.n == 0 || l.n > MAX_DESIGNS {
+                    return Err(err(
+                        "doe.latin_hypercube.n",
+                        format!("must be 1 to {MAX_DESIGNS} designs, got {}", l.n),
+                    ));
+                }
+                Plan::LatinHypercube {
+                    n: l.n,
+                    seed: l.seed,
+                }
+            }
             DoeFile::Table(t) => Plan::Table(dir.join(t)),
         },
         (None, Some(o)) => {

@@ -19,6 +19,21 @@ use std::path::Path;
 /// numbers).
 pub const MAX_TABLE_FILE_BYTES: u64 = 64 * 1024 * 1024;
 
+/// The command-line name of standard input, as an input file.
+pub const STDIN: &str = "-";
+
+/// How standard input is named in messages.
+pub const STDIN_SHOWN: &str = "<stdin>";
+
+/// `path` as messages show it (`<stdin>` for `-`).
+pub fn shown(path: &Path) -> String {
+    if path.as_os_str() == STDIN {
+        STDIN_SHOWN.to_string()
+    } else {
+        path.display().to_string()
+    }
+}
+
 /// Most data rows accepted.
 pub const MAX_TABLE_ROWS: usize = 2_000_000;
 
@@ -27,19 +42,50 @@ pub const MAX_TABLE_ROWS: usize = 2_000_000;
 pub struct Table {
     /// One vector per column, each with one value per data row.
     pub columns: Vec<Vec<f64>>,
+    /// The 1-based file line of each data row.
+    pub lines: Vec<usize>,
+}
+
+impl Table {
+    /// A core error about this table's values, from `source`, with the
+    /// `columns` it was read with: an argument `NAME[i]` (entry `i` of the
+    /// column the core calls `NAME`, the first part of the header's column
+    /// name) becomes `source:LINE: COLUMN: message`; any other names the file.
+    pub fn error(&self, source: &str, columns: &[&str], e: shake_core::ArgumentError) -> CliError {
+        let source = crate::error::printable(source);
+        let entry = e.argument.strip_suffix(']').and_then(|a| a.split_once('['));
+        if let Some((name, i)) = entry {
+            let line = i.parse::<usize>().ok().and_then(|i| self.lines.get(i));
+            let column = columns
+                .iter()
+                .find(|c| c.split('_').next() == Some(name))
+                .copied()
+                .unwrap_or(name);
+            if let Some(line) = line {
+                return CliError::Input(format!("{source}:{line}: {column}: {}", e.message));
+            }
+        }
+        CliError::Input(format!("{source}: {e}"))
+    }
 }
 
 /// Reads `path`, whose header must be `columns` (comma-separated).
 pub fn read_table(path: &Path, columns: &[&str]) -> Result<Table> {
-    let shown = path.display().to_string();
+    let shown = shown(path);
     let text = read_text(path, &shown, MAX_TABLE_FILE_BYTES)?;
     parse_table(&text, &shown, columns)
 }
 
 /// Reads `path` (`shown` in messages) as UTF-8 text of at most `max_bytes`
-/// (a whole number of MiB); every failure is bad input.
+/// (a whole number of MiB); `-` is standard input. Every failure is bad
+/// input.
 pub fn read_text(path: &Path, shown: &str, max_bytes: u64) -> Result<String> {
-    text_file::read_text(path, max_bytes).map_err(|e| {
+    let read = if path.as_os_str() == STDIN {
+        text_file::read_stdin(max_bytes)
+    } else {
+        text_file::read_text(path, max_bytes)
+    };
+    read.map_err(|e| {
         CliError::Input(match e {
             text_file::ReadError::Open(e) | text_file::ReadError::Read(e) => {
                 format!("cannot read {shown}: {e}")
@@ -71,8 +117,8 @@ pub fn parse_table(text: &str, source: &str, columns: &[&str]) -> Result<Table> 
         csv::CsvError::Header { line, text } => bad(
             line,
             format!(
-                "header must be `{expected}`, got `{}`",
-                crate::error::printable(text.trim())
+                "header must be `{expected}`, got {}",
+                shake_core::error::quote_found(&text)
             ),
         ),
         csv::CsvError::TooManyRows { line } => bad(
@@ -91,8 +137,8 @@ pub fn parse_table(text: &str, source: &str, columns: &[&str]) -> Result<Table> 
         } => bad(
             line,
             format!(
-                "{name}: `{}` is not a number",
-                crate::error::printable(&text)
+                "{name}: {} is not a number",
+                shake_core::error::quote_found(&text)
             ),
         ),
         csv::CsvError::NotFinite {
@@ -100,12 +146,18 @@ pub fn parse_table(text: &str, source: &str, columns: &[&str]) -> Result<Table> 
         } => bad(line, format!("{name}: must be finite, got {text}")),
     };
     let mut out = vec![Vec::new(); columns.len()];
+    let mut lines = Vec::new();
     for row in csv::rows(text, &format).map_err(error)? {
-        for (v, column) in row.map_err(error)?.values.into_iter().zip(out.iter_mut()) {
+        let row = row.map_err(error)?;
+        lines.push(row.line);
+        for (v, column) in row.values.into_iter().zip(out.iter_mut()) {
             column.push(v);
         }
     }
-    Ok(Table { columns: out })
+    Ok(Table {
+        columns: out,
+        lines,
+    })
 }
 
 #[cfg(test)]

@@ -252,7 +252,7 @@ fn bad_study_files_exit_2_name_the_line_and_write_nothing() {
     refused(
         &format!("{DOE_HEAD}doe:\n  latin_hypercube: {{n: 0}}\n"),
         None,
-        "n: must be at least 1",
+        "doe.latin_hypercube.n: must be 1 to 1000000 designs, got 0",
     );
     refused(
         &format!("{DOE_HEAD}optimize:\n  objective: {{min: natural_hz:1}}\n  constraints:\n    powertrain_hz:z: [12, 9]\n  method: gradient\n"),

@@ -36,6 +36,18 @@ pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, ReadError> {
     text_from_bytes(bytes, max_bytes)
 }
 
+/// Reads standard input as UTF-8 text, refusing more than `max_bytes`
+/// (for a `-` input on the command line).
+pub fn read_stdin(max_bytes: u64) -> Result<String, ReadError> {
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(ReadError::Read)?;
+    text_from_bytes(bytes, max_bytes)
+}
+
 /// `bytes` as text: no more than `max_bytes`, and UTF-8.
 pub fn text_from_bytes(bytes: Vec<u8>, max_bytes: u64) -> Result<String, ReadError> {
     if bytes.len() as u64 > max_bytes {

@@ -261,7 +261,8 @@ fn refusals_keep_their_meaning_with_tables() {
     let e = Model::from_yaml_str(&text.replace("storage: [4e4, 5e4]", "storage: [4e4, 2e100]"))
         .unwrap_err();
     assert!(
-        e.path == "mounts[2].measured.w" && e.message.contains("out of the range"),
+        // At the value itself, not at the field it is copied into.
+        e.path == "mounts[2].measured.w.storage[1]" && e.message.contains("out of the range"),
         "{e}"
     );
 }

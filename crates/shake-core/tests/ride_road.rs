@@ -155,7 +155,7 @@ fn bad_roads_are_clear_errors() {
         Road::table(&[0.2, 0.1], &[1e-4, 1e-5])
             .unwrap_err()
             .argument,
-        "n"
+        "n[1]"
     );
     assert_eq!(
         Road::table(&[0.1, 0.2], &[1e-4, 0.0]).unwrap_err().argument,
@@ -165,10 +165,10 @@ fn bad_roads_are_clear_errors() {
     let e = Road::profile(&[0.0], &[0.0], &[0.0]).unwrap_err();
     assert!(e.message.contains("at least two points"), "{e}");
     let e = Road::profile(&[0.0, 1.0, 1.0], &[0.0; 3], &[0.0; 3]).unwrap_err();
-    assert_eq!(e.argument, "distance");
+    assert_eq!(e.argument, "distance[2]");
     assert!(e.message.contains("strictly increasing"), "{e}");
     let e = Road::profile(&[0.0, 1.0], &[0.0, f64::NAN], &[0.0; 2]).unwrap_err();
-    assert_eq!(e.argument, "left");
+    assert_eq!(e.argument, "left[1]");
     let e = Road::profile(&[0.0, 1.0], &[0.0; 2], &[0.0; 3]).unwrap_err();
     assert_eq!(e.argument, "right");
     let p = Road::profile(&[0.0, 2.0], &[0.0, 0.02], &[0.0, -0.02]).unwrap();

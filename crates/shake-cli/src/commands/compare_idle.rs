@@ -38,10 +38,17 @@ pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs) -> Result<IdleBlock> {
         // A model with several excitations and none named: say so, unless
         // the user named one (then it is bad input).
         (Err(CliError::Input(why)), _) | (_, Err(CliError::Input(why))) if !named => {
+            // Advice only where it helps: naming an excitation cures a
+            // model with several, not a table's range or a bad rpm grid.
+            let advice = if why.contains("excitation") {
+                "; name an excitation of both models with --excitation"
+            } else {
+                "; leave the idle block out with --no-idle"
+            };
             let mut text = String::new();
             outln!(
                 text,
-                "idle: not compared ({}); name an excitation of both models with --excitation",
+                "idle: not compared ({}){advice}",
                 crate::error::printable(&why)
             );
             return Ok(IdleBlock { text, runs: None });

@@ -465,7 +465,8 @@ fn check_speeds(rpm: &[f64], order: f64) -> Result<(), ArgumentError> {
             return Err(ArgumentError::new(
                 "rpm",
                 format!(
-                    "entry {i}: order {order} at {} rpm is {} Hz, above the limit of {} Hz",
+                    "entry {i}: order {} at {} rpm is {} Hz, above the limit of {} Hz",
+                    Hz(order),
                     Hz(r),
                     Hz(f),
                     Hz(MAX_FREQUENCY_HZ)

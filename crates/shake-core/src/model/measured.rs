@@ -95,6 +95,23 @@ pub fn table(
                 ),
             ));
         }
+        // Values the solve cannot hold are refused here, at the row, not
+        // later at the field they are copied into.
+        for (c, v) in [(1, a), (2, b)] {
+            if v.abs() > super::MAX_COEFFICIENT {
+                return Err(row_error(
+                    &cols,
+                    path,
+                    c,
+                    i,
+                    format!(
+                        "{v:e} is too large, out of the range this model can solve in double \
+                         precision (at most {:e})",
+                        super::MAX_COEFFICIENT
+                    ),
+                ));
+            }
+        }
         if a <= 0.0 {
             let what = match cols.form {
                 TableForm::StorageLoss => "the storage stiffness",
@@ -306,31 +323,13 @@ fn point(path: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
 /// path is then an error of validation).
 pub fn resolve_table_paths(file: &mut crate::ModelFile, base_dir: Option<&Path>) {
     let Some(dir) = base_dir else { return };
-    let resolve = |t: &mut TableFile| {
+    for t in file.tables_mut() {
         if let Some(f) = &t.file {
             if Path::new(f).is_relative() {
                 let joined = dir.join(f);
                 let full = std::path::absolute(&joined).unwrap_or(joined);
                 t.file = Some(full.to_string_lossy().into_owned());
             }
-        }
-    };
-    for m in &mut file.mounts {
-        if let Some(measured) = &mut m.measured {
-            for t in [&mut measured.u, &mut measured.v, &mut measured.w]
-                .into_iter()
-                .flatten()
-            {
-                resolve(t);
-            }
-        }
-        if let Some(t) = &mut m.hydraulic_table {
-            resolve(t);
-        }
-    }
-    for l in &mut file.links {
-        if let Some(t) = &mut l.table {
-            resolve(t);
         }
     }
 }

@@ -218,7 +218,7 @@ impl Road {
             positive(&format!("gd[{i}]"), g)?;
             if i > 0 && n <= n_cycles_per_m[i - 1] {
                 return Err(ArgumentError::new(
-                    "n",
+                    format!("n[{i}]"),
                     format!(
                         "must be strictly increasing: entry {i} ({} cycles/m) follows {} cycles/m",
                         Hz(n),
@@ -267,14 +267,14 @@ impl Road {
         ] {
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
                 return Err(ArgumentError::new(
-                    name,
+                    format!("{name}[{i}]"),
                     format!("entry {i} is {}: values must be finite", v[i]),
                 ));
             }
         }
         if let Some(i) = (1..distance_m.len()).find(|&i| distance_m[i] <= distance_m[i - 1]) {
             return Err(ArgumentError::new(
-                "distance",
+                format!("distance[{i}]"),
                 format!(
                     "must be strictly increasing: entry {i} ({} m) follows {} m",
                     Hz(distance_m[i]),
