@@ -3,7 +3,8 @@
 //!
 //! Grid points are `START + i STEP` for `i = 0..n`, computed by
 //! multiplication, never by repeated addition, so the points do not drift.
-//! STOP is included when it lies on the grid (within 1e-9 of a step).
+//! STOP is included when it lies on the grid (within 1e-9 of a step), and
+//! no point ever lies above STOP (a table measured to STOP covers the grid).
 
 use crate::output::format::{sig, Num};
 use std::fmt;
@@ -116,9 +117,11 @@ impl Grid {
         self.n
     }
 
-    /// The i-th point, Hz.
+    /// The i-th point, Hz: `START + i STEP`, never above STOP (the last
+    /// point of a grid whose STOP lies on it is STOP exactly, not STOP plus
+    /// a rounding error).
     pub fn point(&self, i: usize) -> f64 {
-        self.start + i as f64 * self.step
+        (self.start + i as f64 * self.step).min(self.stop)
     }
 
     /// Every point, Hz, ascending.
@@ -242,6 +245,22 @@ mod tests {
         assert!((p[590] - 30.0).abs() < 1e-12);
         // Multiplication, not accumulation.
         assert_eq!(p[123], 0.5 + 123.0 * 0.05);
+    }
+
+    #[test]
+    fn no_point_lies_above_stop() {
+        // 0.4 + 1992 * 0.05 is 100.00000000000001 in binary.
+        let (start, step) = (0.4, 0.05);
+        assert!(start + 1992.0 * step > 100.0);
+        for (s, stop) in [
+            ("0.4:100:0.05", 100.0),
+            ("0.1:40:0.1", 40.0),
+            ("0:1:0.1", 1.0),
+        ] {
+            let g = Grid::parse(s).unwrap();
+            assert!(g.points().iter().all(|&p| p <= stop), "{s}");
+            assert_eq!(g.last(), stop, "{s}: the last point is STOP itself");
+        }
     }
 
     #[test]

@@ -19,7 +19,10 @@ const RUBBER: &str = "example:sedan-rubber";
 
 /// The CLI's default ride grid, 0.4:100:0.05 Hz.
 fn ride_grid() -> Vec<f64> {
-    (0..1993).map(|i| 0.4 + i as f64 * 0.05).collect()
+    // START + i STEP, never above STOP: the last point is 100 Hz exactly.
+    (0..1993)
+        .map(|i| (0.4 + i as f64 * 0.05).min(100.0))
+        .collect()
 }
 
 fn model(name: &str) -> Model {
@@ -525,7 +528,7 @@ fn bad_profiles_and_tables_exit_2_and_write_nothing() {
         "neg.csv",
         "n_cycles_per_m,gd_m3\n0.1,1e-4\n1,-1\n",
         "--road-table",
-        "neg.csv: gd[1]",
+        "neg.csv:3: gd_m3: must be finite and > 0, got -1",
     );
     fails(
         t.path(),

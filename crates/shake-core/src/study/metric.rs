@@ -29,6 +29,14 @@ pub const DEFAULT_IDLE_ORDER: f64 = 2.0;
 /// not the study's grid.
 pub const RIDE_GRID_HZ: (f64, f64, f64) = (0.4, 100.0, 0.05);
 
+/// The points of [`RIDE_GRID_HZ`], Hz: `a + i step`, never above `b` (so a
+/// table measured to exactly 100 Hz covers it).
+pub(crate) fn ride_grid_hz() -> Vec<f64> {
+    let (a, b, step) = RIDE_GRID_HZ;
+    let n = ((b - a) / step).round() as usize;
+    (0..=n).map(|i| (a + step * i as f64).min(b)).collect()
+}
+
 /// Which powertrain mode a metric means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ModePick {
@@ -444,4 +452,17 @@ pub(crate) fn check_units(metric: &Metric, model: &Model, name: &str) -> Result<
             .map_err(|e| bad(format!("`{name}`: {} Hz: {}", Hz(f), e.message)))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_ride_grid_ends_at_its_stop() {
+        let (a, b, step) = super::RIDE_GRID_HZ;
+        let f = super::ride_grid_hz();
+        assert_eq!(f.len(), 1993);
+        assert_eq!((f[0], f[f.len() - 1]), (a, b));
+        assert!(f.iter().all(|&x| x <= b));
+        assert!(f.windows(2).all(|w| (w[1] - w[0] - step).abs() < 1e-9));
+    }
 }

@@ -687,13 +687,6 @@ fn hydraulic_jet(model: &Model, i: usize, target: Target, omega: f64) -> [Comple
     [k, kw, kww, dk, dkw]
 }
 
-/// The ride grid of a study ([`super::metric::RIDE_GRID_HZ`], as the study makes it).
-fn ride_grid() -> Vec<f64> {
-    let (a, b, step) = super::metric::RIDE_GRID_HZ;
-    let n = ((b - a) / step).round() as usize;
-    (0..=n).map(|i| a + step * i as f64).collect()
-}
-
 /// `d a_w / dp` of the Wk-weighted RMS seat acceleration on an ISO 8608
 /// road (isotropic coherence) over the ride grid: `a_w^2 = int |W|^2 S_r df`
 /// (trapezoidal rule), `S_r = h S h^H` over the road inputs, so
@@ -707,7 +700,7 @@ fn ride_aw_gradient(
     targets: &[Target],
 ) -> Result<Vec<f64>, Error> {
     use crate::ride::{spectral, Coherence, Road, Weighting};
-    let f = ride_grid();
+    let f = super::metric::ride_grid_hz();
     let road = Road::iso8608(road)?;
     let s = spectral::input_psd(
         &model.wheel_layout(),
