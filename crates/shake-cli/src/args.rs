@@ -29,6 +29,10 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// Print nothing but errors: no summary, notes, warnings or progress
+    /// (data asked for on standard output is still printed).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
 }
 
 /// Subcommands.
@@ -71,6 +75,23 @@ pub enum Command {
     /// parameters, with sensitivities (STUDY.yaml, docs/study-cli.md).
     #[command(after_help = crate::commands::STUDY_AFTER_HELP)]
     Study(crate::commands::StudyArgs),
+}
+
+impl Command {
+    /// Whether the command's standard output is data the user asked for
+    /// (kept under `--quiet`), not a summary.
+    pub fn prints_data(&self) -> bool {
+        match self {
+            Command::Example(_) => true,
+            Command::Convert(a) => a.out.as_os_str() == "-",
+            Command::Modes(a) => a.json,
+            Command::Idle(a) => a.json,
+            Command::FitMount(a) => a.json,
+            Command::Ride(a) => a.json,
+            Command::Study(a) => a.json,
+            Command::Run(_) | Command::Compare(_) | Command::Check(_) => false,
+        }
+    }
 }
 
 const RUN_AFTER_HELP: &str = "\

@@ -24,6 +24,7 @@ mod grid;
 mod output;
 mod plot;
 mod plot_study;
+mod quiet;
 mod ride_args;
 mod signals;
 mod speed;
@@ -96,12 +97,18 @@ fn main() -> ExitCode {
             error::printable(&info.to_string())
         );
     }));
+    quiet::set(cli.quiet);
     let result = match std::panic::catch_unwind(|| dispatch(&cli.command)) {
         Ok(r) => r,
         Err(_) => return ExitCode::from(error::EXIT_FAILURE),
     };
     match result {
         Ok(text) => {
+            let text = if cli.quiet && !cli.command.prints_data() {
+                String::new()
+            } else {
+                text
+            };
             let mut stdout = std::io::stdout().lock();
             match stdout
                 .write_all(text.as_bytes())

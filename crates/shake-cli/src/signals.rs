@@ -21,6 +21,8 @@ pub enum Cleanup {
     ShakeDir(PathBuf),
     /// A directory this run created; removed only if empty.
     EmptyDir(PathBuf),
+    /// A temporary file this run created (a single file's atomic write).
+    File(PathBuf),
 }
 
 static REGISTRY: Mutex<Vec<Cleanup>> = Mutex::new(Vec::new());
@@ -37,6 +39,9 @@ pub fn clean(c: &Cleanup) {
         Cleanup::EmptyDir(p) => {
             let _ = std::fs::remove_dir(p);
         }
+        Cleanup::File(p) => {
+            let _ = std::fs::remove_file(p);
+        }
     }
 }
 
@@ -51,7 +56,7 @@ pub fn clean_all(registry: &mut Vec<Cleanup>) {
 /// Removes the entries for `path` from the registry.
 pub fn forget(registry: &mut Vec<Cleanup>, path: &Path) {
     registry.retain(|c| match c {
-        Cleanup::ShakeDir(p) | Cleanup::EmptyDir(p) => p != path,
+        Cleanup::ShakeDir(p) | Cleanup::EmptyDir(p) | Cleanup::File(p) => p != path,
     });
 }
 
