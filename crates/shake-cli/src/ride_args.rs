@@ -72,15 +72,15 @@ pub struct RoadArgs {
         allow_hyphen_values = true
     )]
     pub road_gd_n0: Option<f64>,
-    /// Waviness w of the custom power law Gd(n) = Gd(n0) (n/n0)^-w.
+    /// Waviness w of the custom power law Gd(n) = Gd(n0) (n/n0)^-w
+    /// (with --road-gd-n0 only) [default: 2].
     #[arg(
         long = "road-waviness",
         value_name = "W",
-        default_value_t = 2.0,
         requires = "road_gd_n0",
         allow_hyphen_values = true
     )]
-    pub road_waviness: f64,
+    pub road_waviness: Option<f64>,
     /// Road PSD table: CSV with header n_cycles_per_m,gd_m3 (m^3),
     /// interpolated log-log between its points.
     #[arg(long = "road-table", value_name = "FILE.csv", group = "road_source")]
@@ -91,12 +91,39 @@ pub struct RoadArgs {
     pub extrapolate: bool,
     /// Lateral coherence of the left and right tracks: isotropic (the
     /// homogeneous isotropic road), correlated (both tracks the same
-    /// profile) or independent.
-    #[arg(long, value_name = "KIND", default_value = "isotropic")]
-    pub coherence: String,
+    /// profile) or independent; a spectral road's only [default: isotropic].
+    #[arg(long, value_name = "KIND")]
+    pub coherence: Option<String>,
 }
 
 /// `shake-cli ride`.
+impl RoadArgs {
+    /// The files these options read (the road table).
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        self.road_table.iter().cloned().collect()
+    }
+}
+
+impl RideArgs {
+    /// The frequency-domain grid: `--freq`, or [`RIDE_FREQ_DEFAULT`].
+    pub fn grid(&self) -> Grid {
+        self.freq
+            .unwrap_or_else(|| Grid::parse(RIDE_FREQ_DEFAULT).expect("the default grid parses"))
+    }
+
+    /// The random road's seed: `--seed`, or 0.
+    pub fn seed(&self) -> u64 {
+        self.seed.unwrap_or(0)
+    }
+
+    /// The files `ride` reads besides the model: road table, profile.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let mut files = self.road.input_files();
+        files.extend(self.profile.iter().cloned());
+        files
+    }
+}
+
 #[derive(Debug, Args)]
 #[command(group = clap::ArgGroup::new("road_source").required(true).multiple(false))]
 pub struct RideArgs {
@@ -118,15 +145,16 @@ pub struct RideArgs {
         value_parser = Speeds::parse
     )]
     pub speed: Speeds,
-    /// Frequency grid in Hz, START:STOP:STEP (the FRFs and PSDs).
+    /// Frequency grid in Hz, START:STOP:STEP (the FRFs and PSDs; the
+    /// frequency domain only: a time history's frequencies follow from
+    /// --duration-s and --dt-s) [default: 0.4:100:0.05].
     #[arg(
         long,
         value_name = "START:STOP:STEP",
-        default_value = RIDE_FREQ_DEFAULT,
         allow_hyphen_values = true,
         value_parser = Grid::parse
     )]
-    pub freq: Grid,
+    pub freq: Option<Grid>,
     /// ISO 2631-1 frequency weighting of the weighted RMS: Wk (vertical,
     /// seat), Wd (horizontal), or another the core knows.
     #[arg(long, value_name = "W", default_value = "Wk")]
@@ -141,9 +169,10 @@ pub struct RideArgs {
     /// Time step of the time history, s [default: 0.005].
     #[arg(long = "dt-s", value_name = "S", allow_hyphen_values = true)]
     pub dt_s: Option<f64>,
-    /// Seed of the random road realisation (the same seed, the same road).
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    pub seed: u64,
+    /// Seed of the random road realisation (the same seed, the same road;
+    /// --time-domain only) [default: 0].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
     /// Print the result as JSON instead of tables.
     #[arg(long)]
     pub json: bool,

@@ -58,6 +58,18 @@ pub struct OrderArgs {
     pub amplitude: AmplitudeArgs,
 }
 
+impl OrderArgs {
+    /// The files these options read (amplitude tables).
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let a = &self.amplitude;
+        [&a.torque_table, &a.force_table]
+            .into_iter()
+            .flatten()
+            .cloned()
+            .collect()
+    }
+}
+
 /// The excitation's amplitude: at most one of these; a torque excitation
 /// without one gets [`DEFAULT_TORQUE_N_M`].
 #[derive(Debug, Args)]

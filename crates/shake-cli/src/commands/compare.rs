@@ -29,7 +29,16 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     let freqs = grid.points();
     // Locked and checked before the work, so a run that cannot write fails at once.
     let mut out = match &args.out {
-        Some(dir) => Some(OutputDir::create(dir, "compare")?),
+        Some(dir) => {
+            let inputs = [
+                &a.inputs[..],
+                &b.inputs,
+                &args.ride.road.input_files(),
+                &args.order.input_files(),
+            ]
+            .concat();
+            Some(OutputDir::create(dir, "compare", &inputs)?)
+        }
         None => None,
     };
     // Sweep each model here first, so a failure names the model it is in

@@ -13,7 +13,7 @@ use super::{load_model, Loaded};
 use crate::args::{AmplitudeKind, AmplitudeSpec, IdleArgs, OrderArgs, DEFAULT_TORQUE_N_M};
 use crate::error::{CliError, Result};
 use crate::output::csv;
-use crate::output::format::{sig, Num};
+use crate::output::format::{json_f64, sig, Num};
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
@@ -128,7 +128,11 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
-        Some(dir) => Some(OutputDir::create(dir, "idle")?),
+        Some(dir) => Some(OutputDir::create(
+            dir,
+            "idle",
+            &[&loaded.inputs[..], &args.order.input_files()].concat(),
+        )?),
         None => None,
     };
     let run = order_run(&loaded, &args.order)?;
@@ -265,7 +269,7 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
 }
 
 fn magnitude_phase(z: Complex64) -> serde_json::Value {
-    json!({"magnitude": z.norm(), "phase_deg": shake_core::phase_deg(z)})
+    json!({"magnitude": json_f64(z.norm()), "phase_deg": json_f64(shake_core::phase_deg(z))})
 }
 
 fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json::Value {
@@ -276,14 +280,14 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
         seat_idle.insert(name.clone(), magnitude_phase(idle.response(id)[0]));
         let over: Vec<f64> = r.response(id).iter().map(|c| c.norm()).collect();
         let (i, max) = largest(&over);
-        seat_max.insert(name, json!({"magnitude": max, "rpm": r.rpm[i]}));
+        seat_max.insert(name, json!({"magnitude": json_f64(max), "rpm": r.rpm[i]}));
     }
     let fi = idle.transmitted_force();
     let mut force_idle = serde_json::Map::new();
     for (k, axis) in AXES.iter().enumerate() {
         force_idle.insert((*axis).into(), magnitude_phase(fi[[0, k]]));
     }
-    force_idle.insert("magnitude".into(), json!(transmitted_magnitude(idle)[0]));
+    force_idle.insert("magnitude".into(), json_f64(transmitted_magnitude(idle)[0]));
     let (i, max) = largest(&transmitted_magnitude(r));
     json!({
         "model": loaded.model.name(),

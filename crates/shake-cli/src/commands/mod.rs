@@ -30,6 +30,7 @@ use crate::error::{CliError, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use shake_core::{FrequencyResponse, Model, Solver, SweepOptions};
 use std::io::IsTerminal;
+use std::path::PathBuf;
 
 /// Prefix of a built-in model on the command line.
 pub const EXAMPLE_PREFIX: &str = "example:";
@@ -41,28 +42,50 @@ pub const PROGRESS_MIN_FREQUENCIES: usize = 20_000;
 pub struct Loaded {
     /// The validated model.
     pub model: Model,
-    /// The file path as given, or `example:NAME`.
+    /// The file path as given, `<stdin>` or `example:NAME`.
     pub source: String,
+    /// The files it was read from: the model file and its table files
+    /// (an output directory must not hold any of them).
+    pub inputs: Vec<PathBuf>,
 }
 
-/// Reads `spec`: `example:NAME` for a built-in model, else a file path.
-/// Every failure is bad input (exit 2), and names the file, line and field.
+/// Reads `spec`: `example:NAME` for a built-in model, `-` for standard
+/// input (relative table files then need an absolute path), else a file
+/// path. Every failure is bad input (exit 2), and names the file, line and
+/// field.
 pub fn load_model(spec: &str) -> Result<Loaded> {
-    let (text, source) = if let Some(name) = spec.strip_prefix(EXAMPLE_PREFIX) {
+    let input = |e: shake_core::ModelError| CliError::Input(e.to_string());
+    let (text, source, dir) = if let Some(name) = spec.strip_prefix(EXAMPLE_PREFIX) {
         let text = shake_core::example_yaml(name)
             .ok_or_else(|| CliError::Input(shake_core::unknown_example(name).to_string()))?;
-        (text.to_string(), spec.to_string())
+        (text.to_string(), spec.to_string(), None)
+    } else if spec == crate::table_file::STDIN {
+        let source = crate::table_file::STDIN_SHOWN;
+        let bytes = crate::table_file::read_text(
+            std::path::Path::new(spec),
+            source,
+            shake_core::model_file::MAX_MODEL_FILE_BYTES,
+        )?;
+        (bytes, source.to_string(), None)
     } else {
         // The error names the file itself (and the limit or byte offset).
-        let text = shake_core::model_file::read_model_text(spec)
-            .map_err(|e| CliError::Input(e.to_string()))?;
-        (text, spec.to_string())
+        let text = shake_core::model_file::read_model_text(spec).map_err(input)?;
+        // Relative table files (`file:` of a measured mount) are read next to the model file.
+        let dir = shake_core::model::base_dir_of(std::path::Path::new(spec)).to_path_buf();
+        (text, spec.to_string(), Some(dir))
     };
-    // Relative table files (`file:` of a measured mount) are read next to the model file.
-    let dir = (!spec.starts_with(EXAMPLE_PREFIX))
-        .then(|| shake_core::model::base_dir_of(std::path::Path::new(spec)));
-    let model = Model::from_yaml_str_in(&text, dir).map_err(|e| CliError::model(&source, &e))?;
-    Ok(Loaded { model, source })
+    let model =
+        Model::from_yaml_str_in(&text, dir.as_deref()).map_err(|e| CliError::model(&source, &e))?;
+    let mut inputs = Vec::new();
+    if dir.is_some() {
+        inputs.push(PathBuf::from(spec));
+    }
+    inputs.extend(model.file().table_files().map(PathBuf::from));
+    Ok(Loaded {
+        model,
+        source,
+        inputs,
+    })
 }
 
 /// Sweeps `freqs`, with a progress bar on long sweeps when stderr is a terminal.
@@ -73,20 +96,20 @@ pub fn sweep(
     serial: bool,
 ) -> Result<FrequencyResponse> {
     let options = SweepOptions { parallel: !serial };
-    let bar =
-        (freqs.len() > PROGRESS_MIN_FREQUENCIES && std::io::stderr().is_terminal()).then(|| {
-            let bar = ProgressBar::with_draw_target(
-                Some(freqs.len() as u64),
-                ProgressDrawTarget::stderr(),
-            );
-            if let Ok(style) = ProgressStyle::with_template(
-                "{msg} [{wide_bar}] {human_pos}/{human_len} frequencies, {eta} left",
-            ) {
-                bar.set_style(style.progress_chars("=> "));
-            }
-            bar.set_message(format!("sweeping {}", loaded.model.name()));
-            bar
-        });
+    let bar = (freqs.len() > PROGRESS_MIN_FREQUENCIES
+        && std::io::stderr().is_terminal()
+        && !crate::quiet::is_quiet())
+    .then(|| {
+        let bar =
+            ProgressBar::with_draw_target(Some(freqs.len() as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) = ProgressStyle::with_template(
+            "{msg} [{wide_bar}] {human_pos}/{human_len} frequencies, {eta} left",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_message(format!("sweeping {}", loaded.model.name()));
+        bar
+    });
     let result = match &bar {
         Some(bar) => solver.sweep_with_progress(freqs, options, &|n| bar.inc(n as u64)),
         None => solver.sweep(freqs, options),

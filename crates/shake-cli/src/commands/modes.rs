@@ -8,7 +8,7 @@ use super::load_model;
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
-use crate::output::format::Num;
+use crate::output::format::{json_f64, Num};
 use crate::output::OutputDir;
 use serde_json::json;
 use shake_core::modes::{Modes, PowertrainModes};
@@ -20,7 +20,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     let m = &loaded.model;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
-        Some(dir) => Some(OutputDir::create(dir, "modes")?),
+        Some(dir) => Some(OutputDir::create(dir, "modes", &loaded.inputs)?),
         None => None,
     };
     let stiffness = ModeStiffness::from_options(args.at, args.consistent);
@@ -184,12 +184,12 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
                 .dof_names
                 .iter()
                 .enumerate()
-                .map(|(i, d)| (d.clone(), json!(full.energy_percent[(i, j)])))
+                .map(|(i, d)| (d.clone(), json_f64(full.energy_percent[(i, j)])))
                 .collect();
             json!({
-                "frequency_hz": full.frequency_hz[j],
-                "damped_frequency_hz": full.damped_frequency_hz[j],
-                "damping_ratio": full.damping_ratio[j],
+                "frequency_hz": json_f64(full.frequency_hz[j]),
+                "damped_frequency_hz": json_f64(full.damped_frequency_hz[j]),
+                "damping_ratio": json_f64(full.damping_ratio[j]),
                 "overdamped": full.overdamped[j],
                 "rigid_body": full.rigid_body[j],
                 "iterations": full.iterations[j],

@@ -10,7 +10,7 @@
 
 use super::{load_model, sweep, Loaded};
 use crate::error::{CliError, Result};
-use crate::output::format::{sig, Num};
+use crate::output::format::{json_f64, sig, Num};
 use crate::output::ride_csv;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Legend, Line, Panel};
@@ -56,14 +56,21 @@ pub fn option_error(e: shake_core::ArgumentError) -> CliError {
 /// The spectral road `args` describe (`None`: none given). Core errors are
 /// reported against the option or file they came from.
 pub fn spectral_road(args: &RoadArgs) -> Result<Option<Road>> {
+    if args.road_waviness.is_some() && args.road_gd_n0.is_none() {
+        return Err(CliError::Input(
+            "--road-waviness shapes the custom power law of --road-gd-n0 only; \
+             an ISO 8608 class or a table has its own"
+                .into(),
+        ));
+    }
     let road = if let Some(class) = &args.road {
         Road::iso8608(class).map_err(option_error)?
     } else if let Some(gd) = args.road_gd_n0 {
-        Road::power_law(gd, args.road_waviness).map_err(option_error)?
+        Road::power_law(gd, args.road_waviness.unwrap_or(DEFAULT_WAVINESS)).map_err(option_error)?
     } else if let Some(path) = &args.road_table {
         let t = read_table(path, &ROAD_TABLE_COLUMNS)?;
         Road::table(&t.columns[0], &t.columns[1])
-            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?
+            .map_err(|e| t.error(&path.display().to_string(), &ROAD_TABLE_COLUMNS, e))?
     } else {
         return Ok(None);
     };
@@ -81,8 +88,11 @@ pub fn road_title(road: &Road) -> String {
 
 /// `--coherence`, as the core names it.
 pub fn coherence(args: &RoadArgs) -> Result<Coherence> {
-    Coherence::parse(&args.coherence).map_err(option_error)
+    Coherence::parse(args.coherence.as_deref().unwrap_or("isotropic")).map_err(option_error)
 }
+
+/// The waviness of `--road-gd-n0` without `--road-waviness` (ISO 8608's).
+pub const DEFAULT_WAVINESS: f64 = 2.0;
 
 /// `--weighting`, as the core names it.
 pub fn weighting(name: &str) -> Result<Weighting> {
@@ -130,11 +140,12 @@ pub fn ride(args: &RideArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let w = weighting(&args.weighting)?;
     let coh = coherence(&args.road)?;
-    if (args.duration_s.is_some() || args.dt_s.is_some())
+    if (args.duration_s.is_some() || args.dt_s.is_some() || args.seed.is_some())
         && !(args.time_domain || args.profile.is_some())
     {
         return Err(CliError::Input(
-            "--duration-s and --dt-s set up a time history: add --time-domain, or give a --profile"
+            "--duration-s, --dt-s and --seed set up a time history: add --time-domain, or give \
+             a --profile"
                 .into(),
         ));
     }
@@ -146,11 +157,15 @@ pub fn ride(args: &RideArgs) -> Result<String> {
             "give a road: --road CLASS, --road-gd-n0, --road-table or --profile".into(),
         ));
     };
-    let freqs = args.freq.points();
+    let freqs = args.grid().points();
     let speeds_m_s = args.speed.m_s();
     // Locked and checked before the work, so a run that cannot write fails at once.
     let mut dir = match &args.out {
-        Some(d) => Some(OutputDir::create(d, "ride")?),
+        Some(d) => Some(OutputDir::create(
+            d,
+            "ride",
+            &[&loaded.inputs[..], &args.input_files()].concat(),
+        )?),
         None => None,
     };
     let solver = loaded.model.solver();
@@ -204,8 +219,8 @@ pub fn ride(args: &RideArgs) -> Result<String> {
         outln!(
             out,
             "  grid {} Hz ({} points); {}",
-            args.freq,
-            args.freq.len(),
+            args.grid(),
+            args.grid().len(),
             coverage.describe()
         );
         table(&mut out, seats, w, &rows, args.speed.is_sweep());
@@ -236,7 +251,7 @@ pub fn ride(args: &RideArgs) -> Result<String> {
             format!("road: {}", road.describe()),
             format!("coherence: {}", coh.name()),
             format!("speed: {}", args.speed),
-            format!("grid: {} Hz, {} points", args.freq, args.freq.len()),
+            format!("grid: {} Hz, {} points", args.grid(), args.grid().len()),
             format!("weighting: {}; {}", w.name(), coverage.describe()),
         ];
         let wrote = d.finish(&header)?;
@@ -299,7 +314,7 @@ pub fn table(out: &mut String, seats: &[String], w: Weighting, rows: &[RideRow],
     }
 }
 
-fn coverage_json(c: &BandCoverage) -> serde_json::Value {
+pub fn coverage_json(c: &BandCoverage) -> serde_json::Value {
     json!({
         "weighting": c.weighting.name(),
         "band_hz": [c.band_hz.0, c.band_hz.1],
@@ -327,8 +342,8 @@ fn json_text(
             json!({
                 "speed_kmh": r.speed_kmh,
                 "response": format!("accel:seat.{}", seats[r.seat]),
-                "rms": r.rms,
-                "weighted_rms": r.weighted_rms,
+                "rms": json_f64(r.rms),
+                "weighted_rms": json_f64(r.weighted_rms),
                 "comfort": r.comfort(),
             })
         })
@@ -338,7 +353,7 @@ fn json_text(
         "road": road.describe(),
         "coherence": coh.name(),
         "weighting": w.name(),
-        "frequency_hz": {"start": args.freq.start, "stop": args.freq.last(), "step": args.freq.step, "points": args.freq.len()},
+        "frequency_hz": {"start": args.grid().start, "stop": args.grid().last(), "step": args.grid().step, "points": args.grid().len()},
         "band_coverage": coverage_json(coverage),
         "unit": "m/s^2",
         "results": results,

@@ -7,14 +7,14 @@
 use super::ride::{option_error, spectral_road, PROFILE_COLUMNS};
 use super::Loaded;
 use crate::error::{CliError, Result};
-use crate::output::format::{sig, Num};
+use crate::output::format::{json_f64, sig, Num};
 use crate::output::ride_csv;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Legend, Line, Panel};
 use crate::ride_args::{RideArgs, DT_DEFAULT_S, DURATION_DEFAULT_S};
 use crate::table_file::read_table;
 use serde_json::json;
-use shake_core::ride::{Coherence, Road, TimeHistory, Weighting};
+use shake_core::ride::{BandCoverage, Coherence, Road, TimeHistory, Weighting};
 use shake_core::ResponseId;
 
 /// The road of a time history: the measured profile, or the spectral road.
@@ -22,7 +22,7 @@ fn road(args: &RideArgs) -> Result<Road> {
     if let Some(path) = &args.profile {
         let t = read_table(path, &PROFILE_COLUMNS)?;
         return Road::profile(&t.columns[0], &t.columns[1], &t.columns[2])
-            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())));
+            .map_err(|e| t.error(&path.display().to_string(), &PROFILE_COLUMNS, e));
     }
     spectral_road(&args.road)?.ok_or_else(|| {
         CliError::Input("--time-domain needs a road: --road, --road-gd-n0 or --road-table".into())
@@ -38,6 +38,83 @@ fn profile_error(args: &RideArgs, e: shake_core::ArgumentError) -> CliError {
     }
 }
 
+/// Where the road came from, for messages: the profile file or the option.
+fn road_source(args: &RideArgs) -> String {
+    match &args.profile {
+        Some(p) => crate::error::printable(&p.display().to_string()).into_owned(),
+        None => "--time-domain".into(),
+    }
+}
+
+/// The largest absolute wheel input of `h`, m.
+fn largest_input_m(h: &TimeHistory) -> f64 {
+    h.input_m.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
+}
+
+/// Options a time history would ignore are refused (exit 2): `--freq`
+/// (its frequencies are `1 / duration` apart up to `1 / (2 dt)`), and with
+/// a measured profile `--coherence` and `--seed` (a profile is one road,
+/// measured, with its own left and right tracks).
+fn refuse_frequency_domain_options(args: &RideArgs) -> Result<()> {
+    if args.freq.is_some() {
+        return Err(CliError::Input(
+            "--freq sets the frequency-domain grid; a time history's frequencies follow from \
+             --duration-s and --dt-s: leave out --freq"
+                .into(),
+        ));
+    }
+    if args.profile.is_some() {
+        for (given, flag) in [
+            (args.road.coherence.is_some(), "--coherence"),
+            (args.seed.is_some(), "--seed"),
+        ] {
+            if given {
+                return Err(CliError::Input(format!(
+                    "{flag} applies to a random road; a measured --profile has its own left \
+                     and right tracks: leave out {flag}"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The part of `w`'s band a record of `duration_s` at `dt_s` resolves:
+/// from its frequency spacing `1 / duration` to its Nyquist frequency
+/// `1 / (2 dt)`. None of it is bad input (every metric would be 0).
+fn time_coverage(w: Weighting, duration_s: f64, dt_s: f64) -> Result<BandCoverage> {
+    if !(duration_s > 0.0 && dt_s > 0.0) {
+        // The core words these errors.
+        return Ok(BandCoverage::new(w, 0.0, f64::INFINITY));
+    }
+    let c = BandCoverage::new(w, 1.0 / duration_s, 0.5 / dt_s);
+    if c.covered_hz.is_none() {
+        let advice = if 0.5 / dt_s < c.band_hz.0 {
+            format!(
+                "take a shorter --dt-s (at most {} s)",
+                sig(0.5 / c.band_hz.0, 3)
+            )
+        } else {
+            format!(
+                "take a longer --duration-s (at least {} s)",
+                sig(1.0 / c.band_hz.1, 3)
+            )
+        };
+        return Err(CliError::Input(format!(
+            "--dt-s {} s, --duration-s {} s: the record resolves {}..{} Hz, none of the {} \
+             band {}..{} Hz, so every weighted metric would be 0: {advice}",
+            Num(dt_s),
+            Num(duration_s),
+            sig(1.0 / duration_s, 3),
+            sig(0.5 / dt_s, 3),
+            w.name(),
+            Num(c.band_hz.0),
+            Num(c.band_hz.1),
+        )));
+    }
+    Ok(c)
+}
+
 /// Runs the time-domain ride.
 pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence) -> Result<String> {
     if args.speed.is_sweep() {
@@ -45,6 +122,7 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
             "--speed-kmh: a time history is at one speed, got a sweep".into(),
         ));
     }
+    refuse_frequency_domain_options(args)?;
     let road = road(args)?;
     let speed_m_s = args.speed.m_s()[0];
     let dt_s = args.dt_s.unwrap_or(DT_DEFAULT_S);
@@ -57,18 +135,39 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
             .map_err(|e| profile_error(args, e))?,
         None => DURATION_DEFAULT_S,
     };
+    let coverage = time_coverage(w, duration_s, dt_s)?;
     let mut dir = match &args.out {
-        Some(d) => Some(OutputDir::create(d, "ride")?),
+        Some(d) => Some(OutputDir::create(
+            d,
+            "ride",
+            &[&loaded.inputs[..], &args.input_files()].concat(),
+        )?),
         None => None,
     };
     let h = loaded
         .model
-        .ride_time_history(&road, speed_m_s, duration_s, dt_s, args.seed, coh)
+        .ride_time_history(&road, speed_m_s, duration_s, dt_s, args.seed(), coh)
         .map_err(|e| match e {
             shake_core::Error::Argument(e) => profile_error(args, e),
             e => CliError::core(&loaded.source, e),
         })?;
-    let metrics = |id| h.metrics_weighted(id, w).map_err(option_error);
+    // A record that overflowed (a profile of 1e300 m) has no metrics:
+    // refused with its cause, never printed as inf or NaN.
+    let metrics = |id: ResponseId| {
+        let m = h.metrics_weighted(id, w).map_err(option_error)?;
+        let values = [m.rms, m.weighted_rms, m.mtvv, m.vdv, m.crest_factor];
+        if values.iter().all(|v| v.is_finite()) {
+            Ok(m)
+        } else {
+            Err(CliError::Input(format!(
+                "{}: the metrics of {} are not finite numbers: the road's heights (largest \
+                 {} m) are too large for the arithmetic; check the road's units",
+                road_source(args),
+                id.name(h.labels()),
+                sig(largest_input_m(&h), 3)
+            )))
+        }
+    };
     let seats = h.labels().seat_tracks.clone();
     let ids: Vec<ResponseId> = (0..seats.len()).map(ResponseId::SeatTrack).collect();
 
@@ -77,7 +176,7 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
     let what = if random {
         format!(
             "random realisation (seed {}) of {}",
-            args.seed,
+            args.seed(),
             road.describe()
         )
     } else {
@@ -90,11 +189,11 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
                 let m = metrics(id)?;
                 Ok(json!({
                     "response": id.name(h.labels()),
-                    "rms": m.rms,
-                    "weighted_rms": m.weighted_rms,
-                    "mtvv": m.mtvv,
-                    "vdv": m.vdv,
-                    "crest_factor": m.crest_factor,
+                    "rms": json_f64(m.rms),
+                    "weighted_rms": json_f64(m.weighted_rms),
+                    "mtvv": json_f64(m.mtvv),
+                    "vdv": json_f64(m.vdv),
+                    "crest_factor": json_f64(m.crest_factor),
                 }))
             })
             .collect::<Result<_>>()?;
@@ -107,6 +206,7 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
             "dt_s": dt_s,
             "weighting": w.name(),
             "units": {"rms": "m/s^2", "weighted_rms": "m/s^2", "mtvv": "m/s^2", "vdv": "m/s^1.75", "crest_factor": "1"},
+            "band_coverage": super::ride::coverage_json(&coverage),
             "results": results,
         });
         outln!(out, "{text}");
@@ -126,6 +226,7 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
             h.time_s.len(),
             w.name()
         );
+        outln!(out, "  FFT grid: {}", coverage.describe());
         let names: Vec<String> = ids.iter().map(|id| id.name(h.labels())).collect();
         let wr = names.iter().map(String::len).max().unwrap_or(0).max(8);
         outln!(
@@ -165,10 +266,11 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
             format!("coherence: {}", coh.name()),
             format!("speed: {}", args.speed),
             format!(
-                "time history: {} s at dt = {} s; weighting {}",
+                "time history: {} s at dt = {} s; weighting {}; {}",
                 Num(duration_s),
                 Num(dt_s),
-                w.name()
+                w.name(),
+                coverage.describe()
             ),
         ];
         let wrote = d.finish(&header)?;

@@ -31,7 +31,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
     let freqs = grid.points();
     // Locked and checked before the work, so a run that cannot write fails at once.
-    let mut dir = OutputDir::create(&args.out, "run")?;
+    let mut dir = OutputDir::create(&args.out, "run", &loaded.inputs)?;
     let solver = loaded.model.solver();
     let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
 

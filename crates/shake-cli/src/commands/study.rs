@@ -49,6 +49,10 @@ Examples:
   shake-cli study car.yaml doe.yaml --out doe-out --json";
 
 /// `shake-cli study`.
+/// `study`'s default `--out`: its own, so that a study never replaces the
+/// result of `run` in `run`'s default directory.
+pub const DEFAULT_STUDY_OUT: &str = "shake-study";
+
 #[derive(Debug, Args)]
 pub struct StudyArgs {
     /// Model file, or `example:NAME` for a built-in model.
@@ -59,7 +63,7 @@ pub struct StudyArgs {
     pub study: PathBuf,
     /// Output directory: created if missing, locked while written, replaced
     /// as a whole on success; must be new, empty or a previous shake output.
-    #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
+    #[arg(long, short, value_name = "DIR", default_value = DEFAULT_STUDY_OUT)]
     pub out: PathBuf,
     /// Print a JSON summary (designs, failures, best design, files) instead of the table.
     #[arg(long)]
@@ -71,7 +75,7 @@ pub struct StudyArgs {
 
 /// A progress bar on stderr when it is a terminal.
 fn progress(len: Option<usize>, what: &str) -> Option<ProgressBar> {
-    if !std::io::stderr().is_terminal() {
+    if !std::io::stderr().is_terminal() || crate::quiet::is_quiet() {
         return None;
     }
     let bar = ProgressBar::with_draw_target(len.map(|n| n as u64), ProgressDrawTarget::stderr());
@@ -284,6 +288,14 @@ fn render_err(file: &str) -> impl Fn(String) -> CliError + '_ {
 pub fn study(args: &StudyArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let spec = study_file::read(&args.study, &loaded.model)?;
+    // Locked and checked before the work, so a run that cannot write (or
+    // would replace one of its inputs) fails at once.
+    let mut inputs = loaded.inputs.clone();
+    inputs.push(args.study.clone());
+    if let Plan::Table(p) = &spec.plan {
+        inputs.push(p.clone());
+    }
+    let mut dir = OutputDir::create(&args.out, "study", &inputs)?;
     let model = spec.study.base();
     let name = model.name().to_string();
     let param_names: Vec<String> = spec
@@ -303,6 +315,21 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     };
     let n = found.errors.len();
     let n_failed = found.errors.iter().filter(|e| e.is_some()).count();
+    if n > 0 && n_failed == n {
+        // Nothing to report: a failure, not a result (exit 1, nothing written).
+        let first = found
+            .errors
+            .iter()
+            .flatten()
+            .next()
+            .cloned()
+            .unwrap_or_default();
+        return Err(CliError::Solve(format!(
+            "{}: all {n} designs failed, so the study has no result; the first: {}",
+            loaded.source,
+            printable(&first)
+        )));
+    }
     let best_values = found
         .best
         .map(|b| found.designs[b * np..(b + 1) * np].to_vec());
@@ -422,7 +449,6 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     }
 
     // Write.
-    let mut dir = OutputDir::create(&args.out, "study")?;
     dir.write("designs.csv", |w| {
         study_csv::write_designs(
             w,
@@ -469,7 +495,8 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         format!("designs: {n}, failed: {n_failed}"),
     ];
     header.extend(sens_note.iter().cloned());
-    let files: Vec<String> = dir.files().to_vec();
+    let mut files: Vec<String> = dir.files().to_vec();
+    files.push("study.txt".into());
     let wrote = dir.finish(&header)?;
 
     let best_metrics = found
@@ -504,7 +531,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         if let Some(o) = &found.optimum {
             summary["best"]["feasible"] = o.feasible.into();
             summary["best"]["violation"] = json_num(o.violation);
-            summary["converged"] = o.converged.into();
+            summary["stopped"] = stop_reason(&spec.plan, o).into();
             summary["evaluations"] = o.evaluations.into();
         }
         return Ok(format!("{summary:#}\n"));
@@ -519,15 +546,14 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             out,
             "  {} designs evaluated, {}, {}",
             o.evaluations,
-            if o.converged {
-                "converged"
-            } else {
-                "not converged"
-            },
+            stop_reason(&spec.plan, o),
             if o.feasible {
                 "feasible".to_string()
             } else {
-                format!("infeasible (violation {})", sig(o.violation, 3))
+                format!(
+                    "infeasible: no design met the constraints (smallest violation {})",
+                    sig(o.violation, 3)
+                )
             }
         );
     }
@@ -553,7 +579,27 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     Ok(out)
 }
 
-/// A JSON number, or null when not finite.
+/// Why the optimiser stopped, in words that say what happened: the gradient
+/// method converges (or stops at its iteration limit); differential
+/// evolution runs its generations, which proves no optimum.
+fn stop_reason(plan: &Plan, o: &Optimum) -> &'static str {
+    match plan {
+        Plan::Optimize {
+            method: optimize::Method::DifferentialEvolution { .. },
+            ..
+        } => {
+            if o.converged {
+                "ran all generations"
+            } else {
+                "stopped before the last generation"
+            }
+        }
+        _ if o.converged => "converged",
+        _ => "not converged (iteration limit)",
+    }
+}
+
+/// A JSON number (a non-finite one as a string, never null).
 fn json_num(v: f64) -> serde_json::Value {
-    serde_json::Number::from_f64(v).map_or(serde_json::Value::Null, serde_json::Value::Number)
+    crate::output::format::json_f64(v)
 }

@@ -60,6 +60,16 @@ pub fn percent(v: f64) -> String {
     }
 }
 
+/// `v` as a JSON value that never hides a non-finite number: a number when
+/// finite, else the string `"inf"`, `"-inf"` or `"NaN"` (the CSV spelling;
+/// JSON has no such numbers, and `null` would read as "missing").
+pub fn json_f64(v: f64) -> serde_json::Value {
+    match serde_json::Number::from_f64(v) {
+        Some(n) => serde_json::Value::Number(n),
+        None => serde_json::Value::String(Num(v).to_string()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,6 +7,7 @@ pub mod format;
 mod manifest;
 pub mod names;
 pub mod ride_csv;
+pub mod single_file;
 mod staging;
 pub mod study_csv;
 

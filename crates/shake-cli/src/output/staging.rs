@@ -134,6 +134,44 @@ fn lock_dir(dir: &Path, shown: &Path) -> Result<File> {
     Err(output_error(shown, "keeps changing while being locked"))
 }
 
+/// Refuses (bad input) an output directory `dir` that holds one of the
+/// run's input files, directly or below, by its own path or through a link:
+/// replacing `dir` would delete what the run has just read.
+fn refuse_inputs_inside(dir: &Path, shown: &Path, inputs: &[PathBuf]) -> Result<()> {
+    let Ok(dir) = fs::canonicalize(dir) else {
+        return Ok(());
+    };
+    for input in inputs {
+        // The file itself and, for a link, where the link sits.
+        let resolved = fs::canonicalize(input).ok();
+        let placed = match (input.parent(), input.file_name()) {
+            (Some(p), Some(n)) => {
+                let p = if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                };
+                fs::canonicalize(p).ok().map(|p| p.join(n))
+            }
+            _ => None,
+        };
+        if [resolved, placed]
+            .iter()
+            .flatten()
+            .any(|p| p.starts_with(&dir))
+        {
+            return Err(CliError::Input(format!(
+                "{} is an input of this run and lies in the output directory {}, which the \
+                 run replaces as a whole: move it out of {} or choose another --out",
+                crate::error::printable(&input.display().to_string()),
+                crate::error::printable(&shown.display().to_string()),
+                crate::error::printable(&shown.display().to_string()),
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Checks that `dir` is empty or holds a previous shake result only.
 fn check_ours(dir: &Path, shown: &Path) -> Result<()> {
     let listed = manifest::read(dir).map_err(|why| {
@@ -303,10 +341,12 @@ fn exchange(
 
 impl OutputDir {
     /// Opens `dir` for `command` (one of [`super::manifest::COMMANDS`], so
-    /// that the next run can read the manifest back): creates it if needed,
-    /// locks it, checks that it holds nothing but a previous shake result,
-    /// removes stale staging data and creates the staging directory.
-    pub fn create(dir: &Path, command: &'static str) -> Result<Self> {
+    /// that the next run can read the manifest back): refuses it if it holds
+    /// one of the run's `inputs` (bad input), creates it if needed, locks it,
+    /// checks that it holds nothing but a previous shake result, removes
+    /// stale staging data and creates the staging directory. Call it before
+    /// any work.
+    pub fn create(dir: &Path, command: &'static str, inputs: &[PathBuf]) -> Result<Self> {
         assert!(
             manifest::COMMANDS.contains(&command),
             "`{command}` is missing from manifest::COMMANDS"
@@ -316,6 +356,7 @@ impl OutputDir {
             if !m.is_dir() {
                 return Err(output_error(&shown, "exists and is not a directory"));
             }
+            refuse_inputs_inside(dir, &shown, inputs)?;
         }
         let created = create_dirs(dir, &shown)?;
         let mut guard = Partial {
