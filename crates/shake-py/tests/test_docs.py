@@ -70,3 +70,16 @@ def test_overhead_script_runs():
     p = run_script(PACKAGE_DIR / "bench" / "overhead.py", "--points", "2000", "--repeats", "3")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "worst ratio" in p.stdout
+
+
+def test_every_python_model_method_the_docs_name_exists():
+    """`Model.name` (Python's dotted form, not Rust's `Model::name`) in the
+    docs and READMEs names a real attribute of shake.Model."""
+    from conftest import REPO_ROOT
+    pages = sorted((REPO_ROOT / "docs").glob("*.md")) + [REPO_ROOT / "README.md", PACKAGE_DIR / "README.md"]
+    named = set()
+    for page in pages:
+        named.update(re.findall(r"`(?:shake\.)?Model\.([A-Za-z_]\w*)", page.read_text(encoding="utf-8")))
+    assert "from_yaml" in named
+    missing = sorted(n for n in named if not hasattr(shake.Model, n))
+    assert not missing, missing

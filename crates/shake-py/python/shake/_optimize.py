@@ -82,8 +82,12 @@ class Optimum:
         Designs evaluated.
     history : list of HistoryEntry
         One entry per iteration or generation.
-    model : Model
-        The model of the best design (``model.to_yaml()`` is its model file).
+    model : Model or None
+        The model of the best design (``model.to_yaml()`` is its model file);
+        None when no design could be evaluated (then ``feasible`` is False
+        and ``error`` says why).
+    error : str or None
+        Why the best design failed, when every design failed.
     scipy_result : scipy.optimize.OptimizeResult
         scipy's own result (on the unit cube).
     """
@@ -99,7 +103,8 @@ class Optimum:
         self.message: str = fields["message"]
         self.n_evaluations: int = fields["n_evaluations"]
         self.history: List[HistoryEntry] = fields["history"]
-        self.model: Model = fields["model"]
+        self.model: Optional[Model] = fields["model"]
+        self.error: Optional[str] = fields.get("error")
         self.scipy_result: Any = fields["scipy_result"]
 
     def history_to_pandas(self) -> "pandas.DataFrame":
@@ -216,7 +221,11 @@ class _Problem:
         return self._values[key]
 
     def metrics_many(self, u: np.ndarray) -> np.ndarray:
-        """``(S, n_metrics)`` for ``u`` of shape ``(N, S)`` (one batched call)."""
+        """``(S, n_metrics)`` for ``u`` of shape ``(N, S)`` (one batched call;
+        scipy asks for an empty batch when no member of a generation is
+        feasible)."""
+        if u.shape[1] == 0:
+            return np.empty((0, len(self.study.metric_names)))
         key = b"S" + u.tobytes()
         if key not in self._values:
             if len(self._values) > 64:
@@ -347,6 +356,14 @@ def optimize(
     violation = problem.violation(m)
     tolerance = max([1e-6 * abs(bnd) for _, bnd, _ in problem.rows], default=0.0)
     x = problem.design(u)
+    # A failed best design (every design failed) is an infeasible result,
+    # as the CLI reports it, not an exception.
+    model: Optional[Model] = None
+    error: Optional[str] = None
+    if np.all(np.isfinite(m)):
+        model = inner.model_at(x)
+    else:
+        error = _design_error(inner, x)
     return Optimum(
         x=x,
         param_names=list(study.param_names),
@@ -358,6 +375,22 @@ def optimize(
         message=str(res.message),
         n_evaluations=problem.n_evaluations,
         history=history,
-        model=inner.model_at(x),
+        model=model,
+        error=error,
         scipy_result=res,
     )
+
+
+def _design_error(study: "Study", x: np.ndarray) -> str:
+    """Why design ``x`` of ``study`` fails (its evaluation's error)."""
+    import warnings
+
+    from ._study import DesignError
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            study.evaluate(x[None, :], errors="raise")
+        except DesignError as e:
+            return e.errors[0][1] if e.errors else str(e)
+    return "the design's metrics are not finite"
