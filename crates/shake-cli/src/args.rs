@@ -16,8 +16,9 @@ const ABOUT: &str = "Engine-shake analysis of a full-vehicle model: powertrain o
 hydraulic mounts, body, suspensions and tires, excited by road displacement under each wheel.";
 
 const AFTER_HELP: &str = "\
-MODEL is a model file (YAML, see docs/model-file.md) or `example:NAME` for a built-in \
-model (`shake-cli example` lists them).
+MODEL is a model file (YAML, see docs/model-file.md), `-` for standard input, or \
+`example:NAME` for a built-in model (`shake-cli example` lists them). --quiet prints \
+nothing but errors (and data asked for on standard output).
 
 Exit codes: 0 success; 2 bad input (model file, arguments, usage); 1 any other \
 failure (singular solve, I/O error while writing output).";
@@ -186,7 +187,7 @@ fn band_help() -> String {
 /// `shake-cli run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
     #[command(flatten)]
@@ -234,7 +235,7 @@ pub struct CompareArgs {
 /// `shake-cli check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
 }
@@ -242,10 +243,13 @@ pub struct CheckArgs {
 /// `shake-cli convert`.
 #[derive(Debug, Args)]
 pub struct ConvertArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "IN")]
     pub model: String,
-    /// Where to write the converted model file (replaced atomically; never IN).
+    /// Where to write the converted model file: `-` for standard output; a
+    /// new or regular file (or a link to one) is replaced atomically with
+    /// its mode kept; anything else (a FIFO, a device, a directory) is
+    /// refused; never IN. See docs/output-directory.md.
     #[arg(value_name = "OUT")]
     pub out: PathBuf,
 }
@@ -253,7 +257,7 @@ pub struct ConvertArgs {
 /// `shake-cli modes`.
 #[derive(Debug, Args)]
 pub struct ModesArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
     /// Powertrain mount stiffness at this frequency in Hz (the storage part

@@ -127,7 +127,7 @@ impl RideArgs {
 #[derive(Debug, Args)]
 #[command(group = clap::ArgGroup::new("road_source").required(true).multiple(false))]
 pub struct RideArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
     #[command(flatten)]

@@ -270,7 +270,7 @@ impl PyModel {
         table_rpm: Option<PyReadonlyArray1<'_, f64>>,
         table_amplitude: Option<PyReadonlyArray1<'_, f64>>,
         excitation: Option<&str>,
-    ) -> ShakeResult<order::PyOrderResponse> {
+    ) -> PyResult<order::PyOrderResponse> {
         let table = table_rpm.zip(table_amplitude);
         order::order_response(py, &self.model, rpm, order, amplitude, table, excitation)
     }

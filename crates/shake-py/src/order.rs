@@ -4,7 +4,7 @@
 //! new read-only arrays; `table` is the core's one table (`order.csv`'s
 //! columns, [`OrderResponse::COLUMNS`]).
 
-use crate::error::ShakeResult;
+use crate::error::{ShakeError, ShakeResult};
 use crate::{read_only, response_names, values, view};
 use ndarray::Array1;
 use numpy::{Complex64, PyArray, PyArray1, PyArray2, PyReadonlyArray1};
@@ -32,7 +32,7 @@ pub fn order_response(
     constant: Option<f64>,
     table: Option<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>,
     excitation: Option<&str>,
-) -> ShakeResult<PyOrderResponse> {
+) -> PyResult<PyOrderResponse> {
     let amplitude = match (constant, table) {
         (Some(v), None) => Amplitude::Constant(v),
         (None, Some((r, a))) => Amplitude::Table {
@@ -40,15 +40,20 @@ pub fn order_response(
             amplitude: values(&a),
         },
         _ => {
-            return Err(shake_core::ArgumentError::new(
+            return Err(ShakeError::from(shake_core::ArgumentError::new(
                 "amplitude",
                 "give a constant amplitude or a table (rpm, amplitude), not both",
-            )
+            ))
             .into())
         }
     };
     let rpm = values(&rpm);
-    let r = py.detach(|| model.order_response(&rpm, order, &amplitude, excitation))?;
+    // Ctrl-C stops the sweep between blocks (KeyboardInterrupt).
+    let r = crate::sweep::interruptible(py, |control| {
+        shake_core::analysis::order::order_response_controlled(
+            model, &rpm, order, &amplitude, excitation, control,
+        )
+    })?;
     Ok(PyOrderResponse::from(r))
 }
 

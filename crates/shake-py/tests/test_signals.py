@@ -61,3 +61,68 @@ def test_sweep_too_large_for_memory_is_memory_error(tmp_path):
     lines = lines_of_memory_limited_child(tmp_path, prepare, "m.frequency_response(f)", after)
     assert "GB of memory" in lines[0], lines[0]  # the size that did not fit
     assert lines[1] == "alive 2 True", lines
+
+
+# Every Python call that can run longer than a second, with a call that
+# does (and the statement that shows the interpreter alive afterwards).
+# Calls not listed are bounded by their input's caps to well under a
+# second (modes, peaks, fits, single designs).
+LONG_CALLS = {
+    "frequency_response": (
+        "f = np.linspace(0.5, 30.0, 5_000_000)",
+        "m.frequency_response(f, mount_forces=False, parallel=parallel)",
+    ),
+    "ride": (
+        "f = np.linspace(0.4, 100.0, 3_000_000)",
+        "m.ride(shake.Road.iso8608('C'), 60.0, f, parallel=parallel)",
+    ),
+    "ride_time_history": (
+        "",
+        "m.ride_time_history(shake.Road.iso8608('C'), 60.0, 20971.0, 0.005)",
+    ),
+    "order_response": (
+        "rpm = np.linspace(600.0, 6000.0, 5_000_000)",
+        "m.order_response(rpm, 2.0, 60.0)",
+    ),
+}
+
+
+@pytest.mark.parametrize("call", sorted(LONG_CALLS))
+def test_every_long_call_stops_within_a_second_of_ctrl_c(tmp_path, call):
+    setup, long_call = LONG_CALLS[call]
+    prepare = f"""
+        import numpy as np
+        import shake
+
+        m = shake.Model.example("sedan-hem")
+        {setup}
+    """
+    after = """
+        print("alive", len(m.frequency_response([5.0, 10.0])), flush=True)
+    """
+    lines, latency = lines_after_ctrl_c(tmp_path, "parallel", prepare, long_call, after, wait_s=1.0)
+    print(f"{call}: KeyboardInterrupt {latency * 1e3:.0f} ms after SIGINT")
+    assert lines == ["alive 2"], lines
+
+
+@pytest.mark.parametrize(
+    "too_large",
+    [
+        "m.ride(shake.Road.iso8608('C'), 60.0, np.linspace(0.4, 100.0, 3_000_000))",
+        "m.ride_time_history(shake.Road.iso8608('C'), 60.0, 20971.0, 0.005)",
+    ],
+)
+def test_rides_too_large_for_memory_are_memory_errors(tmp_path, too_large):
+    prepare = """
+        import numpy as np
+        import shake
+
+        m = shake.Model.example("sedan-hem")
+        m.frequency_response(np.linspace(1.0, 10.0, 1000))   # thread pool made before the limit
+    """
+    after = """
+        print("alive", len(m.frequency_response([5.0, 10.0])), flush=True)
+    """
+    lines = lines_of_memory_limited_child(tmp_path, prepare, too_large, after)
+    assert "of memory" in lines[0], lines[0]
+    assert lines[1] == "alive 2", lines

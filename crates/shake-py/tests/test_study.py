@@ -270,6 +270,29 @@ def test_optimizers_stop_at_a_lower_bound_on_the_frequency(frequency_study, meth
     assert r.objective >= f_b * (1 - 1e-6) and r.feasible
 
 
+def test_differential_evolution_without_a_feasible_design_is_an_infeasible_result(frequency_study):
+    """No design meets f >= 2 f_hi: scipy then sees empty batches; the
+    result is marked infeasible (as slsqp and the CLI report it), not an error."""
+    s = frequency_study
+    metric = s.metric_names[0]
+    lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
+    f_hi = s.evaluate([hi])[0, 0]
+    r = s.optimize(metric, list(zip(lo, hi)), {metric: (2.0 * f_hi, None)},
+                   method="differential_evolution", seed=3, maxiter=5)
+    assert not r.feasible and r.violation > 0.5 * f_hi
+    assert r.model == s.model_at(r.x)
+
+
+def test_differential_evolution_where_every_design_fails_is_an_infeasible_result(hem, grid):
+    """A failed design is infinitely bad: when all fail, the result says so."""
+    s = shake.Study(hem, W_RATES, ["powertrain_hz:z"], grid)
+    bounds = [(-2.0, -1.0), (-2.0, -1.0)]  # negative stiffness: every design invalid
+    r = s.optimize("powertrain_hz:z", bounds, method="differential_evolution", seed=1, maxiter=3)
+    assert not r.feasible and r.model is None
+    assert r.error is not None and "stiffness" in r.error, r.error
+    assert np.isnan(r.objective) or np.isinf(r.objective)
+
+
 def test_differential_evolution_is_reproducible_by_seed(frequency_study):
     s = frequency_study
     b = list(zip(0.5 * s.base_values, 1.5 * s.base_values))

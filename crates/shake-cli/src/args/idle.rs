@@ -27,7 +27,7 @@ Examples:
 /// `shake-cli idle`.
 #[derive(Debug, Args)]
 pub struct IdleArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
     #[command(flatten)]

@@ -44,6 +44,11 @@ Files of the result in --out:
   history.csv/.svg  best objective and constraint violation per iteration (optimisation)
   study.txt, .shake-output.json
 
+--out (default shake-study) is checked and locked before any design is evaluated; it must be
+new, empty or a previous shake output, and must not hold the model, the study file or its
+design table (docs/output-directory.md). A study in which every design fails exits 1 and
+writes nothing.
+
 Examples:
   shake-cli study example:sedan-hem study.yaml --out study-out
   shake-cli study car.yaml doe.yaml --out doe-out --json";
@@ -55,7 +60,7 @@ pub const DEFAULT_STUDY_OUT: &str = "shake-study";
 
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Model file, or `example:NAME` for a built-in model.
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
     /// Study file (YAML, docs/study-cli.md).

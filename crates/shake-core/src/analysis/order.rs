@@ -37,6 +37,7 @@ use crate::response::{phase_deg, FrequencyResponse, InputKind, Labels, ResponseI
 use crate::solve::{Solver, SweepOptions};
 use ndarray::Array2;
 use num_complex::Complex64;
+use std::ops::ControlFlow;
 
 /// Name of the unit torque about the crank axis that the order analysis of
 /// a model without excitations uses.
@@ -305,14 +306,19 @@ impl OrderResponse {
     /// The same analysis solved at exactly `rpm` (an idle speed), a
     /// response with that one rpm. The amplitude table must cover it.
     pub fn value_at_rpm(&self, rpm: f64) -> Result<OrderResponse, Error> {
+        let source = Source {
+            amplitude: &self.source,
+            excitation: self.excitation.clone(),
+            excitation_kind: self.excitation_kind,
+        };
+        let go_on = |_: usize| ControlFlow::Continue(());
         sweep(
             self.solver.clone(),
             &[rpm],
             self.order,
-            &self.source,
-            self.excitation.clone(),
-            self.excitation_kind,
+            source,
             self.links.clone(),
+            &go_on,
         )
     }
 
@@ -357,6 +363,21 @@ pub fn order_response(
     order: f64,
     amplitude: &Amplitude,
     excitation: Option<&str>,
+) -> Result<OrderResponse, Error> {
+    let go_on = |_: usize| ControlFlow::Continue(());
+    order_response_controlled(model, rpm, order, amplitude, excitation, &go_on)
+}
+
+/// As [`order_response`], calling `control(n_done)` after each block of
+/// engine speeds solved; `Break` stops the sweep with [`Error::Interrupted`]
+/// (see [`Solver::sweep_into_controlled`]).
+pub fn order_response_controlled(
+    model: &Model,
+    rpm: &[f64],
+    order: f64,
+    amplitude: &Amplitude,
+    excitation: Option<&str>,
+    control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
     amplitude.at(rpm)?;
@@ -405,15 +426,19 @@ pub fn order_response(
     let solver = model.solver().for_input(input);
     let kind = solver.outputs().labels().input_kinds[0];
     let links = LinkForce::all(model);
-    sweep(
-        solver,
-        rpm,
-        order,
+    let source = Source {
         amplitude,
-        wanted.to_string(),
-        kind,
-        links,
-    )
+        excitation: wanted.to_string(),
+        excitation_kind: kind,
+    };
+    sweep(solver, rpm, order, source, links, control)
+}
+
+/// What drives an order sweep: the amplitude against rpm and the excitation.
+struct Source<'a> {
+    amplitude: &'a Amplitude,
+    excitation: String,
+    excitation_kind: InputKind,
 }
 
 /// `model` with a unit torque about its crank axis, [`DEFAULT_EXCITATION`],
@@ -482,15 +507,21 @@ fn sweep(
     solver: Solver,
     rpm: &[f64],
     order: f64,
-    source: &Amplitude,
-    excitation: String,
-    excitation_kind: InputKind,
+    Source {
+        amplitude: source,
+        excitation,
+        excitation_kind,
+    }: Source<'_>,
     links: Vec<LinkForce>,
+    control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
     let amplitude = source.at(rpm)?;
     let frequency_hz: Vec<f64> = rpm.iter().map(|r| order * r / 60.0).collect();
-    let unit = solver.sweep(&frequency_hz, SweepOptions::default())?;
+    solver.check_grid(&frequency_hz)?;
+    let mut unit =
+        FrequencyResponse::try_zeros(frequency_hz.clone(), solver.outputs().labels().clone())?;
+    solver.sweep_into_controlled(&mut unit, SweepOptions::default(), control)?;
     Ok(OrderResponse {
         rpm: rpm.to_vec(),
         frequency_hz,

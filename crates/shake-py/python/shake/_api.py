@@ -729,7 +729,9 @@ class Model(_Wrapper):
     ) -> "TimeHistory":
         """The response time history on a road at one speed: a random
         realisation of a spectral road (reproducible from ``seed``) or a
-        measured profile, through the FRFs on the FFT grid.
+        measured profile, through the FRFs on the FFT grid. Solved in Rust
+        with the GIL released; Ctrl-C stops it, and a record too long for
+        memory raises MemoryError before any work.
 
         Parameters
         ----------
@@ -773,7 +775,7 @@ class Model(_Wrapper):
         frequency ``f = order * rpm / 60`` Hz with the amplitude given; every
         response is its complex amplitude there, in the response's SI unit
         (seat-track acceleration in m/s^2, mount forces in N). Solved in Rust
-        with the GIL released.
+        with the GIL released (Ctrl-C stops it).
 
         Parameters
         ----------
