@@ -681,3 +681,138 @@ fn pipe(c: &mut std::process::Command, input: &[u8]) -> std::process::Output {
     child.stdin.take().unwrap().write_all(input).unwrap();
     child.wait_with_output().unwrap()
 }
+
+#[cfg(debug_assertions)] // the pause hook exists in debug builds only
+#[test]
+fn two_studies_into_one_directory_do_not_both_succeed() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let t = tmp();
+    let d = t.path();
+    let study = "parameters:\n  - {path: mounts.left.stiffness.w, scale: [0.9, 1.1]}\n\
+                 metrics: [powertrain_hz:z]\ndoe:\n  latin_hypercube: {n: 3, seed: 1}\n";
+    write(d, "s.yaml", study);
+    // The first study pauses at its first file, holding the directory.
+    let mut first = Command::new(env!("CARGO_BIN_EXE_shake-cli"))
+        .args(["study", "example:sedan-hem", "s.yaml", "--out", "o"])
+        .current_dir(d)
+        .env("SHAKE_FAULT", "pause:write")
+        .env("SHAKE_FAULT_RESUME", d.join("resume"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(first.stderr.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    assert!(line.starts_with("fault: paused at write"), "{line}");
+    let second = shake(d, &["study", "example:sedan-hem", "s.yaml", "--out", "o"]);
+    assert_eq!(second.code, 1, "{}", second.stderr);
+    assert!(
+        second
+            .stderr
+            .contains("another shake-cli run is writing to this directory"),
+        "{}",
+        second.stderr
+    );
+    write(d, "resume", "");
+    assert!(first.wait().unwrap().success());
+    assert!(d.join("o/designs.csv").is_file());
+}
+
+#[test]
+fn fit_mount_reads_standard_input_and_lists_each_quantity_once() {
+    use std::f64::consts::TAU;
+    let m = shake_core::Model::example("sedan-hem").unwrap();
+    let (_, mount, h) = m.hydraulic_mounts().next().unwrap();
+    let g = shake_core::fit::HemGroups::of(mount, h);
+    let mut csv = String::from("frequency_hz,real,imag\n");
+    for i in 0..80 {
+        let f = 0.5 + 0.5 * i as f64;
+        let k = g.dynamic_stiffness(TAU * f) * (1.0 + 0.01 * (1.7 * i as f64).sin());
+        csv.push_str(&format!("{f},{},{}\n", k.re, k.im));
+    }
+    let t = tmp();
+    let d = t.path();
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_shake-cli"));
+    let out = pipe(
+        c.args(["fit-mount", "-", "--out", "o"]).current_dir(d),
+        csv.as_bytes(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("fit-mount: <stdin> (80 points"));
+    let p = Csv::read(&d.join("o/fit_parameters.csv"));
+    let names: Vec<&str> = p.rows.iter().map(|r| r[0].as_str()).collect();
+    let mut unique = names.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), names.len(), "{names:?}");
+    assert!(names.contains(&"c_w"));
+    // Areas no model can hold are refused, naming the options.
+    write(d, "hem.csv", &csv);
+    let r = shake(d, &["fit-mount", "hem.csv", "--piston-area", "1e-300"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("--piston-area, --track-area, --chamber-ratio"),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn differential_evolution_says_it_ran_its_generations_not_that_it_converged() {
+    let t = tmp();
+    let study = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/study/optimize.yaml"
+    );
+    let r = shake(
+        t.path(),
+        &["study", "example:sedan-hem", study, "--out", "o"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("ran all generations"), "{}", r.stdout);
+    assert!(!r.stdout.contains("converged"), "{}", r.stdout);
+    // No design can meet these constraints: said so, not "converged".
+    let text = std::fs::read_to_string(study)
+        .unwrap()
+        .replace("powertrain_hz:z: [8.2, 9]", "powertrain_hz:z: [80, 90]");
+    write(t.path(), "never.yaml", &text);
+    let r = shake(
+        t.path(),
+        &[
+            "study",
+            "example:sedan-hem",
+            "never.yaml",
+            "--out",
+            "n",
+            "--json",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(doc["best"]["feasible"], false);
+    assert_eq!(doc["stopped"], "ran all generations");
+}
+
+#[test]
+fn compare_advises_naming_an_excitation_only_where_that_helps() {
+    let t = tmp();
+    let d = t.path();
+    // Measured 0..35 Hz: the FRFs (to 30 Hz) are covered, the idle sweep's
+    // second order (20..100 Hz) is not.
+    let to_35 = "frequency_hz,storage_n_per_m,loss_angle_deg\n0,2.6e5,2\n10,3.4e5,30\n35,4.3e5,6\n";
+    tabled_model(d, to_35, "");
+    let r = shake(d, &["compare", "example:sedan-hem", "car.yaml"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let idle = r.stdout.lines().find(|l| l.starts_with("idle:")).unwrap();
+    assert!(idle.contains("not compared"), "{idle}");
+    assert!(!idle.contains("--excitation"), "{idle}");
+    assert!(idle.contains("--no-idle"), "{idle}");
+}

@@ -250,6 +250,18 @@ fn data_without_the_loss_peak_are_refused() {
     let e = fit::fit_hydraulic_mount(&data_of(&truth, &above, 0.0, 0), FitOptions::default())
         .unwrap_err();
     assert!(e.message.contains("falls from the lowest frequency"), "{e}");
+    // A sweep that ends just past the peak (9.6 Hz): its maximum is inside
+    // the range, but the loss angle has not fallen off at the top.
+    let just_past: Vec<f64> = (0..40).map(|i| 0.5 + 0.26 * i as f64).collect(); // .. 10.64 Hz
+    let e = fit::fit_hydraulic_mount(&data_of(&truth, &just_past, 0.0, 0), FitOptions::default())
+        .unwrap_err();
+    assert!(
+        e.message.contains(
+            "has its maximum inside the range but does not fall off towards the highest frequency"
+        ),
+        "{e}"
+    );
+    assert!(!e.message.contains("rises towards"), "{e}");
 }
 
 #[test]
