@@ -197,8 +197,8 @@ pub struct RunArgs {
     #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
     pub out: PathBuf,
     /// Do not write frf.csv (it has n_freq x n_responses x n_inputs rows,
-    /// about 25 kB per frequency for a 14-DOF model); peaks, mount stiffness
-    /// and plots are still written.
+    /// about 19 kB per frequency for the 14-DOF sedan-hem); peaks, mount
+    /// stiffness and plots are still written.
     #[arg(long)]
     pub no_frf: bool,
 }

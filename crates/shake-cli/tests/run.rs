@@ -25,6 +25,24 @@ fn run_ok(dir: &Path, args: &[&str]) -> String {
 }
 
 #[test]
+fn the_help_quotes_the_size_of_frf_csv_per_frequency() {
+    let t = tmp();
+    run_ok(t.path(), &["run", "example:sedan-hem", "--out", "o"]);
+    let bytes = std::fs::metadata(t.path().join("o/frf.csv")).unwrap().len() as f64;
+    let per_frequency_kb = bytes / 591.0 / 1e3;
+    let help = shake(t.path(), &["run", "--help"]).stdout;
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    let quoted = format!(
+        "about {:.0} kB per frequency for the 14-DOF sedan-hem",
+        per_frequency_kb
+    );
+    assert!(
+        help.contains(&quoted),
+        "{per_frequency_kb} kB measured; help: {help}"
+    );
+}
+
+#[test]
 fn frf_csv_has_the_contract_shape() {
     let t = tmp();
     run_ok(

@@ -134,9 +134,10 @@ def other_thread_ran_during(work) -> list:
     return seen
 
 
-def lines_of_memory_limited_child(tmp_path: Path, prepare: str, too_large: str, after: str) -> List[str]:
+def lines_of_memory_limited_child(tmp_path: Path, prepare: str, too_large: str, after: str,
+                                  headroom: int = 1 << 30) -> List[str]:
     """Runs a child Python that runs `prepare`, limits its address space to
-    what it then holds plus 1 GiB (RLIMIT_AS, Linux), runs the statement
+    what it then holds plus `headroom` bytes (RLIMIT_AS, Linux), runs the statement
     `too_large` and prints ``MemoryError <message>`` if it raises
     MemoryError (else exits 1), then runs `after`. Asserts a clean exit (not
     SIGABRT: nothing panicked or aborted) and returns the child's stdout lines."""
@@ -148,7 +149,7 @@ def lines_of_memory_limited_child(tmp_path: Path, prepare: str, too_large: str, 
             import resource
             with open("/proc/self/statm") as s:
                 in_use = int(s.read().split()[0]) * resource.getpagesize()
-            limit = in_use + (1 << 30)
+            limit = in_use + {headroom}
             resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
             try:
                 {too_large}
@@ -158,7 +159,7 @@ def lines_of_memory_limited_child(tmp_path: Path, prepare: str, too_large: str, 
                 print("no error")
                 raise SystemExit(1)
             """
-        ).format(too_large=too_large)
+        ).format(too_large=too_large, headroom=headroom)
         + textwrap.dedent(after),
         encoding="utf-8",
     )

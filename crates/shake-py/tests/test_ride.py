@@ -26,7 +26,7 @@ import pandas as pd  # a test dependency: never skipped
 
 SEAT = "accel:seat.driver"
 #: The CLI's default ride grid, 0.4:100:0.05 Hz.
-GRID = 0.4 + 0.05 * np.arange(1993)
+GRID = np.minimum(0.4 + 0.05 * np.arange(1993), 100.0)  # the CLI's 0.4:100:0.05, never above 100 Hz
 
 
 @pytest.fixture(scope="module")

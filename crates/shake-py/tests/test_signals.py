@@ -123,6 +123,8 @@ def test_rides_too_large_for_memory_are_memory_errors(tmp_path, too_large):
     after = """
         print("alive", len(m.frequency_response([5.0, 10.0])), flush=True)
     """
-    lines = lines_of_memory_limited_child(tmp_path, prepare, too_large, after)
+    # Both need well over 1 GB (the ride's frequency response about 5 GB, the
+    # longest time history about 1.1 GB); the child gets 512 MiB more than it holds.
+    lines = lines_of_memory_limited_child(tmp_path, prepare, too_large, after, headroom=1 << 29)
     assert "of memory" in lines[0], lines[0]
     assert lines[1] == "alive 2", lines

@@ -310,85 +310,118 @@ fn refine(
     )
 }
 
-/// Brent's method (golden-section steps with parabolic interpolation) for
-/// the maximum of `g` on `[a, b]`: the bracket narrows to [`tolerance`] in
-/// at most [`MAX_PEAK_ITERATIONS`] steps, one evaluation each; near a
-/// smooth peak the parabolic steps converge superlinearly, so a resonance
-/// takes a dozen evaluations where golden section alone takes forty.
-/// Returns the best point and its value.
+/// The fraction of a bracket a golden-section step moves into its larger
+/// part, `(3 - sqrt 5) / 2`.
+const GOLDEN_FRACTION: f64 = 0.381_966_011_250_105;
+
+/// A trial point and the value of the function minimised there.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    at: f64,
+    value: f64,
+}
+
+/// The vertex of the parabola through `a`, `b` and `c`, as the step from
+/// `a` (numerator, denominator), or None when the three are collinear.
+fn parabola_step(a: Sample, b: Sample, c: Sample) -> Option<(f64, f64)> {
+    let ab = (a.at - b.at) * (a.value - c.value);
+    let ac = (a.at - c.at) * (a.value - b.value);
+    let numerator = (a.at - c.at) * ac - (a.at - b.at) * ab;
+    let denominator = 2.0 * (ac - ab);
+    (denominator != 0.0).then_some((-numerator, denominator))
+}
+
+/// The maximum of `g` on `[lo, hi]` by Brent's method (R. P. Brent,
+/// *Algorithms for Minimization without Derivatives*, 1973, ch. 5): each
+/// step is the vertex of the parabola through the three best points when
+/// that lies inside the bracket and moves less than half the step before
+/// last, and a golden-section step into the larger part of the bracket
+/// otherwise; no trial comes closer than a quarter of [`tolerance`] to the
+/// best point. The bracket narrows to [`tolerance`] in at most
+/// [`MAX_PEAK_ITERATIONS`] steps, one evaluation each; near a smooth peak
+/// the parabolic steps converge superlinearly (a dozen evaluations where
+/// golden section alone takes forty). Returns the best point and its value.
 fn brent_max<E>(
-    mut a: f64,
-    mut b: f64,
+    mut lo: f64,
+    mut hi: f64,
     g: &mut impl FnMut(f64) -> Result<f64, E>,
 ) -> Result<(f64, f64), E> {
-    const CGOLD: f64 = 0.381_966_011_250_105; // (3 - sqrt 5) / 2
-                                              // Minimise -g.
-    let mut x = a + CGOLD * (b - a);
-    let (mut w, mut v) = (x, x);
-    let mut fx = -g(x)?;
-    let (mut fw, mut fv) = (fx, fx);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
+    // Minimise -g over samples: the best, the second best and the one
+    // before it (the parabola's three points).
+    let mut eval = |at: f64| -> Result<Sample, E> { Ok(Sample { at, value: -g(at)? }) };
+    let mut best = eval(lo + GOLDEN_FRACTION * (hi - lo))?;
+    let (mut second, mut third) = (best, best);
+    // The last step and the one before it.
+    let (mut step, mut step_before) = (0.0f64, 0.0f64);
     for _ in 0..MAX_PEAK_ITERATIONS {
-        let xm = 0.5 * (a + b);
-        let tol1 = 0.25 * tolerance(a, b);
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+        let middle = 0.5 * (lo + hi);
+        let near = 0.25 * tolerance(lo, hi);
+        if (best.at - middle).abs() + 0.5 * (hi - lo) <= 2.0 * near {
             break;
         }
-        let golden = |x: f64| if x >= xm { a - x } else { b - x };
-        if e.abs() > tol1 {
-            let r = (x - w) * (fx - fv);
-            let q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            let mut q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let e_old = e;
-            e = d;
-            if p.abs() >= (0.5 * q * e_old).abs() || p <= q * (a - x) || p >= q * (b - x) {
-                e = golden(x);
-                d = CGOLD * e;
-            } else {
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = tol1.copysign(xm - x);
+        let golden_step = |at: f64| {
+            let gap = if at >= middle { lo - at } else { hi - at };
+            (gap, GOLDEN_FRACTION * gap)
+        };
+        let parabolic = (step_before.abs() > near)
+            .then(|| parabola_step(best, second, third))
+            .flatten()
+            .map(|(p, q)| if q < 0.0 { (-p, -q) } else { (p, q) })
+            .filter(|&(p, q)| {
+                // Inside the bracket, and less than half the step before last.
+                p.abs() < (0.5 * q * step_before).abs()
+                    && p > q * (lo - best.at)
+                    && p < q * (hi - best.at)
+            });
+        let this_step = match parabolic {
+            Some((p, q)) => {
+                step_before = step;
+                let d = p / q;
+                let at = best.at + d;
+                // Not closer than `near` to a bracket end.
+                if at - lo < 2.0 * near || hi - at < 2.0 * near {
+                    near.copysign(middle - best.at)
+                } else {
+                    d
                 }
             }
-        } else {
-            e = golden(x);
-            d = CGOLD * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else {
-            x + tol1.copysign(d)
+            None => {
+                let (gap, d) = golden_step(best.at);
+                step_before = gap;
+                d
+            }
         };
-        let fu = -g(u)?;
-        if fu <= fx {
-            if u >= x {
-                a = x;
+        step = this_step;
+        let at = best.at
+            + if step.abs() >= near {
+                step
             } else {
-                b = x;
+                near.copysign(step)
+            };
+        let trial = eval(at)?;
+        if trial.value <= best.value {
+            // The trial is the new best: the bracket closes on the old best's far side.
+            if trial.at >= best.at {
+                lo = best.at;
+            } else {
+                hi = best.at;
             }
-            (v, fv) = (w, fw);
-            (w, fw) = (x, fx);
-            (x, fx) = (u, fu);
+            third = second;
+            second = best;
+            best = trial;
         } else {
-            if u < x {
-                a = u;
+            if trial.at < best.at {
+                lo = trial.at;
             } else {
-                b = u;
+                hi = trial.at;
             }
-            if fu <= fw || w == x {
-                (v, fv) = (w, fw);
-                (w, fw) = (u, fu);
-            } else if fu <= fv || v == x || v == w {
-                (v, fv) = (u, fu);
+            if trial.value <= second.value || second.at == best.at {
+                third = second;
+                second = trial;
+            } else if trial.value <= third.value || third.at == best.at || third.at == second.at {
+                third = trial;
             }
         }
     }
-    Ok((x, -fx))
+    Ok((best.at, -best.value))
 }

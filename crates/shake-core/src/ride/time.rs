@@ -285,7 +285,23 @@ fn complex_normal(rng: &mut ChaCha8Rng) -> Complex64 {
     Complex64::from_polar((-2.0 * u1.ln()).sqrt(), TAU * u2)
 }
 
+/// Frequencies between two polls of the control callback outside the
+/// solves (drawing the road, transforms), so that a stop is prompt there too.
+const POLL_EVERY: usize = 4096;
+
+/// `Err(Interrupted)` when `control` says stop (polled with no progress).
+fn poll(control: Control<'_>) -> Result<(), Error> {
+    match control(0) {
+        ControlFlow::Break(()) => Err(Error::Interrupted),
+        ControlFlow::Continue(()) => Ok(()),
+    }
+}
+
+/// The control callback of a controlled time history.
+type Control<'a> = &'a (dyn Fn(usize) -> ControlFlow<()> + Sync);
+
 /// One-sided amplitudes `U` (n_fft_freq, n_wheels) of a random realisation.
+#[allow(clippy::too_many_arguments)] // the run's fields and its control
 fn random_inputs(
     layout: &WheelLayout,
     road: &Road,
@@ -294,6 +310,7 @@ fn random_inputs(
     dt_s: f64,
     seed: u64,
     coherence: Coherence,
+    control: Control<'_>,
 ) -> Result<Array2<Complex64>, Error> {
     let nk = n_fft / 2 + 1;
     let (nw, nl) = (layout.n_wheels(), layout.lines.len());
@@ -307,6 +324,9 @@ fn random_inputs(
     for k in 1..nk {
         if 2 * k == n_fft {
             break; // Nyquist term zero
+        }
+        if k % POLL_EVERY == 0 {
+            poll(control)?;
         }
         let f = k as f64 * df;
         for x in xi.iter_mut() {
@@ -354,6 +374,7 @@ fn profile_inputs(
     speed_m_s: f64,
     n: usize,
     dt_s: f64,
+    control: Control<'_>,
 ) -> Result<Array2<Complex64>, Error> {
     let n_fft = 2 * (n - 1);
     let nk = n_fft / 2 + 1;
@@ -367,6 +388,7 @@ fn profile_inputs(
         .map_err(|_| out_of_memory(n_fft * 16))?;
     let mut col = try_vec(nk, Complex64::new(0.0, 0.0))?;
     for i in 0..nw {
+        poll(control)?;
         let side = layout.lines[layout.line_of[i]].side;
         let start = d0 + (x_max - layout.x_m[i]);
         buf.clear();
@@ -460,7 +482,7 @@ impl TimeHistory {
         solver: &Solver,
         layout: &WheelLayout,
         run: &Run<'_>,
-        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+        control: Control<'_>,
     ) -> Result<Self, Error> {
         let Run {
             road,
@@ -504,11 +526,14 @@ impl TimeHistory {
                     )
                     .into());
                 }
-                (2 * (n - 1), profile_inputs(layout, p, speed_m_s, n, dt_s)?)
+                (
+                    2 * (n - 1),
+                    profile_inputs(layout, p, speed_m_s, n, dt_s, control)?,
+                )
             }
             None => (
                 n,
-                random_inputs(layout, road, speed_m_s, n, dt_s, seed, coherence)?,
+                random_inputs(layout, road, speed_m_s, n, dt_s, seed, coherence, control)?,
             ),
         };
         let df = 1.0 / (n_fft as f64 * dt_s);
@@ -572,6 +597,7 @@ impl TimeHistory {
         results.into_iter().collect::<Result<(), _>>()?;
         let mut input_m = try_zeros(n, nw)?;
         for i in 0..nw {
+            poll(control)?;
             let col = u.column(i).to_vec();
             let x = synthesise(&col, n_fft, n);
             input_m.column_mut(i).assign(&ndarray::Array1::from(x));

@@ -15,7 +15,7 @@
 //! `dX'/dp = D^-1 (dR' - dD' X - D' dX - dD X')`. A response is
 //! `H = c(w) . X` with `c(w) = c0 + j w c1 - w^2 c2` (displacements,
 //! accelerations, seat tracks, mount forces), so `dH = dc . X + c . dX`.
-//! Buffers are allocated once per [`Engine`] (per sweep); the per-frequency
+//! Buffers are allocated once per `Engine` (per sweep); the per-frequency
 //! work allocates nothing.
 //!
 //! Metric gradients ([`Study::gradient`]) build on these: peaks by the
