@@ -365,27 +365,27 @@ fn ride(
     let coherence = Coherence::parse(coherence).map_err(ShakeError::from)?;
     let v = speed_m_s(speed_kmh).map_err(ShakeError::from)?;
     let layout = model.model.wheel_layout();
-    // The ride's peak memory reserved first: too many frequencies is a
-    // MemoryError before any work, never an abort half-way.
-    let labels = model.solver.outputs().labels();
-    shake_core::memory::probe(
-        shake_core::ride::spectral::ride_peak_bytes(labels, layout.n_wheels(), f.len()),
-        shake_core::error::OOM_FREQUENCIES,
-    )
-    .map_err(ShakeError::from)?;
-    // Checked before the sweep: a grid or road that cannot ride fails at once.
-    py.detach(|| {
-        shake_core::ride::spectral::input_psd(&layout, &road.road, v, &f, coherence).map(|_| ())
-    })
-    .map_err(ShakeError::from)?;
-    let frf = crate::sweep::sweep(py, &model.solver, f, sweep_options(parallel))?;
-    let (r, seat_track_psd) = py
-        .detach(|| {
-            let r = RideResponse::new(frf, &layout, &road.road, v, coherence)?;
-            let p = r.seat_track_psd();
-            Ok::<_, ArgumentError>((r, p))
-        })
-        .map_err(ShakeError::from)?;
+    let solver = &model.solver;
+    // One interruptible call (Ctrl-C stops it in the sweep and in the
+    // ride's own loops): memory reserved first (too many frequencies is a
+    // MemoryError before any work), the grid and road checked before the
+    // sweep, then the sweep and the ride.
+    let (r, seat_track_psd) = crate::sweep::interruptible(py, |control| {
+        use shake_core::ride::spectral;
+        let labels = solver.outputs().labels();
+        shake_core::memory::probe(
+            spectral::ride_peak_bytes(labels, layout.n_wheels(), f.len()),
+            shake_core::error::OOM_FREQUENCIES,
+        )?;
+        spectral::check_ride_grid(&f)?;
+        spectral::check_road_band(&road.road, v, &f)?;
+        solver.check_grid(&f)?;
+        let mut frf = shake_core::FrequencyResponse::try_zeros(f.clone(), labels.clone())?;
+        solver.sweep_into_controlled(&mut frf, sweep_options(parallel), control)?;
+        let r = RideResponse::new_controlled(frf, &layout, &road.road, v, coherence, control)?;
+        let p = r.seat_track_psd();
+        Ok((r, p))
+    })?;
     Ok(PyRideResponse {
         frequency_hz: Array1::from(r.frequency_hz.clone()),
         r,

@@ -40,8 +40,9 @@ use std::f64::consts::TAU;
 
 /// Relative stiffness below which a shape is a rigid-body mode.
 const RIGID_STIFFNESS: f64 = 1e-12;
-/// Relative size below which a damped root is zero.
-const ZERO_ROOT: f64 = 1e-6;
+// Relative size below which a damped root is zero: the modal form's
+// threshold for a zero pole, one constant for both.
+use crate::solve::modal::ZERO_POLE as ZERO_ROOT;
 
 /// Largest ratio of non-zero diagonal entries a modal analysis resolves.
 pub const MAX_DIAGONAL_RATIO: f64 = 1e12;

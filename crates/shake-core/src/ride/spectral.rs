@@ -24,12 +24,13 @@ use super::comfort::comfort_reaction;
 use super::layout::WheelLayout;
 use super::road::{check_speed, Road};
 use super::weighting::Weighting;
-use crate::error::{ArgumentError, Hz};
+use crate::error::{ArgumentError, Error, Hz};
 use crate::frequency::check_frequencies;
 use crate::response::{FrequencyResponse, Labels, ResponseId};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
 
 /// Most speeds in one speed sweep.
 pub const MAX_SPEEDS: usize = 10_000;
@@ -68,17 +69,48 @@ pub fn input_psd(
     frequency_hz: &[f64],
     coherence: Coherence,
 ) -> Result<Array3<Complex64>, ArgumentError> {
+    let go_on = |_: usize| ControlFlow::Continue(());
+    input_psd_controlled(layout, road, speed_m_s, frequency_hz, coherence, &go_on)
+        .map_err(argument_only)
+}
+
+/// The error of a controlled call that was never stopped, as the argument
+/// error it is; running out of memory is worded as one on `frequency_hz`.
+fn argument_only(e: Error) -> ArgumentError {
+    match e {
+        Error::Argument(e) => e,
+        e => ArgumentError::new("frequency_hz", e.to_string()),
+    }
+}
+
+/// As [`input_psd`], allocated fallibly ([`Error::OutOfMemory`]) and polling
+/// `control` every [`POLL_EVERY`] frequencies (`Break`: [`Error::Interrupted`]).
+pub fn input_psd_controlled(
+    layout: &WheelLayout,
+    road: &Road,
+    speed_m_s: f64,
+    frequency_hz: &[f64],
+    coherence: Coherence,
+    control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+) -> Result<Array3<Complex64>, Error> {
     check_speed(speed_m_s)?;
     check_ride_grid(frequency_hz)?;
     let nw = layout.n_wheels();
     let nl = layout.lines.len();
-    let mut s = Array3::zeros((frequency_hz.len(), nw, nw));
+    let len = frequency_hz.len().saturating_mul(nw * nw);
+    let buffer =
+        crate::memory::try_vec(len, Complex64::new(0.0, 0.0), crate::error::OOM_FREQUENCIES)?;
+    let mut s = Array3::from_shape_vec((frequency_hz.len(), nw, nw), buffer)
+        .expect("the buffer has the shape's length");
     let w = road.waviness();
     let mut any = false;
     // Per frequency: one coherence per pair of lines, one delay per wheel.
     let mut coh = vec![0.0; nl * nl];
     let mut delay = vec![Complex64::new(0.0, 0.0); nw];
     for (k, &f) in frequency_hz.iter().enumerate() {
+        if k % POLL_EVERY == 0 && control(0).is_break() {
+            return Err(Error::Interrupted);
+        }
         let g = road.temporal_psd(f, speed_m_s)?;
         if g == 0.0 {
             continue;
@@ -103,10 +135,14 @@ pub fn input_psd(
         }
     }
     if !any {
-        return Err(outside_band(road, speed_m_s, frequency_hz));
+        return Err(outside_band(road, speed_m_s, frequency_hz).into());
     }
     Ok(s)
 }
+
+/// Frequencies between two polls of a control callback in the ride's own
+/// loops (the input matrix), so that a stop is prompt there too.
+pub const POLL_EVERY: usize = 4096;
 
 /// Checks that the road excites some frequency of the grid at `speed_m_s`
 /// (some `G(f) > 0`): the check [`input_psd`] makes, without its matrix.
@@ -308,6 +344,28 @@ impl RideResponse {
         speed_m_s: f64,
         coherence: Coherence,
     ) -> Result<Self, ArgumentError> {
+        let go_on = |_: usize| ControlFlow::Continue(());
+        Self::new_controlled(
+            frequency_response,
+            layout,
+            road,
+            speed_m_s,
+            coherence,
+            &go_on,
+        )
+        .map_err(argument_only)
+    }
+
+    /// As [`RideResponse::new`], its input matrix by [`input_psd_controlled`]
+    /// (fallible, stopped by `control`).
+    pub fn new_controlled(
+        frequency_response: FrequencyResponse,
+        layout: &WheelLayout,
+        road: &Road,
+        speed_m_s: f64,
+        coherence: Coherence,
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    ) -> Result<Self, Error> {
         let nw = layout.n_wheels();
         if frequency_response.labels.inputs.len() < nw {
             return Err(ArgumentError::new(
@@ -316,14 +374,16 @@ impl RideResponse {
                     "has {} inputs, fewer than the {nw} wheels",
                     frequency_response.labels.inputs.len()
                 ),
-            ));
+            )
+            .into());
         }
-        let input_psd = input_psd(
+        let input_psd = input_psd_controlled(
             layout,
             road,
             speed_m_s,
             &frequency_response.frequency_hz,
             coherence,
+            control,
         )?;
         Ok(Self::with_input_psd(
             frequency_response,
