@@ -65,35 +65,63 @@ fn static_and_high_frequency_limits() {
     }
 }
 
+/// The lumped mount's dynamic stiffness written out by hand from its
+/// equations (not the element's code): chamber pressures
+/// `p1 = (A_p x - A_i x_i) / C_1`, `p2 = A_i x_i / C_2`, the track
+/// `m_i x_i'' + b_i x_i' = A_i (p1 - p2)`, the force `(k_w + j w c_w) x + A_p p1`:
+/// `K* = k_w + j w c_w + A_p^2 / C_1 - (A_p A_i / C_1)^2 / (-w^2 m_i + j w b_i + A_i^2 (1 / C_1 + 1 / C_2))`.
+fn closed_form(k_w: f64, c_w: f64, h: &shake_core::model::Hydraulic, w: f64) -> Complex64 {
+    let (ap, ai, c1, c2) = (
+        h.piston_area,
+        h.track_area,
+        h.upper_compliance,
+        h.lower_compliance,
+    );
+    let track = Complex64::new(
+        -w * w * h.track_mass + ai * ai * (1.0 / c1 + 1.0 / c2),
+        w * h.track_damping,
+    );
+    Complex64::new(k_w + ap * ap / c1, w * c_w) - (ap * ai / c1).powi(2) / track
+}
+
 #[test]
 fn reference_mount_has_its_stated_behaviour() {
     let model = common::hem();
     let f: Vec<f64> = (1..=3000).map(|i| 0.01 * i as f64).collect();
     let k = model.hydraulic_mount_stiffness("right", &f).unwrap();
+    let (_, mount, h) = model.hydraulic_mounts().next().unwrap();
+    let by_hand: Vec<Complex64> = f
+        .iter()
+        .map(|&f| closed_form(mount.stiffness[2], mount.damping[2], h, TAU * f))
+        .collect();
+    for (a, b) in k.iter().zip(&by_hand) {
+        assert!((a - b).norm() <= 1e-12 * b.norm(), "{a} vs {b}");
+    }
     let k0 = model.hydraulic_mount_stiffness("right", &[0.0]).unwrap()[0].re;
-    assert!((k0 - 205e3).abs() < 0.5e3, "static {k0}");
-    let (i_loss, loss) = k
-        .iter()
-        .map(|k| phase_deg(*k))
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap();
-    assert!(
-        (loss - 52.7).abs() < 0.1 && (f[i_loss] - 9.63).abs() < 0.02,
-        "loss {loss} at {}",
-        f[i_loss]
+    assert!((k0 - closed_form(mount.stiffness[2], 0.0, h, 0.0).re).abs() < 1e-9 * k0);
+    // The figures the docs quote (static 205 kN/m, loss-angle peak 52.7 deg
+    // at 9.63 Hz, |K*| peak 564 kN/m at 13.8 Hz) are the closed form's.
+    let largest = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap()
+    };
+    let loss_by_hand: Vec<f64> = by_hand.iter().map(|k| phase_deg(*k)).collect();
+    let loss_model: Vec<f64> = k.iter().map(|k| phase_deg(*k)).collect();
+    let (i_loss, loss) = largest(&loss_by_hand);
+    assert_eq!(largest(&loss_model).0, i_loss);
+    assert_eq!(
+        format!("{loss:.1} deg at {:.2} Hz", f[i_loss]),
+        "52.7 deg at 9.63 Hz"
     );
-    let (i_mag, mag) = k
-        .iter()
-        .map(|k| k.norm())
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap();
-    assert!(
-        (mag - 564e3).abs() < 1e3 && (f[i_mag] - 13.8).abs() < 0.1,
-        "peak {mag} at {}",
-        f[i_mag]
+    let (i_mag, mag) = largest(&by_hand.iter().map(|k| k.norm()).collect::<Vec<_>>());
+    assert_eq!(
+        format!("{:.0} kN/m at {:.1} Hz", mag / 1e3, f[i_mag]),
+        "564 kN/m at 13.8 Hz"
     );
+    assert_eq!(format!("{:.0} kN/m", k0 / 1e3), "205 kN/m");
 }
 
 #[test]

@@ -434,6 +434,25 @@ fn the_forms_are_shared_between_threads() {
     fn send_sync<T: Send + Sync + Clone>() {}
     send_sync::<ModalForm>();
     send_sync::<shake_core::solve::Projected>();
+    // And used from several threads at once they give what one thread gives.
+    let s = system(&[2.0], &[3.0], &[5000.0], &[5000.0], &[3.0], 1);
+    let form = ModalForm::new(&s).unwrap();
+    let one = |w: f64| {
+        let mut x = Mat::<Complex64>::zeros(1, 1);
+        form.solve_into(w, &mut x);
+        x[(0, 0)]
+    };
+    let ws: Vec<f64> = (0..64).map(|i| TAU * 0.5 * i as f64).collect();
+    let alone: Vec<Complex64> = ws.iter().map(|&w| one(w)).collect();
+    let shared: Vec<Vec<Complex64>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|_| scope.spawn(|| ws.iter().map(|&w| one(w)).collect::<Vec<_>>()))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for got in shared {
+        assert_eq!(got, alone);
+    }
 }
 
 #[test]
