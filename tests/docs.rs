@@ -322,3 +322,20 @@ fn every_package_is_licensed_mit_or_apache_and_carries_both_texts() {
     assert!(pyproject.contains("license-files = [\"LICENSE-MIT\", \"LICENSE-APACHE\"]"));
     assert!(read("README.md").contains("## Licence"));
 }
+
+#[test]
+fn the_model_file_layer_does_not_import_the_model_layer() {
+    // lib.rs: the pipeline is one-way, model file -> model.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/shake-core/src/model_file");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+            assert!(
+                !line.contains("crate::model::") && !line.contains("crate::model::{"),
+                "{}: {line}",
+                path.display()
+            );
+        }
+    }
+}

@@ -12,9 +12,10 @@
 //! range of lever arms.
 
 use super::solvable::lever;
-use super::validate::{finite_all, name, unit};
+use super::validate::name;
 use crate::error::ModelError;
 use crate::model_file::{ExcitationFile, TorqueAxisFile};
+use crate::rules::{finite_all, unit};
 use nalgebra::Vector3;
 use std::collections::HashSet;
 

@@ -9,17 +9,16 @@ mod complex_stiffness;
 mod dof;
 mod excitation;
 mod measured;
-mod note;
 mod solvable;
 mod validate;
 
+pub use crate::note::Note;
+pub use crate::rules::{AXES_NOTE_TOL, AXES_ORTHOGONALITY_TOL};
 pub use complex_stiffness::{ComplexStiffness, Extrapolate, StiffnessTable};
 pub use dof::{Axis, DofKind, DofMap, RigidBody, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
 pub use excitation::{Excitation, ExcitationKind};
-pub use note::Note;
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
-pub(crate) use validate::{finite, inertia_tensor, non_negative, positive, unit};
-pub use validate::{AXES_NOTE_TOL, AXES_ORTHOGONALITY_TOL};
+pub(crate) use validate::inertia_tensor;
 
 use crate::error::ModelError;
 use crate::model_file::{Locations, ModelFile};

@@ -115,7 +115,7 @@ impl Linear {
     /// Whether `v` on `t` certainly passes the file validator: its field
     /// rule (the validator's own function) and the solvable range.
     fn passes(&self, study: &Study, t: Target, v: f64, values: &[f64]) -> bool {
-        use crate::model::{non_negative, positive};
+        use crate::rules::{non_negative, positive};
         if v.abs() * self.lever2 > MAX_COEFFICIENT {
             return false;
         }
