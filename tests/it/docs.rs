@@ -68,10 +68,7 @@ fn readme_quotes_the_idle_figures_of_the_solver() {
             .unwrap();
         assert_eq!(o.frequency_hz, [25.0]);
         let seat = ResponseId::parse("accel:seat.driver", o.labels()).unwrap();
-        (
-            o.response(seat)[0].norm(),
-            o.transmitted_force_magnitude()[0],
-        )
+        (o.response(seat)[0].norm(), o.resultant_force_magnitude()[0])
     };
     let ((seat_a, force_a), (seat_b, force_b)) = (at_idle("sedan-rubber"), at_idle("sedan-hem"));
     let quoted = format!(

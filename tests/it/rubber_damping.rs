@@ -84,10 +84,7 @@ fn idle(model: &str) -> (f64, f64) {
         .order_response(&[750.0], 2.0, &Amplitude::Constant(60.0), None)
         .unwrap();
     let seat = ResponseId::parse("accel:seat.driver", o.labels()).unwrap();
-    (
-        o.transmitted_force_magnitude()[0],
-        o.response(seat)[0].norm(),
-    )
+    (o.resultant_force_magnitude()[0], o.response(seat)[0].norm())
 }
 
 #[test]

@@ -99,11 +99,16 @@ const RUN_AFTER_HELP: &str = "\
 Files of the result in --out (the directory holds one complete result and nothing else):
   frf.csv               frequency_hz,response,input,real,imag,magnitude,phase_deg,unit; one row
                         per frequency (outermost), response (disp:<dof>, accel:<dof>,
-                        accel:seat.<seat>, force:mount.<mount>.<x|y|z>) and input (the wheels,
-                        then the model's excitations); per metre of road displacement under the
-                        input wheel, per N of an excitation force, per N m of a torque, as
-                        `unit` says; numbers are exact (shortest round-trip); not written
-                        with --no-frf
+                        accel:seat.<seat>; per mount force:mount.<mount>.<x|y|z|u|v|w>,
+                        moment:mount.<mount>.<x|y|z> (rotational rates),
+                        deflection:mount.<mount>.<u|v|w>, isolation:mount.<mount>.<u|v|w>;
+                        per link force:link.<link>.<x|y|z|u>, deflection:link.<link>.u; the
+                        resultant force:body.resultant.<x|y|z>, moment:body.resultant.<x|y|z>)
+                        and input (the wheels, then the model's excitations); per metre of road
+                        displacement under the input wheel, per N of an excitation force, per
+                        N m of a torque, as `unit` says (an isolation is a ratio, unit 1: 20
+                        log10 |ratio| dB); numbers are exact (shortest round-trip); not
+                        written with --no-frf
   peaks.csv             response,input,unit,frequency_hz,magnitude,at_band_edge,band; the
                         largest response in the band, refined off the grid
   mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
@@ -197,7 +202,7 @@ pub struct RunArgs {
     #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
     pub out: PathBuf,
     /// Do not write frf.csv (it has n_freq x n_responses x n_inputs rows,
-    /// about 19 kB per frequency for the 14-DOF sedan-hem); peaks, mount
+    /// about 39 kB per frequency for the 14-DOF sedan-hem); peaks, mount
     /// stiffness and plots are still written.
     #[arg(long)]
     pub no_frf: bool,

@@ -513,20 +513,25 @@ impl PyFrequencyResponse {
         let this = slf.get();
         let r = &this.r;
         let owner = slf.as_any();
-        Ok(match this.id(name)? {
+        let id = this.id(name)?;
+        if let Some(row) = r.labels.connection_row(id) {
+            return Ok(view(owner, &r.connection.slice(s![.., row, ..])));
+        }
+        Ok(match id {
             ResponseId::Displacement(d) => view(owner, &r.displacement.slice(s![.., d, ..])),
-            ResponseId::Acceleration(d) => {
-                let a = Array2::from_shape_fn(
-                    (r.frequency_hz.len(), r.labels.inputs.len()),
-                    |(i, j)| r.value(ResponseId::Acceleration(d), i, j),
-                );
-                read_only(PyArray::from_owned_array(slf.py(), a))
-            }
             ResponseId::SeatTrack(i) => {
                 view(owner, &r.seat_track_acceleration.slice(s![.., i, ..]))
             }
             ResponseId::MountForce { mount, axis } => {
                 view(owner, &r.mount_force.slice(s![.., mount, axis, ..]))
+            }
+            // formed on demand: an acceleration, an isolation
+            _ => {
+                let a = Array2::from_shape_fn(
+                    (r.frequency_hz.len(), r.labels.inputs.len()),
+                    |(i, j)| r.value(id, i, j),
+                );
+                read_only(PyArray::from_owned_array(slf.py(), a))
             }
         })
     }

@@ -128,16 +128,16 @@ impl PyOrderResponse {
         Ok(id.si_unit(self.r.labels()).to_string())
     }
 
-    /// `(n_rpm, 3)` complex, N: the sum of the mount and link forces on the body.
+    /// `(n_rpm, 3)` complex, N: the resultant of the mount and link forces on the body.
     #[getter]
-    fn transmitted_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        read_only(PyArray::from_owned_array(py, self.r.transmitted_force()))
+    fn resultant_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
+        read_only(PyArray::from_owned_array(py, self.r.resultant_force()))
     }
 
-    /// `(n_rpm,)` float64, N: `|F_t|` of the transmitted force (the core's).
+    /// `(n_rpm,)` float64, N: `|F_R|` of the resultant force (the core's).
     #[getter]
-    fn transmitted_force_magnitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        read_only(PyArray1::from_vec(py, self.r.transmitted_force_magnitude()))
+    fn resultant_force_magnitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        read_only(PyArray1::from_vec(py, self.r.resultant_force_magnitude()))
     }
 
     /// The same analysis solved at exactly `rpm` (an idle speed).

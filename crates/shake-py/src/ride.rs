@@ -258,7 +258,7 @@ impl PyRideResponse {
     /// Every response name, seat tracks first (the order of `ride_psd.csv`).
     #[getter]
     fn response_names(&self) -> Vec<String> {
-        response_names(&psd_order(&self.r), self.r.labels())
+        response_names(&self.r.psd_order(), self.r.labels())
     }
 
     /// The road's description.
@@ -327,7 +327,7 @@ impl PyRideResponse {
         &self,
         py: Python<'py>,
     ) -> ShakeResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
-        let ids = psd_order(&self.r);
+        let ids = self.r.psd_order();
         let nf = self.frequency_hz.len();
         let mut table = Array2::zeros((nf, ids.len()));
         for (j, &id) in ids.iter().enumerate() {
@@ -337,16 +337,6 @@ impl PyRideResponse {
         let names = response_names(&ids, self.r.labels());
         Ok((names, PyArray2::from_owned_array(py, table)))
     }
-}
-
-/// The responses in file order: seat tracks first, then the rest (the
-/// CLI's `ride_psd.csv` order).
-fn psd_order(r: &RideResponse) -> Vec<ResponseId> {
-    let (mut seats, rest): (Vec<_>, Vec<_>) = ResponseId::all(r.labels())
-        .into_iter()
-        .partition(|id| matches!(id, ResponseId::SeatTrack(_)));
-    seats.extend(rest);
-    seats
 }
 
 /// The ride of `model` on `road` at `speed_kmh` over `frequency_hz`.
@@ -448,7 +438,7 @@ impl PyTimeHistory {
     /// Every response name.
     #[getter]
     fn response_names(&self) -> Vec<String> {
-        response_names(&ResponseId::all(self.h.labels()), self.h.labels())
+        response_names(&self.h.response_ids(), self.h.labels())
     }
 
     /// One response's history, `(n_samples,)` float64.

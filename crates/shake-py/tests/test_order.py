@@ -3,7 +3,7 @@ table of `OrderResponse.to_pandas()` equals the CLI's order.csv bit for bit,
 and the idle values `shake-cli idle --json` prints are the Python ones at the
 idle speed); f = order rpm / 60; the response is linear in the amplitude
 (exactly twice for twice the torque) and a table interpolates linearly in
-rpm; the transmitted force is the sum of the mount forces on the body;
+rpm; the resultant force is the sum of the mount forces on the body;
 `input_names` lists the wheels then the excitations, and the units per
 (response, input) pair follow the input's kind; bad input raises ValueError
 (or TypeError for a wrong type), never a crash."""
@@ -111,17 +111,17 @@ def test_order_response_shapes_and_frequency(hem):
     assert a.shape == (241,) and a.dtype == np.complex128
     assert o.response_unit("accel:seat.driver") == "m/s^2"
     assert o.response_unit("force:mount.right.z") == "N"
-    assert o.transmitted_force.shape == (241, 3) and o.transmitted_force.dtype == np.complex128
-    assert not o.rpm.flags.writeable and not o.transmitted_force.flags.writeable
+    assert o.resultant_force.shape == (241, 3) and o.resultant_force.dtype == np.complex128
+    assert not o.rpm.flags.writeable and not o.resultant_force.flags.writeable
     with pytest.raises(ValueError, match="unknown response"):
         o.response("accel:seat.nobody")
 
 
-def test_transmitted_force_is_the_sum_of_the_mount_forces(hem):
+def test_resultant_force_is_the_sum_of_the_mount_forces(hem):
     o = hem.order_response(RPM[::20])
     for k, axis in enumerate("xyz"):
         total = sum(o.response(f"force:mount.{m}.{axis}") for m in hem.mount_names)
-        np.testing.assert_allclose(o.transmitted_force[:, k], total, rtol=1e-12, atol=1e-12 * np.abs(total).max())
+        np.testing.assert_allclose(o.resultant_force[:, k], total, rtol=1e-12, atol=1e-12 * np.abs(total).max())
 
 
 def test_linear_in_the_amplitude(hem):
@@ -153,9 +153,9 @@ def test_value_at_rpm_is_solved_there(hem):
     direct = hem.order_response([755.0], amplitude=([500.0, 4000.0], [50.0, 400.0]))
     assert idle.rpm.tolist() == [755.0] and idle.amplitude[0] == pytest.approx(75.5, rel=1e-14)
     np.testing.assert_array_equal(idle.response("accel:seat.driver"), direct.response("accel:seat.driver"))
-    np.testing.assert_array_equal(idle.transmitted_force, direct.transmitted_force)
+    np.testing.assert_array_equal(idle.resultant_force, direct.resultant_force)
     np.testing.assert_allclose(
-        idle.transmitted_force_magnitude, np.sqrt((np.abs(idle.transmitted_force) ** 2).sum(axis=1)), rtol=1e-15
+        idle.resultant_force_magnitude, np.sqrt((np.abs(idle.resultant_force) ** 2).sum(axis=1)), rtol=1e-15
     )
     with pytest.raises(ValueError, match="rpm"):
         o.value_at_rpm(5000.0)  # beyond the table
@@ -171,7 +171,7 @@ def test_to_pandas_is_the_core_table(hem):
     assert list(df.columns) == ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"]
     assert df.attrs["excitation"] == "crank_torque"
     names = list(df["response"].astype(str).unique())
-    assert "accel:seat.driver" in names and "force:transmitted.z" in names
+    assert "accel:seat.driver" in names and "force:body.resultant.z" in names
     row = df[(df.rpm == 610.0) & (df.response == "accel:seat.driver")]
     z = o.response("accel:seat.driver")[1]
     assert row["magnitude"].item() == abs(z)
@@ -208,7 +208,7 @@ def test_python_equals_cli(hem, shake_cli, tmp_path):
     j = json.loads(p.stdout)
     o = hem.order_response(RPM).value_at_rpm(800.0)
     assert j["idle"]["seat_track_acceleration_m_s2"]["driver"]["magnitude"] == abs(o.response("accel:seat.driver")[0])
-    assert j["idle"]["transmitted_force_n"]["magnitude"] == o.transmitted_force_magnitude[0]
+    assert j["idle"]["resultant_force_n"]["magnitude"] == o.resultant_force_magnitude[0]
 
 
 @pytest.mark.parametrize(

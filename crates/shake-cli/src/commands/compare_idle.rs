@@ -1,16 +1,20 @@
 //! The idle block of `shake-cli compare`: the other side of the mount
 //! trade-off. Both models under the same engine excitation (as `idle`
-//! runs it, [`super::idle::order_run`]): seat-track acceleration (m/s^2) and
-//! the force transmitted to the body (N) at the idle speed and their
-//! largest over the rpm range, with the ratio `|B| / |A|`; with `--out`, the
-//! overlay plot `compare_idle.svg` against rpm.
+//! runs it, [`super::idle::order_run`]): seat-track acceleration (m/s^2),
+//! each mount's force on the body in its own axes and each link's along
+//! itself, and the resultant force on the body (N), at the idle speed and
+//! their largest over the rpm range, with the ratio `|B| / |A|` (mounts and
+//! links matched by name); with `--out`, the overlay plot `compare_idle.svg`
+//! against rpm.
 //!
 //! The excitation must be the same in both: the one `--excitation` names,
 //! or else each model's default (its only excitation, or `crank_torque`).
 //! When the defaults differ, or a model has several excitations and none is
 //! named, the block says so instead of comparing different sources.
 
-use super::idle::{largest, order_run, transmitted_magnitude, OrderRun};
+use super::idle::{
+    connection_forces, largest, magnitudes, order_run, resultant_magnitude, OrderRun,
+};
 use super::Loaded;
 use crate::args::OrderArgs;
 use crate::error::{CliError, Result};
@@ -89,9 +93,10 @@ fn ratio(a: f64, b: f64) -> f64 {
 }
 
 /// `(name, |value| over rpm, |value| at idle)` of the compared quantities
-/// of one run: each seat track of `seats` (names common to both models),
-/// then the transmitted force's magnitude.
-fn quantities(run: &OrderRun, seats: &[String]) -> Vec<(String, Vec<f64>, f64)> {
+/// of one run: each seat track of `seats` and each mount or link force of
+/// `forces` (response names common to both models), then the resultant
+/// force's magnitude.
+fn quantities(run: &OrderRun, seats: &[String], forces: &[String]) -> Vec<(String, Vec<f64>, f64)> {
     let labels = &run.sweep.labels();
     let mut v = Vec::new();
     for seat in seats {
@@ -101,14 +106,24 @@ fn quantities(run: &OrderRun, seats: &[String]) -> Vec<(String, Vec<f64>, f64)> 
         let id = ResponseId::SeatTrack(s);
         v.push((
             format!("accel:seat.{seat}"),
-            run.sweep.response(id).iter().map(|c| c.norm()).collect(),
-            run.idle.response(id)[0].norm(),
+            magnitudes(&run.sweep, id),
+            run.idle.value(id, 0).norm(),
+        ));
+    }
+    for name in forces {
+        let Ok(id) = ResponseId::parse(name, labels) else {
+            continue;
+        };
+        v.push((
+            name.clone(),
+            magnitudes(&run.sweep, id),
+            run.idle.value(id, 0).norm(),
         ));
     }
     v.push((
-        "transmitted force |F|".to_string(),
-        transmitted_magnitude(&run.sweep),
-        transmitted_magnitude(&run.idle)[0],
+        "|force:body.resultant|".to_string(),
+        resultant_magnitude(&run.sweep),
+        resultant_magnitude(&run.idle)[0],
     ));
     v
 }
@@ -124,6 +139,17 @@ fn common_seats(ra: &OrderRun, rb: &OrderRun) -> Vec<String> {
         .collect()
 }
 
+/// Names of the mount and link forces (in their own axes) of both models,
+/// in A's order.
+fn common_forces(ra: &OrderRun, rb: &OrderRun) -> Vec<String> {
+    let lb = rb.sweep.labels();
+    connection_forces(&ra.sweep)
+        .into_iter()
+        .map(|(.., id)| id.name(ra.sweep.labels()))
+        .filter(|name| ResponseId::parse(name, lb).is_ok())
+        .collect()
+}
+
 fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
     let mut out = String::new();
     outln!(
@@ -135,8 +161,11 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
         args.rpm,
         Num(args.idle_rpm),
     );
-    let seats = common_seats(ra, rb);
-    let (qa, qb) = (quantities(ra, &seats), quantities(rb, &seats));
+    let (seats, forces) = (common_seats(ra, rb), common_forces(ra, rb));
+    let (qa, qb) = (
+        quantities(ra, &seats, &forces),
+        quantities(rb, &seats, &forces),
+    );
     let wr = qa.iter().map(|q| q.0.len()).max().unwrap_or(0).max(8);
     outln!(
         out,
@@ -178,8 +207,8 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
     out
 }
 
-/// The overlay against rpm: one panel per seat track and one for the
-/// transmitted force, A solid and B dashed.
+/// The overlay against rpm: one panel per seat track, per mount or link
+/// force and one for the resultant force, A solid and B dashed.
 pub fn plot(
     a: &Loaded,
     b: &Loaded,
@@ -187,8 +216,11 @@ pub fn plot(
     ra: &OrderRun,
     rb: &OrderRun,
 ) -> Result<String> {
-    let seats = common_seats(ra, rb);
-    let (qa, qb) = (quantities(ra, &seats), quantities(rb, &seats));
+    let (seats, forces) = (common_seats(ra, rb), common_forces(ra, rb));
+    let (qa, qb) = (
+        quantities(ra, &seats, &forces),
+        quantities(rb, &seats, &forces),
+    );
     let panels: Vec<Panel> = qa
         .into_iter()
         .zip(qb)
@@ -198,12 +230,14 @@ pub fn plot(
                     format!("Seat-track vertical acceleration ({name})"),
                     "|acceleration| (m/s^2)",
                 )
-            } else {
+            } else if name.starts_with('|') {
                 (
-                    "Force transmitted to the body, |F| (sum of the mount and link forces)"
+                    "Resultant force on the body, |F_R| (sum of the mount and link forces)"
                         .to_string(),
                     "|force| (N)",
                 )
+            } else {
+                (format!("Force on the body ({name})"), "|force| (N)")
             };
             Panel {
                 title,
@@ -225,7 +259,7 @@ pub fn plot(
             ra.sweep.excitation
         ),
         x: &ra.sweep.rpm,
-        columns: 1,
+        columns: if panels.len() > 4 { 2 } else { 1 },
         panels,
     };
     plot::render_over(&fig, "Engine speed (rpm)", plot::Legend::UpperRight).map_err(|message| {

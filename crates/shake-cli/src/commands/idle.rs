@@ -2,9 +2,11 @@
 //! or force on the powertrain, amplitude constant or from a table against
 //! rpm) acts at `f = order rpm / 60`; the core's [`shake_core::OrderResponse`]
 //! gives every response's complex amplitude against rpm. Prints the values
-//! at the idle speed (seat tracks in m/s^2, the force transmitted to the
-//! body in N) and the largest over the rpm range; `--out` writes
-//! `order.csv` (the core's one table) and plots against rpm.
+//! at the idle speed (seat tracks in m/s^2; each mount's force on the body
+//! in its own axes u, v, w and each link's along itself, N; the resultant
+//! force and moment on the body, N and N m) and the largest over the rpm
+//! range; `--out` writes `order.csv` (the core's one table) and plots
+//! against rpm.
 //!
 //! Everything is computed before the first file is written, so bad input
 //! (exit 2) or a failing solve leaves no output behind.
@@ -24,8 +26,10 @@ use shake_core::{Amplitude, InputKind, OrderResponse, ResponseId};
 pub const ORDER_CSV: &str = "order.csv";
 /// Seat-track acceleration against rpm.
 pub const SEAT_PLOT: &str = "idle_seat_acceleration.svg";
-/// Transmitted force against rpm.
-pub const FORCE_PLOT: &str = "idle_transmitted_force.svg";
+/// Each mount's and link's force on the body against rpm.
+pub const MOUNT_FORCE_PLOT: &str = "idle_mount_force.svg";
+/// The resultant force on the body against rpm.
+pub const RESULTANT_PLOT: &str = "idle_resultant_force.svg";
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -104,9 +108,40 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
     })
 }
 
-/// `|F_t|` of the transmitted force at each rpm, N (the core's).
-pub fn transmitted_magnitude(r: &OrderResponse) -> Vec<f64> {
-    r.transmitted_force_magnitude()
+/// `|F_R|` of the resultant force on the body at each rpm, N (the core's).
+pub fn resultant_magnitude(r: &OrderResponse) -> Vec<f64> {
+    r.resultant_force_magnitude()
+}
+
+/// The forces of the mounts and links on the body in their own axes, as
+/// `(connection, axis, id)`: per mount u, v, w, per link u (along itself).
+pub fn connection_forces(r: &OrderResponse) -> Vec<(String, &'static str, ResponseId)> {
+    let labels = r.labels();
+    let mut v = Vec::new();
+    for (mount, name) in labels.mounts.iter().enumerate() {
+        for (axis, a) in ["u", "v", "w"].into_iter().enumerate() {
+            v.push((name.clone(), a, ResponseId::MountForceLocal { mount, axis }));
+        }
+    }
+    for (link, name) in labels.links.iter().enumerate() {
+        v.push((name.clone(), "u", ResponseId::LinkForce { link, axis: 3 }));
+    }
+    v
+}
+
+/// `|value|` of `id` at each rpm.
+pub fn magnitudes(r: &OrderResponse, id: ResponseId) -> Vec<f64> {
+    r.response(id).iter().map(|c| c.norm()).collect()
+}
+
+/// ` (rpm range edge)` when the largest of the grid lies on its first or
+/// last engine speed (the maximum may lie beyond the range), else nothing.
+pub fn edge_note(i: usize, n: usize) -> &'static str {
+    if i == 0 || i + 1 == n {
+        " (rpm range edge)"
+    } else {
+        ""
+    }
 }
 
 /// `(index, value)` of the largest of `v` (the first of equals).
@@ -194,6 +229,32 @@ fn seat_tracks(r: &OrderResponse) -> Vec<(String, ResponseId)> {
         .collect()
 }
 
+/// The rows of the idle table and its JSON: `(name, id, unit)`, seat
+/// tracks, then the mount and link forces in their own axes, then the
+/// resultant force and moment (`None`: the resultant's magnitude `|F_R|`).
+fn idle_rows(r: &OrderResponse) -> Vec<(String, Option<ResponseId>, &'static str)> {
+    let labels = r.labels();
+    let mut rows: Vec<(String, Option<ResponseId>, &'static str)> = seat_tracks(r)
+        .into_iter()
+        .map(|(name, id)| (format!("accel:seat.{name}"), Some(id), "m/s^2"))
+        .collect();
+    for (_, _, id) in connection_forces(r) {
+        rows.push((id.name(labels), Some(id), "N"));
+    }
+    if labels.has_connections() {
+        for k in 0..3 {
+            let id = ResponseId::ResultantForce(k);
+            rows.push((id.name(labels), Some(id), "N"));
+        }
+        rows.push(("|force:body.resultant|".to_string(), None, "N"));
+        for k in 0..3 {
+            let id = ResponseId::ResultantMoment(k);
+            rows.push((id.name(labels), Some(id), "N m"));
+        }
+    }
+    rows
+}
+
 fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
     let (r, idle) = (&run.sweep, &run.idle);
     let mut out = String::new();
@@ -209,59 +270,56 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
         sig(r.frequency_hz[0], 4),
         sig(r.frequency_hz[r.frequency_hz.len() - 1], 4),
     );
+    let rows = idle_rows(r);
+    let wr = rows
+        .iter()
+        .map(|(name, ..)| crate::error::printable(name).chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(28);
     outln!(
         out,
-        "  {:<28}  {:>11}  {:>9}  {:>16}  unit",
+        "  {:<wr$}  {:>11}  {:>9}  {:>16}  unit",
         "response",
         "idle |amp|",
         "phase_deg",
         "max |amp| at rpm"
     );
-    let row = |out: &mut String, name: &str, at_idle: Complex64, over: &[f64], unit: &str| {
-        let (i, max) = largest(over);
+    for (name, id, unit) in &rows {
+        let (at_idle, phase, over) = match id {
+            Some(id) => {
+                let z = idle.value(*id, 0);
+                (
+                    z.norm(),
+                    format!("{:.1}", shake_core::phase_deg(z)),
+                    magnitudes(r, *id),
+                )
+            }
+            None => (
+                resultant_magnitude(idle)[0],
+                String::new(),
+                resultant_magnitude(r),
+            ),
+        };
+        let (i, max) = largest(&over);
         outln!(
             out,
-            "  {:<28}  {:>11}  {:>9}  {:>16}  {unit}",
+            "  {:<wr$}  {:>11}  {:>9}  {:>16}  {unit}{}",
             crate::error::printable(name),
-            sig(at_idle.norm(), 4),
-            format!("{:.1}", shake_core::phase_deg(at_idle)),
+            sig(at_idle, 4),
+            phase,
             format!("{} @ {}", sig(max, 4), Num(r.rpm[i])),
-        );
-    };
-    for (name, id) in seat_tracks(r) {
-        let over: Vec<f64> = r.response(id).iter().map(|c| c.norm()).collect();
-        let at_idle = idle.response(id)[0];
-        row(
-            &mut out,
-            &format!("accel:seat.{name}"),
-            at_idle,
-            &over,
-            "m/s^2",
+            edge_note(i, r.rpm.len()),
         );
     }
-    let (f, fi) = (r.transmitted_force(), idle.transmitted_force());
-    for (k, axis) in AXES.iter().enumerate() {
-        let over: Vec<f64> = f.column(k).iter().map(|c| c.norm()).collect();
-        row(
-            &mut out,
-            &format!("transmitted force {axis}"),
-            fi[[0, k]],
-            &over,
-            "N",
-        );
-    }
-    let (i, max) = largest(&transmitted_magnitude(r));
     outln!(
         out,
-        "  {:<28}  {:>11}  {:>9}  {:>16}  N",
-        "transmitted force |F|",
-        sig(transmitted_magnitude(idle)[0], 4),
-        "",
-        format!("{} @ {}", sig(max, 4), Num(r.rpm[i])),
-    );
-    outln!(
-        out,
-        "  idle: {} rpm ({} Hz); |F| = sqrt(|Fx|^2 + |Fy|^2 + |Fz|^2), the sum of the mount and link forces on the body",
+        "  idle: {} rpm ({} Hz)\n  \
+         force:mount.<m>.u|v|w: the force of mount m on the body in its own axes, \
+         force:link.<l>.u a link's along itself: the per-mount measure, for the mount and its bracket\n  \
+         force:body.resultant: their sum, |F_R| = sqrt(|Fx|^2 + |Fy|^2 + |Fz|^2), and \
+         moment:body.resultant their moment about the body's centre of gravity: the body's \
+         rigid-body load",
         Num(args.idle_rpm),
         sig(idle.frequency_hz[0], 4)
     );
@@ -272,23 +330,59 @@ fn magnitude_phase(z: Complex64) -> serde_json::Value {
     json!({"magnitude": json_f64(z.norm()), "phase_deg": json_f64(shake_core::phase_deg(z))})
 }
 
+/// `{"magnitude", "rpm"}` of the largest of `over`, with `at_range_edge`.
+fn json_max(r: &OrderResponse, over: &[f64]) -> serde_json::Value {
+    let (i, max) = largest(over);
+    json!({
+        "magnitude": json_f64(max),
+        "rpm": r.rpm[i],
+        "at_range_edge": !edge_note(i, r.rpm.len()).is_empty(),
+    })
+}
+
 fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json::Value {
+    use serde_json::Map;
     let (r, idle) = (&run.sweep, &run.idle);
-    let mut seat_idle = serde_json::Map::new();
-    let mut seat_max = serde_json::Map::new();
+    let mut seat_idle = Map::new();
+    let mut seat_max = Map::new();
     for (name, id) in seat_tracks(r) {
-        seat_idle.insert(name.clone(), magnitude_phase(idle.response(id)[0]));
-        let over: Vec<f64> = r.response(id).iter().map(|c| c.norm()).collect();
-        let (i, max) = largest(&over);
-        seat_max.insert(name, json!({"magnitude": json_f64(max), "rpm": r.rpm[i]}));
+        seat_idle.insert(name.clone(), magnitude_phase(idle.value(id, 0)));
+        seat_max.insert(name, json_max(r, &magnitudes(r, id)));
     }
-    let fi = idle.transmitted_force();
-    let mut force_idle = serde_json::Map::new();
-    for (k, axis) in AXES.iter().enumerate() {
-        force_idle.insert((*axis).into(), magnitude_phase(fi[[0, k]]));
+    // Per mount (and link) then per axis: {name: {"u": ..., "v": ...}}.
+    let (mut mounts_idle, mut mounts_max) = (Map::new(), Map::new());
+    let (mut links_idle, mut links_max) = (Map::new(), Map::new());
+    for (name, axis, id) in connection_forces(r) {
+        let (to_idle, to_max) = match id {
+            ResponseId::LinkForce { .. } => (&mut links_idle, &mut links_max),
+            _ => (&mut mounts_idle, &mut mounts_max),
+        };
+        let entry = |m: &mut Map<String, serde_json::Value>, v| {
+            if let serde_json::Value::Object(axes) =
+                m.entry(name.clone()).or_insert_with(|| json!({}))
+            {
+                axes.insert(axis.to_string(), v);
+            }
+        };
+        entry(to_idle, magnitude_phase(idle.value(id, 0)));
+        entry(to_max, json_max(r, &magnitudes(r, id)));
     }
-    force_idle.insert("magnitude".into(), json_f64(transmitted_magnitude(idle)[0]));
-    let (i, max) = largest(&transmitted_magnitude(r));
+    let labels = r.labels();
+    let mut force_idle = Map::new();
+    let mut moment_idle = Map::new();
+    let mut moment_max = Map::new();
+    if labels.has_connections() {
+        for (k, axis) in AXES.iter().enumerate() {
+            let (f, m) = (
+                ResponseId::ResultantForce(k),
+                ResponseId::ResultantMoment(k),
+            );
+            force_idle.insert((*axis).into(), magnitude_phase(idle.value(f, 0)));
+            moment_idle.insert((*axis).into(), magnitude_phase(idle.value(m, 0)));
+            moment_max.insert((*axis).into(), json_max(r, &magnitudes(r, m)));
+        }
+    }
+    force_idle.insert("magnitude".into(), json_f64(resultant_magnitude(idle)[0]));
     json!({
         "model": loaded.model.name(),
         "excitation": r.excitation,
@@ -300,11 +394,17 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
             "frequency_hz": idle.frequency_hz[0],
             "amplitude": idle.amplitude[0],
             "seat_track_acceleration_m_s2": seat_idle,
-            "transmitted_force_n": force_idle,
+            "mount_force_n": mounts_idle,
+            "link_force_n": links_idle,
+            "resultant_force_n": force_idle,
+            "resultant_moment_n_m": moment_idle,
         },
         "max": {
             "seat_track_acceleration_m_s2": seat_max,
-            "transmitted_force_n": {"magnitude": max, "rpm": r.rpm[i]},
+            "mount_force_n": mounts_max,
+            "link_force_n": links_max,
+            "resultant_force_n": json_max(r, &resultant_magnitude(r)),
+            "resultant_moment_n_m": moment_max,
         },
     })
 }
@@ -356,7 +456,39 @@ fn plots(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> Result<Vec<(Strin
         }],
         columns: 1,
     };
-    let f = r.transmitted_force();
+    let labels = r.labels();
+    let forces = connection_forces(r);
+    let mut owners: Vec<String> = Vec::new();
+    for (name, ..) in &forces {
+        if !owners.contains(name) {
+            owners.push(name.clone());
+        }
+    }
+    let mount_fig = Figure {
+        title: format!("{name}: mount and link forces on the body, {what}"),
+        x: &r.rpm,
+        panels: owners
+            .iter()
+            .map(|owner| Panel {
+                title: format!("{} (force on the body in its own axes)", owner),
+                y_label: "|force| (N)".into(),
+                y_from_zero: true,
+                lines: forces
+                    .iter()
+                    .filter(|(n, ..)| n == owner)
+                    .enumerate()
+                    .map(|(k, (_, _, id))| Line {
+                        label: id.name(labels),
+                        y: magnitudes(r, *id),
+                        color: k,
+                        dashed: false,
+                    })
+                    .collect(),
+            })
+            .collect(),
+        columns: 1,
+    };
+    let f = r.resultant_force();
     let mut lines: Vec<Line> = AXES
         .iter()
         .enumerate()
@@ -368,24 +500,32 @@ fn plots(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> Result<Vec<(Strin
         })
         .collect();
     lines.push(Line {
-        label: "|F|".into(),
-        y: transmitted_magnitude(r),
+        label: "|F_R|".into(),
+        y: resultant_magnitude(r),
         color: 7,
         dashed: false,
     });
     let force_fig = Figure {
-        title: format!("{name}: force transmitted to the body, {what}"),
+        title: format!("{name}: resultant force on the body, {what}"),
         x: &r.rpm,
         panels: vec![Panel {
-            title: "Sum of the mount forces on the body (VCS x, y, z)".into(),
+            title: "Sum of the mount and link forces on the body (VCS x, y, z)".into(),
             y_label: "|force| (N)".into(),
             y_from_zero: true,
             lines,
         }],
         columns: 1,
     };
-    Ok(vec![
-        (SEAT_PLOT.to_string(), render(SEAT_PLOT, &seat_fig)?),
-        (FORCE_PLOT.to_string(), render(FORCE_PLOT, &force_fig)?),
-    ])
+    let mut plots = vec![(SEAT_PLOT.to_string(), render(SEAT_PLOT, &seat_fig)?)];
+    if !mount_fig.panels.is_empty() {
+        plots.push((
+            MOUNT_FORCE_PLOT.to_string(),
+            render(MOUNT_FORCE_PLOT, &mount_fig)?,
+        ));
+        plots.push((
+            RESULTANT_PLOT.to_string(),
+            render(RESULTANT_PLOT, &force_fig)?,
+        ));
+    }
+    Ok(plots)
 }

@@ -38,6 +38,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let requests: Vec<(ResponseId, usize)> = r
         .response_ids()
         .into_iter()
+        .filter(ResponseId::is_linear)
         .flat_map(|id| (0..r.labels.inputs.len()).map(move |input| (id, input)))
         .collect();
     let options = shake_core::SweepOptions {

@@ -40,6 +40,10 @@ pub const FIXED: &[&str] = &[
     "compare_ride_speed.svg",
     "order.csv",
     "idle_seat_acceleration.svg",
+    "idle_mount_force.svg",
+    "idle_resultant_force.svg",
+    // written by earlier releases (before the per-mount forces); kept so a run may
+    // replace such an output directory
     "idle_transmitted_force.svg",
     "idle.txt",
     "compare_idle.svg",

@@ -46,22 +46,11 @@ pub fn write_ride(
     Ok(())
 }
 
-/// The responses of a ride in file order: seat tracks first, then every
-/// other response in the order of `frf.csv`.
-pub fn psd_order(r: &RideResponse) -> Vec<ResponseId> {
-    let all = ResponseId::all(r.labels());
-    let (mut seats, rest): (Vec<_>, Vec<_>) = all
-        .into_iter()
-        .partition(|id| matches!(id, ResponseId::SeatTrack(_)));
-    seats.extend(rest);
-    seats
-}
-
 /// `ride_psd.csv`: the PSD of every response ((its unit)^2/Hz, e.g.
 /// (m/s^2)^2/Hz for an acceleration), frequency outermost.
 pub fn write_ride_psd(w: &mut dyn Write, r: &RideResponse) -> io::Result<()> {
     writeln!(w, "{RIDE_PSD_HEADER}")?;
-    let ids = psd_order(r);
+    let ids = r.psd_order();
     let psd: Vec<Vec<f64>> = ids
         .iter()
         .map(|&id| r.psd(id).map_err(|e| io::Error::other(e.to_string())))

@@ -94,9 +94,11 @@ fn all_rows_and_the_csv() {
     assert!(csv
         .header
         .starts_with("response,input,unit,band,a_model,a_frequency_hz,a_magnitude"));
-    // Responses common to both models: 13 DOFs (the fluid DOF is only in B),
-    // twice, one seat track, 4 mounts x 3 axes; 4 inputs each.
-    assert_eq!(csv.rows.len(), (2 * 13 + 1 + 12) * 4);
+    // Linear responses common to both models: 13 DOFs (the fluid DOF is
+    // only in B), twice, one seat track, 4 mounts x (force x, y, z, force
+    // u, v, w, deflection u, v, w), the resultant force and moment (an
+    // isolation, a ratio, has no peak); 4 inputs each.
+    assert_eq!(csv.rows.len(), (2 * 13 + 1 + 4 * 9 + 6) * 4);
     let row = csv.row(&[("response", "accel:seat.driver"), ("input", "LF")]);
     let reference = Reference::load();
     for (side, model) in [("a", "sedan-rubber"), ("b", "sedan-hem")] {
@@ -179,14 +181,14 @@ fn the_idle_block_shows_the_other_side_of_the_trade_off() {
             .order_response(&[750.0], 2.0, &Amplitude::Constant(60.0), None)
             .unwrap();
         let seat = ResponseId::parse("accel:seat.driver", o.labels()).unwrap();
-        let f = o.transmitted_force();
+        let f = o.resultant_force();
         let norm = (0..3).map(|k| f[[0, k]].norm_sqr()).sum::<f64>().sqrt();
         (o.response(seat)[0].norm(), norm)
     };
     let ((seat_a, force_a), (seat_b, force_b)) = (at_idle("sedan-rubber"), at_idle("sedan-hem"));
     for (response, a, b) in [
         ("accel:seat.driver", seat_a, seat_b),
-        ("transmitted force |F|", force_a, force_b),
+        ("|force:body.resultant|", force_a, force_b),
     ] {
         let (pa, pb, ratio) = idle_row(out, response);
         assert!((pa - a).abs() <= 5e-4 * a, "{response}: {pa} vs {a}");
@@ -293,8 +295,8 @@ fn models_with_excitations_compare_their_peaks_and_idle() {
     );
     let default = shake(t.path(), &["compare", A, B]);
     assert_eq!(
-        idle_row(&r.stdout, "transmitted force |F|"),
-        idle_row(&default.stdout, "transmitted force |F|")
+        idle_row(&r.stdout, "|force:body.resultant|"),
+        idle_row(&default.stdout, "|force:body.resultant|")
     );
 
     // Several excitations and none named: the block says so; named, it compares.

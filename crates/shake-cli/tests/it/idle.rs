@@ -2,7 +2,7 @@
 //! order table bit for bit (CLI = Rust), with f = order x rpm / 60 on every
 //! row; the printed idle values are the core's at the idle speed; the
 //! response is linear in the amplitude (twice the torque, exactly twice the
-//! response; a table interpolates linearly in rpm); the transmitted force is
+//! response; a table interpolates linearly in rpm); the resultant force is
 //! the sum of the mount forces on the body, row by row; a force excitation
 //! takes a force amplitude; bad input (speeds, orders or amplitudes that are
 //! not finite and > 0, an unknown excitation, a table that does not cover
@@ -68,15 +68,16 @@ fn order_csv_is_the_core_table() {
             "o",
         ],
     );
-    assert!(out.contains("wrote 4 files to o"), "{out}");
+    assert!(out.contains("wrote 5 files to o"), "{out}");
     let o = t.path().join("o");
     assert_eq!(
         entries(&o),
         [
             ".shake-output.json",
             "idle.txt",
+            "idle_mount_force.svg",
+            "idle_resultant_force.svg",
             "idle_seat_acceleration.svg",
-            "idle_transmitted_force.svg",
             "order.csv"
         ]
     );
@@ -105,15 +106,21 @@ fn order_csv_is_the_core_table() {
         let (rpm, f) = (csv.num(line, "rpm"), csv.num(line, "frequency_hz"));
         assert!((f - 2.0 * rpm / 60.0).abs() <= 1e-12 * f, "{line:?}");
     }
-    for svg in ["idle_seat_acceleration.svg", "idle_transmitted_force.svg"] {
+    for svg in [
+        "idle_seat_acceleration.svg",
+        "idle_mount_force.svg",
+        "idle_resultant_force.svg",
+    ] {
         assert_svg(&o.join(svg));
         let s = std::fs::read_to_string(o.join(svg)).unwrap();
         assert!(s.contains("Engine speed (rpm)"), "{svg}");
     }
     let s = std::fs::read_to_string(o.join("idle_seat_acceleration.svg")).unwrap();
     assert!(s.contains("(m/s^2)") && s.contains("accel:seat.driver"));
-    let s = std::fs::read_to_string(o.join("idle_transmitted_force.svg")).unwrap();
+    let s = std::fs::read_to_string(o.join("idle_resultant_force.svg")).unwrap();
     assert!(s.contains("|force| (N)"));
+    let s = std::fs::read_to_string(o.join("idle_mount_force.svg")).unwrap();
+    assert!(s.contains("|force| (N)") && s.contains("force:mount.right.w"));
 }
 
 /// The complex value of `response` at `rpm` from order.csv's magnitude and phase.
@@ -126,7 +133,7 @@ fn value(csv: &Csv, rpm: &str, response: &str) -> Complex64 {
 }
 
 #[test]
-fn transmitted_force_is_the_sum_of_the_mount_forces() {
+fn resultant_force_is_the_sum_of_the_mount_forces() {
     let t = tmp();
     ok(
         t.path(),
@@ -142,7 +149,7 @@ fn transmitted_force_is_the_sum_of_the_mount_forces() {
                 .iter()
                 .map(|m| value(&csv, rpm, &format!("force:mount.{}.{axis}", m.name)))
                 .sum();
-            let total = value(&csv, rpm, &format!("force:transmitted.{axis}"));
+            let total = value(&csv, rpm, &format!("force:body.resultant.{axis}"));
             assert!(
                 (sum - total).norm() <= 1e-9 * total.norm().max(1e-6),
                 "{rpm} rpm {axis}: {sum} vs {total}"
@@ -173,16 +180,16 @@ fn idle_values_are_the_core_values() {
         got["phase_deg"].as_f64().unwrap(),
         shake_core::phase_deg(want)
     );
-    let f = idle.transmitted_force();
+    let f = idle.resultant_force();
     let norm = (0..3).map(|k| f[[0, k]].norm_sqr()).sum::<f64>().sqrt();
     assert_eq!(
-        j["idle"]["transmitted_force_n"]["magnitude"]
+        j["idle"]["resultant_force_n"]["magnitude"]
             .as_f64()
             .unwrap(),
         norm
     );
     assert_eq!(
-        j["idle"]["transmitted_force_n"]["z"]["magnitude"]
+        j["idle"]["resultant_force_n"]["z"]["magnitude"]
             .as_f64()
             .unwrap(),
         f[[0, 2]].norm()
@@ -209,7 +216,7 @@ fn idle_values_are_the_core_values() {
         (printed - want.norm()).abs() <= 5e-4 * want.norm(),
         "{line}"
     );
-    assert!(line.trim_end().ends_with("m/s^2"), "{line}");
+    assert!(line.contains(" m/s^2"), "{line}");
 }
 
 #[test]
@@ -274,8 +281,8 @@ fn a_model_with_excitations() {
     let engine = json(t.path(), &["idle", "car.yaml", "--excitation", "engine"]);
     let crank = json(t.path(), &["idle", HEM]);
     assert_eq!(
-        engine["idle"]["transmitted_force_n"],
-        crank["idle"]["transmitted_force_n"]
+        engine["idle"]["resultant_force_n"],
+        crank["idle"]["resultant_force_n"]
     );
 }
 

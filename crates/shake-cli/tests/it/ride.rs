@@ -182,7 +182,11 @@ fn files_hold_the_cores_numbers_exactly() {
 
     let psd = Csv::read(&dir.join("ride_psd.csv"));
     assert_eq!(psd.header, "frequency_hz,response,psd");
-    let n_resp = ResponseId::all(core.labels()).len();
+    // Every response but the isolations (ratios, with no PSD).
+    let n_resp = ResponseId::all(core.labels())
+        .iter()
+        .filter(|id| !matches!(id, ResponseId::MountIsolation { .. }))
+        .count();
     assert_eq!(psd.rows.len(), 1993 * n_resp);
     // Seat tracks first, frequency outermost.
     assert_eq!(psd.rows[0][1], "accel:seat.driver");

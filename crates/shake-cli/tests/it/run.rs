@@ -60,7 +60,10 @@ fn frf_csv_has_the_contract_shape() {
 
     let model = shake_core::Model::example("sedan-hem").unwrap();
     let n_dof = model.dofs().names().len(); // 14
-    let n_resp = 2 * n_dof + model.seat_tracks().len() + 3 * model.mounts().len();
+                                            // Per mount: force x, y, z and u, v, w, deflection and isolation u, v,
+                                            // w (no rotational rates, so no moment); then the resultant force and
+                                            // moment on the body.
+    let n_resp = 2 * n_dof + model.seat_tracks().len() + 12 * model.mounts().len() + 6;
     let n_in = model.wheels().len();
     let n_freq = 9; // 1, 1.5, ..., 5
     assert_eq!(csv.rows.len(), n_freq * n_resp * n_in);
@@ -71,7 +74,7 @@ fn frf_csv_has_the_contract_shape() {
     assert_eq!(csv.rows[n_in][1], "disp:powertrain.y");
     assert_eq!(csv.rows[n_resp * n_in][0], "1.5");
     let last = csv.rows.last().unwrap();
-    assert_eq!(last[..3], ["5", "force:mount.rear.z", "RR"]);
+    assert_eq!(last[..3], ["5", "moment:body.resultant.z", "RR"]);
 
     let (re, im, mag, ph) = (
         csv.col("real"),
@@ -164,7 +167,13 @@ fn peaks_match_the_independent_reference() {
         csv.header,
         "response,input,unit,frequency_hz,magnitude,at_band_edge,band"
     );
-    assert_eq!(csv.rows.len(), 41 * 4, "every response and input");
+    // Every linear response: 14 DOFs twice, one seat track, 4 mounts x 9
+    // (no isolation), the resultant's 6.
+    assert_eq!(
+        csv.rows.len(),
+        (2 * 14 + 1 + 4 * 9 + 6) * 4,
+        "every response and input"
+    );
     let row = csv.row(&[("response", "accel:seat.driver"), ("input", "LF")]);
     assert_eq!(row[csv.col("unit")], "(m/s^2)/m");
     assert_eq!(row[csv.col("band")], "4:25");
@@ -391,7 +400,7 @@ fn units_are_per_response_and_input() {
     let frf = Csv::read(&t.path().join("o/frf.csv"));
     assert_eq!(frf.header, FRF_HEADER);
     // 6 inputs: the wheels, then the excitations in file order.
-    let n_resp = 2 * 14 + 1 + 3 * 4;
+    let n_resp = 2 * 14 + 1 + 12 * 4 + 6;
     assert_eq!(frf.rows.len(), 3 * n_resp * 6);
     assert_eq!(frf.rows[4][2], "engine");
     assert_eq!(frf.rows[5][2], "unbalance");

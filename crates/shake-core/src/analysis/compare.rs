@@ -1,5 +1,5 @@
 //! Comparison of two models with the same inputs on the same grid: per
-//! response present in both (matched by name) and per input, the peak in
+//! linear response present in both (matched by name) and per input, the peak in
 //! each and the change in percent, `100 (b - a) / a`. The 13-DOF rubber
 //! model (a) against the 14-DOF hydraulic one (b) is such a table (see
 //! the repository's docs/theory.md).
@@ -154,9 +154,10 @@ fn compare_sweeps_with(
         f.iter().copied().fold(f64::INFINITY, f64::min),
         f.iter().copied().fold(0.0, f64::max),
     ));
-    // Every response of a that b has too, each input innermost.
+    // Every linear response of a that b has too (an isolation, a ratio,
+    // has no peak to compare), each input innermost.
     let mut pairs = Vec::new();
-    for id_a in ra.response_ids() {
+    for id_a in ra.response_ids().into_iter().filter(ResponseId::is_linear) {
         if let Ok(id_b) = ResponseId::parse(&id_a.name(&ra.labels), &rb.labels) {
             pairs.push((id_a, id_b));
         }

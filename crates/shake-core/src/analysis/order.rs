@@ -14,21 +14,19 @@
 //! [`DEFAULT_EXCITATION`] that the analysis adds for itself (the model's own
 //! arrays keep their shape). Each response is the excitation's unit
 //! response at `f` scaled by the amplitude, a complex amplitude in the
-//! response's SI unit (m/s^2, N, m, rad):
+//! response's SI unit (m/s^2, N, N m, m, rad):
 //!
 //! ```text
 //! y(rpm) = a(rpm) H_y(2 pi f),
-//! F_t(rpm) = sum_i F_i(rpm) + sum_l F_l(rpm)   (the force transmitted to the body, VCS, N),
-//! F_l = -z_l(f) s_l e_l,   s_l = e_l . (u_body(b_l) - u_powertrain(p_l)),
-//! |F_t| = sqrt(|F_t,x|^2 + |F_t,y|^2 + |F_t,z|^2),
+//! |F_R| = sqrt(|F_R,x|^2 + |F_R,y|^2 + |F_R,z|^2),
 //! ```
 //!
-//! `F_i` the force mount `i` puts on the body, `F_l` the force link (torque
-//! strut) `l` puts on it: `z_l(f) = k + j w c` or its complex stiffness,
-//! `e_l` its unit vector from the powertrain point to the body point. The value at one rpm (an idle
-//! speed) is solved at exactly that rpm, never interpolated.
+//! `F_R` the resultant of the forces every mount and link puts on the body
+//! (`force:body.resultant.x|y|z`, [`ResponseId::ResultantForce`]). An
+//! isolation, a ratio of two responses, does not scale with the amplitude.
+//! The value at one rpm (an idle speed) is solved at exactly that rpm,
+//! never interpolated.
 
-use crate::element::link;
 use crate::error::{ArgumentError, Error, Hz};
 use crate::frequency::MAX_FREQUENCY_HZ;
 use crate::model::Model;
@@ -42,13 +40,6 @@ use std::ops::ControlFlow;
 /// Name of the unit torque about the crank axis that the order analysis of
 /// a model without excitations uses.
 pub const DEFAULT_EXCITATION: &str = "crank_torque";
-
-/// Names of the transmitted force's VCS components in an order table.
-pub const TRANSMITTED_FORCE: [&str; 3] = [
-    "force:transmitted.x",
-    "force:transmitted.y",
-    "force:transmitted.z",
-];
 
 /// The amplitude of an engine order against engine speed: N m for a
 /// torque, N for a force.
@@ -156,8 +147,8 @@ pub struct OrderRow {
     pub rpm: f64,
     /// `order rpm / 60`, Hz.
     pub frequency_hz: f64,
-    /// Response name (`accel:seat.driver`, `force:mount.right.z`,
-    /// `force:transmitted.z`).
+    /// Response name (`accel:seat.driver`, `force:mount.right.w`,
+    /// `force:body.resultant.z`).
     pub response: String,
     /// SI unit of the value (`m/s^2`, `N`, ...).
     pub unit: &'static str,
@@ -196,48 +187,6 @@ pub struct OrderResponse {
     unit: FrequencyResponse,
     /// The model restricted to the excitation's input.
     solver: Solver,
-    /// The links, whose forces on the body add to the mounts'.
-    links: Vec<LinkForce>,
-}
-
-/// What the transmitted force needs of a link: `F = -z(f) (b . x) e`.
-#[derive(Debug, Clone)]
-struct LinkForce {
-    /// The elongation's row of `B` (1 x n_dof): `s = b . x`.
-    b: Vec<f64>,
-    /// Unit vector from the powertrain point to the body point, VCS.
-    direction: [f64; 3],
-    stiffness: f64,
-    damping: f64,
-    complex: Option<crate::model::ComplexStiffness>,
-}
-
-impl LinkForce {
-    fn all(model: &Model) -> Vec<Self> {
-        (0..model.links().len())
-            .map(|i| {
-                let l = &model.links()[i];
-                let lowered = link::lower(model, i);
-                Self {
-                    b: lowered.b.row(0).iter().copied().collect(),
-                    direction: [l.direction.x, l.direction.y, l.direction.z],
-                    stiffness: l.stiffness,
-                    damping: l.damping,
-                    complex: l.complex_stiffness.clone(),
-                }
-            })
-            .collect()
-    }
-
-    /// `z(f) = k + j w c (+ k*(f) - k_static)`, N/m.
-    fn impedance(&self, frequency_hz: f64) -> Complex64 {
-        let w = std::f64::consts::TAU * frequency_hz;
-        let z = Complex64::new(self.stiffness, w * self.damping);
-        match &self.complex {
-            Some(k) => z + k.beyond_static(frequency_hz),
-            None => z,
-        }
-    }
 }
 
 impl OrderResponse {
@@ -257,46 +206,51 @@ impl OrderResponse {
         &self.unit
     }
 
-    /// Complex amplitude of `response` at each rpm, in its SI unit
-    /// ([`ResponseId::si_unit`]: m/s^2, N, m, rad).
+    /// Complex amplitude of `response` at rpm index `i`, in its SI unit
+    /// ([`ResponseId::si_unit`]: m/s^2, N, N m, m, rad; an isolation's
+    /// ratio, which the amplitude leaves as it is).
     ///
     /// # Panics
     /// If `response` lies outside [`OrderResponse::labels`] (check ids from
-    /// elsewhere with [`ResponseId::check`]).
+    /// elsewhere with [`ResponseId::check`]) or `i` outside the rpm.
+    pub fn value(&self, response: ResponseId, i: usize) -> Complex64 {
+        let unit = self.unit.value(response, i, 0);
+        if response.is_linear() {
+            unit * self.amplitude[i]
+        } else {
+            unit
+        }
+    }
+
+    /// [`OrderResponse::value`] of `response` at each rpm.
+    ///
+    /// # Panics
+    /// As [`OrderResponse::value`].
     pub fn response(&self, response: ResponseId) -> Vec<Complex64> {
         (0..self.rpm.len())
-            .map(|i| self.unit.value(response, i, 0) * self.amplitude[i])
+            .map(|i| self.value(response, i))
             .collect()
     }
 
-    /// The force transmitted to the body, the sum of the forces the mounts
-    /// and links put on it, (n_rpm, 3): VCS x, y, z, N, complex amplitudes.
-    pub fn transmitted_force(&self) -> Array2<Complex64> {
-        let n_mounts = self.unit.labels.mounts.len();
+    /// The resultant force of every mount and link on the body,
+    /// `force:body.resultant.x|y|z`, (n_rpm, 3), VCS, N, complex amplitudes
+    /// (zero for a model without mounts or links).
+    pub fn resultant_force(&self) -> Array2<Complex64> {
+        let labels = self.labels();
         Array2::from_shape_fn((self.rpm.len(), 3), |(i, axis)| {
-            let mounts: Complex64 = (0..n_mounts)
-                .map(|m| self.unit.mount_force[[i, m, axis, 0]])
-                .sum();
-            let links: Complex64 = self
-                .links
-                .iter()
-                .map(|l| {
-                    let s: Complex64 =
-                        l.b.iter()
-                            .enumerate()
-                            .map(|(d, b)| self.unit.displacement[[i, d, 0]] * *b)
-                            .sum();
-                    -l.impedance(self.frequency_hz[i]) * s * l.direction[axis]
-                })
-                .sum();
-            (mounts + links) * self.amplitude[i]
+            let id = ResponseId::ResultantForce(axis);
+            if id.check(labels).is_ok() {
+                self.value(id, i)
+            } else {
+                Complex64::new(0.0, 0.0)
+            }
         })
     }
 
-    /// `|F_t| = sqrt(|F_x|^2 + |F_y|^2 + |F_z|^2)` of the transmitted force
-    /// at each rpm, N.
-    pub fn transmitted_force_magnitude(&self) -> Vec<f64> {
-        self.transmitted_force()
+    /// `|F_R| = sqrt(|F_x|^2 + |F_y|^2 + |F_z|^2)` of the resultant force on
+    /// the body at each rpm, N.
+    pub fn resultant_force_magnitude(&self) -> Vec<f64> {
+        self.resultant_force()
             .rows()
             .into_iter()
             .map(|f| f.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt())
@@ -312,44 +266,26 @@ impl OrderResponse {
             excitation_kind: self.excitation_kind,
         };
         let go_on = |_: usize| ControlFlow::Continue(());
-        sweep(
-            self.solver.clone(),
-            &[rpm],
-            self.order,
-            source,
-            self.links.clone(),
-            &go_on,
-        )
+        sweep(self.solver.clone(), &[rpm], self.order, source, &go_on)
     }
 
-    /// The table rows, rpm-major: at each rpm every response (in the order
-    /// of [`ResponseId::all`]), then the transmitted force x, y, z.
+    /// The table rows, rpm-major: at each rpm every response, in the
+    /// order of [`ResponseId::all`].
     pub fn rows(&self) -> impl Iterator<Item = OrderRow> + '_ {
         let ids = self.unit.response_ids();
         let labels = &self.unit.labels;
-        let transmitted = self.transmitted_force();
         (0..self.rpm.len()).flat_map(move |i| {
-            let row = |response: String, unit, value| OrderRow {
-                rpm: self.rpm[i],
-                frequency_hz: self.frequency_hz[i],
-                response,
-                unit,
-                value,
-            };
-            let responses: Vec<OrderRow> = ids
+            let rows: Vec<OrderRow> = ids
                 .iter()
-                .map(|id| {
-                    row(
-                        id.name(labels),
-                        id.si_unit(labels),
-                        self.unit.value(*id, i, 0) * self.amplitude[i],
-                    )
+                .map(|id| OrderRow {
+                    rpm: self.rpm[i],
+                    frequency_hz: self.frequency_hz[i],
+                    response: id.name(labels),
+                    unit: id.si_unit(labels),
+                    value: self.value(*id, i),
                 })
-                .chain(
-                    (0..3).map(|a| row(TRANSMITTED_FORCE[a].to_string(), "N", transmitted[[i, a]])),
-                )
                 .collect();
-            responses
+            rows
         })
     }
 }
@@ -425,13 +361,12 @@ pub fn order_response_controlled(
     let input = model.wheels().len() + k;
     let solver = model.solver().for_input(input);
     let kind = solver.outputs().labels().input_kinds[0];
-    let links = LinkForce::all(model);
     let source = Source {
         amplitude,
         excitation: wanted.to_string(),
         excitation_kind: kind,
     };
-    sweep(solver, rpm, order, source, links, control)
+    sweep(solver, rpm, order, source, control)
 }
 
 /// What drives an order sweep: the amplitude against rpm and the excitation.
@@ -512,7 +447,6 @@ fn sweep(
         excitation,
         excitation_kind,
     }: Source<'_>,
-    links: Vec<LinkForce>,
     control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
@@ -532,6 +466,5 @@ fn sweep(
         source: source.clone(),
         unit,
         solver,
-        links,
     })
 }

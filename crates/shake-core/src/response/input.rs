@@ -51,10 +51,15 @@ pub enum Quantity {
     AngularAcceleration,
     /// A force, N.
     Force,
+    /// A moment, N m.
+    Moment,
+    /// A ratio of two responses of one kind (an isolation), 1: the same
+    /// for every input's unit.
+    Ratio,
 }
 
 impl Quantity {
-    /// The SI unit: `m`, `rad`, `m/s^2`, `rad/s^2` or `N`.
+    /// The SI unit: `m`, `rad`, `m/s^2`, `rad/s^2`, `N`, `N m` or `1`.
     pub fn unit(self) -> &'static str {
         match self {
             Quantity::Length => "m",
@@ -62,6 +67,8 @@ impl Quantity {
             Quantity::Acceleration => "m/s^2",
             Quantity::AngularAcceleration => "rad/s^2",
             Quantity::Force => "N",
+            Quantity::Moment => "N m",
+            Quantity::Ratio => "1",
         }
     }
 
@@ -87,6 +94,10 @@ impl Quantity {
             (Quantity::Force, Road) => "N/m",
             (Quantity::Force, Force) => "N/N",
             (Quantity::Force, Torque) => "N/(N m)",
+            (Quantity::Moment, Road) => "(N m)/m",
+            (Quantity::Moment, Force) => "(N m)/N",
+            (Quantity::Moment, Torque) => "(N m)/(N m)",
+            (Quantity::Ratio, _) => "1",
         }
     }
 }

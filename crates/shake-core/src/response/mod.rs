@@ -12,6 +12,11 @@
 //!   as the complex combination `A_z + A_rx (y - y_b) - A_ry (x - x_b)`,
 //!   (m/s^2)/m,
 //! - `mount_force`: force each mount puts on the body, VCS x, y, z, N/m,
+//! - `connection`: per mount its force on the body in its own axes, its
+//!   moment on the body, its deflection and the body-side motion of its
+//!   point; per link its force and deflection; the resultant force and
+//!   moment of all of them on the body (rows in [`layout`]; read them by
+//!   name, [`ResponseId`], with [`FrequencyResponse::value`]),
 //! - `hydraulic_stiffness`: each hydraulic mount's axial dynamic stiffness
 //!   with the body held fixed, N/m (input-independent).
 
@@ -22,6 +27,7 @@
 
 mod id;
 mod input;
+pub mod layout;
 mod outputs;
 
 pub use id::ResponseId;
@@ -98,6 +104,14 @@ pub struct Labels {
     pub seat_tracks: Vec<String>,
     /// Mount names, axis 1 of `mount_force`.
     pub mounts: Vec<String>,
+    /// Per mount, whether it has rotational rates (and so a moment on the
+    /// body), as `mounts`.
+    pub mount_moments: Vec<bool>,
+    /// Link names.
+    pub links: Vec<String>,
+    /// Whether the model has a body (else its mounts and links sit on
+    /// rigid ground: no isolation, and the resultant is on the ground).
+    pub body: bool,
     /// Hydraulic-mount names, axis 1 of `hydraulic_stiffness`.
     pub hydraulic_mounts: Vec<String>,
 }
@@ -115,6 +129,9 @@ pub struct FrequencyResponse {
     pub seat_track_acceleration: Array3<Complex64>,
     /// (n_freq, n_mounts, 3, n_inputs), N/m, VCS x, y, z, on the body.
     pub mount_force: Array4<Complex64>,
+    /// (n_freq, [`Labels::connection_rows`], n_inputs): the mounts', links'
+    /// and resultant's outputs ([`layout`]), N/m, (N m)/m, m/m.
+    pub connection: Array3<Complex64>,
     /// (n_freq, n_hydraulic_mounts), N/m, body held fixed.
     pub hydraulic_stiffness: Array2<Complex64>,
 }
@@ -135,12 +152,19 @@ impl FrequencyResponse {
     pub fn try_zeros(frequency_hz: Vec<f64>, labels: Labels) -> Result<Self, Error> {
         let nf = frequency_hz.len();
         let (nd, ni) = (labels.dofs.len(), labels.inputs.len());
-        let (ns, nm, nh) = (
+        let (ns, nm, nh, nc) = (
             labels.seat_tracks.len(),
             labels.mounts.len(),
             labels.hydraulic_mounts.len(),
+            labels.connection_rows(),
         );
-        let shapes: [&[usize]; 4] = [&[nf, nd, ni], &[nf, ns, ni], &[nf, nm, 3, ni], &[nf, nh]];
+        let shapes: [&[usize]; 5] = [
+            &[nf, nd, ni],
+            &[nf, ns, ni],
+            &[nf, nm, 3, ni],
+            &[nf, nc, ni],
+            &[nf, nh],
+        ];
         let bytes = shapes
             .iter()
             .try_fold(0u128, |acc, s| acc.checked_add(bytes_of(s)?))
@@ -153,6 +177,7 @@ impl FrequencyResponse {
             displacement: try_zeros_array(Ix3(nf, nd, ni)).ok_or_else(oom)?,
             seat_track_acceleration: try_zeros_array(Ix3(nf, ns, ni)).ok_or_else(oom)?,
             mount_force: try_zeros_array(Ix4(nf, nm, 3, ni)).ok_or_else(oom)?,
+            connection: try_zeros_array(Ix3(nf, nc, ni)).ok_or_else(oom)?,
             hydraulic_stiffness: try_zeros_array(Ix2(nf, nh)).ok_or_else(oom)?,
             frequency_hz,
             labels,
@@ -165,6 +190,7 @@ impl FrequencyResponse {
             displacement: self.displacement.index_axis_mut(Axis(0), i),
             seat_track_acceleration: self.seat_track_acceleration.index_axis_mut(Axis(0), i),
             mount_force: self.mount_force.index_axis_mut(Axis(0), i),
+            connection: self.connection.index_axis_mut(Axis(0), i),
             hydraulic_stiffness: self.hydraulic_stiffness.index_axis_mut(Axis(0), i),
         }
     }
@@ -180,6 +206,7 @@ impl FrequencyResponse {
     /// If an index is out of range, as array indexing does; check ids from
     /// elsewhere with [`ResponseId::check`].
     pub fn value(&self, response: ResponseId, i: usize, input: usize) -> Complex64 {
+        let labels = &self.labels;
         match response {
             ResponseId::Displacement(d) => self.displacement[[i, d, input]],
             ResponseId::Acceleration(d) => {
@@ -187,6 +214,20 @@ impl FrequencyResponse {
             }
             ResponseId::SeatTrack(s) => self.seat_track_acceleration[[i, s, input]],
             ResponseId::MountForce { mount, axis } => self.mount_force[[i, mount, axis, input]],
+            ResponseId::MountIsolation { mount, axis } => layout::isolation_ratio(
+                self.connection[[i, labels.mount_row(mount, layout::DEFLECTION + axis), input]],
+                self.connection[[i, labels.mount_row(mount, layout::BODY_SIDE + axis), input]],
+            ),
+            ResponseId::MountForceLocal { .. }
+            | ResponseId::MountMoment { .. }
+            | ResponseId::MountDeflection { .. }
+            | ResponseId::LinkForce { .. }
+            | ResponseId::LinkDeflection(_)
+            | ResponseId::ResultantForce(_)
+            | ResponseId::ResultantMoment(_) => {
+                let row = labels.connection_row(response);
+                self.connection[[i, row.expect("a row of `connection`"), input]]
+            }
         }
     }
 

@@ -2,12 +2,12 @@
 //! every reported output, precomputed once per model so the per-frequency
 //! work is a few short dot products and no allocation.
 
-use super::ResponseId;
-use super::{InputKind, Labels};
+use super::{layout, InputKind, Labels, ResponseId};
 use crate::assembly::FrequencyDependentTerm;
-use crate::element::{self, hydraulic_mount, rubber_mount};
+use crate::element::{self, hydraulic_mount, kinematics, link, mount_rotation};
 use crate::model::{ComplexStiffness, DofKind, Hydraulic, Model, Mount, BODY_RX, BODY_RY, BODY_Z};
 use faer::Mat;
+use nalgebra::{DMatrix, Vector3};
 use ndarray::{ArrayViewMut1, ArrayViewMut2, ArrayViewMut3};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -20,6 +20,8 @@ pub struct FrequencyOutputsMut<'a> {
     pub seat_track_acceleration: ArrayViewMut2<'a, Complex64>,
     /// (n_mounts, 3, n_inputs).
     pub mount_force: ArrayViewMut3<'a, Complex64>,
+    /// ([`Labels::connection_rows`], n_inputs), rows in [`layout`].
+    pub connection: ArrayViewMut2<'a, Complex64>,
     /// (n_hydraulic_mounts,).
     pub hydraulic_stiffness: ArrayViewMut1<'a, Complex64>,
 }
@@ -40,8 +42,27 @@ impl SparseRows {
         self.entries.extend(entries);
         self.offsets.push(self.entries.len());
     }
+    /// Pushes the rows of `k + j w c`, both n_rows x n_dof (`c = None`: zero).
+    fn push_dense(&mut self, k: &DMatrix<f64>, c: Option<&DMatrix<f64>>) {
+        for r in 0..k.nrows() {
+            let c_of = |d: usize| c.map_or(0.0, |c| c[(r, d)]);
+            self.push_row(
+                (0..k.ncols())
+                    .filter(|&d| k[(r, d)] != 0.0 || c_of(d) != 0.0)
+                    .map(|d| (d, k[(r, d)], c_of(d))),
+            );
+        }
+    }
+    fn push_empty(&mut self, n: usize) {
+        for _ in 0..n {
+            self.push_row([]);
+        }
+    }
+    fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
     fn rows(&self) -> impl Iterator<Item = &[(usize, f64, f64)]> {
-        (0..self.offsets.len().saturating_sub(1)).map(|r| self.row(r))
+        (0..self.len()).map(|r| self.row(r))
     }
     fn row(&self, r: usize) -> &[(usize, f64, f64)] {
         &self.entries[self.offsets[r]..self.offsets[r + 1]]
@@ -57,41 +78,77 @@ enum HydraulicStiffness {
     Measured(ComplexStiffness),
 }
 
-/// A mount coordinate with a complex stiffness: its force on the body adds
-/// `(k*(f) - k_static) (b . X)` along the VCS direction `axis` of its local axis.
+/// A coordinate with a complex stiffness: it adds `(k*(f) - k_static) (b . X)`
+/// to connection row `row` (a mount's force or moment in its axes, a link's
+/// axial force).
 #[derive(Debug, Clone)]
-struct ForceTerm {
-    mount: usize,
-    axis: [f64; 3],
+struct RowTerm {
+    row: usize,
     b: Vec<(usize, f64)>,
     stiffness: ComplexStiffness,
 }
 
-impl ForceTerm {
+impl RowTerm {
     /// `(k*(f) - k_static) (b . x)` for one input's solution `x(d)`.
-    fn local_force(&self, f: f64, x: impl Fn(usize) -> Complex64) -> Complex64 {
+    fn value(&self, f: f64, x: impl Fn(usize) -> Complex64) -> Complex64 {
         let s: Complex64 = self.b.iter().map(|&(d, v)| x(d) * v).sum();
         self.stiffness.beyond_static(f) * s
     }
 }
 
+/// What turns a mount's rows into VCS and into the resultant.
+#[derive(Debug, Clone)]
+struct MountFrame {
+    /// `axes[r][c]`: VCS component `r` of local axis `c` (u, v, w).
+    axes: [[f64; 3]; 3],
+    /// Mount point minus the resultant's reference point, m.
+    lever: [f64; 3],
+}
+
+/// What turns a link's axial row into VCS and into the resultant.
+#[derive(Debug, Clone)]
+struct LinkFrame {
+    /// Unit vector from the powertrain point to the body point (u).
+    direction: [f64; 3],
+    /// Body point minus the resultant's reference point, m.
+    lever: [f64; 3],
+}
+
+/// `a x b`.
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
 /// Precomputed output maps of a model.
+///
+/// The mount and link outputs come from linear rows of the DOF solution
+/// (`rows`, [`Labels::connection_rows`] of them, in [`layout`]'s order but
+/// with a mount's moment in its own axes and a link's VCS and the
+/// resultant's rows empty): every connection response is a fixed linear
+/// combination of them ([`OutputMaps::combination`]), an isolation a ratio
+/// of two.
 #[derive(Debug, Clone)]
 pub struct OutputMaps {
     labels: Labels,
     /// Per seat track, coefficients on body z, rx, ry: `(1, y - y_b, -(x - x_b))`.
     seat: Vec<[f64; 3]>,
-    /// Per mount and VCS axis (3 * n_mounts rows), the force on the body
-    /// from the real (static) matrices.
-    force: SparseRows,
-    /// The frequency-dependent rest of the mount forces.
-    force_terms: Vec<ForceTerm>,
+    /// The connection rows from the real (static) matrices.
+    rows: SparseRows,
+    /// The frequency-dependent rest of the connection rows.
+    terms: Vec<RowTerm>,
+    mount_frames: Vec<MountFrame>,
+    link_frames: Vec<LinkFrame>,
     hydraulic: Vec<HydraulicStiffness>,
 }
 
 impl OutputMaps {
     /// The maps of `model`.
     pub fn new(model: &Model) -> Self {
+        let labels = labels_of(model);
         // Seat tracks are body points: a model without a body has none.
         let seat = match model.body() {
             Some(b) => model
@@ -101,27 +158,84 @@ impl OutputMaps {
                 .collect(),
             None => Vec::new(),
         };
-        let mut force = SparseRows::default();
-        let mut force_terms = Vec::new();
+        // Moments and the resultant are about the body's centre of gravity
+        // (the powertrain's on rigid ground).
+        let reference = model.body().map_or(model.powertrain().cog, |b| b.cog);
+        let lever = |p: &Vector3<f64>| [0, 1, 2].map(|r| p[r] - reference[r]);
+        let mut rows = SparseRows::default();
+        let mut terms = Vec::new();
+        let mut mount_frames = Vec::new();
         for (i, m) in model.mounts().iter().enumerate() {
             let lowered = element::lower_mount(model, i);
+            // The module invariant of `rubber_mount`: rows 0-2 of the
+            // lowering are the mount's deformation and local force.
+            let b = lowered.b.rows(0, 3).into_owned();
+            let force_k = lowered.stiffness.rows(0, 3) * &lowered.b;
+            let force_c = lowered.damping.rows(0, 3) * &lowered.b;
+            rows.push_dense(&force_k, Some(&force_c));
             for (a, k) in &lowered.complex_stiffness {
-                force_terms.push(ForceTerm {
-                    mount: i,
-                    axis: [0, 1, 2].map(|r| m.axes[(r, *a)]),
-                    b: FrequencyDependentTerm::of_row(&lowered.b, *a, k.clone()).b,
-                    stiffness: k.clone(),
+                debug_assert!(*a < 3, "a mount's complex stiffness is on a force row");
+                let t = FrequencyDependentTerm::of_row(&lowered.b, *a, k.clone());
+                terms.push(RowTerm {
+                    row: labels.mount_row(i, layout::FORCE + a),
+                    b: t.b,
+                    stiffness: t.stiffness,
                 });
             }
-            let (fk, fc) = rubber_mount::body_force(&m.axes, &lowered);
-            for axis in 0..3 {
-                force.push_row(
-                    (0..fk.ncols())
-                        .filter(|&d| fk[(axis, d)] != 0.0 || fc[(axis, d)] != 0.0)
-                        .map(|d| (d, fk[(axis, d)], fc[(axis, d)])),
-                );
+            match mount_rotation::lower(model, i) {
+                Some(rot) => {
+                    let moment_k = &rot.stiffness * &rot.b;
+                    let moment_c = &rot.damping * &rot.b;
+                    rows.push_dense(&moment_k, Some(&moment_c));
+                    for (a, k) in &rot.complex_stiffness {
+                        let t = FrequencyDependentTerm::of_row(&rot.b, *a, k.clone());
+                        terms.push(RowTerm {
+                            row: labels.mount_row(i, layout::MOMENT + a),
+                            b: t.b,
+                            stiffness: t.stiffness,
+                        });
+                    }
+                }
+                None => rows.push_empty(3),
             }
+            rows.push_dense(&b, None);
+            let rt = DMatrix::from_column_slice(3, 3, m.axes.transpose().as_slice());
+            rows.push_dense(&(rt * kinematics::body_point(model, &m.position)), None);
+            mount_frames.push(MountFrame {
+                axes: [0, 1, 2].map(|r| [0, 1, 2].map(|c| m.axes[(r, c)])),
+                lever: lever(&m.position),
+            });
         }
+        let mut link_frames = Vec::new();
+        for (i, l) in model.links().iter().enumerate() {
+            // The lowering's coordinate is the elongation; the deflection
+            // (powertrain side minus body side, along u) is its negative,
+            // and the force on the body along u is k times the deflection.
+            let lowered = link::lower(model, i);
+            let deflection = -&lowered.b;
+            rows.push_empty(layout::LINK_AXIAL);
+            rows.push_dense(
+                &(&deflection * lowered.stiffness[(0, 0)]),
+                Some(&(&deflection * lowered.damping[(0, 0)])),
+            );
+            rows.push_dense(&deflection, None);
+            for (a, k) in &lowered.complex_stiffness {
+                let t = FrequencyDependentTerm::of_row(&deflection, *a, k.clone());
+                terms.push(RowTerm {
+                    row: labels.link_row(i, layout::LINK_AXIAL),
+                    b: t.b,
+                    stiffness: t.stiffness,
+                });
+            }
+            link_frames.push(LinkFrame {
+                direction: [0, 1, 2].map(|r| l.direction[r]),
+                lever: lever(&l.body_point),
+            });
+        }
+        if labels.has_connections() {
+            rows.push_empty(layout::RESULTANT_ROWS);
+        }
+        debug_assert_eq!(rows.len(), labels.connection_rows());
         let hydraulic = model
             .mounts()
             .iter()
@@ -133,10 +247,12 @@ impl OutputMaps {
             })
             .collect();
         Self {
-            labels: labels_of(model),
+            labels,
             seat,
-            force,
-            force_terms,
+            rows,
+            terms,
+            mount_frames,
+            link_frames,
             hydraulic,
         }
     }
@@ -153,24 +269,34 @@ impl OutputMaps {
                 inputs,
                 seat_tracks: Vec::new(),
                 mounts: Vec::new(),
+                mount_moments: Vec::new(),
+                links: Vec::new(),
+                body: false,
                 hydraulic_mounts: Vec::new(),
             },
             seat: Vec::new(),
-            force: SparseRows::default(),
-            force_terms: Vec::new(),
+            rows: SparseRows::default(),
+            terms: Vec::new(),
+            mount_frames: Vec::new(),
+            link_frames: Vec::new(),
             hydraulic: Vec::new(),
         }
     }
 
-    /// The same maps without the mount forces: responses made with them have
-    /// no mount outputs (`labels.mounts` empty, `mount_force` of shape
-    /// `(n_freq, 0, 3, n_inputs)`), for sweeps that need only the DOFs and
+    /// The same maps without the mount and link outputs: responses made
+    /// with them have none (`labels.mounts` and `labels.links` empty,
+    /// `mount_force` of shape `(n_freq, 0, 3, n_inputs)`, `connection` of
+    /// `(n_freq, 0, n_inputs)`), for sweeps that need only the DOFs and
     /// seat tracks.
     pub fn without_mount_forces(&self) -> Self {
         let mut maps = self.clone();
-        maps.force = SparseRows::default();
-        maps.force_terms.clear();
+        maps.rows = SparseRows::default();
+        maps.terms.clear();
+        maps.mount_frames.clear();
+        maps.link_frames.clear();
         maps.labels.mounts.clear();
+        maps.labels.mount_moments.clear();
+        maps.labels.links.clear();
         maps
     }
 
@@ -190,6 +316,80 @@ impl OutputMaps {
         &self.labels
     }
 
+    /// Calls `push(row, coefficient)` for the connection rows of which the
+    /// linear connection response `response` is the sum `sum coefficient
+    /// row` (the one statement of each mount, link and resultant response
+    /// in terms of the rows; nothing for a DOF, seat-track or isolation
+    /// response).
+    fn combination(&self, response: ResponseId, mut push: impl FnMut(usize, f64)) {
+        use layout::{DEFLECTION, FORCE, LINK_AXIAL, LINK_DEFLECTION, MOMENT};
+        use ResponseId::*;
+        let labels = &self.labels;
+        let mount_vcs = |m: usize, offset: usize, axis: usize, push: &mut dyn FnMut(usize, f64)| {
+            for c in 0..3 {
+                push(
+                    labels.mount_row(m, offset + c),
+                    self.mount_frames[m].axes[axis][c],
+                );
+            }
+        };
+        match response {
+            MountForce { mount, axis } => mount_vcs(mount, FORCE, axis, &mut push),
+            MountMoment { mount, axis } => mount_vcs(mount, MOMENT, axis, &mut push),
+            MountForceLocal { mount, axis } => push(labels.mount_row(mount, FORCE + axis), 1.0),
+            MountDeflection { mount, axis } => {
+                push(labels.mount_row(mount, DEFLECTION + axis), 1.0)
+            }
+            LinkForce { link, axis } => {
+                let scale = self.link_frames[link].direction.get(axis).copied();
+                push(labels.link_row(link, LINK_AXIAL), scale.unwrap_or(1.0))
+            }
+            LinkDeflection(link) => push(labels.link_row(link, LINK_DEFLECTION), 1.0),
+            ResultantForce(k) => {
+                for m in 0..self.mount_frames.len() {
+                    mount_vcs(m, FORCE, k, &mut push);
+                }
+                for (l, frame) in self.link_frames.iter().enumerate() {
+                    push(labels.link_row(l, LINK_AXIAL), frame.direction[k]);
+                }
+            }
+            ResultantMoment(k) => {
+                // sum r x F + M: the lever arm crossed with each local axis
+                for (m, frame) in self.mount_frames.iter().enumerate() {
+                    for c in 0..3 {
+                        let axis = [0, 1, 2].map(|r| frame.axes[r][c]);
+                        push(labels.mount_row(m, FORCE + c), cross(frame.lever, axis)[k]);
+                    }
+                    mount_vcs(m, MOMENT, k, &mut push);
+                }
+                for (l, frame) in self.link_frames.iter().enumerate() {
+                    let arm = cross(frame.lever, frame.direction)[k];
+                    push(labels.link_row(l, LINK_AXIAL), arm);
+                }
+            }
+            Displacement(_) | Acceleration(_) | SeatTrack(_) | MountIsolation { .. } => {}
+        }
+    }
+
+    /// A connection response from the values of the rows, `row(r)`: its
+    /// [`OutputMaps::combination`], or an isolation's ratio.
+    fn connection_value(
+        &self,
+        response: ResponseId,
+        row: impl Fn(usize) -> Complex64,
+    ) -> Complex64 {
+        if let ResponseId::MountIsolation { mount, axis } = response {
+            let l = &self.labels;
+            return layout::isolation_ratio(
+                row(l.mount_row(mount, layout::DEFLECTION + axis)),
+                row(l.mount_row(mount, layout::BODY_SIDE + axis)),
+            );
+        }
+        let mut total = Complex64::new(0.0, 0.0);
+        self.combination(response, |r, coef| total += row(r) * coef);
+        total
+    }
+
     /// Writes every output at angular frequency `omega` (rad/s) from the DOF
     /// solution `x` (n_dof x n_inputs). Allocates nothing.
     ///
@@ -201,12 +401,14 @@ impl OutputMaps {
             mut displacement,
             mut seat_track_acceleration,
             mut mount_force,
+            mut connection,
             mut hydraulic_stiffness,
         } = out;
         let contiguous = "output views are in standard layout";
         let disp = displacement.as_slice_mut().expect(contiguous);
         let seat = seat_track_acceleration.as_slice_mut().expect(contiguous);
         let force = mount_force.as_slice_mut().expect(contiguous);
+        let conn = connection.as_slice_mut().expect(contiguous);
         let w2 = -omega * omega;
         let n_in = x.ncols();
         assert_eq!(
@@ -221,15 +423,20 @@ impl OutputMaps {
         );
         assert_eq!(
             force.len(),
-            (self.force.offsets.len().max(1) - 1) * n_in,
+            3 * self.mount_frames.len() * n_in,
             "mount forces have shape (n_mounts, 3, n_inputs)"
+        );
+        assert_eq!(
+            conn.len(),
+            self.rows.len() * n_in,
+            "connection outputs have shape (n_rows, n_inputs)"
         );
         for j in 0..n_in {
             for (i, &v) in x.col_as_slice(j).iter().enumerate() {
                 disp[i * n_in + j] = v;
             }
         }
-        // Seat tracks and forces read X row-wise from `disp`: each DOF's
+        // Seat tracks and rows read X row-wise from `disp`: each DOF's
         // inputs are contiguous there, so the inner loops run over inputs.
         let x_row = |d: usize| &disp[d * n_in..(d + 1) * n_in];
         for (s, c) in self.seat.iter().enumerate() {
@@ -238,8 +445,8 @@ impl OutputMaps {
                 *out = (z[j] * c[0] + rx[j] * c[1] + ry[j] * c[2]) * w2;
             }
         }
-        for (r, row) in self.force.rows().enumerate() {
-            let out = &mut force[r * n_in..(r + 1) * n_in];
+        for (r, row) in self.rows.rows().enumerate() {
+            let out = &mut conn[r * n_in..(r + 1) * n_in];
             out.fill(Complex64::new(0.0, 0.0));
             for &(d, k, c) in row {
                 let coef = Complex64::new(k, omega * c);
@@ -249,11 +456,48 @@ impl OutputMaps {
             }
         }
         let f = omega / TAU;
-        for t in &self.force_terms {
+        for t in &self.terms {
             for j in 0..n_in {
-                let s = t.local_force(f, |d| x_row(d)[j]);
-                for (r, &e) in t.axis.iter().enumerate() {
-                    force[(3 * t.mount + r) * n_in + j] += s * e;
+                conn[t.row * n_in + j] += t.value(f, |d| x_row(d)[j]);
+            }
+        }
+        // The rows stored as they are formed (a mount's moment in VCS, a
+        // link's VCS force, the resultant) from the rows as computed; the
+        // resultant first, while the moments are still in mount axes.
+        let labels = &self.labels;
+        for j in 0..n_in {
+            let resultant: [Complex64; 6] = std::array::from_fn(|k| {
+                let id = if k < 3 {
+                    ResponseId::ResultantForce(k)
+                } else {
+                    ResponseId::ResultantMoment(k - 3)
+                };
+                self.connection_value(id, |r| conn[r * n_in + j])
+            });
+            for mount in 0..self.mount_frames.len() {
+                for axis in 0..3 {
+                    let id = ResponseId::MountForce { mount, axis };
+                    force[(3 * mount + axis) * n_in + j] =
+                        self.connection_value(id, |r| conn[r * n_in + j]);
+                }
+                let moment: [Complex64; 3] = std::array::from_fn(|axis| {
+                    let id = ResponseId::MountMoment { mount, axis };
+                    self.connection_value(id, |r| conn[r * n_in + j])
+                });
+                for (axis, v) in moment.into_iter().enumerate() {
+                    conn[labels.mount_row(mount, layout::MOMENT + axis) * n_in + j] = v;
+                }
+            }
+            for link in 0..self.link_frames.len() {
+                for axis in 0..3 {
+                    let id = ResponseId::LinkForce { link, axis };
+                    let v = self.connection_value(id, |r| conn[r * n_in + j]);
+                    conn[labels.link_row(link, axis) * n_in + j] = v;
+                }
+            }
+            if labels.has_connections() {
+                for (k, v) in resultant.into_iter().enumerate() {
+                    conn[labels.resultant_row(k) * n_in + j] = v;
                 }
             }
         }
@@ -269,6 +513,24 @@ impl OutputMaps {
 }
 
 impl OutputMaps {
+    /// Connection row `r` at angular frequency `omega` from one input's
+    /// DOF solution `x`.
+    fn row_value(&self, omega: f64, r: usize, x: &[Complex64]) -> Complex64 {
+        let real: Complex64 = self
+            .rows
+            .row(r)
+            .iter()
+            .map(|&(d, k, c)| Complex64::new(k, omega * c) * x[d])
+            .sum();
+        let f = omega / TAU;
+        real + self
+            .terms
+            .iter()
+            .filter(|t| t.row == r)
+            .map(|t| t.value(f, |d| x[d]))
+            .sum::<Complex64>()
+    }
+
     /// The one value of `response` at angular frequency `omega` (rad/s) from
     /// one input's DOF solution `x` (n_dof): only that response is formed.
     /// `response` must lie inside [`OutputMaps::labels`] (see
@@ -282,37 +544,17 @@ impl OutputMaps {
                 let c = self.seat[s];
                 (x[BODY_Z] * c[0] + x[BODY_RX] * c[1] + x[BODY_RY] * c[2]) * w2
             }
-            ResponseId::MountForce { mount, axis } => {
-                let f = omega / TAU;
-                let real: Complex64 = self
-                    .force
-                    .row(3 * mount + axis)
-                    .iter()
-                    .map(|&(d, k, c)| Complex64::new(k, omega * c) * x[d])
-                    .sum();
-                let mut terms = self
-                    .force_terms
-                    .iter()
-                    .filter(|t| t.mount == mount)
-                    .peekable();
-                if terms.peek().is_none() {
-                    return real;
-                }
-                real + terms
-                    .map(|t| t.local_force(f, |d| x[d]) * t.axis[axis])
-                    .sum::<Complex64>()
-            }
+            _ => self.connection_value(response, |r| self.row_value(omega, r, x)),
         }
     }
-}
 
-impl OutputMaps {
     /// `response` as linear rows of one input's DOF solution `x` times
     /// powers of `s = j w`: its value is `sum_p s^p (rows[p] . x)`, each row
     /// sparse `(dof, coefficient)` (displacement: `p = 0`; accelerations and
-    /// seat tracks: `p = 2`; a mount force: its `k` row at `p = 0` and its
-    /// `c` row at `p = 1`). `None` for a mount force with
-    /// frequency-dependent terms. `response` must lie inside the labels.
+    /// seat tracks: `p = 2`; a mount or link response: its `k` row at
+    /// `p = 0` and its `c` row at `p = 1`). `None` for a response with
+    /// frequency-dependent terms, and for an isolation (a ratio).
+    /// `response` must lie inside the labels.
     pub fn polynomial_rows(&self, response: ResponseId) -> Option<[Vec<(usize, f64)>; 3]> {
         let mut rows: [Vec<(usize, f64)>; 3] = Default::default();
         match response {
@@ -321,13 +563,18 @@ impl OutputMaps {
             ResponseId::SeatTrack(s) => {
                 rows[2].extend([BODY_Z, BODY_RX, BODY_RY].into_iter().zip(self.seat[s]))
             }
-            ResponseId::MountForce { mount, axis } => {
-                if self.force_terms.iter().any(|t| t.mount == mount) {
+            ResponseId::MountIsolation { .. } => return None,
+            _ => {
+                let mut frequency_dependent = false;
+                self.combination(response, |r, coef| {
+                    frequency_dependent |= self.terms.iter().any(|t| t.row == r);
+                    for &(d, k, c) in self.rows.row(r) {
+                        rows[0].push((d, k * coef));
+                        rows[1].push((d, c * coef));
+                    }
+                });
+                if frequency_dependent {
                     return None;
-                }
-                for &(d, k, c) in self.force.row(3 * mount + axis) {
-                    rows[0].push((d, k));
-                    rows[1].push((d, c));
                 }
             }
         }
@@ -344,6 +591,13 @@ pub fn labels_of(model: &Model) -> Labels {
         input_kinds: InputKind::of(model),
         seat_tracks: model.seat_tracks().iter().map(|s| s.name.clone()).collect(),
         mounts: model.mounts().iter().map(|m| m.name.clone()).collect(),
+        mount_moments: model
+            .mounts()
+            .iter()
+            .map(|m| m.rotational.is_some())
+            .collect(),
+        links: model.links().iter().map(|l| l.name.clone()).collect(),
+        body: model.body().is_some(),
         hydraulic_mounts: model
             .mounts()
             .iter()

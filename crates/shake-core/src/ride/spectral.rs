@@ -420,9 +420,32 @@ impl RideResponse {
         &self.frequency_response.labels
     }
 
-    /// The PSD `S_r(f)` of `response`, its unit squared per Hz (see [`RideResponse::psd_unit`]).
+    /// The responses with a PSD, in file order (the CLI's `ride_psd.csv`,
+    /// Python's table): seat tracks first, then every other linear
+    /// response in the order of [`ResponseId::all`] (an isolation, a ratio
+    /// of two responses, has none).
+    pub fn psd_order(&self) -> Vec<ResponseId> {
+        let (mut seats, rest): (Vec<_>, Vec<_>) = ResponseId::all(self.labels())
+            .into_iter()
+            .filter(ResponseId::is_linear)
+            .partition(|id| matches!(id, ResponseId::SeatTrack(_)));
+        seats.extend(rest);
+        seats
+    }
+
+    /// The PSD `S_r(f)` of `response`, its unit squared per Hz (see
+    /// [`RideResponse::psd_unit`]); an argument error for an isolation.
     pub fn psd(&self, response: ResponseId) -> Result<Vec<f64>, ArgumentError> {
         response.check(self.labels())?;
+        if !response.is_linear() {
+            return Err(ArgumentError::new(
+                "response",
+                format!(
+                    "`{}` is a ratio of two responses, so it has no PSD",
+                    response.name(self.labels())
+                ),
+            ));
+        }
         Ok(output_psd(
             &self.frequency_response,
             &self.input_psd,

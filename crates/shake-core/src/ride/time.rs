@@ -627,9 +627,29 @@ impl TimeHistory {
         self.maps.labels()
     }
 
-    /// One-sided amplitudes of `response` on the FFT grid (its unit).
+    /// The responses with a time history: every linear one, in the order
+    /// of [`ResponseId::all`] (an isolation, a ratio of two responses, has
+    /// none).
+    pub fn response_ids(&self) -> Vec<ResponseId> {
+        ResponseId::all(self.labels())
+            .into_iter()
+            .filter(ResponseId::is_linear)
+            .collect()
+    }
+
+    /// One-sided amplitudes of `response` on the FFT grid (its unit); an
+    /// argument error for an isolation.
     pub fn amplitudes(&self, response: ResponseId) -> Result<Vec<Complex64>, ArgumentError> {
         response.check(self.labels())?;
+        if !response.is_linear() {
+            return Err(ArgumentError::new(
+                "response",
+                format!(
+                    "`{}` is a ratio of two responses, so it has no time history",
+                    response.name(self.labels())
+                ),
+            ));
+        }
         Ok(self
             .fft_frequency_hz
             .iter()

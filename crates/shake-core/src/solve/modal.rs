@@ -444,7 +444,8 @@ impl ModalForm {
         let rows = outputs.polynomial_rows(response).ok_or_else(|| {
             ArgumentError::new(
                 "response",
-                "a mount force with frequency-dependent terms has no modal form",
+                "a response with frequency-dependent terms (a loss factor, a table), or an \
+                 isolation (a ratio), has no modal form",
             )
         })?;
         let nt = self.terms.len();

@@ -90,6 +90,7 @@ impl Solver {
             displacement,
             seat_track_acceleration,
             mount_force,
+            connection,
             hydraulic_stiffness,
             ..
         } = r;
@@ -98,18 +99,20 @@ impl Solver {
             .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(connection.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .map(|((((f, d), s), m), h)| (f, d, s, m, h))
+            .map(|(((((f, d), s), m), c), h)| (f, d, s, m, c, h))
             .collect();
         type Block<'a> = (
             &'a [f64],
             ArrayViewMut3<'a, Complex64>,
             ArrayViewMut3<'a, Complex64>,
             ArrayViewMut4<'a, Complex64>,
+            ArrayViewMut3<'a, Complex64>,
             ArrayViewMut2<'a, Complex64>,
         );
         let stop = AtomicBool::new(false);
-        let run = |ws: &mut Workspace, (f, mut d, mut s, mut m, mut h): Block<'_>| {
+        let run = |ws: &mut Workspace, (f, mut d, mut s, mut m, mut c, mut h): Block<'_>| {
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted);
             }
@@ -118,6 +121,7 @@ impl Solver {
                     displacement: d.index_axis_mut(Axis(0), i),
                     seat_track_acceleration: s.index_axis_mut(Axis(0), i),
                     mount_force: m.index_axis_mut(Axis(0), i),
+                    connection: c.index_axis_mut(Axis(0), i),
                     hydraulic_stiffness: h.index_axis_mut(Axis(0), i),
                 };
                 self.solve_frequency(fi, ws, out)?;
@@ -149,7 +153,7 @@ impl Solver {
         let nf = r.frequency_hz.len();
         let l = self.outputs.labels();
         let (ni, nd) = (l.inputs.len(), l.dofs.len());
-        let expected: [(&str, &[usize], Vec<usize>); 4] = [
+        let expected: [(&str, &[usize], Vec<usize>); 5] = [
             ("displacement", r.displacement.shape(), vec![nf, nd, ni]),
             (
                 "seat_track_acceleration",
@@ -160,6 +164,11 @@ impl Solver {
                 "mount_force",
                 r.mount_force.shape(),
                 vec![nf, l.mounts.len(), 3, ni],
+            ),
+            (
+                "connection",
+                r.connection.shape(),
+                vec![nf, l.connection_rows(), ni],
             ),
             (
                 "hydraulic_stiffness",

@@ -136,6 +136,23 @@ pub(crate) fn response_rows(
                 dr.c1 = dc.row(axis).transpose();
             }
         }
+        ResponseId::MountForceLocal { .. }
+        | ResponseId::MountMoment { .. }
+        | ResponseId::MountDeflection { .. }
+        | ResponseId::MountIsolation { .. }
+        | ResponseId::LinkForce { .. }
+        | ResponseId::LinkDeflection(_)
+        | ResponseId::ResultantForce(_)
+        | ResponseId::ResultantMoment(_) => {
+            return Err(ArgumentError::new(
+                "response",
+                format!(
+                    "`{}`: its analytic derivative is not available (studies differentiate \
+                     DOF, seat-track and VCS mount-force responses)",
+                    response.name(&crate::response::labels_of(model))
+                ),
+            ))
+        }
     }
     Ok((row, drows))
 }

@@ -182,7 +182,11 @@ fn peak_arguments_are_checked() {
         assert!(find_peak(&solver, &r, id, 0, band).is_err(), "{band:?}");
     }
     assert!(ResponseId::parse("accel:body.q", &r.labels).is_err());
-    assert!(ResponseId::parse("force:mount.right.w", &r.labels).is_err());
+    assert!(ResponseId::parse("force:mount.right.q", &r.labels).is_err());
+    assert!(ResponseId::parse("deflection:mount.right.z", &r.labels).is_err());
+    // No rotational rates: no moment.
+    let e = ResponseId::parse("moment:mount.right.x", &r.labels).unwrap_err();
+    assert!(e.message.contains("no rotational rates"), "{e}");
     assert_eq!(
         ResponseId::parse("force:mount.right.z", &r.labels)
             .unwrap()

@@ -47,9 +47,11 @@ fn equal_inputs_give_a_row_per_common_response_and_input() {
     )
     .unwrap();
     // Every response of the rubber model exists in the hydraulic one (it
-    // only adds a fluid DOF): 2 per DOF, one per seat track, 3 per mount.
+    // only adds a fluid DOF): 2 per DOF, one per seat track, 9 per mount
+    // (force x, y, z, u, v, w, deflection u, v, w; an isolation, a ratio,
+    // has no peak), 6 of the resultant.
     let l = a.solver().outputs().labels().clone();
-    let per_input = 2 * l.dofs.len() + l.seat_tracks.len() + 3 * l.mounts.len();
+    let per_input = 2 * l.dofs.len() + l.seat_tracks.len() + 9 * l.mounts.len() + 6;
     assert_eq!(c.rows.len(), per_input * l.inputs.len());
     assert!(c.rows.iter().all(|r| !r.response.contains("fluid")));
     let parallel = compare(&a, &b, &f, Some((6.0, 14.0)), SweepOptions::default()).unwrap();

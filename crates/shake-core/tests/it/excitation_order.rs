@@ -2,7 +2,7 @@
 //! each response equals the excitation's column of an independent dense
 //! solve of `D(w) X = F_u` at `f = order rpm / 60`, scaled by the
 //! amplitude (constant or interpolated linearly in rpm by hand here); the
-//! transmitted force is the sum of the mount (and link) forces on the body and obeys
+//! resultant force is the sum of the mount (and link) forces on the body and obeys
 //! Newton's law on the powertrain (`F_t = a d - m_p A_cog` for a force
 //! `a d`, `-m_p A_cog` for a torque); a model without excitations is
 //! analysed under a unit crank-axis torque `crank_torque` while its own
@@ -123,8 +123,8 @@ fn a_table_amplitude_is_interpolated_linearly_in_rpm() {
 
 /// Runs the crank torque and the vertical force of `model` (amplitude 35)
 /// over an rpm sweep, asserts Newton's law on the powertrain for the
-/// transmitted force at every rpm and axis, and hands each case to `also`
-/// with the transmitted force and the mounts' sum.
+/// resultant force at every rpm and axis, and hands each case to `also`
+/// with the resultant force and the mounts' sum.
 fn check_newton(model: &Model, mut also: impl FnMut(&OrderResponse, usize, Complex64, Complex64)) {
     let rpm: Vec<f64> = (0..30).map(|i| 500.0 + 97.0 * i as f64).collect();
     let mp = model.powertrain().mass;
@@ -133,7 +133,7 @@ fn check_newton(model: &Model, mut also: impl FnMut(&OrderResponse, usize, Compl
         let r = model
             .order_response(&rpm, 2.0, &Amplitude::Constant(a), Some(name))
             .unwrap();
-        let ft = r.transmitted_force();
+        let ft = r.resultant_force();
         assert_eq!(ft.shape(), &[rpm.len(), 3]);
         for i in 0..rpm.len() {
             for axis in 0..3 {
@@ -150,13 +150,13 @@ fn check_newton(model: &Model, mut also: impl FnMut(&OrderResponse, usize, Compl
 }
 
 #[test]
-fn the_transmitted_force_sums_the_mounts_and_obeys_newton_on_the_powertrain() {
+fn the_resultant_force_sums_the_mounts_and_obeys_newton_on_the_powertrain() {
     let model = with(common::GENERAL, TWO);
     check_newton(&model, |r, i, ft, mounts| {
         close(ft, mounts, mounts.norm() + 1e-12, "sum of mounts");
-        let f = r.transmitted_force();
+        let f = r.resultant_force();
         let m2: f64 = (0..3).map(|k| f[[i, k]].norm_sqr()).sum();
-        let mag = r.transmitted_force_magnitude()[i];
+        let mag = r.resultant_force_magnitude()[i];
         assert!((mag - m2.sqrt()).abs() <= 1e-12 * mag);
     });
 }
@@ -224,7 +224,7 @@ fn the_value_at_an_idle_rpm_is_solved_at_that_rpm() {
 }
 
 #[test]
-fn rows_hold_every_response_then_the_transmitted_force_per_rpm() {
+fn rows_hold_every_response_then_the_resultant_force_per_rpm() {
     let model = with(common::GENERAL, TWO);
     let rpm = [700.0, 800.0];
     let r = model
@@ -236,8 +236,8 @@ fn rows_hold_every_response_then_the_transmitted_force_per_rpm() {
     );
     let ids = r.unit_response().response_ids();
     let rows: Vec<_> = r.rows().collect();
-    assert_eq!(rows.len(), rpm.len() * (ids.len() + 3));
-    let per = ids.len() + 3;
+    assert_eq!(rows.len(), rpm.len() * ids.len());
+    let per = ids.len();
     let seat = ResponseId::parse("accel:seat.rear", r.labels()).unwrap();
     let k = ids.iter().position(|&i| i == seat).unwrap();
     let row = &rows[per + k];
@@ -247,12 +247,18 @@ fn rows_hold_every_response_then_the_transmitted_force_per_rpm() {
     );
     assert_eq!(row.value, r.response(seat)[1]);
     assert_eq!(row.magnitude(), row.value.norm());
+    // The resultant force z, then its moment x, y, z, end each rpm's rows.
+    let force_z = &rows[2 * per - 4];
+    assert_eq!(
+        (force_z.response.as_str(), force_z.unit),
+        ("force:body.resultant.z", "N")
+    );
+    assert_eq!(force_z.value, r.resultant_force()[[1, 2]]);
     let last = &rows[2 * per - 1];
     assert_eq!(
         (last.response.as_str(), last.unit),
-        ("force:transmitted.z", "N")
+        ("moment:body.resultant.z", "N m")
     );
-    assert_eq!(last.value, r.transmitted_force()[[1, 2]]);
 }
 
 fn argument(e: Error) -> (String, String) {
@@ -367,10 +373,10 @@ fn bad_arguments_are_errors_naming_the_argument() {
 }
 
 /// Newton on the powertrain with links (torque struts) as well as mounts:
-/// the transmitted force then holds the links' forces on the body too (the
+/// the resultant force then holds the links' forces on the body too (the
 /// mounts' sum alone misses them and breaks Newton's law).
 #[test]
-fn the_transmitted_force_holds_the_links_and_obeys_newton() {
+fn the_resultant_force_holds_the_links_and_obeys_newton() {
     let links = "links:
   - {name: strut, powertrain_point: [0.25, 0.0, 0.45], body_point: [0.55, 0.05, 0.40], stiffness: 3.0e+5, damping: 200.0}
   - {name: upper, powertrain_point: [-0.2, 0.3, 0.9], body_point: [-0.2, 0.6, 1.1], stiffness: 1.0e+5, loss_factor: 0.2}
@@ -382,4 +388,38 @@ fn the_transmitted_force_holds_the_links_and_obeys_newton() {
         links_matter = links_matter.max((mounts - ft).norm() / (ft.norm() + 35.0));
     });
     assert!(links_matter > 1e-3, "the links carry force: {links_matter}");
+}
+
+/// Forces and deflections scale with the excitation's amplitude; an
+/// isolation, a ratio of two responses, does not.
+#[test]
+fn an_isolation_keeps_its_value_whatever_the_amplitude() {
+    let model = with(common::GENERAL, TWO);
+    let rpm = [800.0, 1500.0, 2600.0];
+    let at = |a: f64| {
+        model
+            .order_response(&rpm, 2.0, &Amplitude::Constant(a), Some("crank"))
+            .unwrap()
+    };
+    let (one, three) = (at(1.0), at(3.0));
+    let labels = one.labels();
+    let iso = ResponseId::parse("isolation:mount.c.w", labels).unwrap();
+    assert_eq!(one.response(iso), three.response(iso));
+    assert_eq!(
+        one.rows()
+            .find(|r| r.response == "isolation:mount.c.w")
+            .unwrap()
+            .unit,
+        "1"
+    );
+    for name in [
+        "force:mount.c.w",
+        "deflection:mount.c.w",
+        "moment:body.resultant.y",
+    ] {
+        let id = ResponseId::parse(name, labels).unwrap();
+        for (a, b) in one.response(id).iter().zip(three.response(id)) {
+            close(b, a * 3.0, b.norm(), name);
+        }
+    }
 }

@@ -26,6 +26,7 @@ mod model_file;
 mod modes;
 mod mount_elements;
 mod mount_forces;
+mod mount_responses;
 mod no_alloc;
 mod optimize;
 mod peak;

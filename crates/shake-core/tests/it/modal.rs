@@ -138,6 +138,11 @@ fn projected_responses_equal_direct_solve_on_every_model() {
         let inputs: Vec<usize> = (0..model.n_inputs()).collect();
         let mut ws = solver.workspace();
         for response in ResponseId::all(maps.labels()) {
+            if !response.is_linear() {
+                // An isolation (a ratio) has no modal form.
+                assert!(form.projected(&maps, response, &inputs).is_err());
+                continue;
+            }
             let p = form.projected(&maps, response, &inputs).unwrap();
             let mut values = vec![Complex64::new(0.0, 0.0); inputs.len()];
             let mut magnitudes = vec![0.0; f.len() * inputs.len()];

@@ -69,6 +69,9 @@ fn labels(dofs: usize, inputs: usize) -> Labels {
         input_kinds: vec![shake_core::InputKind::Road; inputs],
         seat_tracks: vec![String::new(); 2],
         mounts: vec![String::new(); 4],
+        mount_moments: vec![false; 4],
+        links: Vec::new(),
+        body: true,
         hydraulic_mounts: vec![String::new(); 1],
     }
 }
@@ -80,7 +83,9 @@ fn a_result_too_large_for_memory_is_out_of_memory() {
     let (nf, nd, ni) = (100_000u128, 10_000u128, 10_000u128);
     let f = vec![1.0; nf as usize];
     let e = FrequencyResponse::try_zeros(f, labels(nd as usize, ni as usize)).unwrap_err();
-    let bytes = 16 * (nf * nd * ni + nf * 2 * ni + nf * 4 * 3 * ni + nf);
+    // displacement, 2 seat tracks, 4 mounts' VCS forces, their 12
+    // connection rows each and the resultant's 6, one hydraulic stiffness
+    let bytes = 16 * (nf * nd * ni + nf * 2 * ni + nf * 4 * 3 * ni + nf * (4 * 12 + 6) * ni + nf);
     assert_eq!(
         e,
         Error::OutOfMemory {

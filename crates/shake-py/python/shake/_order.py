@@ -5,7 +5,8 @@ An excitation of the powertrain (a torque about an axis, N m, or a force at
 a point, N) of amplitude ``A(rpm)`` acts at the engine-order frequency
 ``f = order * rpm / 60`` Hz; every response is its complex amplitude at
 that frequency, ``A(rpm) H(f)``, with ``H`` the model's response per unit
-excitation, in the SI unit of the response (m/s^2, N, m, rad). There is no
+excitation, in the SI unit of the response (m/s^2, N, N m, m, rad; an
+isolation is a ratio, the same for any amplitude). There is no
 physics here: the core computes it, this module converts arguments and
 results.
 """
@@ -24,6 +25,13 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
 __all__ = ["OrderResponse"]
+
+
+def _renamed(old: str, new: str) -> None:
+    """Warns that attribute ``old`` is now ``new``."""
+    import warnings
+
+    warnings.warn(f"OrderResponse.{old} is now OrderResponse.{new}", DeprecationWarning, stacklevel=3)
 
 
 def _amplitude(
@@ -171,16 +179,31 @@ class OrderResponse(_Wrapper):
         return self._inner.response_unit(_name(name, "response"))
 
     @property
+    def resultant_force(self) -> np.ndarray:
+        """``(n_rpm, 3)`` complex128, N: the resultant force on the body,
+        the sum of the mount and link forces on it, VCS x, y, z (the
+        responses ``force:body.resultant.x|y|z``). The body's rigid-body
+        load; each mount's own force is ``response("force:mount.<m>.w")``
+        (its axes u, v, w) or ``.z`` (VCS)."""
+        return self._inner.resultant_force
+
+    @property
+    def resultant_force_magnitude(self) -> np.ndarray:
+        """``(n_rpm,)`` float64, N: the size of the resultant force,
+        ``sqrt(|F_x|^2 + |F_y|^2 + |F_z|^2)``."""
+        return self._inner.resultant_force_magnitude
+
+    @property
     def transmitted_force(self) -> np.ndarray:
-        """``(n_rpm, 3)`` complex128, N: the force transmitted to the body,
-        the sum of the mount and link forces on the body, VCS x, y, z."""
-        return self._inner.transmitted_force
+        """Former name of :attr:`resultant_force` (a DeprecationWarning)."""
+        _renamed("transmitted_force", "resultant_force")
+        return self.resultant_force
 
     @property
     def transmitted_force_magnitude(self) -> np.ndarray:
-        """``(n_rpm,)`` float64, N: the size of the transmitted force,
-        ``sqrt(|F_x|^2 + |F_y|^2 + |F_z|^2)``."""
-        return self._inner.transmitted_force_magnitude
+        """Former name of :attr:`resultant_force_magnitude` (a DeprecationWarning)."""
+        _renamed("transmitted_force_magnitude", "resultant_force_magnitude")
+        return self.resultant_force_magnitude
 
     def value_at_rpm(self, rpm: float) -> "OrderResponse":
         """The same analysis solved at exactly one engine speed (an idle
@@ -208,7 +231,7 @@ class OrderResponse(_Wrapper):
         >>> import numpy as np, shake
         >>> o = shake.Model.example("sedan-hem").order_response(np.arange(600.0, 3001.0, 10.0))
         >>> idle = o.value_at_rpm(750.0)
-        >>> print(f"{idle.transmitted_force_magnitude[0]:.2f} N")
+        >>> print(f"{idle.resultant_force_magnitude[0]:.2f} N")
         5.14 N
         """
         rpm = _real_number(rpm, "rpm", "a real number")
