@@ -68,14 +68,25 @@ fn readme_quotes_the_idle_figures_of_the_solver() {
             .unwrap();
         assert_eq!(o.frequency_hz, [25.0]);
         let seat = ResponseId::parse("accel:seat.driver", o.labels()).unwrap();
-        (o.response(seat)[0].norm(), o.resultant_force_magnitude()[0])
+        let right = ResponseId::parse("force:mount.right.w", o.labels()).unwrap();
+        (
+            o.response(seat)[0].norm(),
+            o.resultant_force_magnitude()[0],
+            o.value(right, 0).norm(),
+        )
     };
-    let ((seat_a, force_a), (seat_b, force_b)) = (at_idle("sedan-rubber"), at_idle("sedan-hem"));
+    let ((seat_a, force_a, right_a), (seat_b, force_b, right_b)) =
+        (at_idle("sedan-rubber"), at_idle("sedan-hem"));
     let quoted = format!(
-        "At 750 rpm (25 Hz) the hydraulic mount doubles the force the mounts pass to the body \
-         ({force_a:.2} → {force_b:.2} N), while the driver's seat-track acceleration falls \
-         ({seat_a:.5} → {seat_b:.5} m/s^2)"
+        "At 750 rpm (25 Hz) the hydraulic mount triples the force the right mount (the hydraulic \
+         one) puts on the body along its own axis w ({right_a:.2} → {right_b:.2} N): that \
+         per-mount force, in the mount's axes, is the measure for the mount and its bracket. The \
+         resultant of all mount forces on the body, the body's rigid-body load, doubles \
+         ({force_a:.2} → {force_b:.2} N); under a torque the mounts' forces largely cancel in it, \
+         so it understates what each mount passes on. The driver's seat-track acceleration, what \
+         the customer feels, falls ({seat_a:.5} → {seat_b:.5} m/s^2)"
     );
+    assert!((2.9..3.2).contains(&(right_b / right_a)), "\"triples\"");
     assert!((1.95..2.25).contains(&(force_b / force_a)), "\"doubles\"");
     assert!(seat_b < seat_a, "\"falls\"");
     let readme = squeeze(&read("README.md"));
@@ -95,6 +106,53 @@ fn readme_quotes_the_idle_figures_of_the_solver() {
             "docs/img/compare_idle.svg lacks {text:?}"
         );
     }
+}
+
+/// docs/idle.md's table of the three measures for the built-in pair at
+/// 750 rpm is the solver's, rounded as printed.
+#[test]
+fn idle_md_quotes_the_three_measures_of_the_solver() {
+    use shake_core::{Amplitude, Model, ResponseId};
+    let at_idle = |name: &str, response: &str| {
+        let o = Model::example(name)
+            .unwrap()
+            .order_response(&[750.0], 2.0, &Amplitude::Constant(60.0), None)
+            .unwrap();
+        match ResponseId::parse(response, o.labels()) {
+            Ok(id) => o.value(id, 0).norm(),
+            Err(_) => o.resultant_force_magnitude()[0],
+        }
+    };
+    let doc = read("docs/idle.md");
+    let mut rows = Vec::new();
+    for (label, response, unit, digits) in [
+        (
+            "`force:mount.right.w`, the hydraulic mount's own axis",
+            "force:mount.right.w",
+            "N",
+            2,
+        ),
+        ("`force:mount.left.w`", "force:mount.left.w", "N", 2),
+        ("resultant `|F_R|`", "|F_R|", "N", 2),
+        ("`accel:seat.driver`", "accel:seat.driver", "m/s^2", 5),
+    ] {
+        let (a, b) = (
+            at_idle("sedan-rubber", response),
+            at_idle("sedan-hem", response),
+        );
+        let row = format!(
+            "| {label} | {a:.digits$} {unit} | {b:.digits$} {unit} | {:.2} |",
+            b / a
+        );
+        if !doc.contains(&row) {
+            rows.push(row);
+        }
+    }
+    assert!(
+        rows.is_empty(),
+        "docs/idle.md should have the rows\n{}",
+        rows.join("\n")
+    );
 }
 
 #[test]

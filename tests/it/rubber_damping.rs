@@ -78,13 +78,19 @@ fn where_higher(a: &[f64], b: &[f64]) -> String {
     }
 }
 
-fn idle(model: &str) -> (f64, f64) {
+/// `(|F_R|, |a_seat|, |F_right,w|)` at 750 rpm under order 2 of 60 N m.
+fn idle(model: &str) -> (f64, f64, f64) {
     let o = Model::example(model)
         .unwrap()
         .order_response(&[750.0], 2.0, &Amplitude::Constant(60.0), None)
         .unwrap();
     let seat = ResponseId::parse("accel:seat.driver", o.labels()).unwrap();
-    (o.resultant_force_magnitude()[0], o.response(seat)[0].norm())
+    let right = ResponseId::parse("force:mount.right.w", o.labels()).unwrap();
+    (
+        o.resultant_force_magnitude()[0],
+        o.response(seat)[0].norm(),
+        o.value(right, 0).norm(),
+    )
 }
 
 #[test]
@@ -143,7 +149,11 @@ fn readme_quotes_both_damping_models_comparisons() {
             aw60(&wa, &wb)
         ),
         format!(
-            "| idle 750 rpm: force into the body | {:.2} → {:.2} N | {:.2} → {:.2} N |",
+            "| idle 750 rpm: right mount's force on the body, along its w | {:.2} → {:.2} N | {:.2} → {:.2} N |",
+            iva.2, ivb.2, iha.2, ihb.2
+        ),
+        format!(
+            "| idle 750 rpm: resultant force on the body | {:.2} → {:.2} N | {:.2} → {:.2} N |",
             iva.0, ivb.0, iha.0, ihb.0
         ),
         format!(

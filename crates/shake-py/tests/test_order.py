@@ -124,6 +124,19 @@ def test_resultant_force_is_the_sum_of_the_mount_forces(hem):
         np.testing.assert_allclose(o.resultant_force[:, k], total, rtol=1e-12, atol=1e-12 * np.abs(total).max())
 
 
+def test_per_mount_forces_and_the_former_names(hem):
+    o = hem.order_response(RPM[::20])
+    # the right (hydraulic) mount's own vertical force is not the resultant
+    w = o.response("force:mount.right.w")
+    assert w.shape == (len(o.rpm),) and o.response_unit("force:mount.right.w") == "N"
+    assert o.response_unit("moment:body.resultant.x") == "N m"
+    assert o.response_unit("isolation:mount.right.w") == "1"
+    with pytest.warns(DeprecationWarning, match="resultant_force"):
+        np.testing.assert_array_equal(o.transmitted_force, o.resultant_force)
+    with pytest.warns(DeprecationWarning, match="resultant_force_magnitude"):
+        np.testing.assert_array_equal(o.transmitted_force_magnitude, o.resultant_force_magnitude)
+
+
 def test_linear_in_the_amplitude(hem):
     a60 = hem.order_response(RPM, amplitude=60.0).response("accel:seat.driver")
     a30 = hem.order_response(RPM, amplitude=30.0).response("accel:seat.driver")

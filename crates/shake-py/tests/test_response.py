@@ -148,18 +148,29 @@ def test_response_names_and_units(hem_response):
     r = hem_response
     names = r.response_names
     nd, ns, nm = len(r.dof_names), len(r.seat_track_names), len(r.mount_names)
-    assert len(names) == len(set(names)) == 2 * nd + ns + 3 * nm
+    # per mount: force x, y, z, u, v, w, deflection u, v, w, isolation u,
+    # v, w; then the resultant force and moment
+    assert len(names) == len(set(names)) == 2 * nd + ns + 12 * nm + 6
     assert names[:nd] == [f"disp:{d}" for d in r.dof_names]
     assert names[nd:2 * nd] == [f"accel:{d}" for d in r.dof_names]
     assert names[2 * nd] == "accel:seat.driver"
-    assert names[-3:] == ["force:mount.rear.x", "force:mount.rear.y", "force:mount.rear.z"]
+    first = 2 * nd + ns
+    assert names[first:first + 12] == [
+        f"{kind}:mount.right.{a}"
+        for kind, axes in [("force", "xyzuvw"), ("deflection", "uvw"), ("isolation", "uvw")]
+        for a in axes
+    ]
+    assert names[-6:] == [f"{q}:body.resultant.{a}" for q in ("force", "moment") for a in "xyz"]
     units = dict(zip(names, r.response_units))
     assert units["disp:body.z"] == "m/m"
     assert units["disp:body.rx"] == "rad/m"
     assert units["accel:body.z"] == "(m/s^2)/m"
     assert units["accel:powertrain.ry"] == "(rad/s^2)/m"
     assert units["accel:seat.driver"] == "(m/s^2)/m"
-    assert units["force:mount.right.z"] == "N/m"
+    assert units["force:mount.right.z"] == units["force:mount.right.w"] == "N/m"
+    assert units["deflection:mount.right.w"] == "m/m"
+    assert units["isolation:mount.right.w"] == "1"
+    assert units["moment:body.resultant.y"] == "(N m)/m"
     for n in names:
         assert r.response_unit(n) == units[n]
 
@@ -175,6 +186,47 @@ def test_response_by_name(hem_response):
     np.testing.assert_array_equal(r.response("disp:mount.right.fluid"), r.displacement[:, i["mount.right.fluid"]])
     for n in r.response_names:
         assert r.response(n).shape == (len(r), 4)
+        assert not r.response(n).flags.writeable
+
+
+def test_mount_responses_in_mount_axes(hem_response, hem):
+    """In the mount's own axes: the force is R^T of the VCS force, the
+    deflection R^T (u_powertrain(p) - u_body(p)), the isolation the ratio of
+    the two sides' motions; the resultant is the sum of the mount forces and
+    their moments about the body's centre of gravity."""
+    r = hem_response
+    d = hem.to_dict()
+    body_cog = np.array(d["body"]["cog"])
+    total_f = np.zeros((len(r), 3, 4), complex)
+    total_m = np.zeros((len(r), 3, 4), complex)
+    q = r.displacement
+    t, th = q[:, 0:3], q[:, 3:6]
+    zb, thx, thy = q[:, 6], q[:, 7], q[:, 8]
+    for k, name in enumerate(r.mount_names):
+        mount = next(mm for mm in d["mounts"] if mm["name"] == name)
+        axes = mount.get("axes", {"u": [1, 0, 0], "w": [0, 0, 1]})
+        u, w = np.array(axes["u"], float), np.array(axes["w"], float)
+        u, w = u / np.linalg.norm(u), w / np.linalg.norm(w)
+        rot = np.stack([u, np.cross(w, u), w], axis=1)  # columns u, v, w
+        f_vcs = r.mount_force[:, k]
+        f_local = np.stack([r.response(f"force:mount.{name}.{a}") for a in "uvw"], axis=1)
+        np.testing.assert_allclose(f_local, np.einsum("ji,fjn->fin", rot, f_vcs), rtol=1e-10, atol=1e-10 * np.abs(f_vcs).max())
+        p = np.array(mount["position"])
+        rp, rb = p - np.array(d["powertrain"]["cog"]), p - body_cog
+        u_p = t + np.cross(th, rp, axisa=1, axisb=0, axisc=1)
+        u_b = np.stack([thy * rb[2], -thx * rb[2], zb + thx * rb[1] - thy * rb[0]], axis=1)
+        local = lambda v: np.einsum("ji,fjn->fin", rot, v)  # noqa: E731
+        deflection = np.stack([r.response(f"deflection:mount.{name}.{a}") for a in "uvw"], axis=1)
+        np.testing.assert_allclose(deflection, local(u_p - u_b), rtol=1e-10, atol=1e-12)
+        isolation = np.stack([r.response(f"isolation:mount.{name}.{a}") for a in "uvw"], axis=1)
+        np.testing.assert_allclose(isolation, local(u_p) / local(u_b), rtol=1e-9)
+        total_f += f_vcs
+        total_m += np.cross(rb, f_vcs, axisb=1, axisc=1)
+    for k, a in enumerate("xyz"):
+        np.testing.assert_allclose(r.response(f"force:body.resultant.{a}"), total_f[:, k], rtol=1e-10, atol=1e-10 * np.abs(total_f).max())
+        np.testing.assert_allclose(r.response(f"moment:body.resultant.{a}"), total_m[:, k], rtol=1e-10, atol=1e-10 * np.abs(total_m).max())
+    with pytest.raises(ValueError, match="no rotational rates"):
+        r.response("moment:mount.right.x")
 
 
 def test_to_pandas(hem_response):

@@ -19,7 +19,7 @@ use super::Loaded;
 use crate::args::OrderArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::{sig, Num};
-use crate::plot::{self, Figure, Panel};
+use crate::plot::{self, Figure, Line, Panel};
 use shake_core::ResponseId;
 
 /// The overlay plot's file name.
@@ -208,7 +208,8 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
 }
 
 /// The overlay against rpm: one panel per seat track, per mount or link
-/// force and one for the resultant force, A solid and B dashed.
+/// (its forces on the body in its own axes, one colour per axis) and one
+/// for the resultant force, A solid and B dashed.
 pub fn plot(
     a: &Loaded,
     b: &Loaded,
@@ -221,35 +222,62 @@ pub fn plot(
         quantities(ra, &seats, &forces),
         quantities(rb, &seats, &forces),
     );
-    let panels: Vec<Panel> = qa
-        .into_iter()
-        .zip(qb)
-        .map(|((name, over_a, _), (_, over_b, _))| {
+    let (name_a, name_b) = (a.model.name(), b.model.name());
+    let mut panels: Vec<Panel> = Vec::new();
+    // The mount or link a force belongs to: its name up to the axis.
+    let mut owner_of_last: Option<String> = None;
+    for ((name, over_a, _), (_, over_b, _)) in qa.into_iter().zip(qb) {
+        if name.starts_with("accel:") || name.starts_with('|') {
             let (title, y_label) = if name.starts_with("accel:") {
                 (
                     format!("Seat-track vertical acceleration ({name})"),
                     "|acceleration| (m/s^2)",
                 )
-            } else if name.starts_with('|') {
+            } else {
                 (
                     "Resultant force on the body, |F_R| (sum of the mount and link forces)"
                         .to_string(),
                     "|force| (N)",
                 )
-            } else {
-                (format!("Force on the body ({name})"), "|force| (N)")
             };
-            Panel {
+            owner_of_last = None;
+            panels.push(Panel {
                 title,
                 y_label: y_label.into(),
                 y_from_zero: true,
                 lines: plot::two_lines(
-                    (format!("A: {}", a.model.name()), over_a),
-                    (format!("B: {}", b.model.name()), over_b),
+                    (format!("A: {name_a}"), over_a),
+                    (format!("B: {name_b}"), over_b),
                 ),
-            }
-        })
-        .collect();
+            });
+            continue;
+        }
+        let (owner, axis) = name.rsplit_once('.').unwrap_or((name.as_str(), ""));
+        let owner = owner.trim_start_matches("force:").to_string();
+        if owner_of_last.as_deref() != Some(owner.as_str()) {
+            panels.push(Panel {
+                title: format!("Force of {owner} on the body, in its own axes"),
+                y_label: "|force| (N)".into(),
+                y_from_zero: true,
+                lines: Vec::new(),
+            });
+            owner_of_last = Some(owner.clone());
+        }
+        let panel = panels.last_mut().expect("pushed above");
+        let color = panel.lines.len() / 2;
+        panel.lines.push(Line {
+            label: format!("A: {axis}"),
+            y: over_a,
+            color,
+            dashed: false,
+        });
+        panel.lines.push(Line {
+            label: format!("B: {axis}"),
+            y: over_b,
+            color,
+            dashed: true,
+        });
+    }
     let fig = Figure {
         title: format!(
             "{} (A) vs {} (B): order {} of {} against engine speed",

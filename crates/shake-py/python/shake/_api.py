@@ -853,7 +853,7 @@ class Model(_Wrapper):
         --------
         >>> import numpy as np, shake
         >>> o = shake.Model.example("sedan-hem").order_response(np.arange(600.0, 3001.0, 10.0))
-        >>> o.excitation, float(o.frequency_hz[15]), o.transmitted_force.shape
+        >>> o.excitation, float(o.frequency_hz[15]), o.resultant_force.shape
         ('crank_torque', 25.0, (241, 3))
         """
         from ._order import _order_response
@@ -911,9 +911,18 @@ class FrequencyResponse(_Wrapper):
     one. Made by :meth:`Model.frequency_response`.
 
     Response names, as in the CLI's ``frf.csv``: ``disp:<dof>``,
-    ``accel:<dof>``, ``accel:seat.<seat track>`` and
-    ``force:mount.<mount>.<x|y|z>``, e.g. ``accel:seat.driver``,
-    ``disp:body.z``, ``force:mount.right.z``.
+    ``accel:<dof>``, ``accel:seat.<seat track>``; per mount its force on
+    the body ``force:mount.<mount>.<x|y|z>`` (VCS) and ``.<u|v|w>`` (its own
+    axes), ``moment:mount.<mount>.<x|y|z>`` (a mount with rotational
+    rates), ``deflection:mount.<mount>.<u|v|w>`` (powertrain side minus body
+    side, m) and ``isolation:mount.<mount>.<u|v|w>`` (active over passive
+    side acceleration, a complex ratio: ``20 log10 |.|`` is the isolation in
+    dB; only with a body); per link ``force:link.<link>.<x|y|z|u>`` and
+    ``deflection:link.<link>.u``; the resultant on the body
+    ``force:body.resultant.<x|y|z>`` and ``moment:body.resultant.<x|y|z>``
+    (about its centre of gravity). E.g. ``accel:seat.driver``,
+    ``disp:body.z``, ``force:mount.right.w``. docs/theory.md, "Mount and
+    link responses", states each.
 
     Immutable: ``copy.copy`` and ``copy.deepcopy`` return the object itself
     (as for a tuple). It pickles as its model, frequencies and
@@ -992,7 +1001,10 @@ class FrequencyResponse(_Wrapper):
     @property
     def response_names(self) -> List[str]:
         """Every response name: displacements, accelerations, seat tracks,
-        mount forces (mount by mount, x, y, z)."""
+        then mount by mount its forces (x, y, z, u, v, w), moments (x, y, z,
+        with rotational rates), deflections and isolations (u, v, w), link
+        by link its forces (x, y, z, u) and deflection, then the resultant
+        force and moment on the body."""
         return self._inner.response_names
 
     @property
@@ -1007,12 +1019,14 @@ class FrequencyResponse(_Wrapper):
         ----------
         name : str
             A response name, e.g. ``"accel:seat.driver"`` or
-            ``"force:mount.right.z"`` (see :attr:`response_names`).
+            ``"force:mount.right.w"`` (see :attr:`response_names`).
 
         Returns
         -------
         numpy.ndarray
-            ``(n_freq, n_inputs)`` complex128, a read-only view.
+            ``(n_freq, n_inputs)`` complex128, read-only: a view of the
+            result (a new array for an acceleration or an isolation, formed
+            on demand).
 
         Raises
         ------

@@ -136,7 +136,8 @@ class OrderResponse(_Wrapper):
     @property
     def response_names(self) -> List[str]:
         """Every response name, as in :attr:`FrequencyResponse.response_names`
-        (``accel:seat.driver``, ``force:mount.right.z``, ...)."""
+        (``accel:seat.driver``, ``force:mount.right.w`` the right mount's force
+        on the body along its axis w, ``force:body.resultant.z``, ...)."""
         return self._inner.response_names
 
     def response(self, name: str) -> np.ndarray:
