@@ -35,9 +35,11 @@ def test_columns_and_rows(table, rubber, hem):
     assert (table.a_name, table.b_name, table.band) == ("sedan-rubber", "sedan-hem", (4.0, 25.0))
     n = len(table["response"])
     assert all(len(v) == n for v in table.values())
-    # every response of the rubber car exists in the HEM car (the fluid DOF is extra in b)
+    # every response of the rubber car exists in the HEM car (the fluid DOF
+    # is extra in b), but the isolations (ratios, with no peak to compare)
     r = rubber.frequency_response([1.0])
-    assert n == len(r.response_names) * len(r.input_names)
+    linear = [name for name in r.response_names if not name.startswith("isolation:")]
+    assert n == len(linear) * len(r.input_names)
     assert list(table["response"][:4]) == [r.response_names[0]] * 4
     assert list(table["input"][:4]) == ["LF", "RF", "LR", "RR"]
     for key in NUMERIC:
@@ -94,4 +96,4 @@ def test_pickle_and_repr(table):
     back = pickle.loads(pickle.dumps(table))
     assert isinstance(back, shake.Comparison) and back.band == table.band and back.a_name == table.a_name
     assert list(back["response"]) == list(table["response"])
-    assert repr(table) == "<shake.Comparison 'sedan-rubber' vs 'sedan-hem', 156 rows, band 4..25 Hz>"
+    assert repr(table) == "<shake.Comparison 'sedan-rubber' vs 'sedan-hem', 276 rows, band 4..25 Hz>"

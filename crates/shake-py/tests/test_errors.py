@@ -182,7 +182,7 @@ def test_bad_names(hem, hem_response):
     r = hem_response
     with pytest.raises(ValueError, match="unknown response `accel:seat.nobody`"):
         r.response("accel:seat.nobody")
-    for name in ["", "disp:", "disp:body.q", "force:mount.right.w", "force:mount.nope.z", "speed:body.z"]:
+    for name in ["", "disp:", "disp:body.q", "force:mount.right.q", "deflection:mount.right.x", "force:mount.nope.z", "speed:body.z"]:
         with pytest.raises(ValueError, match="unknown response"):
             r.response(name)
         with pytest.raises(ValueError, match="unknown response"):
