@@ -71,7 +71,10 @@ pub use analysis::{
     compare, compare_sweeps, find_peak, find_peaks, Comparison, ComparisonRow, Peak, Swept,
     DEFAULT_PEAK_BAND_HZ,
 };
-pub use analysis::{Amplitude, OrderResponse, OrderRow, DEFAULT_EXCITATION};
+pub use analysis::{
+    order_response_of_loads, Amplitude, Load, LoadValues, OrderResponse, OrderRow,
+    DEFAULT_EXCITATION,
+};
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, Hz, ModelError, Result, SolveError};
 pub use examples::{example_yaml, unknown_example, EXAMPLES};

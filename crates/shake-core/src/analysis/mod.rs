@@ -8,7 +8,10 @@ pub mod order;
 pub mod peak;
 
 pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
-pub use order::{Amplitude, OrderResponse, OrderRow, DEFAULT_EXCITATION};
+pub use order::{
+    order_response_of_loads, Amplitude, Load, LoadValues, OrderResponse, OrderRow,
+    DEFAULT_EXCITATION,
+};
 pub use peak::{
     check_band, find_peak, find_peaks, refine_with, Peak, PeakGrid, DEFAULT_PEAK_BAND_HZ,
     MAX_PEAK_ITERATIONS, PEAK_TOLERANCE_HZ,

@@ -167,7 +167,43 @@ impl OrderRow {
     }
 }
 
-/// The response to one engine order over engine speed.
+/// One excitation of an order analysis and how it acts: its amplitude
+/// against rpm and its phase at the order. Several act together, summed
+/// coherently: `y(rpm) = sum_e a_e(rpm) e^(j phi_e) H_y,e(2 pi f)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Load {
+    /// The excitation's name: one of the model's, or [`DEFAULT_EXCITATION`]
+    /// for a model without excitations.
+    pub excitation: String,
+    /// Its amplitude, N m or N.
+    pub amplitude: Amplitude,
+    /// Its phase at the order, degrees (finite), relative to the others.
+    pub phase_deg: f64,
+}
+
+/// A load of an order response, resolved: the excitation's kind and its
+/// amplitude at each rpm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadValues {
+    /// The excitation's name.
+    pub excitation: String,
+    /// Torque (amplitude N m) or force (N).
+    pub kind: InputKind,
+    /// The amplitude at each rpm, N m or N.
+    pub amplitude: Vec<f64>,
+    /// Phase at the order, degrees.
+    pub phase_deg: f64,
+}
+
+impl LoadValues {
+    /// `a(rpm_i) e^(j phi)`: the complex weight of the load's unit response.
+    fn weight(&self, i: usize) -> Complex64 {
+        Complex64::from_polar(self.amplitude[i], self.phase_deg.to_radians())
+    }
+}
+
+/// The response to one engine order over engine speed, under one
+/// excitation or several summed with their phases.
 #[derive(Debug, Clone)]
 pub struct OrderResponse {
     /// Engine speeds, rpm, as given.
@@ -176,16 +212,18 @@ pub struct OrderResponse {
     pub frequency_hz: Vec<f64>,
     /// The engine order (e.g. 2 for a four-cylinder engine's second order).
     pub order: f64,
-    /// The excitation's name.
+    /// The excitation's name (the first load's; with several, see `loads`).
     pub excitation: String,
-    /// Torque (amplitude N m) or force (N).
+    /// Torque (amplitude N m) or force (N), of the first load.
     pub excitation_kind: InputKind,
-    /// The excitation's amplitude at each rpm, N m or N.
+    /// The first load's amplitude at each rpm, N m or N.
     pub amplitude: Vec<f64>,
-    source: Amplitude,
-    /// The response per unit amplitude, one input.
+    /// Every load, in the order given.
+    pub loads: Vec<LoadValues>,
+    sources: Vec<Load>,
+    /// The response per unit amplitude, one input per load.
     unit: FrequencyResponse,
-    /// The model restricted to the excitation's input.
+    /// The model restricted to the loads' inputs.
     solver: Solver,
 }
 
@@ -195,31 +233,29 @@ impl OrderResponse {
     pub const COLUMNS: [&'static str; 5] =
         ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"];
 
-    /// Labels of the responses (one input: the excitation); parse response
-    /// names against them ([`ResponseId::parse`]).
+    /// Labels of the responses (one input per load, its excitation); parse
+    /// response names against them ([`ResponseId::parse`]).
     pub fn labels(&self) -> &Labels {
         &self.unit.labels
     }
 
-    /// The response per unit amplitude (per N m or N) at each frequency.
+    /// The response per unit amplitude (per N m or N) of each load's
+    /// excitation at each frequency.
     pub fn unit_response(&self) -> &FrequencyResponse {
         &self.unit
     }
 
     /// Complex amplitude of `response` at rpm index `i`, in its SI unit
-    /// ([`ResponseId::si_unit`]: m/s^2, N, N m, m, rad; an isolation's
-    /// ratio, which the amplitude leaves as it is).
+    /// ([`ResponseId::si_unit`]: m/s^2, N, N m, m, rad), the loads summed
+    /// with their phases; an isolation is the ratio of the two sides'
+    /// summed motions (one load's amplitude cancels in it).
     ///
     /// # Panics
     /// If `response` lies outside [`OrderResponse::labels`] (check ids from
     /// elsewhere with [`ResponseId::check`]) or `i` outside the rpm.
     pub fn value(&self, response: ResponseId, i: usize) -> Complex64 {
-        let unit = self.unit.value(response, i, 0);
-        if response.is_linear() {
-            unit * self.amplitude[i]
-        } else {
-            unit
-        }
+        self.unit
+            .combined_value(response, i, |e| self.loads[e].weight(i))
     }
 
     /// [`OrderResponse::value`] of `response` at each rpm.
@@ -260,13 +296,14 @@ impl OrderResponse {
     /// The same analysis solved at exactly `rpm` (an idle speed), a
     /// response with that one rpm. The amplitude table must cover it.
     pub fn value_at_rpm(&self, rpm: f64) -> Result<OrderResponse, Error> {
-        let source = Source {
-            amplitude: &self.source,
-            excitation: self.excitation.clone(),
-            excitation_kind: self.excitation_kind,
-        };
         let go_on = |_: usize| ControlFlow::Continue(());
-        sweep(self.solver.clone(), &[rpm], self.order, source, &go_on)
+        sweep(
+            self.solver.clone(),
+            &[rpm],
+            self.order,
+            self.sources.clone(),
+            &go_on,
+        )
     }
 
     /// The table rows, rpm-major: at each rpm every response, in the
@@ -317,12 +354,24 @@ pub fn order_response_controlled(
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
     amplitude.at(rpm)?;
+    let load = Load {
+        excitation: default_excitation(model, excitation)?,
+        amplitude: amplitude.clone(),
+        phase_deg: 0.0,
+    };
+    order_response_of_loads(model, rpm, order, &[load], control)
+}
+
+/// The excitation `excitation` names, or the default: the model's only
+/// one, or [`DEFAULT_EXCITATION`] when it has none (an argument error when
+/// it has several).
+fn default_excitation(model: &Model, excitation: Option<&str>) -> Result<String, ArgumentError> {
     let names = model.excitation_names();
-    let wanted = match excitation {
-        Some(name) => name,
+    Ok(match excitation {
+        Some(name) => name.to_string(),
         None => match names.len() {
-            0 => DEFAULT_EXCITATION,
-            1 => names[0].as_str(),
+            0 => DEFAULT_EXCITATION.to_string(),
+            1 => names[0].clone(),
             _ => {
                 return Err(ArgumentError::new(
                     "excitation",
@@ -330,19 +379,50 @@ pub fn order_response_controlled(
                         "the model has several excitations, name one of: {}",
                         names.join(", ")
                     ),
-                )
-                .into())
+                ))
             }
         },
-    };
+    })
+}
+
+/// The order response of `model` under several excitations at once
+/// ([`Load`]: each with its amplitude and phase), summed coherently; each
+/// excitation one of the model's at most once ([`DEFAULT_EXCITATION`] for
+/// a model without excitations), each phase finite. Arguments as for
+/// [`order_response`]; with several loads an error names the load
+/// (`loads[k]`).
+pub fn order_response_of_loads(
+    model: &Model,
+    rpm: &[f64],
+    order: f64,
+    loads: &[Load],
+    control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+) -> Result<OrderResponse, Error> {
+    check_speeds(rpm, order)?;
+    if loads.is_empty() {
+        return Err(ArgumentError::new("loads", "needs at least one excitation").into());
+    }
     let with_default;
-    let (model, k) = match names.iter().position(|n| n == wanted) {
-        Some(k) => (model, k),
-        None if names.is_empty() && wanted == DEFAULT_EXCITATION => {
-            with_default = crank_torque_model(model)?;
-            (&with_default, 0)
-        }
-        None => {
+    let model = if model.excitation_names().is_empty()
+        && loads.iter().any(|l| l.excitation == DEFAULT_EXCITATION)
+    {
+        with_default = crank_torque_model(model)?;
+        &with_default
+    } else {
+        model
+    };
+    let names = model.excitation_names();
+    let mut inputs = Vec::with_capacity(loads.len());
+    for (k, load) in loads.iter().enumerate() {
+        let at = |m: String| {
+            let argument = if loads.len() == 1 {
+                "excitation".to_string()
+            } else {
+                format!("loads[{k}]")
+            };
+            Error::from(ArgumentError::new(argument, m))
+        };
+        let Some(e) = names.iter().position(|n| *n == load.excitation) else {
             let known = if names.is_empty() {
                 format!(
                     "the model has none (leave the excitation out for `{DEFAULT_EXCITATION}`, \
@@ -351,29 +431,27 @@ pub fn order_response_controlled(
             } else {
                 format!("the model's excitations: {}", names.join(", "))
             };
-            return Err(ArgumentError::new(
-                "excitation",
-                format!("unknown excitation `{wanted}`; {known}"),
-            )
-            .into());
+            return Err(at(format!(
+                "unknown excitation `{}`; {known}",
+                load.excitation
+            )));
+        };
+        if loads[..k].iter().any(|l| l.excitation == load.excitation) {
+            return Err(at(format!(
+                "excitation `{}` is given twice; give it once, with its amplitude and phase",
+                load.excitation
+            )));
         }
-    };
-    let input = model.wheels().len() + k;
-    let solver = model.solver().for_input(input);
-    let kind = solver.outputs().labels().input_kinds[0];
-    let source = Source {
-        amplitude,
-        excitation: wanted.to_string(),
-        excitation_kind: kind,
-    };
-    sweep(solver, rpm, order, source, control)
-}
-
-/// What drives an order sweep: the amplitude against rpm and the excitation.
-struct Source<'a> {
-    amplitude: &'a Amplitude,
-    excitation: String,
-    excitation_kind: InputKind,
+        if !load.phase_deg.is_finite() {
+            return Err(at(format!(
+                "the phase of `{}` must be finite, got {}",
+                load.excitation, load.phase_deg
+            )));
+        }
+        inputs.push(model.wheels().len() + e);
+    }
+    let solver = model.solver().for_inputs(&inputs);
+    sweep(solver, rpm, order, loads.to_vec(), control)
 }
 
 /// `model` with a unit torque about its crank axis, [`DEFAULT_EXCITATION`],
@@ -437,33 +515,49 @@ fn check_speeds(rpm: &[f64], order: f64) -> Result<(), ArgumentError> {
     Ok(())
 }
 
-/// Sweeps the one-input `solver` over `order rpm / 60`.
+/// Sweeps `solver` (one input per load, in order) over `order rpm / 60`.
 fn sweep(
     solver: Solver,
     rpm: &[f64],
     order: f64,
-    Source {
-        amplitude: source,
-        excitation,
-        excitation_kind,
-    }: Source<'_>,
+    sources: Vec<Load>,
     control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
-    let amplitude = source.at(rpm)?;
+    let labels = solver.outputs().labels();
+    let mut loads = Vec::with_capacity(sources.len());
+    for (k, load) in sources.iter().enumerate() {
+        let amplitude = load.amplitude.at(rpm).map_err(|e| {
+            if sources.len() == 1 {
+                e
+            } else {
+                ArgumentError::new(
+                    format!("loads[{k}].amplitude"),
+                    format!("`{}`: {}", load.excitation, e.message),
+                )
+            }
+        })?;
+        loads.push(LoadValues {
+            excitation: load.excitation.clone(),
+            kind: labels.input_kinds[k],
+            amplitude,
+            phase_deg: load.phase_deg,
+        });
+    }
     let frequency_hz: Vec<f64> = rpm.iter().map(|r| order * r / 60.0).collect();
     solver.check_grid(&frequency_hz)?;
-    let mut unit =
-        FrequencyResponse::try_zeros(frequency_hz.clone(), solver.outputs().labels().clone())?;
+    let mut unit = FrequencyResponse::try_zeros(frequency_hz.clone(), labels.clone())?;
     solver.sweep_into_controlled(&mut unit, SweepOptions::default(), control)?;
+    let first = &loads[0];
     Ok(OrderResponse {
         rpm: rpm.to_vec(),
         frequency_hz,
         order,
-        excitation,
-        excitation_kind,
-        amplitude,
-        source: source.clone(),
+        excitation: first.excitation.clone(),
+        excitation_kind: first.kind,
+        amplitude: first.amplitude.clone(),
+        sources,
+        loads,
         unit,
         solver,
     })

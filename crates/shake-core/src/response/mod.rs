@@ -214,10 +214,9 @@ impl FrequencyResponse {
             }
             ResponseId::SeatTrack(s) => self.seat_track_acceleration[[i, s, input]],
             ResponseId::MountForce { mount, axis } => self.mount_force[[i, mount, axis, input]],
-            ResponseId::MountIsolation { mount, axis } => layout::isolation_ratio(
-                self.connection[[i, labels.mount_row(mount, layout::DEFLECTION + axis), input]],
-                self.connection[[i, labels.mount_row(mount, layout::BODY_SIDE + axis), input]],
-            ),
+            ResponseId::MountIsolation { .. } => {
+                self.combined_value(response, i, |j| Complex64::new((j == input).into(), 0.0))
+            }
             ResponseId::MountForceLocal { .. }
             | ResponseId::MountMoment { .. }
             | ResponseId::MountDeflection { .. }
@@ -228,6 +227,37 @@ impl FrequencyResponse {
                 let row = labels.connection_row(response);
                 self.connection[[i, row.expect("a row of `connection`"), input]]
             }
+        }
+    }
+
+    /// Value of `response` at frequency index `i` under every input at
+    /// once, input `j` with the complex weight `weight(j)` (an amplitude
+    /// and its phase): `sum_j weight(j) H(j)` for a linear response; an
+    /// isolation is the ratio of the combined motions of the mount's two
+    /// sides (a ratio of sums, not a sum of ratios).
+    ///
+    /// # Panics
+    /// As [`FrequencyResponse::value`].
+    pub fn combined_value(
+        &self,
+        response: ResponseId,
+        i: usize,
+        weight: impl Fn(usize) -> Complex64,
+    ) -> Complex64 {
+        let n_in = self.labels.inputs.len();
+        let sum = |row: usize| -> Complex64 {
+            (0..n_in)
+                .map(|j| self.connection[[i, row, j]] * weight(j))
+                .sum()
+        };
+        match response {
+            ResponseId::MountIsolation { mount, axis } => layout::isolation_ratio(
+                sum(self.labels.mount_row(mount, layout::DEFLECTION + axis)),
+                sum(self.labels.mount_row(mount, layout::BODY_SIDE + axis)),
+            ),
+            _ => (0..n_in)
+                .map(|j| self.value(response, i, j) * weight(j))
+                .sum(),
         }
     }
 

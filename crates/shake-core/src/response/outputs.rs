@@ -129,7 +129,7 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// (`rows`, [`Labels::connection_rows`] of them, in [`layout`]'s order but
 /// with a mount's moment in its own axes and a link's VCS and the
 /// resultant's rows empty): every connection response is a fixed linear
-/// combination of them ([`OutputMaps::combination`]), an isolation a ratio
+/// combination of them (one statement each, in `OutputMaps::combination`), an isolation a ratio
 /// of two.
 #[derive(Debug, Clone)]
 pub struct OutputMaps {
@@ -142,7 +142,23 @@ pub struct OutputMaps {
     terms: Vec<RowTerm>,
     mount_frames: Vec<MountFrame>,
     link_frames: Vec<LinkFrame>,
+    /// [`OutputMaps::combination`] of the responses stored as formed from
+    /// the rows, once, for the sweep.
+    derived: Derived,
     hydraulic: Vec<HydraulicStiffness>,
+}
+
+/// Terms `(row, coefficient)` of a linear combination of connection rows.
+type Terms = Vec<(usize, f64)>;
+
+/// The combinations [`OutputMaps::write`] forms from the rows: the
+/// resultant (force then moment), each mount's VCS force, each moment of a
+/// mount with rotational rates (`None` without: its rows stay zero).
+#[derive(Debug, Clone, Default)]
+struct Derived {
+    resultant: Vec<Terms>,
+    mount_force: Vec<[Terms; 3]>,
+    mount_moment: Vec<Option<[Terms; 3]>>,
 }
 
 impl OutputMaps {
@@ -246,14 +262,56 @@ impl OutputMaps {
                 (None, None) => unreachable!("a measured hydraulic mount has its table"),
             })
             .collect();
-        Self {
+        let mut maps = Self {
             labels,
             seat,
             rows,
             terms,
             mount_frames,
             link_frames,
+            derived: Derived::default(),
             hydraulic,
+        };
+        maps.derived = maps.derive();
+        maps
+    }
+
+    /// The combinations [`OutputMaps::write`] forms (see [`Derived`]).
+    fn derive(&self) -> Derived {
+        // Rows that are zero (a mount's moment without rotational rates)
+        // add nothing: left out.
+        let zero = |r: usize| self.rows.row(r).is_empty() && !self.terms.iter().any(|t| t.row == r);
+        let terms = |id: ResponseId| {
+            let mut t = Terms::new();
+            self.combination(id, |r, c| {
+                if c != 0.0 && !zero(r) {
+                    t.push((r, c))
+                }
+            });
+            t
+        };
+        let labels = &self.labels;
+        let resultant = if labels.has_connections() {
+            (0..3)
+                .map(|k| terms(ResponseId::ResultantForce(k)))
+                .chain((0..3).map(|k| terms(ResponseId::ResultantMoment(k))))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let n = self.mount_frames.len();
+        Derived {
+            resultant,
+            mount_force: (0..n)
+                .map(|mount| [0, 1, 2].map(|axis| terms(ResponseId::MountForce { mount, axis })))
+                .collect(),
+            mount_moment: (0..n)
+                .map(|mount| {
+                    labels.mount_has_moment(mount).then(|| {
+                        [0, 1, 2].map(|axis| terms(ResponseId::MountMoment { mount, axis }))
+                    })
+                })
+                .collect(),
         }
     }
 
@@ -279,6 +337,7 @@ impl OutputMaps {
             terms: Vec::new(),
             mount_frames: Vec::new(),
             link_frames: Vec::new(),
+            derived: Derived::default(),
             hydraulic: Vec::new(),
         }
     }
@@ -294,6 +353,7 @@ impl OutputMaps {
         maps.terms.clear();
         maps.mount_frames.clear();
         maps.link_frames.clear();
+        maps.derived = Derived::default();
         maps.labels.mounts.clear();
         maps.labels.mount_moments.clear();
         maps.labels.links.clear();
@@ -305,9 +365,20 @@ impl OutputMaps {
     /// # Panics
     /// If `input` is not below the number of inputs.
     pub fn for_input(&self, input: usize) -> Self {
+        self.for_inputs(&[input])
+    }
+
+    /// The same maps for the inputs `inputs` alone, in that order.
+    ///
+    /// # Panics
+    /// If an input is not below the number of inputs.
+    pub fn for_inputs(&self, inputs: &[usize]) -> Self {
         let mut maps = self.clone();
-        maps.labels.inputs = vec![self.labels.inputs[input].clone()];
-        maps.labels.input_kinds = vec![self.labels.input_kinds[input]];
+        maps.labels.inputs = inputs
+            .iter()
+            .map(|&i| self.labels.inputs[i].clone())
+            .collect();
+        maps.labels.input_kinds = inputs.iter().map(|&i| self.labels.input_kinds[i]).collect();
         maps
     }
 
@@ -461,43 +532,53 @@ impl OutputMaps {
                 conn[t.row * n_in + j] += t.value(f, |d| x_row(d)[j]);
             }
         }
-        // The rows stored as they are formed (a mount's moment in VCS, a
-        // link's VCS force, the resultant) from the rows as computed; the
-        // resultant first, while the moments are still in mount axes.
-        let labels = &self.labels;
-        for j in 0..n_in {
-            let resultant: [Complex64; 6] = std::array::from_fn(|k| {
-                let id = if k < 3 {
-                    ResponseId::ResultantForce(k)
-                } else {
-                    ResponseId::ResultantMoment(k - 3)
-                };
-                self.connection_value(id, |r| conn[r * n_in + j])
-            });
-            for mount in 0..self.mount_frames.len() {
-                for axis in 0..3 {
-                    let id = ResponseId::MountForce { mount, axis };
-                    force[(3 * mount + axis) * n_in + j] =
-                        self.connection_value(id, |r| conn[r * n_in + j]);
+        // The rows stored as they are formed from the rows as computed (the
+        // resultant, a mount's VCS force and moment, a link's VCS force),
+        // each input's values at once; the resultant first, while the
+        // moments are still in mount axes. `sum` adds `terms` of `rows`.
+        let sum = |terms: &Terms, rows: &[Complex64], out: &mut [Complex64]| {
+            out.fill(Complex64::new(0.0, 0.0));
+            for &(r, c) in terms {
+                for (o, &v) in out.iter_mut().zip(&rows[r * n_in..(r + 1) * n_in]) {
+                    *o += v * c;
                 }
-                let moment: [Complex64; 3] = std::array::from_fn(|axis| {
-                    let id = ResponseId::MountMoment { mount, axis };
-                    self.connection_value(id, |r| conn[r * n_in + j])
+            }
+        };
+        let labels = &self.labels;
+        if labels.has_connections() {
+            let (rows, resultant) = conn.split_at_mut(labels.resultant_row(0) * n_in);
+            for (k, terms) in self.derived.resultant.iter().enumerate() {
+                sum(terms, rows, &mut resultant[k * n_in..(k + 1) * n_in]);
+            }
+        }
+        for (mount, axes) in self.derived.mount_force.iter().enumerate() {
+            for (axis, terms) in axes.iter().enumerate() {
+                let at = (3 * mount + axis) * n_in;
+                sum(terms, conn, &mut force[at..at + n_in]);
+            }
+        }
+        for (mount, moment) in self.derived.mount_moment.iter().enumerate() {
+            let Some(axes) = moment else { continue };
+            for j in 0..n_in {
+                let vcs: [Complex64; 3] = std::array::from_fn(|axis| {
+                    axes[axis]
+                        .iter()
+                        .map(|&(r, c)| conn[r * n_in + j] * c)
+                        .sum()
                 });
-                for (axis, v) in moment.into_iter().enumerate() {
+                for (axis, v) in vcs.into_iter().enumerate() {
                     conn[labels.mount_row(mount, layout::MOMENT + axis) * n_in + j] = v;
                 }
             }
-            for link in 0..self.link_frames.len() {
-                for axis in 0..3 {
-                    let id = ResponseId::LinkForce { link, axis };
-                    let v = self.connection_value(id, |r| conn[r * n_in + j]);
-                    conn[labels.link_row(link, axis) * n_in + j] = v;
-                }
-            }
-            if labels.has_connections() {
-                for (k, v) in resultant.into_iter().enumerate() {
-                    conn[labels.resultant_row(k) * n_in + j] = v;
+        }
+        for (link, frame) in self.link_frames.iter().enumerate() {
+            let block = &mut conn
+                [labels.link_row(link, 0) * n_in..labels.link_row(link, layout::LINK_ROWS) * n_in];
+            let (vcs, rest) = block.split_at_mut(layout::LINK_AXIAL * n_in);
+            let axial = &rest[..n_in];
+            for (axis, out) in vcs.chunks_exact_mut(n_in).enumerate() {
+                for (o, &a) in out.iter_mut().zip(axial) {
+                    *o = a * frame.direction[axis];
                 }
             }
         }

@@ -1,6 +1,7 @@
-//! A solver restricted to one input: the same `D(w)`, condensation and
-//! output maps, with the one right-hand side of that input, so a sweep pays
-//! for one column only (the order analysis solves one excitation).
+//! A solver restricted to some of its inputs: the same `D(w)`, condensation
+//! and output maps, with the right-hand sides of those inputs alone, so a
+//! sweep pays for their columns only (the order analysis solves its
+//! excitations).
 
 use super::Solver;
 
@@ -11,13 +12,29 @@ impl Solver {
     /// # Panics
     /// If `input` is not below the number of inputs.
     pub fn for_input(&self, input: usize) -> Solver {
-        assert!(input < self.n_in, "input {input} of {}", self.n_in);
-        let col = |a: &[f64]| a[input * self.n..(input + 1) * self.n].to_vec();
+        self.for_inputs(&[input])
+    }
+
+    /// This solver with the inputs `inputs` alone, in that order (their
+    /// right-hand sides and labels).
+    ///
+    /// # Panics
+    /// If an input is not below the number of inputs.
+    pub fn for_inputs(&self, inputs: &[usize]) -> Solver {
+        for &input in inputs {
+            assert!(input < self.n_in, "input {input} of {}", self.n_in);
+        }
+        let cols = |a: &[f64]| -> Vec<f64> {
+            inputs
+                .iter()
+                .flat_map(|&i| a[i * self.n..(i + 1) * self.n].iter().copied())
+                .collect()
+        };
         Solver {
-            n_in: 1,
-            ku: col(&self.ku),
-            cu: col(&self.cu),
-            outputs: self.outputs.for_input(input),
+            n_in: inputs.len(),
+            ku: cols(&self.ku),
+            cu: cols(&self.cu),
+            outputs: self.outputs.for_inputs(inputs),
             ..self.clone()
         }
     }

@@ -404,7 +404,9 @@ fn an_isolation_keeps_its_value_whatever_the_amplitude() {
     let (one, three) = (at(1.0), at(3.0));
     let labels = one.labels();
     let iso = ResponseId::parse("isolation:mount.c.w", labels).unwrap();
-    assert_eq!(one.response(iso), three.response(iso));
+    for (a, b) in one.response(iso).iter().zip(three.response(iso)) {
+        close(b, *a, a.norm(), "isolation");
+    }
     assert_eq!(
         one.rows()
             .find(|r| r.response == "isolation:mount.c.w")
@@ -422,4 +424,108 @@ fn an_isolation_keeps_its_value_whatever_the_amplitude() {
             close(b, a * 3.0, b.norm(), name);
         }
     }
+}
+
+/// Several excitations at once add coherently with their phases: each
+/// response is `sum_e a_e e^(j phi_e) H_e`, the single analyses' values
+/// summed with the weights; an isolation is the ratio of the two sides'
+/// summed motions (not a sum of ratios); the value at one rpm is the
+/// sweep's; bad loads are errors naming the load.
+#[test]
+fn several_excitations_sum_with_their_phases() {
+    use shake_core::{order_response_of_loads, Load};
+    use std::ops::ControlFlow;
+    let model = with(common::GENERAL, TWO);
+    let rpm: Vec<f64> = (0..12).map(|i| 650.0 + 211.0 * i as f64).collect();
+    let go_on = |_: usize| ControlFlow::Continue(());
+    let loads = [
+        Load {
+            excitation: "crank".into(),
+            amplitude: Amplitude::Constant(35.0),
+            phase_deg: 0.0,
+        },
+        Load {
+            excitation: "vertical".into(),
+            amplitude: Amplitude::Table {
+                rpm: vec![500.0, 3500.0],
+                amplitude: vec![10.0, 70.0],
+            },
+            phase_deg: 90.0,
+        },
+    ];
+    let both = order_response_of_loads(&model, &rpm, 2.0, &loads, &go_on).unwrap();
+    assert_eq!(both.loads.len(), 2);
+    assert_eq!(both.labels().inputs, ["crank", "vertical"]);
+    let single = |name: &str| {
+        model
+            .order_response(&rpm, 2.0, &Amplitude::Constant(1.0), Some(name))
+            .unwrap()
+    };
+    let (crank, vertical) = (single("crank"), single("vertical"));
+    let weight = |i: usize| {
+        let a = 10.0 + 60.0 * (rpm[i] - 500.0) / 3000.0;
+        (Complex64::new(35.0, 0.0), Complex64::new(0.0, a))
+    };
+    for id in both.unit_response().response_ids() {
+        for i in 0..rpm.len() {
+            let (wc, wv) = weight(i);
+            let got = both.value(id, i);
+            if id.is_linear() {
+                let want = crank.value(id, i) * wc + vertical.value(id, i) * wv;
+                close(got, want, want.norm() + 1e-300, &id.name(both.labels()));
+            }
+        }
+    }
+    // The isolation from the two sides' motions: body side b = delta / (I - 1).
+    let (iso, defl) = (
+        ResponseId::parse("isolation:mount.c.w", both.labels()).unwrap(),
+        ResponseId::parse("deflection:mount.c.w", both.labels()).unwrap(),
+    );
+    for i in 0..rpm.len() {
+        let (wc, wv) = weight(i);
+        let side = |r: &OrderResponse| {
+            let d = r.value(defl, i);
+            (d, d / (r.value(iso, i) - 1.0))
+        };
+        let ((dc, bc), (dv, bv)) = (side(&crank), side(&vertical));
+        let (d, b) = (dc * wc + dv * wv, bc * wc + bv * wv);
+        let want = (d + b) / b;
+        close(both.value(iso, i), want, want.norm(), "combined isolation");
+    }
+    // One rpm alone is the sweep's.
+    let idle = both.value_at_rpm(rpm[3]).unwrap();
+    let seat = ResponseId::parse("accel:seat.driver", both.labels()).unwrap();
+    close(
+        idle.value(seat, 0),
+        both.value(seat, 3),
+        both.value(seat, 3).norm(),
+        "idle",
+    );
+    // Bad loads name the load.
+    let bad = |loads: &[Load]| match order_response_of_loads(&model, &rpm, 2.0, loads, &go_on) {
+        Err(Error::Argument(a)) => (a.argument, a.message),
+        other => panic!("{other:?}"),
+    };
+    let twice = [loads[0].clone(), loads[0].clone()];
+    let (argument, message) = bad(&twice);
+    assert_eq!(argument, "loads[1]");
+    assert!(message.contains("given twice"), "{message}");
+    let mut nan = loads.clone();
+    nan[1].phase_deg = f64::NAN;
+    assert!(bad(&nan).1.contains("phase of `vertical` must be finite"));
+    let mut unknown = loads.clone();
+    unknown[0].excitation = "nope".into();
+    assert!(bad(&unknown).1.contains("unknown excitation `nope`"));
+    let mut short = loads.clone();
+    short[1].amplitude = Amplitude::Table {
+        rpm: vec![700.0, 1000.0],
+        amplitude: vec![1.0, 2.0],
+    };
+    let (argument, message) = bad(&short);
+    assert_eq!(argument, "loads[1].amplitude");
+    assert!(
+        message.contains("`vertical`: the table covers 700-1000 rpm"),
+        "{message}"
+    );
+    assert_eq!(bad(&[]).0, "loads");
 }
