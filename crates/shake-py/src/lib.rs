@@ -275,6 +275,17 @@ impl PyModel {
         order::order_response(py, &self.model, rpm, order, amplitude, table, excitation)
     }
 
+    /// Engine-order response under several excitations at once (see [`order`]).
+    fn order_response_of_loads(
+        &self,
+        py: Python<'_>,
+        rpm: PyReadonlyArray1<'_, f64>,
+        order: f64,
+        loads: Vec<order::PyLoad<'_>>,
+    ) -> PyResult<order::PyOrderResponse> {
+        order::order_response_of_loads(py, &self.model, rpm, order, loads)
+    }
+
     #[getter]
     fn seat_track_names(&self) -> Vec<String> {
         self.model

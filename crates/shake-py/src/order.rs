@@ -10,7 +10,7 @@ use ndarray::Array1;
 use numpy::{Complex64, PyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shake_core::{Amplitude, Model, OrderResponse, ResponseId};
+use shake_core::{Amplitude, Load, Model, OrderResponse, ResponseId};
 
 /// The response to one engine excitation against engine speed (see
 /// `shake.OrderResponse`).
@@ -33,7 +33,57 @@ pub fn order_response(
     table: Option<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>,
     excitation: Option<&str>,
 ) -> PyResult<PyOrderResponse> {
-    let amplitude = match (constant, table) {
+    let amplitude = amplitude_of(constant, table)?;
+    let rpm = values(&rpm);
+    // Ctrl-C stops the sweep between blocks (KeyboardInterrupt).
+    let r = crate::sweep::interruptible(py, |control| {
+        shake_core::analysis::order::order_response_controlled(
+            model, &rpm, order, &amplitude, excitation, control,
+        )
+    })?;
+    Ok(PyOrderResponse::from(r))
+}
+
+/// One load as Python hands it over: `(excitation, constant, table_rpm,
+/// table_amplitude, phase_deg)`, the amplitude a constant or a table.
+pub type PyLoad<'py> = (
+    String,
+    Option<f64>,
+    Option<PyReadonlyArray1<'py, f64>>,
+    Option<PyReadonlyArray1<'py, f64>>,
+    f64,
+);
+
+/// `model.order_response(..., excitations=...)`: several excitations at
+/// once, each with its amplitude and phase (degrees).
+pub fn order_response_of_loads(
+    py: Python<'_>,
+    model: &Model,
+    rpm: PyReadonlyArray1<'_, f64>,
+    order: f64,
+    loads: Vec<PyLoad<'_>>,
+) -> PyResult<PyOrderResponse> {
+    let mut core = Vec::with_capacity(loads.len());
+    for (excitation, constant, table_rpm, table_amplitude, phase_deg) in loads {
+        core.push(Load {
+            amplitude: amplitude_of(constant, table_rpm.zip(table_amplitude))?,
+            excitation,
+            phase_deg,
+        });
+    }
+    let rpm = values(&rpm);
+    let r = crate::sweep::interruptible(py, |control| {
+        shake_core::order_response_of_loads(model, &rpm, order, &core, control)
+    })?;
+    Ok(PyOrderResponse::from(r))
+}
+
+/// The amplitude of `constant` or `table` (exactly one given).
+fn amplitude_of(
+    constant: Option<f64>,
+    table: Option<(PyReadonlyArray1<'_, f64>, PyReadonlyArray1<'_, f64>)>,
+) -> PyResult<Amplitude> {
+    Ok(match (constant, table) {
         (Some(v), None) => Amplitude::Constant(v),
         (None, Some((r, a))) => Amplitude::Table {
             rpm: values(&r),
@@ -46,15 +96,7 @@ pub fn order_response(
             ))
             .into())
         }
-    };
-    let rpm = values(&rpm);
-    // Ctrl-C stops the sweep between blocks (KeyboardInterrupt).
-    let r = crate::sweep::interruptible(py, |control| {
-        shake_core::analysis::order::order_response_controlled(
-            model, &rpm, order, &amplitude, excitation, control,
-        )
-    })?;
-    Ok(PyOrderResponse::from(r))
+    })
 }
 
 impl From<OrderResponse> for PyOrderResponse {
@@ -104,6 +146,16 @@ impl PyOrderResponse {
     #[getter]
     fn excitation_unit(&self) -> &'static str {
         self.r.excitation_kind.unit()
+    }
+
+    /// Every load: `(excitation, amplitude unit, phase_deg)`, in order.
+    #[getter]
+    fn loads(&self) -> Vec<(String, &'static str, f64)> {
+        self.r
+            .loads
+            .iter()
+            .map(|l| (l.excitation.clone(), l.kind.unit(), l.phase_deg))
+            .collect()
     }
 
     #[getter]

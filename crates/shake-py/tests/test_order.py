@@ -267,3 +267,34 @@ def test_model_file_errors_name_the_field(excited_text):
         with pytest.raises(shake.ModelError) as info:
             shake.Model.from_yaml_str(excited_text.replace(old, new, 1))
         assert info.value.path.startswith(path), (path, str(info.value))
+
+
+def test_several_excitations_sum_with_their_phases():
+    """``excitations={name: (amplitude, phase_deg)}`` sums each excitation's
+    response with its complex weight ``a e^(j phi)``."""
+    text = shake.Model.example("sedan-hem").to_yaml() + (
+        "excitations:\n"
+        "  - {name: crank, torque: crank}\n"
+        "  - {name: shaking, force: [0, 0, 1], at: [0.1, 0.0, 0.6]}\n"
+    )
+    m = shake.Model.from_yaml_str(text)
+    rpm = RPM[::20]
+    both = m.order_response(rpm, excitations={"crank": (60.0, 0.0), "shaking": (250.0, 90.0)})
+    assert both.loads == [("crank", "N m", 0.0), ("shaking", "N", 90.0)]
+    crank = m.order_response(rpm, amplitude=1.0, excitation="crank")
+    shaking = m.order_response(rpm, amplitude=1.0, excitation="shaking")
+    for name in ["accel:seat.driver", "force:mount.right.w", "moment:body.resultant.y"]:
+        want = 60.0 * crank.response(name) + 250.0j * shaking.response(name)
+        np.testing.assert_allclose(both.response(name), want, rtol=1e-10, atol=1e-12 * np.abs(want).max())
+    # a bare amplitude is phase 0; a table works per excitation
+    table = (np.array([500.0, 3500.0]), np.array([100.0, 400.0]))
+    one = m.order_response(rpm, excitations={"crank": 60.0, "shaking": (table, 0.0)})
+    assert one.loads[1] == ("shaking", "N", 0.0)
+    with pytest.raises(TypeError, match="not both"):
+        m.order_response(rpm, excitation="crank", excitations={"crank": 60.0})
+    with pytest.raises(TypeError, match="mapping"):
+        m.order_response(rpm, excitations=[("crank", 60.0)])
+    with pytest.raises(ValueError, match="unknown excitation `nope`"):
+        m.order_response(rpm, excitations={"crank": 60.0, "nope": 1.0})
+    with pytest.raises(ValueError, match="phase of `shaking` must be finite"):
+        m.order_response(rpm, excitations={"crank": 60.0, "shaking": (1.0, float("nan"))})

@@ -8,21 +8,26 @@ use std::path::PathBuf;
 pub const IDLE_AFTER_HELP: &str = "\
 The excitation acts on the powertrain at the engine-order frequency f = ORDER x rpm / 60 Hz,
 with the amplitude given (constant, or from a table against rpm); every response is its complex
-amplitude at that frequency: seat-track acceleration in m/s^2, mount forces on the body and
-their sum, the force transmitted to the body, in N.
+amplitude at that frequency: seat-track acceleration in m/s^2; each mount's force on the body
+in its own axes u, v, w (and each link's along itself), in N; the resultant force (N) and moment
+(N m) of all of them on the body. --excitation NAME@PHASE more than once sums several
+excitations with their phases (degrees): each torque takes the torque amplitude, each force the
+force amplitude.
 
 Files of the result in --out (the directory holds one complete result and nothing else):
   order.csv                   rpm,frequency_hz,response,magnitude,phase_deg; one row per
                               engine speed (outermost) and response
   idle_seat_acceleration.svg  seat-track vertical acceleration amplitude against rpm
-  idle_transmitted_force.svg  transmitted force amplitude (x, y, z) against rpm
+  idle_mount_force.svg        each mount's and link's force on the body in its own axes
+  idle_resultant_force.svg    the resultant force on the body (x, y, z, |F_R|) against rpm
   idle.txt                    what was run: model, excitation, grid, files
   .shake-output.json          the manifest (see docs/output-directory.md)
 
 Examples:
   shake-cli idle example:sedan-hem --rpm 600:3000:10 --order 2 --torque 60
   shake-cli idle car.yaml --torque-table torque.csv --idle-rpm 800 --out car-idle
-  shake-cli idle car.yaml --excitation unbalance --force 150 --json";
+  shake-cli idle car.yaml --excitation unbalance --force 150 --json
+  shake-cli idle car.yaml --excitation engine --excitation shaking@90 --torque 60 --force 250";
 
 /// `shake-cli idle`.
 #[derive(Debug, Args)]

@@ -49,11 +49,15 @@ pub struct OrderArgs {
         value_parser = positive("RPM", " rpm")
     )]
     pub idle_rpm: f64,
-    /// The excitation (a name from the model's `excitations:`); default the
-    /// model's only excitation, or a unit torque about the crank axis named
+    /// The excitation (a name from the model's `excitations:`), with its
+    /// phase at the order in degrees after `@` (default 0); give it more
+    /// than once for several excitations at once, summed with their phases
+    /// (each torque excitation takes the torque amplitude, each force
+    /// excitation the force amplitude). Default: the model's only
+    /// excitation, or a unit torque about the crank axis named
     /// `crank_torque` when the model has none.
-    #[arg(long, value_name = "NAME")]
-    pub excitation: Option<String>,
+    #[arg(long, value_name = "NAME[@PHASE]", value_parser = excitation_with_phase)]
+    pub excitation: Vec<(String, f64)>,
     #[command(flatten)]
     pub amplitude: AmplitudeArgs,
 }
@@ -70,10 +74,9 @@ impl OrderArgs {
     }
 }
 
-/// The excitation's amplitude: at most one of these; a torque excitation
-/// without one gets [`DEFAULT_TORQUE_N_M`].
+/// The excitations' amplitudes: at most one for the torques and one for the
+/// forces; a torque excitation without one gets [`DEFAULT_TORQUE_N_M`].
 #[derive(Debug, Args)]
-#[group(multiple = false)]
 pub struct AmplitudeArgs {
     /// Torque amplitude in N m, the same at every speed (for a torque
     /// excitation).
@@ -82,7 +85,8 @@ pub struct AmplitudeArgs {
         value_name = "N_M",
         help = torque_help(),
         allow_hyphen_values = true,
-        value_parser = positive("N_M", " N m")
+        value_parser = positive("N_M", " N m"),
+        conflicts_with = "torque_table"
     )]
     pub torque: Option<f64>,
     /// Torque amplitude against engine speed: a CSV file `rpm,amplitude`
@@ -90,7 +94,13 @@ pub struct AmplitudeArgs {
     #[arg(long = "torque-table", value_name = "FILE")]
     pub torque_table: Option<PathBuf>,
     /// Force amplitude in N, the same at every speed (for a force excitation).
-    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = positive("N", " N"))]
+    #[arg(
+        long,
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = positive("N", " N"),
+        conflicts_with = "force_table"
+    )]
     pub force: Option<f64>,
     /// Force amplitude against engine speed: a CSV file `rpm,amplitude` (N).
     #[arg(long = "force-table", value_name = "FILE")]
@@ -122,22 +132,48 @@ pub enum AmplitudeKind {
     Force,
 }
 
-impl AmplitudeArgs {
-    /// The amplitude given, with its kind and option name; `None` when none is.
-    pub fn given(&self) -> Option<(AmplitudeKind, AmplitudeSpec, &'static str)> {
-        use AmplitudeKind::{Force, Torque};
-        use AmplitudeSpec::{Constant, Table};
-        if let Some(v) = self.torque {
-            Some((Torque, Constant(v), "--torque"))
-        } else if let Some(p) = &self.torque_table {
-            Some((Torque, Table(p.clone()), "--torque-table"))
-        } else if let Some(v) = self.force {
-            Some((Force, Constant(v), "--force"))
-        } else {
-            self.force_table
-                .as_ref()
-                .map(|p| (Force, Table(p.clone()), "--force-table"))
+impl AmplitudeKind {
+    /// `torque` or `force`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AmplitudeKind::Torque => "torque",
+            AmplitudeKind::Force => "force",
         }
+    }
+}
+
+impl AmplitudeArgs {
+    /// The amplitude given for excitations of `kind`, with its option name;
+    /// `None` when none is.
+    pub fn of(&self, kind: AmplitudeKind) -> Option<(AmplitudeSpec, &'static str)> {
+        use AmplitudeSpec::{Constant, Table};
+        let (constant, table, flags) = match kind {
+            AmplitudeKind::Torque => (
+                self.torque,
+                &self.torque_table,
+                ["--torque", "--torque-table"],
+            ),
+            AmplitudeKind::Force => (self.force, &self.force_table, ["--force", "--force-table"]),
+        };
+        match (constant, table) {
+            (Some(v), _) => Some((Constant(v), flags[0])),
+            (None, Some(p)) => Some((Table(p.clone()), flags[1])),
+            (None, None) => None,
+        }
+    }
+}
+
+/// `NAME[@PHASE]`: an excitation's name and its phase in degrees (finite;
+/// 0 without `@`). The phase follows the last `@`.
+fn excitation_with_phase(s: &str) -> Result<(String, f64), String> {
+    let Some((name, phase)) = s.rsplit_once('@') else {
+        return Ok((s.to_string(), 0.0));
+    };
+    match phase.trim().parse::<f64>() {
+        Ok(p) if p.is_finite() => Ok((name.to_string(), p)),
+        _ => Err(format!(
+            "the phase in `NAME@PHASE` must be a finite number of degrees, got `{phase}`"
+        )),
     }
 }
 
@@ -165,6 +201,20 @@ fn positive(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_excitation_with_its_phase() {
+        let p = excitation_with_phase;
+        assert_eq!(p("crank").unwrap(), ("crank".to_string(), 0.0));
+        assert_eq!(p("shaking@90").unwrap(), ("shaking".to_string(), 90.0));
+        assert_eq!(p("a@b@-45.5").unwrap(), ("a@b".to_string(), -45.5));
+        for bad in ["x@", "x@nan", "x@inf", "x@ninety"] {
+            assert!(
+                p(bad).unwrap_err().contains("finite number of degrees"),
+                "{bad}"
+            );
+        }
+    }
 
     #[test]
     fn positive_numbers_only() {

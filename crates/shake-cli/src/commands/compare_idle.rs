@@ -35,7 +35,7 @@ pub struct IdleBlock {
 
 /// Runs both models' order analysis and forms the block.
 pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs) -> Result<IdleBlock> {
-    let named = args.excitation.is_some();
+    let named = !args.excitation.is_empty();
     let run = |m: &Loaded| order_run(m, args);
     let (ra, rb) = match (run(a), run(b)) {
         (Ok(ra), Ok(rb)) => (ra, rb),
@@ -59,7 +59,10 @@ pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs) -> Result<IdleBlock> {
         }
         (Err(e), _) | (_, Err(e)) => return Err(e),
     };
-    if ra.sweep.excitation != rb.sweep.excitation {
+    let names = |r: &OrderRun| -> Vec<String> {
+        r.sweep.loads.iter().map(|l| l.excitation.clone()).collect()
+    };
+    if names(&ra) != names(&rb) {
         let mut text = String::new();
         outln!(
             text,
@@ -154,10 +157,9 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
     let mut out = String::new();
     outln!(
         out,
-        "idle: order {} of `{}` ({}), {} rpm, idle {} rpm; ratio = |B| / |A|",
+        "idle: order {} of {}, {} rpm, idle {} rpm; ratio = |B| / |A|",
         Num(args.order),
-        crate::error::printable(&ra.sweep.excitation),
-        super::idle::amplitude_text(args, ra.amplitude_unit),
+        super::idle::loads_text(args, &ra.sweep),
         args.rpm,
         Num(args.idle_rpm),
     );

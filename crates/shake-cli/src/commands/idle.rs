@@ -20,7 +20,7 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::{Amplitude, InputKind, OrderResponse, ResponseId};
+use shake_core::{Amplitude, InputKind, Load, OrderResponse, ResponseId};
 
 /// File names of the result.
 pub const ORDER_CSV: &str = "order.csv";
@@ -39,64 +39,150 @@ pub struct OrderRun {
     pub sweep: OrderResponse,
     /// At the idle speed alone.
     pub idle: OrderResponse,
-    /// Unit of the excitation's amplitude: `N m` or `N`.
+    /// Unit of the first excitation's amplitude: `N m` or `N`.
     pub amplitude_unit: &'static str,
 }
 
-/// The amplitude the options ask for (a table read from its file).
-fn amplitude(args: &OrderArgs) -> Result<(Amplitude, Option<(AmplitudeKind, &'static str)>)> {
-    Ok(match args.amplitude.given() {
-        None => (Amplitude::Constant(DEFAULT_TORQUE_N_M), None),
-        Some((kind, spec, flag)) => {
-            let a = match spec {
-                AmplitudeSpec::Constant(v) => Amplitude::Constant(v),
-                AmplitudeSpec::Table(path) => {
-                    let t = crate::amplitude_table::read(&path, flag)?;
-                    Amplitude::Table {
-                        rpm: t.rpm,
-                        amplitude: t.amplitude,
-                    }
-                }
-            };
-            (a, Some((kind, flag)))
+/// The amplitude of `spec` (a table read from its file).
+fn read_amplitude(spec: AmplitudeSpec, flag: &'static str) -> Result<Amplitude> {
+    Ok(match spec {
+        AmplitudeSpec::Constant(v) => Amplitude::Constant(v),
+        AmplitudeSpec::Table(path) => {
+            let t = crate::amplitude_table::read(&path, flag)?;
+            Amplitude::Table {
+                rpm: t.rpm,
+                amplitude: t.amplitude,
+            }
         }
     })
 }
 
 /// Runs the order analysis of `loaded` as `args` ask: the sweep and the idle
-/// point, with the amplitude checked against the excitation's kind.
+/// point, every excitation asked with its phase, a torque with the torque
+/// amplitude and a force with the force amplitude (an amplitude given for
+/// a kind no excitation asked has is bad input).
 pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
-    let (amp, given) = amplitude(args)?;
-    let excitation = args.excitation.as_deref();
+    use shake_core::model::ExcitationKind;
+    let model = &loaded.model;
     let core = |e| CliError::core(&loaded.source, e);
-    let sweep = loaded
-        .model
-        .order_response(&args.rpm.points(), args.order, &amp, excitation)
-        .map_err(core)?;
-    let torque = sweep.excitation_kind == InputKind::Torque;
-    match (torque, given) {
-        (true, Some((AmplitudeKind::Force, flag))) => {
-            return Err(CliError::Input(format!(
-                "{flag}: excitation `{}` is a torque: give its amplitude with --torque N_M or \
-                 --torque-table FILE",
-                sweep.excitation
-            )))
-        }
-        (false, Some((AmplitudeKind::Torque, flag))) => {
-            return Err(CliError::Input(format!(
-                "{flag}: excitation `{}` is a force: give its amplitude with --force N or \
-                 --force-table FILE",
-                sweep.excitation
-            )))
-        }
-        (false, None) => {
-            return Err(CliError::Input(format!(
-            "excitation `{}` is a force: give its amplitude with --force N or --force-table FILE",
-            sweep.excitation
-        )))
-        }
-        _ => {}
+    let rpm = args.rpm.points();
+    let go_on = |_: usize| std::ops::ControlFlow::Continue(());
+    let asked: Vec<(Option<&str>, f64)> = if args.excitation.is_empty() {
+        vec![(None, 0.0)]
+    } else {
+        args.excitation
+            .iter()
+            .map(|(name, phase)| (Some(name.as_str()), *phase))
+            .collect()
+    };
+    let mut picked = Vec::with_capacity(asked.len());
+    for (name, phase) in asked {
+        let name = shake_core::default_excitation(model, name).map_err(|e| core(e.into()))?;
+        let kind = match model.excitations().iter().find(|e| e.name == name) {
+            Some(e) => match e.kind {
+                ExcitationKind::Torque { .. } => AmplitudeKind::Torque,
+                ExcitationKind::Force { .. } => AmplitudeKind::Force,
+            },
+            // the unit crank torque of a model without excitations
+            None if model.excitations().is_empty() && name == shake_core::DEFAULT_EXCITATION => {
+                AmplitudeKind::Torque
+            }
+            // an unknown name: the core says so, with the model's names
+            None => {
+                let load = Load {
+                    excitation: name.clone(),
+                    amplitude: Amplitude::Constant(1.0),
+                    phase_deg: phase,
+                };
+                return Err(
+                    match shake_core::order_response_of_loads(
+                        model,
+                        &rpm,
+                        args.order,
+                        &[load],
+                        &go_on,
+                    ) {
+                        Err(e) => core(e),
+                        Ok(_) => {
+                            CliError::Input(format!("--excitation: unknown excitation `{name}`"))
+                        }
+                    },
+                );
+            }
+        };
+        picked.push((name, kind, phase));
     }
+    let first = picked[0].0.clone();
+    for (kind, wanted) in [
+        (
+            AmplitudeKind::Torque,
+            "a force: give its amplitude with --force N or --force-table FILE",
+        ),
+        (
+            AmplitudeKind::Force,
+            "a torque: give its amplitude with --torque N_M or --torque-table FILE",
+        ),
+    ] {
+        if let Some((_, flag)) = args.amplitude.of(kind) {
+            if !picked.iter().any(|p| p.1 == kind) {
+                return Err(CliError::Input(if picked.len() == 1 {
+                    format!("{flag}: excitation `{first}` is {wanted}")
+                } else {
+                    format!("{flag}: none of the excitations asked is a {}", kind.name())
+                }));
+            }
+        }
+    }
+    let amplitude_of = |kind| -> Result<Option<Amplitude>> {
+        args.amplitude
+            .of(kind)
+            .map(|(spec, flag)| read_amplitude(spec, flag))
+            .transpose()
+    };
+    let (torque, force) = (
+        amplitude_of(AmplitudeKind::Torque)?,
+        amplitude_of(AmplitudeKind::Force)?,
+    );
+    let kinds: Vec<AmplitudeKind> = picked.iter().map(|p| p.1).collect();
+    let mut loads = Vec::with_capacity(picked.len());
+    for (name, kind, phase) in picked {
+        let amplitude = match kind {
+            AmplitudeKind::Torque => torque
+                .clone()
+                .unwrap_or(Amplitude::Constant(DEFAULT_TORQUE_N_M)),
+            AmplitudeKind::Force => force.clone().ok_or_else(|| {
+                CliError::Input(format!(
+                    "excitation `{name}` is a force: give its amplitude with --force N or \
+                     --force-table FILE"
+                ))
+            })?,
+        };
+        loads.push(Load {
+            excitation: name,
+            amplitude,
+            phase_deg: phase,
+        });
+    }
+    // The core names a load `loads[k]`: here it is an --excitation, and
+    // its amplitude the option of its kind.
+    let sweep = shake_core::order_response_of_loads(model, &rpm, args.order, &loads, &go_on)
+        .map_err(|e| match e {
+            shake_core::Error::Argument(a) if a.argument.starts_with("loads[") => {
+                let k: Option<usize> = a.argument["loads[".len()..]
+                    .split(']')
+                    .next()
+                    .and_then(|k| k.parse().ok());
+                let flag = match k.and_then(|k| kinds.get(k)) {
+                    Some(&kind) if a.argument.ends_with(".amplitude") => args
+                        .amplitude
+                        .of(kind)
+                        .map_or("--excitation", |(_, flag)| flag),
+                    _ => "--excitation",
+                };
+                CliError::Input(format!("{flag}: {}", a.message))
+            }
+            e => core(e),
+        })?;
     let idle = sweep.value_at_rpm(args.idle_rpm).map_err(|e| match e {
         shake_core::Error::Argument(a) => CliError::Input(format!("--idle-rpm: {a}")),
         e => core(e),
@@ -185,9 +271,8 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
         let header = [
             format!("model: {} ({})", loaded.model.name(), loaded.source),
             format!(
-                "excitation: {} ({}), order {}",
-                run.sweep.excitation,
-                amplitude_text(&args.order, run.amplitude_unit),
+                "excitation: {}, order {}",
+                loads_text(&args.order, &run.sweep),
                 Num(args.order.order)
             ),
             format!(
@@ -205,18 +290,37 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
     Ok(out)
 }
 
-/// The amplitude as given, for people: `60 N m`, `table torque.csv (N m)`.
-pub fn amplitude_text(args: &OrderArgs, unit: &str) -> String {
-    match args.amplitude.given() {
-        None => format!("{} {unit}", Num(DEFAULT_TORQUE_N_M)),
-        Some((_, AmplitudeSpec::Constant(v), _)) => format!("{} {unit}", Num(v)),
-        Some((_, AmplitudeSpec::Table(p), _)) => {
+/// The excitations as given, for people: `` `crank_torque` (60 N m)``,
+/// `` `engine` (N m from torque.csv) + `shaking` (250 N, 90 deg)``.
+pub fn loads_text(args: &OrderArgs, r: &OrderResponse) -> String {
+    r.loads
+        .iter()
+        .map(|l| {
+            let kind = match l.kind {
+                InputKind::Force => AmplitudeKind::Force,
+                _ => AmplitudeKind::Torque,
+            };
+            let unit = l.kind.unit();
+            let amplitude = match args.amplitude.of(kind) {
+                None => format!("{} {unit}", Num(DEFAULT_TORQUE_N_M)),
+                Some((AmplitudeSpec::Constant(v), _)) => format!("{} {unit}", Num(v)),
+                Some((AmplitudeSpec::Table(p), _)) => format!(
+                    "{unit} from {}",
+                    crate::error::printable(&p.display().to_string())
+                ),
+            };
+            let phase = if l.phase_deg == 0.0 {
+                String::new()
+            } else {
+                format!(", {} deg", Num(l.phase_deg))
+            };
             format!(
-                "{unit} from {}",
-                crate::error::printable(&p.display().to_string())
+                "`{}` ({amplitude}{phase})",
+                crate::error::printable(&l.excitation)
             )
-        }
-    }
+        })
+        .collect::<Vec<_>>()
+        .join(" + ")
 }
 
 /// The seat tracks' responses, with their names.
@@ -260,11 +364,10 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
     let mut out = String::new();
     outln!(
         out,
-        "{}: order {} of `{}` ({}), {} rpm ({} speeds, {}..{} Hz)",
+        "{}: order {} of {}, {} rpm ({} speeds, {}..{} Hz)",
         loaded.model.name(),
         Num(args.order),
-        crate::error::printable(&r.excitation),
-        amplitude_text(args, run.amplitude_unit),
+        loads_text(args, r),
         args.rpm,
         args.rpm.len(),
         sig(r.frequency_hz[0], 4),
@@ -387,6 +490,12 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
         "model": loaded.model.name(),
         "excitation": r.excitation,
         "excitation_unit": run.amplitude_unit,
+        "loads": r.loads.iter().map(|l| json!({
+            "excitation": l.excitation,
+            "unit": l.kind.unit(),
+            "phase_deg": l.phase_deg,
+            "amplitude_at_idle": idle.loads.iter().find(|m| m.excitation == l.excitation).map(|m| m.amplitude[0]),
+        })).collect::<Vec<_>>(),
         "order": args.order,
         "rpm": {"start": args.rpm.start, "stop": args.rpm.stop, "step": args.rpm.step, "points": args.rpm.len()},
         "idle": {
@@ -422,12 +531,7 @@ fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
 fn plots(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> Result<Vec<(String, String)>> {
     let r = &run.sweep;
     let name = loaded.model.name();
-    let what = format!(
-        "order {} of {} ({})",
-        Num(args.order),
-        r.excitation,
-        amplitude_text(args, run.amplitude_unit)
-    );
+    let what = format!("order {} of {}", Num(args.order), loads_text(args, r));
     let seats = seat_tracks(r);
     let seat_fig = Figure {
         title: format!("{name}: seat-track vertical acceleration, {what}"),

@@ -335,7 +335,7 @@ fn bad_input_exits_2_and_writes_nothing() {
     );
     bad(
         &["idle", HEM, "--torque", "60", "--force", "1"],
-        "cannot be used with",
+        "--force: excitation `crank_torque` is a torque",
     );
     bad(&["idle", HEM, "--torque-table", "short.csv"], "rpm");
     bad(
@@ -367,6 +367,135 @@ fn bad_input_exits_2_and_writes_nothing() {
     bad(
         &["idle", "car.yaml", "--excitation", "engine", "--force", "5"],
         "--force: excitation `engine` is a torque",
+    );
+    // several at once
+    bad(
+        &[
+            "idle",
+            "car.yaml",
+            "--excitation",
+            "engine",
+            "--excitation",
+            "unbalance@90",
+        ],
+        "excitation `unbalance` is a force",
+    );
+    bad(
+        &[
+            "idle",
+            "car.yaml",
+            "--excitation",
+            "engine",
+            "--excitation",
+            "engine@90",
+        ],
+        "--excitation: excitation `engine` is given twice",
+    );
+    bad(
+        &["idle", "car.yaml", "--excitation", "engine@ninety"],
+        "finite number of degrees",
+    );
+    bad(
+        &[
+            "idle",
+            "car.yaml",
+            "--excitation",
+            "engine",
+            "--excitation",
+            "unbalance",
+            "--force-table",
+            "short.csv",
+        ],
+        "--force-table: `unbalance`: the table covers 700-2000 rpm",
+    );
+    bad(
+        &[
+            "idle",
+            "car.yaml",
+            "--torque",
+            "60",
+            "--torque-table",
+            "short.csv",
+        ],
+        "cannot be used with",
+    );
+}
+
+/// `--excitation NAME[@PHASE]` more than once: the excitations sum with
+/// their phases, each torque with the torque amplitude and each force with
+/// the force amplitude; the values are the core's combined analysis, and
+/// the single analyses summed by hand.
+#[test]
+fn several_excitations_at_once() {
+    use shake_core::{order_response_of_loads, Load, ResponseId};
+    let t = tmp();
+    write(t.path(), "car.yaml", &with_excitations());
+    let j = json(
+        t.path(),
+        &[
+            "idle",
+            "car.yaml",
+            "--excitation",
+            "engine",
+            "--excitation",
+            "unbalance@90",
+            "--torque",
+            "60",
+            "--force",
+            "150",
+        ],
+    );
+    assert_eq!(j["loads"][0]["excitation"], "engine");
+    assert_eq!(j["loads"][0]["unit"], "N m");
+    assert_eq!(j["loads"][1]["phase_deg"], 90.0);
+    assert_eq!(j["loads"][1]["amplitude_at_idle"], 150.0);
+    let model = Model::from_yaml_str(&with_excitations()).unwrap();
+    let loads = [
+        Load {
+            excitation: "engine".into(),
+            amplitude: Amplitude::Constant(60.0),
+            phase_deg: 0.0,
+        },
+        Load {
+            excitation: "unbalance".into(),
+            amplitude: Amplitude::Constant(150.0),
+            phase_deg: 90.0,
+        },
+    ];
+    let go_on = |_: usize| std::ops::ControlFlow::Continue(());
+    let both = order_response_of_loads(&model, &[750.0], 2.0, &loads, &go_on).unwrap();
+    let right = ResponseId::parse("force:mount.right.w", both.labels()).unwrap();
+    let want = both.value(right, 0);
+    let got = &j["idle"]["mount_force_n"]["right"]["w"];
+    assert_eq!(got["magnitude"].as_f64().unwrap(), want.norm());
+    // by hand: 60 H_engine + 150 j H_unbalance
+    let single = |name: &str| {
+        model
+            .order_response(&[750.0], 2.0, &Amplitude::Constant(1.0), Some(name))
+            .unwrap()
+            .value(right, 0)
+    };
+    let by_hand = single("engine") * 60.0 + single("unbalance") * Complex64::new(0.0, 150.0);
+    assert!(
+        (by_hand - want).norm() <= 1e-9 * want.norm(),
+        "{by_hand} vs {want}"
+    );
+    let out = ok(
+        t.path(),
+        &[
+            "idle",
+            "car.yaml",
+            "--excitation",
+            "engine",
+            "--excitation",
+            "unbalance@90",
+            "--force",
+            "150",
+        ],
+    );
+    assert!(
+        out.contains("order 2 of `engine` (60 N m) + `unbalance` (150 N, 90 deg)"),
+        "{out}"
     );
 }
 

@@ -365,7 +365,10 @@ pub fn order_response_controlled(
 /// The excitation `excitation` names, or the default: the model's only
 /// one, or [`DEFAULT_EXCITATION`] when it has none (an argument error when
 /// it has several).
-fn default_excitation(model: &Model, excitation: Option<&str>) -> Result<String, ArgumentError> {
+pub fn default_excitation(
+    model: &Model,
+    excitation: Option<&str>,
+) -> Result<String, ArgumentError> {
     let names = model.excitation_names();
     Ok(match excitation {
         Some(name) => name.to_string(),

@@ -12,7 +12,7 @@ import importlib
 import json
 import numbers
 import os
-from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, NoReturn, Optional, Tuple, Type, TypeVar, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, NamedTuple, NoReturn, Optional, Tuple, Type, TypeVar, Union
 
 import numpy as np
 
@@ -807,7 +807,13 @@ class Model(_Wrapper):
         return ride_time_history(self, road, speed_kmh, duration_s, dt_s, seed, coherence)
 
     def order_response(
-        self, rpm: Any, order: float = 2.0, amplitude: Any = 60.0, excitation: Optional[str] = None
+        self,
+        rpm: Any,
+        order: float = 2.0,
+        amplitude: Any = 60.0,
+        excitation: Optional[str] = None,
+        *,
+        excitations: Optional[Mapping[str, Any]] = None,
     ) -> "OrderResponse":
         """The response to an engine excitation against engine speed.
 
@@ -833,6 +839,14 @@ class Model(_Wrapper):
             A name from :attr:`excitation_names`. Default: the model's only
             excitation, or a unit torque about the powertrain's crank axis
             named ``"crank_torque"`` when the model has none.
+        excitations : mapping, optional
+            Several excitations at once, summed coherently at the order:
+            ``{name: (amplitude, phase_deg)}`` (or ``{name: amplitude}``,
+            phase 0), each amplitude as ``amplitude`` above, each phase in
+            degrees at the order; e.g. an inline four's second-order torque
+            and shaking force ``{"crank": (60.0, 0.0), "shaking": (250.0,
+            90.0)}``. Replaces ``amplitude`` and ``excitation`` (give
+            ``excitation`` or ``excitations``, not both).
 
         Returns
         -------
@@ -858,7 +872,7 @@ class Model(_Wrapper):
         """
         from ._order import _order_response
 
-        return _order_response(self._inner, rpm, order, amplitude, excitation)
+        return _order_response(self._inner, rpm, order, amplitude, excitation, excitations)
 
     # Python protocol
 

@@ -14,7 +14,7 @@ results.
 from __future__ import annotations
 
 import numbers
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -69,17 +69,40 @@ def _amplitude(
 
 
 def _order_response(
-    inner: _shake.Model, rpm: Any, order: Any, amplitude: Any, excitation: Any
+    inner: _shake.Model, rpm: Any, order: Any, amplitude: Any, excitation: Any, excitations: Any = None
 ) -> "OrderResponse":
     """The body of :meth:`shake.Model.order_response` (documented there)."""
     order = _real_number(order, "order", "a real number")
+    rpm = _real_vector(rpm, "rpm", "rpm")
+    if excitations is not None:
+        if excitation is not None:
+            raise TypeError("give excitation or excitations, not both")
+        return OrderResponse._wrap(inner.order_response_of_loads(rpm, order, _loads(excitations)))
     constant, table_rpm, table_amplitude = _amplitude(amplitude)
     name = None if excitation is None else _name(excitation, "excitation")
     return OrderResponse._wrap(
-        inner.order_response(
-            _real_vector(rpm, "rpm", "rpm"), order, constant, table_rpm, table_amplitude, name
-        )
+        inner.order_response(rpm, order, constant, table_rpm, table_amplitude, name)
     )
+
+
+def _loads(excitations: Any) -> List[Tuple[Any, ...]]:
+    """The core's loads from ``{name: (amplitude, phase_deg)}`` (or ``{name:
+    amplitude}``, phase 0), in the mapping's order."""
+    if not isinstance(excitations, Mapping) or not excitations:
+        raise TypeError(
+            "excitations: expected a non-empty mapping {name: (amplitude, phase_deg)}, "
+            f"got {type(excitations).__name__}"
+        )
+    loads = []
+    for name, spec in excitations.items():
+        name = _name(name, "excitations")
+        if isinstance(spec, tuple) and len(spec) == 2:
+            amplitude, phase = spec
+        else:
+            amplitude, phase = spec, 0.0
+        phase = _real_number(phase, f"excitations[{name!r}] phase_deg", "a real number")
+        loads.append((name, *_amplitude(amplitude), phase))
+    return loads
 
 
 class OrderResponse(_Wrapper):
@@ -132,6 +155,15 @@ class OrderResponse(_Wrapper):
     def excitation_unit(self) -> str:
         """Unit of :attr:`amplitude`: ``"N m"`` for a torque, ``"N"`` for a force."""
         return self._inner.excitation_unit
+
+    @property
+    def loads(self) -> List[Tuple[str, str, float]]:
+        """Every excitation acting, in order: ``(name, amplitude unit,
+        phase_deg)``. One for an analysis of one excitation (then
+        :attr:`excitation`, :attr:`amplitude` and :attr:`excitation_unit`
+        are its); with ``excitations=``, one per entry, summed coherently
+        (:attr:`excitation` and :attr:`amplitude` are the first's)."""
+        return self._inner.loads
 
     @property
     def response_names(self) -> List[str]:
