@@ -267,6 +267,11 @@ fn write_parameters(w: &mut dyn Write, fit: &MountFit) -> io::Result<()> {
     Ok(())
 }
 
+/// N/m to kN/m.
+fn kilo(v: Vec<f64>) -> Vec<f64> {
+    v.into_iter().map(|x| x / 1e3).collect()
+}
+
 fn figure<'a>(source: &str, fit: &'a MountFit) -> Figure<'a> {
     let rows: Vec<[f64; 5]> = fit.rows().collect();
     let col = |c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
@@ -282,11 +287,12 @@ fn figure<'a>(source: &str, fit: &'a MountFit) -> Figure<'a> {
         panels: vec![
             Panel {
                 title: "storage stiffness".into(),
-                y_label: "Re K* (N/m)".into(),
+                // kN/m, as the mount plot of `run` has it
+                y_label: "Re K* (kN/m)".into(),
                 y_from_zero: true,
                 lines: vec![
-                    line("measured", col(1), 0, false),
-                    line("fit", col(3), 1, true),
+                    line("measured", kilo(col(1)), 0, false),
+                    line("fit", kilo(col(3)), 1, true),
                 ],
             },
             Panel {

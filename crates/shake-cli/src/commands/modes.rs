@@ -35,7 +35,12 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     if args.json {
         outln!(out, "{}", json(m.name(), &full, &pt));
     } else {
-        full_table(&mut out, m.name(), &full);
+        let what = if m.body().is_some() {
+            "the full vehicle"
+        } else {
+            "the powertrain on its mounts (rigid ground)"
+        };
+        full_table(&mut out, m.name(), what, &full);
         outln!(out);
         powertrain_table(&mut out, &pt);
     }
@@ -67,10 +72,12 @@ fn opt(v: f64, decimals: usize) -> String {
     }
 }
 
-fn full_table(out: &mut String, name: &str, modes: &Modes) {
+/// The modes of the whole model (`what` it is: the full vehicle, or a
+/// powertrain on ground).
+fn full_table(out: &mut String, name: &str, what: &str, modes: &Modes) {
     outln!(
         out,
-        "{name}: modes of the full vehicle ({} DOFs)",
+        "{name}: modes of {what} ({} DOFs)",
         modes.dof_names.len()
     );
     outln!(

@@ -88,6 +88,12 @@ fn fit_matches_the_core_and_writes_its_files() {
     let k_w = p.row(&[("name", "k_w")]);
     assert_eq!(p.num(k_w, "value"), core.groups.k_w);
     assert_svg(&o.join("fit.svg"));
+    // Stiffness in kN/m, as run's mount plot has it.
+    let svg = std::fs::read_to_string(o.join("fit.svg")).unwrap();
+    assert!(
+        svg.contains("Re K* (kN/m)"),
+        "fit.svg labels the stiffness in kN/m"
+    );
 
     // The text form names the same values and ends with the snippet.
     let r = shake(t.path(), &["fit-mount", "hem.csv"]);

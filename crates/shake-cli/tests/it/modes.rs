@@ -161,3 +161,27 @@ fn json_output_matches_the_core() {
         assert_eq!(p["at_hz"].as_f64(), at);
     }
 }
+
+/// A powertrain on its mounts to rigid ground is headed as what it is,
+/// not as a full vehicle.
+#[test]
+fn a_powertrain_on_ground_is_not_called_a_full_vehicle() {
+    let t = tmp();
+    let s = shake_core::example_yaml("sedan-hem").unwrap();
+    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
+    let s = format!("{}{}", &s[..a], &s[b..]);
+    write(
+        t.path(),
+        "pt.yaml",
+        &(s[..s.find("\nwheels:").unwrap()].to_string() + "\n"),
+    );
+    let r = shake(t.path(), &["modes", "pt.yaml"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout
+            .contains("modes of the powertrain on its mounts (rigid ground) (7 DOFs)"),
+        "{}",
+        r.stdout
+    );
+    assert!(!r.stdout.contains("full vehicle"), "{}", r.stdout);
+}

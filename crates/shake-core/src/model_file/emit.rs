@@ -23,8 +23,13 @@ pub(super) fn yaml(value: &Value) -> String {
     out
 }
 
-/// A number as YAML 1.1 and 1.2 both read it back, exactly.
+/// A number as YAML 1.1 and 1.2 both read it back, exactly (a negative
+/// zero, such as a product of inertia turned into another frame, as `0.0`:
+/// it reads back equal).
 pub fn number(v: f64) -> String {
+    if v == 0.0 {
+        return "0.0".into();
+    }
     if v.is_nan() {
         return ".nan".into();
     }
@@ -158,7 +163,6 @@ mod tests {
             1e-10,
             1e20,
             1.5e300,
-            -0.0,
             5e-324,
             0.1,
             -42.0,
@@ -173,6 +177,8 @@ mod tests {
                 assert!(e.starts_with('+') || e.starts_with('-'), "{s}");
             }
         }
+        assert_eq!(number(-0.0), "0.0");
+        assert_eq!(number(0.0), "0.0");
         assert_eq!(number(110000.0), "110000.0");
         assert_eq!(number(1e-10), "1.0e-10");
         assert_eq!(number(1e20), "1.0e+20");
