@@ -289,7 +289,7 @@ pub struct ModesArgs {
     /// dof], "torque_roll_axis": [3], ...}}`.
     #[arg(long)]
     pub json: bool,
-    /// Also write modes.csv and powertrain_modes.csv into DIR.
+    /// Also write modes.csv, mode_shapes.csv and powertrain_modes.csv into DIR.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

@@ -47,6 +47,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
 
     if let Some(mut o) = dir {
         o.write("modes.csv", |w| csv::write_modes(w, &full))?;
+        o.write("mode_shapes.csv", |w| csv::write_mode_shapes(w, &full))?;
         o.write("powertrain_modes.csv", |w| {
             csv::write_powertrain_modes(w, &pt)
         })?;
@@ -193,6 +194,12 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
                 .enumerate()
                 .map(|(i, d)| (d.clone(), json_f64(full.energy_percent[(i, j)])))
                 .collect();
+            let shape: serde_json::Map<_, _> = full
+                .dof_names
+                .iter()
+                .enumerate()
+                .map(|(i, d)| (d.clone(), json_f64(full.shapes[(i, j)])))
+                .collect();
             json!({
                 "frequency_hz": json_f64(full.frequency_hz[j]),
                 "damped_frequency_hz": json_f64(full.damped_frequency_hz[j]),
@@ -202,6 +209,7 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
                 "iterations": full.iterations[j],
                 "name": full.names[j],
                 "energy_percent": energy,
+                "shape": shape,
             })
         })
         .collect();

@@ -196,6 +196,26 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
     Ok(())
 }
 
+/// `mode_shapes.csv`: the undamped mode shapes, mass-normalised
+/// (`Phi^T M Phi = I`): one row per mode (outer) and DOF, the shape's
+/// component in m or rad per unit modal coordinate (`sqrt(kg)` scaled).
+pub fn write_mode_shapes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
+    writeln!(w, "mode,frequency_hz,dof,shape")?;
+    for j in 0..m.frequency_hz.len() {
+        for (i, dof) in m.dof_names.iter().enumerate() {
+            writeln!(
+                w,
+                "{},{},{},{}",
+                j + 1,
+                Num(m.frequency_hz[j]),
+                field(dof),
+                Num(m.shapes[(i, j)])
+            )?;
+        }
+    }
+    Ok(())
+}
+
 /// `powertrain_modes.csv`: one row per mode, energy shares per DOF in columns.
 pub fn write_powertrain_modes(w: &mut dyn Write, p: &PowertrainModes) -> io::Result<()> {
     write!(w, "mode,frequency_hz,name,roll_mode,rigid_body")?;

@@ -22,6 +22,7 @@ pub const FIXED: &[&str] = &[
     "comparison.csv",
     "compare.txt",
     "modes.csv",
+    "mode_shapes.csv",
     "powertrain_modes.csv",
     "modes.txt",
     "fit.csv",

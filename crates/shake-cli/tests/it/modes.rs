@@ -38,11 +38,38 @@ fn full_vehicle_and_powertrain_modes() {
         entries(&d),
         [
             ".shake-output.json",
+            "mode_shapes.csv",
             "modes.csv",
             "modes.txt",
             "powertrain_modes.csv"
         ]
     );
+    // The shapes are the core's exactly, and mass-normalised: from the
+    // file alone, Phi^T M Phi = I with the model's mass matrix.
+    let shapes = Csv::read(&d.join("mode_shapes.csv"));
+    assert_eq!(shapes.header, "mode,frequency_hz,dof,shape");
+    let n = modes.frequency_hz.len();
+    assert_eq!(shapes.rows.len(), n * n);
+    let mut phi = vec![vec![0.0; n]; n]; // phi[dof][mode]
+    for (k, row) in shapes.rows.iter().enumerate() {
+        let (j, i) = (k / n, k % n);
+        assert_eq!(row[2], modes.dof_names[i]);
+        phi[i][j] = shapes.num(row, "shape");
+        assert_eq!(phi[i][j], modes.shapes[(i, j)]);
+    }
+    let m = shake_core::assemble(&model).m;
+    for a in 0..n {
+        for b in 0..n {
+            let mut v = 0.0;
+            for i in 0..n {
+                for k in 0..n {
+                    v += phi[i][a] * m[(i, k)] * phi[k][b];
+                }
+            }
+            let want = if a == b { 1.0 } else { 0.0 };
+            assert!((v - want).abs() < 1e-9, "mass-normalised: ({a}, {b}) = {v}");
+        }
+    }
     let csv = Csv::read(&d.join("modes.csv"));
     assert_eq!(csv.rows.len(), 14);
     assert!(csv.header.starts_with("mode,frequency_hz,damped_frequency_hz,damping_ratio,overdamped,rigid_body,name,energy_percent:powertrain.x"));
@@ -126,6 +153,7 @@ fn json_output_matches_the_core() {
             assert_eq!(keys, modes.dof_names, "energy keys in DOF order");
             for (i, d) in modes.dof_names.iter().enumerate() {
                 assert_eq!(energy[d].as_f64().unwrap(), modes.energy_percent[(i, j)]);
+                assert_eq!(m["shape"][d].as_f64().unwrap(), modes.shapes[(i, j)]);
             }
         }
         let pt = model.powertrain_modes(at).unwrap();
