@@ -11,7 +11,7 @@ use crate::output::csv;
 use crate::output::format::{json_f64, Num};
 use crate::output::OutputDir;
 use serde_json::json;
-use shake_core::modes::{Modes, PowertrainModes};
+use shake_core::modes::{Modes, Participation, PowertrainModes};
 use shake_core::ModeStiffness;
 
 /// Runs `shake-cli modes`.
@@ -31,9 +31,11 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         .powertrain_modes_with(stiffness)
         .map_err(|e| CliError::core(&loaded.source, e))?;
 
+    let drives = shake_core::modes::participation(m, &full)
+        .map_err(|e| CliError::core(&loaded.source, e))?;
     let mut out = String::new();
     if args.json {
-        outln!(out, "{}", json(m.name(), &full, &pt));
+        outln!(out, "{}", json(m.name(), &full, &pt, &drives));
     } else {
         let what = if m.body().is_some() {
             "the full vehicle"
@@ -41,6 +43,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
             "the powertrain on its mounts (rigid ground)"
         };
         full_table(&mut out, m.name(), what, &full);
+        participation_table(&mut out, &full, &drives);
         outln!(out);
         powertrain_table(&mut out, &pt);
     }
@@ -118,6 +121,34 @@ fn full_table(out: &mut String, name: &str, what: &str, modes: &Modes) {
     }
 }
 
+/// Which modes each excitation drives: the modes with at least 5 % of a
+/// unit excitation's static work, largest first.
+fn participation_table(out: &mut String, modes: &Modes, drives: &[Participation]) {
+    outln!(
+        out,
+        "  modes each excitation drives (share of a unit excitation's static work, modes >= 5 %):"
+    );
+    for p in drives {
+        let mut order: Vec<usize> = (0..p.share_percent.len()).collect();
+        order.sort_by(|&a, &b| p.share_percent[b].total_cmp(&p.share_percent[a]));
+        let list: Vec<String> = order
+            .into_iter()
+            .filter(|&j| p.share_percent[j] >= 5.0)
+            .map(|j| format!("{} ({}) {:.0}%", j + 1, modes.names[j], p.share_percent[j]))
+            .collect();
+        let list = if list.is_empty() {
+            "none above 5 %".to_string()
+        } else {
+            list.join(", ")
+        };
+        outln!(
+            out,
+            "    {}: {list}",
+            crate::error::printable(&p.excitation)
+        );
+    }
+}
+
 /// `iterations per mode: 1, 3, ...`, the fixed-point count of each mode.
 fn iterations(n: &[usize]) -> String {
     let list: Vec<String> = n.iter().map(usize::to_string).collect();
@@ -185,7 +216,7 @@ fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
 
 /// The modes as JSON (non-finite numbers, such as the damped frequency of a
 /// mode with no damped match, become `null`).
-fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
+fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation]) -> String {
     let modes: Vec<_> = (0..full.frequency_hz.len())
         .map(|j| {
             let energy: serde_json::Map<_, _> = full
@@ -221,6 +252,11 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes) -> String {
         "at_hz": full.at_hz,
         "consistent": full.consistent,
         "modes": modes,
+        "participation": drives.iter().map(|p| json!({
+            "excitation": p.excitation,
+            "modal_force": p.modal_force.iter().map(|v| json_f64(*v)).collect::<Vec<_>>(),
+            "share_percent": p.share_percent.iter().map(|v| json_f64(*v)).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
         "powertrain": {
             "dof_names": pt.dof_names,
             "frequency_hz": pt.frequency_hz,

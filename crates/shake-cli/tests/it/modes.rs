@@ -16,6 +16,11 @@ fn full_vehicle_and_powertrain_modes() {
     let modes = model.modes().unwrap();
     assert_eq!(modes.frequency_hz.len(), 14);
     assert!(out.contains("modes of the full vehicle (14 DOFs)"), "{out}");
+    assert!(
+        out.contains("modes each excitation drives")
+            && out.contains("    crank_torque: 7 (powertrain roll"),
+        "{out}"
+    );
     for (j, name) in modes.names.iter().enumerate() {
         let line = out
             .lines()
@@ -155,6 +160,13 @@ fn json_output_matches_the_core() {
                 assert_eq!(energy[d].as_f64().unwrap(), modes.energy_percent[(i, j)]);
                 assert_eq!(m["shape"][d].as_f64().unwrap(), modes.shapes[(i, j)]);
             }
+        }
+        // which modes the (default crank-torque) excitation drives: the core's
+        let drives = shake_core::modes::participation(&model, &modes).unwrap();
+        let p = &doc["participation"][0];
+        assert_eq!(p["excitation"], "crank_torque");
+        for (j, share) in drives[0].share_percent.iter().enumerate() {
+            assert_eq!(p["share_percent"][j].as_f64().unwrap(), *share);
         }
         let pt = model.powertrain_modes(at).unwrap();
         let p = &doc["powertrain"];

@@ -8,6 +8,7 @@
 //! - [`vehicle`]: the full vehicle's undamped modes with their damped partners;
 //! - [`powertrain`]: the powertrain on its mounts, body held fixed; the
 //!   torque roll axis and how the torque-roll mode is chosen;
+//! - [`participation`]: which modes each excitation drives;
 //! - [`stiffness`]: static, reference-frequency or consistent stiffness of
 //!   frequency-dependent mounts.
 //!
@@ -16,12 +17,14 @@
 
 pub mod eigen;
 pub mod naming;
+pub mod participation;
 pub mod powertrain;
 pub mod stiffness;
 pub mod vehicle;
 
 pub use eigen::{damped, energy_percent, undamped, DampedMode, Undamped};
 pub use naming::{dof_plain_name, energy_percent_name, mode_name, mode_names, CrankFrame};
+pub use participation::{participation, Participation};
 pub use powertrain::PowertrainModes;
 pub use stiffness::{ModeStiffness, CONSISTENT_TOLERANCE, MAX_CONSISTENT_ITERATIONS};
 pub use vehicle::Modes;

@@ -680,3 +680,59 @@ fn the_dof_map_carries_each_dofs_kind() {
     }
     assert_eq!(dofs.kinds().iter().filter(|k| k.is_rotation()).count(), 5);
 }
+
+/// An excitation's modal participation: the modal forces `phi_j . f` of the
+/// mass-normalised shapes, whose static works `g_j^2 / w_j^2` add up to the
+/// excitation's static work `f . K^-1 f` from a direct solve; the shares sum
+/// to 100; a model without excitations is read under the unit crank torque.
+#[test]
+fn excitation_participation_splits_the_static_work_over_the_modes() {
+    use shake_core::modes::participation;
+    let with_two = format!(
+        "{}excitations:\n  - {{name: crank, torque: crank}}\n  - {{name: vertical, force: [0, 0, 1], at: [0.25, -0.15, 0.80]}}\n",
+        common::GENERAL
+    );
+    let general = Model::from_yaml_str(&with_two).unwrap();
+    let hem = common::hem();
+    for (model, names) in [
+        (&general, vec!["crank", "vertical"]),
+        (&hem, vec!["crank_torque"]),
+    ] {
+        let modes = model.modes().unwrap();
+        let p = participation(model, &modes).unwrap();
+        assert_eq!(
+            p.iter().map(|x| x.excitation.as_str()).collect::<Vec<_>>(),
+            names
+        );
+        // f from the model with the excitation (the crank torque added for hem)
+        let with = if model.excitations().is_empty() {
+            Model::from_yaml_str(&format!(
+                "{}excitations:\n  - {{name: crank_torque, torque: crank}}\n",
+                shake_core::example_yaml("sedan-hem").unwrap()
+            ))
+            .unwrap()
+        } else {
+            model.clone()
+        };
+        let s = shake_core::assemble(&with);
+        let k = s.k.clone().lu();
+        for (e, part) in p.iter().enumerate() {
+            let f = s.fu.column(with.wheels().len() + e).into_owned();
+            let work = f.dot(&k.solve(&f).unwrap());
+            let by_modes: f64 = part
+                .modal_force
+                .iter()
+                .zip(&modes.frequency_hz)
+                .map(|(g, fj)| g * g / (std::f64::consts::TAU * fj).powi(2))
+                .sum();
+            assert!(
+                (by_modes - work).abs() <= 1e-9 * work,
+                "{}: {by_modes} vs {work}",
+                part.excitation
+            );
+            let total: f64 = part.share_percent.iter().sum();
+            assert!((total - 100.0).abs() < 1e-9, "{total}");
+            assert!(part.share_percent.iter().all(|s| *s >= 0.0));
+        }
+    }
+}
