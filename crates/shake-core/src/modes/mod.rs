@@ -8,7 +8,7 @@
 //! - [`vehicle`]: the full vehicle's undamped modes with their damped partners;
 //! - [`powertrain`]: the powertrain on its mounts, body held fixed; the
 //!   torque roll axis and how the torque-roll mode is chosen;
-//! - [`participation`]: which modes each excitation drives;
+//! - [`mod@participation`]: which modes each excitation drives;
 //! - [`stiffness`]: static, reference-frequency or consistent stiffness of
 //!   frequency-dependent mounts.
 //!
