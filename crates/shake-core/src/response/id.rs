@@ -126,6 +126,23 @@ impl ResponseId {
         !matches!(self, ResponseId::MountIsolation { .. })
     }
 
+    /// This id if it is linear ([`ResponseId::is_linear`]), else an argument
+    /// error saying that a ratio of two responses has no `what` (a PSD, a
+    /// time history): one message for every analysis that sums or scales.
+    pub fn linear(self, labels: &Labels, what: &str) -> Result<Self, ArgumentError> {
+        if self.is_linear() {
+            Ok(self)
+        } else {
+            Err(ArgumentError::new(
+                "response",
+                format!(
+                    "`{}` is a ratio of two responses, so it has no {what}",
+                    self.name(labels)
+                ),
+            ))
+        }
+    }
+
     /// This id if its indices lie inside `labels` (and its axis exists, and
     /// the response is one `labels` has: a moment of a mount with
     /// rotational rates, an isolation in a model with a body), else an

@@ -436,16 +436,9 @@ impl RideResponse {
     /// The PSD `S_r(f)` of `response`, its unit squared per Hz (see
     /// [`RideResponse::psd_unit`]); an argument error for an isolation.
     pub fn psd(&self, response: ResponseId) -> Result<Vec<f64>, ArgumentError> {
-        response.check(self.labels())?;
-        if !response.is_linear() {
-            return Err(ArgumentError::new(
-                "response",
-                format!(
-                    "`{}` is a ratio of two responses, so it has no PSD",
-                    response.name(self.labels())
-                ),
-            ));
-        }
+        response
+            .check(self.labels())?
+            .linear(self.labels(), "PSD")?;
         Ok(output_psd(
             &self.frequency_response,
             &self.input_psd,

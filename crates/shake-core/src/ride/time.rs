@@ -640,16 +640,9 @@ impl TimeHistory {
     /// One-sided amplitudes of `response` on the FFT grid (its unit); an
     /// argument error for an isolation.
     pub fn amplitudes(&self, response: ResponseId) -> Result<Vec<Complex64>, ArgumentError> {
-        response.check(self.labels())?;
-        if !response.is_linear() {
-            return Err(ArgumentError::new(
-                "response",
-                format!(
-                    "`{}` is a ratio of two responses, so it has no time history",
-                    response.name(self.labels())
-                ),
-            ));
-        }
+        response
+            .check(self.labels())?
+            .linear(self.labels(), "time history")?;
         Ok(self
             .fft_frequency_hz
             .iter()

@@ -499,3 +499,32 @@ fn a_slow_rigid_heave_deflects_no_mount() {
         assert!((m - want).norm() < tol, "M_R,{k}: {m} vs {want}");
     }
 }
+
+/// An isolation, a ratio of two responses, neither sums over the wheels'
+/// inputs nor scales with them: a ride has no PSD and no time history of
+/// it (an argument error saying so), and lists none.
+#[test]
+fn a_ride_has_no_spectrum_or_history_of_an_isolation() {
+    use shake_core::ride::{Coherence, Road};
+    let model = common::hem();
+    let road = Road::iso8608("C").unwrap();
+    let f = common::grid(0.5, 0.5, 60);
+    let ride = model.ride(&road, 16.7, &f, Coherence::Correlated).unwrap();
+    let iso = ResponseId::parse("isolation:mount.right.w", ride.labels()).unwrap();
+    let e = ride.psd(iso).unwrap_err();
+    assert!(
+        e.message
+            .contains("ratio of two responses, so it has no PSD"),
+        "{e}"
+    );
+    assert!(!ride.psd_order().contains(&iso));
+    assert!(ride.psd_order().len() + 4 * 3 == ResponseId::all(ride.labels()).len());
+    let history = model
+        .ride_time_history(&road, 16.7, 2.0, 0.01, 7, Coherence::Correlated)
+        .unwrap();
+    let e = history.response(iso).unwrap_err();
+    assert!(e.message.contains("no time history"), "{e}");
+    assert!(!history.response_ids().contains(&iso));
+    let force = ResponseId::parse("force:mount.right.w", ride.labels()).unwrap();
+    assert!(ride.psd(force).is_ok() && history.response(force).is_ok());
+}
