@@ -206,6 +206,10 @@ pub struct RunArgs {
     /// stiffness and plots are still written.
     #[arg(long)]
     pub no_frf: bool,
+    /// Plot the seat-track and body acceleration magnitudes on log axes
+    /// (the mount stiffness plots stay linear).
+    #[arg(long)]
+    pub log: bool,
 }
 
 /// `shake-cli compare`.

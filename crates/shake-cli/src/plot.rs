@@ -171,9 +171,67 @@ pub enum Legend {
     UpperLeft,
 }
 
+/// How a panel's y axis is scaled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum YScale {
+    /// Linear.
+    Linear,
+    /// Logarithmic where the panel's positive values span more than a
+    /// decade (forces against rpm, spectra), else linear.
+    LogWhereWide,
+    /// Logarithmic (values <= 0 are left out).
+    Log,
+}
+
+/// Whether `panel` is drawn on a log axis under `scale`.
+fn is_log(panel: &Panel, scale: YScale) -> bool {
+    match scale {
+        YScale::Linear => false,
+        YScale::Log => true,
+        YScale::LogWhereWide => {
+            let (lo, hi) = panel
+                .lines
+                .iter()
+                .flat_map(|l| l.y.iter().copied())
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+            hi > 10.0 * lo
+        }
+    }
+}
+
+/// `panel` with every y as `log10(y)` (values <= 0 or not finite become
+/// NaN, left out of the lines and the range), drawn linearly with the
+/// tick labels `10^v`.
+fn log_panel(panel: &Panel) -> Panel {
+    let mut p = panel.clone();
+    p.y_from_zero = false;
+    p.y_label = format!("{} (log scale)", panel.y_label);
+    for line in &mut p.lines {
+        for v in &mut line.y {
+            *v = if v.is_finite() && *v > 0.0 {
+                v.log10()
+            } else {
+                f64::NAN
+            };
+        }
+    }
+    p
+}
+
 /// Renders `fig` to SVG text, its common x axis labelled `x_label` (with
 /// its unit) instead of frequency, the legends at `legend`.
 pub fn render_over(fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<String, String> {
+    render_scaled(fig, x_label, legend, YScale::Linear)
+}
+
+/// [`render_over`] with the y axes scaled by `scale`.
+pub fn render_scaled(
+    fig: &Figure<'_>,
+    x_label: &str,
+    legend: Legend,
+    scale: YScale,
+) -> Result<String, String> {
     let legend_at = || match legend {
         Legend::UpperRight => SeriesLabelPosition::UpperRight,
         Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
@@ -195,12 +253,22 @@ pub fn render_over(fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<St
             .map_err(|e| e.to_string())?;
         let areas = root.split_evenly((rows, columns));
         for (area, panel) in areas.iter().zip(&fig.panels) {
+            let log = is_log(panel, scale);
+            let logged;
+            let panel = if log {
+                logged = log_panel(panel);
+                &logged
+            } else {
+                panel
+            };
             let (y0, y1) = y_range(panel);
+            let decade = |v: &f64| crate::output::format::sig(10f64.powf(*v), 3);
             let mut chart = panel_chart(
                 area,
                 (&panel.title, 17),
                 (x0..x1, y0..y1),
                 (x_label, &panel.y_label),
+                log.then_some(&decade as &dyn Fn(&f64) -> String),
             )?;
             let ys: Vec<&[f64]> = panel.lines.iter().map(|l| l.y.as_slice()).collect();
             let keep = thin(fig.x, &ys, PANEL_W as usize);
@@ -249,6 +317,7 @@ pub fn panel_chart<'a, 'b>(
     (caption, caption_size): (&str, u32),
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
     (x_label, y_label): (&str, &str),
+    y_format: Option<&dyn Fn(&f64) -> String>,
 ) -> Result<
     ChartContext<
         'a,
@@ -265,21 +334,61 @@ pub fn panel_chart<'a, 'b>(
         .y_label_area_size(75)
         .build_cartesian_2d(x, y)
         .map_err(|e| e.to_string())?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_label)
         .y_desc(y_label)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 15))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .light_line_style(RGBColor(235, 235, 235));
+    if let Some(format) = y_format {
+        mesh.y_label_formatter(format);
+    }
+    mesh.draw().map_err(|e| e.to_string())?;
     Ok(chart)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn panel_of(y: Vec<f64>) -> Panel {
+        Panel {
+            title: "p".into(),
+            y_label: "|F| (N)".into(),
+            y_from_zero: true,
+            lines: vec![Line {
+                label: "a".into(),
+                y,
+                color: 0,
+                dashed: false,
+            }],
+        }
+    }
+
+    #[test]
+    fn a_log_axis_where_a_panel_spans_more_than_a_decade() {
+        let wide = panel_of(vec![0.5, 3.0, 25.0]);
+        let narrow = panel_of(vec![2.0, 3.0, 19.9]);
+        assert!(is_log(&wide, YScale::LogWhereWide));
+        assert!(!is_log(&narrow, YScale::LogWhereWide));
+        assert!(is_log(&narrow, YScale::Log) && !is_log(&wide, YScale::Linear));
+        // zeros and negatives neither widen the span nor reach the log axis
+        let with_zero = panel_of(vec![0.0, -1.0, 2.0, 3.0]);
+        assert!(!is_log(&with_zero, YScale::LogWhereWide));
+        let logged = log_panel(&panel_of(vec![0.0, 10.0, 1000.0]));
+        assert!(logged.lines[0].y[0].is_nan());
+        assert_eq!(&logged.lines[0].y[1..], [1.0, 3.0]);
+        assert!(logged.y_label.ends_with("(log scale)") && !logged.y_from_zero);
+        let x = [1.0, 2.0, 3.0];
+        let fig = Figure {
+            title: "t".into(),
+            x: &x,
+            panels: vec![wide],
+            columns: 1,
+        };
+        let svg = render_scaled(&fig, "rpm", Legend::UpperRight, YScale::LogWhereWide).unwrap();
+        assert!(svg.contains("(log scale)"));
+    }
 
     #[test]
     fn renders_text_without_system_fonts() {

@@ -167,6 +167,7 @@ pub fn scatter(title: &str, x_label: &str, panels: &[Scatter]) -> Result<String,
                 (&p.title, 16),
                 (x0..x1, y0..y1),
                 (x_label, &p.y_label),
+                None,
             )?;
             chart
                 .draw_series(

@@ -292,7 +292,8 @@ pub fn plot(
         columns: if panels.len() > 4 { 2 } else { 1 },
         panels,
     };
-    plot::render_over(&fig, "Engine speed (rpm)", plot::Legend::UpperRight).map_err(|message| {
+    let (legend, scale) = (plot::Legend::UpperRight, plot::YScale::LogWhereWide);
+    plot::render_scaled(&fig, "Engine speed (rpm)", legend, scale).map_err(|message| {
         CliError::Plot {
             file: IDLE_PLOT.to_string(),
             message,

@@ -518,8 +518,11 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
     })
 }
 
+/// Renders a plot against rpm, a log axis where a panel spans more than a
+/// decade (forces typically do, over the rpm range).
 fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
-    plot::render_over(fig, "Engine speed (rpm)", plot::Legend::UpperRight).map_err(|message| {
+    let (legend, scale) = (plot::Legend::UpperRight, plot::YScale::LogWhereWide);
+    plot::render_scaled(fig, "Engine speed (rpm)", legend, scale).map_err(|message| {
         CliError::Plot {
             file: file.to_string(),
             message,

@@ -361,10 +361,14 @@ fn json_text(
     .to_string()
 }
 
+/// Renders a ride plot, a log axis where a panel spans more than a decade
+/// (a PSD over 0-100 Hz does).
 fn render(file: &str, fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<String> {
-    plot::render_over(fig, x_label, legend).map_err(|message| CliError::Plot {
-        file: file.to_string(),
-        message,
+    plot::render_scaled(fig, x_label, legend, plot::YScale::LogWhereWide).map_err(|message| {
+        CliError::Plot {
+            file: file.to_string(),
+            message,
+        }
     })
 }
 

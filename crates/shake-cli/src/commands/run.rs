@@ -54,7 +54,12 @@ pub fn run(args: &RunArgs) -> Result<String> {
             peak,
         })
         .collect();
-    let plots = plots(&loaded, &r)?;
+    let scale = if args.log {
+        plot::YScale::Log
+    } else {
+        plot::YScale::Linear
+    };
+    let plots = plots(&loaded, &r, scale)?;
 
     if !args.no_frf {
         dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
@@ -92,8 +97,9 @@ fn magnitudes(r: &FrequencyResponse, id: ResponseId, input: usize) -> Vec<f64> {
         .collect()
 }
 
-fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
-    plot::render(fig).map_err(|message| CliError::Plot {
+fn render(file: &str, fig: &Figure<'_>, scale: plot::YScale) -> Result<String> {
+    let legend = plot::Legend::UpperRight;
+    plot::render_scaled(fig, "Frequency (Hz)", legend, scale).map_err(|message| CliError::Plot {
         file: file.to_string(),
         message,
     })
@@ -136,7 +142,11 @@ fn group_unit(r: &FrequencyResponse, id: ResponseId, members: &[usize]) -> Strin
 }
 
 /// The run's plots: (file name, SVG text).
-fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>> {
+fn plots(
+    loaded: &Loaded,
+    r: &FrequencyResponse,
+    scale: plot::YScale,
+) -> Result<Vec<(String, String)>> {
     let name = loaded.model.name();
     let x = &r.frequency_hz;
     let groups = input_groups(r);
@@ -164,7 +174,7 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
                 .collect(),
             columns: 1,
         };
-        plots.push((file.clone(), render(&file, &fig)?));
+        plots.push((file.clone(), render(&file, &fig, scale)?));
     }
 
     // A model without a body (powertrain-only) has no body accelerations.
@@ -192,7 +202,7 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
             panels,
             columns: if groups.len() > 1 { groups.len() } else { 1 },
         };
-        plots.push((file.clone(), render(&file, &fig)?));
+        plots.push((file.clone(), render(&file, &fig, scale)?));
     }
 
     for (m, mount) in r.labels.hydraulic_mounts.iter().enumerate() {
@@ -230,7 +240,7 @@ fn plots(loaded: &Loaded, r: &FrequencyResponse) -> Result<Vec<(String, String)>
             ],
             columns: 1,
         };
-        plots.push((file.clone(), render(&file, &fig)?));
+        plots.push((file.clone(), render(&file, &fig, plot::YScale::Linear)?));
     }
     Ok(plots)
 }

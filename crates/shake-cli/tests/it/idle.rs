@@ -121,6 +121,8 @@ fn order_csv_is_the_core_table() {
     assert!(s.contains("|force| (N)"));
     let s = std::fs::read_to_string(o.join("idle_mount_force.svg")).unwrap();
     assert!(s.contains("|force| (N)") && s.contains("force:mount.right.w"));
+    // the forces span more than a decade over 600-3000 rpm: log axes
+    assert!(s.contains("|force| (N) (log scale)"));
 }
 
 /// The complex value of `response` at `rpm` from order.csv's magnitude and phase.

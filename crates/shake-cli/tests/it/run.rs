@@ -434,3 +434,26 @@ fn units_are_per_response_and_input() {
         assert!(svg.contains(text), "seat_driver.svg lacks {text}");
     }
 }
+
+/// `--log` draws the acceleration magnitudes on log axes; without it they
+/// are linear (the mount stiffness plot stays linear either way).
+#[test]
+fn log_axes_on_request() {
+    let t = tmp();
+    for (out, extra) in [("lin", None), ("log", Some("--log"))] {
+        let mut args = vec![
+            "run",
+            "example:sedan-hem",
+            "--freq",
+            "1:20:0.5",
+            "--out",
+            out,
+        ];
+        args.extend(extra);
+        run_ok(t.path(), &args);
+        let seat = std::fs::read_to_string(t.path().join(out).join("seat_driver.svg")).unwrap();
+        assert_eq!(seat.contains("(log scale)"), extra.is_some(), "{out}");
+        let mount = std::fs::read_to_string(t.path().join(out).join("mount_right.svg")).unwrap();
+        assert!(!mount.contains("(log scale)"));
+    }
+}
