@@ -83,32 +83,9 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
                 ExcitationKind::Torque { .. } => AmplitudeKind::Torque,
                 ExcitationKind::Force { .. } => AmplitudeKind::Force,
             },
-            // the unit crank torque of a model without excitations
-            None if model.excitations().is_empty() && name == shake_core::DEFAULT_EXCITATION => {
-                AmplitudeKind::Torque
-            }
-            // an unknown name: the core says so, with the model's names
-            None => {
-                let load = Load {
-                    excitation: name.clone(),
-                    amplitude: Amplitude::Constant(1.0),
-                    phase_deg: phase,
-                };
-                return Err(
-                    match shake_core::order_response_of_loads(
-                        model,
-                        &rpm,
-                        args.order,
-                        &[load],
-                        &go_on,
-                    ) {
-                        Err(e) => core(e),
-                        Ok(_) => {
-                            CliError::Input(format!("--excitation: unknown excitation `{name}`"))
-                        }
-                    },
-                );
-            }
+            // the unit crank torque of a model without excitations (any
+            // other name is one of the model's: `default_excitation` checked it)
+            None => AmplitudeKind::Torque,
         };
         picked.push((name, kind, phase));
     }

@@ -362,16 +362,25 @@ pub fn order_response_controlled(
     order_response_of_loads(model, rpm, order, &[load], control)
 }
 
-/// The excitation `excitation` names, or the default: the model's only
-/// one, or [`DEFAULT_EXCITATION`] when it has none (an argument error when
-/// it has several).
+/// The excitation `excitation` names, checked (one of the model's, or
+/// [`DEFAULT_EXCITATION`] for a model without any), or the default: the
+/// model's only one, or [`DEFAULT_EXCITATION`] when it has none. An
+/// argument error `excitation` for an unknown name, or none given when the
+/// model has several.
 pub fn default_excitation(
     model: &Model,
     excitation: Option<&str>,
 ) -> Result<String, ArgumentError> {
     let names = model.excitation_names();
     Ok(match excitation {
-        Some(name) => name.to_string(),
+        Some(name) if names.iter().any(|n| n == name) => name.to_string(),
+        Some(name) if names.is_empty() && name == DEFAULT_EXCITATION => name.to_string(),
+        Some(name) => {
+            return Err(ArgumentError::new(
+                "excitation",
+                unknown_excitation(&names, name),
+            ))
+        }
         None => match names.len() {
             0 => DEFAULT_EXCITATION.to_string(),
             1 => names[0].clone(),
@@ -386,6 +395,19 @@ pub fn default_excitation(
             }
         },
     })
+}
+
+/// `unknown excitation `name`; ...` naming the model's excitations `names`.
+fn unknown_excitation(names: &[String], name: &str) -> String {
+    let known = if names.is_empty() {
+        format!(
+            "the model has none (leave the excitation out for `{DEFAULT_EXCITATION}`, \
+             a unit torque about the crank axis)"
+        )
+    } else {
+        format!("the model's excitations: {}", names.join(", "))
+    };
+    format!("unknown excitation `{name}`; {known}")
 }
 
 /// The order response of `model` under several excitations at once
@@ -426,18 +448,7 @@ pub fn order_response_of_loads(
             Error::from(ArgumentError::new(argument, m))
         };
         let Some(e) = names.iter().position(|n| *n == load.excitation) else {
-            let known = if names.is_empty() {
-                format!(
-                    "the model has none (leave the excitation out for `{DEFAULT_EXCITATION}`, \
-                     a unit torque about the crank axis)"
-                )
-            } else {
-                format!("the model's excitations: {}", names.join(", "))
-            };
-            return Err(at(format!(
-                "unknown excitation `{}`; {known}",
-                load.excitation
-            )));
+            return Err(at(unknown_excitation(&names, &load.excitation)));
         };
         if loads[..k].iter().any(|l| l.excitation == load.excitation) {
             return Err(at(format!(

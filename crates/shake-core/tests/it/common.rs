@@ -63,6 +63,15 @@ seat_tracks:
   - {name: rear, position: [2.3, 0.4]}
 "#;
 
+/// Built-in example `name` without its body, wheels and seat tracks: its
+/// powertrain on its mounts to rigid ground.
+pub fn powertrain_only_yaml(name: &str) -> String {
+    let s = shake_core::example_yaml(name).unwrap();
+    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
+    let s = format!("{}{}", &s[..a], &s[b..]);
+    s[..s.find("\nwheels:").unwrap()].to_string() + "\n"
+}
+
 pub fn general() -> Model {
     Model::from_yaml_str(GENERAL).unwrap()
 }

@@ -324,16 +324,11 @@ fn newton_euler(model: &Model, r: &shake_core::FrequencyResponse, i: usize, j: u
 
 #[test]
 fn the_resultant_obeys_newton_euler_on_the_powertrain() {
-    let grounded = {
-        let s = shake_core::example_yaml("sedan-hem").unwrap();
-        let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
-        let s = format!("{}{}", &s[..a], &s[b..]);
-        let s = s[..s.find("\nwheels:").unwrap()].to_string();
-        Model::from_yaml_str(&format!(
-            "{s}\nexcitations:\n  - {{name: vertical, force: [0, 0, 1], at: [0.2, 0.1, 0.7]}}\n"
-        ))
-        .unwrap()
-    };
+    let grounded = Model::from_yaml_str(&format!(
+        "{}excitations:\n  - {{name: vertical, force: [0, 0, 1], at: [0.2, 0.1, 0.7]}}\n",
+        common::powertrain_only_yaml("sedan-hem")
+    ))
+    .unwrap();
     let text = model_text();
     let plain = Model::from_yaml_str(&text[..text.find("excitations:").unwrap()]).unwrap();
     for m in [common::hem(), plain, grounded] {
@@ -440,11 +435,7 @@ fn every_name_parses_back_and_missing_responses_are_refused() {
         assert!(e.message.contains(why), "{name}: {e}");
     }
     // On rigid ground: no isolation.
-    let s = shake_core::example_yaml("sedan-hem").unwrap();
-    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
-    let s = format!("{}{}", &s[..a], &s[b..]);
-    let grounded =
-        Model::from_yaml_str(&(s[..s.find("\nwheels:").unwrap()].to_string() + "\n")).unwrap();
+    let grounded = Model::from_yaml_str(&common::powertrain_only_yaml("sedan-hem")).unwrap();
     let l = grounded.solver().outputs().labels().clone();
     assert!(!l.body);
     let e = ResponseId::parse("isolation:mount.right.w", &l).unwrap_err();

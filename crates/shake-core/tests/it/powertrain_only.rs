@@ -14,12 +14,7 @@ use nalgebra::DMatrix;
 use shake_core::assemble;
 use shake_core::Model;
 
-fn powertrain_only_yaml(name: &str) -> String {
-    let s = shake_core::example_yaml(name).unwrap();
-    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
-    let s = format!("{}{}", &s[..a], &s[b..]);
-    s[..s.find("\nwheels:").unwrap()].to_string() + "\n"
-}
+use crate::common::powertrain_only_yaml;
 
 fn grounded() -> Model {
     Model::from_yaml_str(&powertrain_only_yaml("sedan-hem")).unwrap()
