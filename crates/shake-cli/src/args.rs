@@ -58,6 +58,9 @@ pub enum Command {
     /// against engine speed, and its value at the idle speed.
     #[command(after_help = idle::IDLE_AFTER_HELP)]
     Idle(IdleArgs),
+    /// The forces and moments of an engine given by its crank train, order
+    /// by order (engine frame and VCS), to check before an idle sweep.
+    Engine(EngineArgs),
     /// Print a built-in model's YAML (a starting point for your own), or list
     /// the built-in models when NAME is omitted.
     Example(ExampleArgs),
@@ -87,6 +90,7 @@ impl Command {
             Command::Convert(a) => a.out.as_os_str() == "-",
             Command::Modes(a) => a.json,
             Command::Idle(a) => a.json,
+            Command::Engine(a) => a.json,
             Command::FitMount(a) => a.json,
             Command::Ride(a) => a.json,
             Command::Study(a) => a.json,
@@ -239,6 +243,38 @@ pub struct CompareArgs {
     /// Leave out the idle block (road peaks only).
     #[arg(long = "no-idle")]
     pub no_idle: bool,
+}
+
+/// `shake-cli engine`.
+#[derive(Debug, Args)]
+pub struct EngineArgs {
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    /// Engine speeds, rpm (comma-separated or repeated).
+    #[arg(
+        long,
+        value_name = "RPM",
+        value_delimiter = ',',
+        default_value = "750,3000",
+        value_parser = order::positive("RPM", " rpm")
+    )]
+    pub rpm: Vec<f64>,
+    /// Engine orders (comma-separated or repeated); default 1-4, the gas
+    /// torque's orders and the balance masses' speeds.
+    #[arg(
+        long,
+        value_name = "ORDER",
+        value_delimiter = ',',
+        value_parser = order::positive("ORDER", "")
+    )]
+    pub order: Vec<f64>,
+    /// The engine (an `excitations:` name); default the model's only one.
+    #[arg(long, value_name = "NAME")]
+    pub engine: Option<String>,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `shake-cli check`.

@@ -72,8 +72,8 @@ pub use analysis::{
     DEFAULT_PEAK_BAND_HZ,
 };
 pub use analysis::{
-    default_excitation, order_response_of_loads, Amplitude, Load, LoadValues, OrderResponse,
-    OrderRow, DEFAULT_EXCITATION,
+    default_excitation, load_names, order_response_of_loads, Amplitude, Load, LoadKind, LoadValues,
+    OrderResponse, OrderRow, DEFAULT_EXCITATION,
 };
 pub use assembly::{assemble, SystemMatrices};
 pub use error::{ArgumentError, Error, Hz, ModelError, Result, SolveError};

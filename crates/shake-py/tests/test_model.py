@@ -16,7 +16,7 @@ from conftest import CORE_EXAMPLES, FREQUENCY_TOL_HZ, REFERENCE, reference_natur
 
 
 def test_examples_listed():
-    assert shake.EXAMPLES == ("sedan-hem", "sedan-rubber", "sedan-hem-hysteretic", "sedan-rubber-hysteretic")
+    assert shake.EXAMPLES == ("sedan-hem", "sedan-rubber", "sedan-hem-hysteretic", "sedan-rubber-hysteretic", "sedan-hem-i4")
     for name in shake.EXAMPLES:
         m = shake.Model.example(name)
         assert m.name == name

@@ -53,9 +53,10 @@ pub struct OrderArgs {
     /// phase at the order in degrees after `@` (default 0); give it more
     /// than once for several excitations at once, summed with their phases
     /// (each torque excitation takes the torque amplitude, each force
-    /// excitation the force amplitude). Default: the model's only
-    /// excitation, or a unit torque about the crank axis named
-    /// `crank_torque` when the model has none.
+    /// excitation the force amplitude; an engine given by its crank train
+    /// acts with its own forces, moments and gas torque). Default: the
+    /// model's only excitation or engine, or a unit torque about the crank
+    /// axis named `crank_torque` when the model has none.
     #[arg(long, value_name = "NAME[@PHASE]", value_parser = excitation_with_phase)]
     pub excitation: Vec<(String, f64)>,
     #[command(flatten)]
@@ -179,7 +180,7 @@ fn excitation_with_phase(s: &str) -> Result<(String, f64), String> {
 
 /// A parser of a finite number > 0; `unit` (with its leading space) is for
 /// the message.
-fn positive(
+pub(crate) fn positive(
     what: &'static str,
     unit: &'static str,
 ) -> impl Fn(&str) -> Result<f64, String> + Clone {

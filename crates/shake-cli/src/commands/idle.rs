@@ -20,7 +20,7 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::{Amplitude, InputKind, Load, OrderResponse, ResponseId};
+use shake_core::{Amplitude, Load, LoadKind, OrderResponse, ResponseId};
 
 /// File names of the result.
 pub const ORDER_CSV: &str = "order.csv";
@@ -78,14 +78,16 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
     let mut picked = Vec::with_capacity(asked.len());
     for (name, phase) in asked {
         let name = shake_core::default_excitation(model, name).map_err(|e| core(e.into()))?;
+        // None: an engine, weighted by its own harmonics.
         let kind = match model.excitations().iter().find(|e| e.name == name) {
             Some(e) => match e.kind {
-                ExcitationKind::Torque { .. } => AmplitudeKind::Torque,
-                ExcitationKind::Force { .. } => AmplitudeKind::Force,
+                ExcitationKind::Torque { .. } => Some(AmplitudeKind::Torque),
+                ExcitationKind::Force { .. } => Some(AmplitudeKind::Force),
             },
+            None if model.engine(&name).is_some() => None,
             // the unit crank torque of a model without excitations (any
             // other name is one of the model's: `default_excitation` checked it)
-            None => AmplitudeKind::Torque,
+            None => Some(AmplitudeKind::Torque),
         };
         picked.push((name, kind, phase));
     }
@@ -101,7 +103,7 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
         ),
     ] {
         if let Some((_, flag)) = args.amplitude.of(kind) {
-            if !picked.iter().any(|p| p.1 == kind) {
+            if !picked.iter().any(|p| p.1 == Some(kind)) {
                 return Err(CliError::Input(if picked.len() == 1 {
                     format!("{flag}: excitation `{first}` is {wanted}")
                 } else {
@@ -120,14 +122,15 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
         amplitude_of(AmplitudeKind::Torque)?,
         amplitude_of(AmplitudeKind::Force)?,
     );
-    let kinds: Vec<AmplitudeKind> = picked.iter().map(|p| p.1).collect();
+    let kinds: Vec<Option<AmplitudeKind>> = picked.iter().map(|p| p.1).collect();
     let mut loads = Vec::with_capacity(picked.len());
     for (name, kind, phase) in picked {
         let amplitude = match kind {
-            AmplitudeKind::Torque => torque
+            None => Amplitude::Constant(1.0),
+            Some(AmplitudeKind::Torque) => torque
                 .clone()
                 .unwrap_or(Amplitude::Constant(DEFAULT_TORQUE_N_M)),
-            AmplitudeKind::Force => force.clone().ok_or_else(|| {
+            Some(AmplitudeKind::Force) => force.clone().ok_or_else(|| {
                 CliError::Input(format!(
                     "excitation `{name}` is a force: give its amplitude with --force N or \
                      --force-table FILE"
@@ -149,8 +152,8 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
                     .split(']')
                     .next()
                     .and_then(|k| k.parse().ok());
-                let flag = match k.and_then(|k| kinds.get(k)) {
-                    Some(&kind) if a.argument.ends_with(".amplitude") => args
+                let flag = match k.and_then(|k| kinds.get(k)).copied().flatten() {
+                    Some(kind) if a.argument.ends_with(".amplitude") => args
                         .amplitude
                         .of(kind)
                         .map_or("--excitation", |(_, flag)| flag),
@@ -273,18 +276,24 @@ pub fn loads_text(args: &OrderArgs, r: &OrderResponse) -> String {
     r.loads
         .iter()
         .map(|l| {
-            let kind = match l.kind {
-                InputKind::Force => AmplitudeKind::Force,
-                _ => AmplitudeKind::Torque,
-            };
             let unit = l.kind.unit();
-            let amplitude = match args.amplitude.of(kind) {
-                None => format!("{} {unit}", Num(DEFAULT_TORQUE_N_M)),
-                Some((AmplitudeSpec::Constant(v), _)) => format!("{} {unit}", Num(v)),
-                Some((AmplitudeSpec::Table(p), _)) => format!(
-                    "{unit} from {}",
-                    crate::error::printable(&p.display().to_string())
-                ),
+            let amplitude = match l.kind {
+                LoadKind::Engine => "its crank train and gas torque".to_string(),
+                LoadKind::Force | LoadKind::Torque => {
+                    let kind = if l.kind == LoadKind::Force {
+                        AmplitudeKind::Force
+                    } else {
+                        AmplitudeKind::Torque
+                    };
+                    match args.amplitude.of(kind) {
+                        None => format!("{} {unit}", Num(DEFAULT_TORQUE_N_M)),
+                        Some((AmplitudeSpec::Constant(v), _)) => format!("{} {unit}", Num(v)),
+                        Some((AmplitudeSpec::Table(p), _)) => format!(
+                            "{unit} from {}",
+                            crate::error::printable(&p.display().to_string())
+                        ),
+                    }
+                }
             };
             let phase = if l.phase_deg == 0.0 {
                 String::new()

@@ -9,8 +9,8 @@ pub mod peak;
 
 pub use compare::{compare, compare_sweeps, Comparison, ComparisonRow, Swept};
 pub use order::{
-    default_excitation, order_response_of_loads, Amplitude, Load, LoadValues, OrderResponse,
-    OrderRow, DEFAULT_EXCITATION,
+    default_excitation, load_names, order_response_of_loads, Amplitude, Load, LoadKind, LoadValues,
+    OrderResponse, OrderRow, DEFAULT_EXCITATION,
 };
 pub use peak::{
     check_band, find_peak, find_peaks, refine_with, Peak, PeakGrid, DEFAULT_PEAK_BAND_HZ,

@@ -29,7 +29,7 @@
 
 use crate::error::{ArgumentError, Error, Hz};
 use crate::frequency::MAX_FREQUENCY_HZ;
-use crate::model::Model;
+use crate::model::{Engine, Model, ENGINE_INPUTS};
 use crate::model_file::{ExcitationFile, TorqueAxisFile};
 use crate::response::{phase_deg, FrequencyResponse, InputKind, Labels, ResponseId};
 use crate::solve::{Solver, SweepOptions};
@@ -181,15 +181,38 @@ pub struct Load {
     pub phase_deg: f64,
 }
 
+/// What a load is, which fixes its amplitude's unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoadKind {
+    /// A force excitation: amplitude N.
+    Force,
+    /// A torque excitation: amplitude N m.
+    Torque,
+    /// An engine from its crank train (its inputs weighted by its own
+    /// harmonics at the order): the amplitude is a factor on them (unit 1).
+    Engine,
+}
+
+impl LoadKind {
+    /// `N`, `N m` or `1`.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            LoadKind::Force => "N",
+            LoadKind::Torque => "N m",
+            LoadKind::Engine => "1",
+        }
+    }
+}
+
 /// A load of an order response, resolved: the excitation's kind and its
 /// amplitude at each rpm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadValues {
-    /// The excitation's name.
+    /// The excitation's (or engine's) name.
     pub excitation: String,
-    /// Torque (amplitude N m) or force (N).
-    pub kind: InputKind,
-    /// The amplitude at each rpm, N m or N.
+    /// Torque (amplitude N m), force (N) or engine (a factor, 1).
+    pub kind: LoadKind,
+    /// The amplitude at each rpm, N m, N or (an engine) a factor.
     pub amplitude: Vec<f64>,
     /// Phase at the order, degrees.
     pub phase_deg: f64,
@@ -200,6 +223,13 @@ impl LoadValues {
     fn weight(&self, i: usize) -> Complex64 {
         Complex64::from_polar(self.amplitude[i], self.phase_deg.to_radians())
     }
+}
+
+/// A load and the model's inputs it drives: one excitation, or an engine's six.
+#[derive(Debug, Clone)]
+struct Source {
+    load: Load,
+    engine: Option<Engine>,
 }
 
 /// The response to one engine order over engine speed, under one
@@ -214,14 +244,16 @@ pub struct OrderResponse {
     pub order: f64,
     /// The excitation's name (the first load's; with several, see `loads`).
     pub excitation: String,
-    /// Torque (amplitude N m) or force (N), of the first load.
-    pub excitation_kind: InputKind,
-    /// The first load's amplitude at each rpm, N m or N.
+    /// Torque (amplitude N m), force (N) or engine (1), of the first load.
+    pub excitation_kind: LoadKind,
+    /// The first load's amplitude at each rpm, N m, N or a factor.
     pub amplitude: Vec<f64>,
     /// Every load, in the order given.
     pub loads: Vec<LoadValues>,
-    sources: Vec<Load>,
-    /// The response per unit amplitude, one input per load.
+    sources: Vec<Source>,
+    /// `weights[k][i]`: the complex weight of input `k` of `unit` at rpm `i`.
+    weights: Vec<Vec<Complex64>>,
+    /// The response per unit amplitude, one input per excitation (six per engine).
     unit: FrequencyResponse,
     /// The model restricted to the loads' inputs.
     solver: Solver,
@@ -233,14 +265,15 @@ impl OrderResponse {
     pub const COLUMNS: [&'static str; 5] =
         ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"];
 
-    /// Labels of the responses (one input per load, its excitation); parse
-    /// response names against them ([`ResponseId::parse`]).
+    /// Labels of the responses (one input per excitation of a load, six
+    /// for an engine); parse response names against them
+    /// ([`ResponseId::parse`]).
     pub fn labels(&self) -> &Labels {
         &self.unit.labels
     }
 
     /// The response per unit amplitude (per N m or N) of each load's
-    /// excitation at each frequency.
+    /// excitations (an engine's six) at each frequency.
     pub fn unit_response(&self) -> &FrequencyResponse {
         &self.unit
     }
@@ -255,7 +288,7 @@ impl OrderResponse {
     /// elsewhere with [`ResponseId::check`]) or `i` outside the rpm.
     pub fn value(&self, response: ResponseId, i: usize) -> Complex64 {
         self.unit
-            .combined_value(response, i, |e| self.loads[e].weight(i))
+            .combined_value(response, i, |e| self.weights[e][i])
     }
 
     /// [`OrderResponse::value`] of `response` at each rpm.
@@ -362,18 +395,42 @@ pub fn order_response_controlled(
     order_response_of_loads(model, rpm, order, &[load], control)
 }
 
-/// The excitation `excitation` names, checked (one of the model's, or
-/// [`DEFAULT_EXCITATION`] for a model without any), or the default: the
-/// model's only one, or [`DEFAULT_EXCITATION`] when it has none. An
-/// argument error `excitation` for an unknown name, or none given when the
-/// model has several.
+/// The names a load can take in `model`: its engines, and its excitations
+/// that are no engine's, in file order (an engine's six inputs may be
+/// named too, but are not listed).
+pub fn load_names(model: &Model) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    let excitations = model.excitations();
+    while k < excitations.len() {
+        match model.engines().iter().find(|e| e.first_excitation == k) {
+            Some(e) => {
+                out.push(e.name.clone());
+                k += ENGINE_INPUTS.len();
+            }
+            None => {
+                out.push(excitations[k].name.clone());
+                k += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The excitation `excitation` names, checked (one of the model's or an
+/// engine, or [`DEFAULT_EXCITATION`] for a model without any), or the
+/// default: the model's only one ([`load_names`]), or
+/// [`DEFAULT_EXCITATION`] when it has none. An argument error
+/// `excitation` for an unknown name, or none given when the model has
+/// several.
 pub fn default_excitation(
     model: &Model,
     excitation: Option<&str>,
 ) -> Result<String, ArgumentError> {
-    let names = model.excitation_names();
+    let names = load_names(model);
+    let all = model.excitation_names();
     Ok(match excitation {
-        Some(name) if names.iter().any(|n| n == name) => name.to_string(),
+        Some(name) if names.iter().chain(&all).any(|n| n == name) => name.to_string(),
         Some(name) if names.is_empty() && name == DEFAULT_EXCITATION => name.to_string(),
         Some(name) => {
             return Err(ArgumentError::new(
@@ -438,6 +495,7 @@ pub fn order_response_of_loads(
     };
     let names = model.excitation_names();
     let mut inputs = Vec::with_capacity(loads.len());
+    let mut sources = Vec::with_capacity(loads.len());
     for (k, load) in loads.iter().enumerate() {
         let at = |m: String| {
             let argument = if loads.len() == 1 {
@@ -447,8 +505,13 @@ pub fn order_response_of_loads(
             };
             Error::from(ArgumentError::new(argument, m))
         };
-        let Some(e) = names.iter().position(|n| *n == load.excitation) else {
-            return Err(at(unknown_excitation(&names, &load.excitation)));
+        let engine = model.engine(&load.excitation);
+        let first = match engine {
+            Some(e) => e.first_excitation,
+            None => match names.iter().position(|n| *n == load.excitation) {
+                Some(e) => e,
+                None => return Err(at(unknown_excitation(&load_names(model), &load.excitation))),
+            },
         };
         if loads[..k].iter().any(|l| l.excitation == load.excitation) {
             return Err(at(format!(
@@ -462,10 +525,19 @@ pub fn order_response_of_loads(
                 load.excitation, load.phase_deg
             )));
         }
-        inputs.push(model.wheels().len() + e);
+        let count = if engine.is_some() {
+            ENGINE_INPUTS.len()
+        } else {
+            1
+        };
+        inputs.extend((first..first + count).map(|e| model.wheels().len() + e));
+        sources.push(Source {
+            load: load.clone(),
+            engine: engine.cloned(),
+        });
     }
     let solver = model.solver().for_inputs(&inputs);
-    sweep(solver, rpm, order, loads.to_vec(), control)
+    sweep(solver, rpm, order, sources, control)
 }
 
 /// `model` with a unit torque about its crank axis, [`DEFAULT_EXCITATION`],
@@ -477,6 +549,7 @@ pub(crate) fn crank_torque_model(model: &Model) -> Result<Model, Error> {
         torque: Some(TorqueAxisFile::Crank),
         force: None,
         at: None,
+        engine: None,
     });
     Model::from_file(file).map_err(|e| {
         ArgumentError::new(
@@ -529,18 +602,20 @@ fn check_speeds(rpm: &[f64], order: f64) -> Result<(), ArgumentError> {
     Ok(())
 }
 
-/// Sweeps `solver` (one input per load, in order) over `order rpm / 60`.
+/// Sweeps `solver` (the sources' inputs, in order: one per excitation, six
+/// per engine) over `order rpm / 60`.
 fn sweep(
     solver: Solver,
     rpm: &[f64],
     order: f64,
-    sources: Vec<Load>,
+    sources: Vec<Source>,
     control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
     let labels = solver.outputs().labels();
     let mut loads = Vec::with_capacity(sources.len());
-    for (k, load) in sources.iter().enumerate() {
+    let mut weights = Vec::with_capacity(labels.input_kinds.len());
+    for (k, Source { load, engine }) in sources.iter().enumerate() {
         let amplitude = load.amplitude.at(rpm).map_err(|e| {
             if sources.len() == 1 {
                 e
@@ -551,12 +626,33 @@ fn sweep(
                 )
             }
         })?;
-        loads.push(LoadValues {
+        let values = LoadValues {
             excitation: load.excitation.clone(),
-            kind: labels.input_kinds[k],
+            kind: match (engine, labels.input_kinds[weights.len()]) {
+                (Some(_), _) => LoadKind::Engine,
+                (None, InputKind::Torque) => LoadKind::Torque,
+                (None, _) => LoadKind::Force,
+            },
             amplitude,
             phase_deg: load.phase_deg,
-        });
+        };
+        let scale: Vec<Complex64> = (0..rpm.len()).map(|i| values.weight(i)).collect();
+        match engine {
+            None => weights.push(scale),
+            Some(e) => {
+                let mut inputs = vec![Vec::with_capacity(rpm.len()); ENGINE_INPUTS.len()];
+                for (i, (&r, s)) in rpm.iter().zip(&scale).enumerate() {
+                    let load = e
+                        .load(order, r)
+                        .map_err(|err| ArgumentError::new(format!("rpm[{i}]"), err.message))?;
+                    for (slot, w) in inputs.iter_mut().zip(load.inputs()) {
+                        slot.push(s * w);
+                    }
+                }
+                weights.extend(inputs);
+            }
+        }
+        loads.push(values);
     }
     let frequency_hz: Vec<f64> = rpm.iter().map(|r| order * r / 60.0).collect();
     solver.check_grid(&frequency_hz)?;
@@ -571,6 +667,7 @@ fn sweep(
         excitation_kind: first.kind,
         amplitude: first.amplitude.clone(),
         sources,
+        weights,
         loads,
         unit,
         solver,

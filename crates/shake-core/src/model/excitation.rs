@@ -11,6 +11,7 @@
 //! its direction counts), `at` only with a force and within the solvable
 //! range of lever arms.
 
+use super::engine::Engine;
 use super::solvable::lever;
 use super::validate::name;
 use crate::error::ModelError;
@@ -59,32 +60,61 @@ impl Excitation {
 }
 
 /// Validates `excitations`; `wheels` are the wheel names (taken inputs),
-/// `crank_axis` the powertrain's unit crank axis and `cog` its CoG.
+/// `crank_axis` the powertrain's unit crank axis and `cog` its CoG. An
+/// engine lowers into six excitations (forces along VCS x, y, z at its
+/// crank's centre, torques about them) and is returned beside them.
 pub(super) fn validate(
     excitations: &[ExcitationFile],
     wheels: &[&str],
     crank_axis: Vector3<f64>,
     cog: Vector3<f64>,
-) -> Result<Vec<Excitation>, ModelError> {
-    let mut seen: HashSet<&str> = HashSet::new();
+) -> Result<(Vec<Excitation>, Vec<Engine>), ModelError> {
+    let mut seen: HashSet<String> = HashSet::new();
     let mut out = Vec::with_capacity(excitations.len());
+    let mut engines = Vec::new();
     for (k, e) in excitations.iter().enumerate() {
         let at = |f: &str| format!("excitations[{k}].{f}");
         name(&at("name"), &e.name)?;
-        if wheels.contains(&e.name.as_str()) {
-            return Err(ModelError::new(
-                at("name"),
-                format!(
-                    "`{}` is a wheel's name: inputs (wheels and excitations) need unique names",
-                    e.name
-                ),
-            ));
-        }
-        if !seen.insert(&e.name) {
-            return Err(ModelError::new(
-                at("name"),
-                format!("duplicate name `{}`", e.name),
-            ));
+        let mut take = |n: &str| {
+            if wheels.contains(&n) {
+                return Err(ModelError::new(
+                    at("name"),
+                    format!(
+                        "`{n}` is a wheel's name: inputs (wheels and excitations) need unique names"
+                    ),
+                ));
+            }
+            if !seen.insert(n.to_string()) {
+                return Err(ModelError::new(at("name"), format!("duplicate name `{n}`")));
+            }
+            Ok(())
+        };
+        take(&e.name)?;
+        if let Some(file) = &e.engine {
+            if e.torque.is_some() || e.force.is_some() || e.at.is_some() {
+                return Err(ModelError::new(
+                    at("engine"),
+                    "an engine gives its own forces and torques: leave out `torque`, `force` \
+                     and `at` (the crank's centre is `engine.at`)",
+                ));
+            }
+            let engine =
+                super::engine::validate(&at("engine"), file, &e.name, out.len(), crank_axis, cog)?;
+            for (i, input) in engine.input_names().into_iter().enumerate() {
+                take(&input)?;
+                let axis = Vector3::ith(i % 3, 1.0);
+                let kind = if i < 3 {
+                    ExcitationKind::Force {
+                        direction: axis,
+                        at: engine.at,
+                    }
+                } else {
+                    ExcitationKind::Torque { axis }
+                };
+                out.push(Excitation { name: input, kind });
+            }
+            engines.push(engine);
+            continue;
         }
         let kind = match (&e.torque, &e.force) {
             (Some(_), Some(_)) => {
@@ -96,7 +126,8 @@ pub(super) fn validate(
             (None, None) => {
                 return Err(ModelError::new(
                     format!("excitations[{k}]"),
-                    "needs `torque: crank`, `torque: [ex, ey, ez]` or `force: [fx, fy, fz]`",
+                    "needs `torque: crank`, `torque: [ex, ey, ez]`, `force: [fx, fy, fz]` or \
+                     `engine: {...}`",
                 ))
             }
             (Some(t), None) => {
@@ -127,5 +158,5 @@ pub(super) fn validate(
             kind,
         });
     }
-    Ok(out)
+    Ok((out, engines))
 }

@@ -7,8 +7,10 @@
 
 mod complex_stiffness;
 mod dof;
+mod engine;
 mod excitation;
 mod measured;
+mod slider_crank;
 mod solvable;
 mod validate;
 
@@ -16,7 +18,12 @@ pub use crate::note::Note;
 pub use crate::rules::{AXES_NOTE_TOL, AXES_ORTHOGONALITY_TOL};
 pub use complex_stiffness::{ComplexStiffness, Extrapolate, StiffnessTable};
 pub use dof::{Axis, DofKind, DofMap, RigidBody, BODY_RX, BODY_RY, BODY_Z, POWERTRAIN};
+pub use engine::{
+    BalanceMass, Cylinder, Engine, EngineLoad, GasTorque, ENGINE_INPUTS, MAX_BALANCE_MASSES,
+    MAX_CYLINDERS, MAX_ENGINE_ORDER, MAX_GAS_ORDERS,
+};
 pub use excitation::{Excitation, ExcitationKind};
+pub use slider_crank::{SliderCrank, MAX_LAMBDA};
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
 pub(crate) use validate::inertia_tensor;
 
@@ -212,6 +219,7 @@ pub struct Model {
     wheels: Vec<Wheel>,
     seat_tracks: Vec<SeatTrack>,
     excitations: Vec<Excitation>,
+    engines: Vec<Engine>,
     links: Vec<Link>,
     dofs: DofMap,
     notes: Vec<Note>,
@@ -347,6 +355,15 @@ impl Model {
     /// Engine excitations in file order: inputs after the wheels.
     pub fn excitations(&self) -> &[Excitation] {
         &self.excitations
+    }
+    /// The engines given by their crank trains, in file order; each lowers
+    /// into six of [`Model::excitations`] (`Engine::first_excitation`).
+    pub fn engines(&self) -> &[Engine] {
+        &self.engines
+    }
+    /// The engine named `name`, if any.
+    pub fn engine(&self, name: &str) -> Option<&Engine> {
+        self.engines.iter().find(|e| e.name == name)
     }
     /// Excitation names, in order.
     pub fn excitation_names(&self) -> Vec<String> {

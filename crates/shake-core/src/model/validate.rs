@@ -263,7 +263,7 @@ pub(super) fn validate(
     }
 
     let wheel_names: Vec<&str> = wheels.iter().map(|w| w.name.as_str()).collect();
-    let excitations = super::excitation::validate(
+    let (excitations, engines) = super::excitation::validate(
         &file.excitations,
         &wheel_names,
         powertrain.crank_axis,
@@ -292,6 +292,7 @@ pub(super) fn validate(
         wheels,
         seat_tracks,
         excitations,
+        engines,
         links,
         dofs,
         notes,

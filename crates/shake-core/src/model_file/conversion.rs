@@ -183,6 +183,68 @@ pub const CONVERSIONS: &[Conversion] = &[
     row("excitations[].at", D::LENGTH, K::Vector),
     row("excitations[].force", D::NONE, K::Vector),
     row("excitations[].torque", D::NONE, K::Vector),
+    // An engine's crank train (counts and angles are pure numbers).
+    row("excitations[].engine.cylinders", D::NONE, K::Scalar),
+    row("excitations[].engine.bank_angle_deg", D::NONE, K::Scalar),
+    row("excitations[].engine.crank_angles_deg", D::NONE, K::Scalar),
+    row("excitations[].engine.firing_order", D::NONE, K::Scalar),
+    row("excitations[].engine.stroke", D::LENGTH, K::Scalar),
+    row("excitations[].engine.crank_radius", D::LENGTH, K::Scalar),
+    row("excitations[].engine.con_rod_length", D::LENGTH, K::Scalar),
+    row(
+        "excitations[].engine.reciprocating_mass",
+        D::MASS,
+        K::Scalar,
+    ),
+    row("excitations[].engine.rotating_mass", D::MASS, K::Scalar),
+    row(
+        "excitations[].engine.cylinder_spacing",
+        D::LENGTH,
+        K::Scalar,
+    ),
+    row("excitations[].engine.cylinder_axis", D::NONE, K::Vector),
+    row("excitations[].engine.at", D::LENGTH, K::Vector),
+    row(
+        "excitations[].engine.balance_masses[].mass",
+        D::MASS,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.balance_masses[].radius",
+        D::LENGTH,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.balance_masses[].angle_deg",
+        D::NONE,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.balance_masses[].speed",
+        D::NONE,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.balance_masses[].position",
+        D::LENGTH,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.gas_torque[].order",
+        D::NONE,
+        K::Scalar,
+    ),
+    row(
+        "excitations[].engine.gas_torque[].amplitude",
+        D::TORQUE,
+        K::Scalar,
+    ),
+    row("excitations[].engine.gas_torque[].rpm", D::NONE, K::Scalar),
+    row(
+        "excitations[].engine.gas_torque[].phase_deg",
+        D::NONE,
+        K::Scalar,
+    ),
 ];
 
 /// The components of a [`Kind::Tensor`] mapping.

@@ -3,6 +3,7 @@
 //! powertrain (the repository's docs/excitation.md). Rules (a direction not zero, `at` only
 //! for a force, names unique among the inputs) are checked on validation.
 
+use super::engine::EngineFile;
 use super::number;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::ser::{SerializeSeq, Serializer};
@@ -35,6 +36,11 @@ pub struct ExcitationFile {
         deserialize_with = "number::optional_array"
     )]
     pub at: Option<[f64; 3]>,
+    /// An engine given by its crank train: the forces and moments its
+    /// moving parts and gas torque put on the powertrain, order by order
+    /// (six inputs, `<name>.fx` .. `<name>.mz`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<EngineFile>,
 }
 
 /// `excitations[i].torque`: `crank` (the axis `powertrain.crank_axis`) or

@@ -7,6 +7,7 @@
 
 pub mod conversion;
 pub(crate) mod emit;
+mod engine;
 mod excitation;
 mod frame;
 mod link;
@@ -19,6 +20,7 @@ mod table;
 mod units;
 
 pub use conversion::{Converted, CONVERSIONS};
+pub use engine::{BalanceMassFile, EngineFile, EngineLayout, GasAmplitudeFile, GasTorqueFile};
 pub use excitation::{ExcitationFile, TorqueAxisFile, CRANK};
 pub use frame::Frame;
 pub use link::LinkFile;

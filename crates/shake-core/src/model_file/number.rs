@@ -119,6 +119,12 @@ pub(super) fn array_in_seq<'de, A: SeqAccess<'de>, const N: usize>(
     ArrVisitor::<N>.visit_seq(seq)
 }
 
+/// Numbers from a sequence already opened by another visitor (a field that
+/// takes either one number or a list).
+pub(super) fn list_in_seq<'de, A: SeqAccess<'de>>(seq: A) -> Result<Vec<f64>, A::Error> {
+    ListVisitor.visit_seq(seq)
+}
+
 /// A sequence of numbers of any length.
 struct List(Vec<f64>);
 

@@ -12,6 +12,7 @@ mod compare;
 mod conditioning;
 mod consistent_modes;
 mod doe;
+mod engine;
 mod excitation_laws;
 mod excitation_model_file;
 mod excitation_order;

@@ -337,7 +337,9 @@ class Model(_Wrapper):
             and ``"sedan-rubber-hysteretic"``, the same cars with the rubber
             damped by a loss factor of 0.12 (the comparison depends on it:
             the repository's README, "Rubber damping decides the
-            comparison").
+            comparison"); or ``"sedan-hem-i4"``, ``"sedan-hem"`` with its
+            inline-four engine given by the crank train (the engine
+            ``"i4"``: ``order_response(..., excitations={"i4": (1.0, 0.0)})``).
 
         Returns
         -------
