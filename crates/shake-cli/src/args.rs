@@ -257,6 +257,7 @@ pub struct EngineArgs {
         value_name = "RPM",
         value_delimiter = ',',
         default_value = "750,3000",
+        allow_hyphen_values = true,
         value_parser = order::positive("RPM", " rpm")
     )]
     pub rpm: Vec<f64>,
@@ -266,6 +267,7 @@ pub struct EngineArgs {
         long,
         value_name = "ORDER",
         value_delimiter = ',',
+        allow_hyphen_values = true,
         value_parser = order::positive("ORDER", "")
     )]
     pub order: Vec<f64>,

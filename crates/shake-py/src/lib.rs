@@ -258,6 +258,20 @@ impl PyModel {
         self.model.excitation_names()
     }
 
+    #[getter]
+    fn engine_names(&self) -> Vec<String> {
+        self.model
+            .engines()
+            .iter()
+            .map(|e| e.name.clone())
+            .collect()
+    }
+
+    #[getter]
+    fn load_names(&self) -> Vec<String> {
+        shake_core::load_names(&self.model)
+    }
+
     /// Engine-order response (see [`order`]).
     #[pyo3(signature = (rpm, order, amplitude = None, table_rpm = None, table_amplitude = None, excitation = None))]
     #[allow(clippy::too_many_arguments)]

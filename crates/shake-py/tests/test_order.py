@@ -298,3 +298,54 @@ def test_several_excitations_sum_with_their_phases():
         m.order_response(rpm, excitations={"crank": 60.0, "nope": 1.0})
     with pytest.raises(ValueError, match="phase of `shaking` must be finite"):
         m.order_response(rpm, excitations={"crank": 60.0, "shaking": (1.0, float("nan"))})
+
+
+def _inline_four_weights(rpm):
+    """The second-order phasors of ``sedan-hem-i4``'s engine on the
+    powertrain, from a DFT of the exact slider-crank kinematics sampled in
+    time (independent of the core's series): the vertical force (N) and
+    the moment about the crank axis +Y (N m), the reaction to the inertia
+    and gas torque on the crank."""
+    m, r, l = 0.45, 0.0815 / 2, 0.1365
+    theta = 2 * np.pi * np.arange(512) / 512
+    force = np.zeros_like(theta)
+    torque = np.zeros_like(theta)
+    for pin in np.radians([0.0, 180.0, 180.0, 0.0]):
+        psi = theta + pin
+        d = l * l - (r * np.sin(psi)) ** 2
+        g = r * r * np.sin(psi) * np.cos(psi)
+        dx = -r * np.sin(psi) - g / np.sqrt(d)
+        ddx = -r * np.cos(psi) - r * r * np.cos(2 * psi) / np.sqrt(d) - g * g / d**1.5
+        force += -m * ddx
+        torque += -m * ddx * dx
+    phasor = lambda q: 2 / len(theta) * np.sum(q * np.exp(-2j * theta))  # noqa: E731
+    w = 2 * np.pi * np.asarray(rpm) / 60
+    gas = np.interp(rpm, [600, 1500, 3000, 6000], [50, 55, 62, 70]) * np.exp(-1j * np.radians(60))
+    return phasor(force) * w**2, -(phasor(torque) * w**2 + gas)
+
+
+def test_an_engine_order_response_is_its_crank_trains_load():
+    """An engine given by its crank train (``sedan-hem-i4``) is the default
+    load with a factor of 1; its order response is the sum of its inputs'
+    unit responses weighted by the engine's own second-order force and
+    moment, here from the exact kinematics."""
+    m = shake.Model.example("sedan-hem-i4")
+    assert m.engine_names == ["i4"]
+    assert m.load_names == ["i4"]
+    assert m.excitation_names == ["i4.fx", "i4.fy", "i4.fz", "i4.mx", "i4.my", "i4.mz"]
+    rpm = np.array([700.0, 1300.0, 2900.0])
+    engine = m.order_response(rpm, 2.0)
+    assert engine.loads == [("i4", "1", 0.0)]
+    fz, my = _inline_four_weights(rpm)
+    unit_fz = m.order_response(rpm, 2.0, amplitude=1.0, excitation="i4.fz")
+    unit_my = m.order_response(rpm, 2.0, amplitude=1.0, excitation="i4.my")
+    for name in ["accel:seat.driver", "force:mount.right.w", "force:body.resultant.z"]:
+        want = fz * unit_fz.response(name) + my * unit_my.response(name)
+        np.testing.assert_allclose(engine.response(name), want, rtol=1e-9)
+    # A factor and a phase scale it; a table that does not reach the rpm is a ValueError.
+    twice = m.order_response(rpm, 2.0, excitations={"i4": (2.0, 90.0)})
+    np.testing.assert_allclose(
+        twice.response("accel:seat.driver"), 2j * engine.response("accel:seat.driver"), rtol=1e-12
+    )
+    with pytest.raises(ValueError, match="600-6000 rpm"):
+        m.order_response([500.0], 2.0)

@@ -68,6 +68,15 @@ pub fn check(args: &CheckArgs) -> Result<String> {
             };
             outln!(out, "  {}  {what}", e.name);
         }
+        for e in m.engines() {
+            outln!(
+                out,
+                "  engine `{}` ({}): {}; its orders: shake-cli engine",
+                e.name,
+                e.input_names().join(", "),
+                super::engine::describe(e)
+            );
+        }
     }
 
     outln!(out, "\nmounts ({}):", m.mounts().len());

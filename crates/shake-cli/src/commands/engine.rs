@@ -170,7 +170,7 @@ fn engine_frame(e: &Engine, load: &EngineLoad) -> [Complex64; 5] {
 }
 
 /// `inline 4 cylinders, crank radius 40.75 mm, ...`.
-fn describe(e: &Engine) -> String {
+pub(super) fn describe(e: &Engine) -> String {
     let n = e.cylinders.len();
     let bank = e
         .cylinders

@@ -6,7 +6,7 @@ mod compare;
 mod compare_idle;
 mod compare_ride;
 mod convert;
-mod engine;
+pub(crate) mod engine;
 mod example;
 mod fit_mount;
 pub mod idle;

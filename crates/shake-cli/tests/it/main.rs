@@ -10,6 +10,7 @@ mod acceptance;
 mod check_example;
 mod compare;
 mod convert;
+mod engine;
 mod excitation_units;
 mod failures;
 mod faults;

@@ -323,7 +323,7 @@ pub(super) fn validate(
     } else {
         2
     };
-    if n % banks != 0 {
+    if !n.is_multiple_of(banks) {
         return err(
             "cylinders",
             format!("a two-bank engine has an even number of cylinders, got {n}"),
@@ -382,7 +382,7 @@ pub(super) fn validate(
     let axis_deg = |i: usize| {
         if banks == 1 {
             0.0
-        } else if i % 2 == 0 {
+        } else if i.is_multiple_of(2) {
             bank / 2.0
         } else {
             -bank / 2.0

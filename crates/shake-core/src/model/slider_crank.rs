@@ -63,7 +63,7 @@ impl SliderCrank {
         a[0] = l * s[0];
         a[1] = r;
         for (j, sj) in s.iter().enumerate().skip(1) {
-            let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+            let sign = if j.is_multiple_of(2) { 1.0 } else { -1.0 };
             a[2 * j] = 2.0 * sign * l * sj;
         }
         while a.len() > 2 && a[a.len() - 1].abs() < TOLERANCE * r {

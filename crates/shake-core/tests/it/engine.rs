@@ -375,3 +375,61 @@ fn an_engine_is_six_inputs_and_honours_units() {
     assert!((e.crank_radius - R).abs() < 1e-15 && (e.con_rod_length - L).abs() < 1e-15);
     assert!((e.at.y - mm.powertrain().cog.y).abs() > 0.0);
 }
+
+/// An order response of an engine is the sum of its six inputs' unit
+/// responses (a frequency sweep of the whole model) weighted by the
+/// engine's load at each rpm, times the load's factor and phase; the
+/// engine is the model's default load.
+#[test]
+fn an_engine_order_response_weights_its_six_inputs_with_its_load() {
+    use shake_core::{Amplitude, Load, ResponseId};
+    let model = Model::example("sedan-hem-i4").unwrap();
+    assert_eq!(shake_core::load_names(&model), ["i4"]);
+    assert_eq!(shake_core::default_excitation(&model, None).unwrap(), "i4");
+    let rpm = [700.0, 1400.0, 2900.0];
+    let (order, factor, phase) = (2.0, 1.5, 30.0);
+    let go_on = |_: usize| std::ops::ControlFlow::Continue(());
+    let load = Load {
+        excitation: "i4".into(),
+        amplitude: Amplitude::Constant(factor),
+        phase_deg: phase,
+    };
+    let r = shake_core::order_response_of_loads(&model, &rpm, order, &[load], &go_on).unwrap();
+    assert_eq!(r.loads[0].kind, shake_core::LoadKind::Engine);
+    let f: Vec<f64> = rpm.iter().map(|x| order * x / 60.0).collect();
+    let full = model.frequency_response(&f).unwrap();
+    let e = model.engine("i4").unwrap();
+    let first = model.wheels().len() + e.first_excitation;
+    let ids = [
+        ResponseId::parse("accel:seat.driver", &full.labels).unwrap(),
+        ResponseId::parse("force:mount.right.w", &full.labels).unwrap(),
+        ResponseId::parse("moment:body.resultant.y", &full.labels).unwrap(),
+    ];
+    for (i, &x) in rpm.iter().enumerate() {
+        let weights = e.load(order, x).unwrap().inputs();
+        let scale = Complex64::from_polar(factor, phase.to_radians());
+        for id in ids {
+            let own = ResponseId::parse(&id.name(&full.labels), r.labels()).unwrap();
+            let want: Complex64 = (0..6)
+                .map(|k| weights[k] * full.value(id, i, first + k))
+                .sum::<Complex64>()
+                * scale;
+            let got = r.value(own, i);
+            assert!(
+                (got - want).norm() <= 1e-9 * want.norm(),
+                "{} at {x} rpm: {got} vs {want}",
+                id.name(&full.labels)
+            );
+            assert!(want.norm() > 0.0);
+        }
+    }
+    // A gas-torque table that does not reach the rpm asked is an argument error naming it.
+    let low = Load {
+        excitation: "i4".into(),
+        amplitude: Amplitude::Constant(1.0),
+        phase_deg: 0.0,
+    };
+    let err =
+        shake_core::order_response_of_loads(&model, &[500.0], 2.0, &[low], &go_on).unwrap_err();
+    assert!(err.to_string().contains("600-6000 rpm"), "{err}");
+}

@@ -172,7 +172,7 @@ fn without_excitations_the_default_is_a_unit_crank_torque() {
     let a = Amplitude::Constant(60.0);
     let r = plain.order_response(&rpm, 2.0, &a, None).unwrap();
     assert_eq!(r.excitation, DEFAULT_EXCITATION);
-    assert_eq!(r.excitation_kind, shake_core::InputKind::Torque);
+    assert_eq!(r.excitation_kind, shake_core::LoadKind::Torque);
     let same = plain
         .order_response(&rpm, 2.0, &a, Some(DEFAULT_EXCITATION))
         .unwrap();

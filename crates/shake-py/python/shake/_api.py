@@ -441,8 +441,22 @@ class Model(_Wrapper):
     @property
     def excitation_names(self) -> List[str]:
         """Names of the model's excitations (torques and forces on the
-        powertrain), in file order; empty when the file has none."""
+        powertrain), in file order; empty when the file has none. An engine
+        given by its crank train appears as its six inputs
+        (``"<name>.fx"`` .. ``"<name>.mz"``)."""
         return self._inner.excitation_names
+
+    @property
+    def engine_names(self) -> List[str]:
+        """Names of the engines given by their crank trains (``engine:`` in
+        the model file's ``excitations:``), in file order."""
+        return self._inner.engine_names
+
+    @property
+    def load_names(self) -> List[str]:
+        """What an order analysis can name: the engines and the excitations
+        that are no engine's, in file order."""
+        return self._inner.load_names
 
     @property
     def seat_track_names(self) -> List[str]:
@@ -812,7 +826,7 @@ class Model(_Wrapper):
         self,
         rpm: Any,
         order: float = 2.0,
-        amplitude: Any = 60.0,
+        amplitude: Any = None,
         excitation: Optional[str] = None,
         *,
         excitations: Optional[Mapping[str, Any]] = None,
@@ -831,16 +845,19 @@ class Model(_Wrapper):
             1-D engine speeds, rpm, finite and > 0, ascending.
         order : float, default 2.0
             Engine order, > 0 (2: the second order of a four-cylinder engine).
-        amplitude : float or table, default 60.0
+        amplitude : float or table, optional
             The excitation's amplitude, N m for a torque and N for a force: a
             real number (the same at every speed), or a table against engine
             speed, interpolated linearly: a pair ``(rpm, amplitude)`` of 1-D
             arrays or an ``(n, 2)`` array of rows ``[rpm, amplitude]``. A
-            table must cover every speed of ``rpm``.
+            table must cover every speed of ``rpm``. For an engine given by
+            its crank train, a factor on its own forces, moments and gas
+            torque. Default: 60 N m for a torque, 1 for an engine.
         excitation : str, optional
-            A name from :attr:`excitation_names`. Default: the model's only
-            excitation, or a unit torque about the powertrain's crank axis
-            named ``"crank_torque"`` when the model has none.
+            A name from :attr:`load_names` (or :attr:`excitation_names`).
+            Default: the model's only excitation or engine, or a unit torque
+            about the powertrain's crank axis named ``"crank_torque"`` when
+            the model has none.
         excitations : mapping, optional
             Several excitations at once, summed coherently at the order:
             ``{name: (amplitude, phase_deg)}`` (or ``{name: amplitude}``,

@@ -68,6 +68,10 @@ def _amplitude(
     return None, rpm, value
 
 
+#: The torque amplitude, N m, of an order analysis given none.
+DEFAULT_TORQUE_N_M = 60.0
+
+
 def _order_response(
     inner: _shake.Model, rpm: Any, order: Any, amplitude: Any, excitation: Any, excitations: Any = None
 ) -> "OrderResponse":
@@ -78,8 +82,12 @@ def _order_response(
         if excitation is not None:
             raise TypeError("give excitation or excitations, not both")
         return OrderResponse._wrap(inner.order_response_of_loads(rpm, order, _loads(excitations)))
-    constant, table_rpm, table_amplitude = _amplitude(amplitude)
     name = None if excitation is None else _name(excitation, "excitation")
+    if amplitude is None:
+        loads = inner.load_names
+        engine = name if name is not None else (loads[0] if len(loads) == 1 else None)
+        amplitude = 1.0 if engine in inner.engine_names else DEFAULT_TORQUE_N_M
+    constant, table_rpm, table_amplitude = _amplitude(amplitude)
     return OrderResponse._wrap(
         inner.order_response(rpm, order, constant, table_rpm, table_amplitude, name)
     )
