@@ -784,6 +784,7 @@ struct PyPowertrainModes {
     frequency_hz: Array1<f64>,
     shapes: Array2<f64>,
     energy_percent: Array2<f64>,
+    energy_percent_crank: Array2<f64>,
     torque_roll_axis: Array1<f64>,
     rigid_body: Array1<bool>,
     roll_mode: usize,
@@ -799,6 +800,7 @@ impl From<PowertrainModes> for PyPowertrainModes {
         Self {
             shapes: c_order(n, k, p.shapes.as_slice()),
             energy_percent: c_order(n, k, p.energy_percent.as_slice()),
+            energy_percent_crank: c_order(n, k, p.energy_percent_crank.as_slice()),
             frequency_hz: Array1::from(p.frequency_hz),
             torque_roll_axis: Array1::from(p.torque_roll_axis.to_vec()),
             rigid_body: Array1::from(p.rigid_body),
@@ -845,6 +847,16 @@ impl PyPowertrainModes {
     #[getter]
     fn energy_percent<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
         view(slf.as_any(), &slf.get().energy_percent)
+    }
+
+    #[getter]
+    fn energy_percent_crank<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {
+        view(slf.as_any(), &slf.get().energy_percent_crank)
+    }
+
+    #[getter]
+    fn crank_frame_rows(&self) -> Vec<&'static str> {
+        shake_core::modes::CRANK_FRAME_ROWS.to_vec()
     }
 
     #[getter]

@@ -457,3 +457,19 @@ def test_a_free_body_has_three_rigid_body_modes_none_overdamped():
     assert md.to_pandas()["rigid_body"].tolist() == md.rigid_body.tolist()
     assert not shake.Model.example("sedan-hem").modes().rigid_body.any()
     assert not m.powertrain_modes().rigid_body.any()
+
+
+def test_powertrain_energy_in_the_crank_frame(hem, shake_cli):
+    """The crank-frame energy table: for the transverse crank (+Y) the VCS
+    rows permuted; the CLI's --json carries the same numbers (CLI = Python)."""
+    pt = hem.powertrain_modes()
+    assert pt.crank_frame_rows == ["x_crank", "y_crank", "z_crank", "roll", "pitch", "yaw"]
+    crank = pt.energy_percent_crank
+    np.testing.assert_allclose(crank[[1, 0, 2, 4, 3, 5]], pt.energy_percent, atol=1e-9)
+    np.testing.assert_allclose(crank.sum(axis=0), 100.0, atol=1e-9)
+    out = subprocess.run(
+        [shake_cli, "modes", "example:sedan-hem", "--json"], capture_output=True, text=True, check=True
+    ).stdout
+    cli = json.loads(out)["powertrain"]
+    assert cli["crank_frame_rows"] == pt.crank_frame_rows
+    np.testing.assert_array_equal(np.array(cli["energy_percent_crank"]), crank)

@@ -11,8 +11,29 @@ use crate::output::csv;
 use crate::output::format::{json_f64, Num};
 use crate::output::OutputDir;
 use serde_json::json;
-use shake_core::modes::{Modes, Participation, PowertrainModes};
+use shake_core::modes::{Modes, Participation, PowertrainModes, CRANK_FRAME_ROWS};
 use shake_core::ModeStiffness;
+
+/// A kinetic-energy table: one row per entry of `rows`, one column per mode.
+fn energy_table(out: &mut String, title: &str, rows: &[&str], energy: &nalgebra::DMatrix<f64>) {
+    outln!(out, "{title}");
+    let w = rows.iter().map(|r| r.len()).max().unwrap_or(0);
+    let mut head = format!("  {:<w$}", "");
+    for j in 0..energy.ncols() {
+        head.push_str(&format!("  {:>6}", j + 1));
+    }
+    outln!(out, "{head}");
+    for (i, dof) in rows.iter().enumerate() {
+        let mut row = format!("  {dof:<w$}");
+        for j in 0..energy.ncols() {
+            // Round-off shares (1e-17, -0.0) print as 0.0.
+            let e = energy[(i, j)];
+            let e = if e.abs() < 0.05 { 0.0 } else { e };
+            row.push_str(&format!("  {e:>6.1}"));
+        }
+        outln!(out, "{row}");
+    }
+}
 
 /// Runs `shake-cli modes`.
 pub fn modes(args: &ModesArgs) -> Result<String> {
@@ -174,26 +195,20 @@ fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
         };
         outln!(out, "  {:>3}  {f:>9.4}  {}{roll}", j + 1, pt.names[j]);
     }
-    outln!(
+    let rows: Vec<&str> = pt.dof_names.iter().map(String::as_str).collect();
+    energy_table(
         out,
-        "  kinetic-energy distribution (%), mode columns sum to 100:"
+        "  kinetic-energy distribution (%), mode columns sum to 100:",
+        &rows,
+        &pt.energy_percent,
     );
-    let w = pt.dof_names.iter().map(String::len).max().unwrap_or(0);
-    let mut head = format!("  {:<w$}", "");
-    for j in 0..pt.frequency_hz.len() {
-        head.push_str(&format!("  {:>6}", j + 1));
-    }
-    outln!(out, "{head}");
-    for (i, dof) in pt.dof_names.iter().enumerate() {
-        let mut row = format!("  {dof:<w$}");
-        for j in 0..pt.frequency_hz.len() {
-            // Round-off shares (1e-17, -0.0) print as 0.0.
-            let e = pt.energy_percent[(i, j)];
-            let e = if e.abs() < 0.05 { 0.0 } else { e };
-            row.push_str(&format!("  {e:>6.1}"));
-        }
-        outln!(out, "{row}");
-    }
+    energy_table(
+        out,
+        "  the same in the crank frame (x_crank along the crank axis, roll about it; \
+         z_crank the vertical made perpendicular to it):",
+        &CRANK_FRAME_ROWS,
+        &pt.energy_percent_crank,
+    );
     if pt.consistent {
         outln!(out, "  {}", iterations(&pt.iterations));
     }
@@ -244,9 +259,9 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation
             })
         })
         .collect();
-    let energy: Vec<Vec<f64>> = (0..6)
-        .map(|i| (0..6).map(|j| pt.energy_percent[(i, j)]).collect())
-        .collect();
+    let rows = |e: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+        (0..6).map(|i| (0..6).map(|j| e[(i, j)]).collect()).collect()
+    };
     let doc = json!({
         "model": model,
         "at_hz": full.at_hz,
@@ -262,7 +277,9 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation
             "frequency_hz": pt.frequency_hz,
             "names": pt.names,
             "rigid_body": pt.rigid_body,
-            "energy_percent": energy,
+            "energy_percent": rows(&pt.energy_percent),
+            "crank_frame_rows": CRANK_FRAME_ROWS,
+            "energy_percent_crank": rows(&pt.energy_percent_crank),
             "torque_roll_axis": pt.torque_roll_axis,
             "roll_mode": pt.roll_mode,
             "roll_axis_angle_deg": pt.roll_axis_angle_deg,

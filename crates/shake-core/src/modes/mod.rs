@@ -25,6 +25,6 @@ pub mod vehicle;
 pub use eigen::{damped, energy_percent, undamped, DampedMode, Undamped};
 pub use naming::{dof_plain_name, energy_percent_name, mode_name, mode_names, CrankFrame};
 pub use participation::{participation, Participation};
-pub use powertrain::PowertrainModes;
+pub use powertrain::{PowertrainModes, CRANK_FRAME_ROWS};
 pub use stiffness::{ModeStiffness, CONSISTENT_TOLERANCE, MAX_CONSISTENT_ITERATIONS};
 pub use vehicle::Modes;

@@ -25,6 +25,10 @@
 //!   the translations, `s = 1`. The angle `a` of the chosen mode is reported.
 //! - Mode names use the crank-relative rotation words (roll about the crank
 //!   axis, see [`super::naming`]); the DOFs stay VCS `powertrain.x` ... `.rz`.
+//! - The kinetic-energy table also in the crank frame: with `T = diag(R, R)`,
+//!   `R`'s columns the crank frame's axes (VCS), the shares of
+//!   `(T^T phi) . (T^T M T) (T^T phi)`; the total is the same, so each
+//!   column sums to 100 in both frames.
 
 use super::eigen::{energy_percent, undamped, Undamped};
 use super::naming::{mode_names, CrankFrame};
@@ -36,6 +40,11 @@ use crate::frequency::check_frequency;
 use crate::model::{Model, Powertrain, POWERTRAIN};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::TAU;
+
+/// Rows of [`PowertrainModes::energy_percent_crank`]: the crank frame of
+/// [`CrankFrame`], `x_crank` along the crank axis, `y_crank` the pitch
+/// axis, `z_crank` the yaw axis (VCS Z made perpendicular to the crank).
+pub const CRANK_FRAME_ROWS: [&str; 6] = ["x_crank", "y_crank", "z_crank", "roll", "pitch", "yaw"];
 
 /// The powertrain mounting-system modes: 6 DOFs, body held fixed.
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +59,10 @@ pub struct PowertrainModes {
     pub rigid_body: Vec<bool>,
     /// Kinetic-energy distribution, percent, (6 dofs, 6 modes); columns sum to 100.
     pub energy_percent: DMatrix<f64>,
+    /// The same distribution in the crank frame ([`CRANK_FRAME_ROWS`]:
+    /// translations along the crank axis, the pitch and the yaw axis, then
+    /// roll, pitch and yaw rotations about them), percent; columns sum to 100.
+    pub energy_percent_crank: DMatrix<f64>,
     /// Plain names of the modes, rotations relative to the crank axis.
     pub names: Vec<String>,
     /// Unit vector along `I^-1 e`, VCS, pointing along the crank axis `e`.
@@ -210,6 +223,13 @@ pub fn powertrain_modes_with(
         .unwrap_or(0);
     let roll_axis_angle_deg = score(roll_mode).1 + 0.0;
     let frame = CrankFrame::new(&model.powertrain().crank_axis);
+    // q_vcs = T q_crank, T = diag(R, R) with R's columns the crank frame: the
+    // same energy, shared out along the crank frame's axes.
+    let r = frame.matrix();
+    let mut t = DMatrix::zeros(6, 6);
+    t.view_mut((0, 0), (3, 3)).copy_from(&r);
+    t.view_mut((3, 3), (3, 3)).copy_from(&r);
+    let energy_crank = energy_percent(&(t.transpose() * &m * &t), &(t.transpose() * &phi));
     Ok(PowertrainModes {
         names: mode_names(model.dofs(), &rows, &m, &phi, &frame, &rigid_body),
         dof_names: model.dofs().names()[POWERTRAIN].to_vec(),
@@ -217,6 +237,7 @@ pub fn powertrain_modes_with(
         shapes: phi,
         rigid_body,
         energy_percent: energy,
+        energy_percent_crank: energy_crank,
         torque_roll_axis: [tra.x, tra.y, tra.z],
         roll_mode,
         roll_axis_angle_deg,

@@ -736,3 +736,32 @@ fn excitation_participation_splits_the_static_work_over_the_modes() {
         }
     }
 }
+
+/// The kinetic-energy table in the crank frame: for the transverse crank
+/// (+Y) the VCS rows permuted (x_crank = y, the pitch axis -X, z_crank = z);
+/// for any crank axis each column sums to 100 and the translational share
+/// is the VCS one (the mass matrix at the CoG does not couple translation
+/// and rotation, and a rotation keeps lengths).
+#[test]
+fn the_crank_frame_energy_table_is_the_vcs_one_turned() {
+    let pt = Model::example("sedan-hem").unwrap().powertrain_modes(None).unwrap();
+    let (v, c) = (&pt.energy_percent, &pt.energy_percent_crank);
+    for j in 0..6 {
+        for (crank_row, vcs_row) in [(0, 1), (1, 0), (2, 2), (3, 4), (4, 3), (5, 5)] {
+            assert!((c[(crank_row, j)] - v[(vcs_row, j)]).abs() < 1e-9, "mode {j}");
+        }
+    }
+    let text = shake_core::example_yaml("sedan-hem")
+        .unwrap()
+        .replace("  mass: 180.0\n", "  mass: 180.0\n  crank_axis: [0.3, 1.0, 0.2]\n");
+    let tilted = Model::from_yaml_str(&text).unwrap().powertrain_modes(None).unwrap();
+    let (v, c) = (&tilted.energy_percent, &tilted.energy_percent_crank);
+    for j in 0..6 {
+        let total: f64 = (0..6).map(|i| c[(i, j)]).sum();
+        assert!((total - 100.0).abs() < 1e-9);
+        let translation = |e: &DMatrix<f64>| (0..3).map(|i| e[(i, j)]).sum::<f64>();
+        assert!((translation(c) - translation(v)).abs() < 1e-9, "mode {j}");
+    }
+    // The crank frame moves the shares between rows: not the VCS table.
+    assert!((0..6).any(|j| (c[(0, j)] - v[(1, j)]).abs() > 1e-3));
+}

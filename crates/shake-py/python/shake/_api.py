@@ -1405,6 +1405,20 @@ class PowertrainModes(_Wrapper):
         return self._inner.energy_percent
 
     @property
+    def energy_percent_crank(self) -> np.ndarray:
+        """``(6, 6)`` float64, percent, ``[row, mode]``: the same distribution
+        in the crank frame, rows :attr:`crank_frame_rows` (``x_crank`` along
+        the crank axis, ``y_crank`` the pitch axis, ``z_crank`` the vertical
+        made perpendicular to it, then ``roll``, ``pitch``, ``yaw`` about
+        them); each column sums to 100."""
+        return self._inner.energy_percent_crank
+
+    @property
+    def crank_frame_rows(self) -> List[str]:
+        """Row names of :attr:`energy_percent_crank`."""
+        return self._inner.crank_frame_rows
+
+    @property
     def torque_roll_axis(self) -> np.ndarray:
         """``(3,)`` float64: unit vector along ``I^-1 e`` in vehicle
         coordinates (X rearward, Y right, Z up), pointing along the crank
