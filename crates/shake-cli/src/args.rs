@@ -42,7 +42,7 @@ pub enum Command {
     /// Sweep a model over a frequency grid and write FRFs, peaks and plots.
     #[command(after_help = RUN_AFTER_HELP)]
     Run(RunArgs),
-    /// Compare the response peaks of two models (A -> B) on the same grid.
+    /// Compare the response peaks of models (A -> B, C, ...) on the same grid.
     #[command(after_help = COMPARE_AFTER_HELP)]
     Compare(CompareArgs),
     /// Validate a model and list its DOFs, inputs, mounts, seat tracks and
@@ -94,7 +94,8 @@ impl Command {
             Command::FitMount(a) => a.json,
             Command::Ride(a) => a.json,
             Command::Study(a) => a.json,
-            Command::Run(_) | Command::Compare(_) | Command::Check(_) => false,
+            Command::Compare(a) => a.json,
+            Command::Run(_) | Command::Check(_) => false,
         }
     }
 }
@@ -135,7 +136,12 @@ Examples:
   shake-cli run car.yaml --freq 1:40:0.02 --band 5:20 --out car-out";
 
 const COMPARE_AFTER_HELP: &str = "\
-Changes are 100 (B - A) / A, for the peak frequency and the peak magnitude.
+Changes are 100 (B - A) / A, for the peak frequency and the peak magnitude. With several
+variants (compare A B C ...) each is compared against A in turn, its tables headed by its letter;
+the seat-track overlays hold every model (A solid, each variant dashed in its own colour),
+comparison.csv every variant's rows (b_model names it), and the idle and ride files take the
+variant's letter (compare_idle_B.svg, compare_ride_C.csv) when there is more than one.
+--json prints, per variant, its peaks against A and its idle quantities.
 
 The idle block (leave it out with --no-idle) is the other side of the mount trade-off: the
 engine excitation (--excitation, default each model's only one or the crank-axis torque
@@ -146,6 +152,7 @@ their largest over the rpm range, with the ratio |B| / |A|.
 Examples:
   shake-cli compare example:sedan-rubber example:sedan-hem
   shake-cli compare a.yaml b.yaml --all --out a-vs-b
+  shake-cli compare example:sedan-rubber example:sedan-hem example:sedan-hem-hysteretic --json
   shake-cli compare a.yaml b.yaml --road C --speed-kmh 30:120:5 --out a-vs-b (a_w too; docs/ride-usage.md)";
 
 /// The frequency grid and peak band, shared by `run` and `compare`.
@@ -222,9 +229,10 @@ pub struct CompareArgs {
     /// Model A (the baseline), a file or `example:NAME`.
     #[arg(value_name = "A")]
     pub a: String,
-    /// Model B (the variant), a file or `example:NAME`.
-    #[arg(value_name = "B")]
-    pub b: String,
+    /// The variants B, C, ... (one or more, at most 25), each a file or
+    /// `example:NAME`: each compared against A.
+    #[arg(value_name = "B", required = true, num_args = 1..)]
+    pub b: Vec<String>,
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Print every response common to both models, not only the seat tracks
@@ -243,6 +251,10 @@ pub struct CompareArgs {
     /// Leave out the idle block (road peaks only).
     #[arg(long = "no-idle")]
     pub no_idle: bool,
+    /// Print JSON (per variant its peaks against A and its idle quantities)
+    /// instead of the tables.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `shake-cli engine`.

@@ -20,76 +20,139 @@ fn shown_by_default(response: &str) -> bool {
         || matches!(response, "accel:body.z" | "accel:body.rx" | "accel:body.ry")
 }
 
+/// Most variants one comparison takes (B to Z).
+pub const MAX_VARIANTS: usize = 25;
+
+/// The letter of variant `k` (0: B, 1: C, ...).
+pub fn letter(k: usize) -> String {
+    char::from(b'B' + k as u8).to_string()
+}
+
+/// A file name of variant `k`'s result: `stem.ext` with one variant, else
+/// `stem_<letter>.ext`.
+fn variant_file(stem: &str, ext: &str, k: usize, variants: usize) -> String {
+    if variants == 1 {
+        format!("{stem}.{ext}")
+    } else {
+        format!("{stem}_{}.{ext}", letter(k))
+    }
+}
+
 /// Runs `shake-cli compare`.
 pub fn compare(args: &CompareArgs) -> Result<String> {
+    if args.b.len() > MAX_VARIANTS {
+        return Err(CliError::Input(format!(
+            "compare takes a baseline and at most {MAX_VARIANTS} variants, got {}",
+            args.b.len()
+        )));
+    }
     let a = load_model(&args.a)?;
-    let b = load_model(&args.b)?;
+    let variants: Vec<Loaded> = args
+        .b
+        .iter()
+        .map(|m| load_model(m))
+        .collect::<Result<_>>()?;
+    let n = variants.len();
     let grid = args.sweep.freq;
     let band = grid.peak_band(args.sweep.band).map_err(CliError::Input)?;
     let freqs = grid.points();
     // Locked and checked before the work, so a run that cannot write fails at once.
     let mut out = match &args.out {
         Some(dir) => {
-            let inputs = [
-                &a.inputs[..],
-                &b.inputs,
-                &args.ride.road.input_files(),
-                &args.order.input_files(),
-            ]
-            .concat();
+            let mut inputs = a.inputs.clone();
+            for v in &variants {
+                inputs.extend(v.inputs.iter().cloned());
+            }
+            inputs.extend(args.ride.road.input_files());
+            inputs.extend(args.order.input_files());
             Some(OutputDir::create(dir, "compare", &inputs)?)
         }
         None => None,
     };
     // Sweep each model here first, so a failure names the model it is in
     // and the overlay plots have their data.
-    let (sa, sb) = (a.model.solver(), b.model.solver());
+    let sa = a.model.solver();
     let ra = sweep(&a, &sa, &freqs, args.sweep.serial)?;
-    let rb = sweep(&b, &sb, &freqs, args.sweep.serial)?;
-    let c =
-        shake_core::compare_sweeps(swept(&a, &sa, &ra), swept(&b, &sb, &rb), Some(band.tuple()))
-            .map_err(|e| CliError::core(&format!("{} vs {}", a.source, b.source), e))?;
-    let ride = match args.ride.requested() {
-        true => Some(super::compare_ride::compare_ride(
-            &a,
-            &b,
-            &args.ride,
-            args.sweep.serial,
-        )?),
-        false => None,
-    };
-
-    let idle = if args.no_idle {
-        None
-    } else {
-        Some(super::compare_idle::block(&a, &b, &args.order)?)
-    };
+    let mut swept_variants = Vec::with_capacity(n);
+    for v in &variants {
+        let solver = v.model.solver();
+        let r = sweep(v, &solver, &freqs, args.sweep.serial)?;
+        swept_variants.push((solver, r));
+    }
+    let mut comparisons = Vec::with_capacity(n);
+    for (v, (sv, rv)) in variants.iter().zip(&swept_variants) {
+        comparisons.push(
+            shake_core::compare_sweeps(swept(&a, &sa, &ra), swept(v, sv, rv), Some(band.tuple()))
+                .map_err(|e| CliError::core(&format!("{} vs {}", a.source, v.source), e))?,
+        );
+    }
+    let mut rides = Vec::new();
+    if args.ride.requested() {
+        for v in &variants {
+            rides.push(super::compare_ride::compare_ride(
+                &a,
+                v,
+                &args.ride,
+                args.sweep.serial,
+            )?);
+        }
+    }
+    let mut idles = Vec::new();
+    if !args.no_idle {
+        for v in &variants {
+            idles.push(super::compare_idle::block(
+                &a,
+                v,
+                &args.order,
+                &letter(idles.len()),
+            )?);
+        }
+    }
 
     let written = match out.take() {
         Some(mut out) => {
-            let mut plots = overlays(&a, &b, &ra, &rb)?;
-            if let Some((ia, ib)) = idle.as_ref().and_then(|i| i.runs.as_ref()) {
-                let svg = super::compare_idle::plot(&a, &b, &args.order, ia, ib)?;
-                plots.push((super::compare_idle::IDLE_PLOT.to_string(), svg));
+            let responses: Vec<&FrequencyResponse> = swept_variants.iter().map(|s| &s.1).collect();
+            let mut plots = overlays(&a, &ra, &variants, &responses)?;
+            for (k, (v, idle)) in variants.iter().zip(&idles).enumerate() {
+                if let Some((ia, ib)) = idle.runs.as_ref() {
+                    let file = variant_file("compare_idle", "svg", k, n);
+                    let svg =
+                        super::compare_idle::plot(&a, v, &letter(k), &args.order, ia, ib, &file)?;
+                    plots.push((file, svg));
+                }
             }
-            out.write("comparison.csv", |w| csv::write_comparison(w, &c, band))?;
+            out.write("comparison.csv", |w| {
+                csv::write_comparison(w, &comparisons[0], band)?;
+                for c in &comparisons[1..] {
+                    csv::write_comparison_rows(w, c, band)?;
+                }
+                Ok(())
+            })?;
             for (name, svg) in &plots {
                 out.write_bytes(name, svg.as_bytes())?;
             }
-            let mut header = vec![
-                format!("a: {} ({})", a.model.name(), a.source),
-                format!("b: {} ({})", b.model.name(), b.source),
-                format!("grid: {grid} Hz, {} points", grid.len()),
-                format!("band: {band} Hz (peaks)"),
-            ];
-            if let Some(r) = &ride {
-                out.write_bytes("compare_ride.csv", r.csv.as_bytes())?;
+            let mut header = vec![format!("a: {} ({})", a.model.name(), a.source)];
+            for (k, v) in variants.iter().enumerate() {
+                header.push(format!(
+                    "{}: {} ({})",
+                    letter(k).to_lowercase(),
+                    v.model.name(),
+                    v.source
+                ));
+            }
+            header.push(format!("grid: {grid} Hz, {} points", grid.len()));
+            header.push(format!("band: {band} Hz (peaks)"));
+            for (k, r) in rides.iter().enumerate() {
+                out.write_bytes(&variant_file("compare_ride", "csv", k, n), r.csv.as_bytes())?;
                 if let Some(svg) = &r.plot {
-                    out.write_bytes("compare_ride_speed.svg", svg.as_bytes())?;
+                    out.write_bytes(
+                        &variant_file("compare_ride_speed", "svg", k, n),
+                        svg.as_bytes(),
+                    )?;
                 }
                 header.extend(r.header.iter().cloned());
             }
-            if let Some(idle) = &idle {
+            for idle in &idles {
                 header.push(idle.text.lines().next().unwrap_or_default().to_string());
             }
             Some(out.finish(&header)?)
@@ -97,14 +160,26 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         None => None,
     };
 
-    let mut out = table(&c, args.all);
-    if let Some(r) = &ride {
-        outln!(out);
-        out.push_str(&r.table);
+    if args.json {
+        let doc = json(&a, &variants, &comparisons, &idles, &args.order);
+        let mut text = serde_json::to_string_pretty(&doc).expect("JSON values always serialise");
+        text.push('\n');
+        return Ok(text);
     }
-    if let Some(idle) = idle {
-        outln!(out);
-        out.push_str(&idle.text);
+    let mut out = String::new();
+    for (k, c) in comparisons.iter().enumerate() {
+        if k > 0 {
+            outln!(out);
+        }
+        out.push_str(&table(c, args.all, &letter(k)));
+        if let Some(r) = rides.get(k) {
+            outln!(out);
+            out.push_str(&r.table);
+        }
+        if let Some(idle) = idles.get(k) {
+            outln!(out);
+            out.push_str(&idle.text);
+        }
     }
     if let Some(wrote) = written {
         outln!(out, "{wrote}");
@@ -112,11 +187,53 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     Ok(out)
 }
 
-fn table(c: &Comparison, all: bool) -> String {
+/// The comparison as JSON: per variant, its peak rows against A and its
+/// idle quantities (when compared).
+fn json(
+    a: &Loaded,
+    variants: &[Loaded],
+    comparisons: &[Comparison],
+    idles: &[super::compare_idle::IdleBlock],
+    order: &crate::args::OrderArgs,
+) -> serde_json::Value {
+    use crate::output::format::json_f64;
+    use serde_json::json;
+    let peak = |p: &shake_core::Peak| {
+        json!({
+            "frequency_hz": json_f64(p.frequency_hz),
+            "magnitude": json_f64(p.magnitude),
+            "at_band_edge": p.at_band_edge,
+        })
+    };
+    json!({
+        "a": {"model": a.model.name(), "source": a.source},
+        "band_hz": comparisons.first().map(|c| [c.band.0, c.band.1]),
+        "variants": variants.iter().enumerate().map(|(k, v)| {
+            let c = &comparisons[k];
+            json!({
+                "letter": letter(k),
+                "model": v.model.name(),
+                "source": v.source,
+                "peaks": c.rows.iter().map(|r| json!({
+                    "response": r.response,
+                    "input": r.input,
+                    "unit": r.unit,
+                    "a": peak(&r.a),
+                    "b": peak(&r.b),
+                    "frequency_change_percent": json_f64(r.frequency_change_percent),
+                    "magnitude_change_percent": json_f64(r.magnitude_change_percent),
+                })).collect::<Vec<_>>(),
+                "idle": idles.get(k).map(|i| super::compare_idle::json(i, order)),
+            })
+        }).collect::<Vec<_>>(),
+    })
+}
+
+fn table(c: &Comparison, all: bool, b: &str) -> String {
     let mut out = String::new();
     outln!(
         out,
-        "A = {}, B = {}: peaks in {}:{} Hz, change = 100 (B - A) / A",
+        "A = {}, {b} = {}: peaks in {}:{} Hz, change = 100 ({b} - A) / A",
         c.a_name,
         c.b_name,
         Num(c.band.0),
@@ -146,10 +263,10 @@ fn table(c: &Comparison, all: bool) -> String {
         "response",
         "input",
         "f_A (Hz)",
-        "f_B (Hz)",
+        format!("f_{b} (Hz)"),
         "change",
         "|A| peak",
-        "|B| peak",
+        format!("|{b}| peak"),
         "change"
     );
     let mut edge = false;
@@ -178,19 +295,24 @@ fn table(c: &Comparison, all: bool) -> String {
     out
 }
 
-/// Seat-track overlays, A solid and B dashed, one panel per common input.
+/// Seat-track overlays, A solid and each variant dashed in its own colour,
+/// one panel per input all the models have.
 fn overlays(
     a: &Loaded,
-    b: &Loaded,
     ra: &FrequencyResponse,
-    rb: &FrequencyResponse,
+    variants: &[Loaded],
+    responses: &[&FrequencyResponse],
 ) -> Result<Vec<(String, String)>> {
     let mut plots = Vec::new();
     for (sa, seat) in ra.labels.seat_tracks.iter().enumerate() {
-        let Some(sb) = rb.labels.seat_tracks.iter().position(|s| s == seat) else {
+        let seats: Option<Vec<usize>> = responses
+            .iter()
+            .map(|r| r.labels.seat_tracks.iter().position(|s| s == seat))
+            .collect();
+        let Some(seats) = seats else {
             continue;
         };
-        let (ida, idb) = (ResponseId::SeatTrack(sa), ResponseId::SeatTrack(sb));
+        let ida = ResponseId::SeatTrack(sa);
         let mag = |r: &FrequencyResponse, id, j| -> Vec<f64> {
             (0..r.frequency_hz.len())
                 .map(|i| r.value(id, i, j).norm())
@@ -202,19 +324,37 @@ fn overlays(
             .iter()
             .enumerate()
             .filter_map(|(ja, input)| {
-                let jb = rb.input_index(input)?;
+                let js: Option<Vec<usize>> =
+                    responses.iter().map(|r| r.input_index(input)).collect();
+                let js = js?;
                 let title = match ra.labels.input_kinds[ja] {
                     InputKind::Road => format!("Road input {input}"),
                     _ => format!("Excitation {input}"),
                 };
+                let mut lines = vec![plot::Line {
+                    label: format!("A: {}", a.model.name()),
+                    y: mag(ra, ida, ja),
+                    color: 0,
+                    dashed: false,
+                }];
+                for (k, ((r, v), (&s, &j))) in responses
+                    .iter()
+                    .zip(variants)
+                    .zip(seats.iter().zip(&js))
+                    .enumerate()
+                {
+                    lines.push(plot::Line {
+                        label: format!("{}: {}", letter(k), v.model.name()),
+                        y: mag(r, ResponseId::SeatTrack(s), j),
+                        color: k + 1,
+                        dashed: true,
+                    });
+                }
                 Some(Panel {
                     title,
                     y_label: format!("|acceleration| ({})", ra.labels.response_unit(ida, ja)),
                     y_from_zero: true,
-                    lines: plot::two_lines(
-                        (format!("A: {}", a.model.name()), mag(ra, ida, ja)),
-                        (format!("B: {}", b.model.name()), mag(rb, idb, jb)),
-                    ),
+                    lines,
                 })
             })
             .collect();
@@ -222,11 +362,16 @@ fn overlays(
             continue;
         }
         let file = plot_file("compare_seat_", seat);
+        let names: Vec<String> = variants
+            .iter()
+            .enumerate()
+            .map(|(k, v)| format!("{} ({})", v.model.name(), letter(k)))
+            .collect();
         let fig = Figure {
             title: format!(
-                "{} (A) vs {} (B): seat track `{seat}`, vertical acceleration",
+                "{} (A) vs {}: seat track `{seat}`, vertical acceleration",
                 a.model.name(),
-                b.model.name()
+                names.join(", ")
             ),
             x: &ra.frequency_hz,
             columns: if panels.len() > 1 { 2 } else { 1 },

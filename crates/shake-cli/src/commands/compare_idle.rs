@@ -22,9 +22,6 @@ use crate::output::format::{sig, Num};
 use crate::plot::{self, Figure, Line, Panel};
 use shake_core::ResponseId;
 
-/// The overlay plot's file name.
-pub const IDLE_PLOT: &str = "compare_idle.svg";
-
 /// The idle block: its text and, when it compared, the runs of A and B.
 pub struct IdleBlock {
     /// Lines for the terminal.
@@ -34,7 +31,7 @@ pub struct IdleBlock {
 }
 
 /// Runs both models' order analysis and forms the block.
-pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs) -> Result<IdleBlock> {
+pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs, b_letter: &str) -> Result<IdleBlock> {
     let named = !args.excitation.is_empty();
     let run = |m: &Loaded| order_run(m, args);
     let (ra, rb) = match (run(a), run(b)) {
@@ -75,7 +72,7 @@ pub fn block(a: &Loaded, b: &Loaded, args: &OrderArgs) -> Result<IdleBlock> {
         );
         return Ok(IdleBlock { text, runs: None });
     }
-    let text = table(args, &ra, &rb);
+    let text = table(args, &ra, &rb, b_letter);
     Ok(IdleBlock {
         text,
         runs: Some((ra, rb)),
@@ -153,11 +150,11 @@ fn common_forces(ra: &OrderRun, rb: &OrderRun) -> Vec<String> {
         .collect()
 }
 
-fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
+fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun, b: &str) -> String {
     let mut out = String::new();
     outln!(
         out,
-        "idle: order {} of {}, {} rpm, idle {} rpm; ratio = |B| / |A|",
+        "idle: order {} of {}, {} rpm, idle {} rpm; ratio = |{b}| / |A|",
         Num(args.order),
         super::idle::loads_text(args, &ra.sweep),
         args.rpm,
@@ -175,7 +172,7 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
         "response",
         "at",
         "|A|",
-        "|B|",
+        format!("|{b}|"),
         "ratio"
     );
     for ((name, over_a, idle_a), (_, over_b, idle_b)) in qa.iter().zip(&qb) {
@@ -196,7 +193,7 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
         let ((ia, ma), (ib, mb)) = (largest(over_a), largest(over_b));
         outln!(
             out,
-            "  {:<wr$}  {:>14}  {:>11}  {:>11}  {:>7}  {unit} (A at {} rpm, B at {} rpm)",
+            "  {:<wr$}  {:>14}  {:>11}  {:>11}  {:>7}  {unit} (A at {} rpm, {b} at {} rpm)",
             crate::error::printable(name),
             "max over rpm",
             sig(ma, 4),
@@ -215,9 +212,11 @@ fn table(args: &OrderArgs, ra: &OrderRun, rb: &OrderRun) -> String {
 pub fn plot(
     a: &Loaded,
     b: &Loaded,
+    b_letter: &str,
     args: &OrderArgs,
     ra: &OrderRun,
     rb: &OrderRun,
+    file: &str,
 ) -> Result<String> {
     let (seats, forces) = (common_seats(ra, rb), common_forces(ra, rb));
     let (qa, qb) = (
@@ -249,7 +248,7 @@ pub fn plot(
                 y_from_zero: true,
                 lines: plot::two_lines(
                     (format!("A: {name_a}"), over_a),
-                    (format!("B: {name_b}"), over_b),
+                    (format!("{b_letter}: {name_b}"), over_b),
                 ),
             });
             continue;
@@ -274,7 +273,7 @@ pub fn plot(
             dashed: false,
         });
         panel.lines.push(Line {
-            label: format!("B: {axis}"),
+            label: format!("{b_letter}: {axis}"),
             y: over_b,
             color,
             dashed: true,
@@ -282,7 +281,7 @@ pub fn plot(
     }
     let fig = Figure {
         title: format!(
-            "{} (A) vs {} (B): order {} of {} against engine speed",
+            "{} (A) vs {} ({b_letter}): order {} of {} against engine speed",
             a.model.name(),
             b.model.name(),
             Num(args.order),
@@ -295,8 +294,46 @@ pub fn plot(
     let (legend, scale) = (plot::Legend::UpperRight, plot::YScale::LogWhereWide);
     plot::render_scaled(&fig, "Engine speed (rpm)", legend, scale).map_err(|message| {
         CliError::Plot {
-            file: IDLE_PLOT.to_string(),
+            file: file.to_string(),
             message,
         }
+    })
+}
+
+/// The idle block as JSON: per quantity (seat tracks, mount and link
+/// forces, the resultant's magnitude) A's and the variant's value at the
+/// idle speed and their largest over the rpm range, with the ratios; or why
+/// it was not compared.
+pub fn json(block: &IdleBlock, args: &OrderArgs) -> serde_json::Value {
+    use crate::output::format::json_f64;
+    use serde_json::json;
+    let Some((ra, rb)) = &block.runs else {
+        return json!({"compared": false, "why": block.text.trim()});
+    };
+    let (seats, forces) = (common_seats(ra, rb), common_forces(ra, rb));
+    let (qa, qb) = (
+        quantities(ra, &seats, &forces),
+        quantities(rb, &seats, &forces),
+    );
+    json!({
+        "compared": true,
+        "order": args.order,
+        "idle_rpm": args.idle_rpm,
+        "excitation": ra.sweep.excitation,
+        "quantities": qa.iter().zip(&qb).map(|((name, over_a, idle_a), (_, over_b, idle_b))| {
+            let ((ia, ma), (ib, mb)) = (largest(over_a), largest(over_b));
+            json!({
+                "response": name,
+                "unit": if name.starts_with("accel:") { "m/s^2" } else { "N" },
+                "a_at_idle": json_f64(*idle_a),
+                "b_at_idle": json_f64(*idle_b),
+                "ratio_at_idle": json_f64(ratio(*idle_a, *idle_b)),
+                "a_max": json_f64(ma),
+                "a_max_rpm": ra.sweep.rpm[ia],
+                "b_max": json_f64(mb),
+                "b_max_rpm": rb.sweep.rpm[ib],
+                "ratio_of_max": json_f64(ratio(ma, mb)),
+            })
+        }).collect::<Vec<_>>(),
     })
 }

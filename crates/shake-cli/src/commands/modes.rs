@@ -260,7 +260,9 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation
         })
         .collect();
     let rows = |e: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
-        (0..6).map(|i| (0..6).map(|j| e[(i, j)]).collect()).collect()
+        (0..6)
+            .map(|i| (0..6).map(|j| e[(i, j)]).collect())
+            .collect()
     };
     let doc = json!({
         "model": model,

@@ -124,6 +124,12 @@ pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Re
 pub fn write_comparison(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Result<()> {
     // The header is the core's column list, so the CLI and Python agree.
     writeln!(w, "{}", Comparison::COLUMNS.join(","))?;
+    write_comparison_rows(w, c, band)
+}
+
+/// The rows of [`write_comparison`] without its header: a further variant's
+/// comparison against the same A in one file.
+pub fn write_comparison_rows(w: &mut dyn Write, c: &Comparison, band: Band) -> io::Result<()> {
     for row in &c.rows {
         writeln!(
             w,

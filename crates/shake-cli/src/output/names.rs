@@ -62,6 +62,29 @@ pub const FIXED: &[&str] = &[
 /// by [`file_stem`] of the name and `.svg`).
 pub const PLOT_PREFIXES: &[&str] = &["seat_", "mount_", "compare_seat_", "param_"];
 
+/// Files of a comparison with several variants: a [`FIXED`] name of
+/// `compare` with the variant's letter (B to Z) before the extension
+/// (`compare_idle_C.svg`).
+pub const VARIANT_FILES: &[&str] = &[
+    "compare_idle.svg",
+    "compare_ride.csv",
+    "compare_ride_speed.svg",
+];
+
+/// Whether `file` is one of [`VARIANT_FILES`] with a variant letter.
+fn is_variant_file(file: &str) -> bool {
+    VARIANT_FILES.iter().any(|f| {
+        let (stem, ext) = f
+            .rsplit_once('.')
+            .expect("every variant file has an extension");
+        file.strip_prefix(stem)
+            .and_then(|r| r.strip_prefix('_'))
+            .and_then(|r| r.strip_suffix(ext))
+            .and_then(|r| r.strip_suffix('.'))
+            .is_some_and(|l| l.len() == 1 && (b'B'..=b'Z').contains(&l.as_bytes()[0]))
+    })
+}
+
 const ESCAPE: char = '+';
 
 fn plain_byte(b: u8) -> bool {
@@ -131,7 +154,7 @@ pub fn plot_file(prefix: &str, name: &str) -> String {
 
 /// Whether shake can write a file of this name (see the module docs).
 pub fn is_shake_file(file: &str) -> bool {
-    if FIXED.contains(&file) {
+    if FIXED.contains(&file) || is_variant_file(file) {
         return true;
     }
     let Some(rest) = file.strip_suffix(".svg") else {
@@ -147,6 +170,21 @@ pub fn is_shake_file(file: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn variant_files_take_a_letter_b_to_z() {
+        assert!(is_shake_file("compare_idle_B.svg"));
+        assert!(is_shake_file("compare_ride_Z.csv"));
+        assert!(is_shake_file("compare_ride_speed_C.svg"));
+        for bad in [
+            "compare_idle_A.svg",
+            "compare_idle_b.svg",
+            "compare_idle_BB.svg",
+            "compare_ride_B.svg",
+        ] {
+            assert!(!is_shake_file(bad), "{bad}");
+        }
+    }
 
     #[test]
     fn plain_names_are_kept() {

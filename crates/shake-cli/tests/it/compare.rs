@@ -336,3 +336,124 @@ fn models_with_excitations_compare_their_peaks_and_idle() {
     let r = shake(t.path(), &["compare", &a, &b, "--excitation", "nope"]);
     assert_eq!(r.code, 2, "{}", r.stderr);
 }
+
+/// `compare A B C`: each variant against A, in the text (headed by its
+/// letter), in comparison.csv (every variant's rows, each the core's
+/// comparison), in --json (peaks the core's, idle ratios |X| / |A| of the
+/// idle values the core's order response gives) and in the files (the
+/// overlay with every model, one idle plot per variant).
+#[test]
+fn several_variants_each_against_a() {
+    let t = tmp();
+    let c = "example:sedan-hem-hysteretic";
+    let args = [
+        "compare",
+        A,
+        B,
+        c,
+        "--freq",
+        "1:25:0.1",
+        "--rpm",
+        "600:1000:100",
+    ];
+    let r = shake(t.path(), &args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("A = sedan-rubber, B = sedan-hem:"),
+        "{}",
+        r.stdout
+    );
+    assert!(
+        r.stdout
+            .contains("A = sedan-rubber, C = sedan-hem-hysteretic:"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("ratio = |C| / |A|"), "{}", r.stdout);
+
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let j = shake(t.path(), &json_args);
+    assert_eq!(j.code, 0, "{}", j.stderr);
+    let v: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
+    let models = [A, B, c].map(|m| shake_core::Model::example(&m["example:".len()..]).unwrap());
+    let f: Vec<f64> = (0..=240).map(|i| 1.0 + 0.1 * i as f64).collect();
+    let sweeps: Vec<_> = models
+        .iter()
+        .map(|m| m.frequency_response(&f).unwrap())
+        .collect();
+    let solvers: Vec<_> = models.iter().map(|m| m.solver()).collect();
+    let swept = |k: usize| shake_core::Swept {
+        name: models[k].name(),
+        solver: &solvers[k],
+        response: &sweeps[k],
+    };
+    for k in 1..3 {
+        let want =
+            shake_core::compare_sweeps(swept(0), swept(k), Some(shake_core::DEFAULT_PEAK_BAND_HZ))
+                .unwrap();
+        let variant = &v["variants"][k - 1];
+        assert_eq!(variant["letter"], ["B", "C"][k - 1]);
+        assert_eq!(variant["model"], models[k].name());
+        let peaks = variant["peaks"].as_array().unwrap();
+        assert_eq!(peaks.len(), want.rows.len());
+        for (p, w) in peaks.iter().zip(&want.rows) {
+            assert_eq!(p["response"], w.response.as_str());
+            assert_eq!(p["b"]["magnitude"].as_f64().unwrap(), w.b.magnitude);
+            assert_eq!(
+                p["magnitude_change_percent"].as_f64().unwrap(),
+                w.magnitude_change_percent
+            );
+        }
+        // Idle: the seat track at 750 rpm, |X| / |A| of the core's values.
+        let idle = &variant["idle"];
+        assert_eq!(idle["compared"], true);
+        let seat = idle["quantities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|q| q["response"] == "accel:seat.driver")
+            .unwrap();
+        let at = |m: &shake_core::Model| {
+            let o = m
+                .order_response(&[750.0], 2.0, &shake_core::Amplitude::Constant(60.0), None)
+                .unwrap();
+            o.value(shake_core::ResponseId::SeatTrack(0), 0).norm()
+        };
+        let (va, vk) = (at(&models[0]), at(&models[k]));
+        assert!((seat["a_at_idle"].as_f64().unwrap() - va).abs() <= 1e-12 * va);
+        assert!((seat["ratio_at_idle"].as_f64().unwrap() - vk / va).abs() <= 1e-9);
+    }
+
+    let out = t.path().join("three");
+    let mut file_args = args.to_vec();
+    file_args.extend(["--out", out.to_str().unwrap()]);
+    let w = shake(t.path(), &file_args);
+    assert_eq!(w.code, 0, "{}", w.stderr);
+    let mut files = entries(&out);
+    files.sort();
+    for f in [
+        "compare_idle_B.svg",
+        "compare_idle_C.svg",
+        "compare_seat_driver.svg",
+        "comparison.csv",
+    ] {
+        assert!(files.iter().any(|x| x == f), "{f} not in {files:?}");
+    }
+    assert!(!files.iter().any(|x| x == "compare_idle.svg"));
+    let csv = std::fs::read_to_string(out.join("comparison.csv")).unwrap();
+    assert_eq!(
+        csv.lines().filter(|l| l.starts_with("response,")).count(),
+        1
+    );
+    for name in ["sedan-hem", "sedan-hem-hysteretic"] {
+        assert!(
+            csv.lines().any(|l| l.split(',').nth(8) == Some(name)),
+            "{name}"
+        );
+    }
+    let seat = std::fs::read_to_string(out.join("compare_seat_driver.svg")).unwrap();
+    for label in ["A: sedan-rubber", "B: sedan-hem", "C: sedan-hem-hysteretic"] {
+        assert!(seat.contains(label), "{label}");
+    }
+}

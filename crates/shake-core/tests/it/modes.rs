@@ -744,17 +744,27 @@ fn excitation_participation_splits_the_static_work_over_the_modes() {
 /// and rotation, and a rotation keeps lengths).
 #[test]
 fn the_crank_frame_energy_table_is_the_vcs_one_turned() {
-    let pt = Model::example("sedan-hem").unwrap().powertrain_modes(None).unwrap();
+    let pt = Model::example("sedan-hem")
+        .unwrap()
+        .powertrain_modes(None)
+        .unwrap();
     let (v, c) = (&pt.energy_percent, &pt.energy_percent_crank);
     for j in 0..6 {
         for (crank_row, vcs_row) in [(0, 1), (1, 0), (2, 2), (3, 4), (4, 3), (5, 5)] {
-            assert!((c[(crank_row, j)] - v[(vcs_row, j)]).abs() < 1e-9, "mode {j}");
+            assert!(
+                (c[(crank_row, j)] - v[(vcs_row, j)]).abs() < 1e-9,
+                "mode {j}"
+            );
         }
     }
-    let text = shake_core::example_yaml("sedan-hem")
+    let text = shake_core::example_yaml("sedan-hem").unwrap().replace(
+        "  mass: 180.0\n",
+        "  mass: 180.0\n  crank_axis: [0.3, 1.0, 0.2]\n",
+    );
+    let tilted = Model::from_yaml_str(&text)
         .unwrap()
-        .replace("  mass: 180.0\n", "  mass: 180.0\n  crank_axis: [0.3, 1.0, 0.2]\n");
-    let tilted = Model::from_yaml_str(&text).unwrap().powertrain_modes(None).unwrap();
+        .powertrain_modes(None)
+        .unwrap();
     let (v, c) = (&tilted.energy_percent, &tilted.energy_percent_crank);
     for j in 0..6 {
         let total: f64 = (0..6).map(|i| c[(i, j)]).sum();
