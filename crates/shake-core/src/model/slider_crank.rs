@@ -93,12 +93,17 @@ impl SliderCrank {
             let (hf, kf) = (h as f64, k as f64);
             0.5 * hf * kf * kf * self.position(h) * self.position(k)
         };
+        // Only pairs of kept coefficients count (h, k <= top): the work is
+        // bounded by the series' length, whatever the order asked.
         let top = self.a.len();
+        if n >= 2 * top {
+            return 0.0;
+        }
         let mut b = 0.0;
-        for h in 1..n {
+        for h in n.saturating_sub(top - 1).max(1)..n.min(top) {
             b += term(h, n - h);
         }
-        for k in 1..top {
+        for k in 1..top.saturating_sub(n) {
             b += term(k + n, k) - term(k, k + n);
         }
         b

@@ -188,6 +188,9 @@ fn inline_four_has_only_its_second_order_force() {
     assert!((roll - 1.0).abs() < lambda * lambda, "{roll}");
     // The third order: none (only even orders of the reciprocating masses reach a four).
     assert!(norm(&e.inertia(3.0).force) < 1e-15);
+    // An order far beyond the series: exactly nothing, at bounded cost.
+    let far = e.inertia(1e8);
+    assert!(norm(&far.force) == 0.0 && norm(&far.moment) == 0.0);
 }
 
 /// An inline three: forces balanced at orders 1 and 2, a primary rocking
