@@ -442,3 +442,36 @@ fn library_doc_comments_name_docs_pages_as_the_repositorys() {
     }
     assert!(named > 20, "{named} pages named");
 }
+
+/// docs/statics.md's table of the built-in sedan under gravity is the
+/// solver's, rounded as printed.
+#[test]
+fn statics_md_quotes_the_solver() {
+    use shake_core::statics::{static_response, LoadCase, Support};
+    let model = shake_core::Model::example("sedan-hem").unwrap();
+    let r = static_response(&model, &[LoadCase::gravity()], Support::BodyHeld).unwrap();
+    let doc = read("docs/statics.md");
+    let mut missing = Vec::new();
+    for (j, label) in ["right (hydraulic)", "left", "front", "rear"]
+        .iter()
+        .enumerate()
+    {
+        let row = format!(
+            "| {label} | {:.3} | {:.1} |",
+            r.mount_deflection[[0, j, 2]] * 1e3,
+            r.mount_load[[0, j, 2]]
+        );
+        if !doc.contains(&row) {
+            missing.push(row);
+        }
+    }
+    let sink = format!("sinks {:.3} mm", -r.powertrain_displacement[[0, 2]] * 1e3);
+    if !doc.contains(&sink) {
+        missing.push(sink);
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/statics.md should have\n{}",
+        missing.join("\n")
+    );
+}

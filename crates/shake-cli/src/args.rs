@@ -58,6 +58,10 @@ pub enum Command {
     /// against engine speed, and its value at the idle speed.
     #[command(after_help = idle::IDLE_AFTER_HELP)]
     Idle(IdleArgs),
+    /// Static equilibrium of the mounting system: the powertrain's
+    /// displacement and each mount's deflection and load under the
+    /// powertrain's weight and a torque about the crank axis.
+    Static(StaticArgs),
     /// The forces and moments of an engine given by its crank train, order
     /// by order (engine frame and VCS), to check before an idle sweep.
     Engine(EngineArgs),
@@ -91,6 +95,7 @@ impl Command {
             Command::Modes(a) => a.json,
             Command::Idle(a) => a.json,
             Command::Engine(a) => a.json,
+            Command::Static(a) => a.json,
             Command::FitMount(a) => a.json,
             Command::Ride(a) => a.json,
             Command::Study(a) => a.json,
@@ -255,6 +260,47 @@ pub struct CompareArgs {
     /// instead of the tables.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `shake-cli static`.
+#[derive(Debug, Args)]
+pub struct StaticArgs {
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    /// A torque about the crank axis on the powertrain, N m (positive along
+    /// `powertrain.crank_axis`; an engine torque times the gear ratio), on
+    /// top of gravity: one load case each (repeat it for drive and coast).
+    #[arg(long, value_name = "N_M", allow_hyphen_values = true, value_parser = finite("N_M"))]
+    pub torque: Vec<f64>,
+    /// The acceleration field, m/s^2, VCS, instead of gravity (1 g along
+    /// -Z): e.g. `6,0,-9.81` braking.
+    #[arg(long, value_name = "AX,AY,AZ", value_delimiter = ',', num_args = 3, allow_hyphen_values = true, value_parser = finite("AX,AY,AZ"))]
+    pub acceleration: Option<Vec<f64>>,
+    /// No gravity: the torques alone.
+    #[arg(long = "no-gravity", conflicts_with = "acceleration")]
+    pub no_gravity: bool,
+    /// The whole vehicle on its tyres instead of the body held.
+    #[arg(long = "full-vehicle")]
+    pub full_vehicle: bool,
+    /// Print JSON instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A finite number, for `what`.
+fn finite(what: &'static str) -> impl Fn(&str) -> Result<f64, String> + Clone {
+    move |s: &str| {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("{what}: `{}` is not a number", s.trim()))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{what} must be finite, got {}", s.trim()))
+        }
+    }
 }
 
 /// `shake-cli engine`.

@@ -45,6 +45,7 @@ fn dispatch(command: &Command) -> error::Result<String> {
         Command::Modes(a) => commands::modes(a),
         Command::Idle(a) => commands::idle(a),
         Command::Engine(a) => commands::engine(a),
+        Command::Static(a) => commands::statics(a),
         Command::Example(a) => commands::example(a),
         Command::FitMount(a) => commands::fit_mount(a),
         Command::Ride(a) => commands::ride(a),

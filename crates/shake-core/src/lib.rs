@@ -64,6 +64,7 @@ pub mod response;
 pub mod ride;
 mod rules;
 pub mod solve;
+pub mod statics;
 pub mod study;
 pub mod text_file;
 

@@ -18,6 +18,7 @@ mod error;
 mod fit;
 mod order;
 mod ride;
+mod statics;
 mod study;
 mod sweep;
 
@@ -420,6 +421,18 @@ impl PyModel {
         let stiffness = mode_stiffness(at_hz, consistent)?;
         let modes = py.detach(|| self.model.powertrain_modes_with(stiffness))?;
         Ok(PyPowertrainModes::from(modes))
+    }
+
+    /// Static equilibrium of load cases `(name, acceleration, torque)` (see
+    /// [`statics`]), the body held unless `full_vehicle`.
+    #[pyo3(signature = (cases, full_vehicle = false))]
+    fn static_response(
+        &self,
+        py: Python<'_>,
+        cases: Vec<(String, [f64; 3], f64)>,
+        full_vehicle: bool,
+    ) -> ShakeResult<statics::PyStaticResponse> {
+        statics::solve(py, &self.model, cases, full_vehicle)
     }
 
     /// The model file as YAML text.
@@ -1010,6 +1023,7 @@ fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyFrequencyResponse>()?;
     m.add_class::<PyModes>()?;
     m.add_class::<PyPowertrainModes>()?;
+    m.add_class::<statics::PyStaticResponse>()?;
     m.add_class::<order::PyOrderResponse>()?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_class::<fit::PyMountFit>()?;

@@ -14,6 +14,7 @@ mod modes;
 pub mod ride;
 mod ride_time;
 mod run;
+mod statics;
 mod study;
 
 pub use check::check;
@@ -26,6 +27,7 @@ pub use idle::idle;
 pub use modes::modes;
 pub use ride::ride;
 pub use run::run;
+pub use statics::statics;
 pub use study::{study, StudyArgs, STUDY_AFTER_HELP};
 
 use crate::error::{CliError, Result};

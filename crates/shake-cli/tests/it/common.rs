@@ -130,3 +130,12 @@ pub fn assert_svg(path: &Path) {
         path.display()
     );
 }
+
+/// sedan-hem without its body and wheels: the powertrain on its mounts on
+/// rigid ground.
+pub fn powertrain_only_yaml() -> String {
+    let s = shake_core::example_yaml("sedan-hem").unwrap();
+    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
+    let s = format!("{}{}", &s[..a], &s[b..]);
+    s[..s.find("\nwheels:").unwrap()].to_string() + "\n"
+}

@@ -22,4 +22,5 @@ mod modes;
 mod powertrain_only;
 mod ride;
 mod run;
+mod statics;
 mod study;

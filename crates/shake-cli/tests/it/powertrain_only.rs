@@ -6,13 +6,6 @@
 use crate::common;
 use common::*;
 
-fn powertrain_only_yaml() -> String {
-    let s = shake_core::example_yaml("sedan-hem").unwrap();
-    let (a, b) = (s.find("\nbody:").unwrap(), s.find("\npowertrain:").unwrap());
-    let s = format!("{}{}", &s[..a], &s[b..]);
-    s[..s.find("\nwheels:").unwrap()].to_string() + "\n"
-}
-
 #[test]
 fn check_modes_and_run() {
     let t = tmp();

@@ -63,6 +63,7 @@ __all__ = [
     "Road",
     "ShakeError",
     "SolveError",
+    "StaticResponse",
     "Study",
     "TimeHistory",
     "compare",
@@ -158,6 +159,7 @@ from ._api import (  # noqa: E402
 )
 from ._fit import MountFit, fit_hydraulic_mount  # noqa: E402
 from ._order import OrderResponse  # noqa: E402
+from ._static import StaticResponse  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
 from ._study import DesignError, DesignWarning, Study  # noqa: E402
 from ._optimize import Optimum  # noqa: E402
@@ -182,6 +184,7 @@ for _obj in (
     PowertrainModes,
     RideResponse,
     Road,
+    StaticResponse,
     Study,
     TimeHistory,
     compare,

@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ._ride import RideResponse, Road, TimeHistory
     from ._order import OrderResponse
+    from ._static import StaticResponse
 
 __all__ = [
     "DEFAULT_PEAK_BAND_HZ",
@@ -569,6 +570,40 @@ class Model(_Wrapper):
         return Modes._wrap(
             self._inner.modes(_optional_hz(at_hz, "at_hz"), _flag(consistent, "consistent"))
         )
+
+    def static(
+        self,
+        gravity: bool = True,
+        torque: float = 0.0,
+        *,
+        acceleration: Optional[Any] = None,
+        full_vehicle: bool = False,
+    ) -> "StaticResponse":
+        """Static equilibrium: where the powertrain sits on its mounts and
+        what each mount carries (docs/statics.md of the repository).
+
+        The cases, in order: gravity alone (1 g along -Z; with ``gravity``),
+        then gravity plus ``torque`` about the crank axis (when ``torque``
+        is not 0; N m, positive about ``powertrain.crank_axis``: a drive
+        torque, an engine torque times the gear ratio). ``acceleration``
+        (m/s^2, VCS, e.g. ``(6.0, 0.0, -9.81)`` braking) replaces gravity.
+        The body is held unless ``full_vehicle`` (the whole vehicle on its
+        tyres). A hydraulic mount takes its static rate ``K*(0)``.
+
+        Returns
+        -------
+        StaticResponse
+            Fixed axes (cases, mounts, u v w), ``to_pandas()``.
+
+        Raises
+        ------
+        ShakeError
+            (a SolveError) when the mounts do not hold the powertrain in
+            some direction; ValueError for a number that is not finite.
+        """
+        from ._static import _static
+
+        return _static(self._inner, gravity, torque, acceleration, full_vehicle)
 
     def powertrain_modes(
         self, at_hz: Optional[float] = None, consistent: bool = False

@@ -1,0 +1,192 @@
+//! `shake-cli static MODEL`: the static equilibrium of the mounting system
+//! (the core's [`shake_core::statics`]): the powertrain's displacement and
+//! each mount's deflection and load in its own axes under the powertrain's
+//! weight, and under a torque about the crank axis on top (a drive or coast
+//! torque), with the body held or for the whole vehicle.
+
+use super::load_model;
+use crate::args::StaticArgs;
+use crate::error::{CliError, Result};
+use crate::output::format::{json_f64, sig, Num};
+use serde_json::json;
+use shake_core::statics::{static_response, LoadCase, StaticResponse, Support, STANDARD_GRAVITY};
+
+const AXES: [&str; 3] = ["u", "v", "w"];
+
+/// Runs `shake-cli static`.
+pub fn statics(args: &StaticArgs) -> Result<String> {
+    let loaded = load_model(&args.model)?;
+    let m = &loaded.model;
+    let field = match (&args.acceleration, args.no_gravity) {
+        (Some(a), _) => [a[0], a[1], a[2]],
+        (None, true) => [0.0; 3],
+        (None, false) => [0.0, 0.0, -STANDARD_GRAVITY],
+    };
+    let base = match (&args.acceleration, args.no_gravity) {
+        (Some(_), _) => "acceleration".to_string(),
+        (None, true) => String::new(),
+        (None, false) => "gravity".to_string(),
+    };
+    let mut cases = Vec::new();
+    if !base.is_empty() {
+        cases.push(LoadCase {
+            name: base.clone(),
+            acceleration: field,
+            crank_torque: 0.0,
+            forces: Vec::new(),
+        });
+    }
+    for &t in &args.torque {
+        let torque = format!("{} N m about the crank axis", Num(t));
+        cases.push(LoadCase {
+            name: if base.is_empty() {
+                torque
+            } else {
+                format!("{base} + {torque}")
+            },
+            acceleration: field,
+            crank_torque: t,
+            forces: Vec::new(),
+        });
+    }
+    if cases.is_empty() {
+        return Err(CliError::Input(
+            "--no-gravity: nothing left to solve; give --torque N_M or --acceleration AX,AY,AZ"
+                .into(),
+        ));
+    }
+    let support = if args.full_vehicle {
+        Support::FullVehicle
+    } else {
+        Support::BodyHeld
+    };
+    if args.full_vehicle && m.body().is_none() {
+        return Err(CliError::Input(format!(
+            "--full-vehicle: {} is a powertrain-only model (its mounts stand on the ground)",
+            loaded.source
+        )));
+    }
+    let r = static_response(m, &cases, support).map_err(|e| CliError::core(&loaded.source, e))?;
+    let mut out = String::new();
+    if args.json {
+        outln!(out, "{}", to_json(m.name(), &r));
+        return Ok(out);
+    }
+    let held = match r.support {
+        Support::BodyHeld if m.body().is_some() => "the body held",
+        Support::BodyHeld => "mounts on the ground",
+        Support::FullVehicle => "the whole vehicle on its tyres",
+    };
+    outln!(
+        out,
+        "{}: static equilibrium, {held}; hydraulic mounts at their static rate K*(0)",
+        loaded.source
+    );
+    outln!(
+        out,
+        "deflection: powertrain side minus body side of the mount point, in the mount's axes; \
+         load: the mount's force on the body (negative w: pushing the body down)"
+    );
+    let w = r
+        .mount_names
+        .iter()
+        .map(String::len)
+        .max()
+        .unwrap_or(0)
+        .max(5);
+    for (k, case) in r.cases.iter().enumerate() {
+        outln!(out, "\n{case}:");
+        let p = |i: usize| r.powertrain_displacement[[k, i]];
+        outln!(
+            out,
+            "  powertrain at its CoG: x {} mm, y {} mm, z {} mm; rx {} mrad, ry {} mrad, rz {} mrad",
+            sig(p(0) * 1e3, 4),
+            sig(p(1) * 1e3, 4),
+            sig(p(2) * 1e3, 4),
+            sig(p(3) * 1e3, 4),
+            sig(p(4) * 1e3, 4),
+            sig(p(5) * 1e3, 4)
+        );
+        outln!(
+            out,
+            "  {:<w$}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}",
+            "mount",
+            "d_u (mm)",
+            "d_v (mm)",
+            "d_w (mm)",
+            "F_u (N)",
+            "F_v (N)",
+            "F_w (N)"
+        );
+        for (j, name) in r.mount_names.iter().enumerate() {
+            let d = |a: usize| sig(r.mount_deflection[[k, j, a]] * 1e3, 4);
+            let f = |a: usize| sig(r.mount_load[[k, j, a]], 4);
+            outln!(
+                out,
+                "  {:<w$}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}  {:>10}",
+                crate::error::printable(name),
+                d(0),
+                d(1),
+                d(2),
+                f(0),
+                f(1),
+                f(2)
+            );
+        }
+        // Rounding noise of a balanced component (1e-15 of the weight) prints as 0.
+        let big = (0..3)
+            .map(|a| r.resultant_force[[k, a]].abs())
+            .fold(0.0, f64::max);
+        let rf = |a: usize| {
+            let v = r.resultant_force[[k, a]];
+            sig(if v.abs() <= 1e-12 * big { 0.0 } else { v }, 5)
+        };
+        outln!(
+            out,
+            "  resultant on the body: x {} N, y {} N, z {} N",
+            rf(0),
+            rf(1),
+            rf(2)
+        );
+    }
+    Ok(out)
+}
+
+fn to_json(model: &str, r: &StaticResponse) -> serde_json::Value {
+    json!({
+        "model": model,
+        "support": match r.support { Support::BodyHeld => "body_held", Support::FullVehicle => "full_vehicle" },
+        "residual": json_f64(r.residual),
+        "cases": r.cases.iter().enumerate().map(|(k, name)| json!({
+            "name": name,
+            "powertrain_displacement": {
+                "x_m": json_f64(r.powertrain_displacement[[k, 0]]),
+                "y_m": json_f64(r.powertrain_displacement[[k, 1]]),
+                "z_m": json_f64(r.powertrain_displacement[[k, 2]]),
+                "rx_rad": json_f64(r.powertrain_displacement[[k, 3]]),
+                "ry_rad": json_f64(r.powertrain_displacement[[k, 4]]),
+                "rz_rad": json_f64(r.powertrain_displacement[[k, 5]]),
+            },
+            "mounts": r.mount_names.iter().enumerate().map(|(j, name)| {
+                let axes = |v: &dyn Fn(usize) -> f64| -> serde_json::Map<String, serde_json::Value> {
+                    AXES.iter().enumerate().map(|(i, ax)| (ax.to_string(), json_f64(v(i)))).collect()
+                };
+                json!({
+                    "name": name,
+                    "deflection_m": axes(&|i| r.mount_deflection[[k, j, i]]),
+                    "load_n": axes(&|i| r.mount_load[[k, j, i]]),
+                    "moment_n_m": {
+                        "x": json_f64(r.mount_moment[[k, j, 0]]),
+                        "y": json_f64(r.mount_moment[[k, j, 1]]),
+                        "z": json_f64(r.mount_moment[[k, j, 2]]),
+                    },
+                })
+            }).collect::<Vec<_>>(),
+            "resultant_force_n": [
+                json_f64(r.resultant_force[[k, 0]]),
+                json_f64(r.resultant_force[[k, 1]]),
+                json_f64(r.resultant_force[[k, 2]]),
+            ],
+        })).collect::<Vec<_>>(),
+    })
+}

@@ -1,0 +1,78 @@
+//! `shake-cli static` end to end: the JSON is the core's static response
+//! (CLI = Rust), the table prints each mount's deflection and load, the
+//! resultant on the held body is the weight; bad input exits with code 2.
+
+use crate::common::*;
+use shake_core::statics::{static_response, LoadCase, Support, STANDARD_GRAVITY};
+use shake_core::Model;
+
+#[test]
+fn static_prints_the_cores_equilibrium() {
+    let t = tmp();
+    let r = shake(
+        t.path(),
+        &["static", "example:sedan-hem", "--torque", "150", "--json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let model = Model::example("sedan-hem").unwrap();
+    let mut drive = LoadCase::gravity();
+    drive.crank_torque = 150.0;
+    let core = static_response(&model, &[LoadCase::gravity(), drive], Support::BodyHeld).unwrap();
+    let cases = v["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 2);
+    assert_eq!(cases[1]["name"], "gravity + 150 N m about the crank axis");
+    for (k, case) in cases.iter().enumerate() {
+        for (j, mount) in case["mounts"].as_array().unwrap().iter().enumerate() {
+            for (i, a) in ["u", "v", "w"].iter().enumerate() {
+                assert_eq!(
+                    mount["load_n"][a].as_f64().unwrap(),
+                    core.mount_load[[k, j, i]]
+                );
+                assert_eq!(
+                    mount["deflection_m"][a].as_f64().unwrap(),
+                    core.mount_deflection[[k, j, i]]
+                );
+            }
+        }
+        let z = case["resultant_force_n"][2].as_f64().unwrap();
+        let weight = model.powertrain().mass * STANDARD_GRAVITY;
+        assert!((z + weight).abs() < 1e-9 * weight, "{z}");
+    }
+    let text = shake(t.path(), &["static", "example:sedan-hem"]);
+    assert_eq!(text.code, 0, "{}", text.stderr);
+    assert!(text.stdout.contains("right"), "{}", text.stdout);
+    assert!(text.stdout.contains("-791.0"), "{}", text.stdout);
+    assert!(
+        text.stdout
+            .contains("resultant on the body: x 0 N, y 0 N, z -1765.2 N"),
+        "{}",
+        text.stdout
+    );
+}
+
+#[test]
+fn static_bad_input_exits_2() {
+    let t = tmp();
+    let pt = write(t.path(), "pt.yaml", &powertrain_only_yaml());
+    let pt = pt.to_str().unwrap();
+    for (args, needle) in [
+        (
+            vec!["static", "example:sedan-hem", "--no-gravity"],
+            "nothing left to solve",
+        ),
+        (vec!["static", pt, "--full-vehicle"], "powertrain-only"),
+        (
+            vec!["static", "example:sedan-hem", "--torque", "nan"],
+            "must be finite",
+        ),
+        (
+            vec!["static", "example:sedan-hem", "--acceleration", "1,2"],
+            "3 values",
+        ),
+    ] {
+        let r = shake(t.path(), &args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
+    }
+}

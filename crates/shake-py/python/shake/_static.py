@@ -1,0 +1,145 @@
+"""Static equilibrium of the mounting system (:meth:`shake.Model.static`):
+where the powertrain sits under its weight and a torque about the crank
+axis, and what each mount carries there. The core computes it; this module
+converts arguments and results."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any, Dict, List, Tuple
+
+import numpy as np
+
+from ._api import _Wrapper, _real_number, _require_pandas
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas
+
+__all__ = ["StaticResponse", "STANDARD_GRAVITY"]
+
+#: m/s^2, the acceleration of 1 g.
+STANDARD_GRAVITY = 9.80665
+
+_AXES = ("u", "v", "w")
+
+
+def _static(inner: Any, gravity: Any, torque: Any, acceleration: Any, full_vehicle: Any) -> "StaticResponse":
+    """The body of :meth:`shake.Model.static` (documented there)."""
+    if not isinstance(gravity, (bool, np.bool_)):
+        raise TypeError(f"gravity: expected True or False, got {type(gravity).__name__}")
+    if not isinstance(full_vehicle, (bool, np.bool_)):
+        raise TypeError(f"full_vehicle: expected True or False, got {type(full_vehicle).__name__}")
+    torque = _real_number(torque, "torque", "a torque in N m")
+    if acceleration is None:
+        field: Tuple[float, float, float] = (0.0, 0.0, -STANDARD_GRAVITY if gravity else 0.0)
+        name = "gravity" if gravity else ""
+    else:
+        try:
+            ax, ay, az = acceleration
+        except (TypeError, ValueError):
+            raise TypeError(f"acceleration: expected (ax, ay, az) in m/s^2, got {acceleration!r}") from None
+        field = tuple(_real_number(a, "acceleration", "a number in m/s^2") for a in (ax, ay, az))  # type: ignore[assignment]
+        name = "acceleration"
+    cases: List[Tuple[str, Tuple[float, float, float], float]] = []
+    if name:
+        cases.append((name, field, 0.0))
+    if torque != 0.0:
+        what = f"{torque:g} N m about the crank axis"
+        cases.append((f"{name} + {what}" if name else what, field, torque))
+    if not cases:
+        raise ValueError("static: nothing to solve (gravity=False, no acceleration and torque=0)")
+    return StaticResponse._wrap(inner.static_response(cases, bool(full_vehicle)))
+
+
+class StaticResponse(_Wrapper):
+    """The static equilibrium of load cases. Made by :meth:`Model.static`.
+
+    Axes are fixed and never squeezed: cases (:attr:`cases`), then mounts
+    in model order (:attr:`mount_names`), then the mount's axes u, v, w.
+    Deflection is the powertrain-side minus the body-side displacement of
+    the mount point (m); load is the force the mount puts on the body (N):
+    the sign rules of the mount responses of :meth:`Model.frequency_response`
+    at 0 Hz. A hydraulic mount takes its static rate ``K*(0)``. Arrays are
+    read-only views."""
+
+    __slots__ = ()
+    _not_constructible = "StaticResponse objects are made by Model.static()"
+    _immutable = "a StaticResponse is immutable"
+
+    @property
+    def cases(self) -> List[str]:
+        """The load cases' names, in order."""
+        return self._inner.cases
+
+    @property
+    def mount_names(self) -> List[str]:
+        """The mounts, in model order."""
+        return self._inner.mount_names
+
+    @property
+    def full_vehicle(self) -> bool:
+        """True for the whole vehicle on its tyres, False with the body held."""
+        return self._inner.full_vehicle
+
+    @property
+    def residual(self) -> float:
+        """Largest relative residual ``|K q - f| / |f|`` of the solves."""
+        return self._inner.residual
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """``(n_cases, n_dof)`` float64: every DOF's displacement, m or rad
+        (:attr:`Model.dof_names`; held DOFs 0)."""
+        return self._inner.displacement
+
+    @property
+    def powertrain_displacement(self) -> np.ndarray:
+        """``(n_cases, 6)`` float64: x, y, z (m) and rx, ry, rz (rad) of the
+        powertrain at its centre of gravity, VCS."""
+        return self._inner.powertrain_displacement
+
+    @property
+    def mount_deflection(self) -> np.ndarray:
+        """``(n_cases, n_mounts, 3)`` float64, m: each mount's deflection
+        along its u, v, w."""
+        return self._inner.mount_deflection
+
+    @property
+    def mount_load(self) -> np.ndarray:
+        """``(n_cases, n_mounts, 3)`` float64, N: each mount's force on the
+        body along its u, v, w."""
+        return self._inner.mount_load
+
+    @property
+    def mount_moment(self) -> np.ndarray:
+        """``(n_cases, n_mounts, 3)`` float64, N m: each mount's moment on
+        the body about VCS x, y, z (0 without rotational rates)."""
+        return self._inner.mount_moment
+
+    @property
+    def resultant_force(self) -> np.ndarray:
+        """``(n_cases, 3)`` float64, N: the mounts' and links' resultant
+        force on the body, VCS."""
+        return self._inner.resultant_force
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """One row per case and mount: ``case``, ``mount``, then
+        ``deflection_u_m`` .. ``deflection_w_m`` and ``load_u_n`` ..
+        ``load_w_n``."""
+        pd = _require_pandas()
+        n_c, n_m = len(self.cases), len(self.mount_names)
+        columns: Dict[str, Any] = {
+            "case": np.repeat(np.array(self.cases, dtype=object), n_m),
+            "mount": np.tile(np.array(self.mount_names, dtype=object), n_c),
+        }
+        for i, a in enumerate(_AXES):
+            columns[f"deflection_{a}_m"] = self.mount_deflection[:, :, i].reshape(-1).copy()
+        for i, a in enumerate(_AXES):
+            columns[f"load_{a}_n"] = self.mount_load[:, :, i].reshape(-1).copy()
+        return pd.DataFrame(columns)
+
+    def __len__(self) -> int:
+        return len(self.cases)
+
+    def __repr__(self) -> str:
+        support = "full vehicle" if self.full_vehicle else "body held"
+        return f"<shake.StaticResponse {len(self)} case(s), {len(self.mount_names)} mounts, {support}>"
