@@ -277,7 +277,11 @@ pub struct StaticArgs {
     /// -Z): e.g. `6,0,-9.81` braking.
     #[arg(long, value_name = "AX,AY,AZ", value_delimiter = ',', num_args = 3, allow_hyphen_values = true, value_parser = finite("AX,AY,AZ"))]
     pub acceleration: Option<Vec<f64>>,
-    /// No gravity: the torques alone.
+    /// A load case of the model file's `load_cases:` (repeat it for several),
+    /// after the gravity and torque cases.
+    #[arg(long = "load-case", value_name = "NAME")]
+    pub load_case: Vec<String>,
+    /// No gravity: the torques and named load cases alone.
     #[arg(long = "no-gravity", conflicts_with = "acceleration")]
     pub no_gravity: bool,
     /// The whole vehicle on its tyres instead of the body held.

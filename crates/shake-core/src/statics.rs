@@ -1,7 +1,6 @@
-//! Static equilibrium of the mounting system (the repository's
-//! docs/statics.md): where the powertrain sits under its weight, an
-//! acceleration field and a torque about the crank axis, and what each
-//! mount carries there.
+//! Static equilibrium of the mounting system: where the powertrain sits
+//! under its weight, an acceleration field and a torque about the crank
+//! axis, and what each mount carries there (the repository's docs/statics.md).
 //!
 //! With the body held (a mount supplier's and an OEM's check) the free
 //! DOFs are the powertrain's six and the hydraulic mounts' fluid DOFs; for
@@ -34,11 +33,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
 
-/// Standard gravity, m/s^2.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
-
-/// Most load cases one static analysis takes.
-pub const MAX_LOAD_CASES: usize = 1000;
+pub use crate::model::{LoadCase, PointForce, MAX_LOAD_CASES, STANDARD_GRAVITY};
 
 /// What holds the powertrain's mounts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,40 +45,71 @@ pub enum Support {
     FullVehicle,
 }
 
-/// A force on the powertrain at one of its points.
+/// The acceleration field of the cases [`cases`] makes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PointForce {
-    /// m, VCS.
-    pub at: [f64; 3],
-    /// N, VCS.
-    pub force: [f64; 3],
+pub enum Field {
+    /// 1 g along -Z: the case `gravity`.
+    Gravity,
+    /// This field, m/s^2, VCS: the case `acceleration`.
+    Acceleration([f64; 3]),
+    /// None: the torques alone.
+    None,
 }
 
-/// One static load case.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadCase {
-    /// Its name.
-    pub name: String,
-    /// m/s^2, VCS: the acceleration field every mass is in (gravity:
-    /// `[0, 0, -STANDARD_GRAVITY]`; braking and cornering add to it).
-    pub acceleration: [f64; 3],
-    /// N m: a torque on the powertrain about `powertrain.crank_axis`
-    /// (positive along it): a drive or coast torque.
-    pub crank_torque: f64,
-    /// Forces on the powertrain at its points.
-    pub forces: Vec<PointForce>,
-}
-
-impl LoadCase {
-    /// Gravity alone.
-    pub fn gravity() -> Self {
-        Self {
-            name: "gravity".into(),
-            acceleration: [0.0, 0.0, -STANDARD_GRAVITY],
+/// The load cases of a static analysis, in order: the field alone
+/// (`gravity` or `acceleration`; none without a field), then the field
+/// plus each of `torques` about the crank axis (N m), then the model's
+/// load cases named in `named`. An argument error `load_cases` names a
+/// load case the model lacks (and lists its cases).
+pub fn cases(
+    model: &Model,
+    field: Field,
+    torques: &[f64],
+    named: &[&str],
+) -> Result<Vec<LoadCase>, ArgumentError> {
+    let (base, acceleration) = match field {
+        Field::Gravity => ("gravity", LoadCase::gravity().acceleration),
+        Field::Acceleration(a) => ("acceleration", a),
+        Field::None => ("", [0.0; 3]),
+    };
+    let mut out = Vec::new();
+    if !base.is_empty() {
+        out.push(LoadCase {
+            name: base.to_string(),
+            acceleration,
             crank_torque: 0.0,
             forces: Vec::new(),
+        });
+    }
+    for &t in torques {
+        let torque = format!("{} N m about the crank axis", crate::error::Hz(t));
+        out.push(LoadCase {
+            name: if base.is_empty() {
+                torque
+            } else {
+                format!("{base} + {torque}")
+            },
+            acceleration,
+            crank_torque: t,
+            forces: Vec::new(),
+        });
+    }
+    for name in named {
+        match model.load_cases().iter().find(|c| c.name == *name) {
+            Some(c) => out.push(c.clone()),
+            None => {
+                let known: Vec<&str> = model.load_cases().iter().map(|c| c.name.as_str()).collect();
+                return Err(ArgumentError::new(
+                    "load_cases",
+                    format!(
+                        "no load case named `{name}`; the model's: {}",
+                        if known.is_empty() { "none (a `load_cases:` list in the model file)".to_string() } else { known.join(", ") }
+                    ),
+                ));
+            }
         }
     }
+    Ok(out)
 }
 
 /// The static equilibrium of each load case. Axes are fixed: cases, then

@@ -423,16 +423,23 @@ impl PyModel {
         Ok(PyPowertrainModes::from(modes))
     }
 
-    /// Static equilibrium of load cases `(name, acceleration, torque)` (see
-    /// [`statics`]), the body held unless `full_vehicle`.
-    #[pyo3(signature = (cases, full_vehicle = false))]
+    /// Static equilibrium (see [`statics`]), the body held unless `full_vehicle`.
+    #[pyo3(signature = (gravity, acceleration, torques, load_cases, full_vehicle))]
     fn static_response(
         &self,
         py: Python<'_>,
-        cases: Vec<(String, [f64; 3], f64)>,
+        gravity: bool,
+        acceleration: Option<[f64; 3]>,
+        torques: Vec<f64>,
+        load_cases: Vec<String>,
         full_vehicle: bool,
     ) -> ShakeResult<statics::PyStaticResponse> {
-        statics::solve(py, &self.model, cases, full_vehicle)
+        statics::solve(py, &self.model, gravity, acceleration, torques, load_cases, full_vehicle)
+    }
+
+    #[getter]
+    fn load_case_names(&self) -> Vec<String> {
+        self.model.load_cases().iter().map(|c| c.name.clone()).collect()
     }
 
     /// The model file as YAML text.

@@ -7,7 +7,7 @@ use crate::view;
 use ndarray::{Array2, Array3};
 use numpy::{PyArray2, PyArray3};
 use pyo3::prelude::*;
-use shake_core::statics::{static_response, LoadCase, StaticResponse, Support};
+use shake_core::statics::{cases, static_response, Field, StaticResponse, Support};
 use shake_core::Model;
 
 /// The static equilibrium of load cases (see `shake.StaticResponse`).
@@ -44,24 +44,25 @@ impl From<StaticResponse> for PyStaticResponse {
     }
 }
 
-/// `model.static(cases, full_vehicle)`: each case `(name, acceleration
-/// (m/s^2, VCS), torque about the crank axis (N m))`, solved with the GIL
-/// released.
+/// `model.static_response(...)`: the core's cases (the field: gravity,
+/// `acceleration` in m/s^2, or none; `torques` about the crank axis, N m;
+/// the model's load cases `named`), solved with the GIL released.
 pub fn solve(
     py: Python<'_>,
     model: &Model,
-    cases: Vec<(String, [f64; 3], f64)>,
+    gravity: bool,
+    acceleration: Option<[f64; 3]>,
+    torques: Vec<f64>,
+    named: Vec<String>,
     full_vehicle: bool,
 ) -> ShakeResult<PyStaticResponse> {
-    let cases: Vec<LoadCase> = cases
-        .into_iter()
-        .map(|(name, acceleration, crank_torque)| LoadCase {
-            name,
-            acceleration,
-            crank_torque,
-            forces: Vec::new(),
-        })
-        .collect();
+    let field = match (acceleration, gravity) {
+        (Some(a), _) => Field::Acceleration(a),
+        (None, true) => Field::Gravity,
+        (None, false) => Field::None,
+    };
+    let named: Vec<&str> = named.iter().map(String::as_str).collect();
+    let cases = cases(model, field, &torques, &named).map_err(shake_core::Error::from)?;
     let support = if full_vehicle {
         Support::FullVehicle
     } else {

@@ -88,3 +88,23 @@ def test_full_vehicle_and_bad_input(hem):
         hem.static(gravity=False)
     with pytest.raises(ValueError, match="acceleration"):
         hem.static(acceleration=(0.0, float("nan"), -G))
+
+
+def test_named_load_cases():
+    text = shake.Model.example("sedan-hem").to_yaml() + (
+        "load_cases:\n"
+        "  - {name: drive_1st, torque: 1800}\n"
+        "  - {name: tow, gravity: false, forces: [{at: [0.1, 0.3, 0.7], force: [500, 0, 0]}]}\n"
+    )
+    m = shake.Model.from_yaml_str(text)
+    assert m.load_case_names == ["drive_1st", "tow"]
+    r = m.static(load_cases=True)
+    assert r.cases == ["gravity", "drive_1st", "tow"]
+    np.testing.assert_allclose(r.resultant_force[2], [500.0, 0.0, 0.0], atol=1e-9)
+    only = m.static(gravity=False, load_cases=["tow"])
+    assert only.cases == ["tow"]
+    np.testing.assert_array_equal(only.mount_load[0], r.mount_load[2])
+    with pytest.raises(ValueError, match="no load case named `nope`"):
+        m.static(load_cases=["nope"])
+    with pytest.raises(TypeError, match="load_cases"):
+        m.static(load_cases="tow")

@@ -7,9 +7,9 @@
 use super::load_model;
 use crate::args::StaticArgs;
 use crate::error::{CliError, Result};
-use crate::output::format::{json_f64, sig, Num};
+use crate::output::format::{json_f64, sig};
 use serde_json::json;
-use shake_core::statics::{static_response, LoadCase, StaticResponse, Support, STANDARD_GRAVITY};
+use shake_core::statics::{static_response, Field, StaticResponse, Support};
 
 const AXES: [&str; 3] = ["u", "v", "w"];
 
@@ -18,40 +18,17 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
     let field = match (&args.acceleration, args.no_gravity) {
-        (Some(a), _) => [a[0], a[1], a[2]],
-        (None, true) => [0.0; 3],
-        (None, false) => [0.0, 0.0, -STANDARD_GRAVITY],
+        (Some(a), _) => Field::Acceleration([a[0], a[1], a[2]]),
+        (None, true) => Field::None,
+        (None, false) => Field::Gravity,
     };
-    let base = match (&args.acceleration, args.no_gravity) {
-        (Some(_), _) => "acceleration".to_string(),
-        (None, true) => String::new(),
-        (None, false) => "gravity".to_string(),
-    };
-    let mut cases = Vec::new();
-    if !base.is_empty() {
-        cases.push(LoadCase {
-            name: base.clone(),
-            acceleration: field,
-            crank_torque: 0.0,
-            forces: Vec::new(),
-        });
-    }
-    for &t in &args.torque {
-        let torque = format!("{} N m about the crank axis", Num(t));
-        cases.push(LoadCase {
-            name: if base.is_empty() {
-                torque
-            } else {
-                format!("{base} + {torque}")
-            },
-            acceleration: field,
-            crank_torque: t,
-            forces: Vec::new(),
-        });
-    }
+    let named: Vec<&str> = args.load_case.iter().map(String::as_str).collect();
+    let cases = shake_core::statics::cases(m, field, &args.torque, &named)
+        .map_err(|e| CliError::Input(format!("--load-case: {}", e.message)))?;
     if cases.is_empty() {
         return Err(CliError::Input(
-            "--no-gravity: nothing left to solve; give --torque N_M or --acceleration AX,AY,AZ"
+            "--no-gravity: nothing left to solve; give --torque N_M, --load-case NAME or \
+             --acceleration AX,AY,AZ"
                 .into(),
         ));
     }

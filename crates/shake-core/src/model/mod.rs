@@ -9,6 +9,7 @@ mod complex_stiffness;
 mod dof;
 mod engine;
 mod excitation;
+mod load_case;
 mod measured;
 mod slider_crank;
 mod solvable;
@@ -23,6 +24,7 @@ pub use engine::{
     MAX_CYLINDERS, MAX_ENGINE_ORDER, MAX_GAS_ORDERS,
 };
 pub use excitation::{Excitation, ExcitationKind};
+pub use load_case::{LoadCase, PointForce, MAX_LOAD_CASES, MAX_POINT_FORCES, STANDARD_GRAVITY};
 pub use slider_crank::{SliderCrank, MAX_LAMBDA};
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
 pub(crate) use validate::inertia_tensor;
@@ -221,6 +223,7 @@ pub struct Model {
     excitations: Vec<Excitation>,
     engines: Vec<Engine>,
     links: Vec<Link>,
+    load_cases: Vec<LoadCase>,
     dofs: DofMap,
     notes: Vec<Note>,
 }
@@ -360,6 +363,10 @@ impl Model {
     /// into six of [`Model::excitations`] (`Engine::first_excitation`).
     pub fn engines(&self) -> &[Engine] {
         &self.engines
+    }
+    /// The named static load cases of the file's `load_cases:`, in file order.
+    pub fn load_cases(&self) -> &[LoadCase] {
+        &self.load_cases
     }
     /// The engine named `name`, if any.
     pub fn engine(&self, name: &str) -> Option<&Engine> {

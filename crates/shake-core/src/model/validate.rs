@@ -277,6 +277,8 @@ pub(super) fn validate(
         .map(|(k, l)| super::measured::link(l, k, csv))
         .collect::<Result<Vec<_>, _>>()?;
 
+    let load_cases = super::load_case::validate(&file.load_cases, powertrain.cog)?;
+
     let dofs = DofMap::new(
         body.is_some(),
         wheels.iter().map(|w| w.name.as_str()),
@@ -294,6 +296,7 @@ pub(super) fn validate(
         excitations,
         engines,
         links,
+        load_cases,
         dofs,
         notes,
     };

@@ -245,6 +245,11 @@ pub const CONVERSIONS: &[Conversion] = &[
         D::NONE,
         K::Scalar,
     ),
+    // Static load cases.
+    row("load_cases[].acceleration", D::ACCELERATION, K::Vector),
+    row("load_cases[].torque", D::TORQUE, K::Scalar),
+    row("load_cases[].forces[].at", D::LENGTH, K::Vector),
+    row("load_cases[].forces[].force", D::FORCE, K::Vector),
 ];
 
 /// The components of a [`Kind::Tensor`] mapping.

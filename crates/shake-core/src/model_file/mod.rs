@@ -11,6 +11,7 @@ mod engine;
 mod excitation;
 mod frame;
 mod link;
+mod load_case;
 mod locate;
 mod nesting;
 mod number;
@@ -24,6 +25,7 @@ pub use engine::{BalanceMassFile, EngineFile, EngineLayout, GasAmplitudeFile, Ga
 pub use excitation::{ExcitationFile, TorqueAxisFile, CRANK};
 pub use frame::Frame;
 pub use link::LinkFile;
+pub use load_case::{LoadCaseFile, PointForceFile};
 pub use locate::Locations;
 pub use nesting::MAX_NESTING_DEPTH;
 pub use read::{model_text_from_bytes, read_model_text, MAX_MODEL_FILE_BYTES};
@@ -79,6 +81,9 @@ pub struct ModelFile {
     /// Two-point links (torque struts) between the powertrain and the body.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub links: Vec<LinkFile>,
+    /// Named static load cases (the repository's docs/statics.md).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub load_cases: Vec<LoadCaseFile>,
 }
 
 /// `body`.

@@ -164,6 +164,8 @@ impl Dimension {
     pub const COMPLIANCE: Self = Self::new(5, 0, -1, 0);
     /// Hz (never scaled).
     pub const FREQUENCY: Self = Self::new(0, 0, 0, -1);
+    /// m/s^2.
+    pub const ACCELERATION: Self = Self::new(1, 0, 0, -2);
 }
 
 impl UnitsFile {

@@ -575,6 +575,7 @@ class Model(_Wrapper):
         self,
         gravity: bool = True,
         torque: float = 0.0,
+        load_cases: Any = None,
         *,
         acceleration: Optional[Any] = None,
         full_vehicle: bool = False,
@@ -585,10 +586,25 @@ class Model(_Wrapper):
         The cases, in order: gravity alone (1 g along -Z; with ``gravity``),
         then gravity plus ``torque`` about the crank axis (when ``torque``
         is not 0; N m, positive about ``powertrain.crank_axis``: a drive
-        torque, an engine torque times the gear ratio). ``acceleration``
+        torque, an engine torque times the gear ratio), then each load case
+        of the model file's ``load_cases:`` named in ``load_cases`` (a list
+        of names, or ``True`` for all of them: :attr:`load_case_names`). ``acceleration``
         (m/s^2, VCS, e.g. ``(6.0, 0.0, -9.81)`` braking) replaces gravity.
         The body is held unless ``full_vehicle`` (the whole vehicle on its
         tyres). A hydraulic mount takes its static rate ``K*(0)``.
+
+        Parameters
+        ----------
+        gravity : bool, default True
+            Include the weight (1 g along -Z).
+        torque : float, default 0.0
+            N m about the crank axis, added to the field in a case of its own.
+        load_cases : list of str or True, optional
+            The model file's load cases to solve, in order (``True``: all).
+        acceleration : (float, float, float), optional
+            m/s^2, VCS: the whole acceleration field instead of gravity.
+        full_vehicle : bool, default False
+            The whole vehicle on its tyres instead of the body held.
 
         Returns
         -------
@@ -603,7 +619,12 @@ class Model(_Wrapper):
         """
         from ._static import _static
 
-        return _static(self._inner, gravity, torque, acceleration, full_vehicle)
+        return _static(self._inner, gravity, torque, load_cases, acceleration, full_vehicle)
+
+    @property
+    def load_case_names(self) -> List[str]:
+        """Names of the model file's static load cases (``load_cases:``), in order."""
+        return self._inner.load_case_names
 
     def powertrain_modes(
         self, at_hz: Optional[float] = None, consistent: bool = False

@@ -19,6 +19,7 @@ __all__ = [
     "FrequencyResponse",
     "Modes",
     "PowertrainModes",
+    "StaticResponse",
     "OrderResponse",
     "compare",
     "MountFit",

@@ -5,10 +5,11 @@ converts arguments and results."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Dict, List, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from . import _shake
 from ._api import _Wrapper, _real_number, _require_pandas
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -22,32 +23,36 @@ STANDARD_GRAVITY = 9.80665
 _AXES = ("u", "v", "w")
 
 
-def _static(inner: Any, gravity: Any, torque: Any, acceleration: Any, full_vehicle: Any) -> "StaticResponse":
+def _static(
+    inner: Any, gravity: Any, torque: Any, load_cases: Any, acceleration: Any, full_vehicle: Any
+) -> "StaticResponse":
     """The body of :meth:`shake.Model.static` (documented there)."""
     if not isinstance(gravity, (bool, np.bool_)):
         raise TypeError(f"gravity: expected True or False, got {type(gravity).__name__}")
     if not isinstance(full_vehicle, (bool, np.bool_)):
         raise TypeError(f"full_vehicle: expected True or False, got {type(full_vehicle).__name__}")
     torque = _real_number(torque, "torque", "a torque in N m")
-    if acceleration is None:
-        field: Tuple[float, float, float] = (0.0, 0.0, -STANDARD_GRAVITY if gravity else 0.0)
-        name = "gravity" if gravity else ""
-    else:
+    field: Optional[Tuple[float, float, float]] = None
+    if acceleration is not None:
         try:
             ax, ay, az = acceleration
         except (TypeError, ValueError):
             raise TypeError(f"acceleration: expected (ax, ay, az) in m/s^2, got {acceleration!r}") from None
         field = tuple(_real_number(a, "acceleration", "a number in m/s^2") for a in (ax, ay, az))  # type: ignore[assignment]
-        name = "acceleration"
-    cases: List[Tuple[str, Tuple[float, float, float], float]] = []
-    if name:
-        cases.append((name, field, 0.0))
-    if torque != 0.0:
-        what = f"{torque:g} N m about the crank axis"
-        cases.append((f"{name} + {what}" if name else what, field, torque))
-    if not cases:
-        raise ValueError("static: nothing to solve (gravity=False, no acceleration and torque=0)")
-    return StaticResponse._wrap(inner.static_response(cases, bool(full_vehicle)))
+    if load_cases is None:
+        names: List[str] = []
+    elif load_cases is True:
+        names = list(inner.load_case_names)
+    elif isinstance(load_cases, str) or not all(isinstance(n, str) for n in load_cases):
+        raise TypeError("load_cases: expected None, True (all of the model's) or a list of names")
+    else:
+        names = list(load_cases)
+    torques = [torque] if torque != 0.0 else []
+    if field is None and not gravity and not torques and not names:
+        raise ValueError("static: nothing to solve (gravity=False, no acceleration, torque or load case)")
+    return StaticResponse._wrap(
+        inner.static_response(bool(gravity), field, torques, names, bool(full_vehicle))
+    )
 
 
 class StaticResponse(_Wrapper):
@@ -62,6 +67,7 @@ class StaticResponse(_Wrapper):
     read-only views."""
 
     __slots__ = ()
+    _inner: _shake.StaticResponse
     _not_constructible = "StaticResponse objects are made by Model.static()"
     _immutable = "a StaticResponse is immutable"
 
@@ -122,9 +128,15 @@ class StaticResponse(_Wrapper):
         return self._inner.resultant_force
 
     def to_pandas(self) -> "pandas.DataFrame":
-        """One row per case and mount: ``case``, ``mount``, then
-        ``deflection_u_m`` .. ``deflection_w_m`` and ``load_u_n`` ..
-        ``load_w_n``."""
+        """The result as a table.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per case and mount (cases outermost): ``case``,
+            ``mount``, then ``deflection_u_m`` .. ``deflection_w_m`` (m)
+            and ``load_u_n`` .. ``load_w_n`` (N).
+        """
         pd = _require_pandas()
         n_c, n_m = len(self.cases), len(self.mount_names)
         columns: Dict[str, Any] = {
