@@ -103,7 +103,11 @@ pub fn cases(
                     "load_cases",
                     format!(
                         "no load case named `{name}`; the model's: {}",
-                        if known.is_empty() { "none (a `load_cases:` list in the model file)".to_string() } else { known.join(", ") }
+                        if known.is_empty() {
+                            "none (a `load_cases:` list in the model file)".to_string()
+                        } else {
+                            known.join(", ")
+                        }
                     ),
                 ));
             }

@@ -434,12 +434,24 @@ impl PyModel {
         load_cases: Vec<String>,
         full_vehicle: bool,
     ) -> ShakeResult<statics::PyStaticResponse> {
-        statics::solve(py, &self.model, gravity, acceleration, torques, load_cases, full_vehicle)
+        statics::solve(
+            py,
+            &self.model,
+            gravity,
+            acceleration,
+            torques,
+            load_cases,
+            full_vehicle,
+        )
     }
 
     #[getter]
     fn load_case_names(&self) -> Vec<String> {
-        self.model.load_cases().iter().map(|c| c.name.clone()).collect()
+        self.model
+            .load_cases()
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
     }
 
     /// The model file as YAML text.

@@ -86,15 +86,37 @@ fn static_solves_the_named_load_cases() {
         shake_core::example_yaml("sedan-hem").unwrap()
     );
     write(t.path(), "car.yaml", &text);
-    let r = shake(t.path(), &["static", "car.yaml", "--load-case", "tow", "--load-case", "drive_1st", "--json"]);
+    let r = shake(
+        t.path(),
+        &[
+            "static",
+            "car.yaml",
+            "--load-case",
+            "tow",
+            "--load-case",
+            "drive_1st",
+            "--json",
+        ],
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
-    let names: Vec<&str> = v["cases"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    let names: Vec<&str> = v["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["gravity", "tow", "drive_1st"]);
     // The tow force alone passes to the body: 500 N along x.
     let tow = &v["cases"][1]["resultant_force_n"];
-    assert!((tow[0].as_f64().unwrap() - 500.0).abs() < 1e-9 && tow[2].as_f64().unwrap().abs() < 1e-9);
+    assert!(
+        (tow[0].as_f64().unwrap() - 500.0).abs() < 1e-9 && tow[2].as_f64().unwrap().abs() < 1e-9
+    );
     let bad = shake(t.path(), &["static", "car.yaml", "--load-case", "nope"]);
     assert_eq!(bad.code, 2);
-    assert!(bad.stderr.contains("no load case named `nope`") && bad.stderr.contains("drive_1st, tow"), "{}", bad.stderr);
+    assert!(
+        bad.stderr.contains("no load case named `nope`") && bad.stderr.contains("drive_1st, tow"),
+        "{}",
+        bad.stderr
+    );
 }

@@ -188,7 +188,15 @@ fn named_load_cases_from_the_model_file() {
     assert_eq!(model.load_cases().len(), 2);
     let all = cases(&model, Field::Gravity, &[100.0], &["pull", "braking"]).unwrap();
     let names: Vec<&str> = all.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["gravity", "gravity + 100 N m about the crank axis", "pull", "braking"]);
+    assert_eq!(
+        names,
+        [
+            "gravity",
+            "gravity + 100 N m about the crank axis",
+            "pull",
+            "braking"
+        ]
+    );
     let by_hand = LoadCase {
         name: "braking".into(),
         acceleration: [6.0, 0.0, -9.81],
@@ -202,7 +210,10 @@ fn named_load_cases_from_the_model_file() {
     assert_eq!(all[2].acceleration, [0.0; 3]);
     let r = static_response(&model, &all, Support::BodyHeld).unwrap();
     let direct = static_response(&model, &[by_hand], Support::BodyHeld).unwrap();
-    assert_eq!(r.mount_load.slice(ndarray::s![3, .., ..]), direct.mount_load.slice(ndarray::s![0, .., ..]));
+    assert_eq!(
+        r.mount_load.slice(ndarray::s![3, .., ..]),
+        direct.mount_load.slice(ndarray::s![0, .., ..])
+    );
     // The file's units apply: the same case in mm and N mm.
     let mm = format!(
         "units: {{length: mm}}\n{}",
@@ -211,8 +222,14 @@ fn named_load_cases_from_the_model_file() {
             .replace("[0.3, -0.4, 0.6]", "[300, -400, 600]")
             .replace("[0.3, 0.4, 0.6]", "[300, 400, 600]")
             .replace("cog: [0.0, 0.0, 0.6]", "cog: [0.0, 0.0, 600]")
-            .replace("stiffness: [20.0e+3, 30.0e+3, 150.0e+3]", "stiffness: [20, 30, 150]")
-            .replace("inertia: {ixx: 10.0, iyy: 8.0, izz: 12.0}", "inertia: {ixx: 10.0e+6, iyy: 8.0e+6, izz: 12.0e+6}")
+            .replace(
+                "stiffness: [20.0e+3, 30.0e+3, 150.0e+3]",
+                "stiffness: [20, 30, 150]"
+            )
+            .replace(
+                "inertia: {ixx: 10.0, iyy: 8.0, izz: 12.0}",
+                "inertia: {ixx: 10.0e+6, iyy: 8.0e+6, izz: 12.0e+6}"
+            )
             .replace("[6.0, 0.0, -9.81]", "[6000, 0, -9810]")
             .replace("torque: -300", "torque: -300000")
             .replace("[0.1, 0.2, 0.7]", "[100, 200, 700]")
@@ -221,12 +238,21 @@ fn named_load_cases_from_the_model_file() {
     let in_mm = Model::from_yaml_str(&mm).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(in_mm.load_cases()[0].crank_torque, -300.0);
     let a = in_mm.load_cases()[0].acceleration;
-    assert!((a[0] - 6.0).abs() < 1e-12 && (a[2] + 9.81).abs() < 1e-12, "{a:?}");
+    assert!(
+        (a[0] - 6.0).abs() < 1e-12 && (a[2] + 9.81).abs() < 1e-12,
+        "{a:?}"
+    );
     // Bad entries name their field and line; an unknown name lists the model's.
     for (bad, path) in [
-        ("  - {name: x, gravity: true, acceleration: [0, 0, -9.8]}\n", "load_cases[0].gravity"),
+        (
+            "  - {name: x, gravity: true, acceleration: [0, 0, -9.8]}\n",
+            "load_cases[0].gravity",
+        ),
         ("  - {name: x, torque: .nan}\n", "load_cases[0].torque"),
-        ("  - {name: x, forces: [{at: [0, 0, 1.0e+60], force: [1, 0, 0]}]}\n", "load_cases[0].forces[0].at"),
+        (
+            "  - {name: x, forces: [{at: [0, 0, 1.0e+60], force: [1, 0, 0]}]}\n",
+            "load_cases[0].forces[0].at",
+        ),
         ("  - {name: x}\n  - {name: x}\n", "load_cases[1].name"),
     ] {
         let err = Model::from_yaml_str(&format!("{BOX}load_cases:\n{bad}")).unwrap_err();
@@ -234,5 +260,8 @@ fn named_load_cases_from_the_model_file() {
         assert!(err.line.is_some(), "{err}");
     }
     let err = cases(&model, Field::Gravity, &[], &["nope"]).unwrap_err();
-    assert!(err.message.contains("`nope`") && err.message.contains("braking, pull"), "{err}");
+    assert!(
+        err.message.contains("`nope`") && err.message.contains("braking, pull"),
+        "{err}"
+    );
 }
