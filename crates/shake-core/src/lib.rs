@@ -27,7 +27,8 @@
 //! The pipeline is one-way: model file ([`model_file`]) -> model ([`model`])
 //! -> elements -> assembly -> solve ([`solve`], frequencies checked by the
 //! leaf [`frequency`]) -> results ([`response`]) -> analyses ([`analysis`]:
-//! peaks, comparisons; [`modes`]). The `Model` methods that run an analysis
+//! peaks, comparisons; [`modes`]; [`statics`]). An order's amplitude
+//! against rpm is the leaf [`amplitude`] (an engine's gas torque uses it). The `Model` methods that run an analysis
 //! in one call (`solver`, `frequency_response`, ...) are thin wrappers kept
 //! at the top.
 //!
@@ -44,6 +45,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod amplitude;
 pub mod analysis;
 pub mod assembly;
 mod convenience;

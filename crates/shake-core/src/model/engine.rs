@@ -26,7 +26,7 @@
 
 use super::slider_crank::{SliderCrank, MAX_LAMBDA};
 use super::solvable::lever;
-use crate::analysis::Amplitude;
+use crate::amplitude::Amplitude;
 use crate::error::{ArgumentError, ModelError};
 use crate::model_file::{EngineFile, EngineLayout, GasAmplitudeFile};
 use crate::rules::{finite, non_negative, positive, unit};
