@@ -376,7 +376,12 @@ fn an_engine_is_six_inputs_and_honours_units() {
     let mm = Model::from_yaml_str(&text).unwrap_or_else(|e| panic!("{e}"));
     let e = engine(&mm);
     assert!((e.crank_radius - R).abs() < 1e-15 && (e.con_rod_length - L).abs() < 1e-15);
-    assert!((e.at.y - mm.powertrain().cog.y).abs() > 0.0);
+    // `at: [0, 10, 0]` mm is 0.01 m along Y (not 10 m, and not the CoG default).
+    assert!(
+        (e.at - Vector3::new(0.0, 0.01, 0.0)).norm() < 1e-15,
+        "{}",
+        e.at
+    );
 }
 
 /// An order response of an engine is the sum of its six inputs' unit
