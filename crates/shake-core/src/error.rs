@@ -196,6 +196,17 @@ pub enum SolveError {
         /// (N/m for translations, N m/rad for rotations, mixed if coupled).
         stiffness: f64,
     },
+    /// Newton's method found no static equilibrium of a load case on the
+    /// mounts' static curves (a load beyond what they carry, or a curve
+    /// flat where the mount must hold).
+    NoStaticEquilibrium {
+        /// The load case's name.
+        case: String,
+        /// Newton steps taken.
+        iterations: usize,
+        /// The last relative residual `|f - F(q)| / |f|`.
+        residual: f64,
+    },
 }
 
 impl SolveError {
@@ -209,7 +220,8 @@ impl SolveError {
             | SolveError::MassNotPositiveDefinite
             | SolveError::MatrixOverflow { .. }
             | SolveError::MatrixIllConditioned { .. }
-            | SolveError::NegativeStiffness { .. } => None,
+            | SolveError::NegativeStiffness { .. }
+            | SolveError::NoStaticEquilibrium { .. } => None,
         }
     }
 }
@@ -269,6 +281,16 @@ impl fmt::Display for SolveError {
                 f,
                 "the stiffness matrix has a direction of negative stiffness ({stiffness:.6e}): \
                  the system is statically unstable there and that mode has no real frequency"
+            ),
+            SolveError::NoStaticEquilibrium {
+                case,
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "no static equilibrium for load case `{case}`: Newton's method stopped after \
+                 {iterations} steps with the relative residual {residual:.3e} (is the load more \
+                 than the mounts' static curves carry, or a curve flat where a mount must hold?)"
             ),
         }
     }

@@ -115,6 +115,30 @@ impl Pchip {
     }
 }
 
+impl Pchip {
+    /// The interpolant's slope `dy/dx` at `t` within the knots' range (at
+    /// or beyond an end: that end's slope). Allocates nothing.
+    pub fn slope(&self, t: f64) -> f64 {
+        let n = self.x.len();
+        if t <= self.x[0] {
+            return self.d[0];
+        }
+        if t >= self.x[n - 1] {
+            return self.d[n - 1];
+        }
+        let k = self.x.partition_point(|&v| v <= t) - 1;
+        let h = self.x[k + 1] - self.x[k];
+        let s = (t - self.x[k]) / h;
+        let s2 = s * s;
+        // Derivatives of the Hermite basis with respect to s, over h.
+        let dh00 = 6.0 * s2 - 6.0 * s;
+        let dh10 = 3.0 * s2 - 4.0 * s + 1.0;
+        let dh01 = -6.0 * s2 + 6.0 * s;
+        let dh11 = 3.0 * s2 - 2.0 * s;
+        (dh00 * self.y[k] + dh01 * self.y[k + 1]) / h + dh10 * self.d[k] + dh11 * self.d[k + 1]
+    }
+}
+
 /// The shape-preserving three-point end slope (`h0`, `delta0` of the end
 /// interval, `h1`, `delta1` of its neighbour).
 fn end_slope(h0: f64, h1: f64, delta0: f64, delta1: f64) -> f64 {
@@ -134,6 +158,30 @@ mod tests {
     //! monotone interpolant without overshoot, C1 at the knots, extrema of the
     //! data stay flat, and smooth data converge with the knot spacing.
     use super::*;
+
+    #[test]
+    fn slope_is_the_derivative_of_eval() {
+        let p = Pchip::new(
+            vec![-2.0, -0.5, 0.0, 0.7, 1.5, 3.0],
+            vec![-9.0, -1.0, 0.0, 0.4, 2.5, 14.0],
+        )
+        .unwrap();
+        let h = 1e-6;
+        for i in 0..=200 {
+            let t = -1.99 + 4.98 * i as f64 / 200.0;
+            let fd = (p.eval(t + h) - p.eval(t - h)) / (2.0 * h);
+            assert!(
+                (p.slope(t) - fd).abs() <= 1e-6 * (1.0 + fd.abs()),
+                "t {t}: {} vs {fd}",
+                p.slope(t)
+            );
+        }
+        // At a knot the slope is the knot's Hermite slope from either side (C1).
+        for &t in &[-0.5, 0.0, 0.7, 1.5] {
+            let (l, r) = (p.slope(t - 1e-12), p.slope(t));
+            assert!((l - r).abs() <= 1e-6 * (1.0 + r.abs()), "{t}: {l} vs {r}");
+        }
+    }
 
     fn fine(p: &Pchip, n: usize) -> Vec<(f64, f64)> {
         let (a, b) = p.range();

@@ -143,6 +143,7 @@ impl HemGroups {
             complex_stiffness: [None, None, None],
             measured_hydraulic: false,
             rotational: None,
+            static_curves: [None, None, None],
         };
         axial_dynamic_stiffness(&mount, &self.hydraulic(1.0, 1.0), omega)
     }

@@ -318,21 +318,68 @@ fn point(path: &str, v: [f64; 3]) -> Result<Vector3<f64>, ModelError> {
     Ok(Vector3::from(v))
 }
 
+/// The static curves of mount `k` (file `m`), per axis. An axis given by
+/// a measured table (`complex_stiffness`), or the axial direction of a
+/// hydraulic mount (`hydraulic`), takes no curve: its rate is the table's or
+/// the fluid model's, which an operating point could not set.
+pub fn static_curves(
+    m: &MountFile,
+    k: usize,
+    base_dir: Option<&Path>,
+    complex_stiffness: &[Option<ComplexStiffness>; 3],
+    hydraulic: bool,
+) -> Result<[Option<super::StaticCurve>; 3], ModelError> {
+    let mut out = [None, None, None];
+    let Some(curves) = &m.static_curve else {
+        return Ok(out);
+    };
+    for (axis, c) in curves.axes().into_iter().enumerate() {
+        let Some(c) = c else { continue };
+        let path = format!("mounts[{k}].static_curve.{}", AXES[axis]);
+        if hydraulic && axis == 2 {
+            return Err(bad(
+                path,
+                "a hydraulic mount's axial (w) rate is its fluid model's or its measured table's: \
+                 a static curve is for its u and v",
+            ));
+        }
+        if complex_stiffness[axis]
+            .as_ref()
+            .is_some_and(|c| c.table().is_some())
+        {
+            return Err(bad(
+                path,
+                format!(
+                    "axis {} is given by a measured table, which sets its rate: a static curve \
+                     cannot change it",
+                    AXES[axis]
+                ),
+            ));
+        }
+        out[axis] = Some(super::StaticCurve::new(c, &path, base_dir)?);
+    }
+    Ok(out)
+}
+
 /// Rewrites every relative table `file` of `file` as an absolute path in
 /// `base_dir`, so that the model's file reads back from anywhere (its YAML
 /// text, a copy, a pickle). Without a directory nothing changes (a relative
 /// path is then an error of validation).
 pub fn resolve_table_paths(file: &mut crate::ModelFile, base_dir: Option<&Path>) {
     let Some(dir) = base_dir else { return };
+    let absolute = |f: &mut String| {
+        if Path::new(f.as_str()).is_relative() {
+            let joined = dir.join(f.as_str());
+            let full = std::path::absolute(&joined).unwrap_or(joined);
+            *f = full.to_string_lossy().into_owned();
+        }
+    };
     for t in file.tables_mut() {
-        if let Some(f) = &t.file {
-            if Path::new(f).is_relative() {
-                let joined = dir.join(f);
-                let full = std::path::absolute(&joined).unwrap_or(joined);
-                t.file = Some(full.to_string_lossy().into_owned());
-            }
+        if let Some(f) = t.file.as_mut() {
+            absolute(f);
         }
     }
+    file.curve_files_mut().for_each(absolute);
 }
 
 /// Validated link `k`.

@@ -13,6 +13,7 @@ mod load_case;
 mod measured;
 mod slider_crank;
 mod solvable;
+mod static_curve;
 mod validate;
 
 pub use crate::note::Note;
@@ -25,8 +26,10 @@ pub use engine::{
 };
 pub use excitation::{Excitation, ExcitationKind};
 pub use load_case::{LoadCase, PointForce, MAX_LOAD_CASES, MAX_POINT_FORCES, STANDARD_GRAVITY};
+pub use measured::AXES as MOUNT_AXES;
 pub use slider_crank::{SliderCrank, MAX_LAMBDA};
 pub use solvable::{MAX_COEFFICIENT, MAX_LEVER_M};
+pub use static_curve::StaticCurve;
 pub(crate) use validate::inertia_tensor;
 
 use crate::error::ModelError;
@@ -138,6 +141,10 @@ pub struct Mount {
     pub measured_hydraulic: bool,
     /// Rotational stiffness about the local axes (a bushing), when given.
     pub rotational: Option<Rotational>,
+    /// Per local axis u, v, w: the static load-deflection curve, where
+    /// given (statics and the operating point; `stiffness` stays the rate
+    /// without an operating point).
+    pub static_curves: [Option<StaticCurve>; 3],
 }
 
 impl Mount {

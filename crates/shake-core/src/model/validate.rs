@@ -200,6 +200,13 @@ pub(super) fn validate(
         let damping = non_negative_all(&at("damping"), m.damping.unwrap_or([0.0; 3]))?;
         let (complex_stiffness, measured_hydraulic, rotational) =
             super::measured::mount(m, k, csv, &mut stiffness, &damping)?;
+        let static_curves = super::measured::static_curves(
+            m,
+            k,
+            csv.base_dir,
+            &complex_stiffness,
+            hydraulic.is_some() || measured_hydraulic,
+        )?;
         mounts.push(Mount {
             name: m.name.clone(),
             position: Vector3::from(finite_all(&at("position"), m.position)?),
@@ -210,6 +217,7 @@ pub(super) fn validate(
             complex_stiffness,
             measured_hydraulic,
             rotational,
+            static_curves,
         });
     }
 

@@ -17,6 +17,7 @@ mod nesting;
 mod number;
 pub mod orientation;
 mod read;
+mod static_curve;
 mod table;
 mod units;
 
@@ -29,6 +30,10 @@ pub use load_case::{LoadCaseFile, PointForceFile};
 pub use locate::Locations;
 pub use nesting::MAX_NESTING_DEPTH;
 pub use read::{model_text_from_bytes, read_model_text, MAX_MODEL_FILE_BYTES};
+pub use static_curve::{
+    curve_columns, CurveColumns, DynamicRateFile, StaticCurveFile, StaticCurvesFile,
+    CURVE_CSV_HEADERS,
+};
 pub use table::{
     columns as table_columns, csv_headers_described, CsvContext, CsvHeader, ExtrapolateFile,
     MeasuredAxesFile, TableColumns, TableFile, TableForm, BARE_REAL_IMAG_HEADER, CSV_HEADERS,
@@ -240,6 +245,10 @@ pub struct MountFile {
     /// w) instead of the lumped fluid model: no fluid DOF.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hydraulic_table: Option<TableFile>,
+    /// Static load-deflection curves per local axis (statics and the
+    /// operating point; the repository's docs/statics.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub static_curve: Option<StaticCurvesFile>,
     /// Rotational stiffness about u, v, w, N m/rad.
     #[serde(
         default,
@@ -399,9 +408,26 @@ impl ModelFile {
                 .flat_map(|a| [a.u.as_ref(), a.v.as_ref(), a.w.as_ref()]);
             axes.chain([m.hydraulic_table.as_ref()]).flatten()
         });
+        let curves = self.mounts.iter().flat_map(|m| {
+            m.static_curve
+                .iter()
+                .flat_map(|c| c.axes().into_iter().flatten())
+                .filter_map(|c| c.file.as_deref())
+        });
         mounts
             .chain(self.links.iter().filter_map(|l| l.table.as_ref()))
             .filter_map(|t| t.file.as_deref())
+            .chain(curves)
+    }
+
+    /// The `file` of every static curve given as a CSV, for rewriting.
+    pub fn curve_files_mut(&mut self) -> impl Iterator<Item = &mut String> {
+        self.mounts.iter_mut().flat_map(|m| {
+            m.static_curve
+                .iter_mut()
+                .flat_map(|c| c.axes_mut().into_iter().flatten())
+                .filter_map(|c| c.file.as_mut())
+        })
     }
 
     /// Parses YAML 1.2 text (JSON is accepted too). Errors name the field path

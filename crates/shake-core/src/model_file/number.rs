@@ -151,6 +151,11 @@ impl<'de> Visitor<'de> for ListVisitor {
     }
 }
 
+/// A list of numbers; its length is bounded by the text's.
+pub(super) fn list<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    <List as de::Deserialize>::deserialize(d).map(|a| a.0)
+}
+
 /// An optional list of numbers (`null` is absent); its length is bounded
 /// by the text's.
 pub(super) fn optional_list<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<f64>>, D::Error> {

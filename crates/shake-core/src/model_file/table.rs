@@ -349,13 +349,33 @@ pub fn columns(t: &TableFile, path: &str, csv: CsvContext<'_>) -> Result<TableCo
     })
 }
 
-/// Reads a table CSV (see the module docs); `path` is the `file` field.
-fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns, ModelError> {
+/// The rows of a numeric CSV named by the `file` field at `path` of a model
+/// file (relative to `base_dir`), read bounded ([`MAX_TABLE_FILE_BYTES`],
+/// [`MAX_TABLE_POINTS`] rows). `headers` are the accepted headers, described
+/// for messages by `described`. Every error names `path`, the file and its
+/// line.
+pub(super) struct CsvRows {
+    /// The file read.
+    pub full: PathBuf,
+    /// Index of its header in `headers`.
+    pub header: usize,
+    /// Its data rows.
+    pub rows: Vec<csv::Row>,
+}
+
+/// Reads the CSV `file` of field `path` (see [`CsvRows`]).
+pub(super) fn read_rows(
+    file: &str,
+    path: &str,
+    base_dir: Option<&Path>,
+    headers: &[&str],
+    described: &str,
+) -> Result<CsvRows, ModelError> {
     let given = Path::new(file);
     let full = if given.is_absolute() {
         given.to_path_buf()
     } else {
-        match csv.base_dir {
+        match base_dir {
             Some(dir) => dir.join(given),
             None => {
                 return Err(ModelError::new(
@@ -393,7 +413,7 @@ fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns,
         ),
     })?;
     let format = csv::Format {
-        headers: &CSV_HEADER_TEXTS,
+        headers,
         skip_blank_and_comments: true,
         max_rows: MAX_TABLE_POINTS,
     };
@@ -405,15 +425,17 @@ fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns,
         csv::CsvError::Header { line, text } => at(
             line,
             format!(
-                "the header must be {}, got {}",
-                csv_headers_described(),
+                "the header must be {described}, got {}",
                 crate::error::quote_found(&text)
             ),
         ),
         csv::CsvError::TooManyRows { line } => at(line, format!("at most {MAX_TABLE_POINTS} rows")),
         csv::CsvError::Fields { line, got, .. } => at(
             line,
-            format!("expected 3 comma-separated values, got {got}"),
+            format!(
+                "expected {} comma-separated values, got {got}",
+                headers.first().map_or(0, |h| h.split(',').count())
+            ),
         ),
         csv::CsvError::NotANumber { line, text, .. } => at(
             line,
@@ -424,7 +446,26 @@ fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns,
         } => at(line, format!("{name} must be a finite number, got {value}")),
     };
     let rows = csv::rows(&text, &format).map_err(error)?;
-    let header = CSV_HEADERS[rows.header()];
+    let header = rows.header();
+    let rows = rows
+        .map(|r| r.map_err(error))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(CsvRows { full, header, rows })
+}
+
+/// Reads a table CSV (see the module docs); `path` is the `file` field.
+fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns, ModelError> {
+    let CsvRows { full, header, rows } = read_rows(
+        file,
+        path,
+        csv.base_dir,
+        &CSV_HEADER_TEXTS,
+        &csv_headers_described(),
+    )?;
+    let at = |line: usize, message: String| {
+        ModelError::new(path, format!("{} line {line}: {message}", full.display()))
+    };
+    let header = CSV_HEADERS[header];
     if let (false, Some(unit)) = (header.states_unit, csv.stiffness_unit) {
         return Err(at(
             1,
@@ -443,7 +484,6 @@ fn read_csv(file: &str, path: &str, csv: CsvContext<'_>) -> Result<TableColumns,
     };
     let mut cols = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for row in rows {
-        let row = row.map_err(error)?;
         cols.0.push(row.values[0]);
         cols.1.push(row.values[1] * header.to_n_per_m);
         cols.2.push(row.values[2] * b_scale);

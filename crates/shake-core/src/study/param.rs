@@ -225,7 +225,7 @@ impl InertiaComponent {
     }
 }
 
-const MOUNT_AXES: [&str; 3] = ["u", "v", "w"];
+use crate::model::MOUNT_AXES;
 const XYZ: [&str; 3] = ["x", "y", "z"];
 
 /// One design parameter: its path and the number of the model it sets.

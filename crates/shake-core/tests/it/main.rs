@@ -43,6 +43,7 @@ mod ride_weighting;
 mod ride_weighting_tables;
 mod shared_facts;
 mod solve;
+mod static_curves;
 mod statics;
 mod study_derivative;
 mod study_evaluate;
