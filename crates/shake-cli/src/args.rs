@@ -205,12 +205,26 @@ fn band_help() -> String {
     )
 }
 
+/// `--operating-point`, shared by the commands that solve the dynamics.
+#[derive(Debug, Clone, Default, Args)]
+pub struct OperatingPointArgs {
+    /// Linearise the mounts at a static equilibrium first (body held): each
+    /// mount axis with a `static_curve` takes its dynamic rate there (its
+    /// slope times `dynamic_ratio`, or its `dynamic_rate` table at the
+    /// preload). CASE: `gravity`, or `drive:NAME` with a load case of the
+    /// model file. Stated in the headers; without it the rates are as given.
+    #[arg(long = "operating-point", value_name = "CASE")]
+    pub operating_point: Option<String>,
+}
+
 /// `shake-cli run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
+    #[command(flatten)]
+    pub operating_point: crate::args::OperatingPointArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Output directory: created if missing, locked while written, replaced
@@ -238,6 +252,9 @@ pub struct CompareArgs {
     /// `example:NAME`: each compared against A.
     #[arg(value_name = "B", required = true, num_args = 1..)]
     pub b: Vec<String>,
+    /// Every model at this operating point (see `run --operating-point`).
+    #[command(flatten)]
+    pub operating_point: OperatingPointArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Print every response common to both models, not only the seat tracks
@@ -274,9 +291,9 @@ pub struct StaticArgs {
     #[arg(long, value_name = "N_M", allow_hyphen_values = true, value_parser = finite("N_M"))]
     pub torque: Vec<f64>,
     /// The acceleration field, m/s^2, VCS, instead of gravity (1 g along
-    /// -Z): e.g. `6,0,-9.81` braking.
-    #[arg(long, value_name = "AX,AY,AZ", value_delimiter = ',', num_args = 3, allow_hyphen_values = true, value_parser = finite("AX,AY,AZ"))]
-    pub acceleration: Option<Vec<f64>>,
+    /// -Z): e.g. `-6,0,-9.81` braking at 0.6 g (X is rearward: braking pushes every mass forward, -X).
+    #[arg(long, value_name = "AX,AY,AZ", allow_hyphen_values = true, value_parser = vector3("AX,AY,AZ"))]
+    pub acceleration: Option<[f64; 3]>,
     /// A load case of the model file's `load_cases:` (repeat it for several),
     /// after the gravity and torque cases.
     #[arg(long = "load-case", value_name = "NAME")]
@@ -290,6 +307,24 @@ pub struct StaticArgs {
     /// Print JSON instead of the tables.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Three finite numbers separated by commas, for `what`.
+fn vector3(what: &'static str) -> impl Fn(&str) -> Result<[f64; 3], String> + Clone {
+    move |s: &str| {
+        let parts: Vec<&str> = s.split(',').collect();
+        if parts.len() != 3 {
+            return Err(format!(
+                "{what}: three numbers separated by commas, got {} in `{s}`",
+                parts.len()
+            ));
+        }
+        let mut v = [0.0; 3];
+        for (x, p) in v.iter_mut().zip(parts) {
+            *x = finite(what)(p)?;
+        }
+        Ok(v)
+    }
 }
 
 /// A finite number, for `what`.
@@ -369,6 +404,8 @@ pub struct ModesArgs {
     /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
+    #[command(flatten)]
+    pub operating_point: crate::args::OperatingPointArgs,
     /// Powertrain mount stiffness at this frequency in Hz (the storage part
     /// of the hydraulic mounts' dynamic stiffness) instead of static; also
     /// the storage stiffness of measured and loss-factor mounts in the

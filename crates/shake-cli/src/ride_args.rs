@@ -131,6 +131,8 @@ pub struct RideArgs {
     #[arg(value_name = "MODEL")]
     pub model: String,
     #[command(flatten)]
+    pub operating_point: crate::args::OperatingPointArgs,
+    #[command(flatten)]
     pub road: RoadArgs,
     /// Measured road profile (time domain): CSV with header
     /// distance_m,left_m,right_m, distance increasing (not necessarily

@@ -36,6 +36,8 @@ pub struct IdleArgs {
     #[arg(value_name = "MODEL")]
     pub model: String,
     #[command(flatten)]
+    pub operating_point: crate::args::OperatingPointArgs,
+    #[command(flatten)]
     pub order: OrderArgs,
     /// Also write order.csv and the plots into DIR: created if missing,
     /// locked while written, replaced as a whole on success; must be new,

@@ -2,7 +2,7 @@
 //! change in percent, `100 (B - A) / A` (shake-core's [`shake_core::compare`]),
 //! with an optional CSV of every row and seat-track overlay plots.
 
-use super::{load_model, sweep, Loaded};
+use super::{load_model_at, sweep, Loaded};
 use crate::args::CompareArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
@@ -46,11 +46,11 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
             args.b.len()
         )));
     }
-    let a = load_model(&args.a)?;
+    let a = load_model_at(&args.a, &args.operating_point)?;
     let variants: Vec<Loaded> = args
         .b
         .iter()
-        .map(|m| load_model(m))
+        .map(|m| load_model_at(m, &args.operating_point))
         .collect::<Result<_>>()?;
     let n = variants.len();
     let grid = args.sweep.freq;
@@ -132,6 +132,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                 out.write_bytes(name, svg.as_bytes())?;
             }
             let mut header = vec![format!("a: {} ({})", a.model.name(), a.source)];
+            header.extend(a.operating_point.clone());
             for (k, v) in variants.iter().enumerate() {
                 header.push(format!(
                     "{}: {} ({})",
@@ -167,6 +168,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         return Ok(text);
     }
     let mut out = String::new();
+    a.write_operating_point(&mut out);
     for (k, c) in comparisons.iter().enumerate() {
         if k > 0 {
             outln!(out);

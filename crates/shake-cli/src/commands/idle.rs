@@ -11,7 +11,7 @@
 //! Everything is computed before the first file is written, so bad input
 //! (exit 2) or a failing solve leaves no output behind.
 
-use super::{load_model, Loaded};
+use super::{load_model_at, Loaded};
 use crate::args::{AmplitudeKind, AmplitudeSpec, IdleArgs, OrderArgs, DEFAULT_TORQUE_N_M};
 use crate::error::{CliError, Result};
 use crate::output::csv;
@@ -226,7 +226,7 @@ pub fn largest(v: &[f64]) -> (usize, f64) {
 
 /// Runs `shake-cli idle`.
 pub fn idle(args: &IdleArgs) -> Result<String> {
-    let loaded = load_model(&args.model)?;
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
         Some(dir) => Some(OutputDir::create(
@@ -249,7 +249,7 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
             dir.write_bytes(name, svg.as_bytes())?;
         }
         let header = [
-            format!("model: {} ({})", loaded.model.name(), loaded.source),
+            loaded.model_line(),
             format!(
                 "excitation: {}, order {}",
                 loads_text(&args.order, &run.sweep),
@@ -348,6 +348,7 @@ fn idle_rows(r: &OrderResponse) -> Vec<(String, Option<ResponseId>, &'static str
 fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
     let (r, idle) = (&run.sweep, &run.idle);
     let mut out = String::new();
+    loaded.write_operating_point(&mut out);
     outln!(
         out,
         "{}: order {} of {}, {} rpm ({} speeds, {}..{} Hz)",

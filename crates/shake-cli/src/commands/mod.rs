@@ -53,6 +53,60 @@ pub struct Loaded {
     pub inputs: Vec<PathBuf>,
     /// What looks implausible in the model (`shake_core::plausibility`).
     pub warnings: Vec<shake_core::Note>,
+    /// The operating point the model's mounts were linearised at
+    /// (`--operating-point`), described for headers.
+    pub operating_point: Option<String>,
+}
+
+impl Loaded {
+    /// The header line naming the model, its source and its operating point.
+    pub fn model_line(&self) -> String {
+        let mut line = format!("model: {} ({})", self.model.name(), self.source);
+        if let Some(op) = &self.operating_point {
+            line.push_str("; ");
+            line.push_str(op);
+        }
+        line
+    }
+}
+
+impl Loaded {
+    /// Writes the operating point's line into a text result, if there is one.
+    pub fn write_operating_point(&self, out: &mut String) {
+        if let Some(op) = &self.operating_point {
+            out.push_str(op);
+            out.push('\n');
+        }
+    }
+}
+
+/// As [`load_model`], then, with `--operating-point CASE`, the model
+/// linearised at that load case's static equilibrium (body held): each
+/// mount axis with a static curve takes its dynamic rate there. Without the
+/// flag the model is as read.
+pub fn load_model_at(spec: &str, op: &crate::args::OperatingPointArgs) -> Result<Loaded> {
+    let mut loaded = load_model(spec)?;
+    let Some(case) = &op.operating_point else {
+        return Ok(loaded);
+    };
+    let input = |e: shake_core::ArgumentError| {
+        CliError::Input(format!(
+            "--operating-point: {}: {}",
+            loaded.source, e.message
+        ))
+    };
+    let case = shake_core::statics::operating_case(&loaded.model, case).map_err(input)?;
+    let (model, point) = match shake_core::statics::at_operating_point(&loaded.model, &case) {
+        Ok(r) => r,
+        Err(shake_core::Error::Argument(e)) => return Err(input(e)),
+        Err(e) => return Err(CliError::core(&loaded.source, e)),
+    };
+    for w in &point.warnings {
+        crate::quiet::warn(&format!("warning: {}: {w}", loaded.source));
+    }
+    loaded.operating_point = Some(point.describe(&loaded.model));
+    loaded.model = model;
+    Ok(loaded)
 }
 
 /// Reads `spec`: `example:NAME` for a built-in model, `-` for standard
@@ -104,6 +158,7 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
         source,
         inputs,
         warnings,
+        operating_point: None,
     })
 }
 

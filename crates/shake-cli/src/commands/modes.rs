@@ -4,7 +4,7 @@
 //! (body held fixed) with their energy-decoupling table and the torque roll
 //! axis, the table a mount-system designer works from.
 
-use super::load_model;
+use super::load_model_at;
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
@@ -37,7 +37,7 @@ fn energy_table(out: &mut String, title: &str, rows: &[&str], energy: &nalgebra:
 
 /// Runs `shake-cli modes`.
 pub fn modes(args: &ModesArgs) -> Result<String> {
-    let loaded = load_model(&args.model)?;
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
     let m = &loaded.model;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
@@ -58,6 +58,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     if args.json {
         outln!(out, "{}", json(m.name(), &full, &pt, &drives));
     } else {
+        loaded.write_operating_point(&mut out);
         let what = if m.body().is_some() {
             "the full vehicle"
         } else {
@@ -76,7 +77,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
             csv::write_powertrain_modes(w, &pt)
         })?;
         let header = [
-            format!("model: {} ({})", m.name(), loaded.source),
+            loaded.model_line(),
             match (args.at, args.consistent) {
                 (_, true) => "mount stiffness: consistent (each mode at its own frequency)".into(),
                 (Some(f), _) => format!("powertrain mount stiffness: at {} Hz", Num(f)),

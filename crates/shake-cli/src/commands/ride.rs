@@ -8,7 +8,7 @@
 //! acceleration history and its metrics. Everything is computed before the
 //! first file is written, so a failing input leaves no output behind.
 
-use super::{load_model, sweep, Loaded};
+use super::{load_model_at, sweep, Loaded};
 use crate::error::{CliError, Result};
 use crate::output::format::{json_f64, sig, Num};
 use crate::output::ride_csv;
@@ -137,7 +137,7 @@ pub fn sweep_rows(s: &RideSpeedSweep, speeds_kmh: &[f64]) -> Vec<RideRow> {
 
 /// Runs `shake-cli ride`.
 pub fn ride(args: &RideArgs) -> Result<String> {
-    let loaded = load_model(&args.model)?;
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
     let w = weighting(&args.weighting)?;
     let coh = coherence(&args.road)?;
     if (args.duration_s.is_some() || args.dt_s.is_some() || args.seed.is_some())
@@ -208,6 +208,7 @@ pub fn ride(args: &RideArgs) -> Result<String> {
             json_text(&loaded, seats, args, &road, coh, w, &rows, &coverage)
         );
     } else {
+        loaded.write_operating_point(&mut out);
         outln!(
             out,
             "{}: ride on {}, {} coherence, {}",
@@ -247,7 +248,7 @@ pub fn ride(args: &RideArgs) -> Result<String> {
             d.write_bytes(name, svg.as_bytes())?;
         }
         let header = [
-            format!("model: {} ({})", loaded.model.name(), loaded.source),
+            loaded.model_line(),
             format!("road: {}", road.describe()),
             format!("coherence: {}", coh.name()),
             format!("speed: {}", args.speed),
@@ -350,6 +351,7 @@ fn json_text(
         .collect();
     json!({
         "model": loaded.model.name(),
+        "operating_point": loaded.operating_point,
         "road": road.describe(),
         "coherence": coh.name(),
         "weighting": w.name(),

@@ -3,7 +3,7 @@
 //! Everything is computed (sweep, peaks, SVG text) before the first file is
 //! written, so a failing model or solve leaves no output behind.
 
-use super::{load_model, sweep, Loaded};
+use super::{load_model_at, sweep, Loaded};
 use crate::args::RunArgs;
 use crate::error::{CliError, Result};
 use crate::grid::Band;
@@ -17,7 +17,7 @@ use shake_core::{FrequencyResponse, InputKind, ResponseId};
 
 /// Runs `shake-cli run`.
 pub fn run(args: &RunArgs) -> Result<String> {
-    let loaded = load_model(&args.model)?;
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
     if loaded.model.input_names().is_empty() {
         // A powertrain-only model (mounts on rigid ground) has no road inputs.
         return Err(CliError::Input(format!(
@@ -72,7 +72,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
         dir.write_bytes(name, svg.as_bytes())?;
     }
     let header = [
-        format!("model: {} ({})", loaded.model.name(), loaded.source),
+        loaded.model_line(),
         format!("grid: {grid} Hz, {} points", grid.len()),
         format!("band: {band} Hz (peaks)"),
         format!(
@@ -254,6 +254,7 @@ fn peak_table(
     n_freq: usize,
 ) -> String {
     let mut out = String::new();
+    loaded.write_operating_point(&mut out);
     outln!(
         out,
         "{}: peaks in {band} Hz ({n_freq} frequencies)",

@@ -18,7 +18,7 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
     let field = match (&args.acceleration, args.no_gravity) {
-        (Some(a), _) => Field::Acceleration([a[0], a[1], a[2]]),
+        (Some(a), _) => Field::Acceleration(*a),
         (None, true) => Field::None,
         (None, false) => Field::Gravity,
     };
@@ -44,6 +44,9 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
         )));
     }
     let r = static_response(m, &cases, support).map_err(|e| CliError::core(&loaded.source, e))?;
+    for w in &r.warnings {
+        crate::quiet::warn(&format!("warning: {}: {w}", loaded.source));
+    }
     let mut out = String::new();
     if args.json {
         outln!(out, "{}", to_json(m.name(), &r));
@@ -125,8 +128,59 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
             rf(1),
             rf(2)
         );
+        curve_table(&mut out, m, &r, k);
+    }
+    if r.iterations > 0 {
+        outln!(
+            out,
+            "\nstatic curves: Newton's method, at most {} steps per case, relative residual {:.1e}",
+            r.iterations,
+            r.residual
+        );
     }
     Ok(out)
+}
+
+/// The mount axes with a static curve in case `k`: deflection, load, the
+/// curve's slope (the static tangent rate), the dynamic rate an operating
+/// point there gives, and the clearance to the nearer stop.
+fn curve_table(out: &mut String, m: &shake_core::Model, r: &StaticResponse, k: usize) {
+    let axes: Vec<(usize, usize)> = (0..r.mount_names.len())
+        .flat_map(|j| (0..3).map(move |a| (j, a)))
+        .filter(|&(j, a)| m.mounts()[j].static_curves[a].is_some())
+        .collect();
+    if axes.is_empty() {
+        return;
+    }
+    outln!(
+        out,
+        "  static curves: {:<12}  {:>10}  {:>10}  {:>14}  {:>15}  {:>14}",
+        "mount.axis",
+        "d (mm)",
+        "F (N)",
+        "rate (kN/m)",
+        "dynamic (kN/m)",
+        "to stop (mm)"
+    );
+    for (j, a) in axes {
+        let curve = m.mounts()[j].static_curves[a].as_ref().expect("filtered");
+        let d = r.mount_deflection[[k, j, a]];
+        let clearance = r.mount_clearance[[k, j, a]];
+        outln!(
+            out,
+            "                 {:<12}  {:>10}  {:>10}  {:>14}  {:>15}  {:>14}",
+            format!("{}.{}", crate::error::printable(&r.mount_names[j]), AXES[a]),
+            sig(d * 1e3, 4),
+            sig(r.mount_load[[k, j, a]], 4),
+            sig(r.mount_rate[[k, j, a]] * 1e-3, 4),
+            sig(curve.dynamic_rate(d).0 * 1e-3, 4),
+            if clearance.is_finite() {
+                sig(clearance * 1e3, 4)
+            } else {
+                "no stops".to_string()
+            }
+        );
+    }
 }
 
 fn to_json(model: &str, r: &StaticResponse) -> serde_json::Value {
@@ -134,6 +188,8 @@ fn to_json(model: &str, r: &StaticResponse) -> serde_json::Value {
         "model": model,
         "support": match r.support { Support::BodyHeld => "body_held", Support::FullVehicle => "full_vehicle" },
         "residual": json_f64(r.residual),
+        "newton_steps": r.iterations,
+        "warnings": r.warnings,
         "cases": r.cases.iter().enumerate().map(|(k, name)| json!({
             "name": name,
             "powertrain_displacement": {
@@ -152,6 +208,12 @@ fn to_json(model: &str, r: &StaticResponse) -> serde_json::Value {
                     "name": name,
                     "deflection_m": axes(&|i| r.mount_deflection[[k, j, i]]),
                     "load_n": axes(&|i| r.mount_load[[k, j, i]]),
+                    "rate_n_per_m": axes(&|i| r.mount_rate[[k, j, i]]),
+                    // null: no stops on that axis.
+                    "clearance_m": AXES.iter().enumerate().map(|(i, ax)| {
+                        let c = r.mount_clearance[[k, j, i]];
+                        (ax.to_string(), if c.is_finite() { json_f64(c) } else { serde_json::Value::Null })
+                    }).collect::<serde_json::Map<String, serde_json::Value>>(),
                     "moment_n_m": {
                         "x": json_f64(r.mount_moment[[k, j, 0]]),
                         "y": json_f64(r.mount_moment[[k, j, 1]]),

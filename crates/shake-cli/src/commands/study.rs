@@ -8,7 +8,7 @@
 //! solve) is a row with NaN metrics and its error in `designs.csv`; the
 //! others are kept.
 
-use super::{load_model, Loaded};
+use super::{load_model_at, Loaded};
 use crate::error::{printable, CliError, Result};
 use crate::output::format::sig;
 use crate::output::names::plot_file;
@@ -63,6 +63,8 @@ pub struct StudyArgs {
     /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
     #[arg(value_name = "MODEL")]
     pub model: String,
+    #[command(flatten)]
+    pub operating_point: crate::args::OperatingPointArgs,
     /// Study file (YAML, docs/study-cli.md).
     #[arg(value_name = "STUDY")]
     pub study: PathBuf,
@@ -291,7 +293,7 @@ fn render_err(file: &str) -> impl Fn(String) -> CliError + '_ {
 
 /// Runs `shake-cli study`.
 pub fn study(args: &StudyArgs) -> Result<String> {
-    let loaded = load_model(&args.model)?;
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
     let spec = study_file::read(&args.study, &loaded.model)?;
     // Locked and checked before the work, so a run that cannot write (or
     // would replace one of its inputs) fails at once.
@@ -518,6 +520,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         };
         let mut summary = serde_json::json!({
             "model": loaded.source,
+            "operating_point": loaded.operating_point,
             "designs": n,
             "failed": n_failed,
             "files": files,
@@ -542,6 +545,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         return Ok(format!("{summary:#}\n"));
     }
     let mut out = String::new();
+    loaded.write_operating_point(&mut out);
     match &found.optimum {
         None => outln!(out, "{name}: {what}: {n} designs, {n_failed} failed"),
         Some(_) => outln!(out, "{name}: {what}"),

@@ -68,7 +68,7 @@ fn static_bad_input_exits_2() {
         ),
         (
             vec!["static", "example:sedan-hem", "--acceleration", "1,2"],
-            "3 values",
+            "three numbers separated by commas",
         ),
     ] {
         let r = shake(t.path(), &args);
@@ -119,4 +119,156 @@ fn static_solves_the_named_load_cases() {
         "{}",
         bad.stderr
     );
+}
+
+#[test]
+fn static_curves_print_their_rates_and_warn_past_a_stop() {
+    let t = tmp();
+    let r = shake(
+        t.path(),
+        &[
+            "static",
+            "example:sedan-hem-i4",
+            "--acceleration",
+            "-6,0,-9.81",
+            "--torque",
+            "800",
+            "--json",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let model = Model::example("sedan-hem-i4").unwrap();
+    let field = shake_core::statics::Field::Acceleration([-6.0, 0.0, -9.81]);
+    let cases = shake_core::statics::cases(&model, field, &[800.0], &[]).unwrap();
+    let core = static_response(&model, &cases, Support::BodyHeld).unwrap();
+    for (k, case) in v["cases"].as_array().unwrap().iter().enumerate() {
+        for (j, mount) in case["mounts"].as_array().unwrap().iter().enumerate() {
+            for (i, a) in ["u", "v", "w"].iter().enumerate() {
+                assert_eq!(
+                    mount["load_n"][a].as_f64().unwrap(),
+                    core.mount_load[[k, j, i]]
+                );
+                assert_eq!(
+                    mount["rate_n_per_m"][a].as_f64().unwrap(),
+                    core.mount_rate[[k, j, i]]
+                );
+                let c = core.mount_clearance[[k, j, i]];
+                if c.is_finite() {
+                    assert_eq!(mount["clearance_m"][a].as_f64().unwrap(), c);
+                } else {
+                    assert!(mount["clearance_m"][a].is_null());
+                }
+            }
+        }
+    }
+    // 800 N m drives the rear roll restrictor past its stop: a warning, in
+    // the JSON and on stderr.
+    assert!(!core.warnings.is_empty());
+    assert_eq!(v["warnings"].as_array().unwrap().len(), core.warnings.len());
+    assert!(
+        r.stderr.contains("mount `rear` u deflects") && r.stderr.contains("past its stop"),
+        "{}",
+        r.stderr
+    );
+    let text = shake(t.path(), &["static", "example:sedan-hem-i4"]);
+    assert!(
+        text.stdout.contains("static curves: mount.axis"),
+        "{}",
+        text.stdout
+    );
+    assert!(text.stdout.contains("left.w"), "{}", text.stdout);
+}
+
+#[test]
+fn the_operating_point_is_stated_and_changes_the_modes() {
+    let t = tmp();
+    let model = Model::example("sedan-hem-i4").unwrap();
+    let case = shake_core::statics::operating_case(&model, "drive:drive_1st").unwrap();
+    let (at, _) = shake_core::statics::at_operating_point(&model, &case).unwrap();
+    let f = shake_core::modes::vehicle::natural_frequencies_hz(&at).unwrap();
+    let r = shake(
+        t.path(),
+        &[
+            "modes",
+            "example:sedan-hem-i4",
+            "--operating-point",
+            "drive:drive_1st",
+            "--json",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    for (j, m) in modes.iter().enumerate() {
+        let got = m["frequency_hz"].as_f64().unwrap();
+        assert!(
+            (got - f[j]).abs() < 1e-9 * f[j],
+            "mode {j}: {got} vs {}",
+            f[j]
+        );
+    }
+    let text = shake(
+        t.path(),
+        &[
+            "modes",
+            "example:sedan-hem-i4",
+            "--operating-point",
+            "gravity",
+        ],
+    );
+    assert!(
+        text.stdout
+            .starts_with("operating point `gravity` (mount rates at its static deflection"),
+        "{}",
+        text.stdout
+    );
+    assert!(text.stdout.contains("left.w 244.1 kN/m"), "{}", text.stdout);
+    // A run's written header says it too.
+    let out = t.path().join("op");
+    let run = shake(
+        t.path(),
+        &[
+            "run",
+            "example:sedan-hem-i4",
+            "--operating-point",
+            "gravity",
+            "--freq",
+            "1:5:1",
+            "--no-frf",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let summary = std::fs::read_to_string(out.join("run.txt")).unwrap();
+    assert!(summary.contains("; operating point `gravity`"), "{summary}");
+    for (args, needle) in [
+        (
+            vec![
+                "modes",
+                "example:sedan-hem-i4",
+                "--operating-point",
+                "drive:nope",
+            ],
+            "no load case named `nope`",
+        ),
+        (
+            vec!["modes", "example:sedan-hem", "--operating-point", "gravity"],
+            "has a `static_curve`",
+        ),
+        (
+            vec![
+                "idle",
+                "example:sedan-hem-i4",
+                "--operating-point",
+                "uphill",
+            ],
+            "takes `gravity`, or `drive:<name>`",
+        ),
+    ] {
+        let r = shake(t.path(), &args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
+    }
 }

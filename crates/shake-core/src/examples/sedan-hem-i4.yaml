@@ -36,15 +36,43 @@ mounts:
     position: [-0.05, -0.40, 0.70]
     stiffness: [100.0e+3, 80.0e+3, 180.0e+3]
     damping: [60.0, 60.0, 100.0]
+    # The supplier's static curve along w (m, N; illustrative): 180 kN/m
+    # about zero load, progressive in compression and rebound, stops at +-8 mm.
+    # The dynamic rate is 1.25 times its slope (`--operating-point`).
+    static_curve:
+      w:
+        deflection: [-0.010, -0.007, -0.005, -0.003, 0.0, 0.003, 0.005, 0.007]
+        force: [-2600.0, -1500.0, -950.0, -540.0, 0.0, 540.0, 950.0, 1500.0]
+        stops: [-0.008, 0.008]
+        dynamic_ratio: 1.25
   - name: front
     position: [-0.35, 0.0, 0.40]
     stiffness: [60.0e+3, 30.0e+3, 40.0e+3]
     damping: [40.0, 30.0, 30.0]
+    # The roll restrictors take the drive torque along u: progressive, stops at +-6 mm.
+    static_curve:
+      u:
+        deflection: [-0.008, -0.006, -0.004, -0.002, 0.0, 0.002, 0.004, 0.006, 0.008]
+        force: [-1400.0, -600.0, -260.0, -120.0, 0.0, 120.0, 260.0, 600.0, 1400.0]
+        stops: [-0.006, 0.006]
+        dynamic_ratio: 1.3
   - name: rear
     position: [0.30, 0.0, 0.35]
     axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}
     stiffness: [80.0e+3, 30.0e+3, 40.0e+3]
     damping: [50.0, 30.0, 30.0]
+    static_curve:
+      u:
+        deflection: [-0.008, -0.006, -0.004, -0.002, 0.0, 0.002, 0.004, 0.006, 0.008]
+        force: [-1870.0, -800.0, -350.0, -160.0, 0.0, 160.0, 350.0, 800.0, 1870.0]
+        stops: [-0.006, 0.006]
+        dynamic_ratio: 1.3
+# Static load cases (`shake-cli static --load-case NAME`, `--operating-point
+# drive:NAME`): torques about the crank axis, N m, on top of gravity
+# (illustrative: the engine's torque times the gear ratios, as the mounts see it).
+load_cases:
+  - {name: drive_1st, torque: 300.0}
+  - {name: coast, torque: -120.0}
 wheels:
   - {name: LF, position: [0.0, -0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}
   - {name: RF, position: [0.0, 0.77], unsprung_mass: 40.0, suspension: {stiffness: 26.0e+3, damping: 1800.0}, tire: {stiffness: 200.0e+3}}

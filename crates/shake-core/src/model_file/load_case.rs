@@ -16,7 +16,7 @@ pub struct LoadCaseFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<bool>,
     /// m/s^2, VCS: the acceleration field instead of gravity (braking,
-    /// cornering: e.g. `[6.0, 0.0, -9.81]`).
+    /// cornering: braking at 0.6 g is `[-6.0, 0.0, -9.81]`, every mass pushed forward, -X).
     #[serde(
         default,
         skip_serializing_if = "Option::is_none",

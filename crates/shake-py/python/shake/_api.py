@@ -589,7 +589,7 @@ class Model(_Wrapper):
         torque, an engine torque times the gear ratio), then each load case
         of the model file's ``load_cases:`` named in ``load_cases`` (a list
         of names, or ``True`` for all of them: :attr:`load_case_names`). ``acceleration``
-        (m/s^2, VCS, e.g. ``(6.0, 0.0, -9.81)`` braking) replaces gravity.
+        (m/s^2, VCS, e.g. ``(-6.0, 0.0, -9.81)`` braking at 0.6 g: X is rearward) replaces gravity.
         The body is held unless ``full_vehicle`` (the whole vehicle on its
         tyres). A hydraulic mount takes its static rate ``K*(0)``.
 
