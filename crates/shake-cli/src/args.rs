@@ -307,6 +307,12 @@ pub struct StaticArgs {
     /// Print JSON instead of the tables.
     #[arg(long)]
     pub json: bool,
+    /// Also write static.csv (per case, mount and axis), static.json and a
+    /// plot per mount with static curves (static_curve_<mount>.svg: each
+    /// curve with its stops and the cases' operating points) into DIR:
+    /// created if missing, replaced as a whole on success.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
 }
 
 /// Three finite numbers separated by commas, for `what`.

@@ -23,6 +23,7 @@ mod error;
 mod grid;
 mod output;
 mod plot;
+mod plot_static;
 mod plot_study;
 mod quiet;
 mod ride_args;

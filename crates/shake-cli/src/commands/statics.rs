@@ -8,6 +8,9 @@ use super::load_model;
 use crate::args::StaticArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::{json_f64, sig};
+use crate::output::names::plot_file;
+use crate::output::OutputDir;
+use crate::plot_static::{curves_svg, CurvePanel};
 use serde_json::json;
 use shake_core::statics::{static_response, Field, StaticResponse, Support};
 
@@ -43,24 +46,45 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
             loaded.source
         )));
     }
+    // Locked and checked before the work, so a run that cannot write fails at once.
+    let dir = match &args.out {
+        Some(dir) => Some(OutputDir::create(dir, "static", &loaded.inputs)?),
+        None => None,
+    };
     let r = static_response(m, &cases, support).map_err(|e| CliError::core(&loaded.source, e))?;
     for w in &r.warnings {
         crate::quiet::warn(&format!("warning: {}: {w}", loaded.source));
     }
+    let json = to_json(m.name(), &r);
+    let wrote = match dir {
+        Some(mut dir) => {
+            dir.write("static.csv", |w| crate::output::csv::write_static(w, &r))?;
+            let text = serde_json::to_string_pretty(&json).expect("JSON values always serialise");
+            dir.write_bytes("static.json", format!("{text}\n").as_bytes())?;
+            for (j, name) in r.mount_names.iter().enumerate() {
+                if let Some(svg) = curve_plot(m, &r, j)? {
+                    dir.write_bytes(&plot_file("static_curve_", name), svg.as_bytes())?;
+                }
+            }
+            let header = [
+                loaded.model_line(),
+                format!("support: {}", support_text(m, r.support)),
+                format!("cases: {}", r.cases.join("; ")),
+            ];
+            Some(dir.finish(&header)?)
+        }
+        None => None,
+    };
     let mut out = String::new();
     if args.json {
-        outln!(out, "{}", to_json(m.name(), &r));
+        outln!(out, "{json}");
         return Ok(out);
     }
-    let held = match r.support {
-        Support::BodyHeld if m.body().is_some() => "the body held",
-        Support::BodyHeld => "mounts on the ground",
-        Support::FullVehicle => "the whole vehicle on its tyres",
-    };
     outln!(
         out,
-        "{}: static equilibrium, {held}; hydraulic mounts at their static rate K*(0)",
-        loaded.source
+        "{}: static equilibrium, {}; hydraulic mounts at their static rate K*(0)",
+        loaded.source,
+        support_text(m, r.support)
     );
     outln!(
         out,
@@ -138,7 +162,65 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
             r.residual
         );
     }
+    if let Some(wrote) = wrote {
+        outln!(out, "\n{wrote}");
+    }
     Ok(out)
+}
+
+fn support_text(m: &shake_core::Model, support: Support) -> &'static str {
+    match support {
+        Support::BodyHeld if m.body().is_some() => "the body held",
+        Support::BodyHeld => "mounts on the ground",
+        Support::FullVehicle => "the whole vehicle on its tyres",
+    }
+}
+
+/// Mount `j`'s static curves with every case's operating point, if it has any.
+fn curve_plot(m: &shake_core::Model, r: &StaticResponse, j: usize) -> Result<Option<String>> {
+    let mount = &m.mounts()[j];
+    let panels: Vec<CurvePanel> = (0..3)
+        .filter_map(|a| mount.static_curves[a].as_ref().map(|c| (a, c)))
+        .map(|(a, c)| {
+            let (d, f) = c.points();
+            let points: Vec<(String, f64, f64)> = r
+                .cases
+                .iter()
+                .enumerate()
+                .map(|(k, name)| {
+                    (
+                        name.clone(),
+                        r.mount_deflection[[k, j, a]],
+                        r.mount_load[[k, j, a]],
+                    )
+                })
+                .collect();
+            // The curve over its data and every operating point, finely.
+            let lo = points.iter().map(|p| p.1).fold(d[0], f64::min);
+            let hi = points.iter().map(|p| p.1).fold(d[d.len() - 1], f64::max);
+            let n = 400;
+            let curve = (0..=n)
+                .map(|i| {
+                    let x = lo + (hi - lo) * i as f64 / n as f64;
+                    (x, c.force(x))
+                })
+                .collect();
+            CurvePanel {
+                title: format!("{}.{}", mount.name, AXES[a]),
+                curve,
+                data: d.iter().copied().zip(f.iter().copied()).collect(),
+                stops: c.stops,
+                points,
+            }
+        })
+        .collect();
+    if panels.is_empty() {
+        return Ok(None);
+    }
+    let title = format!("{}: static curves of mount {}", m.name(), mount.name);
+    curves_svg(&title, &panels)
+        .map(Some)
+        .map_err(|e| CliError::Output(format!("cannot draw the static curves: {e}")))
 }
 
 /// The mount axes with a static curve in case `k`: deflection, load, the

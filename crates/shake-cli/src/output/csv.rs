@@ -14,6 +14,41 @@ pub const PEAKS_HEADER: &str = "response,input,unit,frequency_hz,magnitude,at_ba
 /// Header of `mount_stiffness.csv`.
 pub const MOUNT_STIFFNESS_HEADER: &str = "frequency_hz,mount,real,imag,magnitude,loss_angle_deg";
 
+/// Header of `static.csv`.
+pub const STATIC_HEADER: &str =
+    "case,mount,axis,deflection_m,load_n,rate_n_per_m,clearance_m,moment_n_m";
+
+/// `static.csv`: one row per load case (outer), mount and local axis u, v,
+/// w: the deflection, the load on the body, the static tangent rate, the
+/// clearance to the nearer stop (empty where no stops are given) and the
+/// moment on the body about the VCS axis of the same index.
+pub fn write_static(w: &mut dyn Write, r: &shake_core::statics::StaticResponse) -> io::Result<()> {
+    writeln!(w, "{STATIC_HEADER}")?;
+    for (k, case) in r.cases.iter().enumerate() {
+        for (j, mount) in r.mount_names.iter().enumerate() {
+            for (a, axis) in ["u", "v", "w"].iter().enumerate() {
+                let clearance = r.mount_clearance[[k, j, a]];
+                writeln!(
+                    w,
+                    "{},{},{axis},{},{},{},{},{}",
+                    field(case),
+                    field(mount),
+                    Num(r.mount_deflection[[k, j, a]]),
+                    Num(r.mount_load[[k, j, a]]),
+                    Num(r.mount_rate[[k, j, a]]),
+                    if clearance.is_finite() {
+                        Num(clearance).to_string()
+                    } else {
+                        String::new()
+                    },
+                    Num(r.mount_moment[[k, j, a]]),
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `frf.csv`: one row per frequency (outermost), response (in
 /// [`FrequencyResponse::response_ids`] order) and input (wheels, then
 /// excitations); `unit` is the response's unit per unit of the row's input.

@@ -22,7 +22,7 @@ const FORMAT: &str = "shake-output/1";
 
 /// The commands that write an output directory: the one list a manifest's
 /// `command` is checked against (and [`super::OutputDir::create`] asserts).
-pub const COMMANDS: [&str; 7] = [
+pub const COMMANDS: [&str; 8] = [
     "run",
     "compare",
     "modes",
@@ -30,6 +30,7 @@ pub const COMMANDS: [&str; 7] = [
     "ride",
     "idle",
     "study",
+    "static",
 ];
 
 /// A manifest larger than this is not one of ours.

@@ -55,12 +55,21 @@ pub const FIXED: &[&str] = &[
     "tornado.svg",
     "history.svg",
     "study.txt",
+    "static.csv",
+    "static.json",
+    "static.txt",
 ];
 
 /// Prefixes of the plot files named after a seat track, a mount or a study
 /// parameter (followed
 /// by [`file_stem`] of the name and `.svg`).
-pub const PLOT_PREFIXES: &[&str] = &["seat_", "mount_", "compare_seat_", "param_"];
+pub const PLOT_PREFIXES: &[&str] = &[
+    "seat_",
+    "mount_",
+    "compare_seat_",
+    "param_",
+    "static_curve_",
+];
 
 /// Files of a comparison with several variants: a [`FIXED`] name of
 /// `compare` with the variant's letter (B to Z) before the extension

@@ -272,3 +272,69 @@ fn the_operating_point_is_stated_and_changes_the_modes() {
         assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
     }
 }
+
+#[test]
+fn static_out_writes_the_table_and_a_plot_per_curved_mount() {
+    let t = tmp();
+    let out = t.path().join("s");
+    let args = [
+        "static",
+        "example:sedan-hem-i4",
+        "--load-case",
+        "drive_1st",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let r = shake(t.path(), &args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| !f.starts_with('.'))
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "static.csv",
+            "static.json",
+            "static.txt",
+            "static_curve_front.svg",
+            "static_curve_left.svg",
+            "static_curve_rear.svg"
+        ]
+    );
+    let csv = std::fs::read_to_string(out.join("static.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        rows[0],
+        "case,mount,axis,deflection_m,load_n,rate_n_per_m,clearance_m,moment_n_m"
+    );
+    assert_eq!(rows.len(), 1 + 2 * 4 * 3);
+    // The csv's numbers are the core's; a linear axis has no clearance.
+    let model = Model::example("sedan-hem-i4").unwrap();
+    let cases = shake_core::statics::cases(
+        &model,
+        shake_core::statics::Field::Gravity,
+        &[],
+        &["drive_1st"],
+    )
+    .unwrap();
+    let core = static_response(&model, &cases, Support::BodyHeld).unwrap();
+    let left_w: Vec<&str> = rows[1 + 3 + 2].split(',').collect();
+    assert_eq!(&left_w[..3], ["gravity", "left", "w"]);
+    assert_eq!(
+        left_w[3].parse::<f64>().unwrap(),
+        core.mount_deflection[[0, 1, 2]]
+    );
+    assert_eq!(
+        left_w[6].parse::<f64>().unwrap(),
+        core.mount_clearance[[0, 1, 2]]
+    );
+    assert_eq!(rows[1].split(',').nth(6), Some(""));
+    let svg = std::fs::read_to_string(out.join("static_curve_rear.svg")).unwrap();
+    assert!(svg.contains("drive_1st") && svg.contains("rear.u"), "{svg}");
+    // Run again: replaced as a whole.
+    let again = shake(t.path(), &args);
+    assert_eq!(again.code, 0, "{}", again.stderr);
+}
