@@ -475,3 +475,47 @@ fn statics_md_quotes_the_solver() {
         missing.join("\n")
     );
 }
+
+/// docs/statics.md's table of sedan-hem-i4's curve axes under `drive_1st`
+/// and the mode its operating point moves are the solver's.
+#[test]
+fn statics_md_quotes_the_curves_and_the_operating_point() {
+    use shake_core::modes::vehicle::natural_frequencies_hz;
+    use shake_core::statics::{
+        at_operating_point, cases, operating_case, static_response, Field, Support,
+    };
+    let model = shake_core::Model::example("sedan-hem-i4").unwrap();
+    let c = cases(&model, Field::None, &[], &["drive_1st"]).unwrap();
+    let r = static_response(&model, &c, Support::BodyHeld).unwrap();
+    let doc = read("docs/statics.md");
+    let mut missing = Vec::new();
+    for (label, j, a) in [("left.w", 1, 2), ("front.u", 2, 0), ("rear.u", 3, 0)] {
+        let curve = model.mounts()[j].static_curves[a].as_ref().unwrap();
+        let d = r.mount_deflection[[0, j, a]];
+        let row = format!(
+            "| {label} | {:.3} | {:.1} | {:.1} | {:.1} | {:.3} |",
+            d * 1e3,
+            r.mount_load[[0, j, a]],
+            r.mount_rate[[0, j, a]] * 1e-3,
+            curve.dynamic_rate(d).0 * 1e-3,
+            r.mount_clearance[[0, j, a]] * 1e3
+        );
+        if !doc.contains(&row) {
+            missing.push(row);
+        }
+    }
+    let case = operating_case(&model, "drive:drive_1st").unwrap();
+    let (at, _) = at_operating_point(&model, &case).unwrap();
+    let before = natural_frequencies_hz(&model).unwrap();
+    let after = natural_frequencies_hz(&at).unwrap();
+    // The fore-aft mode: the fifth of the full vehicle in both.
+    let modes = format!("rises from {:.3} Hz to {:.3} Hz", before[4], after[4]);
+    if !doc.contains(&modes) {
+        missing.push(modes);
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/statics.md should have\n{}",
+        missing.join("\n")
+    );
+}

@@ -3,7 +3,7 @@
 //! data points as small circles, the stops as dashed vertical lines and each
 //! load case's operating point as a filled marker named in the legend.
 
-use crate::plot::panel_chart;
+use crate::plot::{draw_legend, panel_chart};
 use plotters::prelude::*;
 
 const CURVE: RGBColor = RGBColor(0, 114, 178);
@@ -123,14 +123,7 @@ pub fn curves_svg(title: &str, panels: &[CurvePanel]) -> Result<String, String> 
                         .legend(move |(x, y)| Circle::new((x + 11, y), 5, color.filled()));
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .label_font(("sans-serif", 13))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         root.present().map_err(|e| e.to_string())?;
     }

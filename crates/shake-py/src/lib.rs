@@ -155,6 +155,11 @@ fn energy_columns(dof_names: &[String]) -> Vec<String> {
 
 // --- Model -------------------------------------------------------------------
 
+/// `(mount, axis, deflection_m, load_n, static_rate, dynamic_rate, rate_before)`.
+type OperatingRateTuple = (String, &'static str, f64, f64, f64, f64, f64);
+/// `(case, description, warnings, rates)`.
+type OperatingPointTuple = (String, String, Vec<String>, Vec<OperatingRateTuple>);
+
 /// A validated model and its assembled solver (see `shake.Model`).
 #[pyclass(module = "shake._shake", name = "Model", frozen)]
 struct PyModel {
@@ -162,6 +167,9 @@ struct PyModel {
     solver: Arc<Solver>,
     /// The same without mount forces, for `mount_forces=False` sweeps.
     lean_solver: Arc<Solver>,
+    /// Where the mounts were linearised, for a model made by
+    /// `at_operating_point`.
+    operating_point: Option<shake_core::statics::OperatingPoint>,
 }
 
 impl PyModel {
@@ -172,6 +180,7 @@ impl PyModel {
             model,
             solver: Arc::new(solver),
             lean_solver,
+            operating_point: None,
         }
     }
 }
@@ -443,6 +452,48 @@ impl PyModel {
             load_cases,
             full_vehicle,
         )
+    }
+
+    /// This model linearised at the static equilibrium of `case`
+    /// (`gravity`, `drive:<name>` or a load case's name), body held.
+    fn at_operating_point(&self, py: Python<'_>, case: &str) -> ShakeResult<Self> {
+        let case = shake_core::statics::operating_case(&self.model, case)
+            .map_err(shake_core::Error::from)?;
+        let (model, point) =
+            py.detach(|| shake_core::statics::at_operating_point(&self.model, &case))?;
+        let mut out = Self::new(model);
+        out.operating_point = Some(point);
+        Ok(out)
+    }
+
+    /// `None`, or `(case, description, warnings, rates)` with one rate per
+    /// mount axis with a static curve: `(mount, axis, deflection_m, load_n,
+    /// static_rate, dynamic_rate, rate_before)` (N/m).
+    #[getter]
+    fn operating_point(&self) -> Option<OperatingPointTuple> {
+        let p = self.operating_point.as_ref()?;
+        let rates = p
+            .rates
+            .iter()
+            .map(|r| {
+                (
+                    self.model.mounts()[r.mount].name.clone(),
+                    shake_core::model::MOUNT_AXES[r.axis],
+                    r.deflection,
+                    r.load,
+                    r.static_rate,
+                    r.dynamic_rate,
+                    r.rate_before,
+                )
+            })
+            .collect();
+        // Described against the names, which the linearised model keeps.
+        Some((
+            p.case.clone(),
+            p.describe(&self.model),
+            p.warnings.clone(),
+            rates,
+        ))
     }
 
     #[getter]

@@ -23,7 +23,11 @@ pub struct PyStaticResponse {
     mount_deflection: Array3<f64>,
     mount_load: Array3<f64>,
     mount_moment: Array3<f64>,
+    mount_rate: Array3<f64>,
+    mount_clearance: Array3<f64>,
     resultant_force: Array2<f64>,
+    newton_steps: usize,
+    warnings: Vec<String>,
 }
 
 impl From<StaticResponse> for PyStaticResponse {
@@ -39,7 +43,11 @@ impl From<StaticResponse> for PyStaticResponse {
             mount_deflection: r.mount_deflection,
             mount_load: r.mount_load,
             mount_moment: r.mount_moment,
+            mount_rate: r.mount_rate,
+            mount_clearance: r.mount_clearance,
             resultant_force: r.resultant_force,
+            newton_steps: r.iterations,
+            warnings: r.warnings,
         }
     }
 }
@@ -113,6 +121,22 @@ impl PyStaticResponse {
     #[getter]
     fn mount_moment<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray3<f64>> {
         view(slf.as_any(), &slf.get().mount_moment)
+    }
+    #[getter]
+    fn mount_rate<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray3<f64>> {
+        view(slf.as_any(), &slf.get().mount_rate)
+    }
+    #[getter]
+    fn mount_clearance<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray3<f64>> {
+        view(slf.as_any(), &slf.get().mount_clearance)
+    }
+    #[getter]
+    fn newton_steps(&self) -> usize {
+        self.newton_steps
+    }
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
     #[getter]
     fn resultant_force<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<f64>> {

@@ -47,6 +47,16 @@ pub fn entries(dir: &Path) -> Vec<String> {
     v
 }
 
+/// Each of `cases` (arguments, a text its message must hold) exits with
+/// code 2, bad input.
+pub fn assert_bad_input(dir: &Path, cases: &[(Vec<&str>, &str)]) {
+    for (args, needle) in cases {
+        let r = shake(dir, args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
+    }
+}
+
 /// A CSV file: its header and rows (the files these tests read have no
 /// quoted fields).
 pub struct Csv {

@@ -56,25 +56,24 @@ fn static_bad_input_exits_2() {
     let t = tmp();
     let pt = write(t.path(), "pt.yaml", &powertrain_only_yaml());
     let pt = pt.to_str().unwrap();
-    for (args, needle) in [
-        (
-            vec!["static", "example:sedan-hem", "--no-gravity"],
-            "nothing left to solve",
-        ),
-        (vec!["static", pt, "--full-vehicle"], "powertrain-only"),
-        (
-            vec!["static", "example:sedan-hem", "--torque", "nan"],
-            "must be finite",
-        ),
-        (
-            vec!["static", "example:sedan-hem", "--acceleration", "1,2"],
-            "three numbers separated by commas",
-        ),
-    ] {
-        let r = shake(t.path(), &args);
-        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
-    }
+    assert_bad_input(
+        t.path(),
+        &[
+            (
+                vec!["static", "example:sedan-hem", "--no-gravity"],
+                "nothing left to solve",
+            ),
+            (vec!["static", pt, "--full-vehicle"], "powertrain-only"),
+            (
+                vec!["static", "example:sedan-hem", "--torque", "nan"],
+                "must be finite",
+            ),
+            (
+                vec!["static", "example:sedan-hem", "--acceleration", "1,2"],
+                "three numbers separated by commas",
+            ),
+        ],
+    );
 }
 
 #[test]
@@ -243,34 +242,33 @@ fn the_operating_point_is_stated_and_changes_the_modes() {
     assert_eq!(run.code, 0, "{}", run.stderr);
     let summary = std::fs::read_to_string(out.join("run.txt")).unwrap();
     assert!(summary.contains("; operating point `gravity`"), "{summary}");
-    for (args, needle) in [
-        (
-            vec![
-                "modes",
-                "example:sedan-hem-i4",
-                "--operating-point",
-                "drive:nope",
-            ],
-            "no load case named `nope`",
-        ),
-        (
-            vec!["modes", "example:sedan-hem", "--operating-point", "gravity"],
-            "has a `static_curve`",
-        ),
-        (
-            vec![
-                "idle",
-                "example:sedan-hem-i4",
-                "--operating-point",
-                "uphill",
-            ],
-            "takes `gravity`, or `drive:<name>`",
-        ),
-    ] {
-        let r = shake(t.path(), &args);
-        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
-    }
+    assert_bad_input(
+        t.path(),
+        &[
+            (
+                vec![
+                    "modes",
+                    "example:sedan-hem-i4",
+                    "--operating-point",
+                    "drive:nope",
+                ],
+                "no load case named `nope`",
+            ),
+            (
+                vec!["modes", "example:sedan-hem", "--operating-point", "gravity"],
+                "has a `static_curve`",
+            ),
+            (
+                vec![
+                    "idle",
+                    "example:sedan-hem-i4",
+                    "--operating-point",
+                    "uphill",
+                ],
+                "takes `gravity`, or `drive:<name>`",
+            ),
+        ],
+    );
 }
 
 #[test]
@@ -287,12 +285,10 @@ fn static_out_writes_the_table_and_a_plot_per_curved_mount() {
     ];
     let r = shake(t.path(), &args);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let mut files: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+    let files: Vec<String> = entries(&out)
+        .into_iter()
         .filter(|f| !f.starts_with('.'))
         .collect();
-    files.sort();
     assert_eq!(
         files,
         [
@@ -332,6 +328,7 @@ fn static_out_writes_the_table_and_a_plot_per_curved_mount() {
         core.mount_clearance[[0, 1, 2]]
     );
     assert_eq!(rows[1].split(',').nth(6), Some(""));
+    assert_svg(&out.join("static_curve_rear.svg"));
     let svg = std::fs::read_to_string(out.join("static_curve_rear.svg")).unwrap();
     assert!(svg.contains("drive_1st") && svg.contains("rear.u"), "{svg}");
     // Run again: replaced as a whole.

@@ -54,6 +54,8 @@ __all__ = [
     "ModelError",
     "ModelWarning",
     "Modes",
+    "OperatingPoint",
+    "OperatingRate",
     "MountFit",
     "Optimum",
     "OrderResponse",
@@ -64,6 +66,7 @@ __all__ = [
     "ShakeError",
     "SolveError",
     "StaticResponse",
+    "StaticWarning",
     "Study",
     "TimeHistory",
     "compare",
@@ -159,7 +162,7 @@ from ._api import (  # noqa: E402
 )
 from ._fit import MountFit, fit_hydraulic_mount  # noqa: E402
 from ._order import OrderResponse  # noqa: E402
-from ._static import StaticResponse  # noqa: E402
+from ._static import OperatingPoint, OperatingRate, StaticResponse, StaticWarning  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
 from ._study import DesignError, DesignWarning, Study  # noqa: E402
 from ._optimize import Optimum  # noqa: E402
@@ -184,7 +187,10 @@ for _obj in (
     PowertrainModes,
     RideResponse,
     Road,
+    OperatingPoint,
+    OperatingRate,
     StaticResponse,
+    StaticWarning,
     Study,
     TimeHistory,
     compare,

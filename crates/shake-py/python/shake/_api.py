@@ -23,7 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ._ride import RideResponse, Road, TimeHistory
     from ._order import OrderResponse
-    from ._static import StaticResponse
+    from ._static import OperatingPoint, StaticResponse
 
 __all__ = [
     "DEFAULT_PEAK_BAND_HZ",
@@ -588,10 +588,13 @@ class Model(_Wrapper):
         is not 0; N m, positive about ``powertrain.crank_axis``: a drive
         torque, an engine torque times the gear ratio), then each load case
         of the model file's ``load_cases:`` named in ``load_cases`` (a list
-        of names, or ``True`` for all of them: :attr:`load_case_names`). ``acceleration``
-        (m/s^2, VCS, e.g. ``(-6.0, 0.0, -9.81)`` braking at 0.6 g: X is rearward) replaces gravity.
-        The body is held unless ``full_vehicle`` (the whole vehicle on its
-        tyres). A hydraulic mount takes its static rate ``K*(0)``.
+        of names, or ``True`` for all of them: :attr:`load_case_names`).
+        ``acceleration`` (m/s^2, VCS; braking at 0.6 g is
+        ``(-6.0, 0.0, -9.81)``: X is rearward) replaces gravity. The body is
+        held unless ``full_vehicle`` (the whole vehicle on its tyres). A
+        hydraulic mount takes its static rate ``K*(0)``; a mount axis with a
+        ``static_curve`` follows it (Newton's method), and a case past a
+        stop issues a :class:`StaticWarning`.
 
         Parameters
         ----------
@@ -620,6 +623,47 @@ class Model(_Wrapper):
         from ._static import _static
 
         return _static(self._inner, gravity, torque, load_cases, acceleration, full_vehicle)
+
+    def at_operating_point(self, case: str = "gravity") -> "Model":
+        """This model with its mounts linearised at a static equilibrium
+        (docs/statics.md of the repository): each mount axis with a
+        ``static_curve`` takes its dynamic rate at the deflection of
+        ``case`` (the curve's slope times ``dynamic_ratio``, or its
+        ``dynamic_rate`` table at the preload), the body held. Every
+        analysis of the returned model (frequency response, modes, orders,
+        ride, studies) uses those rates.
+
+        Parameters
+        ----------
+        case : str, default "gravity"
+            ``"gravity"``, or ``"drive:<name>"`` with a load case of the
+            model file (:attr:`load_case_names`).
+
+        Returns
+        -------
+        Model
+            The linearised model; its :attr:`operating_point` says where
+            and what each rate became. It pickles as its model file (the
+            rates, not the record of where they came from).
+
+        Raises
+        ------
+        ValueError
+            (a ShakeError) for a case the model lacks, or a model without
+            a static curve; a SolveError where there is no equilibrium.
+        """
+        from ._static import _at_operating_point
+
+        return Model._wrap(_at_operating_point(self._inner, case))
+
+    @property
+    def operating_point(self) -> "Optional[OperatingPoint]":
+        """Where this model's mounts were linearised (:meth:`at_operating_point`),
+        or None: the case, a one-line description, the static warnings and
+        one :class:`OperatingRate` per mount axis with a static curve."""
+        from ._static import _operating_point
+
+        return _operating_point(self._inner)
 
     @property
     def load_case_names(self) -> List[str]:

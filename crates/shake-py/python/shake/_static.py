@@ -5,7 +5,7 @@ converts arguments and results."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
@@ -15,12 +15,66 @@ from ._api import _Wrapper, _real_number, _require_pandas
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
 
-__all__ = ["StaticResponse", "STANDARD_GRAVITY"]
+__all__ = ["OperatingPoint", "OperatingRate", "StaticResponse", "StaticWarning", "STANDARD_GRAVITY"]
 
 #: m/s^2, the acceleration of 1 g.
 STANDARD_GRAVITY = 9.80665
 
 _AXES = ("u", "v", "w")
+
+
+class StaticWarning(UserWarning):
+    """What a static load case does that an engineer must know: a mount
+    past the stop of its static curve, or deflected beyond the curve's data
+    (then carried on along its end slope). Issued by :meth:`Model.static`
+    and :meth:`Model.at_operating_point`; the list is
+    :attr:`StaticResponse.warnings`."""
+
+
+class OperatingRate(NamedTuple):
+    """One mount axis's rate at an operating point (N/m; m and N)."""
+
+    mount: str
+    axis: str
+    deflection_m: float
+    load_n: float
+    static_rate_n_per_m: float
+    dynamic_rate_n_per_m: float
+    rate_before_n_per_m: float
+
+
+class OperatingPoint(NamedTuple):
+    """Where a model's mounts were linearised (:meth:`Model.at_operating_point`)."""
+
+    case: str
+    description: str
+    warnings: Tuple[str, ...]
+    rates: Tuple[OperatingRate, ...]
+
+
+def _warn(messages: List[str]) -> None:
+    import warnings
+
+    for w in messages:
+        warnings.warn(w, StaticWarning, stacklevel=4)
+
+
+def _operating_point(inner: Any) -> Optional[OperatingPoint]:
+    """The operating point of the Rust model ``inner``, if it has one."""
+    p = inner.operating_point
+    if p is None:
+        return None
+    case, description, warnings, rates = p
+    return OperatingPoint(case, description, tuple(warnings), tuple(OperatingRate(*r) for r in rates))
+
+
+def _at_operating_point(inner: Any, case: Any) -> Any:
+    """The body of :meth:`shake.Model.at_operating_point` (documented there)."""
+    if not isinstance(case, str):
+        raise TypeError(f"case: expected a str (`gravity` or `drive:<name>`), got {type(case).__name__}")
+    out = inner.at_operating_point(case)
+    _warn(out.operating_point[2])
+    return out
 
 
 def _static(
@@ -50,9 +104,9 @@ def _static(
     torques = [torque] if torque != 0.0 else []
     if field is None and not gravity and not torques and not names:
         raise ValueError("static: nothing to solve (gravity=False, no acceleration, torque or load case)")
-    return StaticResponse._wrap(
-        inner.static_response(bool(gravity), field, torques, names, bool(full_vehicle))
-    )
+    result = inner.static_response(bool(gravity), field, torques, names, bool(full_vehicle))
+    _warn(result.warnings)
+    return StaticResponse._wrap(result)
 
 
 class StaticResponse(_Wrapper):
@@ -88,8 +142,19 @@ class StaticResponse(_Wrapper):
 
     @property
     def residual(self) -> float:
-        """Largest relative residual ``|K q - f| / |f|`` of the solves."""
+        """Largest relative residual ``|f - F(q)| / |f|`` of the solves."""
         return self._inner.residual
+
+    @property
+    def newton_steps(self) -> int:
+        """Most Newton steps one case took (0: every mount linear, one solve)."""
+        return self._inner.newton_steps
+
+    @property
+    def warnings(self) -> List[str]:
+        """Mounts past a stop or beyond their static curve's data, per case
+        (each also issued as a :class:`StaticWarning`)."""
+        return self._inner.warnings
 
     @property
     def displacement(self) -> np.ndarray:
@@ -122,6 +187,20 @@ class StaticResponse(_Wrapper):
         return self._inner.mount_moment
 
     @property
+    def mount_rate(self) -> np.ndarray:
+        """``(n_cases, n_mounts, 3)`` float64, N/m: each axis's static
+        tangent rate at the case's deflection (its static curve's slope,
+        else its linear rate; ``K*(0)`` along a hydraulic mount's w)."""
+        return self._inner.mount_rate
+
+    @property
+    def mount_clearance(self) -> np.ndarray:
+        """``(n_cases, n_mounts, 3)`` float64, m: the distance to the nearer
+        stop of the axis's static curve, negative past it; ``inf`` where the
+        axis has no stops."""
+        return self._inner.mount_clearance
+
+    @property
     def resultant_force(self) -> np.ndarray:
         """``(n_cases, 3)`` float64, N: the mounts' and links' resultant
         force on the body, VCS."""
@@ -134,8 +213,10 @@ class StaticResponse(_Wrapper):
         -------
         pandas.DataFrame
             One row per case and mount (cases outermost): ``case``,
-            ``mount``, then ``deflection_u_m`` .. ``deflection_w_m`` (m)
-            and ``load_u_n`` .. ``load_w_n`` (N).
+            ``mount``, then ``deflection_u_m`` .. ``deflection_w_m`` (m),
+            ``load_u_n`` .. ``load_w_n`` (N), ``rate_u_n_per_m`` ..
+            ``rate_w_n_per_m`` (N/m) and ``clearance_u_m`` ..
+            ``clearance_w_m`` (m, ``inf`` without stops).
         """
         pd = _require_pandas()
         n_c, n_m = len(self.cases), len(self.mount_names)
@@ -147,6 +228,10 @@ class StaticResponse(_Wrapper):
             columns[f"deflection_{a}_m"] = self.mount_deflection[:, :, i].reshape(-1).copy()
         for i, a in enumerate(_AXES):
             columns[f"load_{a}_n"] = self.mount_load[:, :, i].reshape(-1).copy()
+        for i, a in enumerate(_AXES):
+            columns[f"rate_{a}_n_per_m"] = self.mount_rate[:, :, i].reshape(-1).copy()
+        for i, a in enumerate(_AXES):
+            columns[f"clearance_{a}_m"] = self.mount_clearance[:, :, i].reshape(-1).copy()
         return pd.DataFrame(columns)
 
     def __len__(self) -> int:
