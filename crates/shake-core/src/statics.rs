@@ -501,16 +501,48 @@ fn check_case(k: usize, c: &LoadCase) -> Result<(), ArgumentError> {
     Ok(())
 }
 
-/// `f = M r(a) + (0, T e) + sum (F, (p - cog) x F)` over every DOF.
-fn load_vector(model: &Model, m: &DMatrix<f64>, case: &LoadCase) -> DVector<f64> {
+/// `r(a)`: the DOF vector of a rigid translation by the field `a` (m/s^2).
+pub(crate) fn rigid_field(model: &Model, a: [f64; 3]) -> DVector<f64> {
     let dofs = model.dofs();
-    let a = case.acceleration;
-    let r = DVector::from_fn(dofs.len(), |i, _| match dofs.kind(i) {
+    DVector::from_fn(dofs.len(), |i, _| match dofs.kind(i) {
         DofKind::Translation(_, axis) => a[axis.index()],
         DofKind::WheelHop(_) => a[2],
         _ => 0.0,
-    });
-    let mut f = m * r;
+    })
+}
+
+/// The equilibrium of one case with the body held, as the study's
+/// derivatives need it: the free DOFs, every DOF's displacement `x` (held
+/// ones 0) and the tangent stiffness `J` of the free DOFs there.
+pub(crate) struct Equilibrium {
+    pub free: Vec<usize>,
+    pub x: DVector<f64>,
+    pub tangent: DMatrix<f64>,
+}
+
+/// See [`Equilibrium`].
+pub(crate) fn equilibrium(model: &Model, case: &LoadCase) -> Result<Equilibrium, Error> {
+    check_case(0, case)?;
+    let outputs = OutputMaps::new(model);
+    let sys = System::new(model, Support::BodyHeld, &outputs)?;
+    let f = load_vector(model, &assemble(model).m, case);
+    let ff = DVector::from_fn(sys.free.len(), |i, _| f[sys.free[i]]);
+    let (q, _, _) = sys.solve(&case.name, &ff)?;
+    let mut x = DVector::zeros(model.dofs().len());
+    for (i, &d) in sys.free.iter().enumerate() {
+        x[d] = q[i];
+    }
+    let tangent = sys.tangent(&q);
+    Ok(Equilibrium {
+        free: sys.free,
+        x,
+        tangent,
+    })
+}
+
+/// `f = M r(a) + (0, T e) + sum (F, (p - cog) x F)` over every DOF.
+fn load_vector(model: &Model, m: &DMatrix<f64>, case: &LoadCase) -> DVector<f64> {
+    let mut f = m * rigid_field(model, case.acceleration);
     let pt = model.powertrain();
     let e = pt.crank_axis * case.crank_torque;
     for i in 0..3 {

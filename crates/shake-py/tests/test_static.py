@@ -308,3 +308,44 @@ def test_operating_point_bad_input(i4, hem):
     m = shake.Model.from_yaml_str(one)
     with pytest.raises(shake.SolveError, match="no static equilibrium for load case `gravity`.*residual"):
         m.static()
+
+
+def test_static_study_metrics_and_their_gradient(i4):
+    """A study's static metrics are Model.static's numbers; their analytic
+    gradient equals central differences taken through Model.from_dict (an
+    independent path: the edited file re-read, the equilibrium re-solved)."""
+    params = ["mounts.rear.position.x", "powertrain.mass", "mounts.front.stiffness.u"]
+    metrics = ["deflection:rear:u:drive_1st", "load:left:w:gravity"]
+    study = shake.Study(i4, params, metrics, frequency_hz=np.arange(1.0, 30.0, 0.5))
+    v = study.base_values
+    got = study.evaluate(v[None, :])[0]
+    r = i4.static(load_cases=["drive_1st"])
+    j_rear, j_left = i4.mount_names.index("rear"), i4.mount_names.index("left")
+    assert got[0] == r.mount_deflection[1, j_rear, 0]
+    assert got[1] == r.mount_load[0, j_left, 2]
+    g = study.gradient(v)
+
+    def metric_values(d):
+        m = shake.Model.from_dict(d)
+        s = m.static(load_cases=["drive_1st"])
+        return np.array([s.mount_deflection[1, j_rear, 0], s.mount_load[0, j_left, 2]])
+
+    for j, (path, value) in enumerate(zip(params, v)):
+        h = 1e-6 * abs(value)
+
+        def at(x):
+            d = i4.to_dict()
+            if path == "mounts.rear.position.x":
+                d["mounts"][j_rear]["position"][0] = x
+            elif path == "powertrain.mass":
+                d["powertrain"]["mass"] = x
+            else:
+                d["mounts"][i4.mount_names.index("front")]["stiffness"][0] = x
+            return metric_values(d)
+
+        fd = (at(value + h) - at(value - h)) / (2 * h)
+        # atol: rounding of the metric over the step (a curve axis's own rate moves nothing).
+        for i in range(len(metrics)):
+            np.testing.assert_allclose(g[i, j], fd[i], rtol=1e-5, atol=1e-8 * abs(got[i]) / abs(value))
+    # front.u follows its static curve: its rate moves nothing, to rounding.
+    assert np.all(np.abs(g[:, 2]) * v[2] <= 1e-12 * np.abs(got))

@@ -444,6 +444,7 @@ impl Study {
                     )?;
                     r.response(*response)[0].norm()
                 }
+                Metric::Static(s) => s.value(d.model(self)?)?,
             };
             out.push(v);
         }

@@ -10,8 +10,11 @@
 //! loss_angle_peak_hz:<mount>                frequency of a lumped hydraulic mount's loss-angle peak, Hz
 //! ride_aw:<seat>:<iso8608 class>:<speed km/h>   Wk-weighted RMS seat acceleration, m/s^2
 //! idle:<response>:<rpm>[:<order>[:<excitation>]]  |response| at an engine speed per unit amplitude
+//! deflection:<mount>:<u|v|w>:<case>         static deflection, body held, m
+//! load:<mount>:<u|v|w>:<case>               static force on the body, N
 //! ```
 
+use super::static_metric::{StaticMetric, StaticQuantity};
 use crate::error::{ArgumentError, Hz};
 use crate::model::Model;
 use crate::response::{labels_of, Labels, ResponseId};
@@ -123,6 +126,9 @@ pub enum Metric {
         /// Engine order.
         order: f64,
     },
+    /// A mount axis's static deflection or load in a load case
+    /// ([`super::static_metric`]).
+    Static(super::static_metric::StaticMetric),
 }
 
 fn bad(m: String) -> ArgumentError {
@@ -131,8 +137,9 @@ fn bad(m: String) -> ArgumentError {
 
 const GRAMMAR: &str = "expected peak:<response>:<input>[+<input>...], peak_hz:..., \
 natural_hz:<k>, powertrain_hz:<x|y|z|rx|ry|rz|roll>, decoupling:<...>, \
-loss_angle_peak_hz:<mount>, ride_aw:<seat>:<class>:<speed_kmh> or \
-idle:<response>:<rpm>[:<order>[:<excitation>]] (docs/study.md)";
+loss_angle_peak_hz:<mount>, ride_aw:<seat>:<class>:<speed_kmh>, \
+idle:<response>:<rpm>[:<order>[:<excitation>]], deflection:<mount>:<u|v|w>:<load case> or \
+load:<mount>:<u|v|w>:<load case> (docs/study.md)";
 
 /// A positive finite number in a metric name.
 fn number(s: &str, what: &str, name: &str) -> Result<f64, ArgumentError> {
@@ -317,6 +324,14 @@ impl Metric {
                     order,
                 })
             }
+            "deflection" | "load" => {
+                let quantity = if kind == "load" {
+                    StaticQuantity::Load
+                } else {
+                    StaticQuantity::Deflection
+                };
+                StaticMetric::parse(quantity, rest, model, &shown).map(Metric::Static)
+            }
             _ => Err(bad(format!("unknown metric `{shown}`; {GRAMMAR}"))),
         }
     }
@@ -386,6 +401,7 @@ impl Metric {
                 }
                 s
             }
+            Metric::Static(m) => m.name(model),
         }
     }
 
@@ -418,6 +434,7 @@ impl Metric {
                 };
                 format!("{}/({per})", response.si_unit(&labels))
             }
+            Metric::Static(m) => m.unit().into(),
         }
     }
 

@@ -2,7 +2,7 @@
 //! values applied to the base model's file and validated like a file
 //! ([`param`]), measured by named metrics ([`metric`]: refined peaks,
 //! natural and powertrain-mode frequencies, decoupling, loss-angle peak,
-//! ride, idle), evaluated in parallel ([`evaluate`]) by a fast path where
+//! ride, idle, static deflections and loads), evaluated in parallel ([`evaluate`]) by a fast path where
 //! it is exact (the `fast` module). Grammar, formulas and units: the repository's docs/study.md.
 //!
 //! Invariants: a design's metrics do not depend on the batch it is in, on
@@ -38,8 +38,10 @@ pub mod metric;
 pub mod optimize;
 pub mod param;
 pub mod sensitivity;
+pub mod static_metric;
 
 pub use evaluate::{DesignError, Evaluation, Study};
 pub use metric::{Metric, ModePick};
 pub use param::{apply, HydraulicField, InertiaComponent, Parameter, Target};
 pub use sensitivity::{frf_derivative, tornado, Gradient, TornadoBar};
+pub use static_metric::{StaticMetric, StaticQuantity};

@@ -934,6 +934,7 @@ impl Study {
                     speed_m_s,
                     ..
                 } => ride_aw_gradient(model, *seat, road, *speed_m_s, &targets)?,
+                Metric::Static(m) => m.gradient(model, &targets, &tangents)?,
             };
             out.extend(row);
         }

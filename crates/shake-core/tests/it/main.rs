@@ -50,6 +50,7 @@ mod study_evaluate;
 mod study_metric;
 mod study_param;
 mod study_sensitivity;
+mod study_static;
 mod study_tornado;
 mod sweep_control;
 mod units_frames;
