@@ -475,6 +475,7 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
     force_idle.insert("magnitude".into(), json_f64(resultant_magnitude(idle)[0]));
     json!({
         "model": loaded.model.name(),
+        "operating_point": loaded.operating_point,
         "excitation": r.excitation,
         "excitation_unit": run.amplitude_unit,
         "loads": r.loads.iter().map(|l| json!({

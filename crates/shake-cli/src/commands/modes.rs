@@ -56,7 +56,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         .map_err(|e| CliError::core(&loaded.source, e))?;
     let mut out = String::new();
     if args.json {
-        outln!(out, "{}", json(m.name(), &full, &pt, &drives));
+        outln!(out, "{}", json(&loaded, &full, &pt, &drives));
     } else {
         loaded.write_operating_point(&mut out);
         let what = if m.body().is_some() {
@@ -232,7 +232,12 @@ fn powertrain_table(out: &mut String, pt: &PowertrainModes) {
 
 /// The modes as JSON (non-finite numbers, such as the damped frequency of a
 /// mode with no damped match, become `null`).
-fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation]) -> String {
+fn json(
+    loaded: &super::Loaded,
+    full: &Modes,
+    pt: &PowertrainModes,
+    drives: &[Participation],
+) -> String {
     let modes: Vec<_> = (0..full.frequency_hz.len())
         .map(|j| {
             let energy: serde_json::Map<_, _> = full
@@ -266,7 +271,8 @@ fn json(model: &str, full: &Modes, pt: &PowertrainModes, drives: &[Participation
             .collect()
     };
     let doc = json!({
-        "model": model,
+        "model": loaded.model.name(),
+        "operating_point": loaded.operating_point,
         "at_hz": full.at_hz,
         "consistent": full.consistent,
         "modes": modes,

@@ -356,3 +356,23 @@ fn a_curve_csv_states_its_units_and_errors_name_its_line() {
         "{e}"
     );
 }
+
+#[test]
+fn a_free_play_is_crossed_to_the_point_that_carries_the_weight() {
+    // +-1 mm of free play (no force), then the rubber: the weight lands on
+    // the data point at -4 mm; Newton's method never stalls on the flat part.
+    let w = MASS * G;
+    let curve = format!(
+        "{{deflection: [-0.008, -0.004, -0.001, 0.0, 0.001, 0.004], \
+         force: [{}, {}, 0.0, 0.0, 0.0, {}]}}",
+        -3.0 * w,
+        -w,
+        w
+    );
+    let model = Model::from_yaml_str(&one_mount(&curve)).unwrap();
+    let r = gravity(&model);
+    assert!((r.mount_deflection[[0, 0, 2]] + 0.004).abs() < 1e-12);
+    // Unloaded, the mount sits in its free play with no rate.
+    let curve = model.mounts()[0].static_curves[2].as_ref().unwrap();
+    assert_eq!(curve.force_and_slope(0.0005), (0.0, 0.0));
+}
