@@ -103,6 +103,22 @@ pub fn check(args: &CheckArgs) -> Result<String> {
                 ));
             }
         }
+        let curves: Vec<String> = mount
+            .static_curves
+            .iter()
+            .zip(shake_core::model::MOUNT_AXES)
+            .filter_map(|(c, axis)| {
+                let c = c.as_ref()?;
+                let (d, _) = c.points();
+                let stops = c.stops.map_or_else(String::new, |[lo, hi]| {
+                    format!(", stops {} / {} mm", sig(lo * 1e3, 4), sig(hi * 1e3, 4))
+                });
+                Some(format!("{axis} ({} points{stops})", d.len()))
+            })
+            .collect();
+        if !curves.is_empty() {
+            line.push_str(&format!("; static curve along {}", curves.join(", ")));
+        }
         outln!(out, "{line}");
     }
 

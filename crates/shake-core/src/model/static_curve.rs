@@ -111,6 +111,16 @@ impl StaticCurve {
             None => None,
             Some(t) => {
                 let at = |f: &str| format!("{path}.dynamic_rate.{f}");
+                if t.preload.len() > crate::model_file::MAX_TABLE_POINTS {
+                    return Err(ModelError::new(
+                        at("preload"),
+                        format!(
+                            "at most {} points, got {}",
+                            crate::model_file::MAX_TABLE_POINTS,
+                            t.preload.len()
+                        ),
+                    ));
+                }
                 if t.rate.len() != t.preload.len() {
                     return Err(ModelError::new(
                         at("rate"),
