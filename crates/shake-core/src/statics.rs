@@ -177,8 +177,10 @@ struct CurveAxis<'m> {
 }
 
 /// The stiffness system of the free DOFs: `K0` (every curve axis's linear
-/// rate taken out), the curve axes, and the LU of the linear `K_ff` (the
-/// start of Newton's method, and the whole solve when no axis has a curve).
+/// rate taken out), the curve axes, and the LU of the start of Newton's
+/// method: the linear `K_ff` (the whole solve when no axis has a curve), or
+/// where it is singular (a curve axis with a zero `stiffness` the only
+/// support) the tangent of the unloaded mounts.
 struct System<'m> {
     free: Vec<usize>,
     kff: DMatrix<f64>,
@@ -214,7 +216,7 @@ impl<'m> System<'m> {
             })
             .collect();
         let kff = DMatrix::from_fn(free.len(), free.len(), |i, j| s.k[(free[i], free[j])]);
-        let lu = factor(&kff).ok_or_else(singular)?;
+        let linear = factor(&kff);
         let mut curves = Vec::new();
         let mut x = vec![Complex64::new(0.0, 0.0); n];
         for (m, mount) in model.mounts().iter().enumerate() {
@@ -239,6 +241,17 @@ impl<'m> System<'m> {
         for c in &curves {
             k0 -= c.linear * &c.b * c.b.transpose();
         }
+        let lu = match linear {
+            Some(lu) => lu,
+            None if !curves.is_empty() => {
+                let mut unloaded = k0.clone();
+                for c in &curves {
+                    unloaded += c.curve.force_and_slope(0.0).1 * &c.b * c.b.transpose();
+                }
+                factor(&unloaded).ok_or_else(singular)?
+            }
+            None => return Err(singular()),
+        };
         Ok(Self {
             free,
             kff,

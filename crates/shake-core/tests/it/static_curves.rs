@@ -376,3 +376,14 @@ fn a_free_play_is_crossed_to_the_point_that_carries_the_weight() {
     let curve = model.mounts()[0].static_curves[2].as_ref().unwrap();
     assert_eq!(curve.force_and_slope(0.0005), (0.0, 0.0));
 }
+
+#[test]
+fn a_curve_holds_where_its_stiffness_is_zero() {
+    // `stiffness` 0 along w: the linear start is singular, the unloaded
+    // curve's tangent starts Newton's method instead.
+    let text =
+        one_mount(&progressive()).replace("[1.0e+5, 2.0e+5, 3.0e+5]", "[1.0e+5, 2.0e+5, 0.0]");
+    let model = Model::from_yaml_str(&text).unwrap();
+    let r = gravity(&model);
+    assert!((r.mount_deflection[[0, 0, 2]] + 0.004).abs() < 1e-12);
+}
