@@ -387,3 +387,40 @@ fn a_curve_holds_where_its_stiffness_is_zero() {
     let r = gravity(&model);
     assert!((r.mount_deflection[[0, 0, 2]] + 0.004).abs() < 1e-12);
 }
+
+#[test]
+fn a_model_with_curves_reads_back_from_its_yaml_and_json() {
+    let model = Model::example("sedan-hem-i4").unwrap();
+    assert!(model.mounts()[1].static_curves[2].is_some());
+    let back = Model::from_yaml_str(&model.to_yaml_string()).unwrap();
+    assert_eq!(back, model);
+    let back = Model::from_yaml_str(&model.file().to_json_string()).unwrap();
+    assert_eq!(back, model);
+    // In millimetres the inline curve and stops convert; the result is the same.
+    let mm = Model::from_yaml_str(
+        &one_mount(&progressive())
+            .replacen("name: one\n", "name: one\nunits: {length: mm}\n", 1)
+            .replace("cog: [0, 0, 0.5]", "cog: [0, 0, 500]")
+            .replace("position: [0, 0, 0.5]", "position: [0, 0, 500]")
+            .replace(
+                "[-0.012, -0.008, -0.004, -0.002, 0.0, 0.004]",
+                "[-12, -8, -4, -2, 0, 4]",
+            )
+            .replace(
+                "stiffness: [1.0e+5, 2.0e+5, 3.0e+5]",
+                "stiffness: [100, 200, 300]",
+            )
+            .replace(
+                "rotational_stiffness: [1.0e+4, 1.0e+4, 1.0e+4]",
+                "rotational_stiffness: [1.0e+7, 1.0e+7, 1.0e+7]",
+            )
+            .replace(
+                "inertia: {ixx: 5, iyy: 5, izz: 5}",
+                "inertia: {ixx: 5.0e+6, iyy: 5.0e+6, izz: 5.0e+6}",
+            ),
+    )
+    .unwrap();
+    let si = Model::from_yaml_str(&one_mount(&progressive())).unwrap();
+    let (a, b) = (gravity(&mm), gravity(&si));
+    assert!((a.mount_deflection[[0, 0, 2]] - b.mount_deflection[[0, 0, 2]]).abs() < 1e-12);
+}
