@@ -381,7 +381,8 @@ impl Study {
     pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
         let mut peaks = PeakCache::new(direct);
         let mut out = Vec::with_capacity(self.metrics.len());
-        let mut pt_modes = None;
+        // Static and consistent powertrain modes, each solved once.
+        let mut pt_modes: [Option<crate::modes::PowertrainModes>; 2] = [None, None];
         for m in &self.metrics {
             let v = match m {
                 Metric::Peak { response, inputs } => {
@@ -394,11 +395,18 @@ impl Study {
                     let s = &d.both(self)?.0;
                     crate::modes::undamped(&s.m, &s.k)?.frequency_hz[*index]
                 }
-                Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
-                    if pt_modes.is_none() {
-                        pt_modes = Some(d.model(self)?.powertrain_modes(None)?);
+                Metric::PowertrainHz { mode, consistent }
+                | Metric::Decoupling { mode, consistent } => {
+                    let slot = &mut pt_modes[usize::from(*consistent)];
+                    if slot.is_none() {
+                        let stiffness = if *consistent {
+                            crate::modes::ModeStiffness::Consistent
+                        } else {
+                            crate::modes::ModeStiffness::Static
+                        };
+                        *slot = Some(d.model(self)?.powertrain_modes_with(stiffness)?);
                     }
-                    let pm = pt_modes.as_ref().expect("just computed");
+                    let pm = slot.as_ref().expect("just computed");
                     let (j, share) = pick_mode(pm, *mode);
                     if matches!(m, Metric::PowertrainHz { .. }) {
                         pm.frequency_hz[j]

@@ -5,8 +5,8 @@
 //! peak:<response>:<input>[+<input>...]      largest refined peak |H| over the inputs, in the band
 //! peak_hz:<response>:<input>[+<input>...]   its frequency, Hz
 //! natural_hz:<k>                            k-th (1-based) undamped natural frequency, Hz
-//! powertrain_hz:<x|y|z|rx|ry|rz|roll>       frequency of a powertrain mode (body fixed), Hz
-//! decoupling:<x|y|z|rx|ry|rz|roll>          that mode's kinetic-energy share in its main DOF, %
+//! powertrain_hz:<x|y|z|rx|ry|rz|roll>[:consistent]  frequency of a powertrain mode (body fixed), Hz
+//! decoupling:<x|y|z|rx|ry|rz|roll>[:consistent]     that mode's kinetic-energy share in its main DOF, %
 //! loss_angle_peak_hz:<mount>                frequency of a lumped hydraulic mount's loss-angle peak, Hz
 //! ride_aw:<seat>:<iso8608 class>:<speed km/h>   Wk-weighted RMS seat acceleration, m/s^2
 //! idle:<response>:<rpm>[:<order>[:<excitation>]]  |response| at an engine speed per unit amplitude
@@ -87,15 +87,21 @@ pub enum Metric {
         /// 0-based index among the ascending frequencies.
         index: usize,
     },
-    /// Powertrain mode (body fixed, static mount stiffness) picked by `mode`, Hz.
+    /// Powertrain mode (body fixed) picked by `mode`, Hz: at the static
+    /// mount stiffness, or `consistent`, each mode at the mount stiffness of
+    /// its own frequency ([`crate::modes::ModeStiffness::Consistent`]).
     PowertrainHz {
         /// Which mode.
         mode: ModePick,
+        /// Each mode at its own frequency instead of the static stiffness.
+        consistent: bool,
     },
     /// Energy share, percent, of that mode in its main DOF.
     Decoupling {
         /// Which mode.
         mode: ModePick,
+        /// As for [`Metric::PowertrainHz`].
+        consistent: bool,
     },
     /// Frequency of the loss-angle peak of a lumped hydraulic mount, Hz.
     LossAnglePeakHz {
@@ -136,7 +142,7 @@ fn bad(m: String) -> ArgumentError {
 }
 
 const GRAMMAR: &str = "expected peak:<response>:<input>[+<input>...], peak_hz:..., \
-natural_hz:<k>, powertrain_hz:<x|y|z|rx|ry|rz|roll>, decoupling:<...>, \
+natural_hz:<k>, powertrain_hz:<x|y|z|rx|ry|rz|roll>[:consistent], decoupling:<...>[:consistent], \
 loss_angle_peak_hz:<mount>, ride_aw:<seat>:<class>:<speed_kmh>, \
 idle:<response>:<rpm>[:<order>[:<excitation>]], deflection:<mount>:<u|v|w>:<load case> or \
 load:<mount>:<u|v|w>:<load case> (docs/study.md)";
@@ -182,6 +188,15 @@ fn input_index(model: &Model, s: &str, name: &str) -> Result<usize, ArgumentErro
     })
 }
 
+/// `:consistent` for a consistent-mode metric.
+fn consistent_suffix(consistent: bool) -> &'static str {
+    if consistent {
+        ":consistent"
+    } else {
+        ""
+    }
+}
+
 /// A number printed so that it parses back to the same value.
 fn round_trip(v: f64) -> String {
     format!("{v}")
@@ -224,15 +239,20 @@ impl Metric {
                 }
             }
             "powertrain_hz" | "decoupling" => {
-                let mode = ModePick::parse(rest).ok_or_else(|| {
+                let (pick, consistent) = match rest.strip_suffix(":consistent") {
+                    Some(pick) => (pick, true),
+                    None => (rest, false),
+                };
+                let mode = ModePick::parse(pick).ok_or_else(|| {
                     bad(format!(
-                        "`{shown}`: unknown mode `{rest}`; expected x, y, z, rx, ry, rz or roll"
+                        "`{shown}`: unknown mode `{pick}`; expected x, y, z, rx, ry, rz or roll, \
+                         then optionally `:consistent`"
                     ))
                 })?;
                 Ok(if kind == "powertrain_hz" {
-                    Metric::PowertrainHz { mode }
+                    Metric::PowertrainHz { mode, consistent }
                 } else {
-                    Metric::Decoupling { mode }
+                    Metric::Decoupling { mode, consistent }
                 })
             }
             "loss_angle_peak_hz" => {
@@ -360,8 +380,20 @@ impl Metric {
                 format!("peak_hz:{}:{}", response.name(&labels), inputs(i))
             }
             Metric::NaturalHz { index } => format!("natural_hz:{}", index + 1),
-            Metric::PowertrainHz { mode } => format!("powertrain_hz:{}", mode.name()),
-            Metric::Decoupling { mode } => format!("decoupling:{}", mode.name()),
+            Metric::PowertrainHz { mode, consistent } => {
+                format!(
+                    "powertrain_hz:{}{}",
+                    mode.name(),
+                    consistent_suffix(*consistent)
+                )
+            }
+            Metric::Decoupling { mode, consistent } => {
+                format!(
+                    "decoupling:{}{}",
+                    mode.name(),
+                    consistent_suffix(*consistent)
+                )
+            }
             Metric::LossAnglePeakHz { mount } => format!(
                 "loss_angle_peak_hz:{}",
                 model

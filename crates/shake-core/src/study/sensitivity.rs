@@ -618,6 +618,96 @@ fn powertrain_stiffness_derivative(
     dk
 }
 
+/// The storage part of the powertrain's 6 x 6 mount stiffness at `f` Hz
+/// (`w = 2 pi f`; body held, each fluid DOF condensed dynamically, as
+/// [`crate::modes::powertrain::mount_stiffness`]) differentiated by one
+/// parameter at fixed frequency: `K6 = Re(K_pp(f) - sum g g^T c)`, `g` the
+/// fluid DOF's stiffness column, `c = 1 / (K_ff - w^2 M_ff + j w C_ff)`, so
+/// `dK6 = Re(dK_pp(f) - sum [(dg g^T + g dg^T) c - g g^T c^2 dD])`.
+fn condensed_storage_derivative(
+    model: &Model,
+    s: &SystemMatrices,
+    ds: &SystemMatrices,
+    f: f64,
+) -> DMatrix<f64> {
+    let p: Vec<usize> = crate::model::POWERTRAIN.collect();
+    let w = TAU * f;
+    let beyond = super::derivative::frequency_dependent_at(ds, f);
+    let mut dk = DMatrix::from_fn(6, 6, |i, j| ds.k[(p[i], p[j])] + beyond[(p[i], p[j])].re);
+    for (i, _, _) in model.hydraulic_mounts() {
+        let fd = model
+            .dofs()
+            .fluid(i)
+            .expect("a hydraulic mount has a fluid DOF");
+        let d = Complex64::new(s.k[(fd, fd)] - w * w * s.m[(fd, fd)], w * s.c[(fd, fd)]);
+        let dd = Complex64::new(ds.k[(fd, fd)] - w * w * ds.m[(fd, fd)], w * ds.c[(fd, fd)]);
+        let c = 1.0 / d;
+        let dc = -c * c * dd;
+        let g = DVector::from_fn(6, |r, _| s.k[(p[r], fd)]);
+        let dg = DVector::from_fn(6, |r, _| ds.k[(p[r], fd)]);
+        dk -= (&dg * g.transpose() + &g * dg.transpose()) * c.re + &g * g.transpose() * dc.re;
+    }
+    dk
+}
+
+/// The gradient of a consistent powertrain mode's frequency (Hz), or with
+/// `share` its energy share (%) in its main DOF. The mode `j` solves
+/// `(K6(w_j) - w_j^2 M6) phi = 0` at its own `w_j`; differentiating,
+/// `dw = phi^T (dK6 - w^2 dM6) phi / (2 w - phi^T (dK6/dw) phi)` (`phi`
+/// mass-normalised, `dK6` at fixed frequency,
+/// [`condensed_storage_derivative`]; `dK6/dw` a central difference of the
+/// closed-form storage stiffness, step `1e-6 f`). The share follows the
+/// eigenproblem at `w_j` with the total `dK6 + (dK6/dw) dw`
+/// ([`share_derivative`], over the six modes of `K6(w_j)`).
+fn consistent_mode_gradient(
+    model: &Model,
+    s: &SystemMatrices,
+    ds: &[SystemMatrices],
+    pick: ModePick,
+    share: bool,
+) -> Result<Vec<f64>, Error> {
+    use crate::modes::powertrain::{mount_stiffness, powertrain_modes_with};
+    let pm = powertrain_modes_with(model, crate::modes::ModeStiffness::Consistent)?;
+    let (j, _) = pick_mode(&pm, pick);
+    let f = pm.frequency_hz[j];
+    let m6 = s.m.view((0, 0), (6, 6)).into_owned();
+    let k6 = |at: f64| mount_stiffness(model, Some(at)).map_err(Error::Argument);
+    // The consistent mode is mode j of the eigenproblem at its own frequency.
+    let und = crate::modes::undamped(&m6, &k6(f)?)?;
+    let phi = DMatrix::from_columns(
+        &(0..6)
+            .map(|k| mass_normalised(&m6, und.shapes.column(k).into_owned()))
+            .collect::<Vec<_>>(),
+    );
+    let lambda: Vec<f64> = und.frequency_hz.iter().map(|f| (TAU * f).powi(2)).collect();
+    let w = TAU * f;
+    let h = 1e-6 * f;
+    let dk6_dw = (k6(f + h)? - k6(f - h)?) / (2.0 * h * TAU);
+    let pj = phi.column(j).into_owned();
+    let denominator = 2.0 * w - pj.dot(&(&dk6_dw * &pj));
+    let e = &pm.energy_percent;
+    let i = match pick {
+        ModePick::Dof(d) => d,
+        ModePick::Roll => (0..6)
+            .max_by(|&a, &b| e[(a, j)].total_cmp(&e[(b, j)]))
+            .unwrap_or(0),
+    };
+    Ok(ds
+        .iter()
+        .map(|d| {
+            let dk6 = condensed_storage_derivative(model, s, d, f);
+            let dm6 = d.m.view((0, 0), (6, 6)).into_owned();
+            let dw = pj.dot(&((&dk6 - &dm6 * lambda[j]) * &pj)) / denominator;
+            if share {
+                let total = dk6 + &dk6_dw * dw;
+                share_derivative(&m6, &phi, &lambda, j, i, &total, &dm6)
+            } else {
+                dw / TAU
+            }
+        })
+        .collect())
+}
+
 /// The derivative of the energy share (percent) of DOF `i` in mode `j` of
 /// `(m, k)` with mass-normalised modes `phi` (all of them: the expansion
 /// is over the complete basis), `dphi_j = sum_{k != j} phi_k phi_k^T (dK -
@@ -853,7 +943,21 @@ impl Study {
                         .map(|d| frequency_derivative(f, &phi, &d.k, &d.m))
                         .collect()
                 }
-                Metric::PowertrainHz { mode } | Metric::Decoupling { mode } => {
+                Metric::PowertrainHz {
+                    mode,
+                    consistent: true,
+                }
+                | Metric::Decoupling {
+                    mode,
+                    consistent: true,
+                } => consistent_mode_gradient(
+                    model,
+                    &s,
+                    &ds,
+                    *mode,
+                    matches!(metric, Metric::Decoupling { .. }),
+                )?,
+                Metric::PowertrainHz { mode, .. } | Metric::Decoupling { mode, .. } => {
                     let pm = model.powertrain_modes(None)?;
                     let (j, _) = pick_mode(&pm, *mode);
                     let m6 = s.m.view((0, 0), (6, 6)).into_owned();

@@ -45,6 +45,7 @@ mod shared_facts;
 mod solve;
 mod static_curves;
 mod statics;
+mod study_consistent;
 mod study_derivative;
 mod study_evaluate;
 mod study_metric;

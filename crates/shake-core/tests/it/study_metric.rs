@@ -57,7 +57,8 @@ fn every_kind_parses_and_round_trips() {
     assert_eq!(
         Metric::parse("decoupling:roll", &m).unwrap(),
         Metric::Decoupling {
-            mode: ModePick::Roll
+            mode: ModePick::Roll,
+            consistent: false
         }
     );
     let u = |n: &str| Metric::parse(n, &m).unwrap().unit(&m);
