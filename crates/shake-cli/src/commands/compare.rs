@@ -140,6 +140,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                     v.model.name(),
                     v.source
                 ));
+                header.extend(v.operating_point.clone());
             }
             header.push(format!("grid: {grid} Hz, {} points", grid.len()));
             header.push(format!("band: {band} Hz (peaks)"));
