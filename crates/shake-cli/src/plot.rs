@@ -10,7 +10,7 @@
 use plotters::prelude::*;
 
 /// Line colours, in order of use (colour-blind friendly, Okabe-Ito).
-const COLORS: [RGBColor; 8] = [
+pub const COLORS: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),

@@ -3,19 +3,12 @@
 //! data points as small circles, the stops as dashed vertical lines and each
 //! load case's operating point as a filled marker named in the legend.
 
-use crate::plot::{draw_legend, panel_chart};
+use crate::plot::{draw_legend, panel_chart, COLORS};
 use plotters::prelude::*;
 
-const CURVE: RGBColor = RGBColor(0, 114, 178);
+/// The curve in the palette's first colour, the operating points in the others.
+const CURVE: RGBColor = COLORS[0];
 const STOP: RGBColor = RGBColor(120, 120, 120);
-const MARKERS: [RGBColor; 6] = [
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-];
 /// Most operating points named in a legend (the rest are drawn unnamed).
 const MAX_NAMED: usize = 8;
 
@@ -109,7 +102,7 @@ pub fn curves_svg(title: &str, panels: &[CurvePanel]) -> Result<String, String> 
                     .map_err(|e| e.to_string())?;
             }
             for (k, (name, d, f)) in p.points.iter().enumerate() {
-                let color = MARKERS[k % MARKERS.len()];
+                let color = COLORS[1 + k % (COLORS.len() - 1)];
                 let drawn = chart
                     .draw_series(std::iter::once(Circle::new(
                         (mm(*d), *f),

@@ -22,6 +22,30 @@ pub fn rich() -> Model {
     m
 }
 
+/// The study's analytic gradient at its base design equals its central
+/// differences (relative step 1e-6): in elasticity units (a metric's change
+/// per relative change of a parameter), within `tol` of the row's largest.
+/// Returns the analytic gradient (row-major, metrics by parameters).
+pub fn assert_gradient_is_central_differences(study: &shake_core::Study, tol: f64) -> Vec<f64> {
+    let v = study.base_values();
+    let g = study.gradient(&v).unwrap();
+    let fd = study.gradient_fd(&v, 1e-6).unwrap();
+    let np = v.len();
+    for (i, m) in study.metric_names().iter().enumerate() {
+        let el = |x: &[f64], j: usize| x[i * np + j] * v[j];
+        let scale = (0..np).map(|j| el(&fd.values, j).abs()).fold(0.0, f64::max);
+        for (j, p) in study.params().iter().enumerate() {
+            let (a, b) = (el(&g.values, j), el(&fd.values, j));
+            assert!(
+                (a - b).abs() <= tol * scale,
+                "{m} by {}: analytic {a:e}, central {b:e} (elasticities; row {scale:e})",
+                p.path()
+            );
+        }
+    }
+    g.values
+}
+
 /// Every parameter of `model` (every path of `Parameter::all`).
 pub fn params(model: &Model) -> Vec<Parameter> {
     Parameter::all(model)

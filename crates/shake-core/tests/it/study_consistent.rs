@@ -6,6 +6,7 @@
 //! static metrics cannot see), rates, positions and inertia, on a viscous
 //! and a hysteretic model.
 
+use crate::study_common::assert_gradient_is_central_differences;
 use shake_core::modes::ModeStiffness;
 use shake_core::{Model, Study};
 
@@ -57,26 +58,10 @@ fn consistent_metrics_are_the_consistent_modes() {
 fn consistent_gradients_are_the_central_differences() {
     for name in ["sedan-hem", "sedan-hem-hysteretic"] {
         let model = Model::example(name).unwrap();
-        let s = study(&model);
-        let v = s.base_values();
-        let g = s.gradient(&v).unwrap();
-        let fd = s.gradient_fd(&v, 1e-6).unwrap();
+        let g = assert_gradient_is_central_differences(&study(&model), 2e-5);
         let np = PARAMS.len();
-        for (i, m) in METRICS.iter().enumerate() {
-            // In elasticity units (the metric's change per relative change of
-            // the parameter), against the row's largest.
-            let el = |x: &[f64], j: usize| x[i * np + j] * v[j];
-            let scale = (0..np).map(|j| el(&fd.values, j).abs()).fold(0.0, f64::max);
-            for (j, p) in PARAMS.iter().enumerate() {
-                let (a, b) = (el(&g.values, j), el(&fd.values, j));
-                assert!(
-                    (a - b).abs() <= 2e-5 * scale,
-                    "{name}: {m} by {p}: analytic {a:e}, central {b:e} (elasticities; row {scale:e})"
-                );
-            }
-        }
         // The hydraulic fields move the consistent modes (not the static ones).
-        assert!(g.values[0].abs() > 0.0, "{name}");
-        assert_eq!(g.values[4 * np], 0.0, "{name}: static bounce by track_mass");
+        assert!(g[0].abs() > 0.0, "{name}");
+        assert_eq!(g[4 * np], 0.0, "{name}: static bounce by track_mass");
     }
 }

@@ -6,6 +6,7 @@
 //! changes nothing), positions, the powertrain's mass and CoG, a hydraulic
 //! field.
 
+use crate::study_common::assert_gradient_is_central_differences;
 use shake_core::statics::{cases, static_response, Field, Support};
 use shake_core::{Model, Study};
 
@@ -63,35 +64,22 @@ fn static_gradients_are_the_central_differences() {
     let model = Model::example("sedan-hem-i4").unwrap();
     let s = study(&model);
     let v = s.base_values();
-    let g = s.gradient(&v).unwrap();
-    let fd = s.gradient_fd(&v, 1e-6).unwrap();
+    // Within 1e-6 of the row's largest elasticity (the central differences'
+    // own rounding on the static solve).
+    let g = assert_gradient_is_central_differences(&s, 1e-6);
     let np = PARAMS.len();
-    for (i, m) in METRICS.iter().enumerate() {
-        // The scale of the row: a change below 1e-7 of it is rounding.
-        let scale = (0..np)
-            .map(|j| (fd.values[i * np + j] * v[j]).abs())
-            .fold(0.0, f64::max);
-        for (j, p) in PARAMS.iter().enumerate() {
-            let (a, b) = (g.values[i * np + j], fd.values[i * np + j]);
-            let tol = 1e-5 * b.abs() + 1e-7 * scale / v[j].abs().max(1e-12);
-            assert!(
-                (a - b).abs() <= tol,
-                "{m} by {p}: analytic {a:e}, central {b:e}"
-            );
-        }
-    }
     // The left mount's w follows its curve: its `stiffness` moves no static
     // result (to rounding).
     let m0 = s.evaluate_one(&v).unwrap();
     for i in [0, 1] {
         assert!(
-            (g.values[i * np].abs() * v[0]) <= 1e-12 * m0[i].abs(),
+            (g[i * np].abs() * v[0]) <= 1e-12 * m0[i].abs(),
             "{}",
             METRICS[i]
         );
     }
     // The front mount's linear rate moves its own load in gravity.
-    assert!(g.values[3 * np + 1].abs() > 0.0);
+    assert!(g[3 * np + 1].abs() > 0.0);
 }
 
 #[test]
