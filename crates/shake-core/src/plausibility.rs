@@ -17,6 +17,9 @@
 //! - A loss factor (rubber's `eta`) is at least [`MIN_LOSS_FACTOR`]:
 //!   engineering rubbers have about 0.05 (natural rubber) to 0.3 and more
 //!   (butyl, highly filled compounds).
+//! - A static curve's mean slope over its data lies within a factor of
+//!   [`CURVE_RATE_FACTOR`] of the axis's `stiffness` (a CSV whose header
+//!   says m where its numbers are mm is a thousand times off).
 
 use crate::model::Model;
 use crate::note::Note;
@@ -30,13 +33,43 @@ pub const MOUNTING_HZ: (f64, f64) = (1.0, 300.0);
 /// Loss factors below this are noted (0 means none and is not).
 pub const MIN_LOSS_FACTOR: f64 = 0.01;
 
+/// A static curve's mean slope beyond this factor of its axis's `stiffness` is noted.
+pub const CURVE_RATE_FACTOR: f64 = 10.0;
+
 /// The plausibility notes of `model`, in file order of the fields they name.
 pub fn warnings(model: &Model) -> Vec<Note> {
     let mut out = Vec::new();
     gyration(model, &mut out);
     mounting_frequencies(model, &mut out);
     loss_factors(model, &mut out);
+    curve_rates(model, &mut out);
     out
+}
+
+fn curve_rates(model: &Model, out: &mut Vec<Note>) {
+    for (k, m) in model.mounts().iter().enumerate() {
+        for (a, c) in m.static_curves.iter().enumerate() {
+            let Some(c) = c else { continue };
+            let (d, f) = c.points();
+            let n = d.len() - 1;
+            let mean = (f[n] - f[0]) / (d[n] - d[0]);
+            let ratio = mean / m.stiffness[a];
+            if m.stiffness[a] > 0.0
+                && !(1.0 / CURVE_RATE_FACTOR..=CURVE_RATE_FACTOR).contains(&ratio)
+            {
+                let axis = crate::model::MOUNT_AXES[a];
+                out.push(Note::new(
+                    format!("mounts[{k}].static_curve.{axis}"),
+                    format!(
+                        "the curve's mean slope, {} N/m, is {} times the axis's stiffness                          ({} N/m): check the curve's units (a CSV header in m for numbers in mm                          is a thousand times off)",
+                        sig(mean),
+                        sig(ratio),
+                        sig(m.stiffness[a])
+                    ),
+                ));
+            }
+        }
+    }
 }
 
 /// `v` to three significant digits, for messages.

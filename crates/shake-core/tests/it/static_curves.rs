@@ -424,3 +424,23 @@ fn a_model_with_curves_reads_back_from_its_yaml_and_json() {
     let (a, b) = (gravity(&mm), gravity(&si));
     assert!((a.mount_deflection[[0, 0, 2]] - b.mount_deflection[[0, 0, 2]]).abs() < 1e-12);
 }
+
+#[test]
+fn a_curve_far_from_its_stiffness_is_noted() {
+    // The data in mm under a header in m: 1000 times too soft.
+    let text = one_mount(&progressive().replace(
+        "[-0.012, -0.008, -0.004, -0.002, 0.0, 0.004]",
+        "[-12.0, -8.0, -4.0, -2.0, 0.0, 4.0]",
+    ));
+    let notes = shake_core::plausibility::warnings(&Model::from_yaml_str(&text).unwrap());
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert_eq!(notes[0].path, "mounts[0].static_curve.w");
+    assert!(
+        notes[0].message.contains("check the curve's units"),
+        "{}",
+        notes[0].message
+    );
+    // The built-in curves sit near their rates.
+    let i4 = Model::example("sedan-hem-i4").unwrap();
+    assert!(shake_core::plausibility::warnings(&i4).is_empty());
+}
