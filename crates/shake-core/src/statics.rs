@@ -182,6 +182,8 @@ struct CurveAxis<'m> {
 /// where it is singular (a curve axis with a zero `stiffness` the only
 /// support) the tangent of the unloaded mounts.
 struct System<'m> {
+    /// The assembled mass matrix (the loads' `M r(a)`).
+    m: DMatrix<f64>,
     free: Vec<usize>,
     kff: DMatrix<f64>,
     lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
@@ -253,6 +255,7 @@ impl<'m> System<'m> {
             None => return Err(singular()),
         };
         Ok(Self {
+            m: s.m,
             free,
             kff,
             lu,
@@ -375,7 +378,6 @@ pub fn static_response(
     };
     let outputs = OutputMaps::new(model);
     let sys = System::new(model, support, &outputs)?;
-    let s_m = assemble(model).m;
     let dofs = model.dofs();
     let n = dofs.len();
     let labels = outputs.labels().clone();
@@ -401,7 +403,7 @@ pub fn static_response(
     let linear_rates: Vec<[f64; 3]> = model.mounts().iter().map(static_rates).collect();
     let mut x = vec![Complex64::new(0.0, 0.0); n];
     for (k, case) in cases.iter().enumerate() {
-        let f = load_vector(model, &s_m, case);
+        let f = load_vector(model, &sys.m, case);
         let ff = DVector::from_fn(sys.free.len(), |i, _| f[sys.free[i]]);
         let (q, residual, steps) = sys.solve(&case.name, &ff)?;
         out.residual = out.residual.max(residual);
@@ -538,7 +540,7 @@ pub(crate) fn equilibrium(model: &Model, case: &LoadCase) -> Result<Equilibrium,
     check_case(0, case)?;
     let outputs = OutputMaps::new(model);
     let sys = System::new(model, Support::BodyHeld, &outputs)?;
-    let f = load_vector(model, &assemble(model).m, case);
+    let f = load_vector(model, &sys.m, case);
     let ff = DVector::from_fn(sys.free.len(), |i, _| f[sys.free[i]]);
     let (q, _, _) = sys.solve(&case.name, &ff)?;
     let mut x = DVector::zeros(model.dofs().len());

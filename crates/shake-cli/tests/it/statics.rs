@@ -3,8 +3,27 @@
 //! resultant on the held body is the weight; bad input exits with code 2.
 
 use crate::common::*;
-use shake_core::statics::{static_response, LoadCase, Support, STANDARD_GRAVITY};
+use shake_core::statics::{static_response, LoadCase, StaticResponse, Support, STANDARD_GRAVITY};
 use shake_core::Model;
+
+/// Every mount of the JSON case `case` is case `k` of the core's result:
+/// deflection, load, tangent rate and clearance (null without stops).
+fn assert_mounts_are_the_cores(case: &serde_json::Value, core: &StaticResponse, k: usize) {
+    for (j, mount) in case["mounts"].as_array().unwrap().iter().enumerate() {
+        for (i, a) in ["u", "v", "w"].iter().enumerate() {
+            let got = |field: &str| mount[field][a].as_f64().unwrap();
+            assert_eq!(got("load_n"), core.mount_load[[k, j, i]]);
+            assert_eq!(got("deflection_m"), core.mount_deflection[[k, j, i]]);
+            assert_eq!(got("rate_n_per_m"), core.mount_rate[[k, j, i]]);
+            let c = core.mount_clearance[[k, j, i]];
+            if c.is_finite() {
+                assert_eq!(got("clearance_m"), c);
+            } else {
+                assert!(mount["clearance_m"][a].is_null());
+            }
+        }
+    }
+}
 
 #[test]
 fn static_prints_the_cores_equilibrium() {
@@ -23,18 +42,7 @@ fn static_prints_the_cores_equilibrium() {
     assert_eq!(cases.len(), 2);
     assert_eq!(cases[1]["name"], "gravity + 150 N m about the crank axis");
     for (k, case) in cases.iter().enumerate() {
-        for (j, mount) in case["mounts"].as_array().unwrap().iter().enumerate() {
-            for (i, a) in ["u", "v", "w"].iter().enumerate() {
-                assert_eq!(
-                    mount["load_n"][a].as_f64().unwrap(),
-                    core.mount_load[[k, j, i]]
-                );
-                assert_eq!(
-                    mount["deflection_m"][a].as_f64().unwrap(),
-                    core.mount_deflection[[k, j, i]]
-                );
-            }
-        }
+        assert_mounts_are_the_cores(case, &core, k);
         let z = case["resultant_force_n"][2].as_f64().unwrap();
         let weight = model.powertrain().mass * STANDARD_GRAVITY;
         assert!((z + weight).abs() < 1e-9 * weight, "{z}");
@@ -142,24 +150,7 @@ fn static_curves_print_their_rates_and_warn_past_a_stop() {
     let cases = shake_core::statics::cases(&model, field, &[800.0], &[]).unwrap();
     let core = static_response(&model, &cases, Support::BodyHeld).unwrap();
     for (k, case) in v["cases"].as_array().unwrap().iter().enumerate() {
-        for (j, mount) in case["mounts"].as_array().unwrap().iter().enumerate() {
-            for (i, a) in ["u", "v", "w"].iter().enumerate() {
-                assert_eq!(
-                    mount["load_n"][a].as_f64().unwrap(),
-                    core.mount_load[[k, j, i]]
-                );
-                assert_eq!(
-                    mount["rate_n_per_m"][a].as_f64().unwrap(),
-                    core.mount_rate[[k, j, i]]
-                );
-                let c = core.mount_clearance[[k, j, i]];
-                if c.is_finite() {
-                    assert_eq!(mount["clearance_m"][a].as_f64().unwrap(), c);
-                } else {
-                    assert!(mount["clearance_m"][a].is_null());
-                }
-            }
-        }
+        assert_mounts_are_the_cores(case, &core, k);
     }
     // 800 N m drives the rear roll restrictor past its stop: a warning, in
     // the JSON and on stderr.

@@ -1038,7 +1038,7 @@ impl Study {
                     speed_m_s,
                     ..
                 } => ride_aw_gradient(model, *seat, road, *speed_m_s, &targets)?,
-                Metric::Static(m) => m.gradient(model, &targets, &tangents)?,
+                Metric::Static(m) => m.gradient(model, &targets, &ds, &tangents)?,
             };
             out.extend(row);
         }

@@ -26,8 +26,9 @@
 //! axis's `F'(d) (dr x + r dx)`. Invariant (tested): equal to the central
 //! difference of the value.
 
-use super::derivative::{matrix_derivative, ElementTangent};
+use super::derivative::ElementTangent;
 use super::param::Target;
+use crate::assembly::SystemMatrices;
 use crate::element;
 use crate::error::{ArgumentError, Error};
 use crate::model::{LoadCase, Model, MOUNT_AXES, POWERTRAIN};
@@ -145,12 +146,14 @@ impl StaticMetric {
         })
     }
 
-    /// Its derivative by each target (see the module docs); `tangents[t]`
-    /// the element tangents of `targets[t]`.
+    /// Its derivative by each target (see the module docs); `ds[t]` the
+    /// matrix derivatives and `tangents[t]` the element tangents of
+    /// `targets[t]` (the study's, computed once for every metric).
     pub(crate) fn gradient(
         &self,
         model: &Model,
         targets: &[Target],
+        ds: &[SystemMatrices],
         tangents: &[Vec<ElementTangent>],
     ) -> Result<Vec<f64>, Error> {
         let eq = equilibrium(model, &self.case)?;
@@ -178,8 +181,7 @@ impl StaticMetric {
         let (mm, aa) = (self.mount, self.axis);
         let own_curve = model.mounts()[mm].static_curves[aa].as_ref();
         let mut out = Vec::with_capacity(targets.len());
-        for (&t, tans) in targets.iter().zip(tangents) {
-            let ds = matrix_derivative(model, t);
+        for ((&t, ds), tans) in targets.iter().zip(ds).zip(tangents) {
             // The derivative of mount m's lowering for this target: (dB, dk).
             let of = |m: usize| tans.iter().find(|e| e.mount == Some(m)).map(|e| &e.tangent);
             let d_row = |m: usize, a: usize| -> DVector<f64> {
