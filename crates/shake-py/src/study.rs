@@ -20,6 +20,7 @@ use crate::{sweep_options, values, PyModel};
 use ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
+use shake_core::study::optimize::{self, Constraint, Method, Objective, Optimum};
 use shake_core::study::{doe, Evaluation, Study};
 use shake_core::ArgumentError;
 use std::borrow::Cow;
@@ -177,6 +178,80 @@ impl PyStudy {
         ))
     }
 
+    /// The core's optimisation (`shake_core::study::optimize`, the CLI's
+    /// methods): metric 0 is the objective, metric `i + 1` is bounded by
+    /// `constraints[i]`; `method` is `"gradient"` (from `x0`) or
+    /// `"differential_evolution"` (`seed`, `population`, `generations`,
+    /// defaults as the CLI's). With the GIL released; a signal handler that
+    /// raises stops it.
+    #[pyo3(signature = (bounds, constraints, maximize, method, x0, seed = 0, population = None, generations = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn optimize<'py>(
+        &self,
+        py: Python<'py>,
+        bounds: Vec<(f64, f64)>,
+        constraints: Vec<(Option<f64>, Option<f64>)>,
+        maximize: bool,
+        method: &str,
+        x0: PyReadonlyArray1<'py, f64>,
+        seed: u64,
+        population: Option<usize>,
+        generations: Option<usize>,
+    ) -> PyResult<Optimized<'py>> {
+        let method = match method {
+            "gradient" => Method::Gradient,
+            "differential_evolution" => {
+                let Method::DifferentialEvolution {
+                    population: p,
+                    generations: g,
+                    ..
+                } = Method::differential_evolution(seed, bounds.len())
+                else {
+                    unreachable!("differential evolution")
+                };
+                Method::DifferentialEvolution {
+                    seed,
+                    population: population.unwrap_or(p),
+                    generations: generations.unwrap_or(g),
+                }
+            }
+            other => {
+                return Err(ShakeError::from(ArgumentError::new(
+                    "method",
+                    format!("expected \"gradient\" or \"differential_evolution\", got {other:?}"),
+                ))
+                .into())
+            }
+        };
+        let objective = Objective {
+            metric: 0,
+            maximize,
+        };
+        let constraints: Vec<Constraint> = constraints
+            .into_iter()
+            .enumerate()
+            .map(|(i, (lo, hi))| Constraint {
+                metric: i + 1,
+                lo,
+                hi,
+            })
+            .collect();
+        let x0 = values(&x0);
+        let study = &self.study;
+        let o = crate::sweep::interruptible(py, |control| {
+            optimize::optimize_controlled(
+                study,
+                objective,
+                &bounds,
+                &constraints,
+                method,
+                &x0,
+                control,
+            )
+        })?;
+        Ok(optimized(py, o))
+    }
+
     /// Absolute values (SI) of the factors `factors` of the base values.
     fn values_from_factors<'py>(
         &self,
@@ -185,6 +260,51 @@ impl PyStudy {
     ) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_vec(py, self.study.values_from_factors(&values(&factors)))
     }
+}
+
+/// A history row: `(iteration, evaluations, best_objective,
+/// best_violation, max_violation, best_values)`.
+type HistoryTuple<'py> = (usize, usize, f64, f64, f64, Bound<'py, PyArray1<f64>>);
+
+/// `(values, metrics, violation, feasible, converged, stop_reason,
+/// evaluations, history)` of an [`Optimum`].
+type Optimized<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    f64,
+    bool,
+    bool,
+    &'static str,
+    usize,
+    Vec<HistoryTuple<'py>>,
+);
+
+fn optimized(py: Python<'_>, o: Optimum) -> Optimized<'_> {
+    let stop = o.stop_reason();
+    let history = o
+        .history
+        .into_iter()
+        .map(|h| {
+            (
+                h.iteration,
+                h.evaluations,
+                h.best_objective,
+                h.best_violation,
+                h.max_violation,
+                PyArray1::from_vec(py, h.best_values),
+            )
+        })
+        .collect();
+    (
+        PyArray1::from_vec(py, o.values),
+        PyArray1::from_vec(py, o.metrics),
+        o.violation,
+        o.feasible,
+        o.converged,
+        stop,
+        o.evaluations,
+        history,
+    )
 }
 
 /// `designs` (row-major, `n_params` columns) as a `(n_designs, n_params)` array.
@@ -248,5 +368,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(latin_hypercube, m)?)?;
     m.add_function(wrap_pyfunction!(read_design_table, m)?)?;
     m.add("DOE_MAX_DESIGNS", doe::MAX_DESIGNS)?;
+    m.add("FEASIBILITY_TOLERANCE", optimize::FEASIBILITY_TOLERANCE)?;
     Ok(())
 }

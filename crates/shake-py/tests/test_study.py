@@ -241,7 +241,19 @@ def test_natural_frequency_rises_with_every_rate(frequency_study):
     assert base.shape == (2,)
 
 
-@pytest.mark.parametrize("method", ["slsqp", "differential_evolution"])
+#: Each method with its iteration arguments: the core's (the CLI's) and scipy's.
+METHODS = {
+    "gradient": {},
+    "differential_evolution": {"seed": 1, "maxiter": 60},
+    "scipy:slsqp": {"maxiter": 60},
+    "scipy:differential_evolution": {"seed": 1, "maxiter": 60},
+}
+#: Relative accuracy each method reaches on the active-bound problem.
+BOUND_TOL = {"gradient": 1e-4, "differential_evolution": 2e-3, "scipy:slsqp": 1e-4,
+             "scipy:differential_evolution": 2e-3}
+
+
+@pytest.mark.parametrize("method", list(METHODS))
 @pytest.mark.parametrize("maximize", [False, True])
 def test_optimizers_find_the_corner_of_a_monotone_frequency(frequency_study, method, maximize):
     s = frequency_study
@@ -249,14 +261,16 @@ def test_optimizers_find_the_corner_of_a_monotone_frequency(frequency_study, met
     lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
     corner = hi if maximize else lo
     expected = s.evaluate([corner])[0, 0]
-    r = s.optimize(metric, list(zip(lo, hi)), method=method, seed=1, maxiter=60, maximize=maximize)
+    r = s.optimize(metric, list(zip(lo, hi)), method=method, maximize=maximize, **METHODS[method])
     assert r.objective == pytest.approx(expected, rel=1e-4), (r, r.x, corner)
-    assert r.feasible and r.history and r.model == s.model_at(r.x)
-    assert r.metrics[metric] == r.objective
-    assert list(r.history_to_pandas().columns) == ["iteration", "objective", "violation"] + W_RATES
+    assert r.feasible and r.violation == 0.0 and r.history and r.model == s.model_at(r.x)
+    assert r.metrics[metric] == r.objective and r.method == method
+    table = r.history_to_pandas()
+    assert list(table.columns) == ["iteration", "evaluations", "objective", "violation"] + W_RATES
+    assert np.all(np.diff(table["evaluations"]) >= 0) and table["evaluations"].iloc[-1] <= r.n_evaluations
 
 
-@pytest.mark.parametrize("method", ["slsqp", "differential_evolution"])
+@pytest.mark.parametrize("method", list(METHODS))
 def test_optimizers_stop_at_a_lower_bound_on_the_frequency(frequency_study, method):
     """min f subject to f >= f_b: the optimum is f_b (the bound is active)."""
     s = frequency_study
@@ -264,41 +278,51 @@ def test_optimizers_stop_at_a_lower_bound_on_the_frequency(frequency_study, meth
     lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
     f_lo, f_hi = s.evaluate([lo, hi])[:, 0]
     f_b = f_lo + 0.4 * (f_hi - f_lo)
-    r = s.optimize(metric, list(zip(lo, hi)), {metric: (f_b, None)}, method=method, seed=2, maxiter=80)
-    tol = 1e-4 if method == "slsqp" else 2e-3
-    assert r.objective == pytest.approx(f_b, rel=tol)
-    assert r.objective >= f_b * (1 - 1e-6) and r.feasible
+    kwargs = {**METHODS[method], "seed": 2} if "seed" in METHODS[method] else METHODS[method]
+    r = s.optimize(metric, list(zip(lo, hi)), {metric: (f_b, None)}, method=method, **kwargs)
+    assert r.objective == pytest.approx(f_b, rel=BOUND_TOL[method])
+    # feasible: at most the core's relative tolerance below the bound
+    assert r.objective >= f_b * (1 - shake.FEASIBILITY_TOLERANCE) and r.feasible
+    assert r.violation == pytest.approx(max(0.0, (f_b - r.objective) / f_b), abs=1e-15)
 
 
-def test_differential_evolution_without_a_feasible_design_is_an_infeasible_result(frequency_study):
-    """No design meets f >= 2 f_hi: scipy then sees empty batches; the
-    result is marked infeasible (as slsqp and the CLI report it), not an error."""
+@pytest.mark.parametrize("method", ["differential_evolution", "scipy:differential_evolution"])
+def test_differential_evolution_without_a_feasible_design_is_an_infeasible_result(frequency_study, method):
+    """No design meets f >= 2 f_hi: the result is marked infeasible (as the
+    CLI reports it), not an error; its violation is relative, (2 f_hi - f) / (2 f_hi)."""
     s = frequency_study
     metric = s.metric_names[0]
     lo, hi = 0.5 * s.base_values, 1.5 * s.base_values
     f_hi = s.evaluate([hi])[0, 0]
-    r = s.optimize(metric, list(zip(lo, hi)), {metric: (2.0 * f_hi, None)},
-                   method="differential_evolution", seed=3, maxiter=5)
-    assert not r.feasible and r.violation > 0.5 * f_hi
+    r = s.optimize(metric, list(zip(lo, hi)), {metric: (2.0 * f_hi, None)}, method=method, seed=3, maxiter=5)
+    assert not r.feasible
+    assert r.violation == pytest.approx((2.0 * f_hi - r.objective) / (2.0 * f_hi), rel=1e-12)
+    assert 0.5 - 1e-12 <= r.violation < 0.75
     assert r.model == s.model_at(r.x)
 
 
-def test_differential_evolution_where_every_design_fails_is_an_infeasible_result(hem, grid):
-    """A failed design is infinitely bad: when all fail, the result says so."""
+@pytest.mark.parametrize("method", ["differential_evolution", "scipy:differential_evolution", "gradient"])
+def test_an_optimisation_where_every_design_fails_says_why(hem, grid, method):
+    """A failed design is infinitely bad: when all fail, a ValueError says
+    so with the reason (as the CLI's study exits)."""
     s = shake.Study(hem, W_RATES, ["powertrain_hz:z"], grid)
     bounds = [(-2.0, -1.0), (-2.0, -1.0)]  # negative stiffness: every design invalid
-    r = s.optimize("powertrain_hz:z", bounds, method="differential_evolution", seed=1, maxiter=3)
-    assert not r.feasible and r.model is None
-    assert r.error is not None and "stiffness" in r.error, r.error
-    assert np.isnan(r.objective) or np.isinf(r.objective)
+    kwargs = {} if method == "gradient" else {"seed": 1, "maxiter": 3}
+    with pytest.raises(ValueError, match=r"stiffness"):
+        s.optimize("powertrain_hz:z", bounds, method=method, **kwargs)
 
 
-def test_differential_evolution_is_reproducible_by_seed(frequency_study):
+@pytest.mark.parametrize("method", ["differential_evolution", "scipy:differential_evolution"])
+def test_differential_evolution_is_reproducible_by_seed(frequency_study, method):
     s = frequency_study
     b = list(zip(0.5 * s.base_values, 1.5 * s.base_values))
-    a = s.optimize(s.metric_names[0], b, method="differential_evolution", seed=5, maxiter=10)
-    c = s.optimize(s.metric_names[0], b, method="differential_evolution", seed=5, maxiter=10)
+    a = s.optimize(s.metric_names[0], b, method=method, seed=5, maxiter=10)
+    c = s.optimize(s.metric_names[0], b, method=method, seed=5, maxiter=10)
+    d = s.optimize(s.metric_names[0], b, method=method, seed=6, maxiter=10)
     assert a.x.tobytes() == c.x.tobytes()
+    designs = [h.design.tobytes() for h in a.history]
+    assert designs == [h.design.tobytes() for h in c.history]
+    assert designs != [h.design.tobytes() for h in d.history], "another seed, the same search"
 
 
 @pytest.mark.parametrize(
@@ -321,6 +345,16 @@ def test_bad_constraints_and_method(frequency_study):
         s.optimize(s.metric_names[0], b, {s.metric_names[0]: (12.0, 9.0)})
     with pytest.raises(ValueError, match=r"method"):
         s.optimize(s.metric_names[0], b, method="newton")
+    with pytest.raises(ValueError, match=r"method"):
+        s.optimize(s.metric_names[0], b, method="slsqp")  # scipy's, by its own name: scipy:slsqp
+    with pytest.raises(ValueError, match=r"maxiter: the gradient method"):
+        s.optimize(s.metric_names[0], b, method="gradient", maxiter=5)
+    with pytest.raises(ValueError, match=r"population: only for"):
+        s.optimize(s.metric_names[0], b, method="scipy:differential_evolution", population=20)
+    with pytest.raises(ValueError, match=r"population"):
+        s.optimize(s.metric_names[0], b, method="differential_evolution", population=3)
+    with pytest.raises(ValueError, match=r"x0\[0\]"):
+        s.optimize(s.metric_names[0], b, method="gradient", x0=2.0 * s.base_values)
     with pytest.raises(ValueError, match=r"metrics"):
         s.optimize("natural_hz:nope", b)
 
@@ -393,3 +427,52 @@ def test_the_grid_argument_is_frequency_hz(hem, grid):
         shake.Study(hem, RATES[:1], [PEAK], grid, freq=grid)
     with pytest.raises(TypeError, match="frequency_hz"):
         shake.Study(hem, RATES[:1], [PEAK])
+
+
+OPTIMIZE_FILE = """\
+parameters:
+  - path: mounts.front.stiffness.w
+    scale: [0.5, 2.0]
+  - path: mounts.rear.stiffness.w
+    scale: [0.5, 2.0]
+metrics:
+  - peak:accel:seat.driver:LF+RF
+grid: "0.5:30:0.05"
+band: "4:25"
+sensitivity: false
+optimize:
+  objective: {{min: peak:accel:seat.driver:LF+RF}}
+  constraints:
+    powertrain_hz:z: [8.2, 9]
+    decoupling:roll: {{min: 57}}
+  {method}
+"""
+
+
+@pytest.mark.parametrize("method", ["gradient", "differential_evolution"])
+def test_the_core_methods_give_the_result_of_shake_cli_study(tmp_path, shake_cli, hem, method):
+    """One set of optimisers behind both faces: the same study through
+    `shake-cli study` and Study.optimize gives the same best design and
+    metrics, bit for bit (the CLI writes shortest round-trip numbers)."""
+    import json
+
+    settings = "method: gradient" if method == "gradient" else (
+        "method: differential_evolution\n  seed: 4\n  population: 12\n  generations: 6")
+    spec = tmp_path / "optimize.yaml"
+    spec.write_text(OPTIMIZE_FILE.format(method=settings), encoding="utf-8")
+    p = subprocess.run([str(shake_cli), "study", "example:sedan-hem", str(spec), "--out", str(tmp_path / "out"),
+                        "--json"], capture_output=True, text=True, timeout=900)
+    assert p.returncode == 0, p.stdout + p.stderr
+    cli = json.loads(p.stdout)
+    params = ["mounts.front.stiffness.w", "mounts.rear.stiffness.w"]
+    grid = 0.5 + 0.05 * np.arange(591)  # the CLI's "0.5:30:0.05": start + i step
+    study = shake.Study(hem, params, ["peak:accel:seat.driver:LF+RF"], grid, band=(4, 25))
+    base = study.base_values
+    kwargs = {} if method == "gradient" else {"seed": 4, "population": 12, "maxiter": 6}
+    r = study.optimize("peak:accel:seat.driver:LF+RF", list(zip(0.5 * base, 2.0 * base)),
+                       {"powertrain_hz:z": (8.2, 9), "decoupling:roll": (57, None)}, method=method, **kwargs)
+    assert [float(cli["best"]["values"][name]) for name in params] == r.x.tolist()
+    for name, value in r.metrics.items():
+        assert float(cli["best"]["metrics"][name]) == value, name
+    assert cli["evaluations"] == r.n_evaluations and cli["stopped"] == r.message
+    assert cli["best"]["feasible"] == r.feasible and float(cli["best"]["violation"]) == r.violation

@@ -539,7 +539,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         if let Some(o) = &found.optimum {
             summary["best"]["feasible"] = o.feasible.into();
             summary["best"]["violation"] = json_num(o.violation);
-            summary["stopped"] = stop_reason(&spec.plan, o).into();
+            summary["stopped"] = o.stop_reason().into();
             summary["evaluations"] = o.evaluations.into();
         }
         return Ok(format!("{summary:#}\n"));
@@ -555,7 +555,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             out,
             "  {} designs evaluated, {}, {}",
             o.evaluations,
-            stop_reason(&spec.plan, o),
+            o.stop_reason(),
             if o.feasible {
                 "feasible".to_string()
             } else {
@@ -586,26 +586,6 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     }
     outln!(out, "{wrote}");
     Ok(out)
-}
-
-/// Why the optimiser stopped, in words that say what happened: the gradient
-/// method converges (or stops at its iteration limit); differential
-/// evolution runs its generations, which proves no optimum.
-fn stop_reason(plan: &Plan, o: &Optimum) -> &'static str {
-    match plan {
-        Plan::Optimize {
-            method: optimize::Method::DifferentialEvolution { .. },
-            ..
-        } => {
-            if o.converged {
-                "ran all generations"
-            } else {
-                "stopped before the last generation"
-            }
-        }
-        _ if o.converged => "converged",
-        _ => "not converged (iteration limit)",
-    }
 }
 
 /// A JSON number (a non-finite one as a string, never null).

@@ -65,6 +65,15 @@ pub const MAX_POPULATION: usize = 10_000;
 const MAX_OUTER: usize = 50;
 const MAX_INNER: usize = 500;
 
+/// The augmented Lagrangian's first penalty on the scaled constraints (each
+/// O(1) at its bound). Large enough that the first inner solve stays near
+/// the feasible set: with 10 (the crate's habit) the first iterates of the
+/// README's study left it far, into designs where a mode-based metric
+/// jumps, and stopped there infeasible after 983 designs; with 1000 it
+/// converges on the active bound in 78. Far larger (1e4) makes the inner
+/// problem stiff (the tuned-absorber test: 1111 designs against 83).
+const INITIAL_PENALTY: f64 = 1000.0;
+
 /// What a design is evaluated by: a [`crate::study::Study`], or a closed-form
 /// problem in tests.
 pub trait Problem: Sync {
@@ -139,7 +148,7 @@ impl Method {
 }
 
 /// One row of the history.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct HistoryRow {
     /// Iteration (gradient method) or generation (DE), from 0.
     pub iteration: usize,
@@ -150,6 +159,8 @@ pub struct HistoryRow {
     pub best_objective: f64,
     /// That design's violation (module docs).
     pub best_violation: f64,
+    /// That design, SI (empty while no design succeeded).
+    pub best_values: Vec<f64>,
     /// Largest violation of the designs of this iteration / generation.
     pub max_violation: f64,
 }
@@ -172,6 +183,22 @@ pub struct Optimum {
     pub evaluations: usize,
     /// Per iteration or generation.
     pub history: Vec<HistoryRow>,
+    /// The method that found it.
+    pub method: Method,
+}
+
+impl Optimum {
+    /// Why the optimiser stopped, in words that say what happened: the
+    /// gradient method converges (or stops at its iteration limit);
+    /// differential evolution runs its generations, which proves no optimum.
+    pub fn stop_reason(&self) -> &'static str {
+        match (self.method, self.converged) {
+            (Method::DifferentialEvolution { .. }, true) => "ran all generations",
+            (Method::DifferentialEvolution { .. }, false) => "stopped before the last generation",
+            (Method::Gradient, true) => "converged",
+            (Method::Gradient, false) => "not converged (iteration limit)",
+        }
+    }
 }
 
 /// Rank of a design (Deb's rule, compared lexicographically): violation,
@@ -205,6 +232,8 @@ struct Setup<'a> {
     interrupted: AtomicBool,
     /// The best design so far: its rank, values and metrics.
     best: Mutex<Option<Best>>,
+    /// Why the first failed design failed (said when every design fails).
+    first_failure: Mutex<Option<String>>,
 }
 
 impl Setup<'_> {
@@ -264,30 +293,44 @@ impl Setup<'_> {
         rank
     }
 
+    /// Keeps the reason of the first design that failed.
+    fn failed(&self, e: &Error) {
+        let mut first = self.first_failure.lock().unwrap_or_else(|e| e.into_inner());
+        first.get_or_insert_with(|| e.to_string());
+    }
+
     fn best_row(&self, iteration: usize, max_violation: f64) -> HistoryRow {
         let best = self.best.lock().unwrap_or_else(|e| e.into_inner());
-        let (best_objective, best_violation) = match &*best {
-            Some((_, _, m)) => (m[self.objective.metric], self.violation(m)),
-            None => (f64::NAN, f64::NAN),
+        let (best_objective, best_violation, best_values) = match &*best {
+            Some((_, x, m)) => (m[self.objective.metric], self.violation(m), x.clone()),
+            None => (f64::NAN, f64::NAN, Vec::new()),
         };
         HistoryRow {
             iteration,
             evaluations: self.evaluations.load(Ordering::Relaxed),
             best_objective,
             best_violation,
+            best_values,
             max_violation,
         }
     }
 
-    fn finish(&self, converged: bool, history: Vec<HistoryRow>) -> Result<Optimum, Error> {
+    fn finish(
+        &self,
+        method: Method,
+        converged: bool,
+        history: Vec<HistoryRow>,
+    ) -> Result<Optimum, Error> {
         if self.interrupted.load(Ordering::Relaxed) {
             return Err(Error::Interrupted);
         }
         let best = self.best.lock().unwrap_or_else(|e| e.into_inner()).take();
         let Some((_, values, metrics)) = best else {
+            let first = self.first_failure.lock().unwrap_or_else(|e| e.into_inner());
+            let why = first.as_deref().unwrap_or("no metric is finite");
             return Err(ArgumentError::new(
                 "optimize",
-                "every design evaluated failed (is the base design valid?)",
+                format!("every design evaluated failed; the first: {why}"),
             )
             .into());
         };
@@ -300,6 +343,7 @@ impl Setup<'_> {
             converged,
             evaluations: self.evaluations.load(Ordering::Relaxed),
             history,
+            method,
         })
     }
 }
@@ -405,6 +449,7 @@ pub fn optimize_controlled(
         evaluations: AtomicUsize::new(0),
         interrupted: AtomicBool::new(false),
         best: Mutex::new(None),
+        first_failure: Mutex::new(None),
     };
     match method {
         Method::Gradient => gradient_method(&setup, x0),
@@ -567,14 +612,15 @@ impl Cache<'_, '_> {
         let rank = self.setup.record(&x, &m);
         let mut history = self.history.borrow_mut();
         let k = history.len();
-        history.push(self.setup.best_row(
+        let row = self.setup.best_row(
             k,
             if rank == Rank::FAILED {
                 f64::INFINITY
             } else {
                 self.setup.violation(&m)
             },
-        ));
+        );
+        history.push(row);
         *self.gradient.borrow_mut() = Some((z.to_vec(), m, j));
         Ok(self.jac_z())
     }
@@ -699,7 +745,7 @@ fn gradient_method(setup: &Setup<'_>, x0: &[f64]) -> Result<Optimum, Error> {
         .with_epsilon_tolerance(1e-6)
         .with_max_outer_iterations(MAX_OUTER)
         .with_max_inner_iterations(MAX_INNER)
-        .with_initial_penalty(10.0);
+        .with_initial_penalty(INITIAL_PENALTY);
     let mut z = z0;
     let status = optimizer.solve(&mut z);
     if let Some(e) = cache.error.borrow_mut().take() {
@@ -712,7 +758,7 @@ fn gradient_method(setup: &Setup<'_>, x0: &[f64]) -> Result<Optimum, Error> {
     // The final point itself (usually evaluated already).
     let _ = cache.metrics(&z);
     let history = cache.history.take();
-    setup.finish(converged, history)
+    setup.finish(Method::Gradient, converged, history)
 }
 
 /// The DE objective: a design's rank from `z`.
@@ -737,11 +783,10 @@ impl mh::ObjFunc for DeFunc<'_, '_> {
             return Rank::FAILED;
         }
         let x = self.setup.x_of(z);
-        let metrics = self
-            .setup
-            .problem
-            .evaluate(&x)
-            .unwrap_or_else(|_| vec![f64::NAN; self.setup.problem.n_metrics()]);
+        let metrics = self.setup.problem.evaluate(&x).unwrap_or_else(|e| {
+            self.setup.failed(&e);
+            vec![f64::NAN; self.setup.problem.n_metrics()]
+        });
         let rank = self.setup.record(&x, &metrics);
         let v = if rank == Rank::FAILED {
             f64::INFINITY
@@ -777,5 +822,10 @@ fn differential_evolution(
         .task(|ctx| ctx.gen as usize >= generations || setup.interrupted.load(Ordering::Relaxed))
         .solve();
     let history = history.into_inner().unwrap_or_else(|e| e.into_inner());
-    setup.finish(true, history)
+    let method = Method::DifferentialEvolution {
+        seed,
+        population,
+        generations,
+    };
+    setup.finish(method, true, history)
 }

@@ -289,3 +289,45 @@ fn bad_arguments_are_errors_naming_the_entry() {
         "population"
     );
 }
+
+/// On this smooth problem the gradient method is the fast one: it reaches
+/// the optimum, unconstrained and on an active constraint, with at least
+/// twenty times fewer designs than differential evolution (150 generations
+/// of 30), to the same objective within the feasibility tolerance (which
+/// differential evolution's best design may use: a damping ratio 1e-5 above
+/// its cap).
+#[test]
+fn on_a_smooth_problem_the_gradient_method_needs_far_fewer_designs() {
+    let objective = Objective {
+        metric: 0,
+        maximize: false,
+    };
+    let cap = 0.5 * zeta_opt();
+    let capped = [Constraint {
+        metric: 1,
+        lo: None,
+        hi: Some(cap),
+    }];
+    for (constraints, f_want) in [(&[][..], f_opt()), (&capped[..], best_f_at(cap))] {
+        let run =
+            |method| optimize(&Absorber, objective, &BOUNDS, constraints, method, &X0).unwrap();
+        let (g, d) = (run(Method::Gradient), run(de(3)));
+        eprintln!(
+            "{} constraint(s): gradient {} designs (f off by {:.1e}), DE {} designs (f off by {:.1e})",
+            constraints.len(),
+            g.evaluations,
+            g.values[0] / f_want - 1.0,
+            d.evaluations,
+            d.values[0] / f_want - 1.0
+        );
+        assert!(g.converged && g.feasible && d.feasible);
+        assert!(
+            20 * g.evaluations <= d.evaluations,
+            "{} vs {}",
+            g.evaluations,
+            d.evaluations
+        );
+        let (jg, jd) = (g.metrics[0], d.metrics[0]);
+        assert!(jg <= jd * (1.0 + FEASIBILITY_TOLERANCE), "{jg} vs {jd}");
+    }
+}

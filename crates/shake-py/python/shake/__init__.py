@@ -45,6 +45,7 @@ __all__ = [
     "COHERENCES",
     "DEFAULT_PEAK_BAND_HZ",
     "EXAMPLES",
+    "FEASIBILITY_TOLERANCE",
     "WEIGHTINGS",
     "Comparison",
     "DesignError",
@@ -165,7 +166,7 @@ from ._order import OrderResponse  # noqa: E402
 from ._static import OperatingPoint, OperatingRate, StaticResponse, StaticWarning  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
 from ._study import DesignError, DesignWarning, Study  # noqa: E402
-from ._optimize import Optimum  # noqa: E402
+from ._optimize import FEASIBILITY_TOLERANCE, Optimum  # noqa: E402
 from ._doe import full_factorial, latin_hypercube, read_design_table  # noqa: E402
 
 __version__: str = _shake.__version__

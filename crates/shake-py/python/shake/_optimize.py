@@ -1,24 +1,31 @@
-"""Optimisation of a :class:`~shake.Study` with scipy: :meth:`Study.optimize`.
+"""Optimisation of a :class:`~shake.Study`: :meth:`Study.optimize`.
 
 Minimise (or maximise) one metric ``g_0(p)`` over the parameters ``p``
 within bounds ``lo <= p <= hi``, subject to ``c_lo <= g_k(p) <= c_hi`` on
-other metrics. The search runs on the unit cube ``u = (p - lo) / (hi - lo)``
-(parameters of very different sizes, N/m and m, on one scale); the
-objective is divided by its magnitude at the start and each constraint by
-the magnitude of its bound, so that scipy's tolerances are relative.
+other metrics.
 
-- ``"slsqp"``: scipy's SLSQP from ``x0``, with the analytic gradients of
-  :meth:`Study.gradient` (``dg/du = dg/dp (hi - lo)``).
-- ``"differential_evolution"``: scipy's differential evolution (global,
-  seeded, no polishing), each generation evaluated in one batched call
-  (``vectorized``), the constraints as a ``NonlinearConstraint``; a failed
-  design is infinitely bad. It stops after ``maxiter`` generations or when
-  the spread of the population's objectives is below ``DE_TOL`` of their
-  mean (scipy's default, 1e-2, stops far from the optimum of a metric that
-  varies by a few percent over the bounds).
+- ``"gradient"`` and ``"differential_evolution"`` are the core's
+  optimisers (``shake_core::study::optimize``), the ones ``shake-cli
+  study`` runs: the same study gives the same result, bit for bit, in both
+  faces. They run in Rust with the GIL released (Ctrl-C stops them).
+- ``"scipy:slsqp"`` and ``"scipy:differential_evolution"`` are scipy's
+  (an optional dependency, ``pip install 'engine-shake[optimize]'``,
+  imported only when one starts). The search runs on the unit cube ``u =
+  (p - lo) / (hi - lo)``; the objective is divided by its magnitude at the
+  start and each constraint by the magnitude of its bound, so that scipy's
+  tolerances are relative. SLSQP uses the analytic gradients of
+  :meth:`Study.gradient` (``dg/du = dg/dp (hi - lo)``); scipy's
+  differential evolution (seeded, no polishing) evaluates each generation
+  in one batched call (``vectorized``), the constraints as a
+  ``NonlinearConstraint``, a failed design infinitely bad, and stops after
+  ``maxiter`` generations or when the spread of the population's objectives
+  is below ``DE_TOL`` of their mean (scipy's default, 1e-2, stops far from
+  the optimum of a metric that varies by a few percent over the bounds).
 
-scipy is an optional dependency (``pip install 'engine-shake[optimize]'``),
-imported only here, when an optimisation starts.
+Every method reports the core's measures: the violation of a design is the
+largest relative amount by which a constrained metric leaves its interval,
+``max_k max(0, c_lo - g_k, g_k - c_hi) / max(|c_lo|, |c_hi|)``, and a
+design is feasible when it is at most ``FEASIBILITY_TOLERANCE`` (1e-5).
 """
 
 from __future__ import annotations
@@ -29,6 +36,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
+from . import _shake
 from ._api import Model, _require, _require_pandas
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -38,23 +46,32 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["HistoryEntry", "Optimum", "optimize"]
 
-_METHODS = ("slsqp", "differential_evolution")
+#: The core's methods (the CLI's), then scipy's.
+CORE_METHODS = ("gradient", "differential_evolution")
+SCIPY_METHODS = ("scipy:slsqp", "scipy:differential_evolution")
+_METHODS = CORE_METHODS + SCIPY_METHODS
+
+#: Largest relative constraint violation of a feasible design (the core's).
+FEASIBILITY_TOLERANCE: float = _shake.FEASIBILITY_TOLERANCE
 
 #: Relative convergence tolerance of differential evolution (scipy's ``tol``).
 DE_TOL = 1e-7
 
 
 class HistoryEntry(NamedTuple):
-    """One iteration (SLSQP) or generation (differential evolution) of an optimisation."""
+    """One iteration (gradient methods) or generation (differential evolution)."""
 
     #: 0-based iteration or generation.
     iteration: int
-    #: The current (best) design, SI.
+    #: The best design so far (core methods) or scipy's current design, SI
+    #: (NaN while no design succeeded).
     design: np.ndarray
     #: Its objective metric (in the metric's unit, not negated when maximising).
     objective: float
-    #: Its largest constraint violation, in the constraint metrics' units (0 when feasible).
+    #: Its violation (relative, module docs; 0 when feasible).
     violation: float
+    #: Designs evaluated so far.
+    evaluations: int
 
 
 class Optimum:
@@ -71,25 +88,26 @@ class Optimum:
     objective : float
         The objective metric at ``x``.
     feasible : bool
-        Whether ``x`` honours every constraint (within 1e-6 relative).
+        Whether the violation at ``x`` is at most ``FEASIBILITY_TOLERANCE``.
     violation : float
-        The largest constraint violation at ``x`` (metric units; 0 if feasible).
+        The violation at ``x`` (relative, module docs; 0 if feasible).
+    method : str
+        The method that found it.
     success : bool
-        scipy's success flag.
+        Whether the method met its own stopping test (core gradient:
+        converged; core differential evolution: ran all generations;
+        scipy: its success flag).
     message : str
-        scipy's message.
+        Why it stopped (the CLI's words for the core's methods, scipy's
+        message for scipy's).
     n_evaluations : int
         Designs evaluated.
     history : list of HistoryEntry
         One entry per iteration or generation.
-    model : Model or None
-        The model of the best design (``model.to_yaml()`` is its model file);
-        None when no design could be evaluated (then ``feasible`` is False
-        and ``error`` says why).
-    error : str or None
-        Why the best design failed, when every design failed.
-    scipy_result : scipy.optimize.OptimizeResult
-        scipy's own result (on the unit cube).
+    model : Model
+        The model of the best design (``model.to_yaml()`` is its model file).
+    scipy_result : scipy.optimize.OptimizeResult or None
+        scipy's own result (on the unit cube); None for the core's methods.
     """
 
     def __init__(self, **fields: Any) -> None:
@@ -99,12 +117,12 @@ class Optimum:
         self.objective: float = fields["objective"]
         self.feasible: bool = fields["feasible"]
         self.violation: float = fields["violation"]
+        self.method: str = fields["method"]
         self.success: bool = fields["success"]
         self.message: str = fields["message"]
         self.n_evaluations: int = fields["n_evaluations"]
         self.history: List[HistoryEntry] = fields["history"]
-        self.model: Optional[Model] = fields["model"]
-        self.error: Optional[str] = fields.get("error")
+        self.model: Model = fields["model"]
         self.scipy_result: Any = fields["scipy_result"]
 
     def history_to_pandas(self) -> "pandas.DataFrame":
@@ -113,11 +131,13 @@ class Optimum:
         Returns
         -------
         pandas.DataFrame
-            Columns ``iteration, objective, violation`` and one per parameter.
+            Columns ``iteration, evaluations, objective, violation`` and one
+            per parameter.
         """
         pd = _require_pandas()
         columns: Dict[str, Any] = {
             "iteration": [h.iteration for h in self.history],
+            "evaluations": [h.evaluations for h in self.history],
             "objective": [h.objective for h in self.history],
             "violation": [h.violation for h in self.history],
         }
@@ -128,7 +148,7 @@ class Optimum:
     def __repr__(self) -> str:
         state = "feasible" if self.feasible else f"infeasible (violation {self.violation:.3g})"
         return (
-            f"<shake.Optimum objective {self.objective:.6g}, {state}, "
+            f"<shake.Optimum objective {self.objective:.6g}, {state}, {self.method}: {self.message}, "
             f"{len(self.history)} iterations, {self.n_evaluations} designs>"
         )
 
@@ -196,11 +216,16 @@ class _Problem:
         self.sign = sign
         # rows of g(u) >= 0: (metric column, bound, +1 for a lower bound / -1 for an upper)
         self.rows: List[Tuple[int, float, float]] = []
+        # the core's scale of each row's constraint (its violation is relative to it)
+        self.scale_v: List[float] = []
         for k, (_, c_lo, c_hi) in enumerate(limits, start=1):
+            scale = max(abs(c_lo or 0.0), abs(c_hi or 0.0)) or 1.0
             if c_lo is not None:
                 self.rows.append((k, c_lo, 1.0))
+                self.scale_v.append(scale)
             if c_hi is not None:
                 self.rows.append((k, c_hi, -1.0))
+                self.scale_v.append(scale)
         self.scale_g = np.array([max(abs(b), 1e-12) for _, b, _ in self.rows])
         self.scale_f = 1.0
         self.n_evaluations = 0
@@ -245,8 +270,8 @@ class _Problem:
         return self._gradients[key]
 
     def violation(self, m: np.ndarray) -> float:
-        """Largest violation of the constraints by metrics ``m``, in metric units."""
-        v = [max(0.0, -s * (m[k] - b)) for k, b, s in self.rows]
+        """The violation of metrics ``m`` (relative, module docs)."""
+        v = [max(0.0, -s * (m[k] - b)) / sc for (k, b, s), sc in zip(self.rows, self.scale_v)]
         worst = max(v, default=0.0)
         return float("inf") if not np.all(np.isfinite(m)) else worst
 
@@ -290,9 +315,10 @@ def optimize(
     constraints: Any,
     method: str,
     seed: Optional[int],
-    maxiter: int,
+    maxiter: Optional[int],
     maximize: bool,
     x0: Any,
+    population: Optional[int],
 ) -> Optimum:
     """:meth:`Study.optimize` (documented there)."""
     from ._study import Study, _count
@@ -301,30 +327,76 @@ def optimize(
         raise TypeError(f"objective: expected a metric name (str), got {type(objective).__name__}")
     if method not in _METHODS:
         raise ValueError(f"method: expected one of {list(_METHODS)}, got {method!r}")
-    maxiter = _count(maxiter, "maxiter")
-    if maxiter < 1:
-        raise ValueError(f"maxiter: must be >= 1, got {maxiter}")
+    if maxiter is not None:
+        maxiter = _count(maxiter, "maxiter")
+        if maxiter < 1:
+            raise ValueError(f"maxiter: must be >= 1, got {maxiter}")
+        if method == "gradient":
+            raise ValueError("maxiter: the gradient method's iteration limits are the core's "
+                             "(50 outer, 500 inner); give maxiter to a differential evolution or scipy")
+    if population is not None:
+        population = _count(population, "population")
+        if method != "differential_evolution":
+            raise ValueError("population: only for method='differential_evolution'")
     if seed is not None:
         seed = _count(seed, "seed")
+        if seed < 0:
+            raise ValueError(f"seed: must be >= 0, got {seed}")
     n = len(study.param_names)
     lo, hi = _bounds(bounds, n)
     limits = _limits(constraints)
-    opt = _scipy()
+    start = study.base_values if x0 is None else np.asarray(x0, dtype=np.float64)
+    if start.shape != (n,):
+        raise ValueError(f"x0: expected {n} values, got shape {start.shape}")
+    if x0 is None:
+        start = np.clip(start, lo, hi)
     # The metrics the optimisation needs: objective first, then the constraints'.
     p, _, f, b = study._spec
     inner = Study(study.model, p, [objective] + [name for name, _, _ in limits], f, b)
+    if method in CORE_METHODS:
+        return _core(inner, list(study.param_names), method, lo, hi, limits, maximize, start,
+                     seed, population, maxiter)
+    return _with_scipy(inner, list(study.param_names), method, lo, hi, limits, maximize, start,
+                       seed, 100 if maxiter is None else maxiter)
+
+
+def _core(inner: "Study", param_names: List[str], method: str, lo: np.ndarray, hi: np.ndarray,
+          limits: List[Tuple[str, Optional[float], Optional[float]]], maximize: bool,
+          start: np.ndarray, seed: Optional[int], population: Optional[int],
+          generations: Optional[int]) -> Optimum:
+    x, m, violation, feasible, converged, stop, evaluations, rows = inner._inner.optimize(
+        list(zip(lo.tolist(), hi.tolist())), [(c_lo, c_hi) for _, c_lo, c_hi in limits],
+        maximize, method, np.ascontiguousarray(start), 0 if seed is None else seed,
+        population, generations,
+    )
+    history = [
+        HistoryEntry(i, d if d.size else np.full(len(param_names), np.nan), obj, v, e)
+        for i, e, obj, v, _, d in rows
+    ]
+    return Optimum(
+        x=x, param_names=param_names,
+        metrics=dict(zip(inner.metric_names, (float(v) for v in m))),
+        objective=float(m[0]), feasible=feasible, violation=violation, method=method,
+        success=converged, message=stop, n_evaluations=evaluations, history=history,
+        model=inner.model_at(x), scipy_result=None,
+    )
+
+
+def _with_scipy(inner: "Study", param_names: List[str], method: str, lo: np.ndarray, hi: np.ndarray,
+                limits: List[Tuple[str, Optional[float], Optional[float]]], maximize: bool,
+                start: np.ndarray, seed: Optional[int], maxiter: int) -> Optimum:
+    opt = _scipy()
+    n = len(param_names)
     problem = _Problem(inner, lo, hi, -1.0 if maximize else 1.0, limits)
     span = np.where(problem.span > 0, problem.span, 1.0)
     history: List[HistoryEntry] = []
 
     def record(u: np.ndarray) -> None:
         m = problem.metrics(np.asarray(u, dtype=np.float64))
-        history.append(HistoryEntry(len(history), problem.design(u), float(m[0]), problem.violation(m)))
+        history.append(HistoryEntry(len(history), problem.design(u), float(m[0]), problem.violation(m),
+                                    problem.n_evaluations))
 
-    if method == "slsqp":
-        start = study.base_values if x0 is None else np.asarray(x0, dtype=np.float64)
-        if start.shape != (n,):
-            raise ValueError(f"x0: expected {n} values, got shape {start.shape}")
+    if method == "scipy:slsqp":
         u0 = np.clip((start - lo) / span, 0.0, 1.0)
         m0 = problem.metrics(u0)
         if not np.all(np.isfinite(m0)):
@@ -353,30 +425,18 @@ def optimize(
         )
     u = np.asarray(res.x, dtype=np.float64)
     m = problem.metrics(u)
-    violation = problem.violation(m)
-    tolerance = max([1e-6 * abs(bnd) for _, bnd, _ in problem.rows], default=0.0)
     x = problem.design(u)
-    # A failed best design (every design failed) is an infeasible result,
-    # as the CLI reports it, not an exception.
-    model: Optional[Model] = None
-    error: Optional[str] = None
-    if np.all(np.isfinite(m)):
-        model = inner.model_at(x)
-    else:
-        error = _design_error(inner, x)
+    if not np.all(np.isfinite(m)):
+        # As the core says it: every design failed (scipy's best is a failed one).
+        reason = _design_error(inner, x)
+        raise ValueError(f"optimize: every design evaluated failed; the best: {reason}")
+    violation = problem.violation(m)
     return Optimum(
-        x=x,
-        param_names=list(study.param_names),
+        x=x, param_names=param_names,
         metrics=dict(zip(inner.metric_names, (float(v) for v in m))),
-        objective=float(m[0]),
-        feasible=bool(np.all(np.isfinite(m)) and violation <= tolerance),
-        violation=violation,
-        success=bool(res.success),
-        message=str(res.message),
-        n_evaluations=problem.n_evaluations,
-        history=history,
-        model=model,
-        error=error,
+        objective=float(m[0]), feasible=bool(violation <= FEASIBILITY_TOLERANCE),
+        violation=violation, method=method, success=bool(res.success), message=str(res.message),
+        n_evaluations=problem.n_evaluations, history=history, model=inner.model_at(x),
         scipy_result=res,
     )
 

@@ -46,6 +46,7 @@ __all__ = [
     "latin_hypercube",
     "read_design_table",
     "DOE_MAX_DESIGNS",
+    "FEASIBILITY_TOLERANCE",
 ]
 __version__: str
 DEFAULT_PEAK_BAND_HZ: _Band
@@ -479,9 +480,30 @@ class Study:
     ) -> Tuple[_FloatArray, _Failures]: ...
     def model_at(self, design: _FloatArray) -> Model: ...
     def gradient(self, design: _FloatArray) -> Tuple[_FloatArray, _FloatArray]: ...
+    def optimize(
+        self,
+        bounds: List[_Band],
+        constraints: List[Tuple[Optional[float], Optional[float]]],
+        maximize: bool,
+        method: str,
+        x0: _FloatArray,
+        seed: int = 0,
+        population: Optional[int] = None,
+        generations: Optional[int] = None,
+    ) -> Tuple[
+        _FloatArray,
+        _FloatArray,
+        float,
+        bool,
+        bool,
+        str,
+        int,
+        List[Tuple[int, int, float, float, float, _FloatArray]],
+    ]: ...
     def values_from_factors(self, factors: _FloatArray) -> _FloatArray: ...
 
 DOE_MAX_DESIGNS: int
+FEASIBILITY_TOLERANCE: float
 
 def full_factorial(bounds: List[_Band], levels: List[int]) -> _FloatArray: ...
 def latin_hypercube(bounds: List[_Band], n: int, seed: int) -> _FloatArray: ...

@@ -445,15 +445,16 @@ class Study:
         objective: str,
         bounds: Any,
         constraints: Optional[Dict[str, Tuple[Optional[float], Optional[float]]]] = None,
-        method: str = "slsqp",
+        method: str = "gradient",
         seed: Optional[int] = None,
-        maxiter: int = 100,
+        maxiter: Optional[int] = None,
         *,
         maximize: bool = False,
         x0: Any = None,
+        population: Optional[int] = None,
     ) -> "Optimum":
         """The design that minimises (or maximises) one metric within
-        bounds, subject to bounds on other metrics (scipy).
+        bounds, subject to bounds on other metrics.
 
         Parameters
         ----------
@@ -465,18 +466,32 @@ class Study:
         constraints : dict, optional
             ``{metric: (lo, hi)}`` with ``None`` for an open side, e.g.
             ``{"powertrain_hz:z": (9, 12), "decoupling:roll": (85, None)}``.
-        method : {"slsqp", "differential_evolution"}, default "slsqp"
-            SLSQP with the analytic gradients (:meth:`gradient`) from
-            ``x0``, or scipy's differential evolution (global, seeded,
-            each generation evaluated in one batched call).
+        method : str, default "gradient"
+            The core's optimisers, the ones ``shake-cli study`` runs (the
+            same study gives the same result in both faces):
+            ``"gradient"`` (augmented Lagrangian with PANOC on the analytic
+            gradients, from ``x0``) or ``"differential_evolution"``
+            (seeded, ``population`` designs for ``maxiter`` generations,
+            defaults ``max(20, 10 n_params)`` and 100); or scipy's:
+            ``"scipy:slsqp"`` (SLSQP on the analytic gradients, from
+            ``x0``, ``maxiter`` iterations, default 100) or
+            ``"scipy:differential_evolution"`` (``maxiter`` generations,
+            default 100).
         seed : int, optional
-            Seed of differential evolution (reproducible).
-        maxiter : int, default 100
-            Iterations (SLSQP) or generations (differential evolution).
+            Seed of a differential evolution (reproducible; default 0 for
+            the core's, as the CLI's).
+        maxiter : int, optional
+            Generations (differential evolution) or iterations (scipy's
+            SLSQP); not for the core's gradient method, whose limits are
+            fixed (50 outer, 500 inner iterations).
         maximize : bool, default False
             Maximise the objective instead.
         x0 : array_like, optional
-            Start of SLSQP, SI; default the base values clipped to the bounds.
+            Start of the gradient methods, SI, within the bounds; default
+            the base values clipped to the bounds.
+        population : int, optional
+            Designs per generation of the core's differential evolution (5
+            to 10 000).
 
         Returns
         -------
@@ -486,14 +501,18 @@ class Study:
         Raises
         ------
         ValueError
-            For bounds with lo > hi or non-finite, an unknown metric or method.
+            For bounds with lo > hi or non-finite, an unknown metric or
+            method, an argument the method does not take, a start that fails
+            (gradient methods) or when every design evaluated fails.
         ImportError
-            If scipy is not installed (``pip install 'engine-shake[optimize]'``).
+            If scipy is not installed, for scipy's methods only
+            (``pip install 'engine-shake[optimize]'``).
         """
         from ._optimize import optimize
 
         return optimize(
-            self, objective, bounds, constraints, method, seed, maxiter, _flag(maximize, "maximize"), x0
+            self, objective, bounds, constraints, method, seed, maxiter, _flag(maximize, "maximize"), x0,
+            population,
         )
 
     # Python protocol
