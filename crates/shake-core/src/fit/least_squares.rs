@@ -10,7 +10,19 @@
 //! its stiffness. At the optimum `x = ln p` the parameter covariance is
 //! `s^2 (J^T J)^-1` with `s^2 = |r|^2 / (2 n - 5)`; the standard uncertainty
 //! of a quantity is `q_i sqrt(cov_ii)` (to first order), its relative
-//! uncertainty `sqrt(cov_ii)`. The optimiser works on the five quantities a
+//! uncertainty `sqrt(cov_ii)`.
+//!
+//! That covariance assumes independent residuals, which holds when the
+//! model form is right and the misfit is noise. Residuals ordered by
+//! frequency that run in long stretches of one sign say the form is wrong
+//! (a rubber with a loss factor fitted with a viscous one, a second fluid
+//! resonance): each series (real parts, imaginary parts) gets a runs test
+//! (Wald-Wolfowitz: `z = (R - E[R]) / sd(R)` for `R` runs of signs), and the
+//! covariance is scaled by `(1 + rho) / (1 - rho)` with `rho >= 0` the
+//! larger lag-1 autocorrelation of the two series (the AR(1) correction:
+//! `n` correlated residuals carry as much as `n (1 - rho) / (1 + rho)`
+//! independent ones), so that the uncertainty reflects the misfit. The
+//! optimiser works on the five quantities a
 //! measurement determines ([`HemCharacteristic`]), never on the six groups,
 //! whose `J^T J` is singular.
 
@@ -99,6 +111,46 @@ pub struct Solution {
     pub evaluations: usize,
     /// Whether the optimiser met its convergence test.
     pub converged: bool,
+    /// The larger lag-1 autocorrelation of the two residual series,
+    /// clamped to `[0, MAX_CORRELATION]` (module docs).
+    pub residual_correlation: f64,
+    /// The runs test's `z` of the real and of the imaginary residuals.
+    pub runs_z: [f64; 2],
+}
+
+/// Largest residual autocorrelation used to scale the covariance (a factor
+/// of at most 199 on the variance, 14 on the uncertainty).
+pub const MAX_CORRELATION: f64 = 0.99;
+
+/// Lag-1 autocorrelation `sum r_i r_(i+1) / sum r_i^2` of a series.
+fn lag1_correlation(r: &[f64]) -> f64 {
+    let den: f64 = r.iter().map(|v| v * v).sum();
+    if den == 0.0 {
+        return 0.0;
+    }
+    r.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / den
+}
+
+/// The Wald-Wolfowitz runs test of the signs of `r`: `z` of the number of
+/// runs against its mean under independence (0 when undefined).
+fn runs_z(r: &[f64]) -> f64 {
+    let plus = r.iter().filter(|v| **v > 0.0).count() as f64;
+    let n = r.len() as f64;
+    let minus = n - plus;
+    if plus == 0.0 || minus == 0.0 || n < 3.0 {
+        return 0.0;
+    }
+    let runs = 1.0
+        + r.windows(2)
+            .filter(|w| (w[0] > 0.0) != (w[1] > 0.0))
+            .count() as f64;
+    let mean = 2.0 * plus * minus / n + 1.0;
+    let var = 2.0 * plus * minus * (2.0 * plus * minus - n) / (n * n * (n - 1.0));
+    if var > 0.0 {
+        (runs - mean) / var.sqrt()
+    } else {
+        0.0
+    }
 }
 
 /// Fits from `start`; `None` when the optimiser could not evaluate the model.
@@ -119,13 +171,22 @@ pub fn fit_from(data: &MeasuredStiffness, start: &HemCharacteristic) -> Option<S
     let j = problem.jacobian()?;
     let cost = r.norm_squared();
     let dof = (r.len() - N_IDENTIFIED) as f64;
-    let s2 = cost / dof;
+    let series: [Vec<f64>; 2] = [
+        r.iter().step_by(2).copied().collect(),
+        r.iter().skip(1).step_by(2).copied().collect(),
+    ];
+    let rho = lag1_correlation(&series[0])
+        .max(lag1_correlation(&series[1]))
+        .clamp(0.0, MAX_CORRELATION);
+    let s2 = cost / dof * (1.0 + rho) / (1.0 - rho);
     Some(Solution {
         quantities,
         cost,
         covariance: covariance(&j, s2),
         evaluations: report.number_of_evaluations,
         converged: report.termination.was_successful(),
+        residual_correlation: rho,
+        runs_z: [runs_z(&series[0]), runs_z(&series[1])],
     })
 }
 

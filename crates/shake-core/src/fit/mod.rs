@@ -70,6 +70,15 @@ pub const POOR_FIT_STORAGE_PERCENT: f64 = 10.0;
 /// An RMS error in loss angle above this (deg) is reported as a poor fit.
 pub const POOR_FIT_LOSS_ANGLE_DEG: f64 = 5.0;
 
+/// A runs test `z` below this (fewer sign changes of the residuals along
+/// frequency than chance gives, one-sided p about 0.001) is reported as a
+/// model form that does not fit.
+pub const STRUCTURED_RUNS_Z: f64 = -3.0;
+
+/// An RMS relative residual below this is an exact fit (data of the model
+/// itself), whose residual structure is rounding and not reported.
+pub const EXACT_FIT_RESIDUAL: f64 = 1e-6;
+
 /// The chamber ratio and areas the fitted quantities are split with.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitOptions {
@@ -115,6 +124,14 @@ pub struct MountFit {
     pub rms_storage_percent: f64,
     /// RMS over the points of the loss-angle error, deg.
     pub rms_loss_angle_deg: f64,
+    /// The residuals' lag-1 autocorrelation `rho` (0 for noise; near 1 when
+    /// the model form does not fit); the uncertainties include the factor
+    /// `sqrt((1 + rho) / (1 - rho))` it gives.
+    pub residual_correlation: f64,
+    /// The runs test's `z` of the storage-side (real) and loss-side
+    /// (imaginary) residuals along frequency; below [`STRUCTURED_RUNS_Z`]
+    /// is a warning.
+    pub residual_runs_z: [f64; 2],
     /// Why the result should be read with care (empty for a sound fit).
     pub warnings: Vec<String>,
     /// The features the starting values came from.
@@ -276,6 +293,20 @@ pub fn fit_hydraulic_mount(
             ));
         }
     }
+    let worst_z = best.runs_z[0].min(best.runs_z[1]);
+    // Residuals at rounding level (data of the model itself) have a
+    // structure of no consequence.
+    let rms_relative = (best.cost / (2 * data.frequency_hz.len()) as f64).sqrt();
+    if worst_z < STRUCTURED_RUNS_Z && rms_relative > EXACT_FIT_RESIDUAL {
+        warnings.push(format!(
+            "the residuals are structured along frequency (runs test z = {worst_z:.1}, lag-1 \
+             correlation {:.2}): the lumped model's form does not fit the data (a rubber with a \
+             loss factor, a second resonance?); the uncertainties are widened {:.1} times for \
+             it, and the fitted mount is a curve fit, not the mount's physics",
+            best.residual_correlation,
+            ((1.0 + best.residual_correlation) / (1.0 - best.residual_correlation)).sqrt()
+        ));
+    }
     if rms_storage_percent > POOR_FIT_STORAGE_PERCENT
         || rms_loss_angle_deg > POOR_FIT_LOSS_ANGLE_DEG
     {
@@ -295,6 +326,8 @@ pub fn fit_hydraulic_mount(
         hydraulic,
         rms_storage_percent,
         rms_loss_angle_deg,
+        residual_correlation: best.residual_correlation,
+        residual_runs_z: best.runs_z,
         warnings,
         features,
         evaluations,

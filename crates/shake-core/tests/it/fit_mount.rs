@@ -536,3 +536,56 @@ fn array_input_is_checked() {
     let e = MeasuredStiffness::from_storage_loss(vec![1.0], &[1e5], &[90.0]).unwrap_err();
     assert_eq!(e.argument, "loss_angle_deg[0]");
 }
+
+/// Bench data of a mount whose rubber has a constant loss factor (0.12,
+/// filled natural rubber) instead of viscous damping, with 1 % seeded
+/// noise: `K* = k_w (1 + j eta) + k1 - k1^2 / (k1 + k2 - w^2 M + j w B)`.
+/// The viscous lumped model cannot follow it: the residuals run in long
+/// stretches along frequency, the fit says so, and its uncertainties widen
+/// until the truth of the static stiffness and of the fluid step (the
+/// storage stiffness at 0 and its rise through the fluid resonance, alike
+/// in both forms) lies within three of them (without the widening: 4.3 and
+/// 8.8 standard uncertainties off).
+#[test]
+fn a_wrong_model_form_is_warned_about_and_widens_the_uncertainty() {
+    let (mount, h) = sedan_mount();
+    let g = HemGroups::of(&mount, &h);
+    let eta = 0.12;
+    let mut rng = Normal(7);
+    let f = grid();
+    let k: Vec<Complex64> = f
+        .iter()
+        .map(|&f| {
+            let w = TAU * f;
+            let fluid = Complex64::new(g.k1 + g.k2 - w * w * g.mass_per_a2, w * g.damping_per_a2);
+            let truth = Complex64::new(g.k_w, eta * g.k_w) + g.k1 - g.k1 * g.k1 / fluid;
+            let e = Complex64::new(rng.next(), rng.next()) * (0.01 / 2f64.sqrt());
+            truth * (Complex64::new(1.0, 0.0) + e)
+        })
+        .collect();
+    let data = MeasuredStiffness::new(f, k).unwrap();
+    let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
+    let truth = HemCharacteristic::of(&g);
+    let (k0, delta) = (truth.static_stiffness, truth.fluid_stiffness);
+    let q = fit.characteristic;
+    let s = fit.characteristic_uncertainty;
+    eprintln!(
+        "K0 {} +- {} (truth {k0}), Delta {} +- {} (truth {delta}), rho {}, z {:?}",
+        q.static_stiffness,
+        s[0],
+        q.fluid_stiffness,
+        s[1],
+        fit.residual_correlation,
+        fit.residual_runs_z
+    );
+    assert!(
+        fit.warnings
+            .iter()
+            .any(|w| w.contains("residuals are structured")),
+        "{:?}",
+        fit.warnings
+    );
+    assert!(fit.residual_runs_z[0].min(fit.residual_runs_z[1]) < fit::STRUCTURED_RUNS_Z);
+    assert!((q.static_stiffness - k0).abs() <= 3.0 * s[0]);
+    assert!((q.fluid_stiffness - delta).abs() <= 3.0 * s[1]);
+}
