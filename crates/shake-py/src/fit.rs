@@ -8,10 +8,8 @@ use ndarray::Array2;
 use numpy::{Complex64, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{IntoPyDict, PyDict};
-use shake_core::fit::{
-    self, FitOptions, MeasuredStiffness, MountFit, GROUP_NAMES, GROUP_UNITS, IDENTIFIED_NAMES,
-    IDENTIFIED_UNITS,
-};
+use shake_core::fit::{self, FitOptions, MeasuredStiffness, MountFit, RubberDamping};
+use shake_core::ArgumentError;
 
 /// A fitted lumped hydraulic mount (see `shake.MountFit`). Immutable.
 #[pyclass(module = "shake._shake", name = "MountFit", frozen)]
@@ -23,11 +21,11 @@ pub struct PyMountFit {
 impl PyMountFit {
     #[getter]
     fn identified_names(&self) -> Vec<&'static str> {
-        IDENTIFIED_NAMES.to_vec()
+        self.fit.identified_names().to_vec()
     }
     #[getter]
     fn identified_units(&self) -> Vec<&'static str> {
-        IDENTIFIED_UNITS.to_vec()
+        self.fit.identified_units().to_vec()
     }
     #[getter]
     fn identified(&self) -> Vec<f64> {
@@ -39,11 +37,11 @@ impl PyMountFit {
     }
     #[getter]
     fn group_names(&self) -> Vec<&'static str> {
-        GROUP_NAMES.to_vec()
+        self.fit.group_names().to_vec()
     }
     #[getter]
     fn group_units(&self) -> Vec<&'static str> {
-        GROUP_UNITS.to_vec()
+        self.fit.group_units().to_vec()
     }
     #[getter]
     fn groups(&self) -> Vec<f64> {
@@ -68,6 +66,21 @@ impl PyMountFit {
     #[getter]
     fn rms_loss_angle_deg(&self) -> f64 {
         self.fit.rms_loss_angle_deg
+    }
+    #[getter]
+    fn rubber(&self) -> &'static str {
+        match self.fit.characteristic.rubber {
+            RubberDamping::Viscous => "viscous",
+            RubberDamping::LossFactor => "loss_factor",
+        }
+    }
+    #[getter]
+    fn residual_correlation(&self) -> f64 {
+        self.fit.residual_correlation
+    }
+    #[getter]
+    fn residual_runs_z(&self) -> (f64, f64) {
+        (self.fit.residual_runs_z[0], self.fit.residual_runs_z[1])
     }
     #[getter]
     fn warnings(&self) -> Vec<String> {
@@ -107,7 +120,7 @@ impl PyMountFit {
 
 /// Fits the lumped hydraulic mount to `K*(f)` (see `shake.fit_hydraulic_mount`).
 #[pyfunction]
-#[pyo3(signature = (frequency_hz, stiffness, chamber_ratio, piston_area, track_area))]
+#[pyo3(signature = (frequency_hz, stiffness, chamber_ratio, piston_area, track_area, rubber = "viscous"))]
 pub fn fit_hydraulic_mount(
     py: Python<'_>,
     frequency_hz: PyReadonlyArray1<'_, f64>,
@@ -115,13 +128,26 @@ pub fn fit_hydraulic_mount(
     chamber_ratio: f64,
     piston_area: f64,
     track_area: f64,
+    rubber: &str,
 ) -> ShakeResult<PyMountFit> {
     let f = values(&frequency_hz);
     let k = values(&stiffness);
+    let rubber = match rubber {
+        "viscous" => RubberDamping::Viscous,
+        "loss_factor" => RubberDamping::LossFactor,
+        other => {
+            return Err(ArgumentError::new(
+                "rubber",
+                format!("expected \"viscous\" or \"loss_factor\", got {other:?}"),
+            )
+            .into())
+        }
+    };
     let options = FitOptions {
         chamber_ratio,
         piston_area,
         track_area,
+        rubber,
     };
     let fit = py.detach(|| {
         let data = MeasuredStiffness::new(f, k)?;

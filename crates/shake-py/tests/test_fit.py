@@ -137,3 +137,52 @@ def test_the_docs_python_example_runs(capsys):
     assert len(blocks) == 1
     exec(compile(blocks[0], "docs/fit-mount.md", "exec"), {})
     assert "identified by shake fit-mount from bench test" in capsys.readouterr().out
+
+
+def test_a_loss_factor_rubber_is_fitted_by_its_own_form(hem, shake_cli, tmp_path):
+    """The sedan mount with a constant loss factor 0.12 on its rubber (the
+    model file's `loss_factor`, solved by the core's mount element):
+    rubber="loss_factor" recovers every group (eta_w among them) to 1e-6 from
+    the noiseless K*; the viscous form warns that its residuals are
+    structured; the CLI's --rubber loss-factor gives the same numbers."""
+    d = hem.to_dict()
+    m = d["mounts"][0]
+    assert m["name"] == "right" and "hydraulic" in m
+    m["damping"][2] = 0.0
+    m["loss_factor"] = [0.0, 0.0, 0.12]
+    model = shake.Model.from_dict(d)
+    k = model.hydraulic_mount_stiffness("right", F)
+    h = m["hydraulic"]
+    rho = h["upper_compliance"] / h["lower_compliance"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fit = shake.fit_hydraulic_mount(F, k, rubber="loss_factor", chamber_ratio=rho,
+                                        piston_area=h["piston_area"], track_area=h["track_area"])
+    assert fit.rubber == "loss_factor" and fit.warnings == []
+    assert list(fit.groups) == ["k_w", "eta_w", "k1", "k2", "m_i/a^2", "b_i/a^2"]
+    assert fit.groups["eta_w"] == pytest.approx(0.12, rel=1e-6)
+    assert fit.groups["k_w"] == pytest.approx(m["stiffness"][2], rel=1e-6)
+    assert fit.identified["rubber_loss_stiffness"] == pytest.approx(0.12 * m["stiffness"][2], rel=1e-6)
+    for name in ("track_mass", "track_damping", "upper_compliance", "lower_compliance"):
+        assert fit.hydraulic[name] == pytest.approx(h[name], rel=1e-6), name
+    np.testing.assert_allclose(fit.dynamic_stiffness(F), k, rtol=1e-9)
+    assert "loss_factor: [0.0, 0.0, " in fit.to_yaml()
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        viscous = shake.fit_hydraulic_mount(F, k)
+    assert any("residuals are structured" in str(w.message) for w in caught), caught
+    assert viscous.rubber == "viscous" and viscous.residual_runs_z[0] < -3
+    assert 0.0 < viscous.residual_correlation < 1.0
+
+    path = tmp_path / "lf.csv"
+    rows = "".join(f"{float(f)!r},{float(v.real)!r},{float(v.imag)!r}\n" for f, v in zip(F, k))
+    path.write_text("frequency_hz,real,imag\n" + rows)
+    out = subprocess.run([str(shake_cli), "fit-mount", str(path), "--json", "--rubber", "loss-factor"],
+                         capture_output=True, text=True, check=True).stdout
+    doc = json.loads(out)
+    same = shake.fit_hydraulic_mount(F, k, rubber="loss_factor")
+    for name, value in same.groups.items():
+        assert doc["groups"][name]["value"] == value, name
+    with pytest.raises(ValueError, match="rubber"):
+        shake.fit_hydraulic_mount(F, k, rubber="hysteresis")

@@ -11,10 +11,7 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use clap::Args;
 use serde_json::json;
-use shake_core::fit::{
-    self, FitOptions, MeasuredStiffness, MountFit, GROUP_NAMES, GROUP_UNITS, IDENTIFIED_NAMES,
-    IDENTIFIED_UNITS,
-};
+use shake_core::fit::{self, FitOptions, MeasuredStiffness, MountFit, RubberDamping};
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -29,9 +26,12 @@ frequency, frequencies strictly increasing; nothing else. At least 10 points, ac
 loss-angle peak.
 
 K* determines five quantities: static stiffness K_0, fluid stiffness step Delta, rubber
-damping c_w, fluid resonance f_n and its damping ratio zeta. The six groups (k_w, c_w, k1,
-k2, m_i/a^2, b_i/a^2) need one more fact, the chamber ratio C_1/C_2 = k2/k1; the model-file
-fields need the piston and track areas. None of the three changes the fitted K*.
+damping c_w (or, with --rubber loss-factor, the rubber's loss stiffness h_w = eta_w k_w),
+fluid resonance f_n and its damping ratio zeta. The six groups (k_w, c_w or eta_w, k1, k2,
+m_i/a^2, b_i/a^2) need one more fact, the chamber ratio C_1/C_2 = k2/k1; the model-file
+fields need the piston and track areas. None of the three changes the fitted K*. A warning
+says when the residuals run in stretches along frequency: the form does not fit (try the
+other --rubber).
 
 Files in --out: mount.yaml (the snippet), fit.csv (frequency_hz,storage_n_per_m,
 loss_angle_deg,fit_storage_n_per_m,fit_loss_angle_deg), fit_parameters.csv
@@ -57,12 +57,25 @@ pub struct FitMountArgs {
     /// Chamber ratio C_1/C_2 = k2/k1 (upper over lower chamber compliance).
     #[arg(long, value_name = "RATIO", default_value_t = fit::DEFAULT_CHAMBER_RATIO, allow_hyphen_values = true)]
     pub chamber_ratio: f64,
+    /// The main rubber's damping: viscous (k_w + j w c_w, the paper's) or
+    /// loss-factor (k_w (1 + j eta_w), constant with frequency, as filled rubbers).
+    #[arg(long, value_enum, default_value_t = RubberArg::Viscous)]
+    pub rubber: RubberArg,
     /// Print the result as JSON instead of text.
     #[arg(long)]
     pub json: bool,
     /// Also write mount.yaml, fit.csv, fit_parameters.csv and fit.svg into DIR.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
+}
+
+/// `--rubber`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RubberArg {
+    /// `k_w + j w c_w`.
+    Viscous,
+    /// `k_w (1 + j eta_w)`.
+    LossFactor,
 }
 
 /// Runs `shake-cli fit-mount`.
@@ -73,6 +86,10 @@ pub fn fit_mount(args: &FitMountArgs) -> Result<String> {
         chamber_ratio: args.chamber_ratio,
         piston_area: args.piston_area,
         track_area: args.track_area,
+        rubber: match args.rubber {
+            RubberArg::Viscous => RubberDamping::Viscous,
+            RubberArg::LossFactor => RubberDamping::LossFactor,
+        },
     };
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
@@ -164,8 +181,12 @@ fn text(out: &mut String, source: &str, fit: &MountFit, snippet: &str) {
         outln!(
             out,
             "  {:<20} {}",
-            IDENTIFIED_NAMES[i],
-            with_sigma(q[i], fit.characteristic_uncertainty[i], IDENTIFIED_UNITS[i])
+            fit.identified_names()[i],
+            with_sigma(
+                q[i],
+                fit.characteristic_uncertainty[i],
+                fit.identified_units()[i]
+            )
         );
     }
     outln!(
@@ -178,8 +199,8 @@ fn text(out: &mut String, source: &str, fit: &MountFit, snippet: &str) {
         outln!(
             out,
             "  {:<20} {}",
-            GROUP_NAMES[i],
-            with_sigma(g[i], fit.uncertainty[i], GROUP_UNITS[i])
+            fit.group_names()[i],
+            with_sigma(g[i], fit.uncertainty[i], fit.group_units()[i])
         );
     }
     outln!(
@@ -209,9 +230,9 @@ fn json_doc(fit: &MountFit, snippet: &str) -> String {
     let h = &fit.hydraulic;
     let doc = json!({
         "points": fit.data.frequency_hz.len(),
-        "identified": table(&IDENTIFIED_NAMES, &IDENTIFIED_UNITS, &fit.characteristic.to_array(), &fit.characteristic_uncertainty),
+        "identified": table(&fit.identified_names(), &fit.identified_units(), &fit.characteristic.to_array(), &fit.characteristic_uncertainty),
         "chamber_ratio": fit.chamber_ratio,
-        "groups": table(&GROUP_NAMES, &GROUP_UNITS, &fit.groups.to_array(), &fit.uncertainty),
+        "groups": table(&fit.group_names(), &fit.group_units(), &fit.groups.to_array(), &fit.uncertainty),
         "hydraulic": {
             "piston_area": h.piston_area,
             "track_area": h.track_area,
@@ -222,6 +243,12 @@ fn json_doc(fit: &MountFit, snippet: &str) -> String {
         },
         "rms_storage_percent": json_f64(fit.rms_storage_percent),
         "rms_loss_angle_deg": json_f64(fit.rms_loss_angle_deg),
+        "rubber": match fit.characteristic.rubber {
+            RubberDamping::Viscous => "viscous",
+            RubberDamping::LossFactor => "loss-factor",
+        },
+        "residual_correlation": json_f64(fit.residual_correlation),
+        "residual_runs_z": [json_f64(fit.residual_runs_z[0]), json_f64(fit.residual_runs_z[1])],
         "warnings": fit.warnings,
         "yaml": snippet,
     });
@@ -245,14 +272,15 @@ fn write_parameters(w: &mut dyn Write, fit: &MountFit) -> io::Result<()> {
     writeln!(w, "name,value,uncertainty,unit")?;
     let q = fit.characteristic.to_array();
     let g = fit.groups.to_array();
-    let rows = IDENTIFIED_NAMES
+    let (identified, groups) = (fit.identified_names(), fit.group_names());
+    let rows = identified
         .iter()
-        .zip(IDENTIFIED_UNITS)
+        .zip(fit.identified_units())
         .zip(q.iter().zip(&fit.characteristic_uncertainty))
         .chain(
-            GROUP_NAMES
+            groups
                 .iter()
-                .zip(GROUP_UNITS)
+                .zip(fit.group_units())
                 .zip(g.iter().zip(&fit.uncertainty)),
         );
     // A quantity that is both identified and a group (c_w) is one row.

@@ -189,3 +189,64 @@ fn unsupported_and_bad_data_are_refused_and_write_nothing() {
         r.stderr
     );
 }
+
+/// `--rubber loss-factor`: data of a mount whose rubber has a constant loss
+/// factor are fitted without a warning, the JSON names the form and its
+/// quantities (the core's values), and the viscous form of the same data
+/// warns that the residuals are structured.
+#[test]
+fn the_rubber_form_is_an_option() {
+    let t = tmp();
+    let g = HemGroups {
+        c_w: 0.0,
+        eta_w: 0.12,
+        ..sedan_groups()
+    };
+    let mut text = String::from("frequency_hz,real,imag\n");
+    for i in 0..80 {
+        let f = 0.5 + 0.5 * i as f64;
+        let k = g.dynamic_stiffness(TAU * f) * (1.0 + 0.01 * (1.7 * i as f64).sin());
+        text.push_str(&format!("{f},{},{}\n", k.re, k.im));
+    }
+    write(t.path(), "lf.csv", &text);
+    let r = shake(
+        t.path(),
+        &["fit-mount", "lf.csv", "--rubber", "loss-factor", "--json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("warning"), "{}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let data = MeasuredStiffness::from_csv_str(&text, "lf.csv").unwrap();
+    let options = FitOptions {
+        rubber: fit::RubberDamping::LossFactor,
+        ..FitOptions::default()
+    };
+    let core = fit::fit_hydraulic_mount(&data, options).unwrap();
+    assert_eq!(doc["rubber"], "loss-factor");
+    assert_eq!(
+        doc["identified"]["rubber_loss_stiffness"]["value"],
+        core.characteristic.rubber_loss_stiffness
+    );
+    assert_eq!(doc["identified"]["rubber_loss_stiffness"]["unit"], "N/m");
+    assert_eq!(doc["groups"]["eta_w"]["value"], core.groups.eta_w);
+    assert!(
+        (core.groups.eta_w / 0.12 - 1.0).abs() < 0.05,
+        "{}",
+        core.groups.eta_w
+    );
+    assert!(doc["yaml"]
+        .as_str()
+        .unwrap()
+        .contains("loss_factor: [0.0, 0.0, "));
+
+    let r = shake(t.path(), &["fit-mount", "lf.csv"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("warning: the residuals are structured"),
+        "{}",
+        r.stderr
+    );
+    let r = shake(t.path(), &["fit-mount", "lf.csv", "--rubber", "hysteresis"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("--rubber"), "{}", r.stderr);
+}

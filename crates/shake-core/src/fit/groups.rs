@@ -27,12 +27,19 @@
 //! with `k2 = k1^2 / Delta - k1`, `k_w = K_0 + Delta - k1`, `M = (k1 + k2) /
 //! Omega`, `B = beta M` gives the same `K*`; one more fact splits them:
 //! the chamber ratio `rho = k2 / k1 = C_1 / C_2` ([`HemCharacteristic::groups`]).
+//!
+//! **Rubber damping.** The main rubber's damping is viscous (`j w c_w`, the
+//! paper's form) or hysteretic, a constant loss factor (`k_w (1 + j
+//! eta_w)`, what filled rubbers show: [`RubberDamping`]). The hysteretic
+//! form's loss stiffness `h_w = eta_w k_w` (N/m) is what `K*` determines:
+//! `K* = K_0 + Delta + j h_w - Delta Omega / (Omega - w^2 + j w beta)`; the
+//! split then gives `eta_w = h_w / k_w`, which depends on `rho`.
 //! The stiffness itself is evaluated by the one function the solver uses,
 //! [`crate::element::hydraulic_mount::axial_dynamic_stiffness`], on a mount
 //! with `a = 1`.
 
 use crate::element::hydraulic_mount::axial_dynamic_stiffness;
-use crate::model::{Hydraulic, Mount};
+use crate::model::{ComplexStiffness, Hydraulic, Mount};
 use nalgebra::{Matrix3, Vector3};
 use num_complex::Complex64;
 
@@ -42,7 +49,59 @@ pub const N_GROUPS: usize = 6;
 /// Number of quantities a measurement of `K*` determines.
 pub const N_IDENTIFIED: usize = 5;
 
-/// Names of the identified quantities, in [`HemCharacteristic::to_array`] order.
+/// How the main rubber damps: the form of its part of `K*`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RubberDamping {
+    /// `k_w + j w c_w` (viscous: loss growing with frequency).
+    #[default]
+    Viscous,
+    /// `k_w (1 + j eta_w)` (hysteretic: a constant loss factor).
+    LossFactor,
+}
+
+impl RubberDamping {
+    /// Names of the identified quantities of this form
+    /// ([`HemCharacteristic::to_array`] order).
+    pub fn identified_names(self) -> [&'static str; N_IDENTIFIED] {
+        match self {
+            Self::Viscous => IDENTIFIED_NAMES,
+            Self::LossFactor => [
+                "static_stiffness",
+                "fluid_stiffness",
+                "rubber_loss_stiffness",
+                "fluid_frequency_hz",
+                "fluid_damping_ratio",
+            ],
+        }
+    }
+
+    /// SI units of the identified quantities of this form.
+    pub fn identified_units(self) -> [&'static str; N_IDENTIFIED] {
+        match self {
+            Self::Viscous => IDENTIFIED_UNITS,
+            Self::LossFactor => ["N/m", "N/m", "N/m", "Hz", "1"],
+        }
+    }
+
+    /// Names of the groups of this form ([`HemGroups::to_array`] order).
+    pub fn group_names(self) -> [&'static str; N_GROUPS] {
+        match self {
+            Self::Viscous => GROUP_NAMES,
+            Self::LossFactor => ["k_w", "eta_w", "k1", "k2", "m_i/a^2", "b_i/a^2"],
+        }
+    }
+
+    /// SI units of the groups of this form.
+    pub fn group_units(self) -> [&'static str; N_GROUPS] {
+        match self {
+            Self::Viscous => GROUP_UNITS,
+            Self::LossFactor => ["N/m", "1", "N/m", "N/m", "kg", "N s/m"],
+        }
+    }
+}
+
+/// Names of the identified quantities, in [`HemCharacteristic::to_array`]
+/// order, of the viscous form ([`RubberDamping::identified_names`]).
 pub const IDENTIFIED_NAMES: [&str; N_IDENTIFIED] = [
     "static_stiffness",
     "fluid_stiffness",
@@ -65,8 +124,10 @@ pub const GROUP_UNITS: [&str; N_GROUPS] = ["N/m", "N s/m", "N/m", "N/m", "kg", "
 pub struct HemGroups {
     /// Axial stiffness of the main rubber `k_w`, N/m.
     pub k_w: f64,
-    /// Axial damping of the main rubber `c_w`, N s/m.
+    /// Axial damping of the main rubber `c_w`, N s/m (0 when hysteretic).
     pub c_w: f64,
+    /// Loss factor of the main rubber `eta_w` (0 when viscous).
+    pub eta_w: f64,
     /// Upper-chamber stiffness `k1 = A_p^2 / C_1`, N/m.
     pub k1: f64,
     /// Lower-chamber stiffness `k2 = A_p^2 / C_2`, N/m.
@@ -81,9 +142,14 @@ impl HemGroups {
     /// The groups of a mount's axial characteristic (its `w` rates and fluid).
     pub fn of(mount: &Mount, h: &Hydraulic) -> Self {
         let a2 = h.area_ratio() * h.area_ratio();
+        let eta_w = match &mount.complex_stiffness[2] {
+            Some(ComplexStiffness::LossFactor { loss_factor, .. }) => *loss_factor,
+            _ => 0.0,
+        };
         Self {
             k_w: mount.stiffness[2],
             c_w: mount.damping[2],
+            eta_w,
             k1: h.k1(),
             k2: h.k2(),
             mass_per_a2: h.track_mass / a2,
@@ -91,11 +157,24 @@ impl HemGroups {
         }
     }
 
-    /// `[k_w, c_w, k1, k2, m_i/a^2, b_i/a^2]`.
+    /// The form of the rubber's damping: hysteretic when it has a loss
+    /// factor and no viscous damping.
+    pub fn rubber(&self) -> RubberDamping {
+        if self.eta_w > 0.0 && self.c_w == 0.0 {
+            RubberDamping::LossFactor
+        } else {
+            RubberDamping::Viscous
+        }
+    }
+
+    /// `[k_w, c_w or eta_w (as `rubber`), k1, k2, m_i/a^2, b_i/a^2]`.
     pub fn to_array(&self) -> [f64; N_GROUPS] {
         [
             self.k_w,
-            self.c_w,
+            match self.rubber() {
+                RubberDamping::Viscous => self.c_w,
+                RubberDamping::LossFactor => self.eta_w,
+            },
             self.k1,
             self.k2,
             self.mass_per_a2,
@@ -103,11 +182,12 @@ impl HemGroups {
         ]
     }
 
-    /// From `[k_w, c_w, k1, k2, m_i/a^2, b_i/a^2]`.
+    /// From `[k_w, c_w, k1, k2, m_i/a^2, b_i/a^2]` (viscous).
     pub fn from_array(p: [f64; N_GROUPS]) -> Self {
         Self {
             k_w: p[0],
             c_w: p[1],
+            eta_w: 0.0,
             k1: p[2],
             k2: p[3],
             mass_per_a2: p[4],
@@ -140,7 +220,14 @@ impl HemGroups {
             stiffness: [0.0, 0.0, self.k_w],
             damping: [0.0, 0.0, self.c_w],
             hydraulic: None,
-            complex_stiffness: [None, None, None],
+            complex_stiffness: [
+                None,
+                None,
+                (self.eta_w > 0.0).then_some(ComplexStiffness::LossFactor {
+                    stiffness: self.k_w,
+                    loss_factor: self.eta_w,
+                }),
+            ],
             measured_hydraulic: false,
             rotational: None,
             static_curves: [None, None, None],
@@ -167,12 +254,17 @@ pub struct HemCharacteristic {
     pub static_stiffness: f64,
     /// `Delta = k1^2 / (k1 + k2)`, N/m: blocked-fluid minus static stiffness.
     pub fluid_stiffness: f64,
-    /// `c_w`, N s/m.
+    /// `c_w`, N s/m (viscous form; 0 otherwise).
     pub c_w: f64,
+    /// `h_w = eta_w k_w`, N/m: the rubber's loss stiffness (hysteretic form;
+    /// 0 otherwise).
+    pub rubber_loss_stiffness: f64,
     /// `f_n = sqrt((k1 + k2) / M) / (2 pi)`, Hz.
     pub fluid_frequency_hz: f64,
     /// `zeta = B / (2 sqrt((k1 + k2) M))`.
     pub fluid_damping_ratio: f64,
+    /// Which of `c_w` and `h_w` the rubber has.
+    pub rubber: RubberDamping,
 }
 
 impl HemCharacteristic {
@@ -183,30 +275,51 @@ impl HemCharacteristic {
             static_stiffness: g.static_stiffness(),
             fluid_stiffness: g.k1 * g.k1 / s,
             c_w: g.c_w,
+            rubber_loss_stiffness: g.eta_w * g.k_w,
             fluid_frequency_hz: g.fluid_frequency_hz(),
             fluid_damping_ratio: g.damping_per_a2 / (2.0 * (s * g.mass_per_a2).sqrt()),
+            rubber: g.rubber(),
         }
     }
 
-    /// `[K_0, Delta, c_w, f_n, zeta]`.
+    /// `[K_0, Delta, c_w or h_w (as `rubber`), f_n, zeta]`.
     pub fn to_array(&self) -> [f64; N_IDENTIFIED] {
         [
             self.static_stiffness,
             self.fluid_stiffness,
-            self.c_w,
+            self.rubber_damping(),
             self.fluid_frequency_hz,
             self.fluid_damping_ratio,
         ]
     }
 
-    /// From `[K_0, Delta, c_w, f_n, zeta]`.
+    /// `c_w` (viscous) or `h_w` (hysteretic): the third identified quantity.
+    pub fn rubber_damping(&self) -> f64 {
+        match self.rubber {
+            RubberDamping::Viscous => self.c_w,
+            RubberDamping::LossFactor => self.rubber_loss_stiffness,
+        }
+    }
+
+    /// From `[K_0, Delta, c_w, f_n, zeta]` (viscous).
     pub fn from_array(p: [f64; N_IDENTIFIED]) -> Self {
+        Self::from_array_as(p, RubberDamping::Viscous)
+    }
+
+    /// From `[K_0, Delta, c_w or h_w, f_n, zeta]` of the form `rubber`.
+    pub fn from_array_as(p: [f64; N_IDENTIFIED], rubber: RubberDamping) -> Self {
+        let (c_w, h_w) = match rubber {
+            RubberDamping::Viscous => (p[2], 0.0),
+            RubberDamping::LossFactor => (0.0, p[2]),
+        };
         Self {
             static_stiffness: p[0],
             fluid_stiffness: p[1],
-            c_w: p[2],
+            c_w,
+            rubber_loss_stiffness: h_w,
             fluid_frequency_hz: p[3],
             fluid_damping_ratio: p[4],
+            rubber,
         }
     }
 
@@ -219,9 +332,11 @@ impl HemCharacteristic {
         let k2 = rho * k1;
         let wn = std::f64::consts::TAU * self.fluid_frequency_hz;
         let mass = (k1 + k2) / (wn * wn);
+        let k_w = self.static_stiffness - rho * self.fluid_stiffness;
         HemGroups {
-            k_w: self.static_stiffness - rho * self.fluid_stiffness,
+            k_w,
             c_w: self.c_w,
+            eta_w: self.rubber_loss_stiffness / k_w,
             k1,
             k2,
             mass_per_a2: mass,
@@ -239,7 +354,7 @@ impl HemCharacteristic {
 
     /// `dK*/d(ln q)` for each quantity `q` (N/m), at `omega` (rad/s). With
     /// `E = Omega - w^2 + j w beta`: `dK/dK_0 = 1`, `dK/dDelta = 1 - Omega/E`,
-    /// `dK/dc_w = j w`, `dK/d(ln f_n) = 2 Omega (-Delta/E + Delta Omega (1 +
+    /// `dK/dc_w = j w` (or `dK/dh_w = j`), `dK/d(ln f_n) = 2 Omega (-Delta/E + Delta Omega (1 +
     /// j w beta / (2 Omega)) / E^2)`, `dK/dzeta = Delta Omega j w 2 sqrt(Omega) / E^2`.
     pub fn log_gradient(&self, omega: f64) -> [Complex64; N_IDENTIFIED] {
         let wn = std::f64::consts::TAU * self.fluid_frequency_hz;
@@ -254,7 +369,10 @@ impl HemCharacteristic {
         [
             one * self.static_stiffness,
             (one - big / e) * delta,
-            jw * self.c_w,
+            match self.rubber {
+                RubberDamping::Viscous => jw * self.c_w,
+                RubberDamping::LossFactor => Complex64::new(0.0, self.rubber_loss_stiffness),
+            },
             d_big * (2.0 * big),
             d_zeta * self.fluid_damping_ratio,
         ]
@@ -266,9 +384,17 @@ impl HemCharacteristic {
     pub fn groups_log_jacobian(&self, rho: f64) -> [[f64; N_IDENTIFIED]; N_GROUPS] {
         let g = self.groups(rho);
         let (ks, delta) = (self.static_stiffness, self.fluid_stiffness);
+        // eta_w = h_w / k_w, k_w = K_0 - rho Delta.
+        let rubber = match self.rubber {
+            RubberDamping::Viscous => [0.0, 0.0, g.c_w, 0.0, 0.0],
+            RubberDamping::LossFactor => {
+                let e = g.eta_w;
+                [-e * ks / g.k_w, e * rho * delta / g.k_w, e, 0.0, 0.0]
+            }
+        };
         [
             [ks, -rho * delta, 0.0, 0.0, 0.0],
-            [0.0, 0.0, g.c_w, 0.0, 0.0],
+            rubber,
             [0.0, g.k1, 0.0, 0.0, 0.0],
             [0.0, g.k2, 0.0, 0.0, 0.0],
             [0.0, g.mass_per_a2, 0.0, -2.0 * g.mass_per_a2, 0.0],

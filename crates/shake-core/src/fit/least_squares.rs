@@ -27,7 +27,7 @@
 //! whose `J^T J` is singular.
 
 use super::data::MeasuredStiffness;
-use super::groups::{HemCharacteristic, N_IDENTIFIED};
+use super::groups::{HemCharacteristic, RubberDamping, N_IDENTIFIED};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra_lm::{DMatrix as LmMatrix, DVector as LmVector, Dyn, Owned};
 use std::f64::consts::TAU;
@@ -42,6 +42,8 @@ struct Problem<'a> {
     omega: Vec<f64>,
     /// The starting values `p0`.
     start: [f64; N_IDENTIFIED],
+    /// The rubber's form.
+    rubber: RubberDamping,
     data: &'a MeasuredStiffness,
     /// `1 / |K_i|`.
     weight: Vec<f64>,
@@ -54,7 +56,7 @@ impl Problem<'_> {
             std::array::from_fn(|i| self.start[i] * self.x[i].clamp(-X_LIMIT, X_LIMIT).exp());
         p.iter()
             .all(|v| v.is_finite() && *v > 0.0)
-            .then(|| HemCharacteristic::from_array(p))
+            .then(|| HemCharacteristic::from_array_as(p, self.rubber))
     }
 }
 
@@ -160,6 +162,7 @@ pub fn fit_from(data: &MeasuredStiffness, start: &HemCharacteristic) -> Option<S
         data,
         weight: data.stiffness.iter().map(|k| 1.0 / k.norm()).collect(),
         start: start.to_array(),
+        rubber: start.rubber,
         x: LmVector::zeros(N_IDENTIFIED),
     };
     let (problem, report) = LevenbergMarquardt::new()

@@ -40,8 +40,8 @@ pub mod start;
 
 pub use data::MeasuredStiffness;
 pub use groups::{
-    HemCharacteristic, HemGroups, GROUP_NAMES, GROUP_UNITS, IDENTIFIED_NAMES, IDENTIFIED_UNITS,
-    N_GROUPS, N_IDENTIFIED,
+    HemCharacteristic, HemGroups, RubberDamping, GROUP_NAMES, GROUP_UNITS, IDENTIFIED_NAMES,
+    IDENTIFIED_UNITS, N_GROUPS, N_IDENTIFIED,
 };
 pub use start::{Features, MIN_POINTS};
 
@@ -88,6 +88,9 @@ pub struct FitOptions {
     pub piston_area: f64,
     /// `A_i`, m^2, > 0.
     pub track_area: f64,
+    /// The form of the main rubber's damping to fit (viscous, the paper's,
+    /// by default).
+    pub rubber: RubberDamping,
 }
 
 impl Default for FitOptions {
@@ -96,6 +99,7 @@ impl Default for FitOptions {
             chamber_ratio: DEFAULT_CHAMBER_RATIO,
             piston_area: DEFAULT_PISTON_AREA_M2,
             track_area: DEFAULT_TRACK_AREA_M2,
+            rubber: RubberDamping::Viscous,
         }
     }
 }
@@ -159,13 +163,14 @@ fn check_representable(
     let values = [
         ("k_w", groups.k_w),
         ("c_w", groups.c_w),
+        ("eta_w", groups.eta_w),
         ("k1", groups.k1),
         ("k2", groups.k2),
     ]
     .into_iter()
     .chain(h.fields());
     for (name, v) in values {
-        let zero_ok = matches!(name, "track_damping" | "c_w") && v == 0.0;
+        let zero_ok = matches!(name, "track_damping" | "c_w" | "eta_w") && v == 0.0;
         if !(zero_ok || (v.is_finite() && v >= 1.0 / max && v <= max)) {
             return Err(ArgumentError::new(
                 "areas",
@@ -208,7 +213,7 @@ pub fn fit_hydraulic_mount(
     let features = start::features(data)?;
     let mut best: Option<least_squares::Solution> = None;
     let mut evaluations = 0;
-    for s in start::starting_values(data, &features) {
+    for s in start::starting_values(data, &features, options.rubber) {
         if let Some(sol) = least_squares::fit_from(data, &s) {
             evaluations += sol.evaluations;
             if best.as_ref().is_none_or(|b| sol.cost < b.cost) {
@@ -289,7 +294,7 @@ pub fn fit_hydraulic_mount(
                 "{} is not determined by the data: {amount}; the data do not support the \
                  full lumped model (more points or a wider frequency range around the \
                  loss-angle peak may)",
-                IDENTIFIED_NAMES[i]
+                q.rubber.identified_names()[i]
             ));
         }
     }
@@ -348,6 +353,27 @@ fn rms_errors(g: &HemGroups, data: &MeasuredStiffness) -> (f64, f64) {
 }
 
 impl MountFit {
+    /// Names of the identified quantities of this fit's rubber form
+    /// ([`RubberDamping::identified_names`]).
+    pub fn identified_names(&self) -> [&'static str; N_IDENTIFIED] {
+        self.characteristic.rubber.identified_names()
+    }
+
+    /// Their SI units.
+    pub fn identified_units(&self) -> [&'static str; N_IDENTIFIED] {
+        self.characteristic.rubber.identified_units()
+    }
+
+    /// Names of the groups of this fit's rubber form.
+    pub fn group_names(&self) -> [&'static str; N_GROUPS] {
+        self.characteristic.rubber.group_names()
+    }
+
+    /// Their SI units.
+    pub fn group_units(&self) -> [&'static str; N_GROUPS] {
+        self.characteristic.rubber.group_units()
+    }
+
     /// Columns of [`MountFit::rows`] (`fit.csv`, `to_pandas()`): per data
     /// point, measured and fitted storage stiffness (N/m) and loss angle (deg).
     pub const COLUMNS: [&'static str; 5] = [

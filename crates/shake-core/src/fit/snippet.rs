@@ -49,6 +49,9 @@ pub fn mount_yaml(fit: &MountFit, source: &str) -> String {
     s.push_str("  position: [X, Y, Z]\n");
     s.push_str(&format!("  stiffness: [K_U, K_V, {}]\n", n(g.k_w)));
     s.push_str(&format!("  damping: [C_U, C_V, {}]\n", n(g.c_w)));
+    if g.eta_w > 0.0 {
+        s.push_str(&format!("  loss_factor: [0.0, 0.0, {}]\n", n(g.eta_w)));
+    }
     s.push_str("  hydraulic:\n");
     for (key, v) in h.fields() {
         s.push_str(&format!("    {key}: {}\n", n(v)));

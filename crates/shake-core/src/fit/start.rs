@@ -11,7 +11,7 @@
 //! from each and keeps the best.
 
 use super::data::MeasuredStiffness;
-use super::groups::HemCharacteristic;
+use super::groups::{HemCharacteristic, RubberDamping};
 use crate::error::{ArgumentError, Hz};
 use std::f64::consts::TAU;
 
@@ -108,9 +108,14 @@ pub fn features(data: &MeasuredStiffness) -> Result<Features, ArgumentError> {
 
 /// Starting values from the features: `K_0` and `Delta` from the storage
 /// stiffness at the ends, `f_n` at and above the loss-angle peak, `zeta`
-/// from the peak's height, `c_w` from the loss stiffness the fluid leaves
-/// at the last point (see the module docs).
-pub fn starting_values(data: &MeasuredStiffness, ft: &Features) -> Vec<HemCharacteristic> {
+/// from the peak's height, the rubber's damping (`c_w`, or `h_w` for a
+/// loss factor) from the loss stiffness the fluid leaves at the last point
+/// (see the module docs).
+pub fn starting_values(
+    data: &MeasuredStiffness,
+    ft: &Features,
+    rubber: RubberDamping,
+) -> Vec<HemCharacteristic> {
     let k0 = ft.low_storage_n_per_m;
     let delta = ft.high_storage_n_per_m - k0;
     let tan_peak = ft.peak_deg.to_radians().tan().max(1e-6);
@@ -120,17 +125,24 @@ pub fn starting_values(data: &MeasuredStiffness, ft: &Features) -> Vec<HemCharac
     let mut out = Vec::new();
     for shift in [1.0, 1.15, 1.3, 1.6] {
         for zeta_factor in [0.5, 1.0, 2.0] {
-            let mut q = HemCharacteristic {
-                static_stiffness: k0,
-                fluid_stiffness: delta,
-                c_w: 0.0,
-                fluid_frequency_hz: ft.peak_hz * shift,
-                fluid_damping_ratio: zeta * zeta_factor,
+            // The fluid's own loss at the last point, with a negligible rubber.
+            let tiny = match rubber {
+                RubberDamping::Viscous => 1e-9 * k0 / w_last,
+                RubberDamping::LossFactor => 1e-9 * k0,
             };
-            q.c_w = 1e-9 * k0 / w_last;
-            let rest = k_last.im - q.dynamic_stiffness(w_last).im;
-            q.c_w = rest.max(0.01 * k_last.im).max(1e-9 * k0) / w_last;
-            out.push(q);
+            let p = [k0, delta, tiny, ft.peak_hz * shift, zeta * zeta_factor];
+            let q = HemCharacteristic::from_array_as(p, rubber);
+            let rest = (k_last.im - q.dynamic_stiffness(w_last).im)
+                .max(0.01 * k_last.im)
+                .max(1e-9 * k0);
+            let loss = match rubber {
+                RubberDamping::Viscous => rest / w_last,
+                RubberDamping::LossFactor => rest,
+            };
+            out.push(HemCharacteristic::from_array_as(
+                [p[0], p[1], loss, p[3], p[4]],
+                rubber,
+            ));
         }
     }
     out

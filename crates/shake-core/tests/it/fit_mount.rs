@@ -13,7 +13,7 @@
 use num_complex::Complex64;
 use shake_core::element::hydraulic_mount::axial_dynamic_stiffness;
 use shake_core::fit::{
-    self, FitOptions, HemCharacteristic, HemGroups, MeasuredStiffness, GROUP_NAMES,
+    self, FitOptions, HemCharacteristic, HemGroups, MeasuredStiffness, RubberDamping, GROUP_NAMES,
     IDENTIFIED_NAMES,
 };
 use shake_core::Model;
@@ -164,6 +164,7 @@ fn noiseless_data_recover_the_groups_to_1e_6() {
         chamber_ratio: h.upper_compliance / h.lower_compliance,
         piston_area: h.piston_area,
         track_area: h.track_area,
+        ..FitOptions::default()
     };
     let fit = fit::fit_hydraulic_mount(&data, own).unwrap();
     assert!((fit.hydraulic.track_mass - h.track_mass).abs() <= 1e-6 * h.track_mass);
@@ -375,6 +376,7 @@ fn every_snippet_the_fit_gives_loads_as_a_model() {
                     piston_area,
                     track_area,
                     chamber_ratio,
+                    ..FitOptions::default()
                 };
                 match fit::fit_hydraulic_mount(&data, options) {
                     Ok(f) => {
@@ -537,33 +539,54 @@ fn array_input_is_checked() {
     assert_eq!(e.argument, "loss_angle_deg[0]");
 }
 
-/// Bench data of a mount whose rubber has a constant loss factor (0.12,
-/// filled natural rubber) instead of viscous damping, with 1 % seeded
-/// noise: `K* = k_w (1 + j eta) + k1 - k1^2 / (k1 + k2 - w^2 M + j w B)`.
-/// The viscous lumped model cannot follow it: the residuals run in long
-/// stretches along frequency, the fit says so, and its uncertainties widen
-/// until the truth of the static stiffness and of the fluid step (the
-/// storage stiffness at 0 and its rise through the fluid resonance, alike
-/// in both forms) lies within three of them (without the widening: 4.3 and
-/// 8.8 standard uncertainties off).
+/// The sedan mount with a rubber of constant loss factor 0.12 (filled
+/// natural rubber) instead of viscous damping: `K* = k_w (1 + j eta) + k1 -
+/// k1^2 / (k1 + k2 - w^2 M + j w B)`.
+fn loss_factor_mount() -> HemGroups {
+    let (mount, h) = sedan_mount();
+    HemGroups {
+        c_w: 0.0,
+        eta_w: 0.12,
+        ..HemGroups::of(&mount, &h)
+    }
+}
+
+#[test]
+fn the_loss_factor_mount_is_the_solvers() {
+    // The groups' K* (the fit's model) against the solver's function on a
+    // model-file mount with `loss_factor` on w, and the closed form.
+    let g = loss_factor_mount();
+    let (mut mount, h) = sedan_mount();
+    mount.damping[2] = 0.0;
+    mount.complex_stiffness[2] = Some(shake_core::model::ComplexStiffness::LossFactor {
+        stiffness: mount.stiffness[2],
+        loss_factor: 0.12,
+    });
+    for f in [0.5, 9.6, 40.0] {
+        let w = TAU * f;
+        let fluid = Complex64::new(g.k1 + g.k2 - w * w * g.mass_per_a2, w * g.damping_per_a2);
+        let closed = Complex64::new(g.k_w, 0.12 * g.k_w) + g.k1 - g.k1 * g.k1 / fluid;
+        let solver = axial_dynamic_stiffness(&mount, &h, w);
+        for k in [g.dynamic_stiffness(w), solver] {
+            assert!(
+                (k - closed).norm() <= 1e-12 * closed.norm(),
+                "{k} vs {closed}"
+            );
+        }
+    }
+}
+
+/// Bench data of the loss-factor mount with 1 % seeded noise, fitted with
+/// the viscous form: the viscous lumped model cannot follow it. The
+/// residuals run in long stretches along frequency, the fit says so, and
+/// its uncertainties widen until the truth of the static stiffness and of
+/// the fluid step (the storage stiffness at 0 and its rise through the
+/// fluid resonance, alike in both forms) lies within three of them
+/// (without the widening: 4.3 and 8.8 standard uncertainties off).
 #[test]
 fn a_wrong_model_form_is_warned_about_and_widens_the_uncertainty() {
-    let (mount, h) = sedan_mount();
-    let g = HemGroups::of(&mount, &h);
-    let eta = 0.12;
-    let mut rng = Normal(7);
-    let f = grid();
-    let k: Vec<Complex64> = f
-        .iter()
-        .map(|&f| {
-            let w = TAU * f;
-            let fluid = Complex64::new(g.k1 + g.k2 - w * w * g.mass_per_a2, w * g.damping_per_a2);
-            let truth = Complex64::new(g.k_w, eta * g.k_w) + g.k1 - g.k1 * g.k1 / fluid;
-            let e = Complex64::new(rng.next(), rng.next()) * (0.01 / 2f64.sqrt());
-            truth * (Complex64::new(1.0, 0.0) + e)
-        })
-        .collect();
-    let data = MeasuredStiffness::new(f, k).unwrap();
+    let g = loss_factor_mount();
+    let data = data_of(&g, &grid(), 0.01, 7);
     let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
     let truth = HemCharacteristic::of(&g);
     let (k0, delta) = (truth.static_stiffness, truth.fluid_stiffness);
@@ -588,4 +611,72 @@ fn a_wrong_model_form_is_warned_about_and_widens_the_uncertainty() {
     assert!(fit.residual_runs_z[0].min(fit.residual_runs_z[1]) < fit::STRUCTURED_RUNS_Z);
     assert!((q.static_stiffness - k0).abs() <= 3.0 * s[0]);
     assert!((q.fluid_stiffness - delta).abs() <= 3.0 * s[1]);
+}
+
+/// The same data fitted with the loss-factor form (`--rubber loss-factor`):
+/// unstructured residuals at the noise level, no warning, every identified
+/// quantity and group within four standard uncertainties of the truth, and
+/// a snippet whose model (`loss_factor` on w) has the fit's `K*`.
+#[test]
+fn the_loss_factor_form_fits_a_loss_factor_rubber() {
+    let g = loss_factor_mount();
+    let options = FitOptions {
+        rubber: RubberDamping::LossFactor,
+        ..FitOptions::default()
+    };
+    for seed in [7, 8] {
+        let data = data_of(&g, &grid(), 0.01, seed);
+        let fit = fit::fit_hydraulic_mount(&data, options).unwrap();
+        assert!(fit.warnings.is_empty(), "{:?}", fit.warnings);
+        assert!(fit
+            .residual_runs_z
+            .iter()
+            .all(|z| *z > fit::STRUCTURED_RUNS_Z));
+        assert_eq!(fit.identified_names()[2], "rubber_loss_stiffness");
+        assert_eq!(fit.group_names()[1], "eta_w");
+        let truth = HemCharacteristic::of(&g).to_array();
+        for (i, &p) in fit.characteristic.to_array().iter().enumerate() {
+            let sigma = fit.characteristic_uncertainty[i];
+            assert!(
+                (p - truth[i]).abs() <= 4.0 * sigma,
+                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
+                fit.identified_names()[i],
+                truth[i]
+            );
+        }
+        // At the truth's own chamber ratio the groups are the truth's.
+        let rho = g.k2 / g.k1;
+        let at_rho = fit::fit_hydraulic_mount(
+            &data,
+            FitOptions {
+                chamber_ratio: rho,
+                ..options
+            },
+        )
+        .unwrap();
+        let t = g.to_array();
+        for (i, &p) in at_rho.groups.to_array().iter().enumerate() {
+            let sigma = at_rho.uncertainty[i];
+            assert!(
+                (p - t[i]).abs() <= 4.0 * sigma,
+                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
+                at_rho.group_names()[i],
+                t[i]
+            );
+        }
+        assert!(
+            (0.5..0.9).contains(&fit.rms_storage_percent),
+            "{}",
+            fit.rms_storage_percent
+        );
+        let snippet = fit.to_yaml("loss-factor bench");
+        assert!(snippet.contains("loss_factor: [0.0, 0.0, "), "{snippet}");
+        let model = Model::from_yaml_str(&placed(&snippet)).unwrap();
+        let (_, m, hm) = model.hydraulic_mounts().next().unwrap();
+        for f in [1.0, 9.6, 25.0] {
+            let a = axial_dynamic_stiffness(m, hm, TAU * f);
+            let b = fit.dynamic_stiffness(&[f]).unwrap()[0];
+            assert!((a - b).norm() <= 1e-12 * b.norm(), "{a} vs {b}");
+        }
+    }
 }

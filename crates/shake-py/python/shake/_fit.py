@@ -15,7 +15,7 @@ docs/fit-mount.md. The numerics are the Rust core's (``shake_core::fit``).
 from __future__ import annotations
 
 import warnings
-from typing import TYPE_CHECKING, Any, Dict, List
+from typing import TYPE_CHECKING, Any, Dict, List, Tuple
 
 import numpy as np
 
@@ -96,6 +96,25 @@ class MountFit(_Wrapper):
         return self._inner.rms_loss_angle_deg
 
     @property
+    def rubber(self) -> str:
+        """The main rubber's damping form fitted: ``"viscous"`` (``k_w + j w
+        c_w``) or ``"loss_factor"`` (``k_w (1 + j eta_w)``)."""
+        return self._inner.rubber
+
+    @property
+    def residual_correlation(self) -> float:
+        """Lag-1 autocorrelation of the residuals along frequency (0 for
+        noise, near 1 when the form does not fit); the uncertainties include
+        its factor ``sqrt((1 + rho) / (1 - rho))``."""
+        return self._inner.residual_correlation
+
+    @property
+    def residual_runs_z(self) -> Tuple[float, float]:
+        """Runs-test ``z`` of the real and imaginary residuals along
+        frequency; below -3 is a warning (a form that does not fit)."""
+        return self._inner.residual_runs_z
+
+    @property
     def warnings(self) -> List[str]:
         """Why the result should be read with care; empty for a sound fit."""
         return self._inner.warnings
@@ -168,6 +187,7 @@ def fit_hydraulic_mount(
     piston_area: float = _DEFAULT_PISTON_AREA,
     track_area: float = _DEFAULT_TRACK_AREA,
     chamber_ratio: float = _DEFAULT_CHAMBER_RATIO,
+    rubber: str = "viscous",
 ) -> MountFit:
     """Fit the lumped hydraulic-mount model to measured dynamic stiffness.
 
@@ -189,6 +209,13 @@ def fit_hydraulic_mount(
         ``A_p`` and ``A_i``, m^2, for the model-file fields.
     chamber_ratio : float
         ``C_1/C_2 = k2/k1``, which splits the fit into the six groups.
+    rubber : {"viscous", "loss_factor"}, default "viscous"
+        The main rubber's damping: viscous ``k_w + j w c_w`` (the paper's)
+        or a constant loss factor ``k_w (1 + j eta_w)`` (filled rubbers);
+        the identified ``c_w`` becomes the loss stiffness
+        ``rubber_loss_stiffness = eta_w k_w`` and the group ``c_w`` becomes
+        ``eta_w``. A warning says when the residuals are structured (the
+        form does not fit: try the other).
 
     Returns
     -------
@@ -210,6 +237,7 @@ def fit_hydraulic_mount(
         _real_number(chamber_ratio, "chamber_ratio", "a number"),
         _real_number(piston_area, "piston_area", "a number"),
         _real_number(track_area, "track_area", "a number"),
+        rubber,
     )
     fit = MountFit._wrap(inner)
     for w in fit.warnings:
