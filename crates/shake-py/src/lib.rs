@@ -379,10 +379,10 @@ impl PyModel {
         Ok(PyArray1::from_vec(py, k))
     }
 
-    /// One warning per held table (`extrapolate: hold`) whose data range
-    /// `frequency_hz` leaves.
-    fn held_tables_outside(&self, frequency_hz: PyReadonlyArray1<'_, f64>) -> Vec<String> {
-        self.solver.held_tables_outside(&values(&frequency_hz))
+    /// One warning per element whose data `frequency_hz` leaves (a held
+    /// table, a mount's `data_range_hz`).
+    fn outside_data(&self, frequency_hz: PyReadonlyArray1<'_, f64>) -> Vec<String> {
+        self.solver.outside_data(&values(&frequency_hz))
     }
 
     /// Sweeps `frequency_hz` with the GIL released; a signal handler that

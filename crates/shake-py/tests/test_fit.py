@@ -186,3 +186,20 @@ def test_a_loss_factor_rubber_is_fitted_by_its_own_form(hem, shake_cli, tmp_path
         assert doc["groups"][name]["value"] == value, name
     with pytest.raises(ValueError, match="rubber"):
         shake.fit_hydraulic_mount(F, k, rubber="hysteresis")
+
+
+def test_a_mount_used_beyond_its_data_warns(hem):
+    """`data_range_hz` (what fit-mount's snippet states): a sweep beyond it is
+    a ModelWarning naming the mount and both ranges; one inside it is not."""
+    d = hem.to_dict()
+    d["mounts"][0]["data_range_hz"] = [5.0, 20.0]
+    model = shake.Model.from_dict(d)
+    with pytest.warns(shake.ModelWarning, match=r"1 to 30 Hz leaves 5 to 20 Hz, the data of mounts\[0\] \(right\)"):
+        model.frequency_response(np.linspace(1.0, 30.0, 30))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model.frequency_response(np.linspace(5.0, 20.0, 16))
+    assert model.to_dict()["mounts"][0]["data_range_hz"] == [5.0, 20.0]
+    d["mounts"][0]["data_range_hz"] = [20.0, 5.0]
+    with pytest.raises(shake.ModelError, match=r"mounts\[0\]\.data_range_hz"):
+        shake.Model.from_dict(d)

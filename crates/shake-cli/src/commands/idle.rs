@@ -143,6 +143,12 @@ pub fn order_run(loaded: &Loaded, args: &OrderArgs) -> Result<OrderRun> {
             phase_deg: phase,
         });
     }
+    // The excitation frequencies against the elements' data (held tables,
+    // mounts' data_range_hz), as a frequency sweep warns.
+    let excitation_hz: Vec<f64> = rpm.iter().map(|r| args.order * r / 60.0).collect();
+    for w in model.solver().outside_data(&excitation_hz) {
+        crate::quiet::warn(&format!("warning: {}: {w}", loaded.source));
+    }
     // The core names a load `loads[k]`: here it is an --excitation, and
     // its amplitude the option of its kind.
     let sweep = shake_core::order_response_of_loads(model, &rpm, args.order, &loads, &go_on)

@@ -170,7 +170,7 @@ pub fn sweep(
     serial: bool,
 ) -> Result<FrequencyResponse> {
     let options = SweepOptions { parallel: !serial };
-    for w in solver.held_tables_outside(freqs) {
+    for w in solver.outside_data(freqs) {
         crate::quiet::warn(&format!("warning: {}: {w}", loaded.source));
     }
     let bar = (freqs.len() > PROGRESS_MIN_FREQUENCIES

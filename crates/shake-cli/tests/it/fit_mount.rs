@@ -250,3 +250,38 @@ fn the_rubber_form_is_an_option() {
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("--rubber"), "{}", r.stderr);
 }
+
+/// A mount whose data cover 5-20 Hz (`data_range_hz`, as fit-mount's
+/// snippet writes it): `run` beyond it and `idle` on orders beyond it warn
+/// on stderr, naming the file, the mount and both ranges, and still give
+/// their results.
+#[test]
+fn run_warns_when_a_mount_is_used_beyond_its_data() {
+    let t = tmp();
+    let base = shake_core::example_yaml("sedan-hem").unwrap();
+    let text = base.replacen(
+        "    damping: [80.0, 80.0, 150.0]\n    hydraulic:",
+        "    damping: [80.0, 80.0, 150.0]\n    data_range_hz: [5.0, 20.0]\n    hydraulic:",
+        1,
+    );
+    assert_ne!(text, base);
+    write(t.path(), "m.yaml", &text);
+    let r = shake(
+        t.path(),
+        &["run", "m.yaml", "--freq", "1:30:0.5", "--out", "o"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains(
+            "warning: m.yaml: 1 to 30 Hz leaves 5 to 20 Hz, the data of mounts[0] (right)"
+        ),
+        "{}",
+        r.stderr
+    );
+    let r = shake(
+        t.path(),
+        &["run", "m.yaml", "--freq", "5:20:0.5", "--out", "o2"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("data_range_hz"), "{}", r.stderr);
+}

@@ -231,6 +231,7 @@ impl HemGroups {
             measured_hydraulic: false,
             rotational: None,
             static_curves: [None, None, None],
+            data_range_hz: None,
         };
         axial_dynamic_stiffness(&mount, &self.hydraulic(1.0, 1.0), omega)
     }

@@ -52,6 +52,11 @@ pub fn mount_yaml(fit: &MountFit, source: &str) -> String {
     if g.eta_w > 0.0 {
         s.push_str(&format!("  loss_factor: [0.0, 0.0, {}]\n", n(g.eta_w)));
     }
+    s.push_str(&format!(
+        "  data_range_hz: [{}, {}]\n",
+        n(f[0]),
+        n(f[f.len() - 1])
+    ));
     s.push_str("  hydraulic:\n");
     for (key, v) in h.fields() {
         s.push_str(&format!("    {key}: {}\n", n(v)));

@@ -145,6 +145,9 @@ pub struct Mount {
     /// given (statics and the operating point; `stiffness` stays the rate
     /// without an operating point).
     pub static_curves: [Option<StaticCurve>; 3],
+    /// The frequencies its data cover, Hz (`lo < hi`), where given: a
+    /// sweep beyond them is warned about ([`crate::Solver::outside_data`]).
+    pub data_range_hz: Option<(f64, f64)>,
 }
 
 impl Mount {

@@ -13,6 +13,22 @@ use crate::rules::{
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashSet;
 
+/// `[lo, hi]`, Hz: finite, `0 <= lo < hi`.
+fn data_range(path: &str, v: Option<[f64; 2]>) -> Result<Option<(f64, f64)>, ModelError> {
+    let Some([lo, hi]) = v else { return Ok(None) };
+    if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo < hi) {
+        return Err(ModelError::new(
+            path,
+            format!(
+                "must be [lo, hi] in Hz with 0 <= lo < hi, both finite, got [{}, {}]",
+                crate::error::Hz(lo),
+                crate::error::Hz(hi)
+            ),
+        ));
+    }
+    Ok(Some((lo, hi)))
+}
+
 /// A name: not empty or blank, and free of line breaks and other control
 /// characters (names end up in file names, CSV headers and one-line messages).
 pub(super) fn name(path: &str, name: &str) -> Result<(), ModelError> {
@@ -218,6 +234,7 @@ pub(super) fn validate(
             measured_hydraulic,
             rotational,
             static_curves,
+            data_range_hz: data_range(&at("data_range_hz"), m.data_range_hz)?,
         });
     }
 

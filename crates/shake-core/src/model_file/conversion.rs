@@ -139,6 +139,7 @@ pub const CONVERSIONS: &[Conversion] = &[
         K::Scalar,
     ),
     row("mounts[].rotational_loss_factor", D::NONE, K::Scalar),
+    row("mounts[].data_range_hz", D::FREQUENCY, K::Scalar),
     // Measured tables (inline; a CSV file's numbers are SI and never pass here).
     row("mounts[].measured.u.frequency_hz", D::FREQUENCY, K::Scalar),
     row("mounts[].measured.u.storage", D::STIFFNESS, K::Scalar),

@@ -270,6 +270,14 @@ pub struct MountFile {
         deserialize_with = "number::optional_array"
     )]
     pub rotational_loss_factor: Option<[f64; 3]>,
+    /// `[lo, hi]`, Hz: the frequencies the mount's data cover (a fitted or
+    /// supplier's mount); a sweep beyond them is warned about.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "number::optional_array"
+    )]
+    pub data_range_hz: Option<[f64; 2]>,
 }
 
 /// `mounts[i].axes`: the mount's local axes in the file frame, as the

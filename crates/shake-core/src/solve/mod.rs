@@ -38,7 +38,7 @@ pub use sweep::{SweepOptions, BLOCK};
 pub use workspace::Workspace;
 
 use crate::assembly::{assemble, SystemMatrices};
-use crate::error::{ArgumentError, Error, SolveError};
+use crate::error::{ArgumentError, Error, Hz, SolveError};
 use crate::model::Model;
 use crate::response::{FrequencyOutputsMut, OutputMaps, ResponseId};
 use condensation::{Condensation, Condensed};
@@ -72,6 +72,9 @@ pub struct Solver {
     /// The frequency-dependent stiffness terms of `D(w)` (module
     /// `frequency_dependent`); empty for most models.
     dynamic: Vec<DynamicTerm>,
+    /// `(mount label, lo, hi)`: the frequencies (Hz) each mount's data
+    /// cover, where the model gives them (`mounts[i].data_range_hz`).
+    data_ranges: Vec<(String, f64, f64)>,
 }
 
 fn col_major(a: &nalgebra::DMatrix<f64>) -> Vec<f64> {
@@ -81,7 +84,17 @@ fn col_major(a: &nalgebra::DMatrix<f64>) -> Vec<f64> {
 impl Solver {
     /// Assembles `model` and precomputes its output maps.
     pub fn new(model: &Model) -> Self {
-        Self::from_matrices(&assemble(model), OutputMaps::new(model))
+        let mut solver = Self::from_matrices(&assemble(model), OutputMaps::new(model));
+        solver.data_ranges = model
+            .mounts()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                let (lo, hi) = m.data_range_hz?;
+                Some((format!("mounts[{i}] ({})", m.name), lo, hi))
+            })
+            .collect();
+        solver
     }
 
     /// A solver over given matrices (for tests and custom systems).
@@ -103,6 +116,7 @@ impl Solver {
             condense: true,
             outputs,
             dynamic,
+            data_ranges: Vec::new(),
         }
     }
 
@@ -121,10 +135,30 @@ impl Solver {
         frequency_dependent::check_coverage(&self.dynamic, frequency_hz)
     }
 
-    /// One warning per measured table with `extrapolate: hold` whose range
-    /// `frequency_hz` leaves: the response there rests on held end values.
-    pub fn held_tables_outside(&self, frequency_hz: &[f64]) -> Vec<String> {
-        frequency_dependent::held_outside(&self.dynamic, frequency_hz)
+    /// One warning per element whose data `frequency_hz` leaves: a measured
+    /// table with `extrapolate: hold` (the response there rests on held end
+    /// values) or a mount with `data_range_hz` (a fitted or supplier's
+    /// mount, its model used beyond its data).
+    pub fn outside_data(&self, frequency_hz: &[f64]) -> Vec<String> {
+        let mut out = frequency_dependent::held_outside(&self.dynamic, frequency_hz);
+        let (lo, hi) = frequency_hz
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &f| {
+                (lo.min(f), hi.max(f))
+            });
+        for (label, a, b) in &self.data_ranges {
+            if lo <= hi && (lo < *a || hi > *b) {
+                out.push(format!(
+                    "{} to {} Hz leaves {} to {} Hz, the data of {label} (data_range_hz): its \
+                     stiffness there is its model's extrapolation, not data",
+                    Hz(lo),
+                    Hz(hi),
+                    Hz(*a),
+                    Hz(*b)
+                ));
+            }
+        }
+        out
     }
 
     /// Output maps and labels.

@@ -680,3 +680,42 @@ fn the_loss_factor_form_fits_a_loss_factor_rubber() {
         }
     }
 }
+
+/// The snippet states the data's frequency range (`data_range_hz`); a sweep
+/// of the model beyond it is warned about, naming the mount and both
+/// ranges, one inside it is not; a bad range is refused at its field.
+#[test]
+fn a_fitted_mount_used_beyond_its_data_is_warned_about() {
+    let (mount, h) = sedan_mount();
+    let f: Vec<f64> = (0..60).map(|i| 2.0 + 0.5 * i as f64).collect(); // 2 .. 31.5 Hz
+    let data = data_of(&HemGroups::of(&mount, &h), &f, 0.0, 0);
+    let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
+    let snippet = fit.to_yaml("bench");
+    assert!(
+        snippet.contains("  data_range_hz: [2.0, 31.5]\n"),
+        "{snippet}"
+    );
+    let text = placed(&snippet);
+    let model = Model::from_yaml_str(&text).unwrap();
+    let i = model.mounts().iter().position(|m| m.name == "hem").unwrap();
+    assert_eq!(model.mounts()[i].data_range_hz, Some((2.0, 31.5)));
+    let solver = model.solver();
+    let w = solver.outside_data(&[0.5, 10.0, 40.0]);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains(&format!("mounts[{i}] (hem)"))
+            && w[0].contains("0.5 to 40 Hz leaves 2 to 31.5 Hz"),
+        "{}",
+        w[0]
+    );
+    assert!(solver.outside_data(&[2.0, 10.0, 31.5]).is_empty());
+    for bad in ["[31.5, 2.0]", "[-1.0, 5.0]", "[1.0, .inf]"] {
+        let t = text.replace(
+            "data_range_hz: [2.0, 31.5]",
+            &format!("data_range_hz: {bad}"),
+        );
+        let e = Model::from_yaml_str(&t).unwrap_err();
+        assert_eq!(e.path, format!("mounts[{i}].data_range_hz"), "{bad}: {e}");
+        assert!(e.line.is_some(), "{bad}: {e}");
+    }
+}

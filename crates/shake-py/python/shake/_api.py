@@ -804,7 +804,7 @@ class Model(_Wrapper):
         f = _frequencies(frequency_hz)
         import warnings
 
-        for w in self._inner.held_tables_outside(f):
+        for w in self._inner.outside_data(f):
             warnings.warn(w, ModelWarning, stacklevel=2)
         inner = self._inner.frequency_response(f, _flag(parallel, "parallel"), mount_forces)
         r = FrequencyResponse._wrap(inner)
