@@ -180,28 +180,20 @@ fn one_percent_noise_is_fitted_to_within_the_noise() {
     for seed in [1, 2, 3] {
         let data = data_of(&truth, &grid(), 0.01, seed);
         let fit = fit::fit_hydraulic_mount(&data, FitOptions::default()).unwrap();
-        let tq = HemCharacteristic::of(&truth).to_array();
-        for (i, &p) in fit.characteristic.to_array().iter().enumerate() {
-            let sigma = fit.characteristic_uncertainty[i];
-            assert!(sigma.is_finite() && sigma > 0.0);
-            assert!(
-                (p - tq[i]).abs() <= 4.0 * sigma,
-                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
-                IDENTIFIED_NAMES[i],
-                tq[i]
-            );
-        }
-        let t = truth.to_array();
-        for (i, &p) in fit.groups.to_array().iter().enumerate() {
-            let sigma = fit.uncertainty[i];
-            assert!(sigma.is_finite() && sigma > 0.0);
-            assert!(
-                (p - t[i]).abs() <= 4.0 * sigma,
-                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
-                GROUP_NAMES[i],
-                t[i]
-            );
-        }
+        within_four_sigma(
+            seed,
+            &IDENTIFIED_NAMES,
+            &fit.characteristic.to_array(),
+            &fit.characteristic_uncertainty,
+            &HemCharacteristic::of(&truth).to_array(),
+        );
+        within_four_sigma(
+            seed,
+            &GROUP_NAMES,
+            &fit.groups.to_array(),
+            &fit.uncertainty,
+            &truth.to_array(),
+        );
         // 1 % complex noise: about 0.71 % in storage stiffness and 0.71 %
         // of a radian (0.41 deg) in loss angle, around which the fit's
         // residual must lie (it cannot be much below the noise, and a fit
@@ -613,6 +605,24 @@ fn a_wrong_model_form_is_warned_about_and_widens_the_uncertainty() {
     assert!((q.fluid_stiffness - delta).abs() <= 3.0 * s[1]);
 }
 
+/// Each fitted value within four (finite, positive) standard uncertainties
+/// of the truth.
+fn within_four_sigma(seed: u64, names: &[&str], got: &[f64], sigma: &[f64], truth: &[f64]) {
+    for (i, (&p, &s)) in got.iter().zip(sigma).enumerate() {
+        assert!(
+            s.is_finite() && s > 0.0,
+            "seed {seed}, {}: sigma {s}",
+            names[i]
+        );
+        assert!(
+            (p - truth[i]).abs() <= 4.0 * s,
+            "seed {seed}, {}: {p} vs {} (sigma {s})",
+            names[i],
+            truth[i]
+        );
+    }
+}
+
 /// The same data fitted with the loss-factor form (`--rubber loss-factor`):
 /// unstructured residuals at the noise level, no warning, every identified
 /// quantity and group within four standard uncertainties of the truth, and
@@ -634,16 +644,13 @@ fn the_loss_factor_form_fits_a_loss_factor_rubber() {
             .all(|z| *z > fit::STRUCTURED_RUNS_Z));
         assert_eq!(fit.identified_names()[2], "rubber_loss_stiffness");
         assert_eq!(fit.group_names()[1], "eta_w");
-        let truth = HemCharacteristic::of(&g).to_array();
-        for (i, &p) in fit.characteristic.to_array().iter().enumerate() {
-            let sigma = fit.characteristic_uncertainty[i];
-            assert!(
-                (p - truth[i]).abs() <= 4.0 * sigma,
-                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
-                fit.identified_names()[i],
-                truth[i]
-            );
-        }
+        within_four_sigma(
+            seed,
+            &fit.identified_names(),
+            &fit.characteristic.to_array(),
+            &fit.characteristic_uncertainty,
+            &HemCharacteristic::of(&g).to_array(),
+        );
         // At the truth's own chamber ratio the groups are the truth's.
         let rho = g.k2 / g.k1;
         let at_rho = fit::fit_hydraulic_mount(
@@ -654,16 +661,13 @@ fn the_loss_factor_form_fits_a_loss_factor_rubber() {
             },
         )
         .unwrap();
-        let t = g.to_array();
-        for (i, &p) in at_rho.groups.to_array().iter().enumerate() {
-            let sigma = at_rho.uncertainty[i];
-            assert!(
-                (p - t[i]).abs() <= 4.0 * sigma,
-                "seed {seed}, {}: {p} vs {} (sigma {sigma})",
-                at_rho.group_names()[i],
-                t[i]
-            );
-        }
+        within_four_sigma(
+            seed,
+            &at_rho.group_names(),
+            &at_rho.groups.to_array(),
+            &at_rho.uncertainty,
+            &g.to_array(),
+        );
         assert!(
             (0.5..0.9).contains(&fit.rms_storage_percent),
             "{}",
