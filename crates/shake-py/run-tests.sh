@@ -4,7 +4,7 @@
 #      manylinux_2_28-checked), unless $SHAKE_WHEEL names one already built,
 #   2. creates a virtual environment (default: .venv-test in the repository,
 #      or the directory given as $1; reused if it exists) and installs that
-#      wheel with its [test] extra into it,
+#      wheel with the test dependencies (requirements-test.txt) into it,
 #   3. builds shake-cli (the tests compare with its frf.csv),
 #   4. runs pytest on crates/shake-py/tests and the repository's top-level
 #      tests/ (cross-face acceptance), with SHAKE_WHEEL set, so that
@@ -43,12 +43,12 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 vpy="$venv/bin/python"
 
-echo "== pip install the wheel with [test]"
+echo "== pip install the wheel and requirements-test.txt"
 start=$(date +%s)
 # The version does not change between builds: remove the installed package
 # (also under its former distribution name) so that this wheel is installed.
 "$vpy" -m pip uninstall --quiet --yes engine-shake shake >/dev/null 2>&1 || true
-"$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL[test]"
+"$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL" -r "$here/requirements-test.txt"
 echo "   installed in $(( $(date +%s) - start )) s: $("$vpy" -c 'import shake; print("shake", shake.__version__, "from", shake.__file__)')"
 
 if [ -z "${SHAKE_CLI:-}" ]; then

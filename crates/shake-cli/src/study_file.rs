@@ -490,22 +490,12 @@ pub fn parse(text: &str, source: &str, dir: &Path, model: &Model) -> Result<Spec
                     }
                     Method::Gradient
                 }
-                MethodFile::DifferentialEvolution => {
-                    let d = Method::differential_evolution(o.seed, params.len());
-                    let Method::DifferentialEvolution {
-                        population,
-                        generations,
-                        ..
-                    } = d
-                    else {
-                        unreachable!("differential_evolution builds that variant")
-                    };
-                    Method::DifferentialEvolution {
-                        seed: o.seed,
-                        population: o.population.unwrap_or(population),
-                        generations: o.generations.unwrap_or(generations),
-                    }
-                }
+                MethodFile::DifferentialEvolution => Method::differential_evolution_with(
+                    o.seed,
+                    params.len(),
+                    o.population,
+                    o.generations,
+                ),
             };
             Plan::Optimize {
                 objective,

@@ -201,19 +201,7 @@ impl PyStudy {
         let method = match method {
             "gradient" => Method::Gradient,
             "differential_evolution" => {
-                let Method::DifferentialEvolution {
-                    population: p,
-                    generations: g,
-                    ..
-                } = Method::differential_evolution(seed, bounds.len())
-                else {
-                    unreachable!("differential evolution")
-                };
-                Method::DifferentialEvolution {
-                    seed,
-                    population: population.unwrap_or(p),
-                    generations: generations.unwrap_or(g),
-                }
+                Method::differential_evolution_with(seed, bounds.len(), population, generations)
             }
             other => {
                 return Err(ShakeError::from(ArgumentError::new(

@@ -11,7 +11,7 @@ import pytest
 import shake
 from shake._dask import default_chunk_size
 
-import distributed  # noqa: E402  (in the [test] extra: never skipped)
+import distributed  # noqa: E402  (a test dependency, requirements-test.txt: never skipped)
 
 RATES = [f"mounts.{m}.stiffness.{a}" for m in ("right", "left") for a in "uvw"]
 METRICS = ["peak:accel:seat.driver:LF+RF", "peak_hz:accel:seat.driver:LF+RF"]

@@ -13,7 +13,7 @@ from typing import Any, Iterator, Tuple
 
 import numpy as np
 import pytest
-import yaml  # a test dependency (the [test] extra): never skipped
+import yaml  # a test dependency (requirements-test.txt): never skipped
 
 import shake
 from conftest import CORE_EXAMPLES

@@ -56,6 +56,24 @@ def test_wheel_carries_the_licence():
     assert "License-Expression: MIT OR Apache-2.0" in text, text[:800]
 
 
+def test_wheel_metadata_is_what_an_index_shows():
+    """Requires-Python, classifiers and the published extras; the test
+    suite's pinned dependencies are not among them (requirements-test.txt)."""
+    wheel = zipfile.ZipFile(WHEEL)
+    metadata = next(f for f in wheel.namelist() if f.endswith(".dist-info/METADATA"))
+    text = wheel.read(metadata).decode()
+    headers = [line.split(": ", 1) for line in text.split("\n\n", 1)[0].splitlines() if ": " in line]
+    extras = sorted(v for k, v in headers if k == "Provides-Extra")
+    assert extras == ["dask", "optimize", "pandas", "plot"], extras
+    assert ("Requires-Python", ">=3.9") in [tuple(h) for h in headers]
+    classifiers = [v for k, v in headers if k == "Classifier"]
+    for c in ("Typing :: Typed", "Programming Language :: Rust", "Topic :: Scientific/Engineering :: Physics"):
+        assert c in classifiers, classifiers
+    requires = [v for k, v in headers if k == "Requires-Dist"]
+    assert not any("==" in r.split(";")[0] for r in requires), requires  # no pin
+    assert "Description-Content-Type: text/markdown" in text
+
+
 def test_wheel_quick_start_without_cargo(tmp_path):
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)

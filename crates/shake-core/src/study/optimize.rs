@@ -139,10 +139,22 @@ impl Method {
     /// Differential evolution with the default population, `max(20, 10 n)`
     /// for `n` parameters, and 100 generations.
     pub fn differential_evolution(seed: u64, n_params: usize) -> Method {
+        Self::differential_evolution_with(seed, n_params, None, None)
+    }
+
+    /// Differential evolution with `population` and `generations` where
+    /// given, else the defaults of [`Method::differential_evolution`] (what
+    /// the CLI's study file and Python's `Study.optimize` both take).
+    pub fn differential_evolution_with(
+        seed: u64,
+        n_params: usize,
+        population: Option<usize>,
+        generations: Option<usize>,
+    ) -> Method {
         Method::DifferentialEvolution {
             seed,
-            population: (10 * n_params).clamp(20, MAX_POPULATION),
-            generations: 100,
+            population: population.unwrap_or((10 * n_params).clamp(20, MAX_POPULATION)),
+            generations: generations.unwrap_or(100),
         }
     }
 }
