@@ -268,13 +268,15 @@ fn names_in_array(toml: &str, key: &str) -> Vec<String> {
     line.split('"')
         .skip(1)
         .step_by(2)
-        .map(|spec| {
-            spec.split(|c: char| !(c.is_alphanumeric() || c == '-' || c == '_' || c == '.'))
-                .next()
-                .unwrap()
-                .to_string()
-        })
+        .map(|spec| package_name(spec).to_string())
         .collect()
+}
+
+/// The package name at the start of a requirement (`dask[distributed]>=1` -> `dask`).
+fn package_name(spec: &str) -> &str {
+    spec.split(|c: char| !(c.is_alphanumeric() || c == '-' || c == '_' || c == '.'))
+        .next()
+        .unwrap_or(spec)
 }
 
 #[test]
@@ -283,8 +285,16 @@ fn readme_names_what_the_test_command_installs() {
     let readme = read("README.md");
     let mut names = names_in_array(&pyproject, "requires");
     names.extend(names_in_array(&pyproject, "dependencies"));
-    names.extend(names_in_array(&pyproject, "test"));
-    assert!(names.len() >= 4, "{names:?}");
+    // The test suite's own dependencies (not a published extra).
+    let requirements = read("crates/shake-py/requirements-test.txt");
+    names.extend(
+        requirements
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty() && !l.starts_with('#'))
+            .map(|l| package_name(l).to_string()),
+    );
+    assert!(names.len() >= 8, "{names:?}");
     for name in names {
         assert!(
             readme.contains(&name),
