@@ -118,7 +118,10 @@ Files of the result in --out (the directory holds one complete result and nothin
                         displacement under the input wheel, per N of an excitation force, per
                         N m of a torque, as `unit` says (an isolation is a ratio, unit 1: 20
                         log10 |ratio| dB); numbers are exact (shortest round-trip); not
-                        written with --no-frf
+                        written with --no-frf or without csv in --format
+  frf.uff               (--format uff58) the same FRFs as UFF dataset 58: one record per
+                        response and input, numerator and denominator units, node and
+                        direction per docs/exchange.md, 12 significant digits
   peaks.csv             response,input,unit,frequency_hz,magnitude,at_band_edge,band; the
                         largest response in the band, refined off the grid
   mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
@@ -205,6 +208,51 @@ fn band_help() -> String {
     )
 }
 
+/// A file format of a result's response table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// CSV with exact numbers (shortest round-trip).
+    Csv,
+    /// Universal File Format dataset 58 (ASCII), one record per response
+    /// and input, 12 significant digits.
+    Uff58,
+}
+
+/// `--format`, shared by `run`, `compare` and `idle`.
+#[derive(Debug, Clone, Args)]
+pub struct FormatArgs {
+    /// Formats of the response table in --out: `csv` (exact numbers), `uff58`
+    /// (Universal File Format dataset 58, the test lab's format: one record per
+    /// response and input, node and direction per docs/exchange.md); comma-separated
+    /// or repeated for both
+    #[arg(
+        long = "format",
+        value_name = "FORMAT",
+        value_enum,
+        value_delimiter = ',',
+        default_value = "csv"
+    )]
+    pub formats: Vec<TableFormat>,
+}
+
+impl FormatArgs {
+    /// Whether `format` was asked for.
+    pub fn has(&self, format: TableFormat) -> bool {
+        self.formats.contains(&format)
+    }
+
+    /// An input error when a file format is asked for with no --out to
+    /// write it into (`has_out`), before any work.
+    pub fn check_out(&self, has_out: bool) -> crate::error::Result<()> {
+        if self.has(TableFormat::Uff58) && !has_out {
+            return Err(crate::error::CliError::Input(
+                "--format uff58 writes its file into --out: give --out DIR".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// `--operating-point`, shared by the commands that solve the dynamics.
 #[derive(Debug, Clone, Default, Args)]
 pub struct OperatingPointArgs {
@@ -231,11 +279,13 @@ pub struct RunArgs {
     /// as a whole on success; must be new, empty or a previous shake output.
     #[arg(long, short, value_name = "DIR", default_value = "shake-out")]
     pub out: PathBuf,
-    /// Do not write frf.csv (it has n_freq x n_responses x n_inputs rows,
-    /// about 39 kB per frequency for the 14-DOF sedan-hem); peaks, mount
-    /// stiffness and plots are still written.
+    /// Do not write frf.csv or frf.uff (frf.csv has n_freq x n_responses x
+    /// n_inputs rows, about 39 kB per frequency for the 14-DOF sedan-hem);
+    /// peaks, mount stiffness and plots are still written.
     #[arg(long)]
     pub no_frf: bool,
+    #[command(flatten)]
+    pub format: FormatArgs,
     /// Plot the seat-track and body acceleration magnitudes on log axes
     /// (the mount stiffness plots stay linear).
     #[arg(long)]
@@ -265,6 +315,11 @@ pub struct CompareArgs {
     /// (compare_seat_<seat>.svg) and the idle overlay (compare_idle.svg) into DIR.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// `--format uff58` also writes compare.uff into --out: every model's
+    /// FRFs as UFF dataset 58, the model's number (A 1, B 2, ...) as each
+    /// record's load case.
+    #[command(flatten)]
+    pub format: FormatArgs,
     #[command(flatten)]
     pub ride: CompareRideArgs,
     /// The idle block: the engine excitation of both models against rpm.

@@ -27,7 +27,8 @@
 //! The pipeline is one-way: model file ([`model_file`]) -> model ([`model`])
 //! -> elements -> assembly -> solve ([`solve`], frequencies checked by the
 //! leaf [`frequency`]) -> results ([`response`]) -> analyses ([`analysis`]:
-//! peaks, comparisons; [`modes`]; [`statics`]). An order's amplitude
+//! peaks, comparisons; [`modes`]; [`statics`]) -> exchange files
+//! ([`exchange`]: UFF 58). An order's amplitude
 //! against rpm is the leaf [`amplitude`] (an engine's gas torque uses it). The `Model` methods that run an analysis
 //! in one call (`solver`, `frequency_response`, ...) are thin wrappers kept
 //! at the top.
@@ -53,6 +54,7 @@ pub mod csv;
 pub mod element;
 pub mod error;
 pub mod examples;
+pub mod exchange;
 pub mod fit;
 pub mod frequency;
 pub mod memory;

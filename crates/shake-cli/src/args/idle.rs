@@ -16,7 +16,9 @@ force amplitude.
 
 Files of the result in --out (the directory holds one complete result and nothing else):
   order.csv                   rpm,frequency_hz,response,magnitude,phase_deg; one row per
-                              engine speed (outermost) and response
+                              engine speed (outermost) and response (csv in --format)
+  order.uff                   (--format uff58) every response as a UFF dataset 58 order
+                              function against rpm (the order its Z value), docs/exchange.md
   idle_seat_acceleration.svg  seat-track vertical acceleration amplitude against rpm
   idle_mount_force.svg        each mount's and link's force on the body in its own axes
   idle_resultant_force.svg    the resultant force on the body (x, y, z, |F_R|) against rpm
@@ -44,6 +46,8 @@ pub struct IdleArgs {
     /// empty or a previous shake output.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub format: crate::args::FormatArgs,
     /// Print the idle values as JSON instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -2,14 +2,15 @@
 //! change in percent, `100 (B - A) / A` (shake-core's [`shake_core::compare`]),
 //! with an optional CSV of every row and seat-track overlay plots.
 
-use super::{load_model_at, sweep, Loaded};
-use crate::args::CompareArgs;
+use super::{load_model_at, sweep, uff_error, Loaded};
+use crate::args::{CompareArgs, TableFormat};
 use crate::error::{CliError, Result};
 use crate::output::csv;
 use crate::output::format::{percent, sig, Num};
 use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Panel};
+use shake_core::exchange::uff58::Uff58;
 use shake_core::{
     Comparison, ComparisonRow, FrequencyResponse, InputKind, ResponseId, Solver, Swept,
 };
@@ -27,6 +28,10 @@ pub const MAX_VARIANTS: usize = 25;
 pub fn letter(k: usize) -> String {
     char::from(b'B' + k as u8).to_string()
 }
+
+/// Every model's FRFs as UFF 58 (`--format uff58`), model A load case 1,
+/// variant B 2, and so on.
+pub const COMPARE_UFF: &str = "compare.uff";
 
 /// A file name of variant `k`'s result: `stem.ext` with one variant, else
 /// `stem_<letter>.ext`.
@@ -46,6 +51,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
             args.b.len()
         )));
     }
+    args.format.check_out(args.out.is_some())?;
     let a = load_model_at(&args.a, &args.operating_point)?;
     let variants: Vec<Loaded> = args
         .b
@@ -120,6 +126,25 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                         super::compare_idle::plot(&a, v, &letter(k), &args.order, ia, ib, &file)?;
                     plots.push((file, svg));
                 }
+            }
+            if args.format.has(TableFormat::Uff58) {
+                let mut files = Vec::with_capacity(n + 1);
+                let models = std::iter::once((&a, &ra)).chain(variants.iter().zip(responses));
+                for (k, (m, r)) in models.enumerate() {
+                    let name = format!(
+                        "{} ({})",
+                        m.model.name(),
+                        if k == 0 {
+                            "A".to_string()
+                        } else {
+                            letter(k - 1)
+                        }
+                    );
+                    let records =
+                        Uff58::frequency_response(r, &name).map_err(|e| uff_error(&m.source, e))?;
+                    files.push(records.with_load_case(k as u32 + 1));
+                }
+                out.write(COMPARE_UFF, |w| files.iter().try_for_each(|f| f.write(w)))?;
             }
             out.write("comparison.csv", |w| {
                 csv::write_comparison(w, &comparisons[0], band)?;

@@ -11,8 +11,10 @@
 //! Everything is computed before the first file is written, so bad input
 //! (exit 2) or a failing solve leaves no output behind.
 
-use super::{load_model_at, Loaded};
-use crate::args::{AmplitudeKind, AmplitudeSpec, IdleArgs, OrderArgs, DEFAULT_TORQUE_N_M};
+use super::{load_model_at, uff_error, Loaded};
+use crate::args::{
+    AmplitudeKind, AmplitudeSpec, IdleArgs, OrderArgs, TableFormat, DEFAULT_TORQUE_N_M,
+};
 use crate::error::{CliError, Result};
 use crate::output::csv;
 use crate::output::format::{json_f64, sig, Num};
@@ -20,10 +22,13 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
+use shake_core::exchange::uff58::Uff58;
 use shake_core::{Amplitude, Load, LoadKind, OrderResponse, ResponseId};
 
 /// File names of the result.
 pub const ORDER_CSV: &str = "order.csv";
+/// `order.csv`'s records as UFF 58 order functions (`--format uff58`).
+pub const ORDER_UFF: &str = "order.uff";
 /// Seat-track acceleration against rpm.
 pub const SEAT_PLOT: &str = "idle_seat_acceleration.svg";
 /// Each mount's and link's force on the body against rpm.
@@ -232,6 +237,7 @@ pub fn largest(v: &[f64]) -> (usize, f64) {
 
 /// Runs `shake-cli idle`.
 pub fn idle(args: &IdleArgs) -> Result<String> {
+    args.format.check_out(args.out.is_some())?;
     let loaded = load_model_at(&args.model, &args.operating_point)?;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
@@ -250,7 +256,20 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
     };
     if let Some(mut dir) = dir {
         let plots = plots(&loaded, &args.order, &run)?;
-        dir.write(ORDER_CSV, |w| csv::write_order(w, &run.sweep))?;
+        let uff = if args.format.has(TableFormat::Uff58) {
+            Some(
+                Uff58::order_response(&run.sweep, loaded.model.name())
+                    .map_err(|e| uff_error(&loaded.source, e))?,
+            )
+        } else {
+            None
+        };
+        if args.format.has(TableFormat::Csv) {
+            dir.write(ORDER_CSV, |w| csv::write_order(w, &run.sweep))?;
+        }
+        if let Some(records) = &uff {
+            dir.write(ORDER_UFF, |w| records.write(w))?;
+        }
         for (name, svg) in &plots {
             dir.write_bytes(name, svg.as_bytes())?;
         }

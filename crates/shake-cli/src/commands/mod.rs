@@ -162,6 +162,13 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
     })
 }
 
+/// The input error of a result `--format uff58` cannot hold (an abscissa
+/// six significant digits cannot carry, a non-finite value), naming the
+/// flag and the model's source.
+pub fn uff_error(source: &str, e: shake_core::ArgumentError) -> CliError {
+    CliError::Input(format!("{source}: --format uff58: {e}"))
+}
+
 /// Sweeps `freqs`, with a progress bar on long sweeps when stderr is a terminal.
 pub fn sweep(
     loaded: &Loaded,

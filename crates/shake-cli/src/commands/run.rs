@@ -1,10 +1,10 @@
-//! `shake-cli run`: sweep, peaks, CSV files, plots and a short peak table.
+//! `shake-cli run`: sweep, peaks, CSV (and UFF 58) files, plots and a short peak table.
 //!
 //! Everything is computed (sweep, peaks, SVG text) before the first file is
 //! written, so a failing model or solve leaves no output behind.
 
-use super::{load_model_at, sweep, Loaded};
-use crate::args::RunArgs;
+use super::{load_model_at, sweep, uff_error, Loaded};
+use crate::args::{RunArgs, TableFormat};
 use crate::error::{CliError, Result};
 use crate::grid::Band;
 use crate::output::csv::{self, PeakRow};
@@ -12,6 +12,7 @@ use crate::output::format::sig;
 use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
+use shake_core::exchange::uff58::Uff58;
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, InputKind, ResponseId};
 
@@ -60,9 +61,19 @@ pub fn run(args: &RunArgs) -> Result<String> {
         plot::YScale::Linear
     };
     let plots = plots(&loaded, &r, scale)?;
+    let uff = if args.format.has(TableFormat::Uff58) && !args.no_frf {
+        let records = Uff58::frequency_response(&r, loaded.model.name())
+            .map_err(|e| uff_error(&loaded.source, e))?;
+        Some(records)
+    } else {
+        None
+    };
 
-    if !args.no_frf {
+    if args.format.has(TableFormat::Csv) && !args.no_frf {
         dir.write("frf.csv", |w| csv::write_frf(w, &r))?;
+    }
+    if let Some(records) = &uff {
+        dir.write("frf.uff", |w| records.write(w))?;
     }
     dir.write("peaks.csv", |w| csv::write_peaks(w, &r, &peaks, band))?;
     if !r.labels.hydraulic_mounts.is_empty() {

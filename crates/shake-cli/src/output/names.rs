@@ -15,6 +15,7 @@
 /// Files with fixed names, over every command.
 pub const FIXED: &[&str] = &[
     "frf.csv",
+    "frf.uff",
     "peaks.csv",
     "mount_stiffness.csv",
     "body_acceleration.svg",
@@ -40,6 +41,8 @@ pub const FIXED: &[&str] = &[
     "compare_ride.csv",
     "compare_ride_speed.svg",
     "order.csv",
+    "order.uff",
+    "compare.uff",
     "idle_seat_acceleration.svg",
     "idle_mount_force.svg",
     "idle_resultant_force.svg",

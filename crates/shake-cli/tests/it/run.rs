@@ -457,3 +457,111 @@ fn log_axes_on_request() {
         assert!(!mount.contains("(log scale)"));
     }
 }
+
+/// `--format uff58`: frf.uff instead of frf.csv, one record per response and
+/// input of the CSV, fixed-width printable ASCII whatever the model's names
+/// (a name is cut to its field, `?` for what ASCII cannot hold); pyuff reads
+/// the numbers back in the Python tests (tests/test_exchange_uff.py).
+#[test]
+fn uff58_has_one_fixed_width_record_per_response_and_input() {
+    let t = tmp();
+    let long = "rechts-Motorlager-hydraulisch-\u{fc}";
+    let yaml = edited_example("sedan-hem", "  - name: right", &format!("  - name: {long}"));
+    let model = write(t.path(), "car.yaml", &yaml);
+    let model = model.to_str().unwrap();
+    let grid = ["--freq", "1:5:0.5"];
+    run_ok(
+        t.path(),
+        &[&["run", model, "--out", "c"][..], &grid].concat(),
+    );
+    run_ok(
+        t.path(),
+        &[
+            &["run", model, "--out", "u", "--format", "uff58"][..],
+            &grid,
+        ]
+        .concat(),
+    );
+    let files = entries(&t.path().join("u"));
+    assert!(files.contains(&"frf.uff".to_string()), "{files:?}");
+    assert!(!files.contains(&"frf.csv".to_string()), "{files:?}");
+    let manifest = std::fs::read_to_string(t.path().join("u/.shake-output.json")).unwrap();
+    assert!(manifest.contains("\"frf.uff\""), "{manifest}");
+
+    let csv = Csv::read(&t.path().join("c/frf.csv"));
+    let (r, i) = (csv.col("response"), csv.col("input"));
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for row in &csv.rows {
+        let pair = (row[r].clone(), row[i].clone());
+        if !pairs.contains(&pair) {
+            pairs.push(pair);
+        }
+    }
+    let text = std::fs::read_to_string(t.path().join("u/frf.uff")).unwrap();
+    assert!(text.is_ascii());
+    let records: Vec<Vec<&str>> = text
+        .split("    -1\n    58")
+        .skip(1)
+        .map(|r| r.lines().collect())
+        .collect();
+    assert_eq!(records.len(), pairs.len());
+    for (record, (response, input)) in records.iter().zip(&pairs) {
+        // the rest of line 1, five ID lines and record 6: 80 columns each
+        assert_eq!(record[0].len(), 74, "{record:?}");
+        for line in &record[1..7] {
+            assert_eq!(line.len(), 80, "{line:?}");
+        }
+        let id1 = format!("{response} per {input}").replace('\u{fc}', "?");
+        assert_eq!(record[1].trim_end(), id1);
+        // 9 values a record (1:5:0.5): four complex numbers on each full line
+        let data = &record[12..record.len() - 1];
+        assert_eq!(data.len(), 5, "{data:?}");
+        assert!(data[..4].iter().all(|l| l.len() == 80) && data[4].len() == 40);
+        assert_eq!(*record.last().unwrap(), "    -1");
+        if response.contains("rechts") {
+            assert_eq!(&record[6][31..41], "rechts-Mot", "{}", record[6]);
+        }
+    }
+}
+
+#[test]
+fn uff58_refuses_what_it_cannot_hold_before_writing() {
+    let t = tmp();
+    assert_bad_input(
+        t.path(),
+        &[
+            (
+                vec![
+                    "run",
+                    "example:sedan-hem",
+                    "--freq",
+                    "1:5:0.0123456789",
+                    "--format",
+                    "uff58",
+                    "--out",
+                    "o",
+                ],
+                "--format uff58: frequency_hz: UFF 58 stores an abscissa with six significant digits",
+            ),
+            (
+                vec!["idle", "example:sedan-hem", "--format", "uff58"],
+                "--format uff58 writes its file into --out",
+            ),
+            (
+                vec![
+                    "compare",
+                    "example:sedan-rubber",
+                    "example:sedan-hem",
+                    "--format",
+                    "uff58",
+                ],
+                "--format uff58 writes its file into --out",
+            ),
+            (
+                vec!["run", "example:sedan-hem", "--format", "xml"],
+                "invalid value 'xml'",
+            ),
+        ],
+    );
+    assert!(entries(t.path()).is_empty(), "{:?}", entries(t.path()));
+}
