@@ -5,8 +5,12 @@
 #   2. creates a virtual environment (default: .venv-test in the repository,
 #      or the directory given as $1; reused if it exists) and installs that
 #      wheel with the test dependencies (requirements-test.txt) into it,
-#   3. builds shake-cli (the tests compare with its frf.csv),
-#   4. runs pytest on crates/shake-py/tests and the repository's top-level
+#   3. creates a second environment beside it ($VENV_DIR-nastran) with
+#      pyNastran (requirements-nastran.txt: it needs numpy < 2), the
+#      independent reader of the Nastran export, named in
+#      $SHAKE_NASTRAN_PYTHON,
+#   4. builds shake-cli (the tests compare with its frf.csv),
+#   5. runs pytest on crates/shake-py/tests and the repository's top-level
 #      tests/ (cross-face acceptance), with SHAKE_WHEEL set, so that
 #      tests/test_wheel.py installs the same wheel into a fresh environment
 #      without cargo; extra arguments go to pytest.
@@ -50,6 +54,16 @@ start=$(date +%s)
 "$vpy" -m pip uninstall --quiet --yes engine-shake shake >/dev/null 2>&1 || true
 "$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL" -r "$here/requirements-test.txt"
 echo "   installed in $(( $(date +%s) - start )) s: $("$vpy" -c 'import shake; print("shake", shake.__version__, "from", shake.__file__)')"
+
+nastran="$venv-nastran"
+if [ ! -x "$nastran/bin/python" ]; then
+    echo "== creating virtual environment $nastran (pyNastran)"
+    "$python" -m venv "$nastran"
+    printf '*\n' > "$nastran/.gitignore"
+fi
+echo "== pip install requirements-nastran.txt"
+"$nastran/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$here/requirements-nastran.txt"
+export SHAKE_NASTRAN_PYTHON="$nastran/bin/python"
 
 if [ -z "${SHAKE_CLI:-}" ]; then
     echo "== cargo build -p shake-cli"

@@ -285,15 +285,18 @@ fn readme_names_what_the_test_command_installs() {
     let readme = read("README.md");
     let mut names = names_in_array(&pyproject, "requires");
     names.extend(names_in_array(&pyproject, "dependencies"));
-    // The test suite's own dependencies (not a published extra).
-    let requirements = read("crates/shake-py/requirements-test.txt");
-    names.extend(
-        requirements
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty() && !l.starts_with('#'))
-            .map(|l| package_name(l).to_string()),
-    );
+    // The test suite's own dependencies (not a published extra), and the
+    // pyNastran environment's.
+    for file in ["requirements-test.txt", "requirements-nastran.txt"] {
+        let requirements = read(&format!("crates/shake-py/{file}"));
+        names.extend(
+            requirements
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty() && !l.starts_with('#'))
+                .map(|l| package_name(l).to_string()),
+        );
+    }
     assert!(names.len() >= 8, "{names:?}");
     for name in names {
         assert!(

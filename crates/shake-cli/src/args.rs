@@ -51,6 +51,10 @@ pub enum Command {
     /// Write a model as shake understands it: SI units, VCS axes, inertia
     /// about the CoG, mount axes as u and w (a model file that reads back equal).
     Convert(ConvertArgs),
+    /// Write a model's mounts and links for another tool: a Nastran
+    /// bulk-data include (GRID, CORD2R, CBUSH, PBUSH, PBUSHT, TABLED1).
+    #[command(after_help = EXPORT_AFTER_HELP)]
+    Export(ExportArgs),
     /// Modes of the full vehicle and of the powertrain mounting system
     /// (frequencies, damping, kinetic-energy distribution, torque roll axis).
     Modes(ModesArgs),
@@ -92,6 +96,7 @@ impl Command {
         match self {
             Command::Example(_) => true,
             Command::Convert(a) => a.out.as_os_str() == "-",
+            Command::Export(a) => a.nastran.as_os_str() == "-",
             Command::Modes(a) => a.json,
             Command::Idle(a) => a.json,
             Command::Engine(a) => a.json,
@@ -457,6 +462,48 @@ pub struct ConvertArgs {
     /// refused; never IN. See docs/output-directory.md.
     #[arg(value_name = "OUT")]
     pub out: PathBuf,
+}
+
+const EXPORT_AFTER_HELP: &str = "\
+The Nastran include holds, per mount and link, two GRIDs (GA on the powertrain side, GB on
+the body side; coincident for a mount), a CORD2R with the element's axes (x = u, y = v, z = w
+for a mount, x along a link), a CBUSH in those axes, a PBUSH with the static rates K and the
+viscous damping B, and, for each direction whose stiffness depends on frequency (a loss
+factor, a measured table, a hydraulic mount), a PBUSHT with TABLED1s at the --freq points:
+K(f) = Re K*(f) and B(f) = Im K*(f) / (2 pi f), so K + j 2 pi f B is shake's K*(f). Units SI
+(m, N, s). Ids per docs/exchange.md, plus --id-offset.
+
+FILE follows the single-file rule of `convert`: `-` is standard output, a new or regular
+file is replaced atomically, anything else is refused.
+
+Examples:
+  shake-cli export example:sedan-hem --nastran mounts.bdf
+  shake-cli export car.yaml --nastran car-mounts.bdf --freq 1:100:0.5 --id-offset 9000000";
+
+/// `shake-cli export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Model file, `-` for standard input, or `example:NAME` for a built-in model.
+    #[arg(value_name = "MODEL")]
+    pub model: String,
+    #[command(flatten)]
+    pub operating_point: OperatingPointArgs,
+    /// Write the mounts and links as a Nastran bulk-data include to FILE
+    /// (`-`: standard output).
+    #[arg(long, value_name = "FILE.bdf")]
+    pub nastran: PathBuf,
+    /// Frequencies of the PBUSHT tables in Hz (all > 0): START + i STEP up to STOP.
+    #[arg(
+        long,
+        value_name = "START:STOP:STEP",
+        default_value = "1:200:1",
+        value_parser = Grid::parse
+    )]
+    pub freq: Grid,
+    /// Added to every id (GRID, CORD2R, CBUSH, PBUSH, PBUSHT, TABLED1), so
+    /// the include does not collide with the model it joins.
+    #[arg(long = "id-offset", value_name = "N", default_value_t = 0)]
+    pub id_offset: u64,
 }
 
 /// `shake-cli modes`.

@@ -43,6 +43,7 @@ fn dispatch(command: &Command) -> error::Result<String> {
         Command::Compare(a) => commands::compare(a),
         Command::Check(a) => commands::check(a),
         Command::Convert(a) => commands::convert(a),
+        Command::Export(a) => commands::export(a),
         Command::Modes(a) => commands::modes(a),
         Command::Idle(a) => commands::idle(a),
         Command::Engine(a) => commands::engine(a),

@@ -12,6 +12,7 @@ mod compare;
 mod convert;
 mod engine;
 mod excitation_units;
+mod export;
 mod failures;
 mod faults;
 mod fit_mount;
