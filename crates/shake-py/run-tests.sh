@@ -9,8 +9,10 @@
 #      pyNastran (requirements-nastran.txt: it needs numpy < 2), the
 #      independent reader of the Nastran export, named in
 #      $SHAKE_NASTRAN_PYTHON,
-#   4. builds shake-cli (the tests compare with its frf.csv),
-#   5. runs pytest on crates/shake-py/tests and the repository's top-level
+#   4. installs Debian's chromium where no chromium is on PATH (the browser
+#      tests of report.html; apt-get, as root or through sudo),
+#   5. builds shake-cli (the tests compare with its frf.csv),
+#   6. runs pytest on crates/shake-py/tests and the repository's top-level
 #      tests/ (cross-face acceptance), with SHAKE_WHEEL set, so that
 #      tests/test_wheel.py installs the same wheel into a fresh environment
 #      without cargo; extra arguments go to pytest.
@@ -64,6 +66,16 @@ fi
 echo "== pip install requirements-nastran.txt"
 "$nastran/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$here/requirements-nastran.txt"
 export SHAKE_NASTRAN_PYTHON="$nastran/bin/python"
+
+if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
+    echo "== apt-get install chromium (the browser tests of report.html)"
+    start=$(date +%s)
+    sudo=""
+    if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null
+    echo "   installed in $(( $(date +%s) - start )) s: $(chromium --version 2>/dev/null)"
+fi
 
 if [ -z "${SHAKE_CLI:-}" ]; then
     echo "== cargo build -p shake-cli"

@@ -136,6 +136,8 @@ Files of the result in --out (the directory holds one complete result and nothin
                         other than letters, digits, - _ . are escaped: `b!` -> seat_b+21.svg)
   body_acceleration.svg body bounce, roll and pitch acceleration magnitude per input
   mount_<mount>.svg     hydraulic mount dynamic stiffness magnitude and loss angle
+  report.html           the report: the model as understood, peaks, interactive plots (one
+                        self-contained file: opens offline in any browser)
   run.txt               what was run: model, grid, band, files
   .shake-output.json    the manifest: which shake command wrote the directory, and its files
 
@@ -317,7 +319,8 @@ pub struct CompareArgs {
     #[arg(long)]
     pub all: bool,
     /// Also write comparison.csv (every row), seat-track overlay plots
-    /// (compare_seat_<seat>.svg) and the idle overlay (compare_idle.svg) into DIR.
+    /// (compare_seat_<seat>.svg), the idle overlay (compare_idle.svg) and
+    /// report.html (all of it on one interactive page) into DIR.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// `--format uff58` also writes compare.uff into --out: every model's
@@ -325,6 +328,11 @@ pub struct CompareArgs {
     /// record's load case.
     #[command(flatten)]
     pub format: FormatArgs,
+    /// Write the report (the models, the peak changes, the overlays and the
+    /// idle block, interactive, one file that opens offline) to FILE without
+    /// --out (with --out it is report.html there).
+    #[arg(long, value_name = "FILE.html", conflicts_with = "out")]
+    pub report: Option<PathBuf>,
     #[command(flatten)]
     pub ride: CompareRideArgs,
     /// The idle block: the engine excitation of both models against rpm.

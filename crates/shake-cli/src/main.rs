@@ -26,6 +26,7 @@ mod plot;
 mod plot_static;
 mod plot_study;
 mod quiet;
+mod report;
 mod ride_args;
 mod signals;
 mod speed;

@@ -184,7 +184,7 @@ pub enum YScale {
 }
 
 /// Whether `panel` is drawn on a log axis under `scale`.
-fn is_log(panel: &Panel, scale: YScale) -> bool {
+pub fn is_log(panel: &Panel, scale: YScale) -> bool {
     match scale {
         YScale::Linear => false,
         YScale::Log => true,

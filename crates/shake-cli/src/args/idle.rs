@@ -22,6 +22,7 @@ Files of the result in --out (the directory holds one complete result and nothin
   idle_seat_acceleration.svg  seat-track vertical acceleration amplitude against rpm
   idle_mount_force.svg        each mount's and link's force on the body in its own axes
   idle_resultant_force.svg    the resultant force on the body (x, y, z, |F_R|) against rpm
+  report.html                 the report: model as understood, idle table, interactive plots
   idle.txt                    what was run: model, excitation, grid, files
   .shake-output.json          the manifest (see docs/output-directory.md)
 
@@ -48,6 +49,11 @@ pub struct IdleArgs {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub format: crate::args::FormatArgs,
+    /// Write the report (report.html: the model, the idle table and the plots,
+    /// interactive, one file that opens offline) to FILE, without --out
+    /// (with --out it is report.html there).
+    #[arg(long, value_name = "FILE.html", conflicts_with = "out")]
+    pub report: Option<PathBuf>,
     /// Print the idle values as JSON instead of a table.
     #[arg(long)]
     pub json: bool,

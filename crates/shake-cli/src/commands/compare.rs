@@ -4,12 +4,13 @@
 
 use super::{load_model_at, sweep, uff_error, Loaded};
 use crate::args::{CompareArgs, TableFormat};
-use crate::error::{CliError, Result};
+use crate::error::{printable, CliError, Result};
 use crate::output::csv;
 use crate::output::format::{percent, sig, Num};
 use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Panel};
+use crate::report::{report_file, write_report_file, Report, Table, REPORT_FILE};
 use shake_core::exchange::uff58::Uff58;
 use shake_core::{
     Comparison, ComparisonRow, FrequencyResponse, InputKind, ResponseId, Solver, Swept,
@@ -52,6 +53,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         )));
     }
     args.format.check_out(args.out.is_some())?;
+    let report_target = report_file(args.report.as_deref())?;
     let a = load_model_at(&args.a, &args.operating_point)?;
     let variants: Vec<Loaded> = args
         .b
@@ -115,20 +117,47 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         }
     }
 
+    let mut models: Vec<&Loaded> = vec![&a];
+    models.extend(&variants);
+    let mut report = (out.is_some() || report_target.is_some()).then(|| {
+        let mut report = Report::new("compare", &models);
+        report.models(&models);
+        report.heading("Peaks against A");
+        report.text(&format!(
+            "grid {grid} Hz ({} points), peaks in {band} Hz; change = 100 (B - A) / A",
+            grid.len()
+        ));
+        report.table(&comparison_table(&comparisons));
+        report
+    });
+    let mut plots = Vec::new();
+    if let Some(report) = &mut report {
+        let responses: Vec<&FrequencyResponse> = swept_variants.iter().map(|s| &s.1).collect();
+        plots = overlays(&a, &ra, &variants, &responses, report)?;
+        for (k, (v, idle)) in variants.iter().zip(&idles).enumerate() {
+            if let Some((ia, ib)) = idle.runs.as_ref() {
+                let file = variant_file("compare_idle", "svg", k, n);
+                let svg = super::compare_idle::plot(
+                    &a,
+                    v,
+                    &letter(k),
+                    &args.order,
+                    (ia, ib),
+                    &file,
+                    report,
+                )?;
+                plots.push((file, svg));
+            }
+        }
+    }
+    if let (Some(target), Some(report)) = (&report_target, &report) {
+        write_report_file(target, report)?;
+    }
     let written = match out.take() {
         Some(mut out) => {
-            let responses: Vec<&FrequencyResponse> = swept_variants.iter().map(|s| &s.1).collect();
-            let mut plots = overlays(&a, &ra, &variants, &responses)?;
-            for (k, (v, idle)) in variants.iter().zip(&idles).enumerate() {
-                if let Some((ia, ib)) = idle.runs.as_ref() {
-                    let file = variant_file("compare_idle", "svg", k, n);
-                    let svg =
-                        super::compare_idle::plot(&a, v, &letter(k), &args.order, ia, ib, &file)?;
-                    plots.push((file, svg));
-                }
-            }
             if args.format.has(TableFormat::Uff58) {
                 let mut files = Vec::with_capacity(n + 1);
+                let responses = swept_variants.iter().map(|s| &s.1);
                 let models = std::iter::once((&a, &ra)).chain(variants.iter().zip(responses));
                 for (k, (m, r)) in models.enumerate() {
                     let name = format!(
@@ -155,6 +184,9 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
             })?;
             for (name, svg) in &plots {
                 out.write_bytes(name, svg.as_bytes())?;
+            }
+            if let Some(report) = &report {
+                out.write_bytes(REPORT_FILE, report.render().as_bytes())?;
             }
             let mut header = vec![format!("a: {} ({})", a.model.name(), a.source)];
             header.extend(a.operating_point.clone());
@@ -211,6 +243,9 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     }
     if let Some(wrote) = written {
         outln!(out, "{wrote}");
+    }
+    if let Some(target) = &report_target {
+        outln!(out, "wrote {}", printable(&target.display().to_string()));
     }
     Ok(out)
 }
@@ -323,6 +358,55 @@ fn table(c: &Comparison, all: bool, b: &str) -> String {
     out
 }
 
+/// The seat-track and body-acceleration rows of every comparison, for the report.
+fn comparison_table(comparisons: &[Comparison]) -> Table {
+    let rows = comparisons
+        .iter()
+        .flat_map(|c| {
+            c.rows
+                .iter()
+                .filter(|r| {
+                    r.response.starts_with("accel:seat.") || r.response.starts_with("accel:body.")
+                })
+                .map(move |r| {
+                    let edge = |p: &shake_core::Peak| if p.at_band_edge { " *" } else { "" };
+                    vec![
+                        r.response.clone(),
+                        r.input.clone(),
+                        c.b_name.clone(),
+                        format!("{:.3}{}", r.a.frequency_hz, edge(&r.a)),
+                        format!("{:.3}{}", r.b.frequency_hz, edge(&r.b)),
+                        percent(r.frequency_change_percent),
+                        sig(r.a.magnitude, 5),
+                        sig(r.b.magnitude, 5),
+                        percent(r.magnitude_change_percent),
+                        r.unit.to_string(),
+                    ]
+                })
+        })
+        .collect();
+    Table {
+        caption: "Seat-track and body-acceleration peaks, each variant B against A \
+                  (comparison.csv has every response; * at a band edge)"
+            .into(),
+        header: [
+            "response",
+            "input",
+            "variant",
+            "A peak (Hz)",
+            "B peak (Hz)",
+            "change",
+            "A magnitude",
+            "B magnitude",
+            "change",
+            "unit",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
 /// Seat-track overlays, A solid and each variant dashed in its own colour,
 /// one panel per input all the models have.
 fn overlays(
@@ -330,6 +414,7 @@ fn overlays(
     ra: &FrequencyResponse,
     variants: &[Loaded],
     responses: &[&FrequencyResponse],
+    report: &mut Report,
 ) -> Result<Vec<(String, String)>> {
     let mut plots = Vec::new();
     for (sa, seat) in ra.labels.seat_tracks.iter().enumerate() {
@@ -409,6 +494,7 @@ fn overlays(
             file: file.clone(),
             message,
         })?;
+        report.figure(&fig, "Frequency (Hz)", plot::YScale::Linear);
         plots.push((file, svg));
     }
     Ok(plots)

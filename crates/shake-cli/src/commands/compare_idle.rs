@@ -214,9 +214,9 @@ pub fn plot(
     b: &Loaded,
     b_letter: &str,
     args: &OrderArgs,
-    ra: &OrderRun,
-    rb: &OrderRun,
+    (ra, rb): (&OrderRun, &OrderRun),
     file: &str,
+    report: &mut crate::report::Report,
 ) -> Result<String> {
     let (seats, forces) = (common_seats(ra, rb), common_forces(ra, rb));
     let (qa, qb) = (
@@ -292,6 +292,7 @@ pub fn plot(
         panels,
     };
     let (legend, scale) = (plot::Legend::UpperRight, plot::YScale::LogWhereWide);
+    report.figure(&fig, "Engine speed (rpm)", scale);
     plot::render_scaled(&fig, "Engine speed (rpm)", legend, scale).map_err(|message| {
         CliError::Plot {
             file: file.to_string(),

@@ -20,6 +20,7 @@ use crate::output::csv;
 use crate::output::format::{json_f64, sig, Num};
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
+use crate::report::{report_file, write_report_file, Report, Table, REPORT_FILE};
 use num_complex::Complex64;
 use serde_json::json;
 use shake_core::exchange::uff58::Uff58;
@@ -238,6 +239,7 @@ pub fn largest(v: &[f64]) -> (usize, f64) {
 /// Runs `shake-cli idle`.
 pub fn idle(args: &IdleArgs) -> Result<String> {
     args.format.check_out(args.out.is_some())?;
+    let report_target = report_file(args.report.as_deref())?;
     let loaded = load_model_at(&args.model, &args.operating_point)?;
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
@@ -254,8 +256,32 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
     } else {
         table(&loaded, &args.order, &run)
     };
+    let mut report = (dir.is_some() || report_target.is_some()).then(|| {
+        let mut report = Report::new("idle", &[&loaded]);
+        report.models(&[&loaded]);
+        report.heading(&format!(
+            "Order {} of {} against engine speed",
+            Num(args.order.order),
+            loads_text(&args.order, &run.sweep)
+        ));
+        report.table(&idle_report_table(&args.order, &run));
+        report
+    });
+    let plots = match &mut report {
+        Some(report) => plots(&loaded, &args.order, &run, report)?,
+        None => Vec::new(),
+    };
+    if let (Some(target), Some(report)) = (&report_target, &report) {
+        write_report_file(target, report)?;
+        if !args.json {
+            outln!(
+                out,
+                "wrote {}",
+                crate::error::printable(&target.display().to_string())
+            );
+        }
+    }
     if let Some(mut dir) = dir {
-        let plots = plots(&loaded, &args.order, &run)?;
         let uff = if args.format.has(TableFormat::Uff58) {
             Some(
                 Uff58::order_response(&run.sweep, loaded.model.name())
@@ -272,6 +298,9 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
         }
         for (name, svg) in &plots {
             dir.write_bytes(name, svg.as_bytes())?;
+        }
+        if let Some(report) = &report {
+            dir.write_bytes(REPORT_FILE, report.render().as_bytes())?;
         }
         let header = [
             loaded.model_line(),
@@ -385,10 +414,10 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
         sig(r.frequency_hz[0], 4),
         sig(r.frequency_hz[r.frequency_hz.len() - 1], 4),
     );
-    let rows = idle_rows(r);
+    let rows = idle_values(run);
     let wr = rows
         .iter()
-        .map(|(name, ..)| crate::error::printable(name).chars().count())
+        .map(|v| crate::error::printable(&v.name).chars().count())
         .max()
         .unwrap_or(0)
         .max(28);
@@ -400,31 +429,16 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
         "phase_deg",
         "max |amp| at rpm"
     );
-    for (name, id, unit) in &rows {
-        let (at_idle, phase, over) = match id {
-            Some(id) => {
-                let z = idle.value(*id, 0);
-                (
-                    z.norm(),
-                    format!("{:.1}", shake_core::phase_deg(z)),
-                    magnitudes(r, *id),
-                )
-            }
-            None => (
-                resultant_magnitude(idle)[0],
-                String::new(),
-                resultant_magnitude(r),
-            ),
-        };
-        let (i, max) = largest(&over);
+    for v in &rows {
         outln!(
             out,
-            "  {:<wr$}  {:>11}  {:>9}  {:>16}  {unit}{}",
-            crate::error::printable(name),
-            sig(at_idle, 4),
-            phase,
-            format!("{} @ {}", sig(max, 4), Num(r.rpm[i])),
-            edge_note(i, r.rpm.len()),
+            "  {:<wr$}  {:>11}  {:>9}  {:>16}  {}{}",
+            crate::error::printable(&v.name),
+            sig(v.at_idle, 4),
+            v.phase,
+            format!("{} @ {}", sig(v.max, 4), Num(r.rpm[v.max_at])),
+            v.unit,
+            edge_note(v.max_at, r.rpm.len()),
         );
     }
     outln!(
@@ -439,6 +453,92 @@ fn table(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> String {
         sig(idle.frequency_hz[0], 4)
     );
     out
+}
+
+/// One response at the idle speed and at its largest over the rpm range.
+struct IdleValue {
+    name: String,
+    unit: &'static str,
+    at_idle: f64,
+    /// Degrees, one decimal; empty for |F_R|, which has no phase.
+    phase: String,
+    max: f64,
+    /// The rpm index of `max`.
+    max_at: usize,
+}
+
+/// The idle table's values: every row of [`idle_rows`].
+fn idle_values(run: &OrderRun) -> Vec<IdleValue> {
+    let (r, idle) = (&run.sweep, &run.idle);
+    idle_rows(r)
+        .into_iter()
+        .map(|(name, id, unit)| {
+            let (at_idle, phase, over) = match id {
+                Some(id) => {
+                    let z = idle.value(id, 0);
+                    (
+                        z.norm(),
+                        format!("{:.1}", shake_core::phase_deg(z)),
+                        magnitudes(r, id),
+                    )
+                }
+                None => (
+                    resultant_magnitude(idle)[0],
+                    String::new(),
+                    resultant_magnitude(r),
+                ),
+            };
+            let (max_at, max) = largest(&over);
+            IdleValue {
+                name,
+                unit,
+                at_idle,
+                phase,
+                max,
+                max_at,
+            }
+        })
+        .collect()
+}
+
+/// The idle table for the report.
+fn idle_report_table(args: &OrderArgs, run: &OrderRun) -> Table {
+    let r = &run.sweep;
+    Table {
+        caption: format!(
+            "At the idle speed {} rpm ({} Hz) and the largest over {} rpm",
+            Num(args.idle_rpm),
+            sig(run.idle.frequency_hz[0], 4),
+            args.rpm
+        ),
+        header: [
+            "response",
+            "idle |amplitude|",
+            "phase (deg)",
+            "largest |amplitude|",
+            "at rpm",
+            "unit",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: idle_values(run)
+            .into_iter()
+            .map(|v| {
+                vec![
+                    v.name,
+                    sig(v.at_idle, 4),
+                    v.phase,
+                    sig(v.max, 4),
+                    format!(
+                        "{}{}",
+                        Num(r.rpm[v.max_at]),
+                        edge_note(v.max_at, r.rpm.len())
+                    ),
+                    v.unit.to_string(),
+                ]
+            })
+            .collect(),
+    }
 }
 
 fn magnitude_phase(z: Complex64) -> serde_json::Value {
@@ -533,8 +633,9 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
 
 /// Renders a plot against rpm, a log axis where a panel spans more than a
 /// decade (forces typically do, over the rpm range).
-fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
+fn render(file: &str, fig: &Figure<'_>, report: &mut Report) -> Result<String> {
     let (legend, scale) = (plot::Legend::UpperRight, plot::YScale::LogWhereWide);
+    report.figure(fig, "Engine speed (rpm)", scale);
     plot::render_scaled(fig, "Engine speed (rpm)", legend, scale).map_err(|message| {
         CliError::Plot {
             file: file.to_string(),
@@ -544,7 +645,12 @@ fn render(file: &str, fig: &Figure<'_>) -> Result<String> {
 }
 
 /// The plots against rpm: (file name, SVG text).
-fn plots(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> Result<Vec<(String, String)>> {
+fn plots(
+    loaded: &Loaded,
+    args: &OrderArgs,
+    run: &OrderRun,
+    report: &mut Report,
+) -> Result<Vec<(String, String)>> {
     let r = &run.sweep;
     let name = loaded.model.name();
     let what = format!("order {} of {}", Num(args.order), loads_text(args, r));
@@ -636,15 +742,15 @@ fn plots(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> Result<Vec<(Strin
         }],
         columns: 1,
     };
-    let mut plots = vec![(SEAT_PLOT.to_string(), render(SEAT_PLOT, &seat_fig)?)];
+    let mut plots = vec![(SEAT_PLOT.to_string(), render(SEAT_PLOT, &seat_fig, report)?)];
     if !mount_fig.panels.is_empty() {
         plots.push((
             MOUNT_FORCE_PLOT.to_string(),
-            render(MOUNT_FORCE_PLOT, &mount_fig)?,
+            render(MOUNT_FORCE_PLOT, &mount_fig, report)?,
         ));
         plots.push((
             RESULTANT_PLOT.to_string(),
-            render(RESULTANT_PLOT, &force_fig)?,
+            render(RESULTANT_PLOT, &force_fig, report)?,
         ));
     }
     Ok(plots)

@@ -12,6 +12,7 @@ use crate::output::format::sig;
 use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
+use crate::report::{Report, Table, REPORT_FILE};
 use shake_core::exchange::uff58::Uff58;
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, InputKind, ResponseId};
@@ -60,7 +61,16 @@ pub fn run(args: &RunArgs) -> Result<String> {
     } else {
         plot::YScale::Linear
     };
-    let plots = plots(&loaded, &r, scale)?;
+    let mut report = Report::new("run", &[&loaded]);
+    report.models(&[&loaded]);
+    report.heading("Frequency responses");
+    report.text(&format!(
+        "grid {grid} Hz ({} points); peaks searched in {band} Hz; per metre of road \
+         displacement under the input wheel (per N or N m of an excitation)",
+        grid.len()
+    ));
+    let plots = plots(&loaded, &r, scale, &mut report)?;
+    report.table(&peaks_table(&r, &peaks, band));
     let uff = if args.format.has(TableFormat::Uff58) && !args.no_frf {
         let records = Uff58::frequency_response(&r, loaded.model.name())
             .map_err(|e| uff_error(&loaded.source, e))?;
@@ -82,6 +92,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
     for (name, svg) in &plots {
         dir.write_bytes(name, svg.as_bytes())?;
     }
+    dir.write_bytes(REPORT_FILE, report.render().as_bytes())?;
     let header = [
         loaded.model_line(),
         format!("grid: {grid} Hz, {} points", grid.len()),
@@ -157,6 +168,7 @@ fn plots(
     loaded: &Loaded,
     r: &FrequencyResponse,
     scale: plot::YScale,
+    report: &mut Report,
 ) -> Result<Vec<(String, String)>> {
     let name = loaded.model.name();
     let x = &r.frequency_hz;
@@ -186,6 +198,7 @@ fn plots(
             columns: 1,
         };
         plots.push((file.clone(), render(&file, &fig, scale)?));
+        report.figure(&fig, "Frequency (Hz)", scale);
     }
 
     // A model without a body (powertrain-only) has no body accelerations.
@@ -214,6 +227,7 @@ fn plots(
             columns: if groups.len() > 1 { groups.len() } else { 1 },
         };
         plots.push((file.clone(), render(&file, &fig, scale)?));
+        report.figure(&fig, "Frequency (Hz)", scale);
     }
 
     for (m, mount) in r.labels.hydraulic_mounts.iter().enumerate() {
@@ -252,8 +266,32 @@ fn plots(
             columns: 1,
         };
         plots.push((file.clone(), render(&file, &fig, plot::YScale::Linear)?));
+        report.figure(&fig, "Frequency (Hz)", plot::YScale::Linear);
     }
     Ok(plots)
+}
+
+/// Every peak of peaks.csv, for the report.
+fn peaks_table(r: &FrequencyResponse, peaks: &[PeakRow], band: Band) -> Table {
+    Table {
+        caption: format!("Peaks in {band} Hz (peaks.csv; * at a band edge: no resonance inside)"),
+        header: ["response", "input", "frequency (Hz)", "magnitude", "unit"]
+            .map(String::from)
+            .to_vec(),
+        rows: peaks
+            .iter()
+            .map(|p| {
+                let edge = if p.peak.at_band_edge { " *" } else { "" };
+                vec![
+                    p.response.name(&r.labels),
+                    r.labels.inputs[p.input].clone(),
+                    format!("{:.3}{edge}", p.peak.frequency_hz),
+                    sig(p.peak.magnitude, 5),
+                    r.labels.response_unit(p.response, p.input),
+                ]
+            })
+            .collect(),
+    }
 }
 
 /// The peak table: seat tracks and body bounce, per input.

@@ -20,6 +20,7 @@ pub const FIXED: &[&str] = &[
     "mount_stiffness.csv",
     "body_acceleration.svg",
     "run.txt",
+    "report.html",
     "comparison.csv",
     "compare.txt",
     "modes.csv",

@@ -87,7 +87,8 @@ fn all_rows_and_the_csv() {
             "compare.txt",
             "compare_idle.svg",
             "compare_seat_driver.svg",
-            "comparison.csv"
+            "comparison.csv",
+            "report.html"
         ]
     );
     let csv = Csv::read(&d.join("comparison.csv"));

@@ -30,12 +30,14 @@ fn snapshot(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .collect()
 }
 
-/// The directory as an undisturbed `run MODEL --out ref-NAME` writes it.
+/// The directory as an undisturbed `run MODEL --out o` writes it, run in
+/// `root/ref-NAME` (the same command line, so report.html is the same too).
 fn reference(root: &Path, model: &str) -> BTreeMap<String, Vec<u8>> {
-    let out = format!("ref-{}", model.replace(':', "-"));
-    let r = shake(root, &["run", model, "--out", &out]);
+    let at = root.join(format!("ref-{}", model.replace(':', "-")));
+    std::fs::create_dir_all(&at).unwrap();
+    let r = shake(&at, &["run", model, "--out", "o"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    snapshot(&root.join(out))
+    snapshot(&at.join("o"))
 }
 
 fn run_into(root: &Path, model: &str, out: &str) -> Run {

@@ -68,7 +68,7 @@ fn order_csv_is_the_core_table() {
             "o",
         ],
     );
-    assert!(out.contains("wrote 5 files to o"), "{out}");
+    assert!(out.contains("wrote 6 files to o"), "{out}");
     let o = t.path().join("o");
     assert_eq!(
         entries(&o),
@@ -78,7 +78,8 @@ fn order_csv_is_the_core_table() {
             "idle_mount_force.svg",
             "idle_resultant_force.svg",
             "idle_seat_acceleration.svg",
-            "order.csv"
+            "order.csv",
+            "report.html"
         ]
     );
     let csv = Csv::read(&o.join("order.csv"));

@@ -246,6 +246,7 @@ fn hydraulic_mount_stiffness_and_plots() {
             "mount_right.svg",
             "mount_stiffness.csv",
             "peaks.csv",
+            "report.html",
             "run.txt",
             "seat_driver.svg"
         ]
@@ -324,6 +325,7 @@ fn rerun_replaces_the_whole_result() {
             "body_acceleration.svg",
             "frf.csv",
             "peaks.csv",
+            "report.html",
             "run.txt",
             "seat_driver.svg"
         ]

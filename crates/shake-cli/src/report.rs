@@ -1,0 +1,411 @@
+//! `report.html`: one self-contained page per result that a colleague opens
+//! offline in any browser. It holds what was run (the command line, shake's
+//! version, each model's SHA-256 of its SI form), each model as shake
+//! understood it (a mount table in SI units and VCS axes, the plausibility
+//! notes, the converted model file), the command's tables, and its plots as
+//! interactive plotly.js charts (zoom, hover, legend toggles, a linear/log
+//! switch) with units on every axis.
+//!
+//! The page makes no network request: plotly.js is embedded (the `plotly`
+//! crate's copy), the figures are JSON in `<script type="application/json">`
+//! elements, and the only hand-written script is the glue that hands each to
+//! `Plotly.newPlot`. Text from a model or the command line is escaped
+//! wherever it lands (HTML text and attributes; `<` in JSON as `\u003c`), so
+//! no name can open a tag or close a script.
+
+use crate::commands::Loaded;
+use crate::plot::{Figure, YScale};
+use plotly::common::{DashType, Line as PlotLine, Mode, Title};
+use plotly::layout::update_menu::{Button, ButtonMethod, UpdateMenu, UpdateMenuType};
+use plotly::layout::{Axis, AxisType, Layout, Legend};
+use plotly::{Plot, Scatter};
+use serde_json::json;
+use sha2::{Digest, Sha256};
+use std::fmt::Write as _;
+
+/// The report's file name in an output directory.
+pub const REPORT_FILE: &str = "report.html";
+
+/// `s` escaped for HTML text and attribute values.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c if c.is_control() && c != '\n' && c != '\t' => out.push('\u{fffd}'),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// JSON text safe inside a `<script>` element: no `<` (so no `</script>`).
+fn script_json(json: &str) -> String {
+    json.replace('<', "\\u003c")
+        .replace('\u{2028}', "\\u2028")
+        .replace('\u{2029}', "\\u2029")
+}
+
+/// The plotly.js library alone, as the `plotly` crate embeds it (its
+/// offline sources also carry MathJax, which the report does not use).
+fn plotly_js() -> String {
+    let sources = Plot::offline_js_sources();
+    match sources.find("</script>") {
+        Some(end) => sources[..end + "</script>".len()].to_string(),
+        None => sources,
+    }
+}
+
+/// The SHA-256 of `text`, hex.
+pub fn sha256(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .fold(String::new(), |mut s, b| {
+            let _ = write!(s, "{b:02x}");
+            s
+        })
+}
+
+/// A table: caption, header and rows of text cells (escaped when rendered).
+pub struct Table {
+    /// What the table shows.
+    pub caption: String,
+    /// Column names, units in them.
+    pub header: Vec<String>,
+    /// The cells, row by row.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// A report being built: sections of HTML in order.
+pub struct Report {
+    title: String,
+    meta: Vec<(String, String)>,
+    body: String,
+    figures: usize,
+}
+
+impl Report {
+    /// A report of `command` over `models` (what was run and each model as
+    /// understood).
+    pub fn new(command: &str, models: &[&Loaded]) -> Self {
+        // The program by its name (where it was installed is no part of the result).
+        let mut args: Vec<String> = std::env::args().collect();
+        if let Some(program) = args.first_mut() {
+            if let Some(name) = std::path::Path::new(program.as_str()).file_name() {
+                *program = name.to_string_lossy().into_owned();
+            }
+        }
+        let mut report = Report {
+            title: format!(
+                "shake {command}: {}",
+                models
+                    .iter()
+                    .map(|m| m.model.name())
+                    .collect::<Vec<_>>()
+                    .join(" vs ")
+            ),
+            meta: vec![
+                ("command".into(), args.join(" ")),
+                ("shake".into(), env!("CARGO_PKG_VERSION").into()),
+            ],
+            body: String::new(),
+            figures: 0,
+        };
+        for m in models {
+            report.meta.push((
+                format!("model {}", m.model.name()),
+                format!(
+                    "{} (SHA-256 of its SI form {})",
+                    m.source,
+                    sha256(&m.model.to_yaml_string())
+                ),
+            ));
+        }
+        report
+    }
+
+    /// A heading.
+    pub fn heading(&mut self, text: &str) {
+        let _ = writeln!(self.body, "<h2>{}</h2>", escape(text));
+    }
+
+    /// A paragraph of text.
+    pub fn text(&mut self, text: &str) {
+        let _ = writeln!(self.body, "<p>{}</p>", escape(text));
+    }
+
+    /// A table.
+    pub fn table(&mut self, table: &Table) {
+        let b = &mut self.body;
+        let _ = writeln!(
+            b,
+            "<table class=\"data\"><caption>{}</caption>",
+            escape(&table.caption)
+        );
+        b.push_str("<thead><tr>");
+        for h in &table.header {
+            let _ = write!(b, "<th>{}</th>", escape(h));
+        }
+        b.push_str("</tr></thead>\n<tbody>\n");
+        for row in &table.rows {
+            b.push_str("<tr>");
+            for cell in row {
+                let _ = write!(b, "<td>{}</td>", escape(cell));
+            }
+            b.push_str("</tr>\n");
+        }
+        b.push_str("</tbody></table>\n");
+    }
+
+    /// Each model as shake understood it: the mounts in SI units and VCS
+    /// axes, the plausibility notes, and the converted model file.
+    pub fn models(&mut self, models: &[&Loaded]) {
+        for m in models {
+            self.heading(&format!("Model {} ({})", m.model.name(), m.source));
+            if let Some(op) = &m.operating_point {
+                self.text(op);
+            }
+            let axis =
+                |v: &nalgebra::Vector3<f64>| format!("[{}, {}, {}]", num(v.x), num(v.y), num(v.z));
+            let rows = m
+                .model
+                .mounts()
+                .iter()
+                .map(|mount| {
+                    let kind = if mount.hydraulic.is_some() {
+                        "hydraulic (lumped)"
+                    } else if mount.measured_hydraulic {
+                        "hydraulic (measured table)"
+                    } else {
+                        "rubber"
+                    };
+                    let three =
+                        |v: &[f64; 3]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
+                    let complex = mount
+                        .complex_stiffness
+                        .iter()
+                        .map(|k| match k {
+                            None => "-".to_string(),
+                            Some(shake_core::model::ComplexStiffness::LossFactor {
+                                loss_factor,
+                                ..
+                            }) => format!("eta {}", num(*loss_factor)),
+                            Some(shake_core::model::ComplexStiffness::Table(_)) => "table".into(),
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    vec![
+                        mount.name.clone(),
+                        kind.to_string(),
+                        axis(&mount.position),
+                        axis(&mount.axes.column(0).into_owned()),
+                        axis(&mount.axes.column(2).into_owned()),
+                        three(&mount.stiffness),
+                        three(&mount.damping),
+                        complex,
+                    ]
+                })
+                .collect();
+            self.table(&Table {
+                caption: "Mounts as understood: SI units, VCS axes (X rearward, Y right, Z up)"
+                    .into(),
+                header: [
+                    "mount",
+                    "kind",
+                    "position (m)",
+                    "axis u",
+                    "axis w",
+                    "k_u, k_v, k_w (N/m)",
+                    "c_u, c_v, c_w (N s/m)",
+                    "loss factor or table (u, v, w)",
+                ]
+                .map(String::from)
+                .to_vec(),
+                rows,
+            });
+            let notes: Vec<String> = m
+                .warnings
+                .iter()
+                .chain(m.model.notes())
+                .map(|n| n.to_string())
+                .collect();
+            if notes.is_empty() {
+                self.text("Plausibility: no warnings.");
+            } else {
+                self.body.push_str("<ul class=\"notes\">\n");
+                for n in notes {
+                    let _ = writeln!(self.body, "<li>{}</li>", escape(&n));
+                }
+                self.body.push_str("</ul>\n");
+            }
+            let _ = writeln!(
+                self.body,
+                "<details><summary>The model file as understood (SI, VCS)</summary><pre>{}</pre></details>",
+                escape(&m.model.to_yaml_string())
+            );
+        }
+    }
+
+    /// Each panel of `fig` as an interactive chart over `x_label` (its unit
+    /// in it), y linear or log as `scale` chooses for the SVG (a switch
+    /// toggles).
+    pub fn figure(&mut self, fig: &Figure<'_>, x_label: &str, scale: YScale) {
+        for panel in &fig.panels {
+            let mut plot = Plot::new();
+            for line in &panel.lines {
+                // The SVG plots' colours, so both views of a line agree.
+                let c = crate::plot::COLORS[line.color % crate::plot::COLORS.len()];
+                let mut style = PlotLine::new()
+                    .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2))
+                    .width(2.0);
+                if line.dashed {
+                    style = style.dash(DashType::Dash);
+                }
+                // NaN (no value) becomes null: a gap, as in the SVG.
+                let y: Vec<Option<f64>> =
+                    line.y.iter().map(|v| v.is_finite().then_some(*v)).collect();
+                plot.add_trace(
+                    Scatter::new(fig.x.to_vec(), y)
+                        .name(&line.label)
+                        .mode(Mode::Lines)
+                        .line(style),
+                );
+            }
+            let log = crate::plot::is_log(panel, scale);
+            let switch = |label: &str, kind: &str| {
+                Button::new()
+                    .label(label)
+                    .method(ButtonMethod::Relayout)
+                    .args(json!([{ "yaxis.type": kind }]))
+            };
+            let layout = Layout::new()
+                .title(Title::with_text(format!("{}: {}", fig.title, panel.title)))
+                .x_axis(Axis::new().title(Title::with_text(x_label)))
+                .y_axis(
+                    Axis::new()
+                        .title(Title::with_text(&panel.y_label))
+                        .type_(if log { AxisType::Log } else { AxisType::Linear }),
+                )
+                .legend(Legend::new())
+                .update_menus(vec![UpdateMenu::new()
+                    .ty(UpdateMenuType::Buttons)
+                    .active(i32::from(log))
+                    .buttons(vec![switch("linear y", "linear"), switch("log y", "log")])
+                    .x(1.0)
+                    .y(1.15)]);
+            plot.set_layout(layout);
+            self.figures += 1;
+            let id = format!("figure-{}", self.figures);
+            let _ = writeln!(
+                self.body,
+                "<div class=\"plot\" id=\"{id}\"></div>\n<script type=\"application/json\" class=\"figure\" data-target=\"{id}\">{}</script>",
+                script_json(&plot.to_json())
+            );
+        }
+    }
+
+    /// The whole page.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+             <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
+             script-src 'unsafe-inline' 'unsafe-eval'; style-src 'unsafe-inline'; img-src data:; \
+             font-src data:\">\n<title>{}</title>\n<style>{STYLE}</style>\n",
+            escape(&self.title)
+        );
+        s.push_str(&plotly_js());
+        let _ = write!(
+            s,
+            "\n</head>\n<body>\n<h1>{}</h1>\n<table class=\"meta\">\n",
+            escape(&self.title)
+        );
+        for (k, v) in &self.meta {
+            let _ = writeln!(s, "<tr><th>{}</th><td>{}</td></tr>", escape(k), escape(v));
+        }
+        s.push_str("</table>\n");
+        s.push_str(&self.body);
+        s.push_str(GLUE);
+        s.push_str("</body>\n</html>\n");
+        s
+    }
+}
+
+/// Where `--report FILE` goes, checked before any work: a new or regular
+/// file (the single-file rule of `convert`; not standard output, which
+/// holds the command's tables).
+pub fn report_file(
+    path: Option<&std::path::Path>,
+) -> crate::error::Result<Option<std::path::PathBuf>> {
+    use crate::output::single_file::{destination, Destination};
+    match path.map(|p| destination(p, "--report")).transpose()? {
+        None => Ok(None),
+        Some(Destination::File(target)) => Ok(Some(target)),
+        Some(Destination::Stdout) => Err(crate::error::CliError::Input(
+            "--report -: the report is a file (standard output holds the tables); give a path"
+                .into(),
+        )),
+    }
+}
+
+/// Writes `report` to `target` (from [`report_file`]) atomically.
+pub fn write_report_file(target: &std::path::Path, report: &Report) -> crate::error::Result<()> {
+    crate::output::single_file::write_atomic(target, report.render().as_bytes())
+}
+
+/// A number for a table cell: shortest round-trip text.
+pub fn num(v: f64) -> String {
+    crate::output::format::Num(v).to_string()
+}
+
+const STYLE: &str = "body{font-family:sans-serif;margin:1.5em;max-width:1200px}\
+table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #ccc;padding:2px 8px;\
+text-align:left}caption{text-align:left;font-weight:bold;padding:4px 0}\
+td{font-variant-numeric:tabular-nums;white-space:nowrap}.plot{width:100%;height:460px}pre{background:#f6f6f6;\
+padding:8px;overflow:auto}";
+
+/// The glue: each figure's JSON to `Plotly.newPlot`.
+const GLUE: &str = "<script>\n\
+for (const el of document.querySelectorAll('script.figure')) {\n\
+  const fig = JSON.parse(el.textContent);\n\
+  Plotly.newPlot(document.getElementById(el.dataset.target), fig.data, fig.layout,\n\
+    {responsive: true, displaylogo: false});\n\
+}\n\
+</script>\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_from_a_model_cannot_open_a_tag_or_close_a_script() {
+        assert_eq!(escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;");
+        assert_eq!(
+            script_json(r#"{"name":"</script><b>"}"#),
+            r#"{"name":"\u003c/script>\u003cb>"}"#
+        );
+    }
+
+    #[test]
+    fn plotly_js_is_embedded_without_mathjax() {
+        let js = plotly_js();
+        assert!(js.starts_with("<script") && js.ends_with("</script>"));
+        assert_eq!(js.matches("<script").count(), 1, "one library");
+        assert!(js.contains("plotly.js"), "not plotly.js");
+        // the first of the crate's scripts (plotly.js), not the second (MathJax)
+        assert!(Plot::offline_js_sources().starts_with(&js));
+    }
+
+    #[test]
+    fn sha256_of_a_known_text() {
+        assert_eq!(
+            sha256("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+}
