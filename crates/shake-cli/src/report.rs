@@ -100,14 +100,18 @@ impl Report {
             }
         }
         let mut report = Report {
-            title: format!(
-                "shake {command}: {}",
-                models
-                    .iter()
-                    .map(|m| m.model.name())
-                    .collect::<Vec<_>>()
-                    .join(" vs ")
-            ),
+            title: if models.is_empty() {
+                format!("shake {command}")
+            } else {
+                format!(
+                    "shake {command}: {}",
+                    models
+                        .iter()
+                        .map(|m| m.model.name())
+                        .collect::<Vec<_>>()
+                        .join(" vs ")
+                )
+            },
             meta: vec![
                 ("command".into(), args.join(" ")),
                 ("shake".into(), env!("CARGO_PKG_VERSION").into()),
@@ -128,6 +132,16 @@ impl Report {
         report
     }
 
+    /// A line of what was run (`key`: `value`), after the command line.
+    pub fn meta(&mut self, key: &str, value: &str) {
+        self.meta.push((key.into(), value.into()));
+    }
+
+    /// Preformatted text (a terminal summary, a file snippet).
+    pub fn preformatted(&mut self, text: &str) {
+        let _ = writeln!(self.body, "<pre>{}</pre>", escape(text));
+    }
+
     /// A heading.
     pub fn heading(&mut self, text: &str) {
         let _ = writeln!(self.body, "<h2>{}</h2>", escape(text));
@@ -140,10 +154,20 @@ impl Report {
 
     /// A table.
     pub fn table(&mut self, table: &Table) {
+        self.table_with_class(table, "data");
+    }
+
+    /// A table whose rows sort by a column on a click on its header
+    /// (numerically where every cell of the column is a number).
+    pub fn sortable_table(&mut self, table: &Table) {
+        self.table_with_class(table, "data sortable");
+    }
+
+    fn table_with_class(&mut self, table: &Table, class: &str) {
         let b = &mut self.body;
         let _ = writeln!(
             b,
-            "<table class=\"data\"><caption>{}</caption>",
+            "<table class=\"{class}\"><caption>{}</caption>",
             escape(&table.caption)
         );
         b.push_str("<thead><tr>");
@@ -298,14 +322,108 @@ impl Report {
                     .x(1.0)
                     .y(1.15)]);
             plot.set_layout(layout);
-            self.figures += 1;
-            let id = format!("figure-{}", self.figures);
-            let _ = writeln!(
-                self.body,
-                "<div class=\"plot\" id=\"{id}\"></div>\n<script type=\"application/json\" class=\"figure\" data-target=\"{id}\">{}</script>",
-                script_json(&plot.to_json())
+            self.push_plot(&plot);
+        }
+    }
+
+    /// A scatter chart: each of `traces` (name, x, y) as markers, axis
+    /// titles with their units; `front`, when given, drawn as a line over
+    /// them (a Pareto front).
+    pub fn scatter(
+        &mut self,
+        title: &str,
+        (x_label, y_label): (&str, &str),
+        traces: &[(String, Vec<f64>, Vec<f64>)],
+        front: Option<(String, Vec<f64>, Vec<f64>)>,
+    ) {
+        let mut plot = Plot::new();
+        let finite = |v: &[f64]| -> Vec<Option<f64>> {
+            v.iter().map(|x| x.is_finite().then_some(*x)).collect()
+        };
+        for (k, (name, x, y)) in traces.iter().enumerate() {
+            let c = crate::plot::COLORS[k % crate::plot::COLORS.len()];
+            plot.add_trace(
+                Scatter::new(finite(x), finite(y))
+                    .name(name)
+                    .mode(Mode::Markers)
+                    .marker(
+                        plotly::common::Marker::new()
+                            .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2))
+                            .size(6),
+                    ),
             );
         }
+        if let Some((name, x, y)) = front {
+            plot.add_trace(
+                Scatter::new(finite(&x), finite(&y))
+                    .name(&name)
+                    .mode(Mode::LinesMarkers)
+                    .line(PlotLine::new().color("#000000").width(2.0)),
+            );
+        }
+        plot.set_layout(
+            Layout::new()
+                .title(Title::with_text(title))
+                .x_axis(Axis::new().title(Title::with_text(x_label)))
+                .y_axis(Axis::new().title(Title::with_text(y_label))),
+        );
+        self.push_plot(&plot);
+    }
+
+    /// A horizontal bar chart of `(label, low, high)` as changes from
+    /// `base` (a tornado: the metric with each parameter at its bounds),
+    /// sorted by the bar's length; `x_label` names the change and its unit.
+    pub fn tornado(&mut self, title: &str, x_label: &str, base: f64, bars: &[(String, f64, f64)]) {
+        let mut bars = bars.to_vec();
+        let len = |b: &(String, f64, f64)| {
+            let l = (b.2 - b.1).abs();
+            if l.is_finite() {
+                l
+            } else {
+                -1.0
+            }
+        };
+        bars.sort_by(|a, b| len(a).total_cmp(&len(b)));
+        let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+        let mut plot = Plot::new();
+        for (k, (name, pick)) in [("at the low bound", 1usize), ("at the high bound", 2)]
+            .into_iter()
+            .enumerate()
+        {
+            let value = |b: &(String, f64, f64)| if pick == 1 { b.1 } else { b.2 };
+            let c = crate::plot::COLORS[k];
+            plot.add_trace(
+                plotly::Bar::new(
+                    bars.iter().map(|b| value(b) - base).collect::<Vec<f64>>(),
+                    labels.clone(),
+                )
+                .name(name)
+                .orientation(plotly::common::Orientation::Horizontal)
+                .marker(
+                    plotly::common::Marker::new()
+                        .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)),
+                ),
+            );
+        }
+        plot.set_layout(
+            Layout::new()
+                .title(Title::with_text(title))
+                .bar_mode(plotly::layout::BarMode::Overlay)
+                .x_axis(Axis::new().title(Title::with_text(x_label)))
+                .y_axis(Axis::new().title(Title::with_text("parameter (at its bounds)"))),
+        );
+        self.push_plot(&plot);
+    }
+
+    /// Appends `plot` as a figure: its div and its JSON.
+    fn push_plot(&mut self, plot: &Plot) {
+        self.figures += 1;
+        let id = format!("figure-{}", self.figures);
+        let _ = writeln!(
+            self.body,
+            "<div class=\"plot\" id=\"{id}\"></div>\n<script type=\"application/json\" class=\"figure\" data-target=\"{id}\">{}</script>",
+            script_json(&plot.to_json())
+        );
     }
 
     /// The whole page.
@@ -366,15 +484,26 @@ pub fn num(v: f64) -> String {
 const STYLE: &str = "body{font-family:sans-serif;margin:1.5em;max-width:1200px}\
 table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #ccc;padding:2px 8px;\
 text-align:left}caption{text-align:left;font-weight:bold;padding:4px 0}\
-td{font-variant-numeric:tabular-nums;white-space:nowrap}.plot{width:100%;height:460px}pre{background:#f6f6f6;\
+td{font-variant-numeric:tabular-nums;white-space:nowrap}.plot{width:100%;height:460px}table.sortable th{cursor:pointer}pre{background:#f6f6f6;\
 padding:8px;overflow:auto}";
 
-/// The glue: each figure's JSON to `Plotly.newPlot`.
+/// The glue: each figure's JSON to `Plotly.newPlot`, and a click on a
+/// sortable table's header sorts its rows by that column (numbers as
+/// numbers; again for the other direction).
 const GLUE: &str = "<script>\n\
 for (const el of document.querySelectorAll('script.figure')) {\n\
   const fig = JSON.parse(el.textContent);\n\
   Plotly.newPlot(document.getElementById(el.dataset.target), fig.data, fig.layout,\n\
     {responsive: true, displaylogo: false});\n\
+}\n\
+for (const table of document.querySelectorAll('table.sortable')) {\n\
+  table.querySelectorAll('th').forEach((th, col) => th.addEventListener('click', () => {\n\
+    const body = table.tBodies[0], rows = Array.from(body.rows);\n\
+    const cell = r => r.cells[col].textContent, num = rows.every(r => cell(r) === '' || !isNaN(Number(cell(r))));\n\
+    const up = th.dataset.order !== 'up'; th.dataset.order = up ? 'up' : 'down';\n\
+    rows.sort((a, b) => (num ? Number(cell(a)) - Number(cell(b)) : cell(a).localeCompare(cell(b))) * (up ? 1 : -1));\n\
+    rows.forEach(r => body.appendChild(r));\n\
+  }));\n\
 }\n\
 </script>\n";
 

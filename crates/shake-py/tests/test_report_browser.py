@@ -77,7 +77,7 @@ def no_outside_references(markup: str):
         assert attr.startswith(("#", "data:")), attr
 
 
-def check_page(chromium, page: Path) -> tuple:
+def check_page(chromium, page: Path, plots: bool = True) -> tuple:
     text = page.read_text(encoding="utf-8")
     no_outside_references(text)
     assert "default-src 'none'" in text
@@ -87,12 +87,13 @@ def check_page(chromium, page: Path) -> tuple:
     dom = r.stdout
     no_outside_references(dom)
     figs = figures(text)
-    assert figs, "no figure"
+    assert bool(figs) == plots, len(figs)
     assert dom.count('class="plot js-plotly-plot"') == len(figs)
     for target, fig in figs:
         chart = rendered(dom, target)
         names = [t["name"] for t in fig["data"]]
-        assert chart.count('class="trace scatter') == len(names), target
+        kind = fig["data"][0]["type"]  # scatter, or bar (a tornado)
+        assert chart.count(f'class="trace {kind}') == len(names), (target, kind)
         if len(names) > 1:
             legend = [html.unescape(t) for t in re.findall(r'class="legendtext"[^>]*>([^<]*)<', chart)]
             assert legend == names, (target, legend, names)
@@ -191,3 +192,50 @@ def test_a_screenshot_is_not_blank(chromium, run_report, tmp_path):
     # colour: the plot lines are drawn (the SVG palette's blue, 0 114 178)
     blue = (abs(image[..., 0] - 0) < 40) & (abs(image[..., 1] - 114) < 40) & (abs(image[..., 2] - 178) < 40)
     assert blue.sum() > 200, blue.sum()
+
+
+def test_modes_and_ride_reports_render(chromium, shake_cli, tmp_path):
+    subprocess.run([str(shake_cli), "modes", "example:sedan-hem", "--out", str(tmp_path / "m"), "-q"], check=True)
+    _, dom, _ = check_page(chromium, tmp_path / "m" / "report.html", plots=False)
+    modes = read_csv(tmp_path / "m" / "modes.csv")
+    rows = table_rows(dom, f"{len(modes)} modes")
+    assert [r[1] for r in rows] == list(modes["name"])
+    assert [float(r[2]) for r in rows] == pytest.approx(list(modes["frequency_hz"]), abs=5e-4)
+    assert table_rows(dom, "Kinetic energy per DOF (%), powertrain")
+
+    subprocess.run([str(shake_cli), "ride", "example:sedan-hem", "--road", "C", "--speed-kmh", "30:90:30",
+                    "--out", str(tmp_path / "r"), "-q"], check=True)
+    _, dom, figs = check_page(chromium, tmp_path / "r" / "report.html")
+    ride = read_csv(tmp_path / "r" / "ride.csv")
+    trace = figs[0][1]["data"][0]
+    np.testing.assert_array_equal(trace["x"], ride["speed_kmh"])
+    np.testing.assert_array_equal(trace["y"], ride["weighted_rms"])
+    assert figs[0][1]["layout"]["xaxis"]["title"]["text"] == "Speed (km/h)"
+    assert len(table_rows(dom, "Seat-track vertical acceleration")) == len(ride)
+
+
+STUDY_DATA = Path(__file__).resolve().parents[2] / "shake-cli" / "tests" / "data" / "study"
+
+
+def test_study_report_renders(chromium, shake_cli, tmp_path):
+    out = tmp_path / "s"
+    subprocess.run([str(shake_cli), "study", "example:sedan-hem", str(STUDY_DATA / "doe.yaml"), "--out", str(out), "-q"],
+                   check=True)
+    _, dom, figs = check_page(chromium, out / "report.html")
+    designs = read_csv(out / "designs.csv")
+    rows = table_rows(dom, "Every design (designs.csv)")
+    assert len(rows) == len(designs)
+    assert 'class="data sortable"' in dom
+    metrics = [c for c in designs.columns if c not in ("design", "error") and not c.startswith("mounts.")]
+    pareto = [fig for _, fig in figs if fig["data"][-1]["name"] == "Pareto front"]
+    assert len(pareto) == 1
+    points = pareto[0]["data"][0]
+    np.testing.assert_array_equal(points["x"], designs[metrics[0]])
+    np.testing.assert_array_equal(points["y"], designs[metrics[1]])
+    # every point of the front is dominated by no design
+    fx, fy = pareto[0]["data"][1]["x"], pareto[0]["data"][1]["y"]
+    for x, y in zip(fx, fy):
+        assert not ((designs[metrics[0]] <= x) & (designs[metrics[1]] <= y)
+                    & ((designs[metrics[0]] < x) | (designs[metrics[1]] < y))).any()
+    tornado = [fig for _, fig in figs if fig["data"][0]["type"] == "bar"]
+    assert len(tornado) == 1 and len(tornado[0]["data"]) == 2

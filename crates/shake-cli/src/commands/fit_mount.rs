@@ -9,6 +9,7 @@ use crate::error::{CliError, Result};
 use crate::output::format::{field, json_f64, sig, Num};
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
+use crate::report::{Report, REPORT_FILE};
 use clap::Args;
 use serde_json::json;
 use shake_core::fit::{self, FitOptions, MeasuredStiffness, MountFit, RubberDamping};
@@ -36,6 +37,7 @@ other --rubber).
 Files in --out: mount.yaml (the snippet), fit.csv (frequency_hz,storage_n_per_m,
 loss_angle_deg,fit_storage_n_per_m,fit_loss_angle_deg), fit_parameters.csv
 (name,value,uncertainty,unit), fit.svg (storage stiffness and loss angle, data and fit),
+report.html (the fit and its plot, interactive, one file that opens offline),
 fit-mount.txt; replaced as a whole (docs/output-directory.md).
 
 Examples:
@@ -125,11 +127,23 @@ pub fn fit_mount(args: &FitMountArgs) -> Result<String> {
         o.write_bytes("mount.yaml", snippet.as_bytes())?;
         o.write("fit.csv", |w| write_fit(w, &fit))?;
         o.write("fit_parameters.csv", |w| write_parameters(w, &fit))?;
-        let svg = plot::render(&figure(&source, &fit)).map_err(|message| CliError::Plot {
+        let fig = figure(&source, &fit);
+        let svg = plot::render(&fig).map_err(|message| CliError::Plot {
             file: "fit.svg".into(),
             message,
         })?;
         o.write_bytes("fit.svg", svg.as_bytes())?;
+        let mut report = Report::new("fit-mount", &[]);
+        report.meta("data", &source);
+        report.heading("Identified hydraulic mount");
+        let mut summary = String::new();
+        text(&mut summary, &source, &fit, &snippet);
+        report.preformatted(&summary);
+        for w in &fit.warnings {
+            report.text(&format!("warning: {w}"));
+        }
+        report.figure(&fig, "Frequency (Hz)", plot::YScale::Linear);
+        o.write_bytes(REPORT_FILE, report.render().as_bytes())?;
         let header = [
             format!("data: {source}"),
             format!(

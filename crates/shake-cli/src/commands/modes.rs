@@ -4,12 +4,13 @@
 //! (body held fixed) with their energy-decoupling table and the torque roll
 //! axis, the table a mount-system designer works from.
 
-use super::load_model_at;
+use super::{load_model_at, Loaded};
 use crate::args::ModesArgs;
 use crate::error::{CliError, Result};
 use crate::output::csv;
 use crate::output::format::{json_f64, Num};
 use crate::output::OutputDir;
+use crate::report::{Report, Table, REPORT_FILE};
 use serde_json::json;
 use shake_core::modes::{Modes, Participation, PowertrainModes, CRANK_FRAME_ROWS};
 use shake_core::ModeStiffness;
@@ -71,6 +72,7 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     }
 
     if let Some(mut o) = dir {
+        o.write_bytes(REPORT_FILE, report(&loaded, &full, &pt).render().as_bytes())?;
         o.write("modes.csv", |w| csv::write_modes(w, &full))?;
         o.write("mode_shapes.csv", |w| csv::write_mode_shapes(w, &full))?;
         o.write("powertrain_modes.csv", |w| {
@@ -88,6 +90,93 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
         outln!(out, "{wrote}");
     }
     Ok(out)
+}
+
+/// The report: the model, the modes and their kinetic-energy tables.
+fn report(loaded: &Loaded, full: &Modes, pt: &PowertrainModes) -> Report {
+    let mut report = Report::new("modes", &[loaded]);
+    report.models(&[loaded]);
+    report.heading("Modes of the whole model");
+    report.table(&Table {
+        caption: format!(
+            "{} modes ({} DOFs; modes.csv)",
+            full.frequency_hz.len(),
+            full.dof_names.len()
+        ),
+        header: [
+            "mode",
+            "name",
+            "frequency (Hz)",
+            "damped frequency (Hz)",
+            "damping ratio",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: (0..full.frequency_hz.len())
+            .map(|j| {
+                vec![
+                    (j + 1).to_string(),
+                    full.names[j].clone(),
+                    opt(full.frequency_hz[j], 3),
+                    opt(full.damped_frequency_hz[j], 3),
+                    opt(full.damping_ratio[j], 4),
+                ]
+            })
+            .collect(),
+    });
+    energy_report(
+        &mut report,
+        "Kinetic energy per DOF (%), whole model",
+        &full.dof_names,
+        &full.energy_percent,
+    );
+    report.heading("Modes of the powertrain on its mounts (body held)");
+    report.table(&Table {
+        caption: "Powertrain mounting-system modes (powertrain_modes.csv)".into(),
+        header: ["mode", "name", "frequency (Hz)"]
+            .map(String::from)
+            .to_vec(),
+        rows: (0..pt.frequency_hz.len())
+            .map(|j| {
+                vec![
+                    (j + 1).to_string(),
+                    pt.names[j].clone(),
+                    opt(pt.frequency_hz[j], 3),
+                ]
+            })
+            .collect(),
+    });
+    energy_report(
+        &mut report,
+        "Kinetic energy per DOF (%), powertrain, VCS",
+        &pt.dof_names,
+        &pt.energy_percent,
+    );
+    report
+}
+
+/// A kinetic-energy table: one row per DOF, one column per mode.
+fn energy_report(
+    report: &mut Report,
+    caption: &str,
+    dofs: &[String],
+    energy: &nalgebra::DMatrix<f64>,
+) {
+    let mut header = vec!["DOF".to_string()];
+    header.extend((1..=energy.ncols()).map(|j| format!("mode {j}")));
+    report.table(&Table {
+        caption: caption.into(),
+        header,
+        rows: dofs
+            .iter()
+            .enumerate()
+            .map(|(i, dof)| {
+                std::iter::once(dof.clone())
+                    .chain((0..energy.ncols()).map(|j| format!("{:.1}", energy[(i, j)])))
+                    .collect()
+            })
+            .collect(),
+    });
 }
 
 fn opt(v: f64, decimals: usize) -> String {

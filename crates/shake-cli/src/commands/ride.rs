@@ -14,6 +14,7 @@ use crate::output::format::{json_f64, sig, Num};
 use crate::output::ride_csv;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Legend, Line, Panel};
+use crate::report::{Report, Table, REPORT_FILE};
 use crate::ride_args::{RideArgs, RoadArgs};
 use crate::table_file::read_table;
 use serde_json::json;
@@ -228,16 +229,37 @@ pub fn ride(args: &RideArgs) -> Result<String> {
     }
 
     if let Some(mut d) = dir.take() {
+        let mut report = Report::new("ride", &[&loaded]);
+        report.models(&[&loaded]);
+        report.heading(&format!("Ride on {}", road.describe()));
+        report.text(&format!(
+            "{} coherence, {}; grid {} Hz ({} points); {}",
+            coh.name(),
+            args.speed,
+            args.grid(),
+            args.grid().len(),
+            coverage.describe()
+        ));
+        report.table(&ride_table(seats, w, &rows));
         let plots = match &single {
             Some(r) => vec![(
                 "ride_psd.svg".to_string(),
-                psd_plot(&loaded, r, w, &road, args)?,
+                psd_plot(&loaded, r, w, &road, args, &mut report)?,
             )],
             None => vec![(
                 "ride_speed.svg".to_string(),
-                speed_plot(&loaded, seats, &rows, &args.speed.kmh, w, &road)?,
+                speed_plot(
+                    &loaded,
+                    seats,
+                    &rows,
+                    &args.speed.kmh,
+                    w,
+                    &road,
+                    &mut report,
+                )?,
             )],
         };
+        d.write_bytes(REPORT_FILE, report.render().as_bytes())?;
         d.write("ride.csv", |f| {
             ride_csv::write_ride(f, seats, &rows, w, &coverage)
         })?;
@@ -261,6 +283,32 @@ pub fn ride(args: &RideArgs) -> Result<String> {
         }
     }
     Ok(out)
+}
+
+/// The report's table: per speed and seat track, RMS, a_w and the reaction.
+fn ride_table(seats: &[String], w: Weighting, rows: &[RideRow]) -> Table {
+    Table {
+        caption: "Seat-track vertical acceleration (ride.csv)".into(),
+        header: vec![
+            "speed (km/h)".into(),
+            "response".into(),
+            "rms (m/s^2)".into(),
+            format!("a_w {} (m/s^2)", w.name()),
+            "comfort (ISO 2631-1 Annex C)".into(),
+        ],
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    Num(r.speed_kmh).to_string(),
+                    format!("accel:seat.{}", seats[r.seat]),
+                    sig(r.rms, 4),
+                    sig(r.weighted_rms, 4),
+                    r.comfort().to_string(),
+                ]
+            })
+            .collect(),
+    }
 }
 
 /// The printed table: per speed and seat track, RMS, a_w and the reaction.
@@ -365,7 +413,14 @@ fn json_text(
 
 /// Renders a ride plot, a log axis where a panel spans more than a decade
 /// (a PSD over 0-100 Hz does).
-fn render(file: &str, fig: &Figure<'_>, x_label: &str, legend: Legend) -> Result<String> {
+fn render(
+    file: &str,
+    fig: &Figure<'_>,
+    x_label: &str,
+    legend: Legend,
+    report: &mut Report,
+) -> Result<String> {
+    report.figure(fig, x_label, plot::YScale::LogWhereWide);
     plot::render_scaled(fig, x_label, legend, plot::YScale::LogWhereWide).map_err(|message| {
         CliError::Plot {
             file: file.to_string(),
@@ -381,6 +436,7 @@ fn psd_plot(
     w: Weighting,
     road: &Road,
     args: &RideArgs,
+    report: &mut Report,
 ) -> Result<String> {
     let psd = r.seat_track_psd();
     let f = &r.frequency_hz;
@@ -417,7 +473,13 @@ fn psd_plot(
         panels,
         columns: 1,
     };
-    render("ride_psd.svg", &fig, "Frequency (Hz)", Legend::UpperRight)
+    render(
+        "ride_psd.svg",
+        &fig,
+        "Frequency (Hz)",
+        Legend::UpperRight,
+        report,
+    )
 }
 
 /// a_w of each seat track against speed.
@@ -428,6 +490,7 @@ fn speed_plot(
     speeds_kmh: &[f64],
     w: Weighting,
     road: &Road,
+    report: &mut Report,
 ) -> Result<String> {
     let lines = seats
         .iter()
@@ -459,5 +522,11 @@ fn speed_plot(
         }],
         columns: 1,
     };
-    render("ride_speed.svg", &fig, "Speed (km/h)", Legend::UpperLeft)
+    render(
+        "ride_speed.svg",
+        &fig,
+        "Speed (km/h)",
+        Legend::UpperLeft,
+        report,
+    )
 }

@@ -4,17 +4,77 @@
 //! weight, and under a torque about the crank axis on top (a drive or coast
 //! torque), with the body held or for the whole vehicle.
 
-use super::load_model;
+use super::{load_model, Loaded};
 use crate::args::StaticArgs;
 use crate::error::{CliError, Result};
 use crate::output::format::{json_f64, sig};
 use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot_static::{curves_svg, CurvePanel};
+use crate::report::{Report, Table, REPORT_FILE};
 use serde_json::json;
 use shake_core::statics::{static_response, Field, StaticResponse, Support};
 
 const AXES: [&str; 3] = ["u", "v", "w"];
+
+/// The report: the model, then per load case the powertrain's displacement
+/// and each mount's deflection, load, rate and clearance in its axes.
+fn report(loaded: &Loaded, r: &StaticResponse, support: Support) -> Report {
+    let m = &loaded.model;
+    let mut report = Report::new("static", &[loaded]);
+    report.models(&[loaded]);
+    report.heading(&format!("Static equilibrium, {}", support_text(m, support)));
+    for w in &r.warnings {
+        report.text(&format!("warning: {w}"));
+    }
+    for (k, case) in r.cases.iter().enumerate() {
+        let p = |i: usize| sig(r.powertrain_displacement[[k, i]] * 1e3, 4);
+        report.text(&format!(
+            "{case}: powertrain at its CoG x {} mm, y {} mm, z {} mm; rx {} mrad, ry {} mrad, rz {} mrad",
+            p(0), p(1), p(2), p(3), p(4), p(5)
+        ));
+        let rows = r
+            .mount_names
+            .iter()
+            .enumerate()
+            .flat_map(|(j, name)| {
+                ["u", "v", "w"]
+                    .into_iter()
+                    .enumerate()
+                    .map(move |(a, axis)| {
+                        let clearance = r.mount_clearance[[k, j, a]];
+                        vec![
+                            name.clone(),
+                            axis.to_string(),
+                            sig(r.mount_deflection[[k, j, a]] * 1e3, 4),
+                            sig(r.mount_load[[k, j, a]], 4),
+                            sig(r.mount_rate[[k, j, a]], 4),
+                            if clearance.is_finite() {
+                                sig(clearance * 1e3, 4)
+                            } else {
+                                String::new()
+                            },
+                        ]
+                    })
+            })
+            .collect();
+        report.table(&Table {
+            caption: format!("{case}: each mount in its own axes (static.csv)"),
+            header: [
+                "mount",
+                "axis",
+                "deflection (mm)",
+                "load on the body (N)",
+                "rate (N/m)",
+                "clearance to a stop (mm)",
+            ]
+            .map(String::from)
+            .to_vec(),
+            rows,
+        });
+    }
+    report
+}
 
 /// Runs `shake-cli static`.
 pub fn statics(args: &StaticArgs) -> Result<String> {
@@ -66,6 +126,10 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
                     dir.write_bytes(&plot_file("static_curve_", name), svg.as_bytes())?;
                 }
             }
+            dir.write_bytes(
+                REPORT_FILE,
+                report(&loaded, &r, support).render().as_bytes(),
+            )?;
             let header = [
                 loaded.model_line(),
                 format!("support: {}", support_text(m, r.support)),

@@ -10,12 +10,13 @@
 
 use super::{load_model_at, Loaded};
 use crate::error::{printable, CliError, Result};
-use crate::output::format::sig;
+use crate::output::format::{sig, Num};
 use crate::output::names::plot_file;
 use crate::output::study_csv::{self, SensitivityRow};
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use crate::plot_study::{self, Bar, Scatter};
+use crate::report::{Report, Table, REPORT_FILE};
 use crate::study_file::{self, Plan, Spec, MAX_TABLE_BYTES};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -42,6 +43,9 @@ Files of the result in --out:
   tornado.svg       the first metric (DOE) or the objective with each parameter at its bounds
   param_<path>.svg  each metric against the parameter (DOE)
   history.csv/.svg  best objective and constraint violation per iteration (optimisation)
+  report.html       one page: the model, every design in a sortable table, the Pareto front
+                    of the first two metrics, the tornado, the metrics against each
+                    parameter or the history, interactive
   study.txt, .shake-output.json
 
 --out (default shake-study) is checked and locked before any design is evaluated; it must be
@@ -375,6 +379,12 @@ pub fn study(args: &StudyArgs) -> Result<String> {
 
     // Plots.
     let mut plots: Vec<(String, String)> = Vec::new();
+    let mut history: Option<Figure> = None;
+    let history_x: Vec<f64> = found
+        .optimum
+        .iter()
+        .flat_map(|o| o.history.iter().map(|h| h.iteration as f64))
+        .collect();
     if let Some((_, base, bars)) = &sens {
         let k = found.objective.metric;
         let file = "tornado.svg".to_string();
@@ -413,7 +423,6 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             }
         }
         Some(o) if !o.history.is_empty() => {
-            let x: Vec<f64> = o.history.iter().map(|h| h.iteration as f64).collect();
             let k = found.objective.metric;
             let line = |label: &str, y: Vec<f64>| Line {
                 label: label.to_string(),
@@ -443,7 +452,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             }
             let fig = Figure {
                 title: format!("{name}: optimisation history"),
-                x: &x,
+                x: &history_x,
                 panels,
                 columns: 1,
             };
@@ -451,6 +460,7 @@ pub fn study(args: &StudyArgs) -> Result<String> {
             let svg = plot::render_over(&fig, "Iteration", plot::Legend::UpperRight)
                 .map_err(render_err(&file))?;
             plots.push((file, svg));
+            history = Some(fig);
         }
         Some(_) => {}
     }
@@ -478,6 +488,136 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     for (file, svg) in &plots {
         dir.write_bytes(file, svg.as_bytes())?;
     }
+    let mut report = Report::new("study", &[&loaded]);
+    report.meta("study", &args.study.display().to_string());
+    report.models(&[&loaded]);
+    report.heading(&format!("Designs: {n}, failed: {n_failed}"));
+    if let Some(b) = found.best {
+        report.text(&format!(
+            "best design: {} ({} {} {})",
+            b,
+            if found.objective.maximize {
+                "largest"
+            } else {
+                "smallest"
+            },
+            metric_names[found.objective.metric],
+            sig(found.metrics[b * nm + found.objective.metric], 6)
+        ));
+    }
+    if let Some((_, base, bars)) = &sens {
+        let k = found.objective.metric;
+        let bars: Vec<(String, f64, f64)> = bars
+            .iter()
+            .map(|b| (b.label.clone(), b.at_lo, b.at_hi))
+            .collect();
+        report.tornado(
+            &format!(
+                "{name}: {} with each parameter at its bounds",
+                metric_names[k]
+            ),
+            &format!(
+                "change of {} from {} ({})",
+                metric_names[k],
+                sig(*base, 6),
+                units[k]
+            ),
+            *base,
+            &bars,
+        );
+    }
+    let column = |k: usize| -> Vec<f64> { (0..n).map(|i| found.metrics[i * nm + k]).collect() };
+    if nm >= 2 {
+        // The Pareto front of the first two metrics, each as the objective ranks it.
+        let sense = |k: usize| {
+            if k == found.objective.metric && found.objective.maximize {
+                -1.0
+            } else {
+                1.0
+            }
+        };
+        let (a, b) = (column(0), column(1));
+        let ok: Vec<usize> = (0..n)
+            .filter(|&i| found.errors[i].is_none() && a[i].is_finite() && b[i].is_finite())
+            .collect();
+        let mut front: Vec<usize> = ok
+            .iter()
+            .copied()
+            .filter(|&i| {
+                !ok.iter().any(|&j| {
+                    let (da, db) = (sense(0) * (a[j] - a[i]), sense(1) * (b[j] - b[i]));
+                    da <= 0.0 && db <= 0.0 && (da < 0.0 || db < 0.0)
+                })
+            })
+            .collect();
+        front.sort_by(|&i, &j| a[i].total_cmp(&a[j]));
+        report.scatter(
+            &format!(
+                "{name}: {} against {} for every design",
+                metric_names[1], metric_names[0]
+            ),
+            (
+                &format!("{} ({})", metric_names[0], units[0]),
+                &format!("{} ({})", metric_names[1], units[1]),
+            ),
+            &[("designs".to_string(), a.clone(), b.clone())],
+            Some((
+                "Pareto front".to_string(),
+                front.iter().map(|&i| a[i]).collect(),
+                front.iter().map(|&i| b[i]).collect(),
+            )),
+        );
+    }
+    if found.optimum.is_none() {
+        for (j, (p, param)) in param_names.iter().zip(spec.study.params()).enumerate() {
+            let x: Vec<f64> = (0..n).map(|i| found.designs[i * np + j]).collect();
+            for k in 0..nm {
+                report.scatter(
+                    &format!("{name}: {} against {p}", metric_names[k]),
+                    (
+                        &format!("{p} ({})", param.unit()),
+                        &format!("{} ({})", metric_names[k], units[k]),
+                    ),
+                    &[(metric_names[k].clone(), x.clone(), column(k))],
+                    None,
+                );
+            }
+        }
+    }
+    if let Some(fig) = &history {
+        report.figure(fig, "Iteration", plot::YScale::Linear);
+    }
+    let mut header_row = vec!["design".to_string()];
+    header_row.extend(param_names.iter().map(|p| p.to_string()));
+    header_row.extend(
+        metric_names
+            .iter()
+            .zip(&units)
+            .map(|(m, u)| format!("{m} ({u})")),
+    );
+    header_row.push("error".into());
+    report.sortable_table(&Table {
+        caption: "Every design (designs.csv); click a column's header to sort by it".into(),
+        header: header_row,
+        rows: (0..n)
+            .map(|i| {
+                let mut row = vec![i.to_string()];
+                row.extend(
+                    found.designs[i * np..(i + 1) * np]
+                        .iter()
+                        .map(|v| Num(*v).to_string()),
+                );
+                row.extend(
+                    found.metrics[i * nm..(i + 1) * nm]
+                        .iter()
+                        .map(|v| Num(*v).to_string()),
+                );
+                row.push(found.errors[i].clone().unwrap_or_default());
+                row
+            })
+            .collect(),
+    });
+    dir.write_bytes(REPORT_FILE, report.render().as_bytes())?;
     let what = match &spec.plan {
         Plan::FullFactorial => "full factorial".to_string(),
         Plan::LatinHypercube { n, seed } => format!("Latin hypercube of {n}, seed {seed}"),

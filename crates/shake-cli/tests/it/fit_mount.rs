@@ -69,7 +69,8 @@ fn fit_matches_the_core_and_writes_its_files() {
             "fit.csv",
             "fit.svg",
             "fit_parameters.csv",
-            "mount.yaml"
+            "mount.yaml",
+            "report.html"
         ]
     );
     assert_eq!(

@@ -46,7 +46,8 @@ fn full_vehicle_and_powertrain_modes() {
             "mode_shapes.csv",
             "modes.csv",
             "modes.txt",
-            "powertrain_modes.csv"
+            "powertrain_modes.csv",
+            "report.html"
         ]
     );
     // The shapes are the core's exactly, and mass-normalised: from the

@@ -149,7 +149,13 @@ fn files_hold_the_cores_numbers_exactly() {
     files.retain(|f| !f.starts_with('.'));
     assert_eq!(
         files,
-        ["ride.csv", "ride.txt", "ride_psd.csv", "ride_psd.svg"]
+        [
+            "report.html",
+            "ride.csv",
+            "ride.txt",
+            "ride_psd.csv",
+            "ride_psd.svg"
+        ]
     );
     assert_svg(&dir.join("ride_psd.svg"));
 
@@ -228,7 +234,10 @@ fn a_speed_sweep_gives_a_w_against_speed() {
     let dir = t.path().join("o");
     let mut files = entries(&dir);
     files.retain(|f| !f.starts_with('.'));
-    assert_eq!(files, ["ride.csv", "ride.txt", "ride_speed.svg"]);
+    assert_eq!(
+        files,
+        ["report.html", "ride.csv", "ride.txt", "ride_speed.svg"]
+    );
     assert_svg(&dir.join("ride_speed.svg"));
     let csv = Csv::read(&dir.join("ride.csv"));
     assert_eq!(csv.rows.len(), 23);

@@ -283,6 +283,7 @@ fn static_out_writes_the_table_and_a_plot_per_curved_mount() {
     assert_eq!(
         files,
         [
+            "report.html",
             "static.csv",
             "static.json",
             "static.txt",
