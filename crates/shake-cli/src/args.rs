@@ -87,6 +87,28 @@ pub enum Command {
     /// parameters, with sensitivities (STUDY.yaml, docs/study-cli.md).
     #[command(after_help = crate::commands::STUDY_AFTER_HELP)]
     Study(crate::commands::StudyArgs),
+    /// Print a shell completion script on standard output, e.g.
+    /// `shake-cli completions bash > ~/.local/share/bash-completion/completions/shake-cli`.
+    Completions(CompletionsArgs),
+    /// Print the man page (roff) of shake-cli, or of one of its commands, on
+    /// standard output, e.g. `shake-cli man run | man -l -`.
+    Man(ManArgs),
+}
+
+/// `shake-cli completions`.
+#[derive(Debug, Args)]
+pub struct CompletionsArgs {
+    /// The shell: bash, zsh, fish, elvish or powershell.
+    #[arg(value_name = "SHELL")]
+    pub shell: clap_complete::Shell,
+}
+
+/// `shake-cli man`.
+#[derive(Debug, Args)]
+pub struct ManArgs {
+    /// A command (`run`, `compare`, ...); without it the page of shake-cli itself.
+    #[arg(value_name = "COMMAND")]
+    pub command: Option<String>,
 }
 
 impl Command {
@@ -94,7 +116,7 @@ impl Command {
     /// (kept under `--quiet`), not a summary.
     pub fn prints_data(&self) -> bool {
         match self {
-            Command::Example(_) => true,
+            Command::Example(_) | Command::Completions(_) | Command::Man(_) => true,
             Command::Convert(a) => a.out.as_os_str() == "-",
             Command::Export(a) => a.nastran.as_os_str() == "-",
             Command::Modes(a) => a.json,

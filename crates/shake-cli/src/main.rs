@@ -53,6 +53,8 @@ fn dispatch(command: &Command) -> error::Result<String> {
         Command::FitMount(a) => commands::fit_mount(a),
         Command::Ride(a) => commands::ride(a),
         Command::Study(a) => commands::study(a),
+        Command::Completions(a) => commands::completions(a),
+        Command::Man(a) => commands::man(a),
     }
 }
 

@@ -15,6 +15,7 @@ mod modes;
 pub mod ride;
 mod ride_time;
 mod run;
+mod shell;
 mod statics;
 mod study;
 
@@ -29,6 +30,7 @@ pub use idle::idle;
 pub use modes::modes;
 pub use ride::ride;
 pub use run::run;
+pub use shell::{completions, man};
 pub use statics::statics;
 pub use study::{study, StudyArgs, STUDY_AFTER_HELP};
 

@@ -23,5 +23,6 @@ mod modes;
 mod powertrain_only;
 mod ride;
 mod run;
+mod shell;
 mod statics;
 mod study;
