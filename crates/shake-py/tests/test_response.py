@@ -354,3 +354,26 @@ def test_the_input_argument_is_input_name(hem_response):
     assert hem_response.response_unit("accel:seat.driver", input_name="LF") == "(m/s^2)/m"
     with pytest.raises(TypeError):
         hem_response.peak("accel:seat.driver", input="LF")  # type: ignore[call-arg]
+
+
+def test_to_xarray_has_fixed_labelled_dimensions_and_the_units(hem_response):
+    xr = pytest.importorskip("xarray")  # a test dependency: installed by run-tests.sh
+    r = hem_response
+    a = r.to_xarray()
+    assert isinstance(a, xr.DataArray) and a.dtype == np.complex128
+    assert a.dims == ("frequency_hz", "response", "input")
+    assert a.shape == (len(r.frequency_hz), len(r.response_names), len(r.input_names))
+    np.testing.assert_array_equal(a["frequency_hz"], r.frequency_hz)
+    assert a["frequency_hz"].attrs["units"] == "Hz"
+    assert list(a["response"].values) == list(r.response_names)
+    assert list(a["input"].values) == list(r.input_names)
+    # every response's values for every input, and its unit per input
+    for name in ("accel:seat.driver", "force:mount.right.w", "isolation:mount.right.w", "disp:powertrain.rx"):
+        np.testing.assert_array_equal(a.sel(response=name).values, r.response(name))
+        for j, input_name in enumerate(r.input_names):
+            assert a["unit"].sel(response=name, input=input_name).item() == r.response_unit(name, input_name)
+    # the same numbers as to_pandas, one selection never squeezes the others
+    df = r.to_pandas()
+    row = df[(df["response"] == "accel:seat.driver") & (df["input"] == "LF")]
+    np.testing.assert_array_equal(a.sel(response="accel:seat.driver", input="LF").values.real, row["real"])
+    assert a.isel(frequency_hz=[0]).dims == a.dims

@@ -64,7 +64,7 @@ def test_wheel_metadata_is_what_an_index_shows():
     text = wheel.read(metadata).decode()
     headers = [line.split(": ", 1) for line in text.split("\n\n", 1)[0].splitlines() if ": " in line]
     extras = sorted(v for k, v in headers if k == "Provides-Extra")
-    assert extras == ["dask", "optimize", "pandas", "plot"], extras
+    assert extras == ["dask", "optimize", "pandas", "plot", "xarray"], extras
     assert ("Requires-Python", ">=3.9") in [tuple(h) for h in headers]
     classifiers = [v for k, v in headers if k == "Classifier"]
     for c in ("Typing :: Typed", "Programming Language :: Rust", "Topic :: Scientific/Engineering :: Physics"):

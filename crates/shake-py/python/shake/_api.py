@@ -20,6 +20,7 @@ from . import _shake
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
 
     from ._ride import RideResponse, Road, TimeHistory
     from ._order import OrderResponse
@@ -188,6 +189,10 @@ def _require(module: str, needed_by: str, package: str, extra: str) -> Any:
 
 def _require_pandas() -> Any:
     return _require("pandas", "to_pandas()", "pandas", "pandas")
+
+
+def _require_xarray() -> Any:
+    return _require("xarray", "to_xarray()", "xarray", "xarray")
 
 
 # --- Model ---------------------------------------------------------------------
@@ -1251,6 +1256,43 @@ class FrequencyResponse(_Wrapper):
             _name(response, "response"), _name(input_name, "input"), _band(band)
         )
         return Peak(f, mag, edge)
+
+    def to_xarray(self) -> "xarray.DataArray":
+        """The response as a labelled array with fixed dimensions.
+
+        Returns
+        -------
+        xarray.DataArray
+            complex128, dims ``(frequency_hz, response, input)`` (never
+            squeezed), coordinates ``frequency_hz`` (Hz), ``response`` (in
+            :attr:`response_names` order), ``input`` (:attr:`input_names`) and
+            ``unit`` over ``(response, input)``: the unit of each response
+            per unit of each input (:meth:`response_unit`, e.g.
+            ``"(m/s^2)/m"``). The values equal :meth:`to_pandas`'s ``real``
+            and ``imag`` (and the CLI's ``frf.csv``). Needs xarray (the
+            ``xarray`` extra).
+        """
+        xr = _require_xarray()
+        table, _, _ = self._inner.frf_table()
+        units, unit_codes = self._inner.unit_table()
+        unit = np.asarray(units, dtype=object)[np.asarray(unit_codes)]
+        array: "xarray.DataArray" = xr.DataArray(
+            table,
+            dims=("frequency_hz", "response", "input"),
+            coords={
+                "frequency_hz": ("frequency_hz", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
+                "response": list(self.response_names),
+                "input": list(self.input_names),
+                "unit": (("response", "input"), unit),
+            },
+            name="frequency_response",
+            attrs={
+                "description": "complex response per unit input: per metre of road displacement "
+                "under a wheel, per N of an excitation force, per N m of a torque",
+                "units": "per (response, input): the `unit` coordinate",
+            },
+        )
+        return array
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The response as a long table, one row per frequency, response and input.
