@@ -377,3 +377,23 @@ def test_to_xarray_has_fixed_labelled_dimensions_and_the_units(hem_response):
     row = df[(df["response"] == "accel:seat.driver") & (df["input"] == "LF")]
     np.testing.assert_array_equal(a.sel(response="accel:seat.driver", input="LF").values.real, row["real"])
     assert a.isel(frequency_hz=[0]).dims == a.dims
+
+
+def test_notebook_summaries_are_escaped_html(hem, hem_response):
+    page = hem._repr_html_()
+    assert page.startswith("<p>&lt;shake.Model") and "<td>right</td><td>hydraulic</td>" in page
+    r = hem_response
+    table = r._repr_html_()
+    rows = table.split("<tbody>")[1].count("<tr>")
+    assert rows == len(r.seat_track_names) * len(r.input_names)
+    lf = np.abs(r.response("accel:seat.driver")[:, r.input_names.index("LF")])
+    assert f"<td>{lf.max():.5g}</td>" in table and "(m/s^2)/m" in table
+
+
+def test_a_hostile_name_stays_text_in_a_notebook():
+    from conftest import CORE_EXAMPLES
+
+    text = (CORE_EXAMPLES / "sedan-hem.yaml").read_text()
+    assert "  - name: right" in text
+    m = shake.Model.from_yaml_str(text.replace("  - name: right", '  - name: "<b>x</b>"', 1))
+    assert "<b>" not in m._repr_html_() and "&lt;b&gt;x&lt;/b&gt;" in m._repr_html_()

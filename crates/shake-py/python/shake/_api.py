@@ -8,6 +8,7 @@ no physics here.
 
 from __future__ import annotations
 
+import html
 import importlib
 import json
 import numbers
@@ -189,6 +190,14 @@ def _require(module: str, needed_by: str, package: str, extra: str) -> Any:
 
 def _require_pandas() -> Any:
     return _require("pandas", "to_pandas()", "pandas", "pandas")
+
+
+def _html_table(caption: str, header: List[str], rows: List[List[str]]) -> str:
+    """A small HTML table for notebooks, every cell escaped (names are user data)."""
+    esc = html.escape
+    head = "".join(f"<th>{esc(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{esc(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><caption>{esc(caption)}</caption><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
 def _require_xarray() -> Any:
@@ -1018,6 +1027,12 @@ class Model(_Wrapper):
             + (f", {len(self.excitation_names)} excitations>" if self.excitation_names else ">")
         )
 
+    def _repr_html_(self) -> str:
+        """A notebook summary: the model and its mounts (SI units, VCS)."""
+        summary = html.escape(self.__repr__())
+        rows = [[name, "hydraulic" if name in self.hydraulic_mount_names else "rubber"] for name in self.mount_names]
+        return f"<p>{summary}</p>" + _html_table("mounts", ["mount", "kind"], rows)
+
 
 # --- FrequencyResponse -----------------------------------------------------------
 
@@ -1355,6 +1370,20 @@ class FrequencyResponse(_Wrapper):
             f"{f.min():g}..{f.max():g} Hz, {len(self.dof_names)} DOF, "
             f"{len(self.input_names)} inputs>"
         )
+
+    def _repr_html_(self) -> str:
+        """A notebook summary: the grid, and the seat-track peaks per input."""
+        rows = []
+        for seat in self.seat_track_names:
+            name = f"accel:seat.{seat}"
+            for input_name in self.input_names:
+                values = np.abs(self.response(name)[:, self.input_names.index(input_name)])
+                i = int(np.argmax(values))
+                rows.append([name, input_name, f"{self.frequency_hz[i]:.3f}", f"{values[i]:.5g}",
+                             self.response_unit(name, input_name)])
+        caption = "largest seat-track acceleration on the grid (not refined: see peak())"
+        header = ["response", "input", "frequency (Hz)", "magnitude", "unit"]
+        return f"<p>{html.escape(self.__repr__())}</p>" + _html_table(caption, header, rows)
 
 
 def _sweep_again(model: Model, frequency_hz: np.ndarray, mount_forces: bool) -> FrequencyResponse:
