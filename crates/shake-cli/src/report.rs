@@ -8,8 +8,8 @@
 //!
 //! The page makes no network request: plotly.js is embedded (the `plotly`
 //! crate's copy), the figures are JSON in `<script type="application/json">`
-//! elements, and the only hand-written script is the glue that hands each to
-//! `Plotly.newPlot`. Text from a model or the command line is escaped
+//! elements, and the only hand-written script is glue: it hands each figure
+//! to `Plotly.newPlot` and sorts a sortable table on a click on a header. Text from a model or the command line is escaped
 //! wherever it lands (HTML text and attributes; `<` in JSON as `\u003c`), so
 //! no name can open a tag or close a script.
 
@@ -93,7 +93,10 @@ impl Report {
     /// understood).
     pub fn new(command: &str, models: &[&Loaded]) -> Self {
         // The program by its name (where it was installed is no part of the result).
-        let mut args: Vec<String> = std::env::args().collect();
+        // args_os: an argument that is no UTF-8 shows as replacement characters, never a panic.
+        let mut args: Vec<String> = std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
         if let Some(program) = args.first_mut() {
             if let Some(name) = std::path::Path::new(program.as_str()).file_name() {
                 *program = name.to_string_lossy().into_owned();

@@ -567,3 +567,22 @@ fn uff58_refuses_what_it_cannot_hold_before_writing() {
     );
     assert!(entries(t.path()).is_empty(), "{:?}", entries(t.path()));
 }
+
+/// An argument that is no UTF-8 (an output directory's name, say) reaches
+/// report.html's command line as replacement characters, never a panic.
+#[cfg(unix)]
+#[test]
+fn a_non_utf8_argument_is_shown_not_fatal() {
+    use std::os::unix::ffi::OsStrExt;
+    let t = tmp();
+    let out = std::ffi::OsStr::from_bytes(b"o\xff");
+    let r = std::process::Command::new(env!("CARGO_BIN_EXE_shake-cli"))
+        .args(["run", "example:sedan-rubber", "--freq", "1:5:1", "--out"])
+        .arg(out)
+        .current_dir(t.path())
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let report = std::fs::read_to_string(t.path().join(out).join("report.html")).unwrap();
+    assert!(report.contains("--out o\u{fffd}"));
+}
