@@ -54,6 +54,27 @@ def test_ride_equals_the_cli(hem, shake_cli, ride_c60):
     assert ride_c60.band_coverage()["note"] == j["band_coverage"]["note"]
 
 
+def test_ride_with_the_clis_defaults(hem, shake_cli, tmp_path, ride_c60):
+    """`m.ride("C", 60)` is `shake-cli ride MODEL --road C --speed-kmh 60`:
+    the class by name and the CLI's default grid, the same frequencies and
+    numbers to the bit."""
+    r = hem.ride("C", 60)
+    j = cli_json(shake_cli, "example:sedan-hem", "--road", "C", "--speed-kmh", "60")
+    grid = j["frequency_hz"]
+    assert (grid["start"], grid["stop"], grid["step"], grid["points"]) == (0.4, 100.0, 0.05, len(r.frequency_hz))
+    subprocess.run([str(shake_cli), "ride", "example:sedan-hem", "--road", "C", "--speed-kmh", "60",
+                    "--out", str(tmp_path / "o"), "-q"], check=True)
+    with open(tmp_path / "o" / "ride_psd.csv", newline="", encoding="utf-8") as f:
+        cli_f = sorted({float(row[0]) for row in list(csv.reader(f))[1:]})
+    np.testing.assert_array_equal(r.frequency_hz, cli_f)
+    assert r.weighted_rms(SEAT) == j["results"][0]["weighted_rms"]
+    assert r.rms(SEAT) == j["results"][0]["rms"]
+    with pytest.raises(ValueError):
+        hem.ride("Z", 60)
+    with pytest.raises(TypeError):
+        hem.ride(3, 60)
+
+
 def test_to_pandas_equals_ride_psd_csv(shake_cli, tmp_path, ride_c60):
     subprocess.run(
         [str(shake_cli), "ride", "example:sedan-hem", "--road", "C", "--speed-kmh", "60",

@@ -827,9 +827,9 @@ class Model(_Wrapper):
 
     def ride(
         self,
-        road: "Road",
+        road: Union["Road", str],
         speed_kmh: float,
-        frequency_hz: Any,
+        frequency_hz: Any = None,
         coherence: str = "isotropic",
         *,
         parallel: bool = True,
@@ -845,15 +845,18 @@ class Model(_Wrapper):
 
         Parameters
         ----------
-        road : Road
-            A spectral road (not a measured profile).
+        road : Road or str
+            A spectral road (not a measured profile), or an ISO 8608 class
+            name, ``"A"`` .. ``"H"`` (:meth:`Road.iso8608`).
         speed_kmh : float
             Vehicle speed, km/h, > 0.
-        frequency_hz : array_like
+        frequency_hz : array_like, optional
             1-D, at least two, strictly increasing, finite, >= 0, Hz; it
-            must reach into the road's band at this speed. ``0.4..100`` Hz
-            covers the band of the seat weightings (see
-            :meth:`RideResponse.band_coverage`).
+            must reach into the road's band at this speed. Default: the
+            CLI's grid (``shake-cli ride``), 0.4 to 100 Hz every 0.05 Hz,
+            which covers the band of the seat weightings (see
+            :meth:`RideResponse.band_coverage`): ``m.ride("C", 60)`` is
+            ``shake-cli ride MODEL --road C --speed-kmh 60``.
         coherence : str, default "isotropic"
             Lateral coherence of the left and right lines: ``"isotropic"``,
             ``"correlated"`` or ``"independent"`` (:data:`shake.COHERENCES`).
@@ -883,6 +886,8 @@ class Model(_Wrapper):
         >>> r = m.ride(shake.Road.iso8608("C"), 60.0, np.arange(0.4, 100.0001, 0.05))
         >>> r.input_psd.shape, r.seat_track_psd.shape
         ((1993, 4, 4), (1993, 1))
+        >>> m.ride("C", 60).seat_track_psd.shape  # the CLI's defaults
+        (1993, 1)
         """
         from ._ride import ride
 

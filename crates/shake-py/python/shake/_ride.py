@@ -587,16 +587,32 @@ class RideResponse(_AtSpeed):
         )
 
 
+# `shake-cli ride`'s default grid, Hz: START + i STEP up to STOP (as the
+# CLI forms it: inclusive where STOP lies on the grid, within 1e-9 steps).
+_RIDE_GRID_HZ = (0.4, 100.0, 0.05)
+
+
+def _default_ride_grid() -> np.ndarray:
+    start, stop, step = _RIDE_GRID_HZ
+    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    grid: np.ndarray = np.minimum(start + np.arange(n) * step, stop)
+    return grid
+
+
 def ride(
     model: "Model",
-    road: Road,
+    road: Any,
     speed_kmh: Any,
-    frequency_hz: Any,
+    frequency_hz: Any = None,
     coherence: str = "isotropic",
     parallel: bool = True,
 ) -> RideResponse:
     """:meth:`Model.ride` (documented there)."""
     v = _real(speed_kmh, "speed_kmh", "km/h")
+    if isinstance(road, str):
+        road = Road.iso8608(road)
+    if frequency_hz is None:
+        frequency_hz = _default_ride_grid()
     inner = _shake.ride(
         model._inner,
         _road(road),
