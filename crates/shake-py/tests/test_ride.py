@@ -260,7 +260,7 @@ def test_bad_ride_arguments(hem):
     with pytest.raises(ValueError, match="road"):
         hem.ride(shake.Road.profile([0.0, 100.0], [0.0, 0.0], [0.0, 0.0]), 60.0, GRID)
     with pytest.raises(TypeError, match="road"):
-        hem.ride("C", 60.0, GRID)  # type: ignore[arg-type]
+        hem.ride(3, 60.0, GRID)  # type: ignore[arg-type]  (a class name is a str: "C")
     with pytest.raises(TypeError, match="speed_kmh"):
         hem.ride(c, "60", GRID)  # type: ignore[arg-type]
     r = hem.ride(c, 60.0, GRID)
