@@ -26,6 +26,19 @@ use std::fmt::Write as _;
 /// The report's file name in an output directory.
 pub const REPORT_FILE: &str = "report.html";
 
+/// Colour `k` of the SVG plots' palette as `#rrggbb`, so both views of a
+/// line agree.
+fn color(k: usize) -> String {
+    let c = crate::plot::COLORS[k % crate::plot::COLORS.len()];
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
+/// `v` for a plotly trace: a value that is not finite (no value) becomes
+/// null, a gap, as in the SVG.
+fn finite(v: &[f64]) -> Vec<Option<f64>> {
+    v.iter().map(|x| x.is_finite().then_some(*x)).collect()
+}
+
 /// `s` escaped for HTML text and attribute values.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -203,13 +216,6 @@ impl Report {
                 .mounts()
                 .iter()
                 .map(|mount| {
-                    let kind = if mount.hydraulic.is_some() {
-                        "hydraulic (lumped)"
-                    } else if mount.measured_hydraulic {
-                        "hydraulic (measured table)"
-                    } else {
-                        "rubber"
-                    };
                     let three =
                         |v: &[f64; 3]| v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ");
                     let complex = mount
@@ -227,7 +233,7 @@ impl Report {
                         .join(", ");
                     vec![
                         mount.name.clone(),
-                        kind.to_string(),
+                        mount.kind_label().to_string(),
                         axis(&mount.position),
                         axis(&mount.axes.column(0).into_owned()),
                         axis(&mount.axes.column(2).into_owned()),
@@ -284,19 +290,12 @@ impl Report {
         for panel in &fig.panels {
             let mut plot = Plot::new();
             for line in &panel.lines {
-                // The SVG plots' colours, so both views of a line agree.
-                let c = crate::plot::COLORS[line.color % crate::plot::COLORS.len()];
-                let mut style = PlotLine::new()
-                    .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2))
-                    .width(2.0);
+                let mut style = PlotLine::new().color(color(line.color)).width(2.0);
                 if line.dashed {
                     style = style.dash(DashType::Dash);
                 }
-                // NaN (no value) becomes null: a gap, as in the SVG.
-                let y: Vec<Option<f64>> =
-                    line.y.iter().map(|v| v.is_finite().then_some(*v)).collect();
                 plot.add_trace(
-                    Scatter::new(fig.x.to_vec(), y)
+                    Scatter::new(fig.x.to_vec(), finite(&line.y))
                         .name(&line.label)
                         .mode(Mode::Lines)
                         .line(style),
@@ -340,20 +339,12 @@ impl Report {
         front: Option<(String, Vec<f64>, Vec<f64>)>,
     ) {
         let mut plot = Plot::new();
-        let finite = |v: &[f64]| -> Vec<Option<f64>> {
-            v.iter().map(|x| x.is_finite().then_some(*x)).collect()
-        };
         for (k, (name, x, y)) in traces.iter().enumerate() {
-            let c = crate::plot::COLORS[k % crate::plot::COLORS.len()];
             plot.add_trace(
                 Scatter::new(finite(x), finite(y))
                     .name(name)
                     .mode(Mode::Markers)
-                    .marker(
-                        plotly::common::Marker::new()
-                            .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2))
-                            .size(6),
-                    ),
+                    .marker(plotly::common::Marker::new().color(color(k)).size(6)),
             );
         }
         if let Some((name, x, y)) = front {
@@ -394,7 +385,6 @@ impl Report {
             .enumerate()
         {
             let value = |b: &(String, f64, f64)| if pick == 1 { b.1 } else { b.2 };
-            let c = crate::plot::COLORS[k];
             plot.add_trace(
                 plotly::Bar::new(
                     bars.iter().map(|b| value(b) - base).collect::<Vec<f64>>(),
@@ -402,10 +392,7 @@ impl Report {
                 )
                 .name(name)
                 .orientation(plotly::common::Orientation::Horizontal)
-                .marker(
-                    plotly::common::Marker::new()
-                        .color(format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)),
-                ),
+                .marker(plotly::common::Marker::new().color(color(k))),
             );
         }
         plot.set_layout(

@@ -83,11 +83,7 @@ pub fn check(args: &CheckArgs) -> Result<String> {
     let w = m.mounts().iter().map(|x| x.name.len()).max().unwrap_or(0);
     for mount in m.mounts() {
         let k = mount.stiffness;
-        let kind = match (&mount.hydraulic, mount.measured_hydraulic) {
-            (Some(_), _) => "hydraulic (lumped)",
-            (None, true) => "hydraulic (table)",
-            (None, false) => "rubber",
-        };
+        let kind = mount.kind_label();
         let mut line = format!(
             "  {:<w$}  {kind:<18}  k_u, k_v, k_w = {}, {}, {} kN/m",
             mount.name,

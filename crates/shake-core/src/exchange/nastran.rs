@@ -105,16 +105,10 @@ fn mount_bush(m: &Mount) -> Bush<'_> {
             ));
         }
     }
-    let what = if m.hydraulic.is_some() {
-        "hydraulic mount (lumped fluid model, condensed)"
-    } else if m.measured_hydraulic {
-        "hydraulic mount (measured axial characteristic)"
-    } else {
-        "rubber mount"
-    };
+    let what = format!("{} mount", m.kind_label());
     Bush {
         name: &m.name,
-        what: what.into(),
+        what,
         powertrain_point: m.position,
         body_point: m.position,
         axes: m.axes,

@@ -155,6 +155,16 @@ impl Mount {
     pub fn is_hydraulic(&self) -> bool {
         self.hydraulic.is_some() || self.measured_hydraulic
     }
+
+    /// What kind of mount this is, for tables and headers:
+    /// `hydraulic (lumped)`, `hydraulic (table)` or `rubber`.
+    pub fn kind_label(&self) -> &'static str {
+        match (&self.hydraulic, self.measured_hydraulic) {
+            (Some(_), _) => "hydraulic (lumped)",
+            (None, true) => "hydraulic (table)",
+            (None, false) => "rubber",
+        }
+    }
 }
 
 /// Rotational stiffness of a mount about its local axes u, v, w.
