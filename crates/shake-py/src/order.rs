@@ -220,6 +220,12 @@ impl PyOrderResponse {
                 "phase_deg" => {
                     PyArray1::from_iter(py, rows.iter().map(|r| r.phase_deg())).into_any()
                 }
+                "unit" => rows
+                    .iter()
+                    .map(|r| r.unit)
+                    .collect::<Vec<_>>()
+                    .into_pyobject(py)?
+                    .into_any(),
                 other => {
                     return Err(pyo3::exceptions::PyRuntimeError::new_err(format!(
                         "order column `{other}` of the core is not mapped in shake._shake.OrderResponse.table"

@@ -97,3 +97,4 @@ def test_mount_stiffness_csv(cli_run):
         k = m.hydraulic_mount_stiffness(name, rows["frequency_hz"].to_numpy())
         np.testing.assert_array_equal(k.real, rows["real"])
         np.testing.assert_array_equal(k.imag, rows["imag"])
+        assert set(rows["unit"]) == {"N/m"}

@@ -181,7 +181,7 @@ def test_value_at_rpm_is_solved_there(hem):
 def test_to_pandas_is_the_core_table(hem):
     o = hem.order_response(RPM[:3])
     df = o.to_pandas()
-    assert list(df.columns) == ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"]
+    assert list(df.columns) == ["rpm", "frequency_hz", "response", "magnitude", "phase_deg", "unit"]
     assert df.attrs["excitation"] == "crank_torque"
     names = list(df["response"].astype(str).unique())
     assert "accel:seat.driver" in names and "force:body.resultant.z" in names
@@ -189,6 +189,9 @@ def test_to_pandas_is_the_core_table(hem):
     z = o.response("accel:seat.driver")[1]
     assert row["magnitude"].item() == abs(z)
     assert row["phase_deg"].item() == pytest.approx(np.degrees(np.angle(z)), abs=1e-12)
+    assert row["unit"].item() == o.response_unit("accel:seat.driver") == "m/s^2"
+    force = df[(df.rpm == 610.0) & (df.response == "force:body.resultant.z")]
+    assert force["unit"].item() == "N"
 
 
 def read_csv(path):
@@ -213,6 +216,7 @@ def test_python_equals_cli(hem, shake_cli, tmp_path):
     assert list(df["response"].astype(str)) == [r[2] for r in rows]
     np.testing.assert_array_equal(df["magnitude"], [float(r[3]) for r in rows])
     np.testing.assert_array_equal(df["phase_deg"], [float(r[4]) for r in rows])
+    assert list(df["unit"].astype(str)) == [r[5] for r in rows]
     # the idle values
     p = subprocess.run(
         [str(shake_cli), "idle", "example:sedan-hem", "--idle-rpm", "800", "--json"],

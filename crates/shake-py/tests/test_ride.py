@@ -84,11 +84,14 @@ def test_to_pandas_equals_ride_psd_csv(shake_cli, tmp_path, ride_c60):
     with open(tmp_path / "o" / "ride_psd.csv", newline="", encoding="utf-8") as f:
         header, *rows = list(csv.reader(f))
     cli = pd.DataFrame(
-        {name: [row[i] if name == "response" else float(row[i]) for row in rows]
+        {name: [row[i] if name in ("response", "unit") else float(row[i]) for row in rows]
          for i, name in enumerate(header)}
     )
     df = ride_c60.to_pandas()
-    assert list(df.columns) == ["frequency_hz", "response", "psd"]
+    assert list(df.columns) == header == ["frequency_hz", "response", "psd", "unit"]
+    assert list(df["unit"].astype(str)) == list(cli["unit"])
+    seat = df[df["response"] == SEAT]
+    assert set(seat["unit"].astype(str)) == {"(m/s^2)^2/Hz"}
     assert len(df) == len(cli) == len(GRID) * len(ride_c60.response_names)
     assert list(df["response"].astype(str)) == list(cli["response"])
     np.testing.assert_array_equal(df["frequency_hz"].to_numpy(), cli["frequency_hz"].to_numpy())
@@ -290,8 +293,9 @@ def test_random_time_history_is_reproducible_and_equals_the_cli(hem, shake_cli):
                  "--time-domain", "--duration-s", "20", "--seed", "7")
     assert j["results"][0] == {"response": SEAT, **m}
     df = a.to_pandas()
-    assert list(df.columns) == ["time_s", "response", "value", "weighted"]
+    assert list(df.columns) == ["time_s", "response", "value", "weighted", "unit"]
     assert len(df) == len(a.time_s)
+    assert set(df["unit"].astype(str)) == {"m/s^2"}
 
 
 def test_profile_time_history_and_bad_arguments(hem):

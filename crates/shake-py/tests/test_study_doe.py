@@ -113,8 +113,15 @@ def test_the_designs_and_metrics_are_those_of_shake_cli_study(tmp_path, shake_cl
         designs = shake.latin_hypercube(bounds, 20, seed=7)
     else:
         designs = shake.full_factorial(bounds, [3, 2])
-    assert table[params].to_numpy(dtype=np.float64).tobytes() == designs.tobytes()
     metrics = ["peak:accel:seat.driver:LF+RF", "powertrain_hz:z"]
     cli_grid = 0.5 + 0.05 * np.arange(591)  # the CLI's "0.5:30:0.05": start + i step
     study = shake.Study(hem, params, metrics, cli_grid, band=(4, 25))
-    assert table[metrics].to_numpy(dtype=np.float64).tobytes() == study.evaluate(designs).tobytes()
+    # the CLI's header cells are NAME [UNIT], with the units Python gives
+    units = study.units
+    assert units == {params[0]: "N/m", params[1]: "N/m", metrics[0]: "(m/s^2)/m", metrics[1]: "Hz"}
+    column = {name: f"{name} [{unit}]" for name, unit in units.items()}
+    assert list(table.columns) == ["design", *column.values(), "error"]
+    assert table[[column[p] for p in params]].to_numpy(dtype=np.float64).tobytes() == designs.tobytes()
+    values = study.evaluate(designs)
+    assert table[[column[m] for m in metrics]].to_numpy(dtype=np.float64).tobytes() == values.tobytes()
+    assert study.to_pandas().attrs["units"] == units

@@ -11,11 +11,12 @@ use crate::output::format::{field, percent, sig, Num};
 use crate::plot::{self, Figure, Legend, Line, Panel};
 use crate::ride_args::{CompareRideArgs, RIDE_FREQ_DEFAULT};
 use shake_core::ride::{BandCoverage, RideSpeedSweep, Road};
+use shake_core::Quantity;
 use std::fmt::Write as _;
 
 /// Header of `compare_ride.csv`.
 pub const COMPARE_RIDE_HEADER: &str =
-    "speed_kmh,response,weighting,a_model,a_rms,a_weighted_rms,b_model,b_rms,b_weighted_rms,weighted_change_percent";
+    "speed_kmh,response,weighting,a_model,a_rms,a_weighted_rms,b_model,b_rms,b_weighted_rms,weighted_change_percent,unit";
 
 /// The ride comparison: its table text, its CSV text and, for a speed
 /// sweep, the plot of a_w against speed.
@@ -147,7 +148,7 @@ pub fn compare_ride(
             );
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 Num(v),
                 field(name),
                 w.name(),
@@ -157,7 +158,8 @@ pub fn compare_ride(
                 field(sb.loaded.model.name()),
                 Num(rb.rms),
                 Num(rb.weighted_rms),
-                Num(change)
+                Num(change),
+                Quantity::Acceleration.unit(),
             );
         }
     }

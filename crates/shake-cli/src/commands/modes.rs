@@ -74,7 +74,9 @@ pub fn modes(args: &ModesArgs) -> Result<String> {
     if let Some(mut o) = dir {
         o.write_bytes(REPORT_FILE, report(&loaded, &full, &pt).render().as_bytes())?;
         o.write("modes.csv", |w| csv::write_modes(w, &full))?;
-        o.write("mode_shapes.csv", |w| csv::write_mode_shapes(w, &full))?;
+        o.write("mode_shapes.csv", |w| {
+            csv::write_mode_shapes(w, &full, m.dofs().kinds())
+        })?;
         o.write("powertrain_modes.csv", |w| {
             csv::write_powertrain_modes(w, &pt)
         })?;

@@ -34,12 +34,13 @@ STUDY.yaml names the parameters (path and range), the metrics, the grid and band
 (objective, constraints, method gradient | differential_evolution); see docs/study-cli.md.
 
 Files of the result in --out:
-  designs.csv       design,<parameter paths (SI)>,<metrics>,error; one row per design (DOE), or
-                    the start (0) and best (1) designs (optimisation); a failed design has NaN
-                    metrics and its reason in `error`
+  designs.csv       design,<parameter paths>,<metrics>,error, each header `NAME [UNIT]` (SI);
+                    one row per design (DOE), or the start (0) and best (1) designs
+                    (optimisation); a failed design has NaN metrics and its reason in `error`
   best.yaml         the best design as a model file (DOE: smallest first metric)
   sensitivity.csv   metric,parameter,parameter_value,metric_value,derivative,elasticity,
-                    derivative_unit at the base (DOE) or best (optimisation) design
+                    derivative_unit,parameter_unit,metric_unit at the base (DOE) or best
+                    (optimisation) design
   tornado.svg       the first metric (DOE) or the objective with each parameter at its bounds
   param_<path>.svg  each metric against the parameter (DOE)
   history.csv/.svg  best objective and constraint violation per iteration (optimisation)
@@ -264,7 +265,8 @@ fn sensitivity(
                 parameter_value: x[j],
                 metric_value: m[i],
                 derivative: jac[i * np + j],
-                derivative_unit: format!("({})/({})", metric.unit(model), p.unit()),
+                parameter_unit: p.unit(),
+                metric_unit: metric.unit(model),
             });
         }
     }
@@ -466,11 +468,14 @@ pub fn study(args: &StudyArgs) -> Result<String> {
     }
 
     // Write.
+    let param_units: Vec<&str> = spec.study.params().iter().map(|p| p.unit()).collect();
+    let columns = study_csv::Column::zip;
+    let metric_units: Vec<&str> = units.iter().map(String::as_str).collect();
     dir.write("designs.csv", |w| {
         study_csv::write_designs(
             w,
-            &param_names,
-            &metric_names,
+            &columns(&param_names, &param_units),
+            &columns(&metric_names, &metric_units),
             &found.designs,
             &found.metrics,
             &found.errors,
@@ -483,7 +488,9 @@ pub fn study(args: &StudyArgs) -> Result<String> {
         dir.write("sensitivity.csv", |w| study_csv::write_sensitivity(w, rows))?;
     }
     if let Some(o) = &found.optimum {
-        dir.write("history.csv", |w| study_csv::write_history(w, &o.history))?;
+        dir.write("history.csv", |w| {
+            study_csv::write_history(w, &o.history, &units[found.objective.metric])
+        })?;
     }
     for (file, svg) in &plots {
         dir.write_bytes(file, svg.as_bytes())?;

@@ -3,6 +3,7 @@
 
 use super::format::{field, Num};
 use crate::grid::Band;
+use shake_core::model::DofKind;
 use shake_core::modes::{energy_percent_name, Modes, PowertrainModes};
 use shake_core::{phase_deg, Comparison, FrequencyResponse, OrderResponse, Peak, ResponseId};
 use std::io::{self, Write};
@@ -12,7 +13,10 @@ pub const FRF_HEADER: &str = "frequency_hz,response,input,real,imag,magnitude,ph
 /// Header of `peaks.csv`.
 pub const PEAKS_HEADER: &str = "response,input,unit,frequency_hz,magnitude,at_band_edge,band";
 /// Header of `mount_stiffness.csv`.
-pub const MOUNT_STIFFNESS_HEADER: &str = "frequency_hz,mount,real,imag,magnitude,loss_angle_deg";
+pub const MOUNT_STIFFNESS_HEADER: &str =
+    "frequency_hz,mount,real,imag,magnitude,loss_angle_deg,unit";
+/// Header of `mode_shapes.csv`.
+pub const MODE_SHAPES_HEADER: &str = "mode,frequency_hz,dof,shape,unit";
 
 /// Header of `static.csv`.
 pub const STATIC_HEADER: &str =
@@ -129,7 +133,7 @@ pub fn write_peaks(
 }
 
 /// `mount_stiffness.csv`: every hydraulic mount at every frequency
-/// (frequency outermost), N/m, body held fixed.
+/// (frequency outermost), N/m (the `unit` column), body held fixed.
 pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Result<()> {
     writeln!(w, "{MOUNT_STIFFNESS_HEADER}")?;
     let names: Vec<String> = r
@@ -143,7 +147,7 @@ pub fn write_mount_stiffness(w: &mut dyn Write, r: &FrequencyResponse) -> io::Re
             let k = r.hydraulic_stiffness[[i, m]];
             writeln!(
                 w,
-                "{},{name},{},{},{},{}",
+                "{},{name},{},{},{},{},N/m",
                 Num(f),
                 Num(k.re),
                 Num(k.im),
@@ -190,18 +194,19 @@ pub fn write_comparison_rows(w: &mut dyn Write, c: &Comparison, band: Band) -> i
 
 /// `order.csv`: the core's one table of an order response
 /// ([`OrderResponse::COLUMNS`]), one row per engine speed (outermost) and
-/// response, magnitudes in the response's SI unit.
+/// response, magnitudes in the response's SI unit (the `unit` column).
 pub fn write_order(w: &mut dyn Write, r: &OrderResponse) -> io::Result<()> {
     writeln!(w, "{}", OrderResponse::COLUMNS.join(","))?;
     for row in r.rows() {
         writeln!(
             w,
-            "{},{},{},{},{}",
+            "{},{},{},{},{},{}",
             Num(row.rpm),
             Num(row.frequency_hz),
             field(&row.response),
             Num(row.magnitude()),
             Num(row.phase_deg()),
+            field(row.unit),
         )?;
     }
     Ok(())
@@ -239,14 +244,21 @@ pub fn write_modes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
 
 /// `mode_shapes.csv`: the undamped mode shapes, mass-normalised
 /// (`Phi^T M Phi = I`): one row per mode (outer) and DOF, the shape's
-/// component in m or rad per unit modal coordinate (`sqrt(kg)` scaled).
-pub fn write_mode_shapes(w: &mut dyn Write, m: &Modes) -> io::Result<()> {
-    writeln!(w, "mode,frequency_hz,dof,shape")?;
+/// component in m or rad per unit modal coordinate, whose unit is
+/// `kg^(1/2) m`: `kg^(-1/2)` for a displacement DOF and `rad/(kg^(1/2) m)`
+/// for a rotation (`kinds`, one per DOF).
+pub fn write_mode_shapes(w: &mut dyn Write, m: &Modes, kinds: &[DofKind]) -> io::Result<()> {
+    writeln!(w, "{MODE_SHAPES_HEADER}")?;
     for j in 0..m.frequency_hz.len() {
-        for (i, dof) in m.dof_names.iter().enumerate() {
+        for ((i, dof), kind) in m.dof_names.iter().enumerate().zip(kinds) {
+            let unit = if kind.is_rotation() {
+                "rad/(kg^(1/2) m)"
+            } else {
+                "kg^(-1/2)"
+            };
             writeln!(
                 w,
-                "{},{},{},{}",
+                "{},{},{},{},{unit}",
                 j + 1,
                 Num(m.frequency_hz[j]),
                 field(dof),

@@ -84,13 +84,29 @@ fn order_csv_is_the_core_table() {
     );
     let csv = Csv::read(&o.join("order.csv"));
     assert_eq!(csv.header, OrderResponse::COLUMNS.join(","));
-    assert_eq!(csv.header, "rpm,frequency_hz,response,magnitude,phase_deg");
+    assert_eq!(
+        csv.header,
+        "rpm,frequency_hz,response,magnitude,phase_deg,unit"
+    );
     let r = core(&Model::example("sedan-hem").unwrap(), &rpm_grid(), 60.0);
     let rows: Vec<_> = r.rows().collect();
     assert_eq!(csv.rows.len(), rows.len());
     assert!(rows.len() >= 241 * 40, "{}", rows.len());
     for (line, row) in csv.rows.iter().zip(&rows) {
         assert_eq!(line[csv.col("response")], row.response);
+        // The unit follows from the response's kind, independently of the core.
+        let name = row.response.as_str();
+        let rotation = [".rx", ".ry", ".rz"].iter().any(|r| name.ends_with(r));
+        let expected = match name.split(':').next().unwrap() {
+            "accel" if rotation => "rad/s^2",
+            "accel" => "m/s^2",
+            "disp" if rotation => "rad",
+            "disp" | "deflection" => "m",
+            "force" => "N",
+            "moment" => "N m",
+            _ => "1",
+        };
+        assert_eq!(line[csv.col("unit")], expected, "{line:?}");
         for (name, v) in [
             ("rpm", row.rpm),
             ("frequency_hz", row.frequency_hz),

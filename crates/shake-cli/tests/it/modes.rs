@@ -53,7 +53,7 @@ fn full_vehicle_and_powertrain_modes() {
     // The shapes are the core's exactly, and mass-normalised: from the
     // file alone, Phi^T M Phi = I with the model's mass matrix.
     let shapes = Csv::read(&d.join("mode_shapes.csv"));
-    assert_eq!(shapes.header, "mode,frequency_hz,dof,shape");
+    assert_eq!(shapes.header, "mode,frequency_hz,dof,shape,unit");
     let n = modes.frequency_hz.len();
     assert_eq!(shapes.rows.len(), n * n);
     let mut phi = vec![vec![0.0; n]; n]; // phi[dof][mode]
@@ -61,6 +61,15 @@ fn full_vehicle_and_powertrain_modes() {
         let (j, i) = (k / n, k % n);
         assert_eq!(row[2], modes.dof_names[i]);
         phi[i][j] = shapes.num(row, "shape");
+        // Phi^T M Phi = I: a translation's component is m per (kg^(1/2) m),
+        // a rotation's rad per (kg^(1/2) m).
+        let rotation = [".rx", ".ry", ".rz"].iter().any(|r| row[2].ends_with(r));
+        let unit = if rotation {
+            "rad/(kg^(1/2) m)"
+        } else {
+            "kg^(-1/2)"
+        };
+        assert_eq!(row[shapes.col("unit")], unit, "{row:?}");
         assert_eq!(phi[i][j], modes.shapes[(i, j)]);
     }
     let m = shake_core::assemble(&model).m;

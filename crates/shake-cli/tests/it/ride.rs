@@ -174,7 +174,7 @@ fn files_hold_the_cores_numbers_exactly() {
     let ride = Csv::read(&dir.join("ride.csv"));
     assert_eq!(
         ride.header,
-        "speed_kmh,response,rms,weighting,weighted_rms,comfort,covered_lo_hz,covered_hi_hz,band_complete"
+        "speed_kmh,response,rms,weighting,weighted_rms,comfort,covered_lo_hz,covered_hi_hz,band_complete,unit"
     );
     assert_eq!(ride.rows.len(), 1);
     let row = ride.row(&[("response", "accel:seat.driver")]);
@@ -185,9 +185,11 @@ fn files_hold_the_cores_numbers_exactly() {
         core.weighted_rms(seat, Weighting::Wk).unwrap()
     );
     assert_eq!(row[ride.col("band_complete")], "true");
+    assert_eq!(row[ride.col("unit")], "m/s^2");
 
     let psd = Csv::read(&dir.join("ride_psd.csv"));
-    assert_eq!(psd.header, "frequency_hz,response,psd");
+    assert_eq!(psd.header, "frequency_hz,response,psd,unit");
+    assert_eq!(psd.rows[0][3], "(m/s^2)^2/Hz");
     // Every response but the isolations (ratios, with no PSD).
     let n_resp = ResponseId::all(core.labels())
         .iter()
@@ -408,6 +410,7 @@ fn compare_shows_a_w_of_both_models() {
     assert_eq!(csv.num(row, "a_weighted_rms"), a);
     assert_eq!(csv.num(row, "b_weighted_rms"), b);
     assert_eq!(csv.num(row, "weighted_change_percent"), 100.0 * (b - a) / a);
+    assert_eq!(row[csv.col("unit")], "m/s^2");
     // The peak table is still there.
     assert!(
         r.stdout.contains("A = sedan-rubber, B = sedan-hem"),
@@ -583,7 +586,8 @@ fn a_measured_profile_gives_a_time_history() {
     assert_eq!(files, ["ride.txt", "ride_time.csv", "ride_time.svg"]);
     assert_svg(&dir.join("ride_time.svg"));
     let csv = Csv::read(&dir.join("ride_time.csv"));
-    assert_eq!(csv.header, "time_s,response,value,weighted");
+    assert_eq!(csv.header, "time_s,response,value,weighted,unit");
+    assert!(csv.rows.iter().all(|r| r[csv.col("unit")] == "m/s^2"));
     // The CLI's numbers are the core's.
     let m = model("sedan-hem");
     let tab = profile(4001, 400.0);

@@ -254,9 +254,10 @@ fn hydraulic_mount_stiffness_and_plots() {
     let csv = Csv::read(&o.join("mount_stiffness.csv"));
     assert_eq!(
         csv.header,
-        "frequency_hz,mount,real,imag,magnitude,loss_angle_deg"
+        "frequency_hz,mount,real,imag,magnitude,loss_angle_deg,unit"
     );
     assert_eq!(csv.rows.len(), 591);
+    assert!(csv.rows.iter().all(|r| r[csv.col("unit")] == "N/m"));
     // The example's documented mount: loss-angle peak 52.7 deg near 9.63 Hz.
     let best = csv
         .rows

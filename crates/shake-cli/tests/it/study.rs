@@ -67,14 +67,14 @@ fn latin_hypercube_writes_every_design_and_a_best_yaml_that_reproduces_it() {
     let csv = Csv::read(&out.join("designs.csv"));
     assert_eq!(
         csv.header,
-        "design,mounts.left.stiffness.w,mounts.front.stiffness.w,\
-         peak:accel:seat.driver:LF+RF,powertrain_hz:z,error"
+        "design,mounts.left.stiffness.w [N/m],mounts.front.stiffness.w [N/m],\
+         peak:accel:seat.driver:LF+RF [(m/s^2)/m],powertrain_hz:z [Hz],error"
     );
     assert_eq!(csv.rows.len(), 20);
     let (left, front, peak) = (
-        csv.col("mounts.left.stiffness.w"),
-        csv.col("mounts.front.stiffness.w"),
-        csv.col("peak:accel:seat.driver:LF+RF"),
+        csv.col("mounts.left.stiffness.w [N/m]"),
+        csv.col("mounts.front.stiffness.w [N/m]"),
+        csv.col("peak:accel:seat.driver:LF+RF [(m/s^2)/m]"),
     );
     for (i, row) in csv.rows.iter().enumerate() {
         assert_eq!(row[0], i.to_string());
@@ -98,13 +98,18 @@ fn latin_hypercube_writes_every_design_and_a_best_yaml_that_reproduces_it() {
         &["peak:accel:seat.driver:LF+RF", "powertrain_hz:z"],
     );
     assert!(close(got[0], num(&best[peak]), 1e-9), "{got:?} vs {best:?}");
-    assert!(close(got[1], num(&best[csv.col("powertrain_hz:z")]), 1e-9));
+    assert!(close(
+        got[1],
+        num(&best[csv.col("powertrain_hz:z [Hz]")]),
+        1e-9
+    ));
     assert!(r.stdout.contains("20 designs, 0 failed"), "{}", r.stdout);
 
     let s = Csv::read(&out.join("sensitivity.csv"));
     assert_eq!(
         s.header,
-        "metric,parameter,parameter_value,metric_value,derivative,elasticity,derivative_unit"
+        "metric,parameter,parameter_value,metric_value,derivative,elasticity,derivative_unit,\
+         parameter_unit,metric_unit"
     );
     assert_eq!(s.rows.len(), 4);
     // A stiffer mount raises the powertrain bounce frequency.
@@ -113,6 +118,11 @@ fn latin_hypercube_writes_every_design_and_a_best_yaml_that_reproduces_it() {
         ("parameter", "mounts.left.stiffness.w"),
     ]);
     assert!(num(&row[s.col("derivative")]) > 0.0);
+    assert_eq!(row[s.col("derivative_unit")], "(Hz)/(N/m)");
+    assert_eq!(
+        (&*row[s.col("parameter_unit")], &*row[s.col("metric_unit")]),
+        ("N/m", "Hz")
+    );
     let svg = std::fs::read_to_string(out.join("tornado.svg")).unwrap();
     assert!(svg.contains("mounts.left.stiffness.w"));
 }
@@ -138,14 +148,14 @@ fn differential_evolution_honours_its_constraints_and_best_yaml_reproduces_it() 
     let csv = Csv::read(&out.join("designs.csv"));
     assert_eq!(csv.rows.len(), 2);
     let best = &csv.rows[1];
-    let bounce = num(&best[csv.col("powertrain_hz:z")]);
-    let roll = num(&best[csv.col("decoupling:roll")]);
+    let bounce = num(&best[csv.col("powertrain_hz:z [Hz]")]);
+    let roll = num(&best[csv.col("decoupling:roll [%]")]);
     assert!(
         (8.2 * (1.0 - 1e-5)..=9.0 * (1.0 + 1e-5)).contains(&bounce),
         "{bounce}"
     );
     assert!(roll >= 57.0 * (1.0 - 1e-5), "{roll}");
-    let peak = num(&best[csv.col("peak:accel:seat.driver:LF+RF")]);
+    let peak = num(&best[csv.col("peak:accel:seat.driver:LF+RF [(m/s^2)/m]")]);
     assert_eq!(
         json["best"]["metrics"]["peak:accel:seat.driver:LF+RF"],
         peak
@@ -160,6 +170,10 @@ fn differential_evolution_honours_its_constraints_and_best_yaml_reproduces_it() 
     // best objective among feasible designs never rising once feasible.
     let h = Csv::read(&out.join("history.csv"));
     assert_eq!(h.rows.len(), 11);
+    assert!(h
+        .rows
+        .iter()
+        .all(|r| r[h.col("objective_unit")] == "(m/s^2)/m"));
     let col = h.col("best_objective");
     let viol = h.col("best_violation");
     for w in h.rows.windows(2) {
@@ -298,7 +312,10 @@ fn an_invalid_design_among_valid_ones_is_reported_and_the_others_kept() {
     assert!(!out.join("sensitivity.csv").exists());
     let csv = Csv::read(&out.join("designs.csv"));
     assert_eq!(csv.rows.len(), 3);
-    let (peak, err) = (csv.col("peak:accel:seat.driver:LF+RF"), csv.col("error"));
+    let (peak, err) = (
+        csv.col("peak:accel:seat.driver:LF+RF [(m/s^2)/m]"),
+        csv.col("error"),
+    );
     assert!(num(&csv.rows[0][peak]) > 0.0 && csv.rows[0][err].is_empty());
     assert!(num(&csv.rows[2][peak]) > 0.0 && csv.rows[2][err].is_empty());
     assert!(num(&csv.rows[1][peak]).is_nan());
@@ -339,10 +356,10 @@ fn the_gradient_method_lowers_the_objective_within_the_bounds() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let json: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     let csv = Csv::read(&t.path().join("o/designs.csv"));
-    let peak = csv.col("peak:accel:seat.driver:LF+RF");
+    let peak = csv.col("peak:accel:seat.driver:LF+RF [(m/s^2)/m]");
     let (start, best) = (num(&csv.rows[0][peak]), num(&csv.rows[1][peak]));
     assert!(best <= start, "{best} > {start}");
-    let k = num(&csv.rows[1][csv.col("mounts.left.stiffness.w")]);
+    let k = num(&csv.rows[1][csv.col("mounts.left.stiffness.w [N/m]")]);
     assert!((0.6 * 1.8e5 * (1.0 - 1e-12)..=1.4 * 1.8e5 * (1.0 + 1e-12)).contains(&k));
     assert_eq!(json["best"]["feasible"], true);
 }

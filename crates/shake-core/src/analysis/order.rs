@@ -164,9 +164,16 @@ pub struct OrderResponse {
 
 impl OrderResponse {
     /// The columns of an order table, in the order [`OrderResponse::rows`]
-    /// fills them (`magnitude` and `phase_deg` from [`OrderRow`]).
-    pub const COLUMNS: [&'static str; 5] =
-        ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"];
+    /// fills them (`magnitude` and `phase_deg` from [`OrderRow`]; `unit`
+    /// the response's SI unit, of the magnitude).
+    pub const COLUMNS: [&'static str; 6] = [
+        "rpm",
+        "frequency_hz",
+        "response",
+        "magnitude",
+        "phase_deg",
+        "unit",
+    ];
 
     /// Labels of the responses (one input per excitation of a load, six
     /// for an engine); parse response names against them

@@ -232,7 +232,14 @@ fn rows_hold_every_response_then_the_resultant_force_per_rpm() {
         .unwrap();
     assert_eq!(
         OrderResponse::COLUMNS,
-        ["rpm", "frequency_hz", "response", "magnitude", "phase_deg"]
+        [
+            "rpm",
+            "frequency_hz",
+            "response",
+            "magnitude",
+            "phase_deg",
+            "unit"
+        ]
     );
     let ids = r.unit_response().response_ids();
     let rows: Vec<_> = r.rows().collect();

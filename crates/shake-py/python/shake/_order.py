@@ -286,14 +286,16 @@ class OrderResponse(_Wrapper):
         pandas.DataFrame
             The core's columns, in its order: ``rpm``, ``frequency_hz``,
             ``response`` (a categorical), ``magnitude`` (in the response's
-            unit) and ``phase_deg``; one row per engine speed (outer) and
-            response. ``.attrs`` holds ``excitation``, ``order`` and
+            unit), ``phase_deg`` and ``unit`` (the response's SI unit, a
+            categorical); one row per engine speed (outer) and response.
+            ``.attrs`` holds ``excitation``, ``order`` and
             ``excitation_unit``.
         """
         pd = _require_pandas()
         columns: Dict[str, Any] = dict(self._inner.table())
-        if "response" in columns:
-            columns["response"] = pd.Categorical(columns["response"])
+        for name in ("response", "unit"):
+            if name in columns:
+                columns[name] = pd.Categorical(columns[name])
         df = pd.DataFrame(columns)
         df.attrs.update(
             excitation=self.excitation, order=self.order, excitation_unit=self.excitation_unit

@@ -355,19 +355,31 @@ def weighting(name: str, frequency_hz: Any) -> np.ndarray:
 
 
 def _long_table(
-    pd: Any, outer: str, outer_values: np.ndarray, names: List[str], columns: Dict[str, np.ndarray]
+    pd: Any,
+    outer: str,
+    outer_values: np.ndarray,
+    names: List[str],
+    columns: Dict[str, np.ndarray],
+    units: List[str],
 ) -> "pandas.DataFrame":
     """A long table with rows over ``outer_values`` (outer) and ``names``
     (inner): column ``outer``, ``response`` (a categorical in ``names``
-    order), then each of ``columns``, an ``(n_outer, n_names)`` array."""
+    order), then each of ``columns``, an ``(n_outer, n_names)`` array, and
+    ``unit``, a categorical with ``units[k]`` on the rows of ``names[k]``."""
     n = len(names)
+    codes = np.tile(np.arange(n), len(outer_values))
     table: Dict[str, Any] = {
         outer: np.repeat(outer_values, n),
-        "response": pd.Categorical.from_codes(
-            np.tile(np.arange(n), len(outer_values)), categories=names
-        ),
+        "response": pd.Categorical.from_codes(codes, categories=names),
     }
     table.update((name, column.reshape(-1)) for name, column in columns.items())
+    distinct = list(dict.fromkeys(units))
+    table["unit"] = pd.Categorical.from_codes(
+        np.asarray([distinct.index(u) for u in units], dtype=np.int64)[codes]
+        if n
+        else np.zeros(0, dtype=np.int64),
+        categories=distinct,
+    )
     return pd.DataFrame(table)
 
 
@@ -569,12 +581,14 @@ class RideResponse(_AtSpeed):
         -------
         pandas.DataFrame
             Columns ``frequency_hz``, ``response`` (categorical, in
-            :attr:`response_names` order), ``psd`` ((unit)^2/Hz); rows over
-            frequency (outer) and response (inner).
+            :attr:`response_names` order), ``psd`` and ``unit`` (categorical:
+            :meth:`psd_unit`, (unit)^2/Hz); rows over frequency (outer) and
+            response (inner).
         """
         pd = _require_pandas()
         names, table = self._inner.psd_table()
-        return _long_table(pd, "frequency_hz", self.frequency_hz, names, {"psd": table})
+        units = [self.psd_unit(n) for n in names]
+        return _long_table(pd, "frequency_hz", self.frequency_hz, names, {"psd": table}, units)
 
     def __len__(self) -> int:
         return len(self.frequency_hz)
@@ -725,16 +739,22 @@ class TimeHistory(_AtSpeed):
         -------
         pandas.DataFrame
             Columns ``time_s``, ``response`` (categorical), ``value`` and
-            ``weighted`` (Wk; m/s^2); rows over time (outer) and seat track.
+            ``weighted`` (Wk), ``unit`` (m/s^2); rows over time (outer) and
+            seat track.
         """
         pd = _require_pandas()
         names = [n for n in self.response_names if n.startswith("accel:seat.")]
         t = self.time_s
         if not names:
-            return pd.DataFrame({"time_s": [], "response": [], "value": [], "weighted": []})
+            return pd.DataFrame(
+                {"time_s": [], "response": [], "value": [], "weighted": [], "unit": []}
+            )
         value = np.stack([self.response(n) for n in names], axis=1)
         weighted = np.stack([self.weighted(n) for n in names], axis=1)
-        return _long_table(pd, "time_s", t, names, {"value": value, "weighted": weighted})
+        units = ["m/s^2"] * len(names)
+        return _long_table(
+            pd, "time_s", t, names, {"value": value, "weighted": weighted}, units
+        )
 
     def __len__(self) -> int:
         return len(self.time_s)

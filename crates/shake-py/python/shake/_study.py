@@ -417,6 +417,8 @@ class Study:
             Index ``design`` (the row of ``designs``); one column per
             parameter (its values, SI), one per metric, and ``error``: why
             the design failed, empty for designs that did not.
+            ``.attrs["units"]`` is :attr:`units` (the CLI's designs.csv
+            writes the same columns as ``NAME [UNIT]``).
 
         Raises
         ------
@@ -438,6 +440,7 @@ class Study:
         columns["error"] = why
         df = pd.DataFrame(columns)
         df.index.name = "design"
+        df.attrs["units"] = self.units
         return df
 
     def optimize(
