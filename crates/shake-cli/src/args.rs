@@ -52,7 +52,8 @@ pub enum Command {
     /// about the CoG, mount axes as u and w (a model file that reads back equal).
     Convert(ConvertArgs),
     /// Write a model's mounts and links for another tool: a Nastran
-    /// bulk-data include (GRID, CORD2R, CBUSH, PBUSH, PBUSHT, TABLED1).
+    /// bulk-data include (GRID, CORD2R, CBUSH, PBUSH, PBUSHT, TABLED1) or
+    /// Adams bushing property files.
     #[command(after_help = EXPORT_AFTER_HELP)]
     Export(ExportArgs),
     /// Modes of the full vehicle and of the powertrain mounting system
@@ -118,7 +119,7 @@ impl Command {
         match self {
             Command::Example(_) | Command::Completions(_) | Command::Man(_) => true,
             Command::Convert(a) => a.out.as_os_str() == "-",
-            Command::Export(a) => a.nastran.as_os_str() == "-",
+            Command::Export(a) => a.nastran.as_deref().is_some_and(|p| p.as_os_str() == "-"),
             Command::Modes(a) => a.json,
             Command::Idle(a) => a.json,
             Command::Engine(a) => a.json,
@@ -506,9 +507,18 @@ K(f) = Re K*(f) and B(f) = Im K*(f) / (2 pi f), so K + j 2 pi f B is shake's K*(
 FILE follows the single-file rule of `convert`: `-` is standard output, a new or regular
 file is replaced atomically, anything else is refused.
 
+The Adams directory (--adams DIR) holds one bushing property file per element,
+`mount_<name>.bus` and `link_<name>.bus` (TeimOrbit; units meter, radians, newton, kg,
+second): six linear force or torque curves K x and six damping constants C, linear at
+--at-hz f (K = Re K*(f), C = Im K*(f) / (2 pi f): exact at f) or static rates and viscous
+damping without it; `bushings.csv` gives each element's I (powertrain) and J (body) points
+and axes, which a property file cannot hold. DIR is an output directory like `run --out`:
+replaced whole or not at all.
+
 Examples:
   shake-cli export example:sedan-hem --nastran mounts.bdf
-  shake-cli export car.yaml --nastran car-mounts.bdf --freq 1:100:0.5 --id-offset 9000000";
+  shake-cli export car.yaml --nastran car-mounts.bdf --freq 1:100:0.5 --id-offset 9000000
+  shake-cli export example:sedan-hem --adams bushings --at-hz 25";
 
 /// `shake-cli export`.
 #[derive(Debug, Args)]
@@ -520,8 +530,23 @@ pub struct ExportArgs {
     pub operating_point: OperatingPointArgs,
     /// Write the mounts and links as a Nastran bulk-data include to FILE
     /// (`-`: standard output).
-    #[arg(long, value_name = "FILE.bdf")]
-    pub nastran: PathBuf,
+    #[arg(long, value_name = "FILE.bdf", required_unless_present = "adams")]
+    pub nastran: Option<PathBuf>,
+    /// Write the mounts and links as Adams bushing property files (one
+    /// `.bus` per element) and `bushings.csv` (their points and axes) to
+    /// DIR, an output directory like `run --out`.
+    #[arg(long, value_name = "DIR")]
+    pub adams: Option<PathBuf>,
+    /// The frequency in Hz (> 0) the Adams bushings are linearised at: K =
+    /// Re K*(f), C = Im K*(f) / (2 pi f) per direction; without it, static
+    /// rates and viscous damping.
+    #[arg(
+        long = "at-hz",
+        value_name = "HZ",
+        requires = "adams",
+        allow_hyphen_values = true
+    )]
+    pub at_hz: Option<f64>,
     /// Frequencies of the PBUSHT tables in Hz (all > 0): START + i STEP up to STOP.
     #[arg(
         long,

@@ -39,13 +39,13 @@ weighted, with RMS, weighted RMS, MTVV, VDV and crest factor.
 
 Files of the result in --out (replaced as a whole, see docs/output-directory.md):
   ride.csv          one row per speed and seat track: speed_kmh,response,rms,weighting,
-                    weighted_rms,comfort,covered_lo_hz,covered_hi_hz,band_complete (RMS
-                    in m/s^2; the part of the weighting's band the grid covers)
-  ride_psd.csv      frequency_hz,response,psd: PSD of every response ((unit)^2/Hz;
+                    weighted_rms,comfort,covered_lo_hz,covered_hi_hz,band_complete,unit
+                    (RMS in m/s^2; the part of the weighting's band the grid covers)
+  ride_psd.csv      frequency_hz,response,psd,unit: PSD of every response ((unit)^2/Hz;
                     one speed only)
   ride_psd.svg      seat-track acceleration PSD, unweighted and weighted (one speed)
   ride_speed.svg    a_w of each seat track against speed (a speed sweep)
-  ride_time.csv     time_s,response,value,weighted: the time history (time domain)
+  ride_time.csv     time_s,response,value,weighted,unit: the time history (time domain)
   ride_time.svg     seat-track acceleration against time, unweighted and weighted
   report.html       the model, the a_w table and the plot, interactive (not for --profile)
   ride.txt          what was run

@@ -22,7 +22,7 @@ const FORMAT: &str = "shake-output/1";
 
 /// The commands that write an output directory: the one list a manifest's
 /// `command` is checked against (and [`super::OutputDir::create`] asserts).
-pub const COMMANDS: [&str; 8] = [
+pub const COMMANDS: [&str; 9] = [
     "run",
     "compare",
     "modes",
@@ -31,6 +31,7 @@ pub const COMMANDS: [&str; 8] = [
     "idle",
     "study",
     "static",
+    "export",
 ];
 
 /// A manifest larger than this is not one of ours.

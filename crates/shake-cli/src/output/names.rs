@@ -62,6 +62,8 @@ pub const FIXED: &[&str] = &[
     "static.csv",
     "static.json",
     "static.txt",
+    "bushings.csv",
+    "export.txt",
 ];
 
 /// Prefixes of the plot files named after a seat track, a mount or a study
@@ -74,6 +76,10 @@ pub const PLOT_PREFIXES: &[&str] = &[
     "param_",
     "static_curve_",
 ];
+
+/// Prefixes of the Adams bushing property files (followed by
+/// [`file_stem`] of the element's name and `.bus`).
+pub const BUSHING_PREFIXES: &[&str] = &["mount_", "link_"];
 
 /// Files of a comparison with several variants: a [`FIXED`] name of
 /// `compare` with the variant's letter (B to Z) before the extension
@@ -170,11 +176,15 @@ pub fn is_shake_file(file: &str) -> bool {
     if FIXED.contains(&file) || is_variant_file(file) {
         return true;
     }
-    let Some(rest) = file.strip_suffix(".svg") else {
+    let (rest, prefixes) = if let Some(rest) = file.strip_suffix(".svg") {
+        (rest, PLOT_PREFIXES)
+    } else if let Some(rest) = file.strip_suffix(".bus") {
+        (rest, BUSHING_PREFIXES)
+    } else {
         return false;
     };
     // The longest matching prefix decides (`compare_seat_` over `seat_`).
-    PLOT_PREFIXES
+    prefixes
         .iter()
         .filter_map(|p| rest.strip_prefix(p))
         .any(is_stem)
@@ -183,6 +193,23 @@ pub fn is_shake_file(file: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bushing_files_are_mount_or_link_with_an_escaped_name() {
+        assert!(is_shake_file("mount_right.bus"));
+        assert!(is_shake_file(&format!(
+            "link_{}.bus",
+            file_stem("torque strut")
+        )));
+        for bad in [
+            "seat_right.bus",
+            "mount_.x.bus",
+            "mount_a b.bus",
+            "right.bus",
+        ] {
+            assert!(!is_shake_file(bad), "{bad}");
+        }
+    }
 
     #[test]
     fn variant_files_take_a_letter_b_to_z() {

@@ -1,4 +1,4 @@
-//! `shake-cli export --nastran`: one CBUSH per mount and link, a PBUSHT
+//! `shake-cli export --nastran` and `--adams`: one CBUSH per mount and link, a PBUSHT
 //! only where the stiffness depends on frequency, the single-file rule
 //! (standard output, atomic replacement, refusals that leave the file as
 //! it was); pyNastran reads the deck back in the Python tests
@@ -107,4 +107,102 @@ fn standard_output_is_the_file_and_a_refusal_leaves_the_file_as_it_was() {
         stdout.stdout
     );
     assert_eq!(entries(t.path()), ["dir", "m.bdf"]);
+}
+
+/// `--adams DIR`: one property file per element, named after it, and
+/// bushings.csv, in an output directory that a second export replaces whole
+/// and that a foreign directory is never; tests/test_exchange_adams.py
+/// reads the files back.
+#[test]
+fn adams_writes_one_bushing_file_per_element_into_an_output_directory() {
+    let t = tmp();
+    let r = shake(
+        t.path(),
+        &[
+            "export",
+            "example:sedan-hem",
+            "--adams",
+            "b",
+            "--at-hz",
+            "25",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("wrote 6 files to b"), "{}", r.stdout);
+    let files = [
+        ".shake-output.json",
+        "bushings.csv",
+        "export.txt",
+        "mount_front.bus",
+        "mount_left.bus",
+        "mount_rear.bus",
+        "mount_right.bus",
+    ];
+    assert_eq!(entries(&t.path().join("b")), files);
+    let right = std::fs::read_to_string(t.path().join("b/mount_right.bus")).unwrap();
+    assert!(right.contains("[X_FORCE]") && right.contains("LENGTH  =  'meter'"));
+    assert!(right.contains("linear at f = 25 Hz"), "{right}");
+    // Static rates without --at-hz, replacing the previous result whole.
+    let r = shake(t.path(), &["export", "example:sedan-hem", "--adams", "b"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let again = std::fs::read_to_string(t.path().join("b/mount_right.bus")).unwrap();
+    assert!(
+        again.contains("static rates and viscous damping"),
+        "{again}"
+    );
+    assert_eq!(entries(&t.path().join("b")), files);
+    // Both exports at once.
+    let r = shake(
+        t.path(),
+        &[
+            "export",
+            "example:sedan-hem",
+            "--adams",
+            "b",
+            "--nastran",
+            "m.bdf",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(t.path().join("m.bdf").is_file());
+    // A foreign directory is left alone (exit 1), and bad arguments are
+    // refused before anything is written (exit 2).
+    std::fs::create_dir(t.path().join("mine")).unwrap();
+    std::fs::write(t.path().join("mine/notes.txt"), "mine").unwrap();
+    let r = shake(
+        t.path(),
+        &["export", "example:sedan-hem", "--adams", "mine"],
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert_eq!(entries(&t.path().join("mine")), ["notes.txt"]);
+    for (args, needle) in [
+        (vec!["export", "example:sedan-hem"], "--nastran"),
+        (
+            vec![
+                "export",
+                "example:sedan-hem",
+                "--nastran",
+                "x.bdf",
+                "--at-hz",
+                "5",
+            ],
+            "--adams",
+        ),
+        (
+            vec![
+                "export",
+                "example:sedan-hem",
+                "--adams",
+                "c",
+                "--at-hz",
+                "0",
+            ],
+            "at_hz",
+        ),
+    ] {
+        let r = shake(t.path(), &args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {}", r.stderr);
+    }
+    assert_eq!(entries(t.path()), ["b", "m.bdf", "mine"]);
 }

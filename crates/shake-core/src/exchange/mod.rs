@@ -11,5 +11,7 @@
 //! cut, never let run into the next field) before it writes a byte, so a
 //! refused export leaves nothing half-written for the caller to clean up.
 
+pub mod adams;
+mod bushing;
 pub mod nastran;
 pub mod uff58;

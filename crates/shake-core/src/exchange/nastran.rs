@@ -17,11 +17,10 @@
 //! Everything is checked (frequencies, table coverage, finite values, ids
 //! within eight digits) before the deck is formed.
 
+use super::bushing::{bushes_of, Bush, BushKind};
 use crate::assembly::check_coverage;
-use crate::element::hydraulic_mount::axial_dynamic_stiffness;
 use crate::error::ArgumentError;
-use crate::model::{ComplexStiffness, Model, Mount};
-use nalgebra::{Matrix3, Vector3};
+use crate::model::Model;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
@@ -40,92 +39,6 @@ pub struct NastranOptions {
     /// Added to every id (GRID, CBUSH, PBUSH, CORD2R, TABLED1), so the
     /// include does not collide with the model it joins.
     pub id_offset: u64,
-}
-
-/// One direction of a CBUSH: its nominal rate and damping (PBUSH) and,
-/// where it depends on frequency, its `K*(f)`.
-/// The function of frequency (Hz) an element's `K*` is.
-type DynamicStiffness<'a> = Box<dyn Fn(f64) -> Complex64 + 'a>;
-
-struct Direction<'a> {
-    k: f64,
-    b: f64,
-    dynamic: Option<DynamicStiffness<'a>>,
-}
-
-impl Direction<'static> {
-    /// `k + j w c`, plus what a loss factor or table adds.
-    fn of(k: f64, c: f64, complex: &Option<ComplexStiffness>) -> Self {
-        Direction {
-            k,
-            b: c,
-            dynamic: complex.clone().map(|s| -> DynamicStiffness<'static> {
-                Box::new(move |f| Complex64::new(k, TAU * f * c) + s.beyond_static(f))
-            }),
-        }
-    }
-}
-
-/// One CBUSH: name, what it is, its two points, its axes (columns x, y, z
-/// of its CORD2R), and six directions (`None`: no rate).
-struct Bush<'a> {
-    name: &'a str,
-    what: String,
-    powertrain_point: Vector3<f64>,
-    body_point: Vector3<f64>,
-    axes: Matrix3<f64>,
-    directions: [Option<Direction<'a>>; 6],
-}
-
-/// The six directions of a mount: u, v, w, then the rotations.
-fn mount_bush(m: &Mount) -> Bush<'_> {
-    let mut directions: [Option<Direction>; 6] = Default::default();
-    for (a, d) in directions.iter_mut().take(3).enumerate() {
-        *d = Some(Direction::of(
-            m.stiffness[a],
-            m.damping[a],
-            &m.complex_stiffness[a],
-        ));
-    }
-    if let Some(h) = &m.hydraulic {
-        // The axial direction with its fluid DOF condensed; its static
-        // rate is K*(0) = k_w + k1 k2 / (k1 + k2), the fluid at rest.
-        directions[2] = Some(Direction {
-            k: axial_dynamic_stiffness(m, h, 0.0).re,
-            b: m.damping[2],
-            dynamic: Some(Box::new(move |f| axial_dynamic_stiffness(m, h, TAU * f))),
-        });
-    }
-    if let Some(r) = &m.rotational {
-        for a in 0..3 {
-            directions[3 + a] = Some(Direction::of(
-                r.stiffness[a],
-                r.damping[a],
-                &r.complex_stiffness[a],
-            ));
-        }
-    }
-    let what = format!("{} mount", m.kind_label());
-    Bush {
-        name: &m.name,
-        what,
-        powertrain_point: m.position,
-        body_point: m.position,
-        axes: m.axes,
-        directions,
-    }
-}
-
-/// An orthonormal frame whose first column is `x`.
-fn frame_along(x: Vector3<f64>) -> Matrix3<f64> {
-    let helper = if x.z.abs() < 0.9 {
-        Vector3::z()
-    } else {
-        Vector3::x()
-    };
-    let y = helper.cross(&x).normalize();
-    let z = x.cross(&y);
-    Matrix3::from_columns(&[x, y, z])
 }
 
 /// A Nastran real in at most 16 characters, 10 significant digits.
@@ -265,21 +178,16 @@ pub fn bulk_data(model: &Model, options: &NastranOptions) -> Result<String, Argu
     check_coverage("frequency_hz", stiffnesses, f)?;
 
     let mut bushes: Vec<(Bush, Ids)> = Vec::new();
-    for (k, m) in model.mounts().iter().enumerate() {
-        bushes.push((mount_bush(m), ids(options.id_offset, 1, k)?));
-    }
-    for (k, l) in model.links().iter().enumerate() {
-        let mut directions: [Option<Direction>; 6] = Default::default();
-        directions[0] = Some(Direction::of(l.stiffness, l.damping, &l.complex_stiffness));
-        let bush = Bush {
-            name: &l.name,
-            what: "link (along its axis, x)".into(),
-            powertrain_point: l.powertrain_point,
-            body_point: l.body_point,
-            axes: frame_along(l.direction),
-            directions,
+    let mut counts = [0usize; 2];
+    for bush in bushes_of(model) {
+        // Id blocks: 1 for mounts, 3 for links.
+        let (block, count) = match bush.kind {
+            BushKind::Mount => (1, &mut counts[0]),
+            BushKind::Link => (3, &mut counts[1]),
         };
-        bushes.push((bush, ids(options.id_offset, 3, k)?));
+        let id = ids(options.id_offset, block, *count)?;
+        *count += 1;
+        bushes.push((bush, id));
     }
 
     let mut out = String::new();
@@ -500,18 +408,5 @@ mod tests {
             lines[2],
             "*                       B               2.000000000E0"
         );
-    }
-
-    #[test]
-    fn a_link_frame_is_orthonormal_along_the_link() {
-        for x in [
-            Vector3::x(),
-            Vector3::z(),
-            Vector3::new(0.3, -0.4, 0.866).normalize(),
-        ] {
-            let r = frame_along(x);
-            assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14);
-            assert!((r.column(0) - x).norm() < 1e-15 && r.determinant() > 0.0);
-        }
     }
 }
