@@ -150,6 +150,8 @@ Files of the result in --out (the directory holds one complete result and nothin
   frf.uff               (--format uff58) the same FRFs as UFF dataset 58: one record per
                         response and input, numerator and denominator units, node and
                         direction per docs/exchange.md, 12 significant digits
+  frf.npz               (--format npz) the same FRFs as NumPy arrays: frequency_hz, response,
+                        input, frf (frequency x response x input, complex128) and unit
   peaks.csv             response,input,unit,frequency_hz,magnitude,at_band_edge,band; the
                         largest response in the band, refined off the grid
   mount_stiffness.csv   frequency_hz,mount,real,imag,magnitude,loss_angle_deg; axial dynamic
@@ -246,6 +248,9 @@ pub enum TableFormat {
     /// Universal File Format dataset 58 (ASCII), one record per response
     /// and input, 12 significant digits.
     Uff58,
+    /// NumPy .npz, the response table as labelled arrays (exact float64 and
+    /// complex128; `run` and `idle`).
+    Npz,
 }
 
 /// `--format`, shared by `run`, `compare` and `idle`.
@@ -253,8 +258,9 @@ pub enum TableFormat {
 pub struct FormatArgs {
     /// Formats of the response table in --out: `csv` (exact numbers), `uff58`
     /// (Universal File Format dataset 58, the test lab's format: one record per
-    /// response and input, node and direction per docs/exchange.md); comma-separated
-    /// or repeated for both
+    /// response and input, node and direction per docs/exchange.md), `npz`
+    /// (NumPy arrays with labelled axes, `run` and `idle`); comma-separated or
+    /// repeated for several
     #[arg(
         long = "format",
         value_name = "FORMAT",
@@ -274,10 +280,12 @@ impl FormatArgs {
     /// An input error when a file format is asked for with no --out to
     /// write it into (`has_out`), before any work.
     pub fn check_out(&self, has_out: bool) -> crate::error::Result<()> {
-        if self.has(TableFormat::Uff58) && !has_out {
-            return Err(crate::error::CliError::Input(
-                "--format uff58 writes its file into --out: give --out DIR".into(),
-            ));
+        for (format, name) in [(TableFormat::Uff58, "uff58"), (TableFormat::Npz, "npz")] {
+            if self.has(format) && !has_out {
+                return Err(crate::error::CliError::Input(format!(
+                    "--format {name} writes its file into --out: give --out DIR"
+                )));
+            }
         }
         Ok(())
     }

@@ -19,6 +19,8 @@ Files of the result in --out (the directory holds one complete result and nothin
                               engine speed (outermost) and response (csv in --format)
   order.uff                   (--format uff58) every response as a UFF dataset 58 order
                               function against rpm (the order its Z value), docs/exchange.md
+  order.npz                   (--format npz) the same as NumPy arrays: rpm, frequency_hz, order,
+                              response, value (rpm x response, complex128) and unit
   idle_seat_acceleration.svg  seat-track vertical acceleration amplitude against rpm
   idle_mount_force.svg        each mount's and link's force on the body in its own axes
   idle_resultant_force.svg    the resultant force on the body (x, y, z, |F_R|) against rpm

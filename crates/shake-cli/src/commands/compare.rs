@@ -53,6 +53,13 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
         )));
     }
     args.format.check_out(args.out.is_some())?;
+    if args.format.has(TableFormat::Npz) {
+        return Err(CliError::Input(
+            "--format npz: compare writes csv and uff58; write each model's arrays with \
+             `run MODEL --format npz`"
+                .into(),
+        ));
+    }
     let report_target = report_file(args.report.as_deref())?;
     let a = load_model_at(&args.a, &args.operating_point)?;
     let variants: Vec<Loaded> = args

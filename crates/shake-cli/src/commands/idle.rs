@@ -23,13 +23,15 @@ use crate::plot::{self, Figure, Line, Panel};
 use crate::report::{report_file, write_report_file, Report, Table, REPORT_FILE};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::exchange::uff58::Uff58;
+use shake_core::exchange::{npz, uff58::Uff58};
 use shake_core::{Amplitude, Load, LoadKind, OrderResponse, ResponseId};
 
 /// File names of the result.
 pub const ORDER_CSV: &str = "order.csv";
 /// `order.csv`'s records as UFF 58 order functions (`--format uff58`).
 pub const ORDER_UFF: &str = "order.uff";
+/// `order.csv`'s table as NumPy arrays (`--format npz`).
+pub const ORDER_NPZ: &str = "order.npz";
 /// Seat-track acceleration against rpm.
 pub const SEAT_PLOT: &str = "idle_seat_acceleration.svg";
 /// Each mount's and link's force on the body against rpm.
@@ -295,6 +297,11 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
         }
         if let Some(records) = &uff {
             dir.write(ORDER_UFF, |w| records.write(w))?;
+        }
+        if args.format.has(TableFormat::Npz) {
+            dir.write(ORDER_NPZ, |w| {
+                npz::write_order_response(w, &run.sweep).map(drop)
+            })?;
         }
         for (name, svg) in &plots {
             dir.write_bytes(name, svg.as_bytes())?;

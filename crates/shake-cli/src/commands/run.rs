@@ -13,7 +13,7 @@ use crate::output::names::plot_file;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use crate::report::{Report, Table, REPORT_FILE};
-use shake_core::exchange::uff58::Uff58;
+use shake_core::exchange::{npz, uff58::Uff58};
 use shake_core::model::{BODY_RX, BODY_RY, BODY_Z};
 use shake_core::{FrequencyResponse, InputKind, ResponseId};
 
@@ -84,6 +84,11 @@ pub fn run(args: &RunArgs) -> Result<String> {
     }
     if let Some(records) = &uff {
         dir.write("frf.uff", |w| records.write(w))?;
+    }
+    if args.format.has(TableFormat::Npz) && !args.no_frf {
+        dir.write("frf.npz", |w| {
+            npz::write_frequency_response(w, &r).map(drop)
+        })?;
     }
     dir.write("peaks.csv", |w| csv::write_peaks(w, &r, &peaks, band))?;
     if !r.labels.hydraulic_mounts.is_empty() {

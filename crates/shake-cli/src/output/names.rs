@@ -16,6 +16,7 @@
 pub const FIXED: &[&str] = &[
     "frf.csv",
     "frf.uff",
+    "frf.npz",
     "peaks.csv",
     "mount_stiffness.csv",
     "body_acceleration.svg",
@@ -43,6 +44,7 @@ pub const FIXED: &[&str] = &[
     "compare_ride_speed.svg",
     "order.csv",
     "order.uff",
+    "order.npz",
     "compare.uff",
     "idle_seat_acceleration.svg",
     "idle_mount_force.svg",

@@ -14,4 +14,5 @@
 pub mod adams;
 mod bushing;
 pub mod nastran;
+pub mod npz;
 pub mod uff58;
