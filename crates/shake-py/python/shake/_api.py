@@ -1509,6 +1509,38 @@ class Modes(_Wrapper):
         unless :attr:`consistent`."""
         return self._inner.iterations
 
+    def to_xarray(self) -> "xarray.Dataset":
+        """The modes as labelled arrays with fixed dimensions.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dim ``mode`` (1-based, ascending frequency) with coordinates
+            ``frequency_hz`` (Hz) and ``name``; variables ``shape``
+            (mass-normalised: ``kg^(-1/2)`` for a displacement DOF,
+            ``rad/(kg^(1/2) m)`` for a rotation) and ``energy_percent`` (%),
+            dims ``(dof, mode)``; ``damped_frequency_hz`` (Hz) and ``damping_ratio`` along ``mode``; never squeezed. Needs xarray.
+        """
+        xr = _require_xarray()
+        mode = np.arange(1, len(self.frequency_hz) + 1)
+        both = ("dof", "mode")
+        variables = {
+            "shape": (both, np.array(self.shapes), {"units": "kg^(-1/2) or rad/(kg^(1/2) m) per DOF"}),
+            "energy_percent": (both, np.array(self.energy_percent), {"units": "%"}),
+            "damped_frequency_hz": ("mode", np.array(self.damped_frequency_hz), {"units": "Hz"}),
+            "damping_ratio": ("mode", np.array(self.damping_ratio), {"units": "1"}),
+        }
+        dataset: "xarray.Dataset" = xr.Dataset(
+            variables,
+            coords={
+                "mode": mode,
+                "frequency_hz": ("mode", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
+                "name": ("mode", list(self.names)),
+                "dof": list(self.dof_names),
+            },
+        )
+        return dataset
+
     def to_pandas(self) -> "pandas.DataFrame":
         """The modes as a table, one row per mode, as the CLI's ``modes.csv``.
 
@@ -1649,6 +1681,36 @@ class PowertrainModes(_Wrapper):
         ``powertrain.x`` ... ``powertrain.rz``."""
         return self._inner.dof_names
 
+    def to_xarray(self) -> "xarray.Dataset":
+        """The modes as labelled arrays with fixed dimensions.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dim ``mode`` (1-based, ascending frequency) with coordinates
+            ``frequency_hz`` (Hz) and ``name``; variables ``shape``
+            (mass-normalised: ``kg^(-1/2)`` for a displacement DOF,
+            ``rad/(kg^(1/2) m)`` for a rotation) and ``energy_percent`` (%),
+            dims ``(dof, mode)``; never squeezed. Needs xarray.
+        """
+        xr = _require_xarray()
+        mode = np.arange(1, len(self.frequency_hz) + 1)
+        both = ("dof", "mode")
+        variables = {
+            "shape": (both, np.array(self.shapes), {"units": "kg^(-1/2) or rad/(kg^(1/2) m) per DOF"}),
+            "energy_percent": (both, np.array(self.energy_percent), {"units": "%"}),
+        }
+        dataset: "xarray.Dataset" = xr.Dataset(
+            variables,
+            coords={
+                "mode": mode,
+                "frequency_hz": ("mode", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
+                "name": ("mode", list(self.names)),
+                "dof": list(self.dof_names),
+            },
+        )
+        return dataset
+
     def to_pandas(self) -> "pandas.DataFrame":
         """The modes as a table, one row per mode, as the CLI's ``powertrain_modes.csv``.
 
@@ -1728,6 +1790,30 @@ class Comparison(Dict[str, Any]):
 
     def __reduce__(self) -> Tuple[Any, ...]:
         return (type(self), (self.a_name, self.b_name, self.band, dict(self)))
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The comparison as labelled arrays: every column over one dim
+        ``row`` (a response and input each, the rows of :meth:`to_pandas`;
+        ``band`` over ``(row, edge)``, edges ``low`` and ``high``, Hz),
+        ``response``, ``input`` and ``unit`` as coordinates along it;
+        ``attrs``: ``a_name``, ``b_name`` and ``band`` (Hz). Needs xarray."""
+        xr = _require_xarray()
+        labels = ("response", "input", "unit")
+        variables = {}
+        for name in self:
+            if name in labels:
+                continue
+            column = np.asarray(self[name])
+            # the band of each row: (row, edge), edges low and high, Hz
+            variables[name] = (("row", "edge") if column.ndim == 2 else ("row",), column)
+        coords: Dict[str, Any] = {name: ("row", list(self[name])) for name in labels if name in self}
+        coords["edge"] = ["low", "high"]
+        dataset: "xarray.Dataset" = xr.Dataset(
+            variables,
+            coords=coords,
+            attrs={"a_name": self.a_name, "b_name": self.b_name, "band": list(self.band)},
+        )
+        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The table as a DataFrame; ``a_name``, ``b_name`` and ``band`` are in ``.attrs``.

@@ -20,10 +20,11 @@ from typing import TYPE_CHECKING, Any, Dict, List, Tuple
 import numpy as np
 
 from . import _shake
-from ._api import _frequencies, _real_number, _require_pandas, _Wrapper
+from ._api import _frequencies, _real_number, _require_pandas, _require_xarray, _Wrapper
 
 if TYPE_CHECKING:
     import pandas
+    import xarray
 
 __all__ = ["MountFit", "fit_hydraulic_mount"]
 
@@ -160,6 +161,29 @@ class MountFit(_Wrapper):
             identify, are the placeholders ``X, Y, Z, K_U, K_V, C_U, C_V``.
         """
         return self._inner.to_yaml(str(source))
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The data and the fit at the data's frequencies, labelled.
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables ``measured`` (the data's ``K*``) and ``fitted`` (the
+            fitted ``K*`` there), complex128, N/m, dim ``frequency_hz``
+            (Hz); ``attrs``: the identified values (SI) and ``rubber``.
+            Needs xarray.
+        """
+        xr = _require_xarray()
+        f = np.array(self.frequency_hz, copy=True)
+        dataset: "xarray.Dataset" = xr.Dataset(
+            {
+                "measured": ("frequency_hz", np.array(self.stiffness), {"units": "N/m"}),
+                "fitted": ("frequency_hz", self.dynamic_stiffness(f), {"units": "N/m"}),
+            },
+            coords={"frequency_hz": ("frequency_hz", f, {"units": "Hz"})},
+            attrs={**self.identified, "rubber": self.rubber},
+        )
+        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The data against the fit, one row per point.

@@ -19,10 +19,11 @@ from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple
 import numpy as np
 
 from . import _shake
-from ._api import _Wrapper, _name, _real_number, _real_vector, _require_pandas
+from ._api import _Wrapper, _name, _real_number, _real_vector, _require_pandas, _require_xarray
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
 
 __all__ = ["OrderResponse"]
 
@@ -277,6 +278,41 @@ class OrderResponse(_Wrapper):
         """
         rpm = _real_number(rpm, "rpm", "a real number")
         return OrderResponse._wrap(self._inner.value_at_rpm(rpm))
+
+    def to_xarray(self) -> "xarray.DataArray":
+        """The response as a labelled array with fixed dimensions.
+
+        Returns
+        -------
+        xarray.DataArray
+            complex128, dims ``(rpm, response)`` (never squeezed): the
+            complex amplitude of each response; coordinates ``rpm``,
+            ``frequency_hz`` (Hz, along ``rpm``), ``response`` (in
+            :attr:`response_names` order) and ``unit`` along ``response``
+            (the SI unit of each, :meth:`response_unit`). ``attrs``:
+            ``order``, ``excitation`` and ``excitation_unit``. Needs xarray.
+        """
+        xr = _require_xarray()
+        names = list(self.response_names)
+        values = np.stack([self.response(n) for n in names], axis=1) if names else np.zeros((len(self.rpm), 0), complex)
+        array: "xarray.DataArray" = xr.DataArray(
+            values,
+            dims=("rpm", "response"),
+            coords={
+                "rpm": ("rpm", np.array(self.rpm, copy=True), {"units": "rpm"}),
+                "frequency_hz": ("rpm", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
+                "response": names,
+                "unit": ("response", [self.response_unit(n) for n in names]),
+            },
+            name="order_response",
+            attrs={
+                "order": self.order,
+                "excitation": self.excitation,
+                "excitation_unit": self.excitation_unit,
+                "units": "per response: the `unit` coordinate",
+            },
+        )
+        return array
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The response as a long table, as the CLI's ``order.csv``.

@@ -24,10 +24,12 @@ from ._api import (
     _real_number,
     _real_vector,
     _require_pandas,
+    _require_xarray,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
 
     from ._api import Model
 
@@ -574,6 +576,34 @@ class RideResponse(_AtSpeed):
         """
         return dict(self._inner.band_coverage(_name(weighting, "weighting")))
 
+    def to_xarray(self) -> "xarray.DataArray":
+        """Every response's PSD as a labelled array with fixed dimensions.
+
+        Returns
+        -------
+        xarray.DataArray
+            float64, dims ``(frequency_hz, response)`` (never squeezed),
+            coordinates ``frequency_hz`` (Hz), ``response`` (the rows of
+            :meth:`to_pandas`) and ``unit`` along ``response``
+            (:meth:`psd_unit`, e.g. ``(m/s^2)^2/Hz``); ``attrs``: ``road`` and
+            ``speed_kmh``. Needs xarray.
+        """
+        xr = _require_xarray()
+        names, table = self._inner.psd_table()
+        array: "xarray.DataArray" = xr.DataArray(
+            np.array(table, copy=True),
+            dims=("frequency_hz", "response"),
+            coords={
+                "frequency_hz": ("frequency_hz", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
+                "response": list(names),
+                "unit": ("response", [self.psd_unit(n) for n in names]),
+            },
+            name="psd",
+            attrs={"road": str(self.road), "speed_kmh": self.speed_kmh,
+                   "units": "per response: the `unit` coordinate"},
+        )
+        return array
+
     def to_pandas(self) -> "pandas.DataFrame":
         """Every response's PSD as a long table, as the CLI's ``ride_psd.csv``.
 
@@ -731,6 +761,33 @@ class TimeHistory(_AtSpeed):
             For an unknown response or weighting.
         """
         return dict(self._inner.metrics(_name(name, "name"), _name(weighting, "weighting")))
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The seat tracks' histories as labelled arrays with fixed dimensions.
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables ``value`` and ``weighted`` (Wk), float64, dims
+            ``(time_s, response)`` (never squeezed; the seat tracks), in
+            m/s^2 (``units`` attribute); coordinate ``time_s`` (s);
+            ``attrs``: ``speed_kmh``. Needs xarray.
+        """
+        xr = _require_xarray()
+        names = [n for n in self.response_names if n.startswith("accel:seat.")]
+        shape = (len(self.time_s), 0)
+        value = np.stack([self.response(n) for n in names], axis=1) if names else np.zeros(shape)
+        weighted = np.stack([self.weighted(n) for n in names], axis=1) if names else np.zeros(shape)
+        dims = ("time_s", "response")
+        dataset: "xarray.Dataset" = xr.Dataset(
+            {
+                "value": (dims, value, {"units": "m/s^2"}),
+                "weighted": (dims, weighted, {"units": "m/s^2", "weighting": "Wk"}),
+            },
+            coords={"time_s": ("time_s", np.array(self.time_s, copy=True), {"units": "s"}), "response": names},
+            attrs={"speed_kmh": self.speed_kmh},
+        )
+        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The seat tracks' histories as a long table, as the CLI's ``ride_time.csv``.

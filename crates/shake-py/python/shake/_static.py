@@ -10,10 +10,11 @@ from typing import TYPE_CHECKING, Any, Dict, List, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _shake
-from ._api import _Wrapper, _real_number, _require_pandas
+from ._api import _Wrapper, _real_number, _require_pandas, _require_xarray
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
 
 __all__ = ["OperatingPoint", "OperatingRate", "StaticResponse", "StaticWarning", "STANDARD_GRAVITY"]
 
@@ -205,6 +206,43 @@ class StaticResponse(_Wrapper):
         """``(n_cases, 3)`` float64, N: the mounts' and links' resultant
         force on the body, VCS."""
         return self._inner.resultant_force
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The equilibrium of every load case as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables ``deflection`` (m), ``load`` (N), ``rate`` (N/m),
+            ``clearance`` (m, NaN without stops) and ``moment`` (N m), dims
+            ``(case, mount, axis)`` with ``axis`` u, v, w (``moment``: x, y,
+            z of the VCS, the same index), and ``powertrain_displacement``
+            ``(case, dof)`` (x, y, z in m, rx, ry, rz in rad) and
+            ``resultant_force`` ``(case, direction)`` (N), each with its
+            ``units``; never squeezed. Needs xarray.
+        """
+        xr = _require_xarray()
+        dims = ("case", "mount", "axis")
+        dataset: "xarray.Dataset" = xr.Dataset(
+            {
+                "deflection": (dims, np.array(self.mount_deflection), {"units": "m"}),
+                "load": (dims, np.array(self.mount_load), {"units": "N"}),
+                "rate": (dims, np.array(self.mount_rate), {"units": "N/m"}),
+                "clearance": (dims, np.array(self.mount_clearance), {"units": "m"}),
+                "moment": (dims, np.array(self.mount_moment), {"units": "N m"}),
+                "powertrain_displacement": (("case", "dof"), np.array(self.powertrain_displacement),
+                                            {"units": "m (x, y, z), rad (rx, ry, rz)"}),
+                "resultant_force": (("case", "direction"), np.array(self.resultant_force), {"units": "N"}),
+            },
+            coords={
+                "case": list(self.cases),
+                "mount": list(self.mount_names),
+                "axis": ["u", "v", "w"],
+                "dof": ["x", "y", "z", "rx", "ry", "rz"],
+                "direction": ["x", "y", "z"],
+            },
+        )
+        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The result as a table.

@@ -23,10 +23,11 @@ from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import ShakeError, _shake
-from ._api import Model, _band, _flag, _frequencies, _real_vector, _require_pandas
+from ._api import Model, _band, _flag, _frequencies, _real_vector, _require_pandas, _require_xarray
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
+    import xarray
 
     from ._optimize import Optimum
 
@@ -407,6 +408,47 @@ class Study:
         rows = a.reshape(-1, n)
         out = np.array([self._inner.values_from_factors(np.ascontiguousarray(r)) for r in rows])
         return out.reshape(a.shape)
+
+    def to_xarray(self) -> "xarray.Dataset":
+        """The last evaluation as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Variables ``value`` ``(design, parameter)`` (the designs, SI),
+            ``metric_value`` ``(design, metric)`` (NaN where a design
+            failed) and ``error`` ``(design,)`` (why it failed, empty if it
+            did not); coordinates ``parameter`` and ``metric`` with their
+            units, ``parameter_unit`` and ``metric_unit`` (:attr:`param_units`,
+            :attr:`metric_units`).
+
+        Raises
+        ------
+        ValueError
+            If nothing was evaluated yet.
+        """
+        if self._last is None:
+            raise ValueError("to_xarray: nothing evaluated yet; call evaluate(designs) first")
+        xr = _require_xarray()
+        designs, values, failed = self._last
+        why = [""] * designs.shape[0]
+        for i, reason in failed:
+            why[i] = reason
+        dataset: "xarray.Dataset" = xr.Dataset(
+            {
+                "value": (("design", "parameter"), np.array(designs, copy=True)),
+                "metric_value": (("design", "metric"), np.array(values, copy=True)),
+                "error": ("design", why),
+            },
+            coords={
+                "design": np.arange(designs.shape[0]),
+                "parameter": list(self.param_names),
+                "parameter_unit": ("parameter", list(self.param_units)),
+                "metric": list(self.metric_names),
+                "metric_unit": ("metric", list(self.metric_units)),
+            },
+        )
+        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The last evaluation as a table, one row per design.
