@@ -47,7 +47,7 @@ Files of the result in --out (replaced as a whole, see docs/output-directory.md)
   ride_speed.svg    a_w of each seat track against speed (a speed sweep)
   ride_time.csv     time_s,response,value,weighted,unit: the time history (time domain)
   ride_time.svg     seat-track acceleration against time, unweighted and weighted
-  report.html       the model, the a_w table and the plot, interactive (not for --profile)
+  report.html       the model, the a_w (or time-domain metrics) table and the plot, interactive
   ride.txt          what was run
   .shake-output.json  the manifest
 

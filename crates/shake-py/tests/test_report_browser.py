@@ -239,3 +239,20 @@ def test_study_report_renders(chromium, shake_cli, tmp_path):
                     & ((designs[metrics[0]] < x) | (designs[metrics[1]] < y))).any()
     tornado = [fig for _, fig in figs if fig["data"][0]["type"] == "bar"]
     assert len(tornado) == 1 and len(tornado[0]["data"]) == 2
+
+
+def test_ride_time_history_report_renders(chromium, shake_cli, tmp_path):
+    out = tmp_path / "t"
+    subprocess.run([str(shake_cli), "ride", "example:sedan-hem", "--road", "C", "--speed-kmh", "60",
+                    "--time-domain", "--duration-s", "4", "--seed", "2", "--out", str(out), "-q"], check=True)
+    _, dom, figs = check_page(chromium, out / "report.html")
+    history = read_csv(out / "ride_time.csv")
+    fig = figs[0][1]
+    assert fig["layout"]["xaxis"]["title"]["text"] == "Time (s)"
+    unweighted, weighted = fig["data"][0], fig["data"][1]
+    seat = history[history["response"] == "accel:seat.driver"]
+    np.testing.assert_array_equal(unweighted["x"], seat["time_s"])
+    np.testing.assert_array_equal(unweighted["y"], seat["value"])
+    np.testing.assert_array_equal(weighted["y"], seat["weighted"])
+    rows = table_rows(dom, "Seat-track vertical acceleration, time domain")
+    assert [r[0] for r in rows] == ["accel:seat.driver"]

@@ -11,10 +11,11 @@ use crate::output::format::{json_f64, sig, Num};
 use crate::output::ride_csv;
 use crate::output::OutputDir;
 use crate::plot::{self, Figure, Legend, Line, Panel};
+use crate::report::{Report, Table, REPORT_FILE};
 use crate::ride_args::{RideArgs, DT_DEFAULT_S, DURATION_DEFAULT_S};
 use crate::table_file::read_table;
 use serde_json::json;
-use shake_core::ride::{BandCoverage, Coherence, Road, TimeHistory, Weighting};
+use shake_core::ride::{BandCoverage, Coherence, RideMetrics, Road, TimeHistory, Weighting};
 use shake_core::ResponseId;
 
 /// The road of a time history: the measured profile, or the spectral road.
@@ -255,11 +256,33 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
     }
 
     if let Some(mut d) = dir.take() {
-        let svg = time_plot(loaded, &h, &ids, w, &what, args)?;
+        let fig = time_figure(loaded, &h, &ids, w, &what, args)?;
+        let svg = plot::render_over(&fig, "Time (s)", Legend::UpperRight).map_err(|message| {
+            CliError::Plot {
+                file: "ride_time.svg".into(),
+                message,
+            }
+        })?;
+        let mut report = Report::new("ride", &[loaded]);
+        report.models(&[loaded]);
+        report.heading(&format!("Ride time history on {what}"));
+        report.text(&format!(
+            "{} coherence, {}; {} s at dt = {} s ({} samples); weighting {}; {}",
+            coh.name(),
+            args.speed,
+            sig(duration_s, 5),
+            Num(dt_s),
+            h.time_s.len(),
+            w.name(),
+            coverage.describe()
+        ));
+        report.table(&metrics_table(&h, &ids, w, &metrics)?);
+        report.figure(&fig, "Time (s)", plot::YScale::Linear);
         d.write("ride_time.csv", |f| {
             ride_csv::write_ride_time(f, &h, &ids, w)
         })?;
         d.write_bytes("ride_time.svg", svg.as_bytes())?;
+        d.write_bytes(REPORT_FILE, report.render().as_bytes())?;
         let header = [
             format!("model: {} ({})", loaded.model.name(), loaded.source),
             format!("road: {what}"),
@@ -281,14 +304,50 @@ pub fn ride_time(args: &RideArgs, loaded: &Loaded, w: Weighting, coh: Coherence)
     Ok(out)
 }
 
-fn time_plot(
-    loaded: &Loaded,
+/// The report's table of the metrics per seat track.
+fn metrics_table(
     h: &TimeHistory,
+    ids: &[ResponseId],
+    w: Weighting,
+    metrics: &dyn Fn(ResponseId) -> Result<RideMetrics>,
+) -> Result<Table> {
+    let rows = ids
+        .iter()
+        .map(|&id| {
+            let m = metrics(id)?;
+            Ok(vec![
+                id.name(h.labels()),
+                sig(m.rms, 4),
+                sig(m.weighted_rms, 4),
+                sig(m.mtvv, 4),
+                sig(m.vdv, 4),
+                sig(m.crest_factor, 4),
+            ])
+        })
+        .collect::<Result<_>>()?;
+    Ok(Table {
+        caption: "Seat-track vertical acceleration, time domain (ride_time.csv)".into(),
+        header: vec![
+            "response".into(),
+            "rms (m/s^2)".into(),
+            format!("a_w {} (m/s^2)", w.name()),
+            "MTVV (m/s^2)".into(),
+            "VDV (m/s^1.75)".into(),
+            "crest factor".into(),
+        ],
+        rows,
+    })
+}
+
+/// The seat-track histories, unweighted and weighted, one panel each.
+fn time_figure<'a>(
+    loaded: &Loaded,
+    h: &'a TimeHistory,
     ids: &[ResponseId],
     w: Weighting,
     what: &str,
     args: &RideArgs,
-) -> Result<String> {
+) -> Result<Figure<'a>> {
     let panels = ids
         .iter()
         .map(|&id| {
@@ -313,7 +372,7 @@ fn time_plot(
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let fig = Figure {
+    Ok(Figure {
         title: format!(
             "{}: seat-track acceleration, {what}, {}",
             loaded.model.name(),
@@ -322,9 +381,5 @@ fn time_plot(
         x: &h.time_s,
         panels,
         columns: 1,
-    };
-    plot::render_over(&fig, "Time (s)", Legend::UpperRight).map_err(|message| CliError::Plot {
-        file: "ride_time.svg".into(),
-        message,
     })
 }

@@ -583,8 +583,13 @@ fn a_measured_profile_gives_a_time_history() {
     let dir = t.path().join("o");
     let mut files = entries(&dir);
     files.retain(|f| !f.starts_with('.'));
-    assert_eq!(files, ["ride.txt", "ride_time.csv", "ride_time.svg"]);
+    assert_eq!(
+        files,
+        ["report.html", "ride.txt", "ride_time.csv", "ride_time.svg"]
+    );
     assert_svg(&dir.join("ride_time.svg"));
+    let report = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(report.contains("Ride time history on") && report.contains("VDV (m/s^1.75)"));
     let csv = Csv::read(&dir.join("ride_time.csv"));
     assert_eq!(csv.header, "time_s,response,value,weighted,unit");
     assert!(csv.rows.iter().all(|r| r[csv.col("unit")] == "m/s^2"));
