@@ -328,6 +328,61 @@ impl Report {
         }
     }
 
+    /// One mount's static curves, a chart per axis: force (N) against
+    /// deflection (mm), the curve as a line, its data points and each load
+    /// case's operating point as markers, the stops as dashed lines.
+    pub fn static_curves(&mut self, title: &str, panels: &[crate::plot_static::CurvePanel]) {
+        let mm = |v: &[f64]| finite(&v.iter().map(|d| d * 1e3).collect::<Vec<_>>());
+        for p in panels {
+            let mut plot = Plot::new();
+            let (x, y): (Vec<f64>, Vec<f64>) = p.curve.iter().copied().unzip();
+            plot.add_trace(
+                Scatter::new(mm(&x), finite(&y))
+                    .name("static curve")
+                    .mode(Mode::Lines)
+                    .line(PlotLine::new().color(color(0)).width(2.0)),
+            );
+            let (x, y): (Vec<f64>, Vec<f64>) = p.data.iter().copied().unzip();
+            plot.add_trace(
+                Scatter::new(mm(&x), finite(&y))
+                    .name("data")
+                    .mode(Mode::Markers)
+                    .marker(plotly::common::Marker::new().color(color(0)).size(5)),
+            );
+            if let Some([a, b]) = p.stops {
+                // Both stops in one trace, a gap between them.
+                let (lo, hi) = y
+                    .iter()
+                    .fold((0.0f64, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
+                plot.add_trace(
+                    Scatter::new(
+                        mm(&[a, a, f64::NAN, b, b]),
+                        finite(&[lo, hi, f64::NAN, lo, hi]),
+                    )
+                    .name("stops")
+                    .mode(Mode::Lines)
+                    .line(PlotLine::new().color("#787878").dash(DashType::Dash)),
+                );
+            }
+            for (k, (case, d, f)) in p.points.iter().enumerate() {
+                plot.add_trace(
+                    Scatter::new(mm(&[*d]), finite(&[*f]))
+                        .name(case)
+                        .mode(Mode::Markers)
+                        .marker(plotly::common::Marker::new().color(color(k + 1)).size(10)),
+                );
+            }
+            plot.set_layout(
+                Layout::new()
+                    .title(Title::with_text(format!("{title}: {}", p.title)))
+                    .x_axis(Axis::new().title(Title::with_text("Deflection (mm)")))
+                    .y_axis(Axis::new().title(Title::with_text("Force on the body (N)")))
+                    .legend(Legend::new()),
+            );
+            self.push_plot(&plot);
+        }
+    }
+
     /// A scatter chart: each of `traces` (name, x, y) as markers, axis
     /// titles with their units; `front`, when given, drawn as a line over
     /// them (a Pareto front).

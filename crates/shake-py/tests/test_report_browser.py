@@ -256,3 +256,25 @@ def test_ride_time_history_report_renders(chromium, shake_cli, tmp_path):
     np.testing.assert_array_equal(weighted["y"], seat["weighted"])
     rows = table_rows(dom, "Seat-track vertical acceleration, time domain")
     assert [r[0] for r in rows] == ["accel:seat.driver"]
+
+
+def test_static_report_draws_the_static_curves(chromium, shake_cli, tmp_path):
+    out = tmp_path / "s"
+    subprocess.run([str(shake_cli), "static", "example:sedan-hem-i4", "--load-case", "drive_1st", "--out", str(out),
+                    "-q"], check=True)
+    _, dom, figs = check_page(chromium, out / "report.html")
+    static = read_csv(out / "static.csv")
+    curves = [fig for _, fig in figs if "static curves of mount" in fig["layout"]["title"]["text"]]
+    assert curves, [fig["layout"]["title"]["text"] for _, fig in figs]
+    for fig in curves:
+        assert fig["layout"]["xaxis"]["title"]["text"] == "Deflection (mm)"
+        mount_axis = fig["layout"]["title"]["text"].rsplit(": ", 1)[1]  # e.g. left.w
+        mount, axis = mount_axis.rsplit(".", 1)
+        names = [t["name"] for t in fig["data"]]
+        assert names[:2] == ["static curve", "data"]
+        # each load case's operating point is static.csv's deflection and load
+        for case in set(static["case"]):
+            point = next(t for t in fig["data"] if t["name"] == case)
+            row = static[(static["case"] == case) & (static["mount"] == mount) & (static["axis"] == axis)]
+            assert point["x"][0] == pytest.approx(row["deflection_m"].item() * 1e3, rel=1e-12)
+            assert point["y"][0] == row["load_n"].item()

@@ -121,15 +121,19 @@ pub fn statics(args: &StaticArgs) -> Result<String> {
             dir.write("static.csv", |w| crate::output::csv::write_static(w, &r))?;
             let text = serde_json::to_string_pretty(&json).expect("JSON values always serialise");
             dir.write_bytes("static.json", format!("{text}\n").as_bytes())?;
+            let mut report = report(&loaded, &r, support);
             for (j, name) in r.mount_names.iter().enumerate() {
-                if let Some(svg) = curve_plot(m, &r, j)? {
-                    dir.write_bytes(&plot_file("static_curve_", name), svg.as_bytes())?;
+                let panels = curve_panels(m, &r, j);
+                if panels.is_empty() {
+                    continue;
                 }
+                let title = curve_title(m, name);
+                let svg = curves_svg(&title, &panels)
+                    .map_err(|e| CliError::Output(format!("cannot draw the static curves: {e}")))?;
+                dir.write_bytes(&plot_file("static_curve_", name), svg.as_bytes())?;
+                report.static_curves(&title, &panels);
             }
-            dir.write_bytes(
-                REPORT_FILE,
-                report(&loaded, &r, support).render().as_bytes(),
-            )?;
+            dir.write_bytes(REPORT_FILE, report.render().as_bytes())?;
             let header = [
                 loaded.model_line(),
                 format!("support: {}", support_text(m, r.support)),
@@ -240,10 +244,11 @@ fn support_text(m: &shake_core::Model, support: Support) -> &'static str {
     }
 }
 
-/// Mount `j`'s static curves with every case's operating point, if it has any.
-fn curve_plot(m: &shake_core::Model, r: &StaticResponse, j: usize) -> Result<Option<String>> {
+/// Mount `j`'s static curves (a panel per axis with one) with every
+/// case's operating point.
+fn curve_panels(m: &shake_core::Model, r: &StaticResponse, j: usize) -> Vec<CurvePanel> {
     let mount = &m.mounts()[j];
-    let panels: Vec<CurvePanel> = (0..3)
+    (0..3)
         .filter_map(|a| mount.static_curves[a].as_ref().map(|c| (a, c)))
         .map(|(a, c)| {
             let (d, f) = c.points();
@@ -277,14 +282,12 @@ fn curve_plot(m: &shake_core::Model, r: &StaticResponse, j: usize) -> Result<Opt
                 points,
             }
         })
-        .collect();
-    if panels.is_empty() {
-        return Ok(None);
-    }
-    let title = format!("{}: static curves of mount {}", m.name(), mount.name);
-    curves_svg(&title, &panels)
-        .map(Some)
-        .map_err(|e| CliError::Output(format!("cannot draw the static curves: {e}")))
+        .collect()
+}
+
+/// The title of mount `name`'s static-curve plot.
+fn curve_title(m: &shake_core::Model, name: &str) -> String {
+    format!("{}: static curves of mount {name}", m.name())
 }
 
 /// The mount axes with a static curve in case `k`: deflection, load, the
