@@ -123,3 +123,24 @@ def test_study(hem):
     assert list(d["error"].values) == ["", "", ""]
     # a stiffer left mount raises the bounce frequency
     assert np.all(np.diff(d["metric_value"].sel(metric="powertrain_hz:z")) > 0)
+
+
+def test_notebook_summaries_of_the_other_results(hem):
+    m = hem.modes()
+    page = m._repr_html_()
+    assert page.count("<tr>") == 1 + len(m.frequency_hz)  # header and one row per mode
+    assert f"<td>{m.frequency_hz[0]:.4g}</td>" in page and html_escaped(m.names[0]) in page
+    p = hem.powertrain_modes()
+    assert "(roll)</td>" in p._repr_html_() and p._repr_html_().count("<tr>") == 7
+    o = hem.order_response([700.0, 800.0, 900.0], order=2, amplitude=60.0)
+    seat = np.abs(o.response("accel:seat.driver"))
+    page = o._repr_html_()
+    assert f"<td>{seat.max():.5g}</td>" in page and f"<td>{o.rpm[np.argmax(seat)]:g}</td>" in page
+    r = hem.ride("C", 60)
+    assert f"<td>{r.weighted_rms('accel:seat.driver'):.4g}</td>" in r._repr_html_()
+
+
+def html_escaped(text):
+    import html
+
+    return html.escape(text)

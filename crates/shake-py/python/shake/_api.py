@@ -1568,6 +1568,13 @@ class Modes(_Wrapper):
     def __len__(self) -> int:
         return len(self.frequency_hz)
 
+    def _repr_html_(self) -> str:
+        """A notebook summary: each mode's frequency, damping and name."""
+        rows = [[str(j + 1), f"{f:.4g}", f"{z:.3g}", name]
+                for j, (f, z, name) in enumerate(zip(self.frequency_hz, self.damping_ratio, self.names))]
+        header = ["mode", "frequency (Hz)", "damping ratio", "name"]
+        return f"<p>{html.escape(self.__repr__())}</p>" + _html_table("modes", header, rows)
+
     def __repr__(self) -> str:
         f = self.frequency_hz
         return f"<shake.Modes {len(f)} modes {f[0]:.4g}..{f[-1]:.4g} Hz, {len(self.dof_names)} DOF>"
@@ -1744,6 +1751,13 @@ class PowertrainModes(_Wrapper):
 
     def __len__(self) -> int:
         return len(self.frequency_hz)
+
+    def _repr_html_(self) -> str:
+        """A notebook summary: each mode's frequency and name, the roll mode marked."""
+        rows = [[str(j + 1), f"{f:.4g}", name + (" (roll)" if j == self.roll_mode else "")]
+                for j, (f, name) in enumerate(zip(self.frequency_hz, self.names))]
+        header = ["mode", "frequency (Hz)", "name"]
+        return f"<p>{html.escape(self.__repr__())}</p>" + _html_table("powertrain modes", header, rows)
 
     def __repr__(self) -> str:
         f = self.frequency_hz

@@ -13,13 +13,14 @@ results.
 
 from __future__ import annotations
 
+import html
 import numbers
 from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
 from . import _shake
-from ._api import _Wrapper, _name, _real_number, _real_vector, _require_pandas, _require_xarray
+from ._api import _html_table, _Wrapper, _name, _real_number, _real_vector, _require_pandas, _require_xarray
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas
@@ -340,6 +341,18 @@ class OrderResponse(_Wrapper):
 
     def __len__(self) -> int:
         return len(self.rpm)
+
+    def _repr_html_(self) -> str:
+        """A notebook summary: each seat track's largest amplitude over the speeds."""
+        rows = []
+        for name in self.response_names:
+            if not name.startswith("accel:seat."):
+                continue
+            values = np.abs(self.response(name))
+            i = int(np.argmax(values))
+            rows.append([name, f"{self.rpm[i]:g}", f"{values[i]:.5g}", self.response_unit(name)])
+        header = ["response", "at rpm", "largest amplitude", "unit"]
+        return f"<p>{html.escape(self.__repr__())}</p>" + _html_table("seat tracks", header, rows)
 
     def __repr__(self) -> str:
         rpm = self.rpm

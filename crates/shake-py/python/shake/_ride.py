@@ -10,6 +10,7 @@ Speeds are in km/h, converted to m/s by the core's one conversion.
 
 from __future__ import annotations
 
+import html
 import numbers
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple
 
@@ -17,6 +18,7 @@ import numpy as np
 
 from . import _shake
 from ._api import (
+    _html_table,
     _Wrapper,
     _flag,
     _frequencies,
@@ -622,6 +624,13 @@ class RideResponse(_AtSpeed):
 
     def __len__(self) -> int:
         return len(self.frequency_hz)
+
+    def _repr_html_(self) -> str:
+        """A notebook summary: each seat track's RMS and Wk-weighted RMS."""
+        rows = [[name, f"{self.rms(name):.4g}", f"{self.weighted_rms(name):.4g}"]
+                for name in self.response_names if name.startswith("accel:seat.")]
+        header = ["response", "rms (m/s^2)", "a_w Wk (m/s^2)"]
+        return f"<p>{html.escape(self.__repr__())}</p>" + _html_table("seat tracks", header, rows)
 
     def __repr__(self) -> str:
         f = self.frequency_hz
