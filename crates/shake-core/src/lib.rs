@@ -70,6 +70,7 @@ mod rules;
 pub mod solve;
 pub mod statics;
 pub mod study;
+pub mod substructure;
 pub mod text_file;
 
 pub use analysis::{

@@ -12,7 +12,7 @@
 //! refused export leaves nothing half-written for the caller to clean up.
 
 pub mod adams;
-mod bushing;
+pub(crate) mod bushing;
 pub mod nastran;
 pub mod npz;
 pub mod uff58;

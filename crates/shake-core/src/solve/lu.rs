@@ -10,7 +10,7 @@ use num_complex::Complex64;
 
 /// Why a factorization was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum PivotFailure {
+pub(crate) enum PivotFailure {
     /// A pivot at most the tolerance: singular to working precision.
     Tiny,
     /// A pivot is NaN or infinite: the factorization overflowed.
@@ -20,7 +20,7 @@ pub(super) enum PivotFailure {
 /// Factors `a` in place with faer's partial-pivot LU and overwrites `b`
 /// with `a^-1 b`. Refused when a pivot is at most `tol` in size (`max(|re|,
 /// |im|)`), else when one is not finite; `b` is then left unsolved.
-pub(super) fn lu_solve(
+pub(crate) fn lu_solve(
     mut a: MatMut<'_, Complex64>,
     b: MatMut<'_, Complex64>,
     perm: &mut [usize],

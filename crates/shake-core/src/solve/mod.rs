@@ -25,7 +25,7 @@
 
 mod condensation;
 mod frequency_dependent;
-mod lu;
+pub(crate) mod lu;
 pub mod modal;
 mod select;
 mod sweep;

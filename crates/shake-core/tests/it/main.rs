@@ -53,6 +53,7 @@ mod study_param;
 mod study_sensitivity;
 mod study_static;
 mod study_tornado;
+mod substructure;
 mod sweep_control;
 mod units_frames;
 mod validation;

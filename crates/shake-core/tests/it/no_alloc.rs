@@ -182,3 +182,22 @@ fn frf_derivative_allocates_per_call_not_per_frequency() {
         );
     }
 }
+
+/// The coupling with a body given by FRFs allocates its scratch and its
+/// result once: the same number of allocations for 10 frequencies as for
+/// 400 (only the arrays' sizes grow).
+#[test]
+fn substructure_coupling_does_not_allocate_per_frequency() {
+    use shake_core::substructure::{couple, BodyFrf};
+    let m = shake_core::Model::example("sedan-hem").unwrap();
+    let count = |n: usize| {
+        let f: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * i as f64).collect();
+        let body = BodyFrf::of_model(&m, &f).unwrap();
+        let before = allocs();
+        let c = couple(&m, &body).unwrap();
+        let n = allocs() - before;
+        drop(c);
+        n
+    };
+    assert_eq!(count(10), count(400));
+}

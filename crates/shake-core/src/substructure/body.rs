@@ -1,0 +1,159 @@
+//! The body known by its frequency response functions: at each frequency,
+//! the receptance between the interface points (three translations each,
+//! VCS) and from them to the receivers, and, optionally, the response of
+//! both to road displacement under each wheel.
+
+use crate::assembly::SystemMatrices;
+use crate::element::{self, kinematics, Contribution};
+use crate::error::{ArgumentError, Error, SolveError};
+use crate::frequency::check_frequencies;
+use crate::model::{DofKind, Model, RigidBody};
+use nalgebra::{DMatrix, Vector3};
+use ndarray::Array3;
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+/// A body known by its FRFs.
+///
+/// Shapes: `n_f` frequencies, `p` interface points (`3 p` forces, point
+/// `k`'s x, y, z at `3 k .. 3 k + 3`), `r` receivers, `w` road inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyFrf {
+    /// Hz, increasing.
+    pub frequency_hz: Vec<f64>,
+    /// The connector (mount, then link, by name) whose body-side point each
+    /// interface point is.
+    pub interface: Vec<String>,
+    /// The receivers, by name (a seat track's name).
+    pub receivers: Vec<String>,
+    /// `(n_f, 3p, 3p)`: interface displacement per interface force, m/N.
+    pub interface_receptance: Array3<Complex64>,
+    /// `(n_f, r, 3p)`: receiver displacement per interface force, m/N.
+    pub receiver_receptance: Array3<Complex64>,
+    /// `(n_f, 3p, w)`: interface displacement per road displacement, m/m;
+    /// `w = 0` when the body's road response is not given.
+    pub interface_road: Array3<Complex64>,
+    /// `(n_f, r, w)`: receiver displacement per road displacement, m/m.
+    pub receiver_road: Array3<Complex64>,
+}
+
+impl BodyFrf {
+    /// Road inputs given (0: engine excitations only).
+    pub fn n_road(&self) -> usize {
+        self.interface_road.dim().2
+    }
+
+    /// shake's own body of `model` as FRFs at `frequency_hz`: the rigid
+    /// body on its suspensions and tires, the powertrain, its mounts and
+    /// links taken out, at the body-side point of every mount and link
+    /// (interface, in that order) and at every seat track (receivers,
+    /// vertical), with the road response. Coupled back
+    /// ([`super::couple`]) it gives the assembled model's response.
+    pub fn of_model(model: &Model, frequency_hz: &[f64]) -> Result<Self, Error> {
+        check_frequencies(frequency_hz)?;
+        if model.body().is_none() {
+            return Err(ArgumentError::new(
+                "model",
+                "has no body (its mounts stand on the ground): nothing to write as FRFs",
+            )
+            .into());
+        }
+        // The body side: every element on the body and wheels, none that
+        // touches the powertrain.
+        let n = model.dofs().len();
+        let mut s = SystemMatrices::zeros(n, model.n_inputs());
+        let mut parts: Vec<Contribution> = element::body::lower(model).into_iter().collect();
+        for i in 0..model.wheels().len() {
+            parts.push(element::unsprung_mass::lower(model, i));
+            parts.push(element::suspension::lower(model, i));
+            parts.push(element::tire::lower(model, i));
+        }
+        for c in &parts {
+            debug_assert!(
+                c.complex_stiffness.is_empty(),
+                "body-side elements are real"
+            );
+            s.add(c);
+        }
+        let kinds = model.dofs().kinds();
+        let body: Vec<usize> = (0..n)
+            .filter(|&i| {
+                matches!(
+                    kinds[i],
+                    DofKind::Translation(RigidBody::Body, _)
+                        | DofKind::Rotation(RigidBody::Body, _)
+                        | DofKind::WheelHop(_)
+                )
+            })
+            .collect();
+        let pick = |m: &DMatrix<f64>, rows: &[usize], cols: &[usize]| {
+            DMatrix::from_fn(rows.len(), cols.len(), |i, j| m[(rows[i], cols[j])])
+        };
+        let n_road = model.wheels().len();
+        let roads: Vec<usize> = (0..n_road).collect();
+        let (m, c, k) = (
+            pick(&s.m, &body, &body),
+            pick(&s.c, &body, &body),
+            pick(&s.k, &body, &body),
+        );
+        let (ku, cu) = (pick(&s.ku, &body, &roads), pick(&s.cu, &body, &roads));
+
+        let mut points: Vec<(String, Vector3<f64>)> = model
+            .mounts()
+            .iter()
+            .map(|m| (m.name.clone(), m.position))
+            .collect();
+        points.extend(model.links().iter().map(|l| (l.name.clone(), l.body_point)));
+        let mut interface_rows = DMatrix::zeros(3 * points.len(), body.len());
+        for (k, (_, p)) in points.iter().enumerate() {
+            let rows = pick(&kinematics::body_point(model, p), &[0, 1, 2], &body);
+            interface_rows.rows_mut(3 * k, 3).copy_from(&rows);
+        }
+        let seats = model.seat_tracks();
+        let mut receiver_rows = DMatrix::zeros(seats.len(), body.len());
+        for (r, seat) in seats.iter().enumerate() {
+            let row = kinematics::body_vertical(model, seat.position[0], seat.position[1]);
+            receiver_rows.row_mut(r).copy_from(&pick(&row, &[0], &body));
+        }
+        let to_complex = |m: &DMatrix<f64>| m.map(|v| Complex64::new(v, 0.0));
+        let (pi, pr) = (to_complex(&interface_rows), to_complex(&receiver_rows));
+
+        let nf = frequency_hz.len();
+        let (np, nr) = (3 * points.len(), seats.len());
+        let mut out = BodyFrf {
+            frequency_hz: frequency_hz.to_vec(),
+            interface: points.into_iter().map(|(name, _)| name).collect(),
+            receivers: seats.iter().map(|s| s.name.clone()).collect(),
+            interface_receptance: Array3::zeros((nf, np, np)),
+            receiver_receptance: Array3::zeros((nf, nr, np)),
+            interface_road: Array3::zeros((nf, np, n_road)),
+            receiver_road: Array3::zeros((nf, nr, n_road)),
+        };
+        for (i, &f) in frequency_hz.iter().enumerate() {
+            let w = TAU * f;
+            let z = DMatrix::from_fn(body.len(), body.len(), |a, b| {
+                Complex64::new(k[(a, b)] - w * w * m[(a, b)], w * c[(a, b)])
+            });
+            let lu = z.lu();
+            let singular = || SolveError::Singular { frequency_hz: f };
+            // Y_B P_i^T and Y_B (K_u + j w C_u).
+            let y_pt = lu.solve(&pi.transpose()).ok_or_else(singular)?;
+            let road = DMatrix::from_fn(body.len(), n_road, |a, b| {
+                Complex64::new(ku[(a, b)], w * cu[(a, b)])
+            });
+            let y_road = lu.solve(&road).ok_or_else(singular)?;
+            let fill = |target: &mut Array3<Complex64>, value: DMatrix<Complex64>| {
+                for a in 0..value.nrows() {
+                    for b in 0..value.ncols() {
+                        target[[i, a, b]] = value[(a, b)];
+                    }
+                }
+            };
+            fill(&mut out.interface_receptance, &pi * &y_pt);
+            fill(&mut out.receiver_receptance, &pr * &y_pt);
+            fill(&mut out.interface_road, &pi * &y_road);
+            fill(&mut out.receiver_road, &pr * &y_road);
+        }
+        Ok(out)
+    }
+}

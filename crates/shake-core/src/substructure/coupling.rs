@@ -1,0 +1,308 @@
+//! The coupling of the powertrain on its mounts with a body given by FRFs
+//! (the module docs of [`super`] state the equations), and the transfer
+//! paths of the coupled receiver response.
+
+use super::BodyFrf;
+use crate::assembly::SystemMatrices;
+use crate::element::{self, kinematics};
+use crate::error::{ArgumentError, Error, SolveError};
+use crate::exchange::bushing::{bushes_of, Direction};
+use crate::model::{Model, POWERTRAIN};
+use crate::solve::lu::{lu_solve, PivotFailure};
+use faer::dyn_stack::{MemBuffer, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::{Mat, Par};
+use nalgebra::{DMatrix, Matrix3};
+use ndarray::{Array2, Array3};
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+/// The coupled response, over the body's frequencies.
+///
+/// Inputs: the road under each wheel (when the body's road response is
+/// given; per metre) then the model's excitations (per N or N m).
+/// Connectors: the model's mounts, then its links; interface force
+/// `3 c + axis` is connector `c`'s force on the body along VCS x, y, z.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coupled {
+    /// Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Input names: wheels (if road FRFs are given), then excitations.
+    pub inputs: Vec<String>,
+    /// Receiver names (the body's).
+    pub receivers: Vec<String>,
+    /// Connector names: mounts, then links.
+    pub connectors: Vec<String>,
+    /// `(n_f, 6, n_in)`: the powertrain's x, y, z (m) and rx, ry, rz (rad)
+    /// per unit input.
+    pub powertrain: Array3<Complex64>,
+    /// `(n_f, 3 n_c, n_in)`: each connector's force on the body, VCS, N per
+    /// unit input.
+    pub interface_force: Array3<Complex64>,
+    /// `(n_f, r, n_in)`: each receiver's displacement (its unit) per unit input.
+    pub receiver: Array3<Complex64>,
+    /// `(n_f, r, 3 n_c)`: the body's receptance from each interface force
+    /// to each receiver (the path transfer functions).
+    transfer: Array3<Complex64>,
+    /// `(n_f, r, n_in)`: the road's direct path (zero for an excitation).
+    direct: Array3<Complex64>,
+}
+
+impl Coupled {
+    /// Number of connectors (mounts and links).
+    pub fn n_connectors(&self) -> usize {
+        self.connectors.len()
+    }
+
+    /// `(n_f, n_in)`: receiver `r`'s acceleration, `-w^2` times its
+    /// displacement (m/s^2 per unit input for a seat track).
+    pub fn receiver_acceleration(&self, r: usize) -> Array2<Complex64> {
+        let mut a = self.receiver.slice(ndarray::s![.., r, ..]).to_owned();
+        for (i, &f) in self.frequency_hz.iter().enumerate() {
+            let w = TAU * f;
+            a.row_mut(i).mapv_inplace(|v| -w * w * v);
+        }
+        a
+    }
+
+    /// `(n_f, n_in)`: the part of receiver `r`'s displacement that goes
+    /// through connector `c` along VCS `axis`: the body's transfer function
+    /// times the interface force. Summed over every connector and axis,
+    /// plus [`Coupled::direct_path`], it is [`Coupled::receiver`].
+    pub fn path(&self, r: usize, c: usize, axis: usize) -> Array2<Complex64> {
+        let k = 3 * c + axis;
+        let t = self.transfer.slice(ndarray::s![.., r, k]);
+        let g = self.interface_force.slice(ndarray::s![.., k, ..]);
+        Array2::from_shape_fn(g.dim(), |(i, j)| t[i] * g[[i, j]])
+    }
+
+    /// `(n_f, n_in)`: the part of receiver `r`'s displacement that comes
+    /// from the road through the suspensions directly (zero for an
+    /// excitation input).
+    pub fn direct_path(&self, r: usize) -> Array2<Complex64> {
+        self.direct.slice(ndarray::s![.., r, ..]).to_owned()
+    }
+}
+
+/// One connector: its powertrain point's kinematics and its stiffness
+/// directions (unit vector, `K*(f)`).
+struct Connector<'a> {
+    t: DMatrix<f64>,
+    directions: Vec<(nalgebra::Vector3<f64>, &'a Direction<'a>)>,
+    /// Its interface point in the body's FRFs.
+    point: usize,
+}
+
+/// Couples `model`'s powertrain on its mounts with `body` at the body's
+/// frequencies (the module docs of [`super`]).
+///
+/// Refused: a model without a body; a connector without an interface
+/// point in `body` (named); a mount with rotational rates (the interface
+/// carries forces only); an excitation that loads the body; road FRFs for
+/// another number of wheels.
+pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
+    let err = |m: String| -> Error { ArgumentError::new("body", m).into() };
+    if model.body().is_none() {
+        return Err(err("the model has no body to replace by FRFs".into()));
+    }
+    if let Some(m) = model.mounts().iter().find(|m| m.rotational.is_some()) {
+        return Err(err(format!(
+            "mount `{}` has rotational rates: the interface carries forces only (three \
+             translations per point)",
+            m.name
+        )));
+    }
+    let n_road = body.n_road();
+    let n_wheels = model.wheels().len();
+    if n_road != 0 && n_road != n_wheels {
+        return Err(err(format!(
+            "the body's road response has {n_road} wheels, the model {n_wheels}"
+        )));
+    }
+    let bushes = bushes_of(model);
+    let mut connectors = Vec::with_capacity(bushes.len());
+    for bush in &bushes {
+        let point = body
+            .interface
+            .iter()
+            .position(|p| p == bush.name)
+            .ok_or_else(|| {
+                err(format!(
+                    "no interface point for `{}` in the body's FRFs (interface: {})",
+                    bush.name,
+                    body.interface.join(", ")
+                ))
+            })?;
+        let t = kinematics::powertrain_point(model, &bush.powertrain_point)
+            .columns(POWERTRAIN.start, POWERTRAIN.len())
+            .into_owned();
+        let directions = bush.directions[..3]
+            .iter()
+            .enumerate()
+            .filter_map(|(a, d)| Some((bush.axes.column(a).into_owned(), d.as_ref()?)))
+            .collect();
+        connectors.push(Connector {
+            t,
+            directions,
+            point,
+        });
+    }
+
+    // The free powertrain's mass and the excitations' forces on it.
+    let n = model.dofs().len();
+    let mut s = SystemMatrices::zeros(n, model.n_inputs());
+    s.add(&element::powertrain::lower(model));
+    for l in element::loads(model) {
+        s.add_load(&l);
+    }
+    let pt = POWERTRAIN;
+    let outside = (0..n).filter(|i| !pt.contains(i));
+    let n_exc = model.excitations().len();
+    for i in outside {
+        if (n_wheels..n_wheels + n_exc).any(|j| s.fu[(i, j)] != 0.0) {
+            return Err(err(
+                "an excitation loads the body: only excitations on the powertrain can be \
+                 coupled with a body given by FRFs"
+                    .into(),
+            ));
+        }
+    }
+    let mp = s.m.view((pt.start, pt.start), (6, 6)).into_owned();
+
+    let nf = body.frequency_hz.len();
+    let nc = connectors.len();
+    let ni = 3 * nc;
+    let n_in = n_road + n_exc;
+    let size = 6 + ni;
+    let zero = Complex64::new(0.0, 0.0);
+    let mut out = Coupled {
+        frequency_hz: body.frequency_hz.clone(),
+        inputs: (0..n_road)
+            .map(|j| model.wheels()[j].name.clone())
+            .chain(model.excitations().iter().map(|e| e.name.clone()))
+            .collect(),
+        receivers: body.receivers.clone(),
+        connectors: bushes.iter().map(|b| b.name.to_string()).collect(),
+        powertrain: Array3::zeros((nf, 6, n_in)),
+        interface_force: Array3::zeros((nf, ni, n_in)),
+        receiver: Array3::zeros((nf, body.receivers.len(), n_in)),
+        transfer: Array3::zeros((nf, body.receivers.len(), ni)),
+        direct: Array3::zeros((nf, body.receivers.len(), n_in)),
+    };
+
+    // Scratch, sized once: the system, its right-hand sides, the LU's.
+    let mut a = Mat::<Complex64>::zeros(size, size);
+    let mut b = Mat::<Complex64>::zeros(size, n_in);
+    let mut stiffness = vec![Matrix3::<Complex64>::zeros(); nc];
+    let (mut perm, mut perm_inv) = (vec![0usize; size], vec![0usize; size]);
+    let mut mem = MemBuffer::new(StackReq::any_of(&[
+        factor::lu_in_place_scratch::<usize, Complex64>(size, size, Par::Seq, Default::default()),
+        solve::solve_in_place_scratch::<usize, Complex64>(size, n_in, Par::Seq),
+    ]));
+    // Interface rows of the body's FRFs for connector c, axis x.
+    let row = |c: &Connector, axis: usize| 3 * c.point + axis;
+
+    for (i, &f) in body.frequency_hz.iter().enumerate() {
+        let w = TAU * f;
+        for (k, c) in stiffness.iter_mut().zip(&connectors) {
+            *k = Matrix3::zeros();
+            for (e, d) in &c.directions {
+                let e = e.map(|v| Complex64::new(v, 0.0));
+                *k += e * e.transpose() * d.at(f);
+            }
+        }
+        a.fill(zero);
+        b.fill(zero);
+        for r in 0..6 {
+            for q in 0..6 {
+                a[(r, q)] = Complex64::new(-w * w * mp[(r, q)], 0.0);
+            }
+        }
+        for (ca, (c, k)) in connectors.iter().zip(&stiffness).enumerate() {
+            let base = 6 + 3 * ca;
+            // Powertrain rows: + T_c^T g_c.  Interface rows: -K_c T_c q.
+            for x in 0..3 {
+                for q in 0..6 {
+                    a[(q, base + x)] = Complex64::new(c.t[(x, q)], 0.0);
+                    let mut v = zero;
+                    for y in 0..3 {
+                        v -= k[(x, y)] * c.t[(y, q)];
+                    }
+                    a[(base + x, q)] = v;
+                }
+            }
+            // I + K_c Y_ii[c, d].
+            for (cb, d) in connectors.iter().enumerate() {
+                for x in 0..3 {
+                    for z in 0..3 {
+                        let mut v = if ca == cb && x == z {
+                            Complex64::new(1.0, 0.0)
+                        } else {
+                            zero
+                        };
+                        for y in 0..3 {
+                            v += k[(x, y)] * body.interface_receptance[[i, row(c, y), row(d, z)]];
+                        }
+                        a[(base + x, 6 + 3 * cb + z)] = v;
+                    }
+                }
+            }
+            // Road: -K_c H_i[c] z.
+            for j in 0..n_road {
+                for x in 0..3 {
+                    let mut v = zero;
+                    for y in 0..3 {
+                        v -= k[(x, y)] * body.interface_road[[i, row(c, y), j]];
+                    }
+                    b[(base + x, j)] = v;
+                }
+            }
+        }
+        for e in 0..n_exc {
+            for q in 0..6 {
+                b[(q, n_road + e)] = Complex64::new(s.fu[(pt.start + q, n_wheels + e)], 0.0);
+            }
+        }
+        let tol = f64::EPSILON * size as f64 * a.norm_max();
+        lu_solve(
+            a.as_mut(),
+            b.as_mut(),
+            &mut perm,
+            &mut perm_inv,
+            &mut mem,
+            tol,
+        )
+        .map_err(|failure| match failure {
+            PivotFailure::Tiny => SolveError::Singular { frequency_hz: f },
+            PivotFailure::NonFinite => SolveError::Overflow { frequency_hz: f },
+        })?;
+        for j in 0..n_in {
+            for q in 0..6 {
+                out.powertrain[[i, q, j]] = b[(q, j)];
+            }
+            for k in 0..ni {
+                out.interface_force[[i, k, j]] = b[(6 + k, j)];
+            }
+        }
+        for r in 0..body.receivers.len() {
+            for (ca, c) in connectors.iter().enumerate() {
+                for x in 0..3 {
+                    out.transfer[[i, r, 3 * ca + x]] = body.receiver_receptance[[i, r, row(c, x)]];
+                }
+            }
+            for j in 0..n_in {
+                let mut y = if j < n_road {
+                    body.receiver_road[[i, r, j]]
+                } else {
+                    zero
+                };
+                out.direct[[i, r, j]] = y;
+                for k in 0..ni {
+                    y += out.transfer[[i, r, k]] * out.interface_force[[i, k, j]];
+                }
+                out.receiver[[i, r, j]] = y;
+            }
+        }
+    }
+    Ok(out)
+}

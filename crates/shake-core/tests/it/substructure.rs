@@ -1,0 +1,336 @@
+//! Frequency-based substructuring against the assembled model: shake's own
+//! rigid body, suspensions and tires written as FRFs (powertrain, mounts
+//! and links taken out) and coupled back to the powertrain on its mounts
+//! gives the full-vehicle model's seat-track accelerations, mount and link
+//! forces and powertrain motion for road and engine inputs; the receiver
+//! response is exactly the sum of its transfer paths.
+
+use num_complex::Complex64;
+use shake_core::substructure::{couple, BodyFrf};
+use shake_core::{Model, ResponseId};
+use std::f64::consts::TAU;
+
+/// sedan-hem with every kind of connector direction the interface carries:
+/// the lumped hydraulic mount (its fluid DOF), viscous and loss-factor
+/// rubber, a link with a loss factor, and two excitations on the powertrain.
+fn model() -> Model {
+    let text = shake_core::example_yaml("sedan-hem").unwrap();
+    let text = text.replace(
+        "    stiffness: [100.0e+3, 80.0e+3, 180.0e+3]\n    damping: [60.0, 60.0, 100.0]",
+        "    stiffness: [100.0e+3, 80.0e+3, 180.0e+3]\n    loss_factor: [0.12, 0.10, 0.15]",
+    );
+    assert!(text.contains("loss_factor: [0.12"), "the example changed");
+    let extra = "links:\n  - {name: strut, powertrain_point: [0.25, 0.0, 0.45], \
+                 body_point: [0.55, 0.1, 0.40], stiffness: 3.0e5, loss_factor: 0.2}\n\
+                 excitations:\n  - name: engine_torque\n    torque: crank\n  \
+                 - name: engine_vertical\n    force: [0, 0, 1]\n    at: [-0.05, 0.05, 0.70]\n";
+    Model::from_yaml_str(&format!("{text}{extra}")).unwrap()
+}
+
+fn grid() -> Vec<f64> {
+    (0..400).map(|i| 0.5 + 0.125 * i as f64).collect()
+}
+
+/// Largest `|a - b|` over the largest `|b|`.
+fn relative(a: impl Iterator<Item = Complex64>, b: impl Iterator<Item = Complex64>) -> f64 {
+    let (mut diff, mut size) = (0.0f64, 0.0f64);
+    for (a, b) in a.zip(b) {
+        diff = diff.max((a - b).norm());
+        size = size.max(b.norm());
+    }
+    assert!(size > 0.0);
+    diff / size
+}
+
+#[test]
+fn the_rigid_body_as_frfs_coupled_back_is_the_assembled_model() {
+    let m = model();
+    let f = grid();
+    let full = m.frequency_response(&f).unwrap();
+    let body = BodyFrf::of_model(&m, &f).unwrap();
+    assert_eq!(body.interface, ["right", "left", "front", "rear", "strut"]);
+    assert_eq!(body.receivers, ["driver"]);
+    let c = couple(&m, &body).unwrap();
+    assert_eq!(c.inputs, full.labels.inputs);
+    let n_in = c.inputs.len();
+    assert_eq!(n_in, 6);
+    let labels = &full.labels;
+    let mut worst = 0.0f64;
+    for j in 0..n_in {
+        // the seat track
+        let seat = ResponseId::parse("accel:seat.driver", labels).unwrap();
+        let a = c.receiver_acceleration(0);
+        let e = relative(
+            (0..f.len()).map(|i| a[[i, j]]),
+            (0..f.len()).map(|i| full.value(seat, i, j)),
+        );
+        assert!(e < 1e-9, "seat, input {}: {e:e}", c.inputs[j]);
+        worst = worst.max(e);
+        // every connector's force on the body, x y z
+        for (k, name) in c.connectors.iter().enumerate() {
+            for (axis, x) in ["x", "y", "z"].iter().enumerate() {
+                let kind = if k < m.mounts().len() {
+                    "mount"
+                } else {
+                    "link"
+                };
+                let id = ResponseId::parse(&format!("force:{kind}.{name}.{x}"), labels).unwrap();
+                let e = relative(
+                    (0..f.len()).map(|i| c.interface_force[[i, 3 * k + axis, j]]),
+                    (0..f.len()).map(|i| full.value(id, i, j)),
+                );
+                assert!(e < 1e-9, "{name}.{x}, input {}: {e:e}", c.inputs[j]);
+                worst = worst.max(e);
+            }
+        }
+        // the powertrain's six DOFs
+        for q in 0..6 {
+            let id = ResponseId::Displacement(q);
+            let e = relative(
+                (0..f.len()).map(|i| c.powertrain[[i, q, j]]),
+                (0..f.len()).map(|i| full.value(id, i, j)),
+            );
+            assert!(e < 1e-9, "powertrain {q}, input {}: {e:e}", c.inputs[j]);
+        }
+    }
+    assert!(worst > 0.0);
+    eprintln!("rigid body as FRFs: largest relative difference {worst:e}");
+}
+
+#[test]
+fn the_paths_sum_to_the_coupled_response() {
+    let m = model();
+    let f = grid();
+    let c = couple(&m, &BodyFrf::of_model(&m, &f).unwrap()).unwrap();
+    let mut sum = c.direct_path(0);
+    for k in 0..c.n_connectors() {
+        for axis in 0..3 {
+            sum += &c.path(0, k, axis);
+        }
+    }
+    let y = c.receiver.slice(ndarray::s![.., 0, ..]);
+    let e = relative(sum.iter().copied(), y.iter().copied());
+    assert!(e < 1e-12, "{e:e}");
+    // an engine input has no direct path; a road input has one
+    let direct = c.direct_path(0);
+    assert!(direct.column(4).iter().all(|v| v.norm() == 0.0));
+    assert!(direct.column(0).iter().any(|v| v.norm() > 0.0));
+    // the right (hydraulic) mount's vertical path carries part of the
+    // engine torque's seat response, not all of it
+    let right = c.path(0, 0, 2);
+    let share = right.column(4).iter().map(|v| v.norm()).sum::<f64>()
+        / y.column(4).iter().map(|v| v.norm()).sum::<f64>();
+    assert!(share > 0.01 && share.is_finite(), "{share}");
+}
+
+#[test]
+fn the_body_frfs_are_reciprocal_and_the_refusals_name_the_cause() {
+    let m = model();
+    let f = [2.0, 9.5, 30.0];
+    let body = BodyFrf::of_model(&m, &f).unwrap();
+    // Maxwell-Betti: the interface receptance is symmetric
+    let y = &body.interface_receptance;
+    let n = y.dim().1;
+    for i in 0..f.len() {
+        let largest = (0..n)
+            .flat_map(|a| (0..n).map(move |b| (a, b)))
+            .map(|(a, b)| y[[i, a, b]].norm())
+            .fold(0.0, f64::max);
+        for a in 0..n {
+            for b in 0..n {
+                let (u, v) = (y[[i, a, b]], y[[i, b, a]]);
+                assert!((u - v).norm() <= 1e-13 * largest, "{a} {b}: {u} {v}");
+            }
+        }
+    }
+    // at low frequency the body moves with the road: a unit heave of all
+    // four wheels lifts every interface point by one (m/m)
+    let low = BodyFrf::of_model(&m, &[1e-3]).unwrap();
+    for p in 0..body.interface.len() {
+        let z: Complex64 = (0..4).map(|j| low.interface_road[[0, 3 * p + 2, j]]).sum();
+        assert!((z - 1.0).norm() < 1e-5, "{z}");
+    }
+    // A body without the point of a connector is refused, naming it.
+    let mut missing = body.clone();
+    missing.interface[4] = "other".into();
+    let e = couple(&m, &missing).unwrap_err().to_string();
+    assert!(e.contains("`strut`"), "{e}");
+    // The receptance is per newton: w^2 Y -> -1/m_body-ish at high
+    // frequency, finite everywhere.
+    assert!(y.iter().all(|v| v.is_finite()));
+    let w = TAU * 30.0;
+    assert!(y[[2, 2, 2]].norm() * w * w < 1.0);
+}
+
+/// A flexible body in modal form (eight modes, 6 to 70 Hz, 2 % damping,
+/// smooth shapes at the five interface points and the seat), coupled to
+/// sedan-rubber with a link, against the same structure assembled as one
+/// system here: the powertrain's six DOFs and the eight modal coordinates,
+/// the connectors' stiffness `R diag(k + j w c) R^T` from the model file's
+/// numbers, solved directly.
+#[test]
+fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
+    use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+    let text = shake_core::example_yaml("sedan-rubber").unwrap();
+    let extra = "links:\n  - {name: strut, powertrain_point: [0.25, 0.0, 0.45], \
+                 body_point: [0.55, 0.1, 0.40], stiffness: 3.0e5, damping: 250.0}\n\
+                 excitations:\n  - name: engine_vertical\n    force: [0, 0, 1]\n    at: [-0.05, 0.05, 0.70]\n";
+    let m = Model::from_yaml_str(&format!("{text}{extra}")).unwrap();
+    // Connectors: powertrain point, body point, stiffness directions.
+    struct Conn {
+        pt: Vector3<f64>,
+        body: Vector3<f64>,
+        dirs: Vec<(Vector3<f64>, f64, f64)>,
+    }
+    let mut conns: Vec<Conn> = m
+        .mounts()
+        .iter()
+        .map(|mt| Conn {
+            pt: mt.position,
+            body: mt.position,
+            dirs: (0..3)
+                .map(|a| {
+                    (
+                        mt.axes.column(a).into_owned(),
+                        mt.stiffness[a],
+                        mt.damping[a],
+                    )
+                })
+                .collect(),
+        })
+        .collect();
+    let l = &m.links()[0];
+    conns.push(Conn {
+        pt: l.powertrain_point,
+        body: l.body_point,
+        dirs: vec![(
+            (l.body_point - l.powertrain_point).normalize(),
+            3.0e5,
+            250.0,
+        )],
+    });
+    // The modal body.
+    let n_modes = 8;
+    let omega: Vec<f64> = (0..n_modes).map(|k| TAU * (6.0 + 9.0 * k as f64)).collect();
+    let zeta = 0.02;
+    let shape = |k: usize, p: &Vector3<f64>| -> Vector3<f64> {
+        let k = k as f64 + 1.0;
+        Vector3::new(
+            0.02 * (k * p.x + 0.3).sin(),
+            0.015 * (k * p.y - 0.2).cos(),
+            0.05 * (k * std::f64::consts::PI * (p.x + 0.5) / 2.0).sin() * (1.0 + 0.3 * p.y),
+        )
+    };
+    let seat = Vector3::new(1.1, -0.35, 0.5);
+    let seat_shape = |k: usize| shape(k, &seat).z;
+    let f: Vec<f64> = (0..240).map(|i| 1.0 + 0.25 * i as f64).collect();
+    let np = 3 * conns.len();
+    let mut body = BodyFrf {
+        frequency_hz: f.clone(),
+        interface: m
+            .mounts()
+            .iter()
+            .map(|mt| mt.name.clone())
+            .chain(["strut".to_string()])
+            .collect(),
+        receivers: vec!["driver".into()],
+        interface_receptance: ndarray::Array3::zeros((f.len(), np, np)),
+        receiver_receptance: ndarray::Array3::zeros((f.len(), 1, np)),
+        interface_road: ndarray::Array3::zeros((f.len(), np, 0)),
+        receiver_road: ndarray::Array3::zeros((f.len(), 1, 0)),
+    };
+    let phi = DMatrix::from_fn(np, n_modes, |row, k| {
+        shape(k, &conns[row / 3].body)[row % 3]
+    });
+    for (i, &fi) in f.iter().enumerate() {
+        let w = TAU * fi;
+        let h: Vec<Complex64> = omega
+            .iter()
+            .map(|&wk| 1.0 / Complex64::new(wk * wk - w * w, 2.0 * zeta * wk * w))
+            .collect();
+        for a in 0..np {
+            for b in 0..np {
+                body.interface_receptance[[i, a, b]] =
+                    (0..n_modes).map(|k| phi[(a, k)] * h[k] * phi[(b, k)]).sum();
+            }
+            body.receiver_receptance[[i, 0, a]] = (0..n_modes)
+                .map(|k| seat_shape(k) * h[k] * phi[(a, k)])
+                .sum();
+        }
+    }
+    let c = couple(&m, &body).unwrap();
+    assert_eq!(c.inputs, ["engine_vertical"]);
+
+    // The direct assembly.
+    let mp = shake_core::assemble(&m).m.view((0, 0), (6, 6)).into_owned();
+    let pt = m.powertrain();
+    let t_of = |p: &Vector3<f64>| {
+        let r = p - pt.cog;
+        let mut t = DMatrix::zeros(3, 6);
+        t.view_mut((0, 0), (3, 3)).copy_from(&Matrix3::identity());
+        t.view_mut((0, 3), (3, 3)).copy_from(&(-r.cross_matrix()));
+        t
+    };
+    let force_at = Vector3::new(-0.05, 0.05, 0.70);
+    let e = Vector3::z();
+    let mut load = DVector::<f64>::zeros(6 + n_modes);
+    load.rows_mut(0, 3).copy_from(&e);
+    load.rows_mut(3, 3)
+        .copy_from(&(force_at - pt.cog).cross(&e));
+    let (mut worst_y, mut worst_g) = (0.0f64, 0.0f64);
+    let (mut size_y, mut size_g) = (0.0f64, 0.0f64);
+    for (i, &fi) in f.iter().enumerate() {
+        let w = TAU * fi;
+        let n = 6 + n_modes;
+        let mut z = DMatrix::<Complex64>::zeros(n, n);
+        for a in 0..6 {
+            for b in 0..6 {
+                z[(a, b)] = Complex64::new(-w * w * mp[(a, b)], 0.0);
+            }
+        }
+        for k in 0..n_modes {
+            z[(6 + k, 6 + k)] +=
+                Complex64::new(omega[k] * omega[k] - w * w, 2.0 * zeta * omega[k] * w);
+        }
+        let mut kc = Vec::new();
+        for (ci, cn) in conns.iter().enumerate() {
+            let mut k3 = Matrix3::<Complex64>::zeros();
+            for (d, k, cdamp) in &cn.dirs {
+                let d = d.map(|v| Complex64::new(v, 0.0));
+                k3 += d * d.transpose() * Complex64::new(*k, w * cdamp);
+            }
+            // relative motion: T q - Phi_c eta
+            let mut b = DMatrix::<Complex64>::zeros(3, n);
+            let t = t_of(&cn.pt);
+            for x in 0..3 {
+                for q in 0..6 {
+                    b[(x, q)] = Complex64::new(t[(x, q)], 0.0);
+                }
+                for k in 0..n_modes {
+                    b[(x, 6 + k)] = Complex64::new(-phi[(3 * ci + x, k)], 0.0);
+                }
+            }
+            let k_dyn = DMatrix::from_fn(3, 3, |a, c| k3[(a, c)]);
+            z += b.transpose() * &k_dyn * &b;
+            kc.push((k_dyn, b));
+        }
+        let x = z.lu().solve(&load.map(|v| Complex64::new(v, 0.0))).unwrap();
+        let y: Complex64 = (0..n_modes).map(|k| seat_shape(k) * x[6 + k]).sum();
+        worst_y = worst_y.max((c.receiver[[i, 0, 0]] - y).norm());
+        size_y = size_y.max(y.norm());
+        for (ci, (k_dyn, b)) in kc.iter().enumerate() {
+            let g = k_dyn * (b * &x); // force on the body
+            for axis in 0..3 {
+                worst_g = worst_g.max((c.interface_force[[i, 3 * ci + axis, 0]] - g[axis]).norm());
+                size_g = size_g.max(g[axis].norm());
+            }
+        }
+    }
+    assert!(worst_y < 1e-9 * size_y, "receiver: {:e}", worst_y / size_y);
+    assert!(worst_g < 1e-9 * size_g, "forces: {:e}", worst_g / size_g);
+    eprintln!(
+        "flexible body: receiver {:e}, interface forces {:e}",
+        worst_y / size_y,
+        worst_g / size_g
+    );
+}
