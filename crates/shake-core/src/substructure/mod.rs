@@ -43,6 +43,8 @@
 
 mod body;
 mod coupling;
+pub mod frf_table;
 
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
+pub use frf_table::FrfTable;

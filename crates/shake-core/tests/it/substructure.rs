@@ -334,3 +334,192 @@ fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
         worst_g / size_g
     );
 }
+
+/// shake's rigid body as a long CSV table of FRFs: interface receptances
+/// as accelerance, the seat as mobility, the road as m/m (each converted
+/// back on reading); `upper` writes each interface pair one way only.
+fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
+    let body = BodyFrf::of_model(m, f).unwrap();
+    let point = |k: usize| format!("P{}", 100 + k);
+    let axes = ["x", "y", "z"];
+    let mut s = String::from(
+        "# shake's rigid body as FRFs\n\
+         frequency_hz,response_point,response_direction,input_point,input_direction,real,imag,unit\n",
+    );
+    let np = body.interface.len();
+    for a in 0..3 * np {
+        for b in 0..3 * np {
+            if upper && b < a {
+                continue;
+            }
+            for (i, &fi) in f.iter().enumerate() {
+                let w = TAU * fi;
+                let v = body.interface_receptance[[i, a, b]] * (-w * w);
+                s += &format!(
+                    "{fi},{},{},{},{},{},{},(m/s^2)/N\n",
+                    point(a / 3),
+                    axes[a % 3],
+                    point(b / 3),
+                    axes[b % 3],
+                    v.re,
+                    v.im
+                );
+            }
+        }
+    }
+    for b in 0..3 * np {
+        for (i, &fi) in f.iter().enumerate() {
+            let w = TAU * fi;
+            let v = body.receiver_receptance[[i, 0, b]] * Complex64::new(0.0, w);
+            s += &format!(
+                "{fi},seat,z,{},{},{},{},(m/s)/N\n",
+                point(b / 3),
+                axes[b % 3],
+                v.re,
+                v.im
+            );
+        }
+    }
+    for (j, wheel) in ["LF", "RF", "LR", "RR"].iter().enumerate() {
+        for (i, &fi) in f.iter().enumerate() {
+            for a in 0..3 * np {
+                let v = body.interface_road[[i, a, j]];
+                s += &format!(
+                    "{fi},{},{},road,{wheel},{},{},m/m\n",
+                    point(a / 3),
+                    axes[a % 3],
+                    v.re,
+                    v.im
+                );
+            }
+            let v = body.receiver_road[[i, 0, j]];
+            s += &format!("{fi},seat,z,road,{wheel},{},{},m/m\n", v.re, v.im);
+        }
+    }
+    s
+}
+
+fn interface_of(m: &Model) -> Vec<(String, String)> {
+    let names: Vec<String> = m
+        .mounts()
+        .iter()
+        .map(|x| x.name.clone())
+        .chain(m.links().iter().map(|l| l.name.clone()))
+        .collect();
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(k, n)| (n, format!("P{}", 100 + k)))
+        .collect()
+}
+
+#[test]
+fn a_body_read_from_a_csv_table_couples_to_the_assembled_model() {
+    use shake_core::substructure::FrfTable;
+    let m = model();
+    let f: Vec<f64> = (0..80).map(|i| 1.0 + 0.5 * i as f64).collect();
+    let full = m.frequency_response(&f).unwrap();
+    let wheels: Vec<String> = ["LF", "RF", "LR", "RR"].map(String::from).to_vec();
+    let receivers = [("driver".to_string(), "seat".to_string())];
+    for upper in [false, true] {
+        let table = FrfTable::parse(&frf_csv(&m, &f, upper), "body.csv").unwrap();
+        let body = table
+            .body(&interface_of(&m), &receivers, &wheels, upper, &f)
+            .unwrap();
+        let c = couple(&m, &body).unwrap();
+        let seat = ResponseId::parse("accel:seat.driver", &full.labels).unwrap();
+        let a = c.receiver_acceleration(0);
+        for j in 0..c.inputs.len() {
+            let e = relative(
+                (0..f.len()).map(|i| a[[i, j]]),
+                (0..f.len()).map(|i| full.value(seat, i, j)),
+            );
+            assert!(e < 1e-9, "upper {upper}, input {j}: {e:e}");
+        }
+    }
+    // On a finer grid inside the table: interpolated, close to the exact
+    // response away from resonances' sharp peaks (0.5 Hz table spacing).
+    let table = FrfTable::parse(&frf_csv(&m, &f, false), "body.csv").unwrap();
+    let fine = [20.25, 30.25];
+    let body = table
+        .body(&interface_of(&m), &receivers, &wheels, false, &fine)
+        .unwrap();
+    let exact = BodyFrf::of_model(&m, &fine).unwrap();
+    let e = relative(
+        body.interface_receptance.iter().copied(),
+        exact.interface_receptance.iter().copied(),
+    );
+    assert!(e < 0.05, "{e}");
+}
+
+#[test]
+fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
+    use shake_core::substructure::FrfTable;
+    let m = model();
+    let f: Vec<f64> = (0..6).map(|i| 5.0 + i as f64).collect();
+    let text = frf_csv(&m, &f, false);
+    let wheels: Vec<String> = ["LF", "RF", "LR", "RR"].map(String::from).to_vec();
+    let receivers = [("driver".to_string(), "seat".to_string())];
+    let body = |text: &str, reciprocal: bool, grid: &[f64]| {
+        FrfTable::parse(text, "body.csv")
+            .and_then(|t| t.body(&interface_of(&m), &receivers, &wheels, reciprocal, grid))
+            .unwrap_err()
+            .to_string()
+    };
+    // a missing point: every FRF of P104 (the link) renamed
+    let e = body(&text.replace(",P104,", ",P999,"), false, &f);
+    assert!(
+        e.contains("body.csv") && e.contains("P104") && e.contains("`strut`"),
+        "{e}"
+    );
+    // a grid with a gap: one line of one FRF dropped
+    let lines: Vec<&str> = text.lines().collect();
+    let gap: String = lines
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 5)
+        .map(|(_, l)| format!("{l}\n"))
+        .collect();
+    let e = body(&gap, false, &f);
+    assert!(
+        e.contains("body.csv:3:") && e.contains("gaps") && e.contains("lacks 8 Hz"),
+        "{e}"
+    );
+    // not reciprocal where reciprocity is claimed: one FRF scaled
+    let first = lines[2];
+    let target = lines
+        .iter()
+        .position(|l| l.starts_with("5,P101,z,P100,x,"))
+        .unwrap();
+    let mut cells: Vec<String> = lines[target].split(',').map(String::from).collect();
+    let re: f64 = cells[5].parse().unwrap();
+    cells[5] = format!("{}", 1.5 * re);
+    let mut bad = lines.clone();
+    let replaced = cells.join(",");
+    bad[target] = &replaced;
+    let e = body(&(bad.join("\n") + "\n"), true, &f);
+    assert!(
+        e.contains("not reciprocal") && e.contains("P101 z") && e.contains("P100 x"),
+        "{e}"
+    );
+    assert!(!first.is_empty());
+    // a grid outside the table
+    let e = body(&text, false, &[4.0, 6.0]);
+    assert!(
+        e.contains("4 Hz is outside") && e.contains("5 to 10 Hz"),
+        "{e}"
+    );
+    // a bad unit and a bad number name their line
+    let e = FrfTable::parse(&text.replacen("(m/s^2)/N", "g/N", 1), "body.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body.csv:3: unit") && e.contains("expected m/N"), "{e}");
+    let e = FrfTable::parse(&text.replacen(",(m/s^2)/N", "x,(m/s^2)/N", 1), "body.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body.csv:3:") && e.contains("imag"), "{e}");
+    let e = FrfTable::parse("frequency_hz,real\n", "body.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body.csv:1:") && e.contains("header"), "{e}");
+}
