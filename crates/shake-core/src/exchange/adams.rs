@@ -20,8 +20,7 @@
 //! digits (they read back to the bit). A file's blocks are in
 //! the repository's docs/exchange.md.
 
-use super::bushing::{bushes_of, Bush, BushKind};
-use crate::assembly::check_coverage;
+use super::bushing::{bushes_of, check_tables_cover, Bush, BushKind};
 use crate::error::ArgumentError;
 use crate::frequency::check_frequency;
 use crate::model::Model;
@@ -121,16 +120,7 @@ pub fn bushing_files(
                  static rates",
             ));
         }
-        let stiffnesses = model
-            .mounts()
-            .iter()
-            .flat_map(|m| {
-                let rotational = m.rotational.iter().flat_map(|r| r.complex_stiffness.iter());
-                m.complex_stiffness.iter().chain(rotational)
-            })
-            .chain(model.links().iter().map(|l| &l.complex_stiffness))
-            .flatten();
-        check_coverage("at_hz", stiffnesses, &[f])?;
+        check_tables_cover(model, "at_hz", &[f])?;
     }
     bushes_of(model)
         .iter()

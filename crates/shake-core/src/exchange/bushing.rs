@@ -11,7 +11,9 @@
 //! the assembly gives the element there, so a deck or property file formed
 //! from it states the element shake solves.
 
+use crate::assembly::check_coverage;
 use crate::element::hydraulic_mount::axial_dynamic_stiffness;
+use crate::error::ArgumentError;
 use crate::model::{ComplexStiffness, Model, Mount};
 use nalgebra::{Matrix3, Vector3};
 use num_complex::Complex64;
@@ -71,6 +73,25 @@ pub(crate) struct Bush<'a> {
     pub(crate) body_point: Vector3<f64>,
     pub(crate) axes: Matrix3<f64>,
     pub(crate) directions: [Option<Direction<'a>>; 6],
+}
+
+/// Checks that every measured table of `model`'s mounts and links covers
+/// `frequency_hz` (or holds its ends), the error naming `argument`.
+pub(crate) fn check_tables_cover(
+    model: &Model,
+    argument: &str,
+    frequency_hz: &[f64],
+) -> Result<(), ArgumentError> {
+    let stiffnesses = model
+        .mounts()
+        .iter()
+        .flat_map(|m| {
+            let rotational = m.rotational.iter().flat_map(|r| r.complex_stiffness.iter());
+            m.complex_stiffness.iter().chain(rotational)
+        })
+        .chain(model.links().iter().map(|l| &l.complex_stiffness))
+        .flatten();
+    check_coverage(argument, stiffnesses, frequency_hz)
 }
 
 /// Every mount (file order), then every link, as a bush.

@@ -17,8 +17,7 @@
 //! Everything is checked (frequencies, table coverage, finite values, ids
 //! within eight digits) before the deck is formed.
 
-use super::bushing::{bushes_of, Bush, BushKind};
-use crate::assembly::check_coverage;
+use super::bushing::{bushes_of, check_tables_cover, Bush, BushKind};
 use crate::error::ArgumentError;
 use crate::model::Model;
 use num_complex::Complex64;
@@ -166,16 +165,7 @@ fn ids(offset: u64, block: u64, k: usize) -> Result<Ids, ArgumentError> {
 pub fn bulk_data(model: &Model, options: &NastranOptions) -> Result<String, ArgumentError> {
     let f = &options.frequency_hz;
     check_table_frequencies(f)?;
-    let stiffnesses = model
-        .mounts()
-        .iter()
-        .flat_map(|m| {
-            let rotational = m.rotational.iter().flat_map(|r| r.complex_stiffness.iter());
-            m.complex_stiffness.iter().chain(rotational)
-        })
-        .chain(model.links().iter().map(|l| &l.complex_stiffness))
-        .flatten();
-    check_coverage("frequency_hz", stiffnesses, f)?;
+    check_tables_cover(model, "frequency_hz", f)?;
 
     let mut bushes: Vec<(Bush, Ids)> = Vec::new();
     let mut counts = [0usize; 2];

@@ -513,7 +513,10 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
     let e = FrfTable::parse(&text.replacen("(m/s^2)/N", "g/N", 1), "body.csv")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("body.csv:3: unit") && e.contains("expected m/N"), "{e}");
+    assert!(
+        e.contains("body.csv:3: unit") && e.contains("expected m/N"),
+        "{e}"
+    );
     let e = FrfTable::parse(&text.replacen(",(m/s^2)/N", "x,(m/s^2)/N", 1), "body.csv")
         .unwrap_err()
         .to_string();

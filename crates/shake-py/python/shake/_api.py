@@ -1405,6 +1405,30 @@ def _energy_columns(names: List[str], energy_percent: np.ndarray) -> Dict[str, n
     return {name: energy_percent[i].copy() for i, name in enumerate(names)}
 
 
+def _modes_dataset(modes: Any, extra: Dict[str, Any]) -> "xarray.Dataset":
+    """The Dataset of :meth:`Modes.to_xarray` and
+    :meth:`PowertrainModes.to_xarray`: shapes and energy shares over
+    ``(dof, mode)``, the frequencies and names along ``mode``, and ``extra``
+    variables."""
+    xr = _require_xarray()
+    both = ("dof", "mode")
+    variables = {
+        "shape": (both, np.array(modes.shapes), {"units": "kg^(-1/2) or rad/(kg^(1/2) m) per DOF"}),
+        "energy_percent": (both, np.array(modes.energy_percent), {"units": "%"}),
+        **extra,
+    }
+    dataset: "xarray.Dataset" = xr.Dataset(
+        variables,
+        coords={
+            "mode": np.arange(1, len(modes.frequency_hz) + 1),
+            "frequency_hz": ("mode", np.array(modes.frequency_hz, copy=True), {"units": "Hz"}),
+            "name": ("mode", list(modes.names)),
+            "dof": list(modes.dof_names),
+        },
+    )
+    return dataset
+
+
 class Modes(_Wrapper):
     """The modes of a whole model, in order of undamped frequency.
 
@@ -1519,27 +1543,16 @@ class Modes(_Wrapper):
             ``frequency_hz`` (Hz) and ``name``; variables ``shape``
             (mass-normalised: ``kg^(-1/2)`` for a displacement DOF,
             ``rad/(kg^(1/2) m)`` for a rotation) and ``energy_percent`` (%),
-            dims ``(dof, mode)``; ``damped_frequency_hz`` (Hz) and ``damping_ratio`` along ``mode``; never squeezed. Needs xarray.
+            dims ``(dof, mode)``; ``damped_frequency_hz`` (Hz) and
+            ``damping_ratio`` along ``mode``; never squeezed. Needs xarray.
         """
-        xr = _require_xarray()
-        mode = np.arange(1, len(self.frequency_hz) + 1)
-        both = ("dof", "mode")
-        variables = {
-            "shape": (both, np.array(self.shapes), {"units": "kg^(-1/2) or rad/(kg^(1/2) m) per DOF"}),
-            "energy_percent": (both, np.array(self.energy_percent), {"units": "%"}),
-            "damped_frequency_hz": ("mode", np.array(self.damped_frequency_hz), {"units": "Hz"}),
-            "damping_ratio": ("mode", np.array(self.damping_ratio), {"units": "1"}),
-        }
-        dataset: "xarray.Dataset" = xr.Dataset(
-            variables,
-            coords={
-                "mode": mode,
-                "frequency_hz": ("mode", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
-                "name": ("mode", list(self.names)),
-                "dof": list(self.dof_names),
+        return _modes_dataset(
+            self,
+            {
+                "damped_frequency_hz": ("mode", np.array(self.damped_frequency_hz), {"units": "Hz"}),
+                "damping_ratio": ("mode", np.array(self.damping_ratio), {"units": "1"}),
             },
         )
-        return dataset
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The modes as a table, one row per mode, as the CLI's ``modes.csv``.
@@ -1689,34 +1702,10 @@ class PowertrainModes(_Wrapper):
         return self._inner.dof_names
 
     def to_xarray(self) -> "xarray.Dataset":
-        """The modes as labelled arrays with fixed dimensions.
-
-        Returns
-        -------
-        xarray.Dataset
-            Dim ``mode`` (1-based, ascending frequency) with coordinates
-            ``frequency_hz`` (Hz) and ``name``; variables ``shape``
-            (mass-normalised: ``kg^(-1/2)`` for a displacement DOF,
-            ``rad/(kg^(1/2) m)`` for a rotation) and ``energy_percent`` (%),
-            dims ``(dof, mode)``; never squeezed. Needs xarray.
-        """
-        xr = _require_xarray()
-        mode = np.arange(1, len(self.frequency_hz) + 1)
-        both = ("dof", "mode")
-        variables = {
-            "shape": (both, np.array(self.shapes), {"units": "kg^(-1/2) or rad/(kg^(1/2) m) per DOF"}),
-            "energy_percent": (both, np.array(self.energy_percent), {"units": "%"}),
-        }
-        dataset: "xarray.Dataset" = xr.Dataset(
-            variables,
-            coords={
-                "mode": mode,
-                "frequency_hz": ("mode", np.array(self.frequency_hz, copy=True), {"units": "Hz"}),
-                "name": ("mode", list(self.names)),
-                "dof": list(self.dof_names),
-            },
-        )
-        return dataset
+        """The powertrain modes as labelled arrays, as :meth:`Modes.to_xarray`
+        (``shape`` and ``energy_percent`` over ``(dof, mode)``, the six
+        powertrain DOFs); never squeezed. Needs xarray."""
+        return _modes_dataset(self, {})
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The modes as a table, one row per mode, as the CLI's ``powertrain_modes.csv``.

@@ -409,6 +409,17 @@ class Study:
         out = np.array([self._inner.values_from_factors(np.ascontiguousarray(r)) for r in rows])
         return out.reshape(a.shape)
 
+    def _last_evaluation(self, caller: str) -> Tuple[np.ndarray, np.ndarray, List[str]]:
+        """The designs and metrics of the last :meth:`evaluate` and, per
+        design, why it failed (empty if it did not)."""
+        if self._last is None:
+            raise ValueError(f"{caller}: nothing evaluated yet; call evaluate(designs) first")
+        designs, values, failed = self._last
+        why = [""] * designs.shape[0]
+        for i, reason in failed:
+            why[i] = reason
+        return designs, values, why
+
     def to_xarray(self) -> "xarray.Dataset":
         """The last evaluation as labelled arrays.
 
@@ -427,13 +438,8 @@ class Study:
         ValueError
             If nothing was evaluated yet.
         """
-        if self._last is None:
-            raise ValueError("to_xarray: nothing evaluated yet; call evaluate(designs) first")
+        designs, values, why = self._last_evaluation("to_xarray")
         xr = _require_xarray()
-        designs, values, failed = self._last
-        why = [""] * designs.shape[0]
-        for i, reason in failed:
-            why[i] = reason
         dataset: "xarray.Dataset" = xr.Dataset(
             {
                 "value": (("design", "parameter"), np.array(designs, copy=True)),
@@ -467,13 +473,8 @@ class Study:
         ValueError
             If nothing was evaluated yet.
         """
-        if self._last is None:
-            raise ValueError("to_pandas: nothing evaluated yet; call evaluate(designs) first")
+        designs, values, why = self._last_evaluation("to_pandas")
         pd = _require_pandas()
-        designs, values, failed = self._last
-        why = [""] * designs.shape[0]
-        for i, reason in failed:
-            why[i] = reason
         columns: Dict[str, Any] = {}
         for j, name in enumerate(self.param_names):
             columns[name] = designs[:, j]
