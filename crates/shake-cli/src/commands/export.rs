@@ -87,8 +87,15 @@ pub fn export(args: &ExportArgs) -> Result<String> {
         }
         _ => {}
     }
-    for line in closing {
-        outln!(s, "{line}");
+    // Standard output holding the deck is data: no summary line in it.
+    let deck_on_stdout = args
+        .nastran
+        .as_deref()
+        .is_some_and(|p| p.as_os_str() == "-");
+    if !deck_on_stdout {
+        for line in closing {
+            outln!(s, "{line}");
+        }
     }
     Ok(s)
 }

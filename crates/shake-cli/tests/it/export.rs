@@ -165,6 +165,23 @@ fn adams_writes_one_bushing_file_per_element_into_an_output_directory() {
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(t.path().join("m.bdf").is_file());
+    // With the deck on standard output, standard output is the deck alone.
+    let r = shake(
+        t.path(),
+        &[
+            "export",
+            "example:sedan-hem",
+            "--adams",
+            "b",
+            "--nastran",
+            "-",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(
+        r.stdout,
+        std::fs::read_to_string(t.path().join("m.bdf")).unwrap()
+    );
     // A foreign directory is left alone (exit 1), and bad arguments are
     // refused before anything is written (exit 2).
     std::fs::create_dir(t.path().join("mine")).unwrap();
