@@ -1702,9 +1702,15 @@ class PowertrainModes(_Wrapper):
         return self._inner.dof_names
 
     def to_xarray(self) -> "xarray.Dataset":
-        """The powertrain modes as labelled arrays, as :meth:`Modes.to_xarray`
-        (``shape`` and ``energy_percent`` over ``(dof, mode)``, the six
-        powertrain DOFs); never squeezed. Needs xarray."""
+        """The powertrain modes as labelled arrays with fixed dimensions.
+
+        Returns
+        -------
+        xarray.Dataset
+            As :meth:`Modes.to_xarray`: ``shape`` and ``energy_percent``
+            over ``(dof, mode)`` (the six powertrain DOFs), ``frequency_hz``
+            (Hz) and ``name`` along ``mode``; never squeezed. Needs xarray.
+        """
         return _modes_dataset(self, {})
 
     def to_pandas(self) -> "pandas.DataFrame":
@@ -1795,11 +1801,17 @@ class Comparison(Dict[str, Any]):
         return (type(self), (self.a_name, self.b_name, self.band, dict(self)))
 
     def to_xarray(self) -> "xarray.Dataset":
-        """The comparison as labelled arrays: every column over one dim
-        ``row`` (a response and input each, the rows of :meth:`to_pandas`;
-        ``band`` over ``(row, edge)``, edges ``low`` and ``high``, Hz),
-        ``response``, ``input`` and ``unit`` as coordinates along it;
-        ``attrs``: ``a_name``, ``b_name`` and ``band`` (Hz). Needs xarray."""
+        """The comparison as labelled arrays.
+
+        Returns
+        -------
+        xarray.Dataset
+            Every column over one dim ``row`` (a response and input each,
+            the rows of :meth:`to_pandas`; ``band`` over ``(row, edge)``,
+            edges ``low`` and ``high``, Hz), with ``response``, ``input`` and
+            ``unit`` as coordinates along it; ``attrs``: ``a_name``,
+            ``b_name`` and ``band`` (Hz). Needs xarray.
+        """
         xr = _require_xarray()
         labels = ("response", "input", "unit")
         variables = {}
