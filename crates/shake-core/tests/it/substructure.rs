@@ -155,8 +155,8 @@ fn the_body_frfs_are_reciprocal_and_the_refusals_name_the_cause() {
     missing.interface[4] = "other".into();
     let e = couple(&m, &missing).unwrap_err().to_string();
     assert!(e.contains("`strut`"), "{e}");
-    // The receptance is per newton: w^2 Y -> -1/m_body-ish at high
-    // frequency, finite everywhere.
+    // The receptance is finite everywhere, and at 30 Hz, far above the
+    // body's bounce, w^2 |Y| is below 1/kg (the body's mass dominates).
     assert!(y.iter().all(|v| v.is_finite()));
     let w = TAU * 30.0;
     assert!(y[[2, 2, 2]].norm() * w * w < 1.0);
@@ -486,7 +486,6 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
         "{e}"
     );
     // not reciprocal where reciprocity is claimed: one FRF scaled
-    let first = lines[2];
     let target = lines
         .iter()
         .position(|l| l.starts_with("5,P101,z,P100,x,"))
@@ -502,7 +501,6 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
         e.contains("not reciprocal") && e.contains("P101 z") && e.contains("P100 x"),
         "{e}"
     );
-    assert!(!first.is_empty());
     // a grid outside the table
     let e = body(&text, false, &[4.0, 6.0]);
     assert!(
