@@ -188,6 +188,16 @@ impl OrderResponse {
         &self.unit
     }
 
+    /// The complex weight of the unit response's input `k` (an input of
+    /// [`OrderResponse::labels`]) at rpm index `i`: the response at that
+    /// rpm is the unit response's, input by input, times these.
+    ///
+    /// # Panics
+    /// If `k` or `i` is out of range.
+    pub fn input_weight(&self, k: usize, i: usize) -> Complex64 {
+        self.weights[k][i]
+    }
+
     /// Complex amplitude of `response` at rpm index `i`, in its SI unit
     /// ([`ResponseId::si_unit`]: m/s^2, N, N m, m, rad), the loads summed
     /// with their phases; an isolation is the ratio of the two sides'

@@ -380,6 +380,9 @@ pub fn resolve_table_paths(file: &mut crate::ModelFile, base_dir: Option<&Path>)
         }
     }
     file.curve_files_mut().for_each(absolute);
+    if let Some(frf) = file.body.as_mut().and_then(|b| b.frf.as_mut()) {
+        absolute(frf);
+    }
 }
 
 /// Validated link `k`.

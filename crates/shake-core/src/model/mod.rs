@@ -9,6 +9,7 @@ mod complex_stiffness;
 mod dof;
 mod engine;
 mod excitation;
+mod frf_body;
 mod load_case;
 mod measured;
 mod slider_crank;
@@ -25,6 +26,7 @@ pub use engine::{
     MAX_CYLINDERS, MAX_ENGINE_ORDER, MAX_GAS_ORDERS,
 };
 pub use excitation::{Excitation, ExcitationKind};
+pub use frf_body::FrfBody;
 pub use load_case::{LoadCase, PointForce, MAX_LOAD_CASES, MAX_POINT_FORCES, STANDARD_GRAVITY};
 pub use measured::AXES as MOUNT_AXES;
 pub use slider_crank::{SliderCrank, MAX_LAMBDA};
@@ -236,6 +238,7 @@ pub struct SeatTrack {
 pub struct Model {
     file: ModelFile,
     body: Option<Body>,
+    frf_body: Option<FrfBody>,
     powertrain: Powertrain,
     mounts: Vec<Mount>,
     wheels: Vec<Wheel>,
@@ -347,6 +350,11 @@ impl Model {
     /// The body; `None` for a powertrain-only model (mounts on rigid ground).
     pub fn body(&self) -> Option<&Body> {
         self.body.as_ref()
+    }
+    /// The body known by its FRFs (`body.frf`), if given: the file and
+    /// its points (the repository's docs/substructuring.md).
+    pub fn frf_body(&self) -> Option<&FrfBody> {
+        self.frf_body.as_ref()
     }
     /// The powertrain.
     pub fn powertrain(&self) -> &Powertrain {

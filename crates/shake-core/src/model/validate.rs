@@ -311,9 +311,22 @@ pub(super) fn validate(
             .iter()
             .map(|m| (m.name.as_str(), m.hydraulic.is_some())),
     );
+    let frf_body = match &file.body {
+        Some(b) => {
+            let connectors: Vec<&str> = mounts
+                .iter()
+                .map(|m| m.name.as_str())
+                .chain(links.iter().map(|l| l.name.as_str()))
+                .collect();
+            let wheel_names: Vec<&str> = wheels.iter().map(|w| w.name.as_str()).collect();
+            super::frf_body::validate(b, &connectors, &wheel_names, csv.base_dir.is_some())?
+        }
+        None => None,
+    };
     let model = Model {
         file,
         body,
+        frf_body,
         powertrain,
         mounts,
         wheels,

@@ -43,6 +43,7 @@ pub use table::{
 pub use units::{Dimension, ForceUnit, LengthUnit, MassUnit, UnitsFile};
 
 use crate::error::{one_line, ModelError};
+use indexmap::IndexMap;
 use serde::{Deserialize, Serialize};
 
 /// The message of a required field that is absent.
@@ -107,6 +108,58 @@ pub struct BodyFile {
     /// J_y, kg m^2, about the body CoG.
     #[serde(deserialize_with = "number::number")]
     pub pitch_inertia: f64,
+    /// The body as measured or from FE, known by its FRFs (the repository's
+    /// docs/substructuring.md): a universal file (dataset 58) or a long CSV
+    /// table, relative to the model file. Frequency responses to the
+    /// engine (`shake-cli paths`) couple the powertrain on its mounts to
+    /// it; the rigid body above stays for statics, modes and ride.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frf: Option<String>,
+    /// The FRF file's point (node number or name) of each mount's and
+    /// link's body-side end, by the mount's or link's name.
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub interface: IndexMap<String, PointName>,
+    /// Receivers (vertical, z) in the FRF file: name and point.
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub receivers: IndexMap<String, PointName>,
+    /// The FRF file's road input (vertical) under each wheel, by the
+    /// wheel's name; none: the body's response to the engine only.
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub road: IndexMap<String, PointName>,
+    /// Whether an FRF given one way stands for both (Maxwell-Betti
+    /// reciprocity: then both ways, where given, must agree).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reciprocal: bool,
+}
+
+/// A point of an FRF file: a node number or a name, as text.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(transparent)]
+pub struct PointName(pub String);
+
+impl<'de> Deserialize<'de> for PointName {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = PointName;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a point of the FRF file: a node number or a name")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<PointName, E> {
+                Ok(PointName(v.to_string()))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<PointName, E> {
+                Ok(PointName(v.to_string()))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<PointName, E> {
+                if v.trim().is_empty() {
+                    return Err(E::custom("a point name must not be empty"));
+                }
+                Ok(PointName(v.to_string()))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 /// `powertrain`.

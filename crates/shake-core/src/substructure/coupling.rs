@@ -12,7 +12,7 @@ use crate::solve::lu::{lu_solve, PivotFailure};
 use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
-use nalgebra::{DMatrix, Matrix3};
+use nalgebra::{DMatrix, Matrix3, Matrix3x6, Matrix6, Vector6};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -41,6 +41,11 @@ pub struct Coupled {
     pub interface_force: Array3<Complex64>,
     /// `(n_f, r, n_in)`: each receiver's displacement (its unit) per unit input.
     pub receiver: Array3<Complex64>,
+    /// `(n_f, 3 n_c, n_in)`: the blocked forces, N per unit input: each
+    /// connector's force on a body held still (the powertrain on its mounts
+    /// on rigid ground), the source's own property, independent of the
+    /// body; zero for a road input.
+    pub blocked_force: Array3<Complex64>,
     /// `(n_f, r, 3 n_c)`: the body's receptance from each interface force
     /// to each receiver (the path transfer functions).
     transfer: Array3<Complex64>,
@@ -186,6 +191,7 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
         powertrain: Array3::zeros((nf, 6, n_in)),
         interface_force: Array3::zeros((nf, ni, n_in)),
         receiver: Array3::zeros((nf, body.receivers.len(), n_in)),
+        blocked_force: Array3::zeros((nf, ni, n_in)),
         transfer: Array3::zeros((nf, body.receivers.len(), ni)),
         direct: Array3::zeros((nf, body.receivers.len(), n_in)),
     };
@@ -276,6 +282,15 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
             PivotFailure::Tiny => SolveError::Singular { frequency_hz: f },
             PivotFailure::NonFinite => SolveError::Overflow { frequency_hz: f },
         })?;
+        blocked_forces(
+            (w, &mp),
+            &connectors,
+            &stiffness,
+            |q, e| s.fu[(pt.start + q, n_wheels + e)],
+            out.blocked_force.index_axis_mut(ndarray::Axis(0), i),
+            (n_road, n_exc),
+        )
+        .ok_or(SolveError::Singular { frequency_hz: f })?;
         for j in 0..n_in {
             for q in 0..6 {
                 out.powertrain[[i, q, j]] = b[(q, j)];
@@ -305,4 +320,37 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
         }
     }
     Ok(out)
+}
+
+/// The blocked forces at one frequency into `out` (`3 n_c` rows, the
+/// inputs' columns; road columns stay zero): the powertrain on its
+/// connectors with their body ends held, `(Z_P + sum T_c^T K_c T_c) q = f`,
+/// and `g_c = K_c T_c q`. Fixed-size (stack) algebra: no allocation. `None`
+/// when the powertrain on rigid ground is singular at this frequency.
+fn blocked_forces(
+    (w, mp): (f64, &DMatrix<f64>),
+    connectors: &[Connector<'_>],
+    stiffness: &[Matrix3<Complex64>],
+    force: impl Fn(usize, usize) -> f64,
+    mut out: ndarray::ArrayViewMut2<'_, Complex64>,
+    (n_road, n_exc): (usize, usize),
+) -> Option<()> {
+    let mut z = Matrix6::<Complex64>::from_fn(|r, q| Complex64::new(-w * w * mp[(r, q)], 0.0));
+    for (c, k) in connectors.iter().zip(stiffness) {
+        let t = Matrix3x6::<Complex64>::from_fn(|x, q| Complex64::new(c.t[(x, q)], 0.0));
+        z += t.transpose() * (k * t);
+    }
+    let lu = z.lu();
+    for e in 0..n_exc {
+        let f = Vector6::<Complex64>::from_fn(|q, _| Complex64::new(force(q, e), 0.0));
+        let q = lu.solve(&f)?;
+        for (ca, (c, k)) in connectors.iter().zip(stiffness).enumerate() {
+            let t = Matrix3x6::<Complex64>::from_fn(|x, r| Complex64::new(c.t[(x, r)], 0.0));
+            let g = k * (t * q);
+            for x in 0..3 {
+                out[[3 * ca + x, n_road + e]] = g[x];
+            }
+        }
+    }
+    Some(())
 }

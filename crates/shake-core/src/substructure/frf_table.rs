@@ -40,6 +40,15 @@ pub const COLUMNS: [&str; 8] = [
 /// Most lines read (a bounded table).
 pub const MAX_ROWS: usize = 20_000_000;
 
+/// Largest FRF file read, bytes (2 GiB).
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
+/// The UFF specific data type of a motion, if `t` is one (8 displacement,
+/// 11 velocity, 12 acceleration).
+fn motion_type(t: i64) -> Option<i64> {
+    matches!(t, 8 | 11 | 12).then_some(t)
+}
+
 /// The point name of road inputs.
 pub const ROAD: &str = "road";
 
@@ -52,12 +61,13 @@ pub const RECIPROCITY_TOLERANCE: f64 = 0.05;
 type End = (String, String);
 
 /// One FRF read: its values per frequency (displacement per unit input)
-/// and the line it started on.
+/// and where it starts (`body.csv:12`, `body.uff: record 3 (line 40)`).
 #[derive(Debug, Clone)]
 struct Frf {
     values: Vec<Complex64>,
     frequency_hz: Vec<f64>,
-    line: usize,
+    at: String,
+    order: usize,
 }
 
 /// The FRFs of a table, by (response, input).
@@ -66,6 +76,9 @@ pub struct FrfTable {
     source: String,
     frequency_hz: Vec<f64>,
     frfs: HashMap<(End, End), Frf>,
+    /// A UFF file's entity names, each of the node it names (a point may be
+    /// given by either).
+    names: HashMap<String, String>,
 }
 
 /// The factor that turns a value of `unit` at `w` into a displacement per
@@ -202,7 +215,8 @@ impl FrfTable {
             let frf = frfs.entry(key.clone()).or_insert_with(|| Frf {
                 values: Vec::new(),
                 frequency_hz: Vec::new(),
-                line: n,
+                at: format!("{source}:{n}"),
+                order: n,
             });
             match units.get(&key) {
                 Some(u) if u != unit => {
@@ -231,13 +245,19 @@ impl FrfTable {
             frf.frequency_hz.push(f);
             frf.values.push(Complex64::new(re, im) * factor);
         }
+        Self::from_frfs(source, frfs, HashMap::new())
+    }
+
+    /// The table of `frfs`, checked: one grid for every FRF, with no gaps.
+    fn from_frfs(
+        source: &str,
+        frfs: HashMap<(End, End), Frf>,
+        names: HashMap<String, String>,
+    ) -> Result<Self, ArgumentError> {
         // One grid for every FRF: the union of their frequencies, which
         // each must have.
         if frfs.is_empty() {
-            return Err(ArgumentError::new(
-                "frf",
-                format!("{source}: no FRFs after the header"),
-            ));
+            return Err(ArgumentError::new("frf", format!("{source}: no FRFs")));
         }
         let mut grid: Vec<f64> = frfs
             .values()
@@ -252,7 +272,7 @@ impl FrfTable {
             ));
         }
         let mut sorted: Vec<(&(End, End), &Frf)> = frfs.iter().collect();
-        sorted.sort_by_key(|(_, f)| f.line);
+        sorted.sort_by_key(|(_, f)| f.order);
         for ((r, i), frf) in sorted {
             if frf.frequency_hz.len() != grid.len() {
                 let missing = grid
@@ -263,9 +283,9 @@ impl FrfTable {
                 return Err(ArgumentError::new(
                     "frf",
                     format!(
-                        "{source}:{}: the FRF from {} {} to {} {} lacks {missing} Hz, which \
+                        "{}: the FRF from {} {} to {} {} lacks {missing} Hz, which \
                          other FRFs have: a grid with gaps",
-                        frf.line, i.0, i.1, r.0, r.1,
+                        frf.at, i.0, i.1, r.0, r.1,
                     ),
                 ));
             }
@@ -274,7 +294,176 @@ impl FrfTable {
             source: source.to_string(),
             frequency_hz: grid,
             frfs,
+            names,
         })
+    }
+
+    /// Reads the FRFs (function types 4, FRF, and 5, transmissibility; any
+    /// other record, a coherence or a spectrum, is skipped) of a universal
+    /// file, ASCII or binary (`source` names it in errors). A point is the
+    /// record's node number (as text), or its entity name where that names
+    /// one node; directions 1, 2, 3 are x, y, z (negative: reversed, the
+    /// value's sign changed). The numerator's data type says the response
+    /// (8 displacement, 11 velocity, 12 acceleration), the denominator's the
+    /// input (9 or 13 a force, 8, 11 or 12 a motion of the road), in SI
+    /// units.
+    pub fn from_uff58(bytes: &[u8], source: &str) -> Result<Self, ArgumentError> {
+        let records = crate::exchange::uff58::read::read(bytes, source)?;
+        let mut frfs: HashMap<(End, End), Frf> = HashMap::new();
+        let mut names: HashMap<String, String> = HashMap::new();
+        let mut ambiguous: Vec<String> = Vec::new();
+        for r in records.iter().filter(|r| matches!(r.function_type, 4 | 5)) {
+            let at = format!("{source}: record {} (line {})", r.number, r.line);
+            let fail = |m: String| ArgumentError::new("frf", format!("{at}: {m}"));
+            let end = |(entity, node, direction): &(String, i64, i64), what: &str| {
+                let axis = match direction.abs() {
+                    1 => "x",
+                    2 => "y",
+                    3 => "z",
+                    4 => "rx",
+                    5 => "ry",
+                    6 => "rz",
+                    0 => "s",
+                    d => return Err(fail(format!("{what} direction {d}: expected -6 to 6"))),
+                };
+                Ok((
+                    (entity.clone(), node.to_string()),
+                    axis.to_string(),
+                    if *direction < 0 { -1.0 } else { 1.0 },
+                ))
+            };
+            let ((re_name, re_node), re_axis, re_sign) = end(&r.response, "response")?;
+            let ((in_name, in_node), in_axis, in_sign) = end(&r.reference, "reference")?;
+            for (name, node) in [(re_name, &re_node), (in_name, &in_node)] {
+                if name.is_empty() || name == "NONE" {
+                    continue;
+                }
+                match names.get(&name) {
+                    Some(n) if n != node => ambiguous.push(name),
+                    Some(_) => {}
+                    None => {
+                        names.insert(name, node.clone());
+                    }
+                }
+            }
+            let response = motion_type(r.numerator_type).ok_or_else(|| {
+                fail(format!(
+                    "the response's data type {} (record 9): expected 8 displacement, \
+                     11 velocity or 12 acceleration",
+                    r.numerator_type
+                ))
+            })?;
+            let input = match r.denominator_type {
+                9 | 13 => None,
+                t => Some(motion_type(t).ok_or_else(|| {
+                    fail(format!(
+                        "the input's data type {t} (record 10): expected 9 or 13 (a force) or \
+                         8, 11, 12 (a motion)"
+                    ))
+                })?),
+            };
+            for (unit, what) in [
+                (&r.numerator_unit, "response"),
+                (&r.denominator_unit, "input"),
+            ] {
+                let u = unit.to_ascii_lowercase();
+                if [
+                    "g", "mm", "mm/s", "mm/s^2", "mm/s2", "in", "in/s", "lbf", "kn",
+                ]
+                .contains(&u.as_str())
+                {
+                    return Err(fail(format!(
+                        "the {what}'s unit is {unit}: FRFs are read in SI units (m, m/s, m/s^2, N)"
+                    )));
+                }
+            }
+            let key = ((re_node, re_axis), (in_node, in_axis));
+            if let Some(first) = frfs.get(&key) {
+                return Err(fail(format!(
+                    "the FRF from {} {} to {} {} is given twice (first at {})",
+                    key.1 .0, key.1 .1, key.0 .0, key.0 .1, first.at
+                )));
+            }
+            let mut frequency_hz = Vec::with_capacity(r.abscissa.len());
+            let mut values = Vec::with_capacity(r.values.len());
+            for (&f, &v) in r.abscissa.iter().zip(&r.values) {
+                if f < 0.0 || frequency_hz.last().is_some_and(|&l| f <= l) {
+                    return Err(fail(format!(
+                        "its frequencies must be 0 Hz or more and increase, {f} Hz is not"
+                    )));
+                }
+                let w = TAU * f;
+                let to_displacement = |t: i64| match t {
+                    11 => Complex64::new(0.0, w),
+                    12 => Complex64::new(-w * w, 0.0),
+                    _ => Complex64::new(1.0, 0.0),
+                };
+                let factor = input.map_or(Complex64::new(1.0, 0.0), to_displacement)
+                    / to_displacement(response);
+                if !factor.is_finite() || factor.norm() == 0.0 {
+                    return Err(fail(format!(
+                        "at {f} Hz its velocity or acceleration cannot be converted to a \
+                         displacement"
+                    )));
+                }
+                frequency_hz.push(f);
+                values.push(v * factor * (re_sign * in_sign));
+            }
+            let order = frfs.len();
+            frfs.insert(
+                key,
+                Frf {
+                    values,
+                    frequency_hz,
+                    at,
+                    order,
+                },
+            );
+        }
+        for name in ambiguous {
+            names.remove(&name);
+        }
+        Self::from_frfs(source, frfs, names)
+    }
+
+    /// Reads a body's FRFs from `path`: a universal file (dataset 58,
+    /// ASCII or binary: the file starts with `    -1`), else a long CSV
+    /// table; at most [`MAX_FILE_BYTES`] are read.
+    pub fn read(path: &std::path::Path) -> Result<Self, ArgumentError> {
+        use std::io::Read;
+        let source = path.display().to_string();
+        let fail = |m: String| ArgumentError::new("frf", format!("{source}: {m}"));
+        let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open: {e}")))?;
+        let mut bytes = Vec::new();
+        file.take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(|e| fail(format!("cannot read: {e}")))?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(fail(format!(
+                "larger than {} MiB, the most read",
+                MAX_FILE_BYTES >> 20
+            )));
+        }
+        let first = bytes
+            .split(|&b| b == b'\n')
+            .find(|l| !l.iter().all(u8::is_ascii_whitespace));
+        if first.is_some_and(|l| l.trim_ascii() == b"-1") {
+            return Self::from_uff58(&bytes, &source);
+        }
+        let text = crate::text_file::text_from_bytes(bytes, MAX_FILE_BYTES).map_err(|_| {
+            fail("neither a universal file (it would start with `    -1`) nor UTF-8 text".into())
+        })?;
+        Self::parse(&text, &source)
+    }
+
+    /// The point `p` names in this table: itself, or the node a UFF entity
+    /// name stands for.
+    fn point(&self, p: &str) -> String {
+        let known = self.frfs.keys().any(|((a, _), (b, _))| a == p || b == p);
+        match self.names.get(p) {
+            Some(node) if !known => node.clone(),
+            _ => p.to_string(),
+        }
     }
 
     /// The table's frequencies, Hz.
@@ -312,11 +501,11 @@ impl FrfTable {
                     return Err(ArgumentError::new(
                         "frf",
                         format!(
-                            "{}:{} and line {}: the FRFs between {} {} and {} {} differ by {:.0} % \
+                            "{} and {}: the FRFs between {} {} and {} {} differ by {:.0} % \
                              at {} Hz: not reciprocal, though reciprocity is claimed",
-                            self.source,
-                            a.line,
-                            b.line,
+                            a.at,
+                            b.at.strip_prefix(&format!("{}:", self.source))
+                                .map_or(b.at.clone(), |l| format!("line {l}")),
                             response.0,
                             response.1,
                             input.0,
@@ -334,14 +523,16 @@ impl FrfTable {
     /// The body of these FRFs at `frequency_hz` (within the table's range;
     /// linear interpolation of real and imaginary parts between its
     /// points): `interface` pairs each connector with its point, `receivers`
-    /// each receiver with its point (vertical, z), `wheels` names the road
-    /// inputs (empty: engine inputs only). `reciprocal`: an FRF may be given
-    /// one way only (and both ways must agree).
+    /// each receiver with its point (vertical, z), `road` each wheel with
+    /// the point of its road input (vertical; [`ROAD`], the CSV's `road`
+    /// with the wheel's name as direction; empty: engine inputs only).
+    /// `reciprocal`: an FRF may be given one way only (and both ways must
+    /// agree).
     pub fn body(
         &self,
         interface: &[(String, String)],
         receivers: &[(String, String)],
-        wheels: &[String],
+        road: &[(String, String)],
         reciprocal: bool,
         frequency_hz: &[f64],
     ) -> Result<BodyFrf, ArgumentError> {
@@ -362,15 +553,21 @@ impl FrfTable {
         let axes = ["x", "y", "z"];
         let interface_ends: Vec<End> = interface
             .iter()
-            .flat_map(|(_, p)| axes.iter().map(move |a| (p.clone(), a.to_string())))
+            .flat_map(|(_, p)| {
+                let p = self.point(p);
+                axes.iter().map(move |a| (p.clone(), a.to_string()))
+            })
             .collect();
         let receiver_ends: Vec<End> = receivers
             .iter()
-            .map(|(_, p)| (p.clone(), "z".to_string()))
+            .map(|(_, p)| (self.point(p), "z".to_string()))
             .collect();
-        let road_ends: Vec<End> = wheels
+        let road_ends: Vec<End> = road
             .iter()
-            .map(|w| (ROAD.to_string(), w.clone()))
+            .map(|(w, p)| match p.as_str() {
+                ROAD => (ROAD.to_string(), w.clone()),
+                p => (self.point(p), "z".to_string()),
+            })
             .collect();
         let nf = frequency_hz.len();
         let lookup = |response: &End,
@@ -424,7 +621,7 @@ impl FrfTable {
         };
         let connector = |k: usize| format!("the interface of `{}`", interface[k / 3].0);
         let receiver = |k: usize| format!("receiver `{}`", receivers[k].0);
-        let wheel = |j: usize| format!("the road under `{}`", wheels[j]);
+        let wheel = |j: usize| format!("the road under `{}`", road[j].0);
         fill(
             &mut body.interface_receptance,
             &interface_ends,

@@ -44,7 +44,9 @@
 mod body;
 mod coupling;
 pub mod frf_table;
+mod paths;
 
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
+pub use paths::{order_paths, order_paths_with, read_body, OrderPaths, DIRECTIONS};

@@ -419,7 +419,9 @@ fn a_body_read_from_a_csv_table_couples_to_the_assembled_model() {
     let m = model();
     let f: Vec<f64> = (0..80).map(|i| 1.0 + 0.5 * i as f64).collect();
     let full = m.frequency_response(&f).unwrap();
-    let wheels: Vec<String> = ["LF", "RF", "LR", "RR"].map(String::from).to_vec();
+    let wheels: Vec<(String, String)> = ["LF", "RF", "LR", "RR"]
+        .map(|w| (w.to_string(), "road".to_string()))
+        .to_vec();
     let receivers = [("driver".to_string(), "seat".to_string())];
     for upper in [false, true] {
         let table = FrfTable::parse(&frf_csv(&m, &f, upper), "body.csv").unwrap();
@@ -458,7 +460,9 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
     let m = model();
     let f: Vec<f64> = (0..6).map(|i| 5.0 + i as f64).collect();
     let text = frf_csv(&m, &f, false);
-    let wheels: Vec<String> = ["LF", "RF", "LR", "RR"].map(String::from).to_vec();
+    let wheels: Vec<(String, String)> = ["LF", "RF", "LR", "RR"]
+        .map(|w| (w.to_string(), "road".to_string()))
+        .to_vec();
     let receivers = [("driver".to_string(), "seat".to_string())];
     let body = |text: &str, reciprocal: bool, grid: &[f64]| {
         FrfTable::parse(text, "body.csv")
@@ -523,4 +527,181 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("body.csv:1:") && e.contains("header"), "{e}");
+}
+
+/// `m` with its body given by FRFs: the rigid body written as a CSV table
+/// in a directory of its own, the model's `body.frf` pointing at it.
+fn with_frf_body(m: &Model, f: &[f64], name: &str) -> (Model, std::path::PathBuf) {
+    use shake_core::model_file::PointName;
+    let dir = std::env::temp_dir().join(format!("shake-paths-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("body.csv"), frf_csv(m, f, false)).unwrap();
+    let mut file = m.file().clone();
+    let body = file.body.as_mut().unwrap();
+    body.frf = Some("body.csv".into());
+    for (connector, point) in interface_of(m) {
+        body.interface.insert(connector, PointName(point));
+    }
+    body.receivers
+        .insert("driver".into(), PointName("seat".into()));
+    let model = Model::from_file_in(file, Some(&dir)).unwrap();
+    (model, dir)
+}
+
+#[test]
+fn order_paths_sum_to_the_coupled_response_which_is_the_assembled_one() {
+    use shake_core::substructure::order_paths;
+    use shake_core::{Amplitude, Load};
+    let m = model();
+    let rpm: Vec<f64> = (0..50).map(|i| 600.0 + 60.0 * i as f64).collect();
+    let loads = [
+        Load {
+            excitation: "engine_torque".into(),
+            amplitude: Amplitude::Constant(60.0),
+            phase_deg: 0.0,
+        },
+        Load {
+            excitation: "engine_vertical".into(),
+            amplitude: Amplitude::Constant(150.0),
+            phase_deg: 90.0,
+        },
+    ];
+    let go_on = |_: usize| std::ops::ControlFlow::Continue(());
+    let order = shake_core::order_response_of_loads(&m, &rpm, 2.0, &loads, &go_on).unwrap();
+    let (coupled_model, dir) = with_frf_body(&m, &order.frequency_hz, "sum");
+    let p = order_paths(&coupled_model, &order, "driver").unwrap();
+    assert_eq!(p.paths.len(), 3 * 5);
+    // the paths sum to the coupled response
+    let mut worst_sum = 0.0f64;
+    for i in 0..rpm.len() {
+        let sum: Complex64 = p.contribution.row(i).iter().sum();
+        worst_sum = worst_sum.max((sum - p.total[i]).norm() / p.total[i].norm());
+    }
+    assert!(worst_sum < 1e-12, "paths against total: {worst_sum:e}");
+    // the coupled response is the assembled model's
+    let seat = ResponseId::parse("accel:seat.driver", order.labels()).unwrap();
+    let e = relative(p.total.iter().copied(), order.response(seat).into_iter());
+    assert!(e < 1e-9, "coupled against assembled: {e:e}");
+    // interface forces are the assembled model's mount and link forces (VCS)
+    for (k, (connector, axis)) in p.paths.iter().enumerate() {
+        let kind = if connector == "strut" {
+            "link"
+        } else {
+            "mount"
+        };
+        let name = format!("force:{kind}.{connector}.{axis}");
+        let Ok(id) = ResponseId::parse(&name, order.labels()) else {
+            continue; // a link's VCS components are not responses of their own
+        };
+        let e = relative(
+            p.interface_force.column(k).iter().copied(),
+            order.response(id).into_iter(),
+        );
+        assert!(e < 1e-9, "{name}: {e:e}");
+    }
+    // the ranking is by peak contribution
+    let ranked = p.ranked();
+    let peak = |k: usize| {
+        p.contribution
+            .column(k)
+            .iter()
+            .map(|v| v.norm())
+            .fold(0.0, f64::max)
+    };
+    assert!(ranked.windows(2).all(|w| peak(w[0]) >= peak(w[1])));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn blocked_forces_are_the_mount_forces_of_the_powertrain_on_rigid_ground() {
+    let m = model();
+    let f: Vec<f64> = (0..40).map(|i| 3.0 + 1.5 * i as f64).collect();
+    let c = couple(&m, &BodyFrf::of_model(&m, &f).unwrap()).unwrap();
+    // the same powertrain, mounts and link on the ground: no body, wheels
+    // or seat tracks
+    let mut file = m.file().clone();
+    file.body = None;
+    file.wheels.clear();
+    file.seat_tracks.clear();
+    let ground = Model::from_file(file).unwrap();
+    let r = ground.frequency_response(&f).unwrap();
+    let n_road = 4;
+    for (ca, mount) in m.mounts().iter().enumerate() {
+        for (axis, d) in ["x", "y", "z"].iter().enumerate() {
+            let id =
+                ResponseId::parse(&format!("force:mount.{}.{d}", mount.name), &r.labels).unwrap();
+            for e in 0..2 {
+                let j = r
+                    .labels
+                    .inputs
+                    .iter()
+                    .position(|n| *n == c.inputs[n_road + e])
+                    .unwrap();
+                let err = relative(
+                    (0..f.len()).map(|i| c.blocked_force[[i, 3 * ca + axis, n_road + e]]),
+                    (0..f.len()).map(|i| r.value(id, i, j)),
+                );
+                assert!(err < 1e-10, "{} {d} input {e}: {err:e}", mount.name);
+            }
+            // road inputs drive no blocked force
+            assert!((0..f.len()).all(|i| c.blocked_force[[i, 3 * ca + axis, 0]].norm() == 0.0));
+        }
+    }
+}
+
+#[test]
+fn a_model_file_body_given_by_frfs_is_checked_field_by_field() {
+    let m = model();
+    let base = shake_core::example_yaml("sedan-hem").unwrap();
+    let text = |extra: &str| base.replacen("body:\n", &format!("body:\n{extra}"), 1);
+    let err = |extra: &str| {
+        Model::from_yaml_str_in(&text(extra), Some(std::path::Path::new("/tmp")))
+            .unwrap_err()
+            .to_string()
+    };
+    assert!(base.contains("body:\n"), "the example changed");
+    let names: Vec<String> = m.mounts().iter().map(|x| x.name.clone()).collect();
+    let all: String = names
+        .iter()
+        .enumerate()
+        .map(|(k, n)| format!("    {n}: {}\n", 101 + k))
+        .collect();
+    let ok = format!("  frf: body.uff\n  interface:\n{all}  receivers:\n    driver: 3001\n");
+    let model = Model::from_yaml_str_in(&text(&ok), Some(std::path::Path::new("/tmp"))).unwrap();
+    let spec = model.frf_body().unwrap();
+    assert_eq!(spec.file, std::path::Path::new("/tmp/body.uff"));
+    assert_eq!(spec.interface[0], (names[0].clone(), "101".to_string()));
+    assert_eq!(spec.receivers, [("driver".to_string(), "3001".to_string())]);
+    // a mount without its point
+    let missing = format!(
+        "  frf: body.uff\n  interface:\n    {}: 101\n  receivers:\n    driver: 3001\n",
+        names[0]
+    );
+    let e = err(&missing);
+    assert!(
+        e.contains("body.interface") && e.contains(&names[1]) && e.contains("missing"),
+        "{e}"
+    );
+    // an unknown connector, with its line
+    let unknown = ok.replace(&format!("    {}:", names[0]), "    nosuch:");
+    let e = err(&unknown);
+    assert!(
+        e.contains("body.interface.nosuch") && e.contains("line"),
+        "{e}"
+    );
+    // no receivers
+    let e = err(&format!("  frf: body.uff\n  interface:\n{all}"));
+    assert!(e.contains("body.receivers"), "{e}");
+    // a road input for one wheel of four
+    let e = err(&format!("{ok}  road:\n    LF: 2001\n"));
+    assert!(e.contains("body.road") && e.contains("every wheel"), "{e}");
+    // points without a file
+    let e = err("  receivers:\n    driver: 3001\n");
+    assert!(
+        e.contains("body.receivers") && e.contains("body.frf"),
+        "{e}"
+    );
+    // a relative file with no directory to resolve it in
+    let e = Model::from_yaml_str(&text(&ok)).unwrap_err().to_string();
+    assert!(e.contains("body.frf") && e.contains("relative"), "{e}");
 }

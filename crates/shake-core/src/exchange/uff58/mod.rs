@@ -21,6 +21,7 @@
 //! name can shift a column or start a line.
 
 pub mod points;
+pub mod read;
 
 use crate::analysis::OrderResponse;
 use crate::error::ArgumentError;

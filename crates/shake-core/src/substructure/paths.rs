@@ -1,0 +1,188 @@
+//! Transfer paths of an engine-order response through a body given by its
+//! FRFs: per connector (mount or link) and VCS direction, the part of a
+//! receiver's acceleration that goes through it, the interface forces of
+//! the coupled system and the blocked forces of the source.
+//!
+//! Invariant: at each engine speed the paths sum to the coupled response
+//! exactly (the road's direct path is zero for engine excitations), since
+//! the coupled response is formed as that sum ([`super::Coupled::path`]).
+
+use super::{couple, BodyFrf, Coupled, FrfTable};
+use crate::analysis::{OrderResponse, DEFAULT_EXCITATION};
+use crate::error::{ArgumentError, Error};
+use crate::model::Model;
+use ndarray::Array2;
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+
+/// The VCS directions of a path.
+pub const DIRECTIONS: [&str; 3] = ["x", "y", "z"];
+
+/// The body of `model`'s FRF file (`body.frf`) at `frequency_hz`, with its
+/// road inputs when `road` and the file's points give them.
+pub fn read_body(model: &Model, frequency_hz: &[f64], road: bool) -> Result<BodyFrf, Error> {
+    let spec = model.frf_body().ok_or_else(|| {
+        ArgumentError::new(
+            "model",
+            "its body is not given by FRFs: add body.frf, body.interface and body.receivers \
+             (the repository's docs/substructuring.md)",
+        )
+    })?;
+    let table = FrfTable::read(&spec.file)?;
+    let wheels: &[(String, String)] = if road { &spec.road } else { &[] };
+    Ok(table.body(
+        &spec.interface,
+        &spec.receivers,
+        wheels,
+        spec.reciprocal,
+        frequency_hz,
+    )?)
+}
+
+/// The transfer paths of one receiver's response to an engine order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderPaths {
+    /// Engine speeds, rpm.
+    pub rpm: Vec<f64>,
+    /// `order rpm / 60`, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// The receiver's name.
+    pub receiver: String,
+    /// The paths: connector (mount, then link) and VCS direction.
+    pub paths: Vec<(String, &'static str)>,
+    /// `(n_rpm, n_paths)`: each path's part of the receiver's acceleration,
+    /// m/s^2, complex amplitude.
+    pub contribution: Array2<Complex64>,
+    /// The coupled receiver acceleration, m/s^2 (the paths' sum).
+    pub total: Vec<Complex64>,
+    /// `(n_rpm, n_paths)`: the coupled interface force, N (connector on body).
+    pub interface_force: Array2<Complex64>,
+    /// `(n_rpm, n_paths)`: the blocked force, N (connector on a held body).
+    pub blocked_force: Array2<Complex64>,
+}
+
+impl OrderPaths {
+    /// The paths' indices, largest first: by the peak of each path's
+    /// contribution's magnitude over the speeds.
+    pub fn ranked(&self) -> Vec<usize> {
+        let peak = |p: usize| {
+            self.contribution
+                .column(p)
+                .iter()
+                .map(|v| v.norm())
+                .fold(0.0, f64::max)
+        };
+        let mut order: Vec<usize> = (0..self.paths.len()).collect();
+        order.sort_by(|&a, &b| peak(b).total_cmp(&peak(a)).then(a.cmp(&b)));
+        order
+    }
+}
+
+/// The transfer paths of `receiver` (one of `body.receivers`) for the
+/// engine-order response `order` of `model`: the body's FRFs read from
+/// the model's `body.frf` at the order's frequencies, coupled
+/// ([`couple`]), the inputs weighted as the order weights them.
+pub fn order_paths(
+    model: &Model,
+    order: &OrderResponse,
+    receiver: &str,
+) -> Result<OrderPaths, Error> {
+    let body = read_body(model, &order.frequency_hz, false)?;
+    order_paths_with(model, &body, order, receiver)
+}
+
+/// As [`order_paths`] with the body's FRFs given (read once, recoupled
+/// for each variant of the model: a "what if" changes a mount and calls
+/// this again with the same `body`).
+pub fn order_paths_with(
+    model: &Model,
+    body: &BodyFrf,
+    order: &OrderResponse,
+    receiver: &str,
+) -> Result<OrderPaths, Error> {
+    if body.frequency_hz != order.frequency_hz {
+        return Err(ArgumentError::new(
+            "body",
+            "its FRFs are at other frequencies than the order's (read them at order rpm / 60)",
+        )
+        .into());
+    }
+    let r = body
+        .receivers
+        .iter()
+        .position(|n| n == receiver)
+        .ok_or_else(|| {
+            ArgumentError::new(
+                "receiver",
+                format!(
+                    "unknown receiver `{receiver}`; the body's receivers: {}",
+                    body.receivers.join(", ")
+                ),
+            )
+        })?;
+    let with_default;
+    let model = if model.excitation_names().is_empty() && order.excitation == DEFAULT_EXCITATION {
+        with_default = crate::analysis::order::crank_torque_model(model)?;
+        &with_default
+    } else {
+        model
+    };
+    let coupled = couple(model, body)?;
+    Ok(combine(&coupled, order, r))
+}
+
+/// The coupled unit responses weighted by the order's inputs.
+fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
+    let n = order.rpm.len();
+    let nc = c.n_connectors();
+    let inputs = &order.labels().inputs;
+    // Each coupled input's weight at each speed (zero where the order
+    // does not drive it).
+    let weight = |j: usize, i: usize| {
+        inputs
+            .iter()
+            .position(|name| *name == c.inputs[j])
+            .map_or(Complex64::new(0.0, 0.0), |k| order.input_weight(k, i))
+    };
+    let weights = Array2::from_shape_fn((n, c.inputs.len()), |(i, j)| weight(j, i));
+    let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
+    let mut contribution = Array2::zeros((n, 3 * nc));
+    let mut paths = Vec::with_capacity(3 * nc);
+    for (ca, name) in c.connectors.iter().enumerate() {
+        for (axis, d) in DIRECTIONS.iter().enumerate() {
+            paths.push((name.clone(), *d));
+            let p = c.path(r, ca, axis);
+            for i in 0..n {
+                let v: Complex64 = (0..c.inputs.len())
+                    .map(|j| p[[i, j]] * weights[[i, j]])
+                    .sum();
+                contribution[[i, 3 * ca + axis]] = v * accel(i);
+            }
+        }
+    }
+    let total = (0..n)
+        .map(|i| {
+            let y: Complex64 = (0..c.inputs.len())
+                .map(|j| c.receiver[[i, r, j]] * weights[[i, j]])
+                .sum();
+            y * accel(i)
+        })
+        .collect();
+    let forces = |a: &ndarray::Array3<Complex64>| {
+        Array2::from_shape_fn((n, 3 * nc), |(i, k)| {
+            (0..c.inputs.len())
+                .map(|j| a[[i, k, j]] * weights[[i, j]])
+                .sum()
+        })
+    };
+    OrderPaths {
+        rpm: order.rpm.clone(),
+        frequency_hz: c.frequency_hz.clone(),
+        receiver: c.receivers[r].clone(),
+        paths,
+        contribution,
+        total,
+        interface_force: forces(&c.interface_force),
+        blocked_force: forces(&c.blocked_force),
+    }
+}
