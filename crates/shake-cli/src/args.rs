@@ -9,8 +9,10 @@ use std::path::PathBuf;
 
 mod idle;
 mod order;
+mod paths;
 pub use idle::IdleArgs;
 pub use order::{AmplitudeKind, AmplitudeSpec, OrderArgs, DEFAULT_TORQUE_N_M};
+pub use paths::{PathsArgs, PATHS_AFTER_HELP};
 
 const ABOUT: &str = "Engine-shake analysis of a full-vehicle model: powertrain on rubber or \
 hydraulic mounts, body, suspensions and tires, excited by road displacement under each wheel.";
@@ -63,6 +65,11 @@ pub enum Command {
     /// against engine speed, and its value at the idle speed.
     #[command(after_help = idle::IDLE_AFTER_HELP)]
     Idle(IdleArgs),
+    /// Transfer paths of an engine-order response through a body given by
+    /// its FRFs: each mount's and link's part of a receiver's response, the
+    /// interface and blocked forces.
+    #[command(after_help = PATHS_AFTER_HELP)]
+    Paths(PathsArgs),
     /// Static equilibrium of the mounting system: the powertrain's
     /// displacement and each mount's deflection and load under the
     /// powertrain's weight and a torque about the crank axis.
@@ -122,6 +129,7 @@ impl Command {
             Command::Export(a) => a.nastran.as_deref().is_some_and(|p| p.as_os_str() == "-"),
             Command::Modes(a) => a.json,
             Command::Idle(a) => a.json,
+            Command::Paths(a) => a.json,
             Command::Engine(a) => a.json,
             Command::Static(a) => a.json,
             Command::FitMount(a) => a.json,
@@ -523,8 +531,15 @@ damping without it; `bushings.csv` gives each element's I (powertrain) and J (bo
 and axes, which a property file cannot hold. DIR is an output directory like `run --out`:
 replaced whole or not at all.
 
+--body-frf FILE.csv writes the model's body side (rigid body, suspensions, tires; no
+powertrain, mounts or links) as FRFs at the --freq points, receptance in m/N from each mount's
+and link's body point (x, y, z) to every such point and to each seat track (z), and the
+response to the road under each wheel (m/m), then prints the model-file lines (body.frf,
+body.interface, body.receivers, body.road) that couple to it (docs/substructuring.md).
+
 Examples:
   shake-cli export example:sedan-hem --nastran mounts.bdf
+  shake-cli export example:sedan-hem --body-frf body.csv --freq 5:60:0.25
   shake-cli export car.yaml --nastran car-mounts.bdf --freq 1:100:0.5 --id-offset 9000000
   shake-cli export example:sedan-hem --adams bushings --at-hz 25";
 
@@ -538,8 +553,19 @@ pub struct ExportArgs {
     pub operating_point: OperatingPointArgs,
     /// Write the mounts and links as a Nastran bulk-data include to FILE
     /// (`-`: standard output).
-    #[arg(long, value_name = "FILE.bdf", required_unless_present = "adams")]
+    #[arg(
+        long,
+        value_name = "FILE.bdf",
+        required_unless_present_any = ["adams", "body_frf"]
+    )]
     pub nastran: Option<PathBuf>,
+    /// Write the model's rigid body, suspensions and tires as FRFs (the
+    /// powertrain, mounts and links taken out) at the --freq points to
+    /// FILE, a long CSV table a model's body.frf reads (`-`: standard
+    /// output): a starting point, and a check of a coupled model against
+    /// the assembled one.
+    #[arg(long = "body-frf", value_name = "FILE.csv")]
+    pub body_frf: Option<PathBuf>,
     /// Write the mounts and links as Adams bushing property files (one
     /// `.bus` per element) and `bushings.csv` (their points and axes) to
     /// DIR, an output directory like `run --out`.

@@ -47,6 +47,7 @@ fn dispatch(command: &Command) -> error::Result<String> {
         Command::Export(a) => commands::export(a),
         Command::Modes(a) => commands::modes(a),
         Command::Idle(a) => commands::idle(a),
+        Command::Paths(a) => commands::paths(a),
         Command::Engine(a) => commands::engine(a),
         Command::Static(a) => commands::statics(a),
         Command::Example(a) => commands::example(a),

@@ -52,6 +52,18 @@ pub fn export(args: &ExportArgs) -> Result<String> {
         None => None,
     };
 
+    let body_frf = match &args.body_frf {
+        Some(path) => {
+            let target = single_file::destination(path, "--body-frf")?;
+            Some((
+                target,
+                body_frf_table(model, &args.freq.points())
+                    .map_err(|e| CliError::Input(format!("{}: --body-frf: {e}", loaded.source)))?,
+            ))
+        }
+        None => None,
+    };
+
     let mut s = String::new();
     let mut closing = Vec::new();
     if let Some((dir, files)) = adams {
@@ -87,11 +99,29 @@ pub fn export(args: &ExportArgs) -> Result<String> {
         }
         _ => {}
     }
+    if let Some((target, (table, snippet))) = body_frf {
+        match target {
+            Destination::Stdout => s.push_str(&table),
+            Destination::File(path) => {
+                single_file::write_atomic(&path, table.as_bytes())?;
+                let given = args.body_frf.as_deref().unwrap_or(&path);
+                let given = given.display().to_string();
+                outln!(
+                    s,
+                    "wrote {}: the body of `{}` as FRFs at {} frequencies; to couple to it, \
+                     in the model file (the path relative to it):",
+                    printable(&given),
+                    printable(model.name()),
+                    args.freq.len()
+                );
+                s.push_str(&snippet.replace("FILE", &shake_core::model_file::yaml_key(&given)));
+            }
+        }
+    }
     // Standard output holding the deck is data: no summary line in it.
-    let deck_on_stdout = args
-        .nastran
-        .as_deref()
-        .is_some_and(|p| p.as_os_str() == "-");
+    let deck_on_stdout = [&args.nastran, &args.body_frf]
+        .iter()
+        .any(|p| p.as_deref().is_some_and(|p| p.as_os_str() == "-"));
     if !deck_on_stdout {
         for line in closing {
             outln!(s, "{line}");
@@ -119,4 +149,32 @@ fn bushings_csv(files: &[PropertyFile], names: &[String]) -> String {
         s.push('\n');
     }
     s
+}
+
+/// The body side of `model` as an FRF table at `frequency_hz` and the
+/// model-file lines (`FILE` standing for the table's name) that couple to
+/// it.
+fn body_frf_table(
+    model: &shake_core::Model,
+    frequency_hz: &[f64],
+) -> std::result::Result<(String, String), shake_core::Error> {
+    use shake_core::substructure::{frf_table, BodyFrf};
+    let body = BodyFrf::of_model(model, frequency_hz)?;
+    let points = frf_table::model_points(&body, model.mounts().len());
+    let wheels: Vec<String> = model.wheels().iter().map(|w| w.name.clone()).collect();
+    let table = frf_table::write_csv(&body, &points, &wheels)?;
+    let yaml = |s: &str| shake_core::model_file::yaml_key(s);
+    let mut snippet = String::from("body:\n  frf: FILE\n  interface:\n");
+    for (c, p) in &points.0 {
+        let _ = writeln!(snippet, "    {}: {p}", yaml(c));
+    }
+    snippet.push_str("  receivers:\n");
+    for (r, p) in &points.1 {
+        let _ = writeln!(snippet, "    {}: {p}", yaml(r));
+    }
+    snippet.push_str("  road:\n");
+    for w in &wheels {
+        let _ = writeln!(snippet, "    {}: road", yaml(w));
+    }
+    Ok((table, snippet))
 }

@@ -12,6 +12,7 @@ mod export;
 mod fit_mount;
 pub mod idle;
 mod modes;
+mod paths;
 pub mod ride;
 mod ride_time;
 mod run;
@@ -28,6 +29,7 @@ pub use export::export;
 pub use fit_mount::{fit_mount, FitMountArgs, FIT_MOUNT_AFTER_HELP};
 pub use idle::idle;
 pub use modes::modes;
+pub use paths::paths;
 pub use ride::ride;
 pub use run::run;
 pub use shell::{completions, man};
@@ -155,6 +157,7 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
         inputs.push(PathBuf::from(spec));
     }
     inputs.extend(model.file().table_files().map(PathBuf::from));
+    inputs.extend(model.frf_body().map(|b| b.file.clone()));
     let mut warnings = shake_core::plausibility::warnings(&model);
     shake_core::model_file::Locations::set_lines(&text, &mut warnings);
     Ok(Loaded {
@@ -164,6 +167,19 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
         warnings,
         operating_point: None,
     })
+}
+
+/// Tells the user (standard error) that `command` answers with the rigid
+/// body of a model whose body is also given by FRFs, and where the coupled
+/// answer is.
+pub fn note_rigid_body(loaded: &Loaded, command: &str) {
+    if loaded.model.frf_body().is_some() {
+        crate::quiet::warn(&format!(
+            "note: {}: `{command}` uses the model's rigid body; its body's FRFs (body.frf) are \
+             coupled by `shake-cli paths`",
+            loaded.source
+        ));
+    }
 }
 
 /// The input error of a result `--format uff58` cannot hold (an abscissa

@@ -20,6 +20,7 @@ use shake_core::{FrequencyResponse, InputKind, ResponseId};
 /// Runs `shake-cli run`.
 pub fn run(args: &RunArgs) -> Result<String> {
     let loaded = load_model_at(&args.model, &args.operating_point)?;
+    super::note_rigid_body(&loaded, "run");
     if loaded.model.input_names().is_empty() {
         // A powertrain-only model (mounts on rigid ground) has no road inputs.
         return Err(CliError::Input(format!(

@@ -22,7 +22,7 @@ const FORMAT: &str = "shake-output/1";
 
 /// The commands that write an output directory: the one list a manifest's
 /// `command` is checked against (and [`super::OutputDir::create`] asserts).
-pub const COMMANDS: [&str; 9] = [
+pub const COMMANDS: [&str; 10] = [
     "run",
     "compare",
     "modes",
@@ -32,6 +32,7 @@ pub const COMMANDS: [&str; 9] = [
     "study",
     "static",
     "export",
+    "paths",
 ];
 
 /// A manifest larger than this is not one of ours.

@@ -66,6 +66,10 @@ pub const FIXED: &[&str] = &[
     "static.txt",
     "bushings.csv",
     "export.txt",
+    "paths.csv",
+    "interface_forces.csv",
+    "paths.svg",
+    "paths.txt",
 ];
 
 /// Prefixes of the plot files named after a seat track, a mount or a study

@@ -20,6 +20,7 @@ mod hostile;
 mod idle;
 mod measured_mounts;
 mod modes;
+mod paths;
 mod powertrain_only;
 mod ride;
 mod run;

@@ -61,7 +61,7 @@ pub fn number(v: f64) -> String {
 }
 
 /// A string as a plain scalar when nothing could read it otherwise, else quoted.
-fn string(s: &str) -> String {
+pub fn string(s: &str) -> String {
     let plain = s.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | ' '))

@@ -92,6 +92,13 @@ pub struct ModelFile {
     pub load_cases: Vec<LoadCaseFile>,
 }
 
+/// `s` as a YAML key or string value that reads back as this string
+/// (plain where nothing else could read it, else quoted), for model-file
+/// lines printed for users.
+pub fn yaml_key(s: &str) -> String {
+    emit::string(s)
+}
+
 /// `body`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

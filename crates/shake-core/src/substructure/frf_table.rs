@@ -661,3 +661,90 @@ fn interpolate(grid: &[f64], values: &[Complex64], f: f64) -> Complex64 {
     let t = (f - grid[a]) / (grid[b] - grid[a]);
     values[a] * (1.0 - t) + values[b] * t
 }
+
+/// The points [`write_csv`] gives a model's connectors and receivers: the
+/// node numbers of shake's UFF numbering (mount `m` 4001 + m, link `l`
+/// 6001 + l, seat track `s` 3001 + s), as the model file's
+/// `body.interface` and `body.receivers` name them.
+pub fn model_points(
+    body: &BodyFrf,
+    mounts: usize,
+) -> (Vec<(String, String)>, Vec<(String, String)>) {
+    let interface = body
+        .interface
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let node = if k < mounts {
+                4001 + k
+            } else {
+                6001 + k - mounts
+            };
+            (c.clone(), node.to_string())
+        })
+        .collect();
+    let receivers = body
+        .receivers
+        .iter()
+        .enumerate()
+        .map(|(s, r)| (r.clone(), (3001 + s).to_string()))
+        .collect();
+    (interface, receivers)
+}
+
+/// `body` as a long CSV table ([`COLUMNS`]; receptance `m/N`, road `m/m`,
+/// numbers exact: shortest round-trip digits): interface and receiver
+/// points named by `points` ([`model_points`]), road inputs by `wheels`
+/// (the point `road`, the wheel's name as direction). Refused: a wheel
+/// name with a comma, which the table's fields cannot hold.
+pub fn write_csv(
+    body: &BodyFrf,
+    (interface, receivers): &(Vec<(String, String)>, Vec<(String, String)>),
+    wheels: &[String],
+) -> Result<String, ArgumentError> {
+    use std::fmt::Write as _;
+    if let Some(w) = wheels.iter().find(|w| w.contains([',', '\n', '\r'])) {
+        return Err(ArgumentError::new(
+            "wheels",
+            format!("wheel `{w}`: a name with a comma or line break cannot be a CSV field"),
+        ));
+    }
+    if wheels.len() != body.n_road() {
+        return Err(ArgumentError::new(
+            "wheels",
+            format!("{} names for {} road inputs", wheels.len(), body.n_road()),
+        ));
+    }
+    let axes = ["x", "y", "z"];
+    let ends: Vec<(&str, &str)> = interface
+        .iter()
+        .flat_map(|(_, p)| axes.iter().map(move |a| (p.as_str(), *a)))
+        .collect();
+    let mut s = format!("{}\n", COLUMNS.join(","));
+    let mut line = |f: f64, r: (&str, &str), i: (&str, &str), v: Complex64, unit: &str| {
+        let _ = writeln!(
+            s,
+            "{f:?},{},{},{},{},{:?},{:?},{unit}",
+            r.0, r.1, i.0, i.1, v.re, v.im
+        );
+    };
+    for (n, &f) in body.frequency_hz.iter().enumerate() {
+        for (a, &r) in ends.iter().enumerate() {
+            for (b, &i) in ends.iter().enumerate() {
+                line(f, r, i, body.interface_receptance[[n, a, b]], "m/N");
+            }
+            for (j, w) in wheels.iter().enumerate() {
+                line(f, r, (ROAD, w), body.interface_road[[n, a, j]], "m/m");
+            }
+        }
+        for (k, (_, p)) in receivers.iter().enumerate() {
+            for (b, &i) in ends.iter().enumerate() {
+                line(f, (p, "z"), i, body.receiver_receptance[[n, k, b]], "m/N");
+            }
+            for (j, w) in wheels.iter().enumerate() {
+                line(f, (p, "z"), (ROAD, w), body.receiver_road[[n, k, j]], "m/m");
+            }
+        }
+    }
+    Ok(s)
+}

@@ -65,15 +65,27 @@ impl OrderPaths {
     /// The paths' indices, largest first: by the peak of each path's
     /// contribution's magnitude over the speeds.
     pub fn ranked(&self) -> Vec<usize> {
-        let peak = |p: usize| {
+        self.rank(|p| {
             self.contribution
                 .column(p)
                 .iter()
                 .map(|v| v.norm())
                 .fold(0.0, f64::max)
-        };
+        })
+    }
+
+    /// The paths' indices, largest first at speed index `i` (the idle
+    /// speed of a one-speed result).
+    ///
+    /// # Panics
+    /// If `i` is out of range.
+    pub fn ranked_at(&self, i: usize) -> Vec<usize> {
+        self.rank(|p| self.contribution[[i, p]].norm())
+    }
+
+    fn rank(&self, size: impl Fn(usize) -> f64) -> Vec<usize> {
         let mut order: Vec<usize> = (0..self.paths.len()).collect();
-        order.sort_by(|&a, &b| peak(b).total_cmp(&peak(a)).then(a.cmp(&b)));
+        order.sort_by(|&a, &b| size(b).total_cmp(&size(a)).then(a.cmp(&b)));
         order
     }
 }

@@ -1,0 +1,292 @@
+//! `shake-cli paths MODEL --receiver NAME`: the transfer paths of an
+//! engine-order response through a body given by its FRFs
+//! ([`shake_core::substructure::order_paths`]): per mount or link and VCS
+//! direction, its part of the receiver's acceleration, ranked at the idle
+//! speed, with the coupled and blocked interface forces. The body's FRFs
+//! are read once, at the sweep's and the idle speed's frequencies.
+
+use super::idle::{loads_text, order_run};
+use super::load_model_at;
+use crate::args::PathsArgs;
+use crate::error::{printable, CliError, Result};
+use crate::output::format::{field, json_f64, sig, Num};
+use crate::output::OutputDir;
+use crate::plot::{self, Figure, Line, Panel};
+use num_complex::Complex64;
+use serde_json::json;
+use shake_core::substructure::{order_paths_with, read_body, OrderPaths};
+use std::fmt::Write as _;
+
+/// Header of `paths.csv`.
+pub const PATHS_HEADER: &str =
+    "rpm,frequency_hz,receiver,path,direction,real,imag,magnitude,phase_deg,unit";
+/// Header of `interface_forces.csv`.
+pub const FORCES_HEADER: &str = "rpm,frequency_hz,connector,direction,coupled_real,coupled_imag,\
+coupled_magnitude,blocked_real,blocked_imag,blocked_magnitude,unit";
+/// Paths drawn in paths.svg beside the total.
+const PLOTTED: usize = 6;
+
+/// The share of `part` in `total`: its component in phase with the total,
+/// percent (the shares of parts that sum to the total sum to 100).
+fn share(part: Complex64, total: Complex64) -> f64 {
+    100.0 * (part * total.conj()).re / total.norm_sqr()
+}
+
+/// Runs `shake-cli paths`.
+pub fn paths(args: &PathsArgs) -> Result<String> {
+    let loaded = load_model_at(&args.model, &args.operating_point)?;
+    let model = &loaded.model;
+    let core = |e| CliError::core(&loaded.source, e);
+    let Some(spec) = model.frf_body() else {
+        return Err(CliError::Input(format!(
+            "{}: the model's body is not given by FRFs: add body.frf, body.interface and \
+             body.receivers (docs/substructuring.md)",
+            loaded.source
+        )));
+    };
+    let receiver = match &args.receiver {
+        Some(r) => r.clone(),
+        None if spec.receivers.len() == 1 => spec.receivers[0].0.clone(),
+        None => {
+            let names: Vec<&str> = spec.receivers.iter().map(|r| r.0.as_str()).collect();
+            return Err(CliError::Input(format!(
+                "--receiver: the body has several receivers, name one of: {}",
+                names.join(", ")
+            )));
+        }
+    };
+    let dir = match &args.out {
+        Some(dir) => Some(OutputDir::create(
+            dir,
+            "paths",
+            &[&loaded.inputs[..], &args.order.input_files()].concat(),
+        )?),
+        None => None,
+    };
+    let run = order_run(&loaded, &args.order)?;
+    let sweep_body = read_body(model, &run.sweep.frequency_hz, false).map_err(core)?;
+    let receiver_error = |e: shake_core::Error| match e {
+        shake_core::Error::Argument(a) if a.argument == "receiver" => {
+            CliError::Input(format!("--receiver: {}", a.message))
+        }
+        e => core(e),
+    };
+    let sweep =
+        order_paths_with(model, &sweep_body, &run.sweep, &receiver).map_err(receiver_error)?;
+    let idle_body = read_body(model, &run.idle.frequency_hz, false).map_err(core)?;
+    let idle = order_paths_with(model, &idle_body, &run.idle, &receiver).map_err(receiver_error)?;
+    let ranked = idle.ranked_at(0);
+    let what = format!(
+        "order {} of {}",
+        Num(args.order.order),
+        loads_text(&args.order, &run.sweep)
+    );
+    let body_line = format!(
+        "body from FRFs: {}",
+        printable(&spec.file.display().to_string())
+    );
+    let mut out = if args.json {
+        format!("{}\n", json_summary(&idle, &ranked, &what))
+    } else {
+        table(&loaded.model_line(), &body_line, &what, &idle, &ranked)
+    };
+    if let Some(mut dir) = dir {
+        dir.write_bytes("paths.csv", paths_csv(&sweep, &ranked).as_bytes())?;
+        dir.write_bytes("interface_forces.csv", forces_csv(&sweep).as_bytes())?;
+        let svg = plot_paths(model.name(), &what, &sweep, (&ranked, idle.rpm[0]))?;
+        dir.write_bytes("paths.svg", svg.as_bytes())?;
+        let header = [
+            loaded.model_line(),
+            body_line,
+            format!("receiver `{}`: {what}", printable(&receiver)),
+            format!(
+                "rpm: {} rpm, {} speeds; idle {} rpm",
+                args.order.rpm,
+                args.order.rpm.len(),
+                Num(args.order.idle_rpm)
+            ),
+        ];
+        let wrote = dir.finish(&header)?;
+        if !args.json {
+            outln!(out, "{wrote}");
+        }
+    }
+    Ok(out)
+}
+
+/// The paths at idle, ranked: magnitude, phase and share of the total.
+fn table(
+    model_line: &str,
+    body_line: &str,
+    what: &str,
+    p: &OrderPaths,
+    ranked: &[usize],
+) -> String {
+    let mut s = String::new();
+    let total = p.total[0];
+    outln!(s, "{model_line}");
+    outln!(s, "{body_line}");
+    outln!(
+        s,
+        "receiver `{}` at {} rpm ({} Hz), {what}: |a| = {} m/s^2",
+        printable(&p.receiver),
+        Num(p.rpm[0]),
+        sig(p.frequency_hz[0], 4),
+        sig(total.norm(), 4)
+    );
+    let width = p
+        .paths
+        .iter()
+        .map(|(c, _)| printable(c).chars().count() + 2)
+        .max()
+        .unwrap_or(0)
+        .max(12);
+    outln!(
+        s,
+        "  {:<width$}  {:>12}  {:>9}  {:>8}  {:>12}  {:>12}",
+        "path",
+        "|a| m/s^2",
+        "phase_deg",
+        "share",
+        "|F| N",
+        "blocked |F| N"
+    );
+    for &k in ranked {
+        let (c, d) = &p.paths[k];
+        let a = p.contribution[[0, k]];
+        outln!(
+            s,
+            "  {:<width$}  {:>12}  {:>9.1}  {:>7.1}%  {:>12}  {:>12}",
+            format!("{} {d}", printable(c)),
+            sig(a.norm(), 4),
+            shake_core::phase_deg(a),
+            share(a, total),
+            sig(p.interface_force[[0, k]].norm(), 4),
+            sig(p.blocked_force[[0, k]].norm(), 4)
+        );
+    }
+    s
+}
+
+fn json_summary(p: &OrderPaths, ranked: &[usize], what: &str) -> serde_json::Value {
+    let total = p.total[0];
+    let paths: Vec<serde_json::Value> = ranked
+        .iter()
+        .map(|&k| {
+            let a = p.contribution[[0, k]];
+            json!({
+                "connector": p.paths[k].0,
+                "direction": p.paths[k].1,
+                "magnitude": json_f64(a.norm()),
+                "phase_deg": json_f64(shake_core::phase_deg(a)),
+                "share_percent": json_f64(share(a, total)),
+                "interface_force_n": json_f64(p.interface_force[[0, k]].norm()),
+                "blocked_force_n": json_f64(p.blocked_force[[0, k]].norm()),
+            })
+        })
+        .collect();
+    json!({
+        "receiver": p.receiver,
+        "excitation": what,
+        "idle_rpm": json_f64(p.rpm[0]),
+        "frequency_hz": json_f64(p.frequency_hz[0]),
+        "unit": "m/s^2",
+        "total": {"magnitude": json_f64(total.norm()), "phase_deg": json_f64(shake_core::phase_deg(total))},
+        "paths": paths,
+    })
+}
+
+/// `paths.csv`: rpm-major, the paths in `ranked` order, then `total`.
+fn paths_csv(p: &OrderPaths, ranked: &[usize]) -> String {
+    let mut s = format!("{PATHS_HEADER}\n");
+    let receiver = field(&p.receiver);
+    for i in 0..p.rpm.len() {
+        let mut row = |path: &str, direction: &str, v: Complex64| {
+            let _ = writeln!(
+                s,
+                "{},{},{receiver},{},{direction},{},{},{},{},m/s^2",
+                Num(p.rpm[i]),
+                Num(p.frequency_hz[i]),
+                field(path),
+                Num(v.re),
+                Num(v.im),
+                Num(v.norm()),
+                Num(shake_core::phase_deg(v))
+            );
+        };
+        for &k in ranked {
+            row(&p.paths[k].0, p.paths[k].1, p.contribution[[i, k]]);
+        }
+        row("total", "", p.total[i]);
+    }
+    s
+}
+
+/// `interface_forces.csv`: per speed, connector and direction.
+fn forces_csv(p: &OrderPaths) -> String {
+    let mut s = format!("{FORCES_HEADER}\n");
+    for i in 0..p.rpm.len() {
+        for (k, (c, d)) in p.paths.iter().enumerate() {
+            let (g, b) = (p.interface_force[[i, k]], p.blocked_force[[i, k]]);
+            let _ = writeln!(
+                s,
+                "{},{},{},{d},{},{},{},{},{},{},N",
+                Num(p.rpm[i]),
+                Num(p.frequency_hz[i]),
+                field(c),
+                Num(g.re),
+                Num(g.im),
+                Num(g.norm()),
+                Num(b.re),
+                Num(b.im),
+                Num(b.norm())
+            );
+        }
+    }
+    s
+}
+
+/// paths.svg: the total and the largest paths (`ranked` at `idle_rpm`).
+fn plot_paths(
+    model: &str,
+    what: &str,
+    p: &OrderPaths,
+    (ranked, idle_rpm): (&[usize], f64),
+) -> Result<String> {
+    let mut lines = vec![Line {
+        label: "total".into(),
+        y: p.total.iter().map(|v| v.norm()).collect(),
+        color: 7,
+        dashed: false,
+    }];
+    lines.extend(ranked.iter().take(PLOTTED).enumerate().map(|(j, &k)| Line {
+        label: format!("{} {}", p.paths[k].0, p.paths[k].1),
+        y: p.contribution.column(k).iter().map(|v| v.norm()).collect(),
+        color: j,
+        dashed: true,
+    }));
+    let fig = Figure {
+        title: format!("{model}: transfer paths to `{}`, {what}", p.receiver),
+        x: &p.rpm,
+        panels: vec![Panel {
+            title: format!(
+                "Receiver acceleration and its largest paths (ranked at {} rpm)",
+                Num(idle_rpm)
+            ),
+            y_label: "|acceleration| (m/s^2)".into(),
+            y_from_zero: true,
+            lines,
+        }],
+        columns: 1,
+    };
+    plot::render_scaled(
+        &fig,
+        "Engine speed (rpm)",
+        plot::Legend::UpperRight,
+        plot::YScale::LogWhereWide,
+    )
+    .map_err(|message| CliError::Plot {
+        file: "paths.svg".into(),
+        message,
+    })
+}

@@ -1,0 +1,175 @@
+//! `shake-cli export --body-frf` and `shake-cli paths`: the example's rigid
+//! body written as FRFs, coupled back through the model file's `body.frf`,
+//! gives the idle command's seat-track response (the assembled model's),
+//! the paths sum to it, and the files are the ones documented.
+
+use crate::common::*;
+
+/// A directory with the example's body as FRFs (`body.csv`, 10 to 60 Hz)
+/// and a model file `car.yaml` whose body is given by them.
+fn coupled_model() -> tempfile::TempDir {
+    let t = tmp();
+    let r = shake(
+        t.path(),
+        &[
+            "export",
+            "example:sedan-hem",
+            "--body-frf",
+            "body.csv",
+            "--freq",
+            "10:60:0.25",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // the printed model-file lines, pasted under `body:`
+    let snippet = r
+        .stdout
+        .split_once("body:\n")
+        .expect("the lines to paste")
+        .1;
+    assert!(
+        snippet.contains("  frf: body.csv\n") && snippet.contains("driver: 3001"),
+        "{snippet}"
+    );
+    let yaml = edited_example("sedan-hem", "body:\n", &format!("body:\n{snippet}"));
+    write(t.path(), "car.yaml", &yaml);
+    t
+}
+
+#[test]
+fn paths_of_the_rigid_body_as_frfs_sum_to_the_assembled_idle_response() {
+    let t = coupled_model();
+    // every order-2 frequency on the FRFs' grid (rpm / 30 Hz in steps of
+    // 1 Hz): no interpolation
+    let grid = [
+        "--rpm",
+        "600:1800:30",
+        "--torque",
+        "60",
+        "--idle-rpm",
+        "750",
+    ];
+    let r = shake(
+        t.path(),
+        &[&["paths", "car.yaml", "--out", "out"][..], &grid[..]].concat(),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(
+        entries(&t.path().join("out")),
+        [
+            ".shake-output.json",
+            "interface_forces.csv",
+            "paths.csv",
+            "paths.svg",
+            "paths.txt"
+        ]
+    );
+    assert_svg(&t.path().join("out/paths.svg"));
+    let idle = shake(
+        t.path(),
+        &[&["idle", "car.yaml", "--out", "idle"][..], &grid[..]].concat(),
+    );
+    assert_eq!(idle.code, 0, "{}", idle.stderr);
+    assert!(
+        idle.stderr.contains("uses the model's rigid body"),
+        "{}",
+        idle.stderr
+    );
+    let order = Csv::read(&t.path().join("idle/order.csv"));
+    let paths = Csv::read(&t.path().join("out/paths.csv"));
+    let forces = Csv::read(&t.path().join("out/interface_forces.csv"));
+    for rpm in ["600", "990", "1800"] {
+        let assembled = order.row(&[("rpm", rpm), ("response", "accel:seat.driver")]);
+        let total = paths.row(&[("rpm", rpm), ("path", "total")]);
+        let (a, b) = (
+            order.num(assembled, "magnitude"),
+            paths.num(total, "magnitude"),
+        );
+        assert!((a - b).abs() < 1e-9 * a, "{rpm} rpm: {a} against {b}");
+        // the paths (real and imaginary parts) sum to the total
+        let (mut re, mut im) = (0.0, 0.0);
+        for row in paths.rows.iter().filter(|r| r[0] == rpm && r[3] != "total") {
+            re += paths.num(row, "real");
+            im += paths.num(row, "imag");
+        }
+        let (tr, ti) = (paths.num(total, "real"), paths.num(total, "imag"));
+        assert!(
+            ((re - tr).powi(2) + (im - ti).powi(2)).sqrt() < 1e-12 * b,
+            "{rpm} rpm"
+        );
+        assert_eq!(paths.rows.iter().filter(|r| r[0] == rpm).count(), 4 * 3 + 1);
+        // the coupled mount forces: the right mount's along z against the
+        // idle command's in its own axes (its w axis is z in this model)
+        let g = forces.row(&[("rpm", rpm), ("connector", "right"), ("direction", "z")]);
+        let w = order.row(&[("rpm", rpm), ("response", "force:mount.right.w")]);
+        let (fa, fb) = (
+            order.num(w, "magnitude"),
+            forces.num(g, "coupled_magnitude"),
+        );
+        assert!((fa - fb).abs() < 1e-9 * fa, "{rpm} rpm: {fa} against {fb}");
+    }
+    // the table at idle, ranked, with shares summing to 100 %
+    assert!(
+        r.stdout.contains("receiver `driver` at 750 rpm"),
+        "{}",
+        r.stdout
+    );
+    let shares: f64 = r
+        .stdout
+        .lines()
+        .filter_map(|l| l.split_whitespace().find(|w| w.ends_with('%')))
+        .map(|w| w.trim_end_matches('%').parse::<f64>().unwrap())
+        .sum();
+    assert!((shares - 100.0).abs() < 0.5, "{shares}");
+    // JSON
+    let j = shake(
+        t.path(),
+        &[&["paths", "car.yaml", "--json"][..], &grid[..]].concat(),
+    );
+    assert_eq!(j.code, 0, "{}", j.stderr);
+    let v: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
+    assert_eq!(v["receiver"], "driver");
+    assert_eq!(v["paths"].as_array().unwrap().len(), 12);
+}
+
+#[test]
+fn paths_refuse_what_they_cannot_couple_and_write_nothing() {
+    let t = coupled_model();
+    assert_bad_input(
+        t.path(),
+        &[
+            (
+                vec!["paths", "example:sedan-hem", "--torque", "60"],
+                "not given by FRFs",
+            ),
+            (
+                vec![
+                    "paths",
+                    "car.yaml",
+                    "--rpm",
+                    "600:1800:10",
+                    "--receiver",
+                    "nosuch",
+                    "--out",
+                    "o1",
+                ],
+                "unknown receiver `nosuch`",
+            ),
+            // 3000 rpm at order 2 is 100 Hz, beyond the FRFs' 60 Hz
+            (
+                vec!["paths", "car.yaml", "--rpm", "600:3000:100", "--out", "o2"],
+                "outside the FRFs",
+            ),
+        ],
+    );
+    assert!(!t.path().join("o1").exists() && !t.path().join("o2").exists());
+    // a missing FRF file names it
+    std::fs::remove_file(t.path().join("body.csv")).unwrap();
+    let r = shake(t.path(), &["paths", "car.yaml"]);
+    assert_ne!(r.code, 0);
+    assert!(
+        r.stderr.contains("body.csv") && r.stderr.contains("cannot open"),
+        "{}",
+        r.stderr
+    );
+}
