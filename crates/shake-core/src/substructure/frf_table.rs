@@ -662,6 +662,9 @@ fn interpolate(grid: &[f64], values: &[Complex64], f: f64) -> Complex64 {
     values[a] * (1.0 - t) + values[b] * t
 }
 
+/// Named points of a body's FRFs: (connector or receiver, point) pairs.
+pub type Points = Vec<(String, String)>;
+
 /// The points [`write_csv`] gives a model's connectors and receivers: the
 /// node numbers of shake's UFF numbering (mount `m` 4001 + m, link `l`
 /// 6001 + l, seat track `s` 3001 + s), as the model file's
@@ -699,7 +702,7 @@ pub fn model_points(
 /// name with a comma, which the table's fields cannot hold.
 pub fn write_csv(
     body: &BodyFrf,
-    (interface, receivers): &(Vec<(String, String)>, Vec<(String, String)>),
+    (interface, receivers): &(Points, Points),
     wheels: &[String],
 ) -> Result<String, ArgumentError> {
     use std::fmt::Write as _;
