@@ -669,10 +669,7 @@ pub type Points = Vec<(String, String)>;
 /// node numbers of shake's UFF numbering (mount `m` 4001 + m, link `l`
 /// 6001 + l, seat track `s` 3001 + s), as the model file's
 /// `body.interface` and `body.receivers` name them.
-pub fn model_points(
-    body: &BodyFrf,
-    mounts: usize,
-) -> (Vec<(String, String)>, Vec<(String, String)>) {
+pub fn model_points(body: &BodyFrf, mounts: usize) -> (Points, Points) {
     let interface = body
         .interface
         .iter()
