@@ -1095,6 +1095,7 @@ fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPowertrainModes>()?;
     m.add_class::<statics::PyStaticResponse>()?;
     m.add_class::<order::PyOrderResponse>()?;
+    m.add_class::<order::PyOrderPaths>()?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_class::<fit::PyMountFit>()?;
     m.add_function(wrap_pyfunction!(fit::fit_hydraulic_mount, m)?)?;

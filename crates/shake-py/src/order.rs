@@ -10,6 +10,7 @@ use ndarray::Array1;
 use numpy::{Complex64, PyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use shake_core::substructure::OrderPaths;
 use shake_core::{Amplitude, Load, Model, OrderResponse, ResponseId};
 
 /// The response to one engine excitation against engine speed (see
@@ -17,6 +18,9 @@ use shake_core::{Amplitude, Load, Model, OrderResponse, ResponseId};
 #[pyclass(module = "shake._shake", name = "OrderResponse", frozen)]
 pub struct PyOrderResponse {
     r: OrderResponse,
+    /// The model it was computed for (its body's FRFs are coupled by
+    /// `paths`).
+    model: Model,
     rpm: Array1<f64>,
     frequency_hz: Array1<f64>,
     amplitude: Array1<f64>,
@@ -41,7 +45,7 @@ pub fn order_response(
             model, &rpm, order, &amplitude, excitation, control,
         )
     })?;
-    Ok(PyOrderResponse::from(r))
+    Ok(PyOrderResponse::new(r, model))
 }
 
 /// One load as Python hands it over: `(excitation, constant, table_rpm,
@@ -75,7 +79,7 @@ pub fn order_response_of_loads(
     let r = crate::sweep::interruptible(py, |control| {
         shake_core::order_response_of_loads(model, &rpm, order, &core, control)
     })?;
-    Ok(PyOrderResponse::from(r))
+    Ok(PyOrderResponse::new(r, model))
 }
 
 /// The amplitude of `constant` or `table` (exactly one given).
@@ -99,18 +103,17 @@ fn amplitude_of(
     })
 }
 
-impl From<OrderResponse> for PyOrderResponse {
-    fn from(r: OrderResponse) -> Self {
+impl PyOrderResponse {
+    fn new(r: OrderResponse, model: &Model) -> Self {
         Self {
             rpm: Array1::from(r.rpm.clone()),
             frequency_hz: Array1::from(r.frequency_hz.clone()),
             amplitude: Array1::from(r.amplitude.clone()),
+            model: model.clone(),
             r,
         }
     }
-}
 
-impl PyOrderResponse {
     fn id(&self, name: &str) -> ShakeResult<ResponseId> {
         Ok(ResponseId::parse(name, self.r.labels())?)
     }
@@ -195,7 +198,15 @@ impl PyOrderResponse {
     /// The same analysis solved at exactly `rpm` (an idle speed).
     fn value_at_rpm(&self, py: Python<'_>, rpm: f64) -> ShakeResult<PyOrderResponse> {
         let r = py.detach(|| self.r.value_at_rpm(rpm))?;
-        Ok(PyOrderResponse::from(r))
+        Ok(PyOrderResponse::new(r, &self.model))
+    }
+
+    /// The transfer paths of `receiver` through the model's body given by
+    /// its FRFs (read and coupled with the GIL released).
+    fn paths(&self, py: Python<'_>, receiver: &str) -> ShakeResult<PyOrderPaths> {
+        let p =
+            py.detach(|| shake_core::substructure::order_paths(&self.model, &self.r, receiver))?;
+        Ok(PyOrderPaths::from(p))
     }
 
     /// The core's table, one column per name of `OrderResponse::COLUMNS`.
@@ -235,5 +246,94 @@ impl PyOrderResponse {
             columns.set_item(name, column)?;
         }
         Ok(columns)
+    }
+}
+
+/// The transfer paths of an order response (see `shake.TransferPaths`).
+#[pyclass(module = "shake._shake", name = "OrderPaths", frozen)]
+pub struct PyOrderPaths {
+    p: OrderPaths,
+    rpm: Array1<f64>,
+    frequency_hz: Array1<f64>,
+}
+
+impl From<OrderPaths> for PyOrderPaths {
+    fn from(p: OrderPaths) -> Self {
+        Self {
+            rpm: Array1::from(p.rpm.clone()),
+            frequency_hz: Array1::from(p.frequency_hz.clone()),
+            p,
+        }
+    }
+}
+
+#[pymethods]
+impl PyOrderPaths {
+    #[getter]
+    fn rpm<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().rpm)
+    }
+
+    #[getter]
+    fn frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
+        view(slf.as_any(), &slf.get().frequency_hz)
+    }
+
+    #[getter]
+    fn receiver(&self) -> &str {
+        &self.p.receiver
+    }
+
+    /// `(connector, direction)` per path.
+    #[getter]
+    fn paths(&self) -> Vec<(String, &'static str)> {
+        self.p.paths.clone()
+    }
+
+    /// `(n_rpm, n_paths)` complex, m/s^2.
+    #[getter]
+    fn contribution<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
+        read_only(PyArray::from_owned_array(py, self.p.contribution.clone()))
+    }
+
+    /// `(n_rpm,)` complex, m/s^2: the coupled receiver response.
+    #[getter]
+    fn total<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        read_only(PyArray1::from_vec(py, self.p.total.clone()))
+    }
+
+    /// `(n_rpm, n_paths)` complex, N.
+    #[getter]
+    fn interface_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
+        read_only(PyArray::from_owned_array(
+            py,
+            self.p.interface_force.clone(),
+        ))
+    }
+
+    /// `(n_rpm, n_paths)` complex, N.
+    #[getter]
+    fn blocked_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
+        read_only(PyArray::from_owned_array(py, self.p.blocked_force.clone()))
+    }
+
+    /// Path indices, largest first by their peak over the speeds.
+    fn ranked(&self) -> Vec<usize> {
+        self.p.ranked()
+    }
+
+    /// Path indices, largest first at speed index `i`.
+    fn ranked_at(&self, i: usize) -> ShakeResult<Vec<usize>> {
+        if i >= self.p.rpm.len() {
+            return Err(shake_core::ArgumentError::new(
+                "i",
+                format!(
+                    "speed index {i} out of range: there are {}",
+                    self.p.rpm.len()
+                ),
+            )
+            .into());
+        }
+        Ok(self.p.ranked_at(i))
     }
 }

@@ -68,6 +68,7 @@ __all__ = [
     "SolveError",
     "StaticResponse",
     "StaticWarning",
+    "TransferPaths",
     "Study",
     "TimeHistory",
     "compare",
@@ -162,7 +163,7 @@ from ._api import (  # noqa: E402
     compare,
 )
 from ._fit import MountFit, fit_hydraulic_mount  # noqa: E402
-from ._order import OrderResponse  # noqa: E402
+from ._order import OrderResponse, TransferPaths  # noqa: E402
 from ._static import OperatingPoint, OperatingRate, StaticResponse, StaticWarning  # noqa: E402
 from ._ride import COHERENCES, WEIGHTINGS, RideResponse, Road, TimeHistory, weighting  # noqa: E402
 from ._study import DesignError, DesignWarning, Study  # noqa: E402
@@ -188,6 +189,7 @@ for _obj in (
     PowertrainModes,
     RideResponse,
     Road,
+    TransferPaths,
     OperatingPoint,
     OperatingRate,
     StaticResponse,

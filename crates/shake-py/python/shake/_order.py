@@ -26,7 +26,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas
     import xarray
 
-__all__ = ["OrderResponse"]
+__all__ = ["OrderResponse", "TransferPaths"]
 
 
 def _renamed(old: str, new: str) -> None:
@@ -280,6 +280,33 @@ class OrderResponse(_Wrapper):
         rpm = _real_number(rpm, "rpm", "a real number")
         return OrderResponse._wrap(self._inner.value_at_rpm(rpm))
 
+    def paths(self, receiver: str) -> "TransferPaths":
+        """The transfer paths of a receiver's response through the model's
+        body given by its FRFs (``body.frf`` in the model file).
+
+        The powertrain on its mounts is coupled to the body's FRFs at this
+        response's frequencies (Lagrange-multiplier frequency-based
+        substructuring, in Rust with the GIL released); the receiver's
+        vertical acceleration is split into one path per mount or link and
+        VCS direction, which sum to the coupled response exactly.
+
+        Parameters
+        ----------
+        receiver : str
+            One of the model's ``body.receivers``.
+
+        Returns
+        -------
+        TransferPaths
+
+        Raises
+        ------
+        ValueError
+            If the model's body is not given by FRFs, the receiver is unknown,
+            the FRF file is missing, corrupt or does not cover the frequencies.
+        """
+        return TransferPaths._wrap(self._inner.paths(_name(receiver, "receiver")))
+
     def to_xarray(self) -> "xarray.DataArray":
         """The response as a labelled array with fixed dimensions.
 
@@ -359,4 +386,153 @@ class OrderResponse(_Wrapper):
         return (
             f"<shake.OrderResponse {self.excitation!r} order {self.order:g}, "
             f"{len(rpm)} speeds {rpm.min():g}..{rpm.max():g} rpm>"
+        )
+
+
+class TransferPaths(_Wrapper):
+    """The transfer paths of one receiver's engine-order response through a
+    body given by its FRFs (made by :meth:`OrderResponse.paths`).
+
+    Paths are ``(connector, direction)``: a mount or link and a VCS
+    direction ``x``, ``y``, ``z``; :attr:`contribution` is each path's part
+    of the receiver's acceleration (the body's FRF from that interface point
+    to the receiver times the coupled interface force), and the paths sum to
+    :attr:`total`, the coupled response, exactly. Arrays have the engine
+    speed first, are never squeezed and are read-only.
+    """
+
+    __slots__ = ()
+    _inner: _shake.OrderPaths
+    _not_constructible = "TransferPaths are made by OrderResponse.paths()"
+    _immutable = "TransferPaths are immutable"
+
+    @property
+    def rpm(self) -> np.ndarray:
+        """``(n_rpm,)`` float64: engine speeds, rpm."""
+        return self._inner.rpm
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``(n_rpm,)`` float64, Hz: the order's frequencies."""
+        return self._inner.frequency_hz
+
+    @property
+    def receiver(self) -> str:
+        """The receiver's name."""
+        return self._inner.receiver
+
+    @property
+    def paths(self) -> List[Tuple[str, str]]:
+        """``(connector, direction)`` of each path: mounts, then links, each
+        along x, y, z (VCS)."""
+        return self._inner.paths
+
+    @property
+    def contribution(self) -> np.ndarray:
+        """``(n_rpm, n_paths)`` complex128, m/s^2: each path's part of the
+        receiver's acceleration."""
+        return self._inner.contribution
+
+    @property
+    def total(self) -> np.ndarray:
+        """``(n_rpm,)`` complex128, m/s^2: the coupled receiver acceleration,
+        the sum of the paths."""
+        return self._inner.total
+
+    @property
+    def interface_force(self) -> np.ndarray:
+        """``(n_rpm, n_paths)`` complex128, N: each connector's force on the
+        body along the path's direction, coupled."""
+        return self._inner.interface_force
+
+    @property
+    def blocked_force(self) -> np.ndarray:
+        """``(n_rpm, n_paths)`` complex128, N: the same on a body held still
+        (the source's own property)."""
+        return self._inner.blocked_force
+
+    def ranked(self, rpm: Optional[float] = None) -> List[Tuple[str, str]]:
+        """The paths, largest first.
+
+        Parameters
+        ----------
+        rpm : float, optional
+            Rank at this engine speed (one of :attr:`rpm`); default: by each
+            path's peak over the speeds.
+
+        Returns
+        -------
+        list of (str, str)
+            ``(connector, direction)``, largest first.
+
+        Raises
+        ------
+        ValueError
+            If ``rpm`` is not one of :attr:`rpm`.
+        """
+        if rpm is None:
+            order = self._inner.ranked()
+        else:
+            rpm = _real_number(rpm, "rpm", "a real number")
+            hits = np.flatnonzero(self.rpm == rpm)
+            if hits.size == 0:
+                raise ValueError(f"rpm: {rpm} is not one of the speeds of these paths")
+            order = self._inner.ranked_at(int(hits[0]))
+        paths = self.paths
+        return [paths[k] for k in order]
+
+    def share_percent(self) -> np.ndarray:
+        """Each path's share of the total: its part in phase with it.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_rpm, n_paths)`` float64, percent: ``100 Re(c conj(t)) / |t|^2``;
+            the shares at a speed sum to 100 (a negative share cancels).
+        """
+        t = self.total[:, None]
+        return np.asarray(100.0 * (self.contribution * np.conj(t)).real / np.abs(t) ** 2)
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """The paths as a long table, as the CLI's ``paths.csv``.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``rpm``, ``frequency_hz``, ``receiver``, ``path`` (the
+            connector, or ``total``), ``direction``, ``real``, ``imag``,
+            ``magnitude``, ``phase_deg``, ``share_percent`` and ``unit``
+            (``m/s^2``); one row per engine speed (outer) and path, then the
+            total.
+        """
+        pd = _require_pandas()
+        n_rpm, n_paths = self.contribution.shape
+        values = np.concatenate([self.contribution, self.total[:, None]], axis=1)
+        shares = np.concatenate([self.share_percent(), np.full((n_rpm, 1), 100.0)], axis=1)
+        names = [p[0] for p in self.paths] + ["total"]
+        directions = [p[1] for p in self.paths] + [""]
+        flat = values.reshape(-1)
+        return pd.DataFrame(
+            {
+                "rpm": np.repeat(self.rpm, n_paths + 1),
+                "frequency_hz": np.repeat(self.frequency_hz, n_paths + 1),
+                "receiver": self.receiver,
+                "path": pd.Categorical(names * n_rpm),
+                "direction": pd.Categorical(directions * n_rpm),
+                "real": flat.real,
+                "imag": flat.imag,
+                "magnitude": np.abs(flat),
+                "phase_deg": np.degrees(np.angle(flat)),
+                "share_percent": shares.reshape(-1),
+                "unit": "m/s^2",
+            }
+        )
+
+    def __len__(self) -> int:
+        return len(self.rpm)
+
+    def __repr__(self) -> str:
+        return (
+            f"TransferPaths(receiver={self.receiver!r}, {len(self.rpm)} speeds, "
+            f"{len(self.paths)} paths)"
         )

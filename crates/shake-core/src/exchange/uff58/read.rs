@@ -74,6 +74,18 @@ impl<'a> Cursor<'a> {
         Some((self.line, std::str::from_utf8(raw).unwrap_or("?")))
     }
 
+    /// Whether a dataset's closing delimiter (after a line break or not)
+    /// follows the next `n` bytes.
+    fn delimiter_after(&self, n: usize) -> bool {
+        let Some(rest) = self.at.checked_add(n).and_then(|end| self.bytes.get(end..)) else {
+            return false;
+        };
+        let rest = rest.strip_prefix(b"\r").unwrap_or(rest);
+        let rest = rest.strip_prefix(b"\n").unwrap_or(rest);
+        let line = rest.split(|&b| b == b'\n').next().unwrap_or(rest);
+        line.trim_ascii() == b"-1"
+    }
+
     /// `n` raw bytes, counting the newlines among them.
     fn take(&mut self, n: usize) -> Option<&'a [u8]> {
         let chunk = self.bytes.get(self.at..self.at.checked_add(n)?)?;
@@ -116,8 +128,13 @@ pub fn read(bytes: &[u8], source: &str) -> Result<Vec<ReadRecord>, ArgumentError
                 "expected `    -1`, the start of a dataset: not a universal file".into(),
             ));
         }
-        let Some((n, header)) = cursor.line() else {
-            return Err(fail(n, "a dataset delimiter at the end of the file".into()));
+        // Consecutive delimiters (some writers double them) open nothing.
+        let (n, header) = loop {
+            match cursor.line() {
+                Some((_, l)) if is_delimiter(l) => {}
+                Some(found) => break found,
+                None => return finish(records, source),
+            }
         };
         let kind = field(header, 0, 6);
         let binary = header.get(6..7) == Some("b");
@@ -143,6 +160,11 @@ pub fn read(bytes: &[u8], source: &str) -> Result<Vec<ReadRecord>, ArgumentError
             .map_err(|m| fail(n, format!("record {number} (dataset 58): {m}")))?;
         records.push(record);
     }
+    finish(records, source)
+}
+
+/// `records`, unless there are none.
+fn finish(records: Vec<ReadRecord>, source: &str) -> Result<Vec<ReadRecord>, ArgumentError> {
     if records.is_empty() {
         return Err(ArgumentError::new(
             "frf",
@@ -285,6 +307,18 @@ fn read_record(
     let numbers = match binary_layout {
         None => ascii_numbers(cursor, count * per_value, double, complex, even)?,
         Some((little, bytes)) => {
+            // The values the header states fix the data's length; the
+            // header's byte count is taken where the closing delimiter
+            // follows it, else the length of the values stated (some
+            // writers count one number per complex value), else refused.
+            let size = if double { 8 } else { 4 };
+            let stated = count * per_value * size;
+            let single_x = count * (4 + (per_value - 1) * size);
+            let candidates = [bytes, stated, single_x];
+            let bytes = candidates
+                .into_iter()
+                .find(|&n| cursor.delimiter_after(n))
+                .unwrap_or(bytes);
             let chunk = cursor
                 .take(bytes)
                 .ok_or_else(|| format!("its {bytes} bytes of binary data are cut short"))?;
