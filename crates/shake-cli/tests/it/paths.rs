@@ -173,3 +173,35 @@ fn paths_refuse_what_they_cannot_couple_and_write_nothing() {
         r.stderr
     );
 }
+
+#[test]
+fn the_worked_example_of_the_substructuring_docs_is_what_the_commands_print() {
+    let docs =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/substructuring.md");
+    let text = std::fs::read_to_string(docs).unwrap();
+    let block = text
+        .split_once("<!-- worked-example -->\n```text\n")
+        .and_then(|(_, rest)| rest.split_once("```\n<!-- /worked-example -->"))
+        .expect("the worked example's table")
+        .0;
+    let t = coupled_model();
+    let r = shake(
+        t.path(),
+        &[
+            "paths",
+            "car.yaml",
+            "--rpm",
+            "600:1800:10",
+            "--torque",
+            "60",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    for line in block.lines() {
+        assert!(
+            r.stdout.lines().any(|l| l.trim_end() == line.trim_end()),
+            "the docs' line {line:?} is not in the output:\n{}",
+            r.stdout
+        );
+    }
+}

@@ -115,9 +115,9 @@ pub struct BodyFile {
     /// J_y, kg m^2, about the body CoG.
     #[serde(deserialize_with = "number::number")]
     pub pitch_inertia: f64,
-    /// The body as measured or from FE, known by its FRFs (the repository's
-    /// docs/substructuring.md): a universal file (dataset 58) or a long CSV
-    /// table, relative to the model file. Frequency responses to the
+    /// The body as measured or from FE, known by its FRFs: a universal
+    /// file (dataset 58) or a long CSV table, relative to the model file
+    /// (the repository's docs/substructuring.md). Frequency responses to the
     /// engine (`shake-cli paths`) couple the powertrain on its mounts to
     /// it; the rigid body above stays for statics, modes and ride.
     #[serde(default, skip_serializing_if = "Option::is_none")]
