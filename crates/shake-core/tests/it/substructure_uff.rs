@@ -351,11 +351,25 @@ fn a_corrupt_universal_file_names_the_file_the_record_and_the_point() {
     // units not SI
     let e = body(text.replacen("m/s^2 ", "g     ", 1).as_bytes());
     assert!(e.contains("unit is g") && e.contains("record 1"), "{e}");
-    // binary data whose byte count disagrees with the header
+    // a byte count that disagrees with the values stated, the data whole
+    // and closed by its delimiter: the values decide (pyuff writes half)
     let b = binary(&g, &f);
-    let mut short = b.clone();
+    let mut miscounted = b.clone();
     let at = String::from_utf8_lossy(&b[..200]).find("58b").unwrap();
-    short[at + 38] = b'5'; // the byte count's last digit: 96 -> 95
+    miscounted[at + 37..at + 39].copy_from_slice(b"48"); // 96 -> 48
+    let frfs = |bytes: &[u8]| {
+        FrfTable::from_uff58(bytes, "body.uff")
+            .and_then(|t| t.body(&interface(&m, false), &receivers, &road(false), false, &f))
+            .unwrap()
+    };
+    assert_eq!(frfs(&miscounted), frfs(&b));
+    // binary data cut short (one double of record 1 missing): refused
+    let header_end = at + b[at..].iter().position(|&c| c == b'\n').unwrap() + 1;
+    let data = (0..11).fold(header_end, |p, _| {
+        p + b[p..].iter().position(|&c| c == b'\n').unwrap() + 1
+    });
+    let mut short = b[..data].to_vec();
+    short.extend_from_slice(&b[data + 8..]);
     let e = body(&short);
     assert!(e.contains("record 1") && e.contains("bytes"), "{e}");
     // not a universal file at all

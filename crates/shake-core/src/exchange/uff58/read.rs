@@ -75,15 +75,20 @@ impl<'a> Cursor<'a> {
     }
 
     /// Whether a dataset's closing delimiter (after a line break or not)
-    /// follows the next `n` bytes.
+    /// follows the next `n` bytes, and after it the end of the file or the
+    /// next dataset's opening delimiter (so that the next dataset's opening
+    /// is not taken for this one's closing).
     fn delimiter_after(&self, n: usize) -> bool {
         let Some(rest) = self.at.checked_add(n).and_then(|end| self.bytes.get(end..)) else {
             return false;
         };
         let rest = rest.strip_prefix(b"\r").unwrap_or(rest);
         let rest = rest.strip_prefix(b"\n").unwrap_or(rest);
-        let line = rest.split(|&b| b == b'\n').next().unwrap_or(rest);
-        line.trim_ascii() == b"-1"
+        let mut lines = rest
+            .split(|&b| b == b'\n')
+            .map(<[u8]>::trim_ascii)
+            .filter(|l| !l.is_empty());
+        lines.next() == Some(b"-1") && lines.next().is_none_or(|l| l == b"-1")
     }
 
     /// `n` raw bytes, counting the newlines among them.
@@ -318,7 +323,12 @@ fn read_record(
             let bytes = candidates
                 .into_iter()
                 .find(|&n| cursor.delimiter_after(n))
-                .unwrap_or(bytes);
+                .ok_or_else(|| {
+                    format!(
+                        "its binary data, closed by `    -1`, is neither the {bytes} bytes its \
+                         header states nor the {stated} bytes of its {count} values"
+                    )
+                })?;
             let chunk = cursor
                 .take(bytes)
                 .ok_or_else(|| format!("its {bytes} bytes of binary data are cut short"))?;
