@@ -406,6 +406,7 @@ impl PyModel {
         Ok(PyFrequencyResponse {
             r,
             solver: Arc::clone(solver),
+            model: self.model.clone(),
         })
     }
 
@@ -528,6 +529,9 @@ impl PyModel {
 struct PyFrequencyResponse {
     r: FrequencyResponse,
     solver: Arc<Solver>,
+    /// The model it was computed for (its body's FRFs are coupled by
+    /// `paths`).
+    model: Model,
 }
 
 impl PyFrequencyResponse {
@@ -538,6 +542,19 @@ impl PyFrequencyResponse {
 
 #[pymethods]
 impl PyFrequencyResponse {
+    /// The transfer paths of `receiver` for `input` through the model's
+    /// body given by its FRFs, at these frequencies (read and coupled with
+    /// the GIL released; the road's FRFs where `body.road` gives them).
+    fn paths(&self, py: Python<'_>, receiver: &str, input: &str) -> ShakeResult<order::PyPaths> {
+        use shake_core::substructure::{couple, frequency_paths, read_body};
+        let p = py.detach(|| {
+            let body = read_body(&self.model, &self.r.frequency_hz, true)?;
+            let c = couple(&self.model, &body)?;
+            frequency_paths(&self.model, &c, receiver, input)
+        })?;
+        Ok(order::PyPaths::from(p))
+    }
+
     #[getter]
     fn frequency_hz<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
         let f = ndarray::ArrayView1::from(&slf.get().r.frequency_hz[..]);
@@ -1095,7 +1112,7 @@ fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPowertrainModes>()?;
     m.add_class::<statics::PyStaticResponse>()?;
     m.add_class::<order::PyOrderResponse>()?;
-    m.add_class::<order::PyOrderPaths>()?;
+    m.add_class::<order::PyPaths>()?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_class::<fit::PyMountFit>()?;
     m.add_function(wrap_pyfunction!(fit::fit_hydraulic_mount, m)?)?;

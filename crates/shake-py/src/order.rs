@@ -6,11 +6,11 @@
 
 use crate::error::{ShakeError, ShakeResult};
 use crate::{read_only, response_names, values, view};
-use ndarray::Array1;
+use ndarray::{Array1, Array2};
 use numpy::{Complex64, PyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shake_core::substructure::OrderPaths;
+use shake_core::substructure::{FrequencyPaths, OrderPaths};
 use shake_core::{Amplitude, Load, Model, OrderResponse, ResponseId};
 
 /// The response to one engine excitation against engine speed (see
@@ -203,10 +203,10 @@ impl PyOrderResponse {
 
     /// The transfer paths of `receiver` through the model's body given by
     /// its FRFs (read and coupled with the GIL released).
-    fn paths(&self, py: Python<'_>, receiver: &str) -> ShakeResult<PyOrderPaths> {
+    fn paths(&self, py: Python<'_>, receiver: &str) -> ShakeResult<PyPaths> {
         let p =
             py.detach(|| shake_core::substructure::order_paths(&self.model, &self.r, receiver))?;
-        Ok(PyOrderPaths::from(p))
+        Ok(PyPaths::from(p))
     }
 
     /// The core's table, one column per name of `OrderResponse::COLUMNS`.
@@ -249,29 +249,66 @@ impl PyOrderResponse {
     }
 }
 
-/// The transfer paths of an order response (see `shake.TransferPaths`).
-#[pyclass(module = "shake._shake", name = "OrderPaths", frozen)]
-pub struct PyOrderPaths {
-    p: OrderPaths,
-    rpm: Array1<f64>,
+/// Transfer paths of a receiver's response, of an order response (against
+/// rpm, amplitudes) or of a frequency response (per unit input, with the
+/// road's direct path): see `shake.TransferPaths`.
+#[pyclass(module = "shake._shake", name = "Paths", frozen)]
+pub struct PyPaths {
+    rpm: Option<Array1<f64>>,
     frequency_hz: Array1<f64>,
+    receiver: String,
+    input: Option<String>,
+    unit: &'static str,
+    paths: Vec<(String, &'static str)>,
+    contribution: Array2<Complex64>,
+    direct: Array1<Complex64>,
+    total: Array1<Complex64>,
+    interface_force: Array2<Complex64>,
+    blocked_force: Array2<Complex64>,
 }
 
-impl From<OrderPaths> for PyOrderPaths {
+impl From<OrderPaths> for PyPaths {
     fn from(p: OrderPaths) -> Self {
         Self {
-            rpm: Array1::from(p.rpm.clone()),
-            frequency_hz: Array1::from(p.frequency_hz.clone()),
-            p,
+            rpm: Some(Array1::from(p.rpm)),
+            direct: Array1::zeros(p.frequency_hz.len()),
+            frequency_hz: Array1::from(p.frequency_hz),
+            receiver: p.receiver,
+            input: None,
+            unit: "m/s^2",
+            paths: p.paths,
+            contribution: p.contribution,
+            total: Array1::from(p.total),
+            interface_force: p.interface_force,
+            blocked_force: p.blocked_force,
+        }
+    }
+}
+
+impl From<FrequencyPaths> for PyPaths {
+    fn from(p: FrequencyPaths) -> Self {
+        Self {
+            rpm: None,
+            frequency_hz: Array1::from(p.frequency_hz),
+            receiver: p.receiver,
+            input: Some(p.input),
+            unit: p.unit,
+            paths: p.paths,
+            contribution: p.contribution,
+            direct: Array1::from(p.direct),
+            total: Array1::from(p.total),
+            interface_force: p.interface_force,
+            blocked_force: p.blocked_force,
         }
     }
 }
 
 #[pymethods]
-impl PyOrderPaths {
+impl PyPaths {
+    /// Engine speeds (an order response's paths), else `None`.
     #[getter]
-    fn rpm<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<f64>> {
-        view(slf.as_any(), &slf.get().rpm)
+    fn rpm<'py>(slf: &Bound<'py, Self>) -> Option<Bound<'py, PyArray1<f64>>> {
+        slf.get().rpm.as_ref().map(|r| view(slf.as_any(), r))
     }
 
     #[getter]
@@ -281,59 +318,49 @@ impl PyOrderPaths {
 
     #[getter]
     fn receiver(&self) -> &str {
-        &self.p.receiver
+        &self.receiver
+    }
+
+    /// The input (a frequency response's paths), else `None`.
+    #[getter]
+    fn input(&self) -> Option<&str> {
+        self.input.as_deref()
+    }
+
+    /// The unit of the accelerations.
+    #[getter]
+    fn unit(&self) -> &'static str {
+        self.unit
     }
 
     /// `(connector, direction)` per path.
     #[getter]
     fn paths(&self) -> Vec<(String, &'static str)> {
-        self.p.paths.clone()
+        self.paths.clone()
     }
 
-    /// `(n_rpm, n_paths)` complex, m/s^2.
     #[getter]
-    fn contribution<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        read_only(PyArray::from_owned_array(py, self.p.contribution.clone()))
+    fn contribution<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
+        view(slf.as_any(), &slf.get().contribution)
     }
 
-    /// `(n_rpm,)` complex, m/s^2: the coupled receiver response.
     #[getter]
-    fn total<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
-        read_only(PyArray1::from_vec(py, self.p.total.clone()))
+    fn direct<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<Complex64>> {
+        view(slf.as_any(), &slf.get().direct)
     }
 
-    /// `(n_rpm, n_paths)` complex, N.
     #[getter]
-    fn interface_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        read_only(PyArray::from_owned_array(
-            py,
-            self.p.interface_force.clone(),
-        ))
+    fn total<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray1<Complex64>> {
+        view(slf.as_any(), &slf.get().total)
     }
 
-    /// `(n_rpm, n_paths)` complex, N.
     #[getter]
-    fn blocked_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<Complex64>> {
-        read_only(PyArray::from_owned_array(py, self.p.blocked_force.clone()))
+    fn interface_force<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
+        view(slf.as_any(), &slf.get().interface_force)
     }
 
-    /// Path indices, largest first by their peak over the speeds.
-    fn ranked(&self) -> Vec<usize> {
-        self.p.ranked()
-    }
-
-    /// Path indices, largest first at speed index `i`.
-    fn ranked_at(&self, i: usize) -> ShakeResult<Vec<usize>> {
-        if i >= self.p.rpm.len() {
-            return Err(shake_core::ArgumentError::new(
-                "i",
-                format!(
-                    "speed index {i} out of range: there are {}",
-                    self.p.rpm.len()
-                ),
-            )
-            .into());
-        }
-        Ok(self.p.ranked_at(i))
+    #[getter]
+    fn blocked_force<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
+        view(slf.as_any(), &slf.get().blocked_force)
     }
 }

@@ -183,7 +183,7 @@ def test_coupled_paths_agree_with_an_independent_lm_fbs(tmp_path: Path) -> None:
     ]
     total = df[df["path"] == "total"]["magnitude"].to_numpy()
     np.testing.assert_allclose(total, np.abs(paths.total), rtol=1e-15)
-    ranked = paths.ranked(rpm=750.0)
+    ranked = paths.ranked(at=750.0)
     i = int(np.flatnonzero(RPM == 750.0)[0])
     sizes = [abs(paths.contribution[i, paths.paths.index(p)]) for p in ranked]
     assert sizes == sorted(sizes, reverse=True)
@@ -204,3 +204,46 @@ def test_paths_of_a_model_without_frfs_or_an_unknown_receiver_are_value_errors(t
     fast = shake.Model.from_yaml(tmp_path / "car.yaml").order_response(np.array([3100.0]), 2.0)
     with pytest.raises(ValueError, match="outside the FRFs"):
         fast.paths("seat")
+
+
+def test_frequency_response_paths_of_the_road_and_an_excitation_sum_to_the_total(tmp_path: Path, shake_cli: Path) -> None:
+    """The example's rigid body as FRFs (shake-cli export --body-frf), with
+    the road: each input's paths and the road's direct path sum to the
+    coupled response, which is the assembled model's."""
+    import subprocess
+
+    subprocess.run(
+        [str(shake_cli), "export", "example:sedan-hem", "--body-frf", "body.csv", "--freq", "2:40:0.5", "-q"],
+        cwd=tmp_path,
+        check=True,
+    )
+    doc = yaml.safe_load(shake.Model.example("sedan-hem").to_yaml())
+    mounts = [m["name"] for m in doc["mounts"]]
+    doc["body"].update(
+        frf="body.csv",
+        interface={name: 4001 + k for k, name in enumerate(mounts)},
+        receivers={"driver": 3001},
+        road={w["name"]: "road" for w in doc["wheels"]},
+    )
+    doc["excitations"] = [{"name": "engine_torque", "torque": "crank"}]
+    (tmp_path / "car.yaml").write_text(yaml.safe_dump(doc), encoding="utf-8")
+    model = shake.Model.from_yaml(tmp_path / "car.yaml")
+    f = np.arange(2.0, 40.5, 0.5)
+    r = model.frequency_response(f)
+    for j, (name, unit) in enumerate([("LF", "(m/s^2)/m"), ("engine_torque", "(m/s^2)/(N m)")]):
+        p = r.paths("driver", name)
+        assert p.rpm is None and p.input == name and p.unit == unit
+        k = r.input_names.index(name)
+        assembled = r.seat_track_acceleration[:, 0, k]
+        err = np.max(np.abs(p.total - assembled)) / np.max(np.abs(assembled))
+        assert err < 1e-9, (name, err)
+        np.testing.assert_allclose(p.contribution.sum(axis=1) + p.direct, p.total, rtol=1e-12, atol=0)
+        assert bool(np.any(p.direct != 0)) == (j == 0)
+        df = p.to_pandas()
+        assert "rpm" not in df.columns and set(df["input"]) == {name}
+        assert len(df) == f.size * (len(p.paths) + 2)
+        shares = df.groupby("frequency_hz", observed=True)["share_percent"].sum() - 100.0
+        # the total's own 100 % row and the parts' 100 %
+        np.testing.assert_allclose(shares.to_numpy(), 100.0, rtol=1e-9)
+    with pytest.raises(ValueError, match="unknown input `nosuch`"):
+        r.paths("driver", "nosuch")

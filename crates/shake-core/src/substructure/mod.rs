@@ -49,4 +49,6 @@ mod paths;
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
-pub use paths::{order_paths, order_paths_with, read_body, OrderPaths, DIRECTIONS};
+pub use paths::{
+    frequency_paths, order_paths, order_paths_with, read_body, FrequencyPaths, OrderPaths, DIRECTIONS,
+};

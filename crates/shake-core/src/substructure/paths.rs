@@ -198,3 +198,98 @@ fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
         blocked_force: forces(&c.blocked_force),
     }
 }
+
+/// The transfer paths of one receiver's response to one input, per unit
+/// input, against frequency.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyPaths {
+    /// Hz.
+    pub frequency_hz: Vec<f64>,
+    /// The receiver's name.
+    pub receiver: String,
+    /// The input's name: a wheel (road displacement) or an excitation.
+    pub input: String,
+    /// The unit of the values: `(m/s^2)/m` per road displacement,
+    /// `(m/s^2)/N` or `(m/s^2)/(N m)` per excitation.
+    pub unit: &'static str,
+    /// The paths: connector (mount, then link) and VCS direction.
+    pub paths: Vec<(String, &'static str)>,
+    /// `(n_f, n_paths)`: each path's part of the receiver's acceleration.
+    pub contribution: Array2<Complex64>,
+    /// The road's direct path through the suspensions and tires (zero for
+    /// an excitation).
+    pub direct: Vec<Complex64>,
+    /// The coupled receiver acceleration: the paths' and the direct path's
+    /// sum.
+    pub total: Vec<Complex64>,
+    /// `(n_f, n_paths)`: the coupled interface force, N per unit input.
+    pub interface_force: Array2<Complex64>,
+    /// `(n_f, n_paths)`: the blocked force, N per unit input (zero for a
+    /// road input).
+    pub blocked_force: Array2<Complex64>,
+}
+
+/// The transfer paths of `receiver` for `input` (a wheel whose road FRFs
+/// the body gives, or an excitation) from the coupled response `c`.
+pub fn frequency_paths(
+    model: &Model,
+    c: &Coupled,
+    receiver: &str,
+    input: &str,
+) -> Result<FrequencyPaths, Error> {
+    let r = c.receivers.iter().position(|n| n == receiver).ok_or_else(|| {
+        ArgumentError::new(
+            "receiver",
+            format!(
+                "unknown receiver `{receiver}`; the body's receivers: {}",
+                c.receivers.join(", ")
+            ),
+        )
+    })?;
+    let j = c.inputs.iter().position(|n| n == input).ok_or_else(|| {
+        ArgumentError::new(
+            "input",
+            format!(
+                "unknown input `{input}`; the coupled inputs: {} (a wheel's road input needs \
+                 body.road)",
+                c.inputs.join(", ")
+            ),
+        )
+    })?;
+    let n_exc = model.excitations().len();
+    let unit = if j + n_exc < c.inputs.len() {
+        "(m/s^2)/m"
+    } else {
+        match model.excitations()[j + n_exc - c.inputs.len()].kind {
+            crate::model::ExcitationKind::Torque { .. } => "(m/s^2)/(N m)",
+            _ => "(m/s^2)/N",
+        }
+    };
+    let n = c.frequency_hz.len();
+    let nc = c.n_connectors();
+    let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
+    let mut contribution = Array2::zeros((n, 3 * nc));
+    let mut paths = Vec::with_capacity(3 * nc);
+    for (ca, name) in c.connectors.iter().enumerate() {
+        for (axis, d) in DIRECTIONS.iter().enumerate() {
+            paths.push((name.clone(), *d));
+            let p = c.path(r, ca, axis);
+            for i in 0..n {
+                contribution[[i, 3 * ca + axis]] = p[[i, j]] * accel(i);
+            }
+        }
+    }
+    let direct = c.direct_path(r);
+    Ok(FrequencyPaths {
+        frequency_hz: c.frequency_hz.clone(),
+        receiver: c.receivers[r].clone(),
+        input: c.inputs[j].clone(),
+        unit,
+        paths,
+        contribution,
+        direct: (0..n).map(|i| direct[[i, j]] * accel(i)).collect(),
+        total: (0..n).map(|i| c.receiver[[i, r, j]] * accel(i)).collect(),
+        interface_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.interface_force[[i, k, j]]),
+        blocked_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.blocked_force[[i, k, j]]),
+    })
+}

@@ -24,7 +24,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
     from ._ride import RideResponse, Road, TimeHistory
-    from ._order import OrderResponse
+    from ._order import OrderResponse, TransferPaths
     from ._static import OperatingPoint, StaticResponse
 
 __all__ = [
@@ -1313,6 +1313,41 @@ class FrequencyResponse(_Wrapper):
             },
         )
         return array
+
+    def paths(self, receiver: str, input: str) -> "TransferPaths":
+        """The transfer paths of a receiver's response to one input through
+        the model's body given by its FRFs (``body.frf`` in the model file),
+        at these frequencies.
+
+        The powertrain on its mounts is coupled to the body's FRFs (read
+        again, at these frequencies; the road's where ``body.road`` gives
+        them), in Rust with the GIL released; the receiver's acceleration per
+        unit input is split into one path per mount or link and VCS
+        direction, plus the road's direct path, which sum to the coupled
+        response exactly.
+
+        Parameters
+        ----------
+        receiver : str
+            One of the model's ``body.receivers``.
+        input : str
+            A wheel (its road input; needs ``body.road``) or an excitation.
+
+        Returns
+        -------
+        TransferPaths
+
+        Raises
+        ------
+        ValueError
+            If the model's body is not given by FRFs, the receiver or input
+            is unknown, the FRF file is missing, corrupt or does not cover
+            the frequencies.
+        """
+        from ._order import TransferPaths
+
+        inner = self._inner.paths(_name(receiver, "receiver"), _name(input, "input"))
+        return TransferPaths._wrap(inner)
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The response as a long table, one row per frequency, response and input.

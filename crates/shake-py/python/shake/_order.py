@@ -390,36 +390,54 @@ class OrderResponse(_Wrapper):
 
 
 class TransferPaths(_Wrapper):
-    """The transfer paths of one receiver's engine-order response through a
-    body given by its FRFs (made by :meth:`OrderResponse.paths`).
+    """The transfer paths of one receiver's response through a body given
+    by its FRFs: of an engine-order response (made by
+    :meth:`OrderResponse.paths`: complex amplitudes against engine speed) or
+    of a frequency response (made by :meth:`FrequencyResponse.paths`: per
+    unit of one input, against frequency).
 
     Paths are ``(connector, direction)``: a mount or link and a VCS
     direction ``x``, ``y``, ``z``; :attr:`contribution` is each path's part
     of the receiver's acceleration (the body's FRF from that interface point
-    to the receiver times the coupled interface force), and the paths sum to
-    :attr:`total`, the coupled response, exactly. Arrays have the engine
-    speed first, are never squeezed and are read-only.
+    to the receiver times the coupled interface force). The paths and
+    :attr:`direct` (the road's own path through the suspensions, zero for an
+    engine excitation) sum to :attr:`total`, the coupled response, exactly.
+    Arrays have the speed or frequency first, are never squeezed and are
+    read-only.
     """
 
     __slots__ = ()
-    _inner: _shake.OrderPaths
-    _not_constructible = "TransferPaths are made by OrderResponse.paths()"
+    _inner: _shake.Paths
+    _not_constructible = "TransferPaths are made by OrderResponse.paths() or FrequencyResponse.paths()"
     _immutable = "TransferPaths are immutable"
 
     @property
-    def rpm(self) -> np.ndarray:
-        """``(n_rpm,)`` float64: engine speeds, rpm."""
+    def rpm(self) -> Optional[np.ndarray]:
+        """``(n,)`` float64: engine speeds, rpm, of an order response's
+        paths; ``None`` for a frequency response's."""
         return self._inner.rpm
 
     @property
     def frequency_hz(self) -> np.ndarray:
-        """``(n_rpm,)`` float64, Hz: the order's frequencies."""
+        """``(n,)`` float64, Hz."""
         return self._inner.frequency_hz
 
     @property
     def receiver(self) -> str:
         """The receiver's name."""
         return self._inner.receiver
+
+    @property
+    def input(self) -> Optional[str]:
+        """The input of a frequency response's paths (a wheel or an
+        excitation); ``None`` for an order response's."""
+        return self._inner.input
+
+    @property
+    def unit(self) -> str:
+        """Unit of the accelerations: ``m/s^2`` (an order response), or per
+        unit input (``(m/s^2)/m``, ``(m/s^2)/N``, ``(m/s^2)/(N m)``)."""
+        return self._inner.unit
 
     @property
     def paths(self) -> List[Tuple[str, str]]:
@@ -429,36 +447,48 @@ class TransferPaths(_Wrapper):
 
     @property
     def contribution(self) -> np.ndarray:
-        """``(n_rpm, n_paths)`` complex128, m/s^2: each path's part of the
+        """``(n, n_paths)`` complex128, :attr:`unit`: each path's part of the
         receiver's acceleration."""
         return self._inner.contribution
 
     @property
+    def direct(self) -> np.ndarray:
+        """``(n,)`` complex128, :attr:`unit`: the road's direct path (zero
+        for an engine excitation)."""
+        return self._inner.direct
+
+    @property
     def total(self) -> np.ndarray:
-        """``(n_rpm,)`` complex128, m/s^2: the coupled receiver acceleration,
-        the sum of the paths."""
+        """``(n,)`` complex128, :attr:`unit`: the coupled receiver
+        acceleration, the sum of the paths and the direct path."""
         return self._inner.total
 
     @property
     def interface_force(self) -> np.ndarray:
-        """``(n_rpm, n_paths)`` complex128, N: each connector's force on the
-        body along the path's direction, coupled."""
+        """``(n, n_paths)`` complex128, N (per unit input for a frequency
+        response): each connector's force on the body along the path's
+        direction, coupled."""
         return self._inner.interface_force
 
     @property
     def blocked_force(self) -> np.ndarray:
-        """``(n_rpm, n_paths)`` complex128, N: the same on a body held still
-        (the source's own property)."""
+        """``(n, n_paths)`` complex128, N: the same on a body held still
+        (the source's own property; zero for a road input)."""
         return self._inner.blocked_force
 
-    def ranked(self, rpm: Optional[float] = None) -> List[Tuple[str, str]]:
+    def _axis(self) -> np.ndarray:
+        rpm = self.rpm
+        return self.frequency_hz if rpm is None else rpm
+
+    def ranked(self, at: Optional[float] = None) -> List[Tuple[str, str]]:
         """The paths, largest first.
 
         Parameters
         ----------
-        rpm : float, optional
-            Rank at this engine speed (one of :attr:`rpm`); default: by each
-            path's peak over the speeds.
+        at : float, optional
+            Rank at this engine speed (rpm, an order response's paths) or
+            frequency (Hz, a frequency response's), one of the grid's;
+            default: by each path's peak over the grid.
 
         Returns
         -------
@@ -468,18 +498,19 @@ class TransferPaths(_Wrapper):
         Raises
         ------
         ValueError
-            If ``rpm`` is not one of :attr:`rpm`.
+            If ``at`` is not a point of the grid.
         """
-        if rpm is None:
-            order = self._inner.ranked()
+        size = np.abs(self.contribution)
+        if at is None:
+            key = size.max(axis=0)
         else:
-            rpm = _real_number(rpm, "rpm", "a real number")
-            hits = np.flatnonzero(self.rpm == rpm)
+            at = _real_number(at, "at", "a real number")
+            hits = np.flatnonzero(self._axis() == at)
             if hits.size == 0:
-                raise ValueError(f"rpm: {rpm} is not one of the speeds of these paths")
-            order = self._inner.ranked_at(int(hits[0]))
+                raise ValueError(f"at: {at} is not a point of these paths' grid")
+            key = size[int(hits[0])]
         paths = self.paths
-        return [paths[k] for k in order]
+        return [paths[k] for k in np.argsort(-key, kind="stable")]
 
     def share_percent(self) -> np.ndarray:
         """Each path's share of the total: its part in phase with it.
@@ -487,8 +518,9 @@ class TransferPaths(_Wrapper):
         Returns
         -------
         numpy.ndarray
-            ``(n_rpm, n_paths)`` float64, percent: ``100 Re(c conj(t)) / |t|^2``;
-            the shares at a speed sum to 100 (a negative share cancels).
+            ``(n, n_paths)`` float64, percent: ``100 Re(c conj(t)) / |t|^2``;
+            with the direct path's share the shares sum to 100 (a negative
+            share cancels).
         """
         t = self.total[:, None]
         return np.asarray(100.0 * (self.contribution * np.conj(t)).real / np.abs(t) ** 2)
@@ -499,40 +531,46 @@ class TransferPaths(_Wrapper):
         Returns
         -------
         pandas.DataFrame
-            Columns ``rpm``, ``frequency_hz``, ``receiver``, ``path`` (the
-            connector, or ``total``), ``direction``, ``real``, ``imag``,
-            ``magnitude``, ``phase_deg``, ``share_percent`` and ``unit``
-            (``m/s^2``); one row per engine speed (outer) and path, then the
-            total.
+            Columns ``rpm`` (an order response's paths only),
+            ``frequency_hz``, ``receiver``, ``input`` (a frequency
+            response's only), ``path`` (the connector, ``direct`` or
+            ``total``), ``direction``, ``real``, ``imag``, ``magnitude``,
+            ``phase_deg``, ``share_percent`` and ``unit``; one row per grid
+            point (outer) and path, then the direct path (a frequency
+            response's) and the total.
         """
         pd = _require_pandas()
-        n_rpm, n_paths = self.contribution.shape
-        values = np.concatenate([self.contribution, self.total[:, None]], axis=1)
-        shares = np.concatenate([self.share_percent(), np.full((n_rpm, 1), 100.0)], axis=1)
-        names = [p[0] for p in self.paths] + ["total"]
-        directions = [p[1] for p in self.paths] + [""]
+        n, n_paths = self.contribution.shape
+        t = self.total
+        extra = [] if self.rpm is not None else [self.direct]
+        values = np.concatenate([self.contribution] + [v[:, None] for v in extra + [t]], axis=1)
+        shares = 100.0 * (values * np.conj(t)[:, None]).real / (np.abs(t) ** 2)[:, None]
+        names = [p[0] for p in self.paths] + ["direct"] * len(extra) + ["total"]
+        directions = [p[1] for p in self.paths] + [""] * (len(extra) + 1)
+        width = len(names)
         flat = values.reshape(-1)
-        return pd.DataFrame(
-            {
-                "rpm": np.repeat(self.rpm, n_paths + 1),
-                "frequency_hz": np.repeat(self.frequency_hz, n_paths + 1),
-                "receiver": self.receiver,
-                "path": pd.Categorical(names * n_rpm),
-                "direction": pd.Categorical(directions * n_rpm),
-                "real": flat.real,
-                "imag": flat.imag,
-                "magnitude": np.abs(flat),
-                "phase_deg": np.degrees(np.angle(flat)),
-                "share_percent": shares.reshape(-1),
-                "unit": "m/s^2",
-            }
+        columns: Dict[str, Any] = {}
+        if self.rpm is not None:
+            columns["rpm"] = np.repeat(self.rpm, width)
+        columns["frequency_hz"] = np.repeat(self.frequency_hz, width)
+        columns["receiver"] = self.receiver
+        if self.input is not None:
+            columns["input"] = self.input
+        columns.update(
+            path=pd.Categorical(names * n),
+            direction=pd.Categorical(directions * n),
+            real=flat.real,
+            imag=flat.imag,
+            magnitude=np.abs(flat),
+            phase_deg=np.degrees(np.angle(flat)),
+            share_percent=shares.reshape(-1),
+            unit=self.unit,
         )
+        return pd.DataFrame(columns)
 
     def __len__(self) -> int:
-        return len(self.rpm)
+        return len(self.frequency_hz)
 
     def __repr__(self) -> str:
-        return (
-            f"TransferPaths(receiver={self.receiver!r}, {len(self.rpm)} speeds, "
-            f"{len(self.paths)} paths)"
-        )
+        what = f"{len(self)} speeds" if self.rpm is not None else f"{len(self)} frequencies, input {self.input!r}"
+        return f"TransferPaths(receiver={self.receiver!r}, {what}, {len(self.paths)} paths)"
