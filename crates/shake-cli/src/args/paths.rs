@@ -20,13 +20,15 @@ Files of the result in --out (the directory holds one complete result and nothin
                         unit: every path (ranked at idle) and `total` at each engine speed
   interface_forces.csv  rpm,frequency_hz,connector,direction, the coupled and the blocked
                         force (real, imag, magnitude; N), VCS
-  paths.svg             the total and the largest paths against rpm
+  paths.svg             the total and the largest paths against rpm (and the variant's total)
+  paths_what_if.csv     (--what-if) paths.csv of the variant
   paths.txt             what was run: model, body, receiver, excitation, grid, files
   .shake-output.json    the manifest (see docs/output-directory.md)
 
 Examples:
   shake-cli paths car.yaml --receiver driver --rpm 600:3000:10 --torque 60
-  shake-cli paths car.yaml --receiver driver --idle-rpm 800 --out car-paths";
+  shake-cli paths car.yaml --receiver driver --idle-rpm 800 --out car-paths
+  shake-cli paths car.yaml --torque 60 --what-if mounts.rear.stiffness.w=60e3";
 
 /// `shake-cli paths`.
 #[derive(Debug, Args)]
@@ -46,6 +48,12 @@ pub struct PathsArgs {
     /// empty or a previous shake output.
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// What if PARAM were VALUE (SI; a study parameter such as
+    /// `mounts.right.stiffness.w=150e3`, docs/study.md): the variant is
+    /// recoupled to the same FRFs (read once) and its paths shown beside
+    /// the model's; repeat to change several.
+    #[arg(long = "what-if", value_name = "PARAM=VALUE")]
+    pub what_if: Vec<String>,
     /// Print the paths at idle as JSON instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -55,6 +55,16 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
             )));
         }
     };
+    // Checked before any work.
+    if !spec.receivers.iter().any(|r| r.0 == receiver) {
+        let names: Vec<&str> = spec.receivers.iter().map(|r| r.0.as_str()).collect();
+        return Err(CliError::Input(format!(
+            "--receiver: unknown receiver `{}`; the body's receivers: {}",
+            printable(&receiver),
+            names.join(", ")
+        )));
+    }
+    let what_if = what_if_model(&loaded, &args.what_if)?;
     let dir = match &args.out {
         Some(dir) => Some(OutputDir::create(
             dir,
@@ -76,6 +86,21 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
     let idle_body = read_body(model, &run.idle.frequency_hz, false).map_err(core)?;
     let idle = order_paths_with(model, &idle_body, &run.idle, &receiver).map_err(receiver_error)?;
     let ranked = idle.ranked_at(0);
+    // The variant, recoupled to the FRFs already read.
+    let variant = match what_if {
+        Some((variant, described)) => {
+            let run = order_run(&variant, &args.order)?;
+            let recouple = |body, order| {
+                order_paths_with(&variant.model, body, order, &receiver).map_err(core)
+            };
+            Some((
+                described,
+                recouple(&sweep_body, &run.sweep)?,
+                recouple(&idle_body, &run.idle)?,
+            ))
+        }
+        None => None,
+    };
     let what = format!(
         "order {} of {}",
         Num(args.order.order),
@@ -86,19 +111,49 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
         printable(&spec.file.display().to_string())
     );
     let mut out = if args.json {
-        format!("{}\n", json_summary(&idle, &ranked, &what))
+        let mut v = json_summary(&idle, &ranked, &what);
+        if let Some((described, _, idle_b)) = &variant {
+            v["what_if"] =
+                json!({"change": described, "paths": json_summary(idle_b, &ranked, &what)});
+        }
+        format!("{v}\n")
     } else {
-        table(&loaded.model_line(), &body_line, &what, &idle, &ranked)
+        let mut s = table(&loaded.model_line(), &body_line, &what, &idle, &ranked);
+        if let Some((described, _, idle_b)) = &variant {
+            let (a, b) = (idle.total[0].norm(), idle_b.total[0].norm());
+            outln!(
+                s,
+                "what if {described} (recoupled to the same FRFs): |a| = {} m/s^2 ({:+.1} %)",
+                sig(b, 4),
+                100.0 * (b - a) / a
+            );
+            s.push_str(&path_rows(idle_b, &ranked));
+        }
+        s
     };
     if let Some(mut dir) = dir {
         dir.write_bytes("paths.csv", paths_csv(&sweep, &ranked).as_bytes())?;
         dir.write_bytes("interface_forces.csv", forces_csv(&sweep).as_bytes())?;
-        let svg = plot_paths(model.name(), &what, &sweep, (&ranked, idle.rpm[0]))?;
+        let variant_total = variant.as_ref().map(|(d, p, _)| (d.as_str(), &p.total[..]));
+        let svg = plot_paths(
+            model.name(),
+            &what,
+            &sweep,
+            (&ranked, idle.rpm[0]),
+            variant_total,
+        )?;
         dir.write_bytes("paths.svg", svg.as_bytes())?;
+        if let Some((_, sweep_b, _)) = &variant {
+            dir.write_bytes("paths_what_if.csv", paths_csv(sweep_b, &ranked).as_bytes())?;
+        }
         let header = [
             loaded.model_line(),
             body_line,
             format!("receiver `{}`: {what}", printable(&receiver)),
+            match &variant {
+                Some((described, _, _)) => format!("what if: {described}"),
+                None => "what if: none".into(),
+            },
             format!(
                 "rpm: {} rpm, {} speeds; idle {} rpm",
                 args.order.rpm,
@@ -134,6 +189,14 @@ fn table(
         sig(p.frequency_hz[0], 4),
         sig(total.norm(), 4)
     );
+    s.push_str(&path_rows(p, ranked));
+    s
+}
+
+/// The table's header and rows at idle, in `ranked` order.
+fn path_rows(p: &OrderPaths, ranked: &[usize]) -> String {
+    let mut s = String::new();
+    let total = p.total[0];
     let width = p
         .paths
         .iter()
@@ -166,6 +229,52 @@ fn table(
         );
     }
     s
+}
+
+/// The model with `--what-if PARAM=VALUE` applied, and the change for
+/// people (`mounts.right.stiffness.w = 150000 N/m`); `None` without any.
+fn what_if_model(
+    loaded: &super::Loaded,
+    what_if: &[String],
+) -> Result<Option<(super::Loaded, String)>> {
+    if what_if.is_empty() {
+        return Ok(None);
+    }
+    let mut params = Vec::with_capacity(what_if.len());
+    let mut values = Vec::with_capacity(what_if.len());
+    let mut described = Vec::with_capacity(what_if.len());
+    for w in what_if {
+        let bad = |m: String| CliError::Input(format!("--what-if {}: {m}", printable(w)));
+        let (name, value) = w.split_once('=').ok_or_else(|| {
+            bad("expected PARAM=VALUE, e.g. mounts.right.stiffness.w=150e3".into())
+        })?;
+        let value: f64 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| bad(format!("{} is not a finite number", printable(value))))?;
+        let param = shake_core::study::Parameter::parse(name.trim(), &loaded.model)
+            .map_err(|e| bad(e.message))?;
+        described.push(format!(
+            "{} = {} {}",
+            param.path(),
+            Num(value),
+            param.unit()
+        ));
+        params.push(param);
+        values.push(value);
+    }
+    let model = shake_core::study::apply(&loaded.model, &params, &values)
+        .map_err(|e| CliError::Input(format!("--what-if: {e}")))?;
+    let variant = super::Loaded {
+        model,
+        source: format!("{} (what if)", loaded.source),
+        inputs: Vec::new(),
+        warnings: Vec::new(),
+        operating_point: loaded.operating_point.clone(),
+    };
+    Ok(Some((variant, described.join(", "))))
 }
 
 fn json_summary(p: &OrderPaths, ranked: &[usize], what: &str) -> serde_json::Value {
@@ -252,6 +361,7 @@ fn plot_paths(
     what: &str,
     p: &OrderPaths,
     (ranked, idle_rpm): (&[usize], f64),
+    variant: Option<(&str, &[Complex64])>,
 ) -> Result<String> {
     let mut lines = vec![Line {
         label: "total".into(),
@@ -259,6 +369,14 @@ fn plot_paths(
         color: 7,
         dashed: false,
     }];
+    if let Some((described, total)) = variant {
+        lines.push(Line {
+            label: format!("total, what if {described}"),
+            y: total.iter().map(|v| v.norm()).collect(),
+            color: 6,
+            dashed: false,
+        });
+    }
     lines.extend(ranked.iter().take(PLOTTED).enumerate().map(|(j, &k)| Line {
         label: format!("{} {}", p.paths[k].0, p.paths[k].1),
         y: p.contribution.column(k).iter().map(|v| v.norm()).collect(),

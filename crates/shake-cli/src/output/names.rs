@@ -70,6 +70,7 @@ pub const FIXED: &[&str] = &[
     "interface_forces.csv",
     "paths.svg",
     "paths.txt",
+    "paths_what_if.csv",
 ];
 
 /// Prefixes of the plot files named after a seat track, a mount or a study

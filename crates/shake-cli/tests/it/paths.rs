@@ -205,3 +205,91 @@ fn the_worked_example_of_the_substructuring_docs_is_what_the_commands_print() {
         );
     }
 }
+
+#[test]
+fn a_what_if_recoupled_to_the_same_frfs_is_the_edited_model_file() {
+    let t = coupled_model();
+    let grid = [
+        "--rpm",
+        "600:1800:30",
+        "--torque",
+        "60",
+        "--idle-rpm",
+        "750",
+    ];
+    let r = shake(
+        t.path(),
+        &[
+            &["paths", "car.yaml", "--out", "what-if"][..],
+            &grid[..],
+            &["--what-if", "mounts.rear.stiffness.w=60e3"][..],
+        ]
+        .concat(),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout
+            .contains("what if mounts.rear.stiffness.w = 60000 N/m"),
+        "{}",
+        r.stdout
+    );
+    // the same change written into the model file, run on its own
+    let yaml = std::fs::read_to_string(t.path().join("car.yaml")).unwrap();
+    let edited = yaml.replacen(
+        "    stiffness: [80.0e+3, 30.0e+3, 40.0e+3]",
+        "    stiffness: [80.0e+3, 30.0e+3, 60.0e+3]",
+        1,
+    );
+    assert_ne!(
+        edited, yaml,
+        "the rear mount's rates changed in the example"
+    );
+    write(t.path(), "stiffer.yaml", &edited);
+    let s = shake(
+        t.path(),
+        &[
+            &["paths", "stiffer.yaml", "--out", "stiffer"][..],
+            &grid[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(s.code, 0, "{}", s.stderr);
+    let a = Csv::read(&t.path().join("what-if/paths_what_if.csv"));
+    let b = Csv::read(&t.path().join("stiffer/paths.csv"));
+    assert_eq!(a.rows.len(), b.rows.len());
+    for (x, y) in a.rows.iter().zip(&b.rows) {
+        assert_eq!(x[..5], y[..5]);
+        let (u, v) = (a.num(x, "magnitude"), b.num(y, "magnitude"));
+        assert!(
+            (u - v).abs() <= 1e-12 * v.max(1e-300),
+            "{x:?} against {y:?}"
+        );
+    }
+    assert_bad_input(
+        t.path(),
+        &[
+            (
+                vec!["paths", "car.yaml", "--what-if", "mounts.rear.stiffness.w"],
+                "expected PARAM=VALUE",
+            ),
+            (
+                vec![
+                    "paths",
+                    "car.yaml",
+                    "--what-if",
+                    "mounts.nosuch.stiffness.w=1",
+                ],
+                "nosuch",
+            ),
+            (
+                vec![
+                    "paths",
+                    "car.yaml",
+                    "--what-if",
+                    "mounts.rear.stiffness.w=-5",
+                ],
+                "--what-if",
+            ),
+        ],
+    );
+}

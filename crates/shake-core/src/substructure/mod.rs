@@ -50,5 +50,6 @@ pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
 pub use paths::{
-    frequency_paths, order_paths, order_paths_with, read_body, FrequencyPaths, OrderPaths, DIRECTIONS,
+    frequency_paths, order_paths, order_paths_with, read_body, FrequencyPaths, OrderPaths,
+    DIRECTIONS,
 };

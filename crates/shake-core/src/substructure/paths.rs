@@ -237,15 +237,19 @@ pub fn frequency_paths(
     receiver: &str,
     input: &str,
 ) -> Result<FrequencyPaths, Error> {
-    let r = c.receivers.iter().position(|n| n == receiver).ok_or_else(|| {
-        ArgumentError::new(
-            "receiver",
-            format!(
-                "unknown receiver `{receiver}`; the body's receivers: {}",
-                c.receivers.join(", ")
-            ),
-        )
-    })?;
+    let r = c
+        .receivers
+        .iter()
+        .position(|n| n == receiver)
+        .ok_or_else(|| {
+            ArgumentError::new(
+                "receiver",
+                format!(
+                    "unknown receiver `{receiver}`; the body's receivers: {}",
+                    c.receivers.join(", ")
+                ),
+            )
+        })?;
     let j = c.inputs.iter().position(|n| n == input).ok_or_else(|| {
         ArgumentError::new(
             "input",

@@ -714,21 +714,36 @@ fn frequency_paths_with_the_road_sum_to_the_assembled_response() {
     let full = m.frequency_response(&f).unwrap();
     let c = couple(&m, &BodyFrf::of_model(&m, &f).unwrap()).unwrap();
     let seat = ResponseId::parse("accel:seat.driver", &full.labels).unwrap();
-    for (j, input) in ["LF", "RR", "engine_torque", "engine_vertical"].iter().enumerate() {
+    for (j, input) in ["LF", "RR", "engine_torque", "engine_vertical"]
+        .iter()
+        .enumerate()
+    {
         let p = frequency_paths(&m, &c, "driver", input).unwrap();
         let unit = ["(m/s^2)/m", "(m/s^2)/m", "(m/s^2)/(N m)", "(m/s^2)/N"][j];
         assert_eq!(p.unit, unit);
         let k = full.labels.inputs.iter().position(|n| n == input).unwrap();
-        let e = relative(p.total.iter().copied(), (0..f.len()).map(|i| full.value(seat, i, k)));
+        let e = relative(
+            p.total.iter().copied(),
+            (0..f.len()).map(|i| full.value(seat, i, k)),
+        );
         assert!(e < 1e-9, "{input}: {e:e}");
         for i in 0..f.len() {
             let sum: Complex64 = p.contribution.row(i).iter().sum::<Complex64>() + p.direct[i];
-            assert!((sum - p.total[i]).norm() <= 1e-12 * p.total[i].norm(), "{input} {i}");
+            assert!(
+                (sum - p.total[i]).norm() <= 1e-12 * p.total[i].norm(),
+                "{input} {i}"
+            );
         }
         let road = j < 2;
         assert_eq!(p.direct.iter().any(|v| v.norm() > 0.0), road, "{input}");
-        assert_eq!(p.blocked_force.iter().any(|v| v.norm() > 0.0), !road, "{input}");
+        assert_eq!(
+            p.blocked_force.iter().any(|v| v.norm() > 0.0),
+            !road,
+            "{input}"
+        );
     }
-    let e = frequency_paths(&m, &c, "driver", "nosuch").unwrap_err().to_string();
+    let e = frequency_paths(&m, &c, "driver", "nosuch")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("unknown input `nosuch`"), "{e}");
 }
