@@ -317,12 +317,7 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
                 loads_text(&args.order, &run.sweep),
                 Num(args.order.order)
             ),
-            format!(
-                "rpm: {} rpm, {} speeds; idle {} rpm",
-                args.order.rpm,
-                args.order.rpm.len(),
-                Num(args.order.idle_rpm)
-            ),
+            rpm_line(&args.order),
         ];
         let wrote = dir.finish(&header)?;
         if !args.json {
@@ -330,6 +325,17 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
         }
     }
     Ok(out)
+}
+
+/// The engine speeds of a result's header: `rpm: 600:3000:10 rpm, 241
+/// speeds; idle 750 rpm`.
+pub fn rpm_line(args: &OrderArgs) -> String {
+    format!(
+        "rpm: {} rpm, {} speeds; idle {} rpm",
+        args.rpm,
+        args.rpm.len(),
+        Num(args.idle_rpm)
+    )
 }
 
 /// The excitations as given, for people: `` `crank_torque` (60 N m)``,

@@ -5,7 +5,7 @@
 //! speed, with the coupled and blocked interface forces. The body's FRFs
 //! are read once, at the sweep's and the idle speed's frequencies.
 
-use super::idle::{loads_text, order_run};
+use super::idle::{loads_text, order_run, rpm_line};
 use super::load_model_at;
 use crate::args::PathsArgs;
 use crate::error::{printable, CliError, Result};
@@ -154,12 +154,7 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
                 Some((described, _, _)) => format!("what if: {described}"),
                 None => "what if: none".into(),
             },
-            format!(
-                "rpm: {} rpm, {} speeds; idle {} rpm",
-                args.order.rpm,
-                args.order.rpm.len(),
-                Num(args.order.idle_rpm)
-            ),
+            rpm_line(&args.order),
         ];
         let wrote = dir.finish(&header)?;
         if !args.json {

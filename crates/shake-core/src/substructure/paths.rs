@@ -39,6 +39,19 @@ pub fn read_body(model: &Model, frequency_hz: &[f64], road: bool) -> Result<Body
     )?)
 }
 
+/// The index of `receiver` among `receivers`, or an error listing them.
+fn receiver_index(receivers: &[String], receiver: &str) -> Result<usize, ArgumentError> {
+    receivers.iter().position(|n| n == receiver).ok_or_else(|| {
+        ArgumentError::new(
+            "receiver",
+            format!(
+                "unknown receiver `{receiver}`; the body's receivers: {}",
+                receivers.join(", ")
+            ),
+        )
+    })
+}
+
 /// The transfer paths of one receiver's response to an engine order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrderPaths {
@@ -119,19 +132,7 @@ pub fn order_paths_with(
         )
         .into());
     }
-    let r = body
-        .receivers
-        .iter()
-        .position(|n| n == receiver)
-        .ok_or_else(|| {
-            ArgumentError::new(
-                "receiver",
-                format!(
-                    "unknown receiver `{receiver}`; the body's receivers: {}",
-                    body.receivers.join(", ")
-                ),
-            )
-        })?;
+    let r = receiver_index(&body.receivers, receiver)?;
     let with_default;
     let model = if model.excitation_names().is_empty() && order.excitation == DEFAULT_EXCITATION {
         with_default = crate::analysis::order::crank_torque_model(model)?;
@@ -237,19 +238,7 @@ pub fn frequency_paths(
     receiver: &str,
     input: &str,
 ) -> Result<FrequencyPaths, Error> {
-    let r = c
-        .receivers
-        .iter()
-        .position(|n| n == receiver)
-        .ok_or_else(|| {
-            ArgumentError::new(
-                "receiver",
-                format!(
-                    "unknown receiver `{receiver}`; the body's receivers: {}",
-                    c.receivers.join(", ")
-                ),
-            )
-        })?;
+    let r = receiver_index(&c.receivers, receiver)?;
     let j = c.inputs.iter().position(|n| n == input).ok_or_else(|| {
         ArgumentError::new(
             "input",

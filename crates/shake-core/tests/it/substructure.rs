@@ -32,7 +32,7 @@ fn grid() -> Vec<f64> {
 }
 
 /// Largest `|a - b|` over the largest `|b|`.
-fn relative(a: impl Iterator<Item = Complex64>, b: impl Iterator<Item = Complex64>) -> f64 {
+pub fn relative(a: impl Iterator<Item = Complex64>, b: impl Iterator<Item = Complex64>) -> f64 {
     let (mut diff, mut size) = (0.0f64, 0.0f64);
     for (a, b) in a.zip(b) {
         diff = diff.max((a - b).norm());

@@ -4,6 +4,7 @@
 //! and the seat track, read back and coupled, is the assembled model; a
 //! corrupt file names the file, the record and the point.
 
+use super::substructure::relative;
 use num_complex::Complex64;
 use shake_core::substructure::{couple, BodyFrf, FrfTable};
 use shake_core::{Model, ResponseId};
@@ -202,16 +203,6 @@ fn binary(functions: &[Function], f: &[f64]) -> Vec<u8> {
         out.extend_from_slice(b"\n    -1\n");
     }
     out
-}
-
-fn relative(a: impl Iterator<Item = Complex64>, b: impl Iterator<Item = Complex64>) -> f64 {
-    let (mut diff, mut size) = (0.0f64, 0.0f64);
-    for (a, b) in a.zip(b) {
-        diff = diff.max((a - b).norm());
-        size = size.max(b.norm());
-    }
-    assert!(size > 0.0);
-    diff / size
 }
 
 fn interface(m: &Model, by_name: bool) -> Vec<(String, String)> {
