@@ -424,7 +424,8 @@ fn ascii_numbers(
         }
         lines.push((n, l));
     }
-    let mut numbers = Vec::with_capacity(expected);
+    // Sized by what was read (a header may claim more than a file holds).
+    let mut numbers = Vec::with_capacity(expected.min(chars / 2 + 1));
     let by_blanks = lines
         .iter()
         .flat_map(|(_, l)| l.split_whitespace())
