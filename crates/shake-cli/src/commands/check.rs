@@ -150,6 +150,44 @@ pub fn check(args: &CheckArgs) -> Result<String> {
             );
         }
     }
+    if let Some(spec) = m.frf_body() {
+        // The FRF file is read here, so that its errors show before a run.
+        let table = shake_core::substructure::FrfTable::read(&spec.file)
+            .map_err(|e| CliError::Input(format!("{}: body.frf: {}", loaded.source, e.message)))?;
+        let f = table.frequency_hz();
+        outln!(
+            out,
+            "\nbody given by FRFs: {} ({} to {} Hz, {} frequencies; coupled by `shake-cli paths`)",
+            crate::error::printable(&spec.file.display().to_string()),
+            Num(f[0]),
+            Num(f[f.len() - 1]),
+            f.len()
+        );
+        let list = |pairs: &[(String, String)]| {
+            pairs
+                .iter()
+                .map(|(n, p)| format!("{n} {p}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        outln!(
+            out,
+            "  interface: {}",
+            crate::error::printable(&list(&spec.interface))
+        );
+        outln!(
+            out,
+            "  receivers: {}",
+            crate::error::printable(&list(&spec.receivers))
+        );
+        if !spec.road.is_empty() {
+            outln!(
+                out,
+                "  road: {}",
+                crate::error::printable(&list(&spec.road))
+            );
+        }
+    }
 
     outln!(
         out,

@@ -163,8 +163,27 @@ fn paths_refuse_what_they_cannot_couple_and_write_nothing() {
         ],
     );
     assert!(!t.path().join("o1").exists() && !t.path().join("o2").exists());
+    // check lists the FRF body, then refuses it once its file is gone
+    let c = shake(t.path(), &["check", "car.yaml"]);
+    assert_eq!(c.code, 0, "{}", c.stderr);
+    assert!(
+        c.stdout.contains("body given by FRFs: ")
+            && c.stdout.contains("(10 to 60 Hz, 201 frequencies"),
+        "{}",
+        c.stdout
+    );
+    assert!(c
+        .stdout
+        .contains("interface: right 4001, left 4002, front 4003, rear 4004"));
     // a missing FRF file names it
     std::fs::remove_file(t.path().join("body.csv")).unwrap();
+    let c = shake(t.path(), &["check", "car.yaml"]);
+    assert_eq!(c.code, 2, "{}", c.stderr);
+    assert!(
+        c.stderr.contains("body.frf: ") && c.stderr.contains("cannot open"),
+        "{}",
+        c.stderr
+    );
     let r = shake(t.path(), &["paths", "car.yaml"]);
     assert_ne!(r.code, 0);
     assert!(
