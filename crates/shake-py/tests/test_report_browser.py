@@ -52,7 +52,14 @@ def browse(chromium, page: Path, *action) -> subprocess.CompletedProcess:
 
 
 def console(stderr: str) -> list:
-    return [line for line in stderr.splitlines() if ":CONSOLE" in line]
+    """The console messages of the page: Chromium's own pages (a source
+    under chrome://, such as its omnibox popup's "Slow network is detected"
+    with the network cut off) are not the report's."""
+    return [
+        line
+        for line in stderr.splitlines()
+        if ":CONSOLE" in line and not re.search(r'source: chrome://\S*', line)
+    ]
 
 
 def figures(page_text: str) -> list:
