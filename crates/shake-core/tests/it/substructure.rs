@@ -747,3 +747,35 @@ fn frequency_paths_with_the_road_sum_to_the_assembled_response() {
         .to_string();
     assert!(e.contains("unknown input `nosuch`"), "{e}");
 }
+
+#[test]
+fn mangled_frf_tables_are_errors_or_tables_never_panics() {
+    use shake_core::substructure::FrfTable;
+    let m = model();
+    let text = frf_csv(&m, &[10.0, 11.0], false);
+    let lines: Vec<&str> = text.lines().take(80).collect();
+    let file = lines.join("\n");
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut read, mut refused) = (0, 0);
+    for _ in 0..1000 {
+        let mut bytes = file.clone().into_bytes();
+        for _ in 0..1 + next() % 3 {
+            let at = (next() as usize) % bytes.len();
+            bytes[at] = b"0123456789,.-e\nxz#"[(next() % 18) as usize];
+        }
+        match FrfTable::parse(&String::from_utf8_lossy(&bytes), "mangled.csv") {
+            Ok(_) => read += 1,
+            Err(e) => {
+                refused += 1;
+                assert!(e.to_string().contains("mangled.csv"), "{e}");
+            }
+        }
+    }
+    assert!(read > 0 && refused > 0, "{read} read, {refused} refused");
+}

@@ -372,3 +372,48 @@ fn a_corrupt_universal_file_names_the_file_the_record_and_the_point() {
         "{e}"
     );
 }
+
+#[test]
+fn mangled_universal_files_are_errors_or_tables_never_panics() {
+    // A valid file, ASCII and binary, cut at and corrupted in many places:
+    // every result is a table or an error naming the file.
+    let m = model();
+    let f: Vec<f64> = (0..3).map(|i| 10.0 + i as f64).collect();
+    let g: Vec<Function> = functions(&m, &f).into_iter().take(6).collect();
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut read, mut refused) = (0, 0);
+    for file in [ascii(&g, &f), binary(&g, &f)] {
+        for _ in 0..600 {
+            let mut bytes = file.clone();
+            match next() % 3 {
+                0 => bytes.truncate((next() as usize) % file.len()),
+                1 => {
+                    for _ in 0..1 + next() % 4 {
+                        let at = (next() as usize) % bytes.len();
+                        bytes[at] = (next() % 256) as u8;
+                    }
+                }
+                _ => {
+                    let at = (next() as usize) % bytes.len();
+                    let chunk: Vec<u8> = bytes[at..].iter().take(40).copied().collect();
+                    bytes.splice(at..at, chunk);
+                }
+            }
+            match FrfTable::from_uff58(&bytes, "mangled.uff") {
+                Ok(_) => read += 1,
+                Err(e) => {
+                    refused += 1;
+                    assert!(e.to_string().contains("mangled.uff"), "{e}");
+                }
+            }
+        }
+    }
+    // both happen: a flipped byte in a value's digits still reads
+    assert!(read > 0 && refused > 0, "{read} read, {refused} refused");
+}
