@@ -159,20 +159,7 @@ fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
     };
     let weights = Array2::from_shape_fn((n, c.inputs.len()), |(i, j)| weight(j, i));
     let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
-    let mut contribution = Array2::zeros((n, 3 * nc));
-    let mut paths = Vec::with_capacity(3 * nc);
-    for (ca, name) in c.connectors.iter().enumerate() {
-        for (axis, d) in DIRECTIONS.iter().enumerate() {
-            paths.push((name.clone(), *d));
-            let p = c.path(r, ca, axis);
-            for i in 0..n {
-                let v: Complex64 = (0..c.inputs.len())
-                    .map(|j| p[[i, j]] * weights[[i, j]])
-                    .sum();
-                contribution[[i, 3 * ca + axis]] = v * accel(i);
-            }
-        }
-    }
+    let (paths, contribution) = contributions(c, r, &weights);
     let total = (0..n)
         .map(|i| {
             let y: Complex64 = (0..c.inputs.len())
@@ -261,17 +248,10 @@ pub fn frequency_paths(
     let n = c.frequency_hz.len();
     let nc = c.n_connectors();
     let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
-    let mut contribution = Array2::zeros((n, 3 * nc));
-    let mut paths = Vec::with_capacity(3 * nc);
-    for (ca, name) in c.connectors.iter().enumerate() {
-        for (axis, d) in DIRECTIONS.iter().enumerate() {
-            paths.push((name.clone(), *d));
-            let p = c.path(r, ca, axis);
-            for i in 0..n {
-                contribution[[i, 3 * ca + axis]] = p[[i, j]] * accel(i);
-            }
-        }
-    }
+    let one = Array2::from_shape_fn((n, c.inputs.len()), |(_, k)| {
+        Complex64::new(if k == j { 1.0 } else { 0.0 }, 0.0)
+    });
+    let (paths, contribution) = contributions(c, r, &one);
     let direct = c.direct_path(r);
     Ok(FrequencyPaths {
         frequency_hz: c.frequency_hz.clone(),
@@ -285,4 +265,31 @@ pub fn frequency_paths(
         interface_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.interface_force[[i, k, j]]),
         blocked_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.blocked_force[[i, k, j]]),
     })
+}
+
+/// The paths of receiver `r` of `c` and their parts of its acceleration,
+/// `(n_f, n_paths)`: each path's unit responses weighted by `weights`
+/// `(n_f, n_in)` and summed over the inputs, times `-w^2`.
+fn contributions(
+    c: &Coupled,
+    r: usize,
+    weights: &Array2<Complex64>,
+) -> (Vec<(String, &'static str)>, Array2<Complex64>) {
+    let n = c.frequency_hz.len();
+    let nc = c.n_connectors();
+    let mut contribution = Array2::zeros((n, 3 * nc));
+    let mut paths = Vec::with_capacity(3 * nc);
+    for (ca, name) in c.connectors.iter().enumerate() {
+        for (axis, d) in DIRECTIONS.iter().enumerate() {
+            paths.push((name.clone(), *d));
+            let p = c.path(r, ca, axis);
+            for i in 0..n {
+                let v: Complex64 = (0..c.inputs.len())
+                    .map(|j| p[[i, j]] * weights[[i, j]])
+                    .sum();
+                contribution[[i, 3 * ca + axis]] = v * -(TAU * c.frequency_hz[i]).powi(2);
+            }
+        }
+    }
+    (paths, contribution)
 }

@@ -399,14 +399,27 @@ fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
     s
 }
 
-fn interface_of(m: &Model) -> Vec<(String, String)> {
-    let names: Vec<String> = m
-        .mounts()
+/// The connectors' names: mounts, then links.
+pub fn connector_names(m: &Model) -> Vec<String> {
+    m.mounts()
         .iter()
         .map(|x| x.name.clone())
         .chain(m.links().iter().map(|l| l.name.clone()))
-        .collect();
-    names
+        .collect()
+}
+
+/// A xorshift generator: reproducible bytes for the mangled-file tests.
+pub fn xorshift(mut state: u64) -> impl FnMut() -> u64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    }
+}
+
+fn interface_of(m: &Model) -> Vec<(String, String)> {
+    connector_names(m)
         .into_iter()
         .enumerate()
         .map(|(k, n)| (n, format!("P{}", 100 + k)))
@@ -755,13 +768,7 @@ fn mangled_frf_tables_are_errors_or_tables_never_panics() {
     let text = frf_csv(&m, &[10.0, 11.0], false);
     let lines: Vec<&str> = text.lines().take(80).collect();
     let file = lines.join("\n");
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
+    let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
     let (mut read, mut refused) = (0, 0);
     for _ in 0..1000 {
         let mut bytes = file.clone().into_bytes();

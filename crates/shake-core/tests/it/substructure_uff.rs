@@ -4,7 +4,7 @@
 //! and the seat track, read back and coupled, is the assembled model; a
 //! corrupt file names the file, the record and the point.
 
-use super::substructure::relative;
+use super::substructure::{connector_names, relative, xorshift};
 use num_complex::Complex64;
 use shake_core::substructure::{couple, BodyFrf, FrfTable};
 use shake_core::{Model, ResponseId};
@@ -206,13 +206,7 @@ fn binary(functions: &[Function], f: &[f64]) -> Vec<u8> {
 }
 
 fn interface(m: &Model, by_name: bool) -> Vec<(String, String)> {
-    let names: Vec<String> = m
-        .mounts()
-        .iter()
-        .map(|x| x.name.clone())
-        .chain(m.links().iter().map(|l| l.name.clone()))
-        .collect();
-    names
+    connector_names(m)
         .into_iter()
         .enumerate()
         .map(|(k, n)| {
@@ -380,13 +374,7 @@ fn mangled_universal_files_are_errors_or_tables_never_panics() {
     let m = model();
     let f: Vec<f64> = (0..3).map(|i| 10.0 + i as f64).collect();
     let g: Vec<Function> = functions(&m, &f).into_iter().take(6).collect();
-    let mut state = 0x2545_f491_4f6c_dd1d_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
+    let mut next = xorshift(0x2545_f491_4f6c_dd1d);
     let (mut read, mut refused) = (0, 0);
     for file in [ascii(&g, &f), binary(&g, &f)] {
         for _ in 0..600 {
