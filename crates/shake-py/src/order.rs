@@ -363,4 +363,35 @@ impl PyPaths {
     fn blocked_force<'py>(slf: &Bound<'py, Self>) -> Bound<'py, PyArray2<Complex64>> {
         view(slf.as_any(), &slf.get().blocked_force)
     }
+
+    /// Path indices, largest first: at row `at`, or by each path's peak
+    /// (the core's ranking).
+    #[pyo3(signature = (at = None))]
+    fn ranked(&self, at: Option<usize>) -> ShakeResult<Vec<usize>> {
+        let n = self.total.len();
+        if let Some(i) = at.filter(|&i| i >= n) {
+            return Err(shake_core::ArgumentError::new(
+                "at",
+                format!("row {i} out of range: there are {n}"),
+            )
+            .into());
+        }
+        Ok(shake_core::substructure::rank(&self.contribution, at))
+    }
+
+    /// `(n, n_paths + 1)` float64, percent: each path's share of the total,
+    /// then the direct path's (the core's `share_percent`).
+    fn share_percent<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        use shake_core::substructure::share_percent;
+        let (n, k) = self.contribution.dim();
+        let shares = Array2::from_shape_fn((n, k + 1), |(i, p)| {
+            let part = if p < k {
+                self.contribution[[i, p]]
+            } else {
+                self.direct[i]
+            };
+            share_percent(part, self.total[i])
+        });
+        read_only(PyArray::from_owned_array(py, shares))
+    }
 }

@@ -14,7 +14,7 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::substructure::{order_paths_with, read_body, OrderPaths};
+use shake_core::substructure::{order_paths_with, read_body, share_percent, OrderPaths};
 use std::fmt::Write as _;
 
 /// Header of `paths.csv`.
@@ -25,12 +25,6 @@ pub const FORCES_HEADER: &str = "rpm,frequency_hz,connector,direction,coupled_re
 coupled_magnitude,blocked_real,blocked_imag,blocked_magnitude,unit";
 /// Paths drawn in paths.svg beside the total.
 const PLOTTED: usize = 6;
-
-/// The share of `part` in `total`: its component in phase with the total,
-/// percent (the shares of parts that sum to the total sum to 100).
-fn share(part: Complex64, total: Complex64) -> f64 {
-    100.0 * (part * total.conj()).re / total.norm_sqr()
-}
 
 /// Runs `shake-cli paths`.
 pub fn paths(args: &PathsArgs) -> Result<String> {
@@ -218,7 +212,7 @@ fn path_rows(p: &OrderPaths, ranked: &[usize]) -> String {
             format!("{} {d}", printable(c)),
             sig(a.norm(), 4),
             shake_core::phase_deg(a),
-            share(a, total),
+            share_percent(a, total),
             sig(p.interface_force[[0, k]].norm(), 4),
             sig(p.blocked_force[[0, k]].norm(), 4)
         );
@@ -283,7 +277,7 @@ fn json_summary(p: &OrderPaths, ranked: &[usize], what: &str) -> serde_json::Val
                 "direction": p.paths[k].1,
                 "magnitude": json_f64(a.norm()),
                 "phase_deg": json_f64(shake_core::phase_deg(a)),
-                "share_percent": json_f64(share(a, total)),
+                "share_percent": json_f64(share_percent(a, total)),
                 "interface_force_n": json_f64(p.interface_force[[0, k]].norm()),
                 "blocked_force_n": json_f64(p.blocked_force[[0, k]].norm()),
             })

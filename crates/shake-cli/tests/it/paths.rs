@@ -5,6 +5,17 @@
 
 use crate::common::*;
 
+/// Engine speeds and excitation whose every order-2 frequency lies on the
+/// FRFs' grid (rpm / 30 Hz in steps of 1 Hz): no interpolation.
+const GRID: [&str; 6] = [
+    "--rpm",
+    "600:1800:30",
+    "--torque",
+    "60",
+    "--idle-rpm",
+    "750",
+];
+
 /// A directory with the example's body as FRFs (`body.csv`, 10 to 60 Hz)
 /// and a model file `car.yaml` whose body is given by them.
 fn coupled_model() -> tempfile::TempDir {
@@ -39,16 +50,7 @@ fn coupled_model() -> tempfile::TempDir {
 #[test]
 fn paths_of_the_rigid_body_as_frfs_sum_to_the_assembled_idle_response() {
     let t = coupled_model();
-    // every order-2 frequency on the FRFs' grid (rpm / 30 Hz in steps of
-    // 1 Hz): no interpolation
-    let grid = [
-        "--rpm",
-        "600:1800:30",
-        "--torque",
-        "60",
-        "--idle-rpm",
-        "750",
-    ];
+    let grid = GRID;
     let r = shake(
         t.path(),
         &[&["paths", "car.yaml", "--out", "out"][..], &grid[..]].concat(),
@@ -228,14 +230,7 @@ fn the_worked_example_of_the_substructuring_docs_is_what_the_commands_print() {
 #[test]
 fn a_what_if_recoupled_to_the_same_frfs_is_the_edited_model_file() {
     let t = coupled_model();
-    let grid = [
-        "--rpm",
-        "600:1800:30",
-        "--torque",
-        "60",
-        "--idle-rpm",
-        "750",
-    ];
+    let grid = GRID;
     let r = shake(
         t.path(),
         &[

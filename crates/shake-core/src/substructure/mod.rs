@@ -50,6 +50,6 @@ pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
 pub use paths::{
-    frequency_paths, order_paths, order_paths_with, read_body, FrequencyPaths, OrderPaths,
-    DIRECTIONS,
+    frequency_paths, order_paths, order_paths_with, rank, read_body, share_percent, FrequencyPaths,
+    OrderPaths, DIRECTIONS,
 };

@@ -78,13 +78,7 @@ impl OrderPaths {
     /// The paths' indices, largest first: by the peak of each path's
     /// contribution's magnitude over the speeds.
     pub fn ranked(&self) -> Vec<usize> {
-        self.rank(|p| {
-            self.contribution
-                .column(p)
-                .iter()
-                .map(|v| v.norm())
-                .fold(0.0, f64::max)
-        })
+        rank(&self.contribution, None)
     }
 
     /// The paths' indices, largest first at speed index `i` (the idle
@@ -93,14 +87,35 @@ impl OrderPaths {
     /// # Panics
     /// If `i` is out of range.
     pub fn ranked_at(&self, i: usize) -> Vec<usize> {
-        self.rank(|p| self.contribution[[i, p]].norm())
+        rank(&self.contribution, Some(i))
     }
+}
 
-    fn rank(&self, size: impl Fn(usize) -> f64) -> Vec<usize> {
-        let mut order: Vec<usize> = (0..self.paths.len()).collect();
-        order.sort_by(|&a, &b| size(b).total_cmp(&size(a)).then(a.cmp(&b)));
-        order
-    }
+/// The columns (paths) of `contribution` `(n, n_paths)`, largest first:
+/// by their magnitude at row `at`, or by each one's peak over the rows;
+/// ties in path order.
+///
+/// # Panics
+/// If `at` is out of range.
+pub fn rank(contribution: &Array2<Complex64>, at: Option<usize>) -> Vec<usize> {
+    let size = |p: usize| match at {
+        Some(i) => contribution[[i, p]].norm(),
+        None => contribution
+            .column(p)
+            .iter()
+            .map(|v| v.norm())
+            .fold(0.0, f64::max),
+    };
+    let mut order: Vec<usize> = (0..contribution.ncols()).collect();
+    order.sort_by(|&a, &b| size(b).total_cmp(&size(a)).then(a.cmp(&b)));
+    order
+}
+
+/// The share of `part` in `total`, percent: its component in phase with
+/// the total, `100 Re(part conj(total)) / |total|^2`; parts that sum to the
+/// total have shares that sum to 100 (a negative share cancels).
+pub fn share_percent(part: Complex64, total: Complex64) -> f64 {
+    100.0 * (part * total.conj()).re / total.norm_sqr()
 }
 
 /// The transfer paths of `receiver` (one of `body.receivers`) for the

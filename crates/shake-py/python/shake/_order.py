@@ -500,17 +500,15 @@ class TransferPaths(_Wrapper):
         ValueError
             If ``at`` is not a point of the grid.
         """
-        size = np.abs(self.contribution)
-        if at is None:
-            key = size.max(axis=0)
-        else:
+        row = None
+        if at is not None:
             at = _real_number(at, "at", "a real number")
             hits = np.flatnonzero(self._axis() == at)
             if hits.size == 0:
                 raise ValueError(f"at: {at} is not a point of these paths' grid")
-            key = size[int(hits[0])]
+            row = int(hits[0])
         paths = self.paths
-        return [paths[k] for k in np.argsort(-key, kind="stable")]
+        return [paths[k] for k in self._inner.ranked(row)]
 
     def share_percent(self) -> np.ndarray:
         """Each path's share of the total: its part in phase with it.
@@ -522,8 +520,7 @@ class TransferPaths(_Wrapper):
             with the direct path's share the shares sum to 100 (a negative
             share cancels).
         """
-        t = self.total[:, None]
-        return np.asarray(100.0 * (self.contribution * np.conj(t)).real / np.abs(t) ** 2)
+        return np.asarray(self._inner.share_percent()[:, :-1])
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The paths as a long table, as the CLI's ``paths.csv``.
@@ -544,7 +541,10 @@ class TransferPaths(_Wrapper):
         t = self.total
         extra = [] if self.rpm is not None else [self.direct]
         values = np.concatenate([self.contribution] + [v[:, None] for v in extra + [t]], axis=1)
-        shares = 100.0 * (values * np.conj(t)[:, None]).real / (np.abs(t) ** 2)[:, None]
+        part_shares = self._inner.share_percent()
+        if self.rpm is not None:
+            part_shares = part_shares[:, :-1]  # no direct path in an order response
+        shares = np.concatenate([part_shares, np.full((n, 1), 100.0)], axis=1)
         names = [p[0] for p in self.paths] + ["direct"] * len(extra) + ["total"]
         directions = [p[1] for p in self.paths] + [""] * (len(extra) + 1)
         width = len(names)
