@@ -74,8 +74,8 @@ pub mod substructure;
 pub mod text_file;
 
 pub use analysis::{
-    compare, compare_sweeps, find_peak, find_peaks, Comparison, ComparisonRow, Peak, Swept,
-    DEFAULT_PEAK_BAND_HZ,
+    compare, compare_sweeps, find_peak, find_peaks, Comparison, ComparisonRow, Peak,
+    ResponseSolver, Swept, DEFAULT_PEAK_BAND_HZ,
 };
 pub use analysis::{
     default_excitation, load_names, order_response_of_loads, Amplitude, Load, LoadKind, LoadValues,

@@ -31,10 +31,10 @@ use shake_core::model_file::read_model_text;
 use shake_core::modes::{energy_percent_name, Modes, PowertrainModes};
 use shake_core::{
     ArgumentError, Comparison, ComparisonRow, FrequencyResponse, Labels, ModeStiffness, Model,
-    ResponseId, Solver, SweepOptions, Swept, EXAMPLES,
+    ResponseId, ResponseSolver, Solver, SweepOptions, Swept, EXAMPLES,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 // --- parallelism that survives os.fork -------------------------------------
@@ -165,8 +165,12 @@ type OperatingPointTuple = (String, String, Vec<String>, Vec<OperatingRateTuple>
 struct PyModel {
     model: Model,
     solver: Arc<Solver>,
-    /// The same without mount forces, for `mount_forces=False` sweeps.
-    lean_solver: Arc<Solver>,
+    /// The frequency-response solver: the assembled one, or, for a body
+    /// given by FRFs, the coupled one (its file read on first use).
+    responses: OnceLock<Result<Arc<ResponseSolver>, shake_core::Error>>,
+    /// The assembled one without mount forces, for `mount_forces=False`
+    /// sweeps.
+    lean_solver: Arc<ResponseSolver>,
     /// Where the mounts were linearised, for a model made by
     /// `at_operating_point`.
     operating_point: Option<shake_core::statics::OperatingPoint>,
@@ -175,13 +179,28 @@ struct PyModel {
 impl PyModel {
     fn new(model: Model) -> Self {
         let solver = model.solver();
-        let lean_solver = Arc::new(solver.without_mount_forces());
+        let lean_solver = Arc::new(ResponseSolver::from(solver.without_mount_forces()));
         Self {
             model,
             solver: Arc::new(solver),
+            responses: OnceLock::new(),
             lean_solver,
             operating_point: None,
         }
+    }
+
+    /// The frequency-response solver (coupled for a body given by FRFs;
+    /// `mount_forces = false` leaves an assembled model's mount forces out).
+    fn responses(&self, mount_forces: bool) -> Result<Arc<ResponseSolver>, shake_core::Error> {
+        if !mount_forces && self.model.frf_body().is_none() {
+            return Ok(Arc::clone(&self.lean_solver));
+        }
+        self.responses
+            .get_or_init(|| match self.model.frf_body() {
+                Some(_) => ResponseSolver::of(&self.model).map(Arc::new),
+                None => Ok(Arc::new(ResponseSolver::from((*self.solver).clone()))),
+            })
+            .clone()
     }
 }
 
@@ -397,15 +416,13 @@ impl PyModel {
     ) -> PyResult<PyFrequencyResponse> {
         let f = values(&frequency_hz);
         let options = sweep_options(parallel);
-        let solver = if mount_forces {
-            &self.solver
-        } else {
-            &self.lean_solver
-        };
-        let r = sweep::sweep(py, solver, f, options)?;
+        let solver = py
+            .detach(|| self.responses(mount_forces))
+            .map_err(ShakeError::from)?;
+        let r = sweep::sweep(py, &solver, f, options)?;
         Ok(PyFrequencyResponse {
             r,
-            solver: Arc::clone(solver),
+            solver,
             model: self.model.clone(),
         })
     }
@@ -528,7 +545,7 @@ impl PyModel {
 #[pyclass(module = "shake._shake", name = "FrequencyResponse", frozen)]
 struct PyFrequencyResponse {
     r: FrequencyResponse,
-    solver: Arc<Solver>,
+    solver: Arc<ResponseSolver>,
     /// The model it was computed for (its body's FRFs are coupled by
     /// `paths`).
     model: Model,
@@ -546,7 +563,8 @@ impl PyFrequencyResponse {
     /// body given by its FRFs, at these frequencies (read and coupled with
     /// the GIL released; the road's FRFs where `body.road` gives them).
     fn paths(&self, py: Python<'_>, receiver: &str, input: &str) -> ShakeResult<order::PyPaths> {
-        use shake_core::substructure::{couple, frequency_paths, read_body};
+        use shake_core::analysis::paths::{frequency_paths, read_body};
+        use shake_core::substructure::couple;
         let p = py.detach(|| {
             let body = read_body(&self.model, &self.r.frequency_hz, true)?;
             let c = couple(&self.model, &body)?;
@@ -748,7 +766,11 @@ impl PyFrequencyResponse {
             )
         })?;
         let band = band_or_grid(band, &self.r.frequency_hz);
-        let p = py.detach(|| shake_core::find_peak(&self.solver, &self.r, id, index, band))?;
+        let p = py.detach(|| {
+            self.solver
+                .find_peaks(&self.r, &[(id, index)], band, SweepOptions::default())
+        })?;
+        let p = p[0];
         Ok((p.frequency_hz, p.magnitude, p.at_band_edge))
     }
 }
@@ -1014,19 +1036,22 @@ fn compare<'py>(
     let f = values(&frequency_hz);
     let options = sweep_options(parallel);
     let band = Some(band_or_grid(band, &f));
-    let ra = sweep::sweep(py, &a.solver, f.clone(), options)?;
-    let rb = sweep::sweep(py, &b.solver, f, options)?;
+    let (sa, sb) = py
+        .detach(|| Ok::<_, shake_core::Error>((a.responses(true)?, b.responses(true)?)))
+        .map_err(ShakeError::from)?;
+    let ra = sweep::sweep(py, &sa, f.clone(), options)?;
+    let rb = sweep::sweep(py, &sb, f, options)?;
     let c = py
         .detach(|| {
             shake_core::compare_sweeps(
                 Swept {
                     name: a.model.name(),
-                    solver: &a.solver,
+                    solver: &sa,
                     response: &ra,
                 },
                 Swept {
                     name: b.model.name(),
-                    solver: &b.solver,
+                    solver: &sb,
                     response: &rb,
                 },
                 band,

@@ -10,7 +10,7 @@ use ndarray::{Array1, Array2};
 use numpy::{Complex64, PyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shake_core::substructure::{FrequencyPaths, OrderPaths};
+use shake_core::analysis::paths::{FrequencyPaths, OrderPaths};
 use shake_core::{Amplitude, Load, Model, OrderResponse, ResponseId};
 
 /// The response to one engine excitation against engine speed (see
@@ -205,7 +205,7 @@ impl PyOrderResponse {
     /// its FRFs (read and coupled with the GIL released).
     fn paths(&self, py: Python<'_>, receiver: &str) -> ShakeResult<PyPaths> {
         let p =
-            py.detach(|| shake_core::substructure::order_paths(&self.model, &self.r, receiver))?;
+            py.detach(|| shake_core::analysis::paths::order_paths(&self.model, &self.r, receiver))?;
         Ok(PyPaths::from(p))
     }
 
@@ -376,13 +376,13 @@ impl PyPaths {
             )
             .into());
         }
-        Ok(shake_core::substructure::rank(&self.contribution, at))
+        Ok(shake_core::analysis::paths::rank(&self.contribution, at))
     }
 
     /// `(n, n_paths + 1)` float64, percent: each path's share of the total,
     /// then the direct path's (the core's `share_percent`).
     fn share_percent<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        use shake_core::substructure::share_percent;
+        use shake_core::analysis::paths::share_percent;
         let (n, k) = self.contribution.dim();
         let shares = Array2::from_shape_fn((n, k + 1), |(i, p)| {
             let part = if p < k {

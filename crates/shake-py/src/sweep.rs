@@ -16,7 +16,7 @@
 
 use crate::error::ShakeError;
 use pyo3::prelude::*;
-use shake_core::{FrequencyResponse, Solver, SweepOptions};
+use shake_core::{FrequencyResponse, ResponseSolver, SweepOptions};
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -33,16 +33,13 @@ pub type Control<'a> = &'a (dyn Fn(usize) -> ControlFlow<()> + Sync);
 /// that raises (the exception is returned as is).
 pub fn sweep(
     py: Python<'_>,
-    solver: &Solver,
+    solver: &ResponseSolver,
     frequency_hz: Vec<f64>,
     options: SweepOptions,
 ) -> PyResult<FrequencyResponse> {
     interruptible(py, |control| {
         shake_core::check_frequencies(&frequency_hz)?;
-        let labels = solver.outputs().labels().clone();
-        let mut r = FrequencyResponse::try_zeros(frequency_hz, labels)?;
-        solver.sweep_into_controlled(&mut r, options, control)?;
-        Ok(r)
+        solver.sweep_controlled(&frequency_hz, options, control)
     })
 }
 

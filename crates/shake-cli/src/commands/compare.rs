@@ -13,7 +13,7 @@ use crate::plot::{self, Figure, Panel};
 use crate::report::{report_file, write_report_file, Report, Table, REPORT_FILE};
 use shake_core::exchange::uff58::Uff58;
 use shake_core::{
-    Comparison, ComparisonRow, FrequencyResponse, InputKind, ResponseId, Solver, Swept,
+    Comparison, ComparisonRow, FrequencyResponse, InputKind, ResponseId, ResponseSolver, Swept,
 };
 
 /// Responses shown by default: seat tracks and body accelerations.
@@ -86,11 +86,11 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
     };
     // Sweep each model here first, so a failure names the model it is in
     // and the overlay plots have their data.
-    let sa = a.model.solver();
+    let sa = super::response_solver(&a)?;
     let ra = sweep(&a, &sa, &freqs, args.sweep.serial)?;
     let mut swept_variants = Vec::with_capacity(n);
     for v in &variants {
-        let solver = v.model.solver();
+        let solver = super::response_solver(v)?;
         let r = sweep(v, &solver, &freqs, args.sweep.serial)?;
         swept_variants.push((solver, r));
     }
@@ -508,7 +508,11 @@ fn overlays(
 }
 
 /// A loaded model's sweep, for [`shake_core::compare_sweeps`].
-fn swept<'a>(m: &'a Loaded, solver: &'a Solver, response: &'a FrequencyResponse) -> Swept<'a> {
+fn swept<'a>(
+    m: &'a Loaded,
+    solver: &'a ResponseSolver,
+    response: &'a FrequencyResponse,
+) -> Swept<'a> {
     Swept {
         name: m.model.name(),
         solver,

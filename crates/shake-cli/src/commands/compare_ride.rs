@@ -52,7 +52,7 @@ fn side<'a>(
     for &v in speeds_m_s {
         shake_core::ride::spectral::input_psd(&layout, road, v, grid, coh).map_err(option_error)?;
     }
-    let solver = loaded.model.solver();
+    let solver = super::response_solver(loaded)?;
     let frf = sweep(loaded, &solver, grid, serial)?;
     let s = RideSpeedSweep::new(&frf, &layout, road, speeds_m_s, coh, w).map_err(option_error)?;
     let rows = super::ride::sweep_rows(&s, speeds_kmh);

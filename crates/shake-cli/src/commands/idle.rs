@@ -243,7 +243,6 @@ pub fn idle(args: &IdleArgs) -> Result<String> {
     args.format.check_out(args.out.is_some())?;
     let report_target = report_file(args.report.as_deref())?;
     let loaded = load_model_at(&args.model, &args.operating_point)?;
-    super::note_rigid_body(&loaded, "idle");
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
         Some(dir) => Some(OutputDir::create(

@@ -38,7 +38,7 @@ pub use study::{study, StudyArgs, STUDY_AFTER_HELP};
 
 use crate::error::{CliError, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use shake_core::{FrequencyResponse, Model, Solver, SweepOptions};
+use shake_core::{FrequencyResponse, Model, ResponseSolver, SweepOptions};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -169,17 +169,11 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
     })
 }
 
-/// Tells the user (standard error) that `command` answers with the rigid
-/// body of a model whose body is also given by FRFs, and where the coupled
-/// answer is.
-pub fn note_rigid_body(loaded: &Loaded, command: &str) {
-    if loaded.model.frf_body().is_some() {
-        crate::quiet::warn(&format!(
-            "note: {}: `{command}` uses the model's rigid body; its body's FRFs (body.frf) are \
-             coupled by `shake-cli paths`",
-            loaded.source
-        ));
-    }
+/// The frequency-response solver of a loaded model: coupled with its
+/// body's FRFs when the model file gives `body.frf` (the file read here),
+/// else assembled; an error names the model's source.
+pub fn response_solver(loaded: &Loaded) -> Result<ResponseSolver> {
+    ResponseSolver::of(&loaded.model).map_err(|e| CliError::core(&loaded.source, e))
 }
 
 /// The input error of a result `--format uff58` cannot hold (an abscissa
@@ -192,7 +186,7 @@ pub fn uff_error(source: &str, e: shake_core::ArgumentError) -> CliError {
 /// Sweeps `freqs`, with a progress bar on long sweeps when stderr is a terminal.
 pub fn sweep(
     loaded: &Loaded,
-    solver: &Solver,
+    solver: &ResponseSolver,
     freqs: &[f64],
     serial: bool,
 ) -> Result<FrequencyResponse> {
@@ -215,7 +209,10 @@ pub fn sweep(
         bar
     });
     let result = match &bar {
-        Some(bar) => solver.sweep_with_progress(freqs, options, &|n| bar.inc(n as u64)),
+        Some(bar) => solver.sweep_controlled(freqs, options, &|n| {
+            bar.inc(n as u64);
+            std::ops::ControlFlow::Continue(())
+        }),
         None => solver.sweep(freqs, options),
     };
     if let Some(bar) = bar {

@@ -1,6 +1,6 @@
 //! `shake-cli paths MODEL --receiver NAME`: the transfer paths of an
 //! engine-order response through a body given by its FRFs
-//! ([`shake_core::substructure::order_paths`]): per mount or link and VCS
+//! ([`shake_core::analysis::paths::order_paths`]): per mount or link and VCS
 //! direction, its part of the receiver's acceleration, ranked at the idle
 //! speed, with the coupled and blocked interface forces. The body's FRFs
 //! are read once, at the sweep's and the idle speed's frequencies.
@@ -14,7 +14,7 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::substructure::{order_paths_with, read_body, share_percent, OrderPaths};
+use shake_core::analysis::paths::{order_paths_with, read_body, share_percent, OrderPaths};
 use std::fmt::Write as _;
 
 /// Header of `paths.csv`.

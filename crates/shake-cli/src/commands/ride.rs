@@ -169,7 +169,7 @@ pub fn ride(args: &RideArgs) -> Result<String> {
         )?),
         None => None,
     };
-    let solver = loaded.model.solver();
+    let solver = super::response_solver(&loaded)?;
     // The road's band first: a grid outside it fails before the sweep.
     let layout = loaded.model.wheel_layout();
     for &v in &speeds_m_s {

@@ -20,7 +20,6 @@ use shake_core::{FrequencyResponse, InputKind, ResponseId};
 /// Runs `shake-cli run`.
 pub fn run(args: &RunArgs) -> Result<String> {
     let loaded = load_model_at(&args.model, &args.operating_point)?;
-    super::note_rigid_body(&loaded, "run");
     if loaded.model.input_names().is_empty() {
         // A powertrain-only model (mounts on rigid ground) has no road inputs.
         return Err(CliError::Input(format!(
@@ -35,7 +34,7 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let freqs = grid.points();
     // Locked and checked before the work, so a run that cannot write fails at once.
     let mut dir = OutputDir::create(&args.out, "run", &loaded.inputs)?;
-    let solver = loaded.model.solver();
+    let solver = super::response_solver(&loaded)?;
     let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
 
     let requests: Vec<(ResponseId, usize)> = r
@@ -47,7 +46,8 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let options = shake_core::SweepOptions {
         parallel: !args.sweep.serial,
     };
-    let peaks: Vec<PeakRow> = shake_core::find_peaks(&solver, &r, &requests, band.tuple(), options)
+    let peaks: Vec<PeakRow> = solver
+        .find_peaks(&r, &requests, band.tuple(), options)
         .map_err(|e| CliError::core(&loaded.source, e))?
         .into_iter()
         .zip(&requests)
@@ -207,8 +207,9 @@ fn plots(
         report.figure(&fig, "Frequency (Hz)", scale);
     }
 
-    // A model without a body (powertrain-only) has no body accelerations.
-    if loaded.model.body().is_some() {
+    // A model without a body (powertrain-only), or with one given by its
+    // FRFs, has no body DOFs.
+    if has_body_dofs(r) {
         let body = [(BODY_Z, "bounce"), (BODY_RX, "roll"), (BODY_RY, "pitch")];
         // One row per body DOF, one column per input group.
         let panels = body
@@ -300,6 +301,11 @@ fn peaks_table(r: &FrequencyResponse, peaks: &[PeakRow], band: Band) -> Table {
     }
 }
 
+/// Whether `r` has the rigid body's DOFs (bounce, roll, pitch).
+fn has_body_dofs(r: &FrequencyResponse) -> bool {
+    r.labels.dofs.get(BODY_Z).map(String::as_str) == Some("body.z")
+}
+
 /// The peak table: seat tracks and body bounce, per input.
 fn peak_table(
     loaded: &Loaded,
@@ -319,10 +325,9 @@ fn peak_table(
     let seat = peaks
         .iter()
         .filter(|p| matches!(p.response, ResponseId::SeatTrack(_)));
-    let body = peaks.iter().filter(|p| {
-        r.labels.dofs.get(BODY_Z).map(String::as_str) == Some("body.z")
-            && p.response == ResponseId::Acceleration(BODY_Z)
-    });
+    let body = peaks
+        .iter()
+        .filter(|p| has_body_dofs(r) && p.response == ResponseId::Acceleration(BODY_Z));
     let shown: Vec<&PeakRow> = seat.chain(body).collect();
     let names: Vec<String> = shown.iter().map(|p| p.response.name(&r.labels)).collect();
     let wr = names.iter().map(String::len).max().unwrap_or(0).max(8);

@@ -383,7 +383,10 @@ fn several_variants_each_against_a() {
         .iter()
         .map(|m| m.frequency_response(&f).unwrap())
         .collect();
-    let solvers: Vec<_> = models.iter().map(|m| m.solver()).collect();
+    let solvers: Vec<_> = models
+        .iter()
+        .map(|m| shake_core::ResponseSolver::from(m.solver()))
+        .collect();
     let swept = |k: usize| shake_core::Swept {
         name: models[k].name(),
         solver: &solvers[k],

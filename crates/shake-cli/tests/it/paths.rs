@@ -67,17 +67,32 @@ fn paths_of_the_rigid_body_as_frfs_sum_to_the_assembled_idle_response() {
         ]
     );
     assert_svg(&t.path().join("out/paths.svg"));
-    let idle = shake(
-        t.path(),
-        &[&["idle", "car.yaml", "--out", "idle"][..], &grid[..]].concat(),
-    );
-    assert_eq!(idle.code, 0, "{}", idle.stderr);
-    assert!(
-        idle.stderr.contains("uses the model's rigid body"),
-        "{}",
-        idle.stderr
-    );
+    // idle on the assembled example, and on the model whose body is its
+    // FRFs (coupled): every response of the coupled table is the
+    // assembled one's
+    for (model, out) in [("example:sedan-hem", "idle"), ("car.yaml", "idle_coupled")] {
+        let idle = shake(
+            t.path(),
+            &[&["idle", model, "--out", out][..], &grid[..]].concat(),
+        );
+        assert_eq!(idle.code, 0, "{}", idle.stderr);
+        assert!(!idle.stderr.contains("rigid body"), "{}", idle.stderr);
+    }
     let order = Csv::read(&t.path().join("idle/order.csv"));
+    let coupled = Csv::read(&t.path().join("idle_coupled/order.csv"));
+    assert!(coupled.rows.len() > 40 * 41, "{}", coupled.rows.len());
+    for row in &coupled.rows {
+        let (rpm, response) = (&row[coupled.col("rpm")], &row[coupled.col("response")]);
+        let a = order.num(
+            order.row(&[("rpm", rpm), ("response", response)]),
+            "magnitude",
+        );
+        let b = coupled.num(row, "magnitude");
+        assert!(
+            (a - b).abs() <= 1e-9 * a.max(1e-30),
+            "{response} at {rpm} rpm: {a} against {b}"
+        );
+    }
     let paths = Csv::read(&t.path().join("out/paths.csv"));
     let forces = Csv::read(&t.path().join("out/interface_forces.csv"));
     for rpm in ["600", "990", "1800"] {
@@ -306,4 +321,104 @@ fn a_what_if_recoupled_to_the_same_frfs_is_the_edited_model_file() {
             ),
         ],
     );
+}
+
+#[test]
+fn run_compare_and_ride_of_a_body_given_by_frfs_are_the_assembled_models() {
+    let t = coupled_model();
+    // on the FRFs' own grid: no interpolation
+    let freq = ["--freq", "10:60:0.25"];
+    for (model, out) in [("example:sedan-hem", "a"), ("car.yaml", "c")] {
+        let r = shake(
+            t.path(),
+            &[&["run", model, "--out", out][..], &freq[..]].concat(),
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+    }
+    let a = Csv::read(&t.path().join("a/frf.csv"));
+    let c = Csv::read(&t.path().join("c/frf.csv"));
+    // the powertrain's DOFs, the seat, the mounts and the resultant: 6
+    // inputs (4 wheels, 2 excitations) at 201 frequencies
+    assert!(c.rows.len() > 201 * 6 * 40, "{}", c.rows.len());
+    for row in &c.rows {
+        let key = |k: &str| &row[c.col(k)];
+        let (f, response, input) = (key("frequency_hz"), key("response"), key("input"));
+        let want = a.row(&[
+            ("frequency_hz", f),
+            ("response", response),
+            ("input", input),
+        ]);
+        for part in ["real", "imag"] {
+            let (x, y) = (a.num(want, part), c.num(row, part));
+            let scale = a.num(want, "magnitude");
+            assert!(
+                (x - y).abs() <= 1e-9 * scale,
+                "{response} {input} {f} Hz {part}: {x} against {y}"
+            );
+        }
+    }
+    // peaks refined between the FRFs' points, where they are interpolated
+    let (pa, pc) = (
+        Csv::read(&t.path().join("a/peaks.csv")),
+        Csv::read(&t.path().join("c/peaks.csv")),
+    );
+    for input in ["LF", "RF", "LR", "RR"] {
+        let key = [("response", "accel:seat.driver"), ("input", input)];
+        let (x, y) = (
+            pa.num(pa.row(&key), "magnitude"),
+            pc.num(pc.row(&key), "magnitude"),
+        );
+        assert!((x - y).abs() < 2e-3 * x, "{input}: {x} against {y}");
+    }
+    // the comparison of the two: the same peaks
+    let r = shake(
+        t.path(),
+        &[
+            &[
+                "compare",
+                "car.yaml",
+                "example:sedan-hem",
+                "--no-idle",
+                "--json",
+            ][..],
+            &freq[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let rows = v["variants"][0]["peaks"].as_array().unwrap();
+    assert!(!rows.is_empty());
+    for row in rows {
+        let change = row["magnitude_change_percent"].as_f64().unwrap();
+        assert!(change.abs() < 1.0, "{row}");
+    }
+    // ride through the body's road FRFs: the assembled a_w
+    let ride = |model: &str| {
+        let r = shake(
+            t.path(),
+            &[
+                &["ride", model, "--speed-kmh", "60", "--road", "C", "--json"][..],
+                &freq[..],
+            ]
+            .concat(),
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        serde_json::from_str::<serde_json::Value>(&r.stdout).unwrap()
+    };
+    let (x, y) = (ride("example:sedan-hem"), ride("car.yaml"));
+    let aw = |v: &serde_json::Value| v["results"][0]["weighted_rms"].as_f64().unwrap();
+    assert!((aw(&x) - aw(&y)).abs() < 1e-9 * aw(&x), "{x} against {y}");
+    // a grid outside the FRFs is refused, naming the file, and writes nothing
+    let bad = shake(
+        t.path(),
+        &["run", "car.yaml", "--freq", "5:60:0.25", "--out", "bad"],
+    );
+    assert_eq!(bad.code, 2, "{}", bad.stderr);
+    assert!(
+        bad.stderr.contains("outside the FRFs of") && bad.stderr.contains("body.csv"),
+        "{}",
+        bad.stderr
+    );
+    assert!(!t.path().join("bad").exists());
 }

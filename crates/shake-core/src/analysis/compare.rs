@@ -4,13 +4,14 @@
 //! model (a) against the 14-DOF hydraulic one (b) is such a table (see
 //! the repository's docs/theory.md).
 
-use super::peak::{find_peaks, Peak};
+use super::peak::Peak;
+use super::ResponseSolver;
 use crate::error::ArgumentError;
 use crate::error::Error;
 use crate::frequency::check_frequencies;
 use crate::model::Model;
 use crate::response::{FrequencyResponse, ResponseId};
-use crate::solve::{Solver, SweepOptions};
+use crate::solve::SweepOptions;
 
 /// One response and input of a comparison.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +87,7 @@ pub struct Swept<'a> {
     /// Model name.
     pub name: &'a str,
     /// The model's solver (peaks are refined with it).
-    pub solver: &'a Solver,
+    pub solver: &'a ResponseSolver,
     /// The sweep, frequencies ascending.
     pub response: &'a FrequencyResponse,
 }
@@ -169,8 +170,8 @@ fn compare_sweeps_with(
             .flat_map(|p| (0..inputs).map(move |i| (side(p), i)))
             .collect()
     };
-    let peaks_a = find_peaks(a.solver, ra, &requests(|p| p.0), band, options)?;
-    let peaks_b = find_peaks(b.solver, rb, &requests(|p| p.1), band, options)?;
+    let peaks_a = a.solver.find_peaks(ra, &requests(|p| p.0), band, options)?;
+    let peaks_b = b.solver.find_peaks(rb, &requests(|p| p.1), band, options)?;
     let rows = requests(|p| p.0)
         .into_iter()
         .zip(peaks_a.into_iter().zip(peaks_b))
@@ -195,7 +196,8 @@ fn compare_sweeps_with(
 }
 
 /// Compares `a` and `b` on `frequency_hz` (ascending), peaks in `band`
-/// (default: the whole grid): sweeps both, then [`compare_sweeps`].
+/// (default: the whole grid): sweeps both (each through its FRF body when
+/// it has one, [`ResponseSolver::of`]), then [`compare_sweeps`].
 pub fn compare(
     a: &Model,
     b: &Model,
@@ -204,7 +206,7 @@ pub fn compare(
     options: SweepOptions,
 ) -> Result<Comparison, Error> {
     check_frequencies(frequency_hz)?;
-    let (sa, sb) = (Solver::new(a), Solver::new(b));
+    let (sa, sb) = (ResponseSolver::of(a)?, ResponseSolver::of(b)?);
     let (ra, rb) = (
         sa.sweep(frequency_hz, options)?,
         sb.sweep(frequency_hz, options)?,

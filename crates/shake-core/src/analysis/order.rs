@@ -27,13 +27,14 @@
 //! The value at one rpm (an idle speed) is solved at exactly that rpm,
 //! never interpolated.
 
+use super::ResponseSolver;
 pub use crate::amplitude::Amplitude;
 use crate::error::{ArgumentError, Error, Hz};
 use crate::frequency::MAX_FREQUENCY_HZ;
 use crate::model::{Engine, Model, ENGINE_INPUTS};
 use crate::model_file::{ExcitationFile, TorqueAxisFile};
 use crate::response::{phase_deg, FrequencyResponse, InputKind, Labels, ResponseId};
-use crate::solve::{Solver, SweepOptions};
+use crate::solve::SweepOptions;
 use ndarray::Array2;
 use num_complex::Complex64;
 use std::ops::ControlFlow;
@@ -159,7 +160,7 @@ pub struct OrderResponse {
     /// The response per unit amplitude, one input per excitation (six per engine).
     unit: FrequencyResponse,
     /// The model restricted to the loads' inputs.
-    solver: Solver,
+    solver: ResponseSolver,
 }
 
 impl OrderResponse {
@@ -296,7 +297,7 @@ pub fn order_response(
 
 /// As [`order_response`], calling `control(n_done)` after each block of
 /// engine speeds solved; `Break` stops the sweep with [`Error::Interrupted`]
-/// (see [`Solver::sweep_into_controlled`]).
+/// (see [`ResponseSolver::sweep_controlled`]).
 pub fn order_response_controlled(
     model: &Model,
     rpm: &[f64],
@@ -456,7 +457,7 @@ pub fn order_response_of_loads(
             engine: engine.cloned(),
         });
     }
-    let solver = model.solver().for_inputs(&inputs);
+    let solver = ResponseSolver::of(model)?.for_model_inputs(&inputs)?;
     sweep(solver, rpm, order, sources, control)
 }
 
@@ -525,14 +526,14 @@ fn check_speeds(rpm: &[f64], order: f64) -> Result<(), ArgumentError> {
 /// Sweeps `solver` (the sources' inputs, in order: one per excitation, six
 /// per engine) over `order rpm / 60`.
 fn sweep(
-    solver: Solver,
+    solver: ResponseSolver,
     rpm: &[f64],
     order: f64,
     sources: Vec<Source>,
     control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
-    let labels = solver.outputs().labels();
+    let labels = solver.labels();
     let mut loads = Vec::with_capacity(sources.len());
     let mut weights = Vec::with_capacity(labels.input_kinds.len());
     for (k, Source { load, engine }) in sources.iter().enumerate() {
@@ -575,9 +576,7 @@ fn sweep(
         loads.push(values);
     }
     let frequency_hz: Vec<f64> = rpm.iter().map(|r| order * r / 60.0).collect();
-    solver.check_grid(&frequency_hz)?;
-    let mut unit = FrequencyResponse::try_zeros(frequency_hz.clone(), labels.clone())?;
-    solver.sweep_into_controlled(&mut unit, SweepOptions::default(), control)?;
+    let unit = solver.sweep_controlled(&frequency_hz, SweepOptions::default(), control)?;
     let first = &loads[0];
     Ok(OrderResponse {
         rpm: rpm.to_vec(),

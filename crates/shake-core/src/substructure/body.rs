@@ -9,7 +9,7 @@ use crate::error::{ArgumentError, Error, SolveError};
 use crate::frequency::check_frequencies;
 use crate::model::{DofKind, Model, RigidBody};
 use nalgebra::{DMatrix, Vector3};
-use ndarray::Array3;
+use ndarray::{Array3, Axis};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 
@@ -41,6 +41,36 @@ impl BodyFrf {
     /// Road inputs given (0: engine excitations only).
     pub fn n_road(&self) -> usize {
         self.interface_road.dim().2
+    }
+
+    /// These FRFs at `frequency_hz`, within this body's frequencies
+    /// (`source` names them in the error): linear interpolation of real
+    /// and imaginary parts between the neighbouring frequencies, as
+    /// [`super::FrfTable::body`] reads a table.
+    pub fn resampled(&self, frequency_hz: &[f64], source: &str) -> Result<Self, ArgumentError> {
+        super::frf_table::check_within(&self.frequency_hz, frequency_hz, source)?;
+        let at = |a: &Array3<Complex64>| {
+            let (_, rows, cols) = a.dim();
+            let mut out = Array3::zeros((frequency_hz.len(), rows, cols));
+            for (i, &f) in frequency_hz.iter().enumerate() {
+                let (lo, hi, t) = super::frf_table::bracket(&self.frequency_hz, f);
+                let (x, y) = (a.index_axis(Axis(0), lo), a.index_axis(Axis(0), hi));
+                out.index_axis_mut(Axis(0), i)
+                    .zip_mut_with(&x, |o, &v| *o = v * (1.0 - t));
+                out.index_axis_mut(Axis(0), i)
+                    .zip_mut_with(&y, |o, &v| *o += v * t);
+            }
+            out
+        };
+        Ok(Self {
+            frequency_hz: frequency_hz.to_vec(),
+            interface: self.interface.clone(),
+            receivers: self.receivers.clone(),
+            interface_receptance: at(&self.interface_receptance),
+            receiver_receptance: at(&self.receiver_receptance),
+            interface_road: at(&self.interface_road),
+            receiver_road: at(&self.receiver_road),
+        })
     }
 
     /// shake's own body of `model` as FRFs at `frequency_hz`: the rigid

@@ -39,6 +39,9 @@ pub struct Coupled {
     /// `(n_f, 3 n_c, n_in)`: each connector's force on the body, VCS, N per
     /// unit input.
     pub interface_force: Array3<Complex64>,
+    /// `(n_f, 3 n_c, n_in)`: the body-side displacement of each
+    /// connector's point, VCS, m per unit input: `Y_ii g + H_i z`.
+    pub interface_displacement: Array3<Complex64>,
     /// `(n_f, r, n_in)`: each receiver's displacement (its unit) per unit input.
     pub receiver: Array3<Complex64>,
     /// `(n_f, 3 n_c, n_in)`: the blocked forces, N per unit input: each
@@ -190,6 +193,7 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
         connectors: bushes.iter().map(|b| b.name.to_string()).collect(),
         powertrain: Array3::zeros((nf, 6, n_in)),
         interface_force: Array3::zeros((nf, ni, n_in)),
+        interface_displacement: Array3::zeros((nf, ni, n_in)),
         receiver: Array3::zeros((nf, body.receivers.len(), n_in)),
         blocked_force: Array3::zeros((nf, ni, n_in)),
         transfer: Array3::zeros((nf, body.receivers.len(), ni)),
@@ -297,6 +301,24 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
             }
             for k in 0..ni {
                 out.interface_force[[i, k, j]] = b[(6 + k, j)];
+            }
+        }
+        for (ca, c) in connectors.iter().enumerate() {
+            for x in 0..3 {
+                for j in 0..n_in {
+                    let mut u = if j < n_road {
+                        body.interface_road[[i, row(c, x), j]]
+                    } else {
+                        zero
+                    };
+                    for (cb, d) in connectors.iter().enumerate() {
+                        for z in 0..3 {
+                            u += body.interface_receptance[[i, row(c, x), row(d, z)]]
+                                * out.interface_force[[i, 3 * cb + z, j]];
+                        }
+                    }
+                    out.interface_displacement[[i, 3 * ca + x, j]] = u;
+                }
             }
         }
         for r in 0..body.receivers.len() {

@@ -536,20 +536,7 @@ impl FrfTable {
         reciprocal: bool,
         frequency_hz: &[f64],
     ) -> Result<BodyFrf, ArgumentError> {
-        crate::frequency::check_frequencies(frequency_hz)?;
-        let (lo, hi) = (
-            self.frequency_hz[0],
-            *self.frequency_hz.last().expect("2 or more"),
-        );
-        if let Some(f) = frequency_hz.iter().find(|&&f| f < lo || f > hi) {
-            return Err(ArgumentError::new(
-                "frequency_hz",
-                format!(
-                    "{f} Hz is outside the FRFs of {} ({lo} to {hi} Hz): choose a grid within it",
-                    self.source
-                ),
-            ));
-        }
+        check_within(&self.frequency_hz, frequency_hz, &self.source)?;
         let axes = ["x", "y", "z"];
         let interface_ends: Vec<End> = interface
             .iter()
@@ -650,16 +637,43 @@ impl FrfTable {
     }
 }
 
+/// Checks `frequency_hz` ([`crate::frequency::check_frequencies`]) and
+/// that it lies within `grid` (ascending, 2 or more), the FRFs of `source`.
+pub(super) fn check_within(
+    grid: &[f64],
+    frequency_hz: &[f64],
+    source: &str,
+) -> Result<(), ArgumentError> {
+    crate::frequency::check_frequencies(frequency_hz)?;
+    let (lo, hi) = (grid[0], *grid.last().expect("2 or more"));
+    match frequency_hz.iter().find(|&&f| f < lo || f > hi) {
+        Some(f) => Err(ArgumentError::new(
+            "frequency_hz",
+            format!(
+                "{f} Hz is outside the FRFs of {source} ({lo} to {hi} Hz): choose a grid within it"
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// `values` (at `grid`) at `f` within the grid: linear in the real and
 /// imaginary parts between the neighbouring points.
 fn interpolate(grid: &[f64], values: &[Complex64], f: f64) -> Complex64 {
+    let (a, b, t) = bracket(grid, f);
+    values[a] * (1.0 - t) + values[b] * t
+}
+
+/// The neighbours `a <= b` of `f` in `grid` (ascending, `f` within it) and
+/// the weight `t` of `b`: linear interpolation is `(1 - t) v_a + t v_b`
+/// (`t = 0` at a grid point).
+pub(super) fn bracket(grid: &[f64], f: f64) -> (usize, usize, f64) {
     let k = grid.partition_point(|&g| g < f);
     if k < grid.len() && grid[k] == f {
-        return values[k];
+        return (k, k, 0.0);
     }
     let (a, b) = (k - 1, k);
-    let t = (f - grid[a]) / (grid[b] - grid[a]);
-    values[a] * (1.0 - t) + values[b] * t
+    (a, b, (f - grid[a]) / (grid[b] - grid[a]))
 }
 
 /// Named points of a body's FRFs: (connector or receiver, point) pairs.

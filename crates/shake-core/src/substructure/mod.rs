@@ -37,19 +37,16 @@
 //! `+g`) hold exactly, so with the body's FRFs taken from shake's own rigid
 //! body ([`BodyFrf::of_model`]) the coupled result is the assembled
 //! full-vehicle model's; and the receiver response is exactly the sum of
-//! its paths ([`Coupled::path`]): `Y_ri[:, c, axis] g_c,axis` per connector
+//! its paths ([`Coupled::path`]; the paths' tables are [`crate::analysis::paths`]): `Y_ri[:, c, axis] g_c,axis` per connector
 //! and axis, plus the road's direct path `H_r z` through the suspension.
 //! The derivation is in the repository's docs/substructuring.md.
 
 mod body;
 mod coupling;
 pub mod frf_table;
-mod paths;
+mod solver;
 
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
-pub use paths::{
-    frequency_paths, order_paths, order_paths_with, rank, read_body, share_percent, FrequencyPaths,
-    OrderPaths, DIRECTIONS,
-};
+pub use solver::CoupledSolver;

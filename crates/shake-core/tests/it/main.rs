@@ -54,6 +54,7 @@ mod study_sensitivity;
 mod study_static;
 mod study_tornado;
 mod substructure;
+mod substructure_response;
 mod substructure_uff;
 mod sweep_control;
 mod units_frames;

@@ -13,7 +13,7 @@ use std::f64::consts::TAU;
 /// sedan-hem with every kind of connector direction the interface carries:
 /// the lumped hydraulic mount (its fluid DOF), viscous and loss-factor
 /// rubber, a link with a loss factor, and two excitations on the powertrain.
-fn model() -> Model {
+pub fn model() -> Model {
     let text = shake_core::example_yaml("sedan-hem").unwrap();
     let text = text.replace(
         "    stiffness: [100.0e+3, 80.0e+3, 180.0e+3]\n    damping: [60.0, 60.0, 100.0]",
@@ -545,6 +545,16 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
 /// `m` with its body given by FRFs: the rigid body written as a CSV table
 /// in a directory of its own, the model's `body.frf` pointing at it.
 fn with_frf_body(m: &Model, f: &[f64], name: &str) -> (Model, std::path::PathBuf) {
+    with_frf_body_and_road(m, f, name, false)
+}
+
+/// As `with_frf_body`, with the body's road FRFs (`body.road`) when `road`.
+pub fn with_frf_body_and_road(
+    m: &Model,
+    f: &[f64],
+    name: &str,
+    road: bool,
+) -> (Model, std::path::PathBuf) {
     use shake_core::model_file::PointName;
     let dir = std::env::temp_dir().join(format!("shake-paths-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -557,13 +567,18 @@ fn with_frf_body(m: &Model, f: &[f64], name: &str) -> (Model, std::path::PathBuf
     }
     body.receivers
         .insert("driver".into(), PointName("seat".into()));
+    if road {
+        for w in m.wheels() {
+            body.road.insert(w.name.clone(), PointName("road".into()));
+        }
+    }
     let model = Model::from_file_in(file, Some(&dir)).unwrap();
     (model, dir)
 }
 
 #[test]
 fn order_paths_sum_to_the_coupled_response_which_is_the_assembled_one() {
-    use shake_core::substructure::order_paths;
+    use shake_core::analysis::paths::order_paths;
     use shake_core::{Amplitude, Load};
     let m = model();
     let rpm: Vec<f64> = (0..50).map(|i| 600.0 + 60.0 * i as f64).collect();
@@ -721,7 +736,7 @@ fn a_model_file_body_given_by_frfs_is_checked_field_by_field() {
 
 #[test]
 fn frequency_paths_with_the_road_sum_to_the_assembled_response() {
-    use shake_core::substructure::frequency_paths;
+    use shake_core::analysis::paths::frequency_paths;
     let m = model();
     let f: Vec<f64> = (0..60).map(|i| 2.0 + 0.75 * i as f64).collect();
     let full = m.frequency_response(&f).unwrap();

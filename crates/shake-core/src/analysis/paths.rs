@@ -5,12 +5,12 @@
 //!
 //! Invariant: at each engine speed the paths sum to the coupled response
 //! exactly (the road's direct path is zero for engine excitations), since
-//! the coupled response is formed as that sum ([`super::Coupled::path`]).
+//! the coupled response is formed as that sum ([`Coupled::path`]).
 
-use super::{couple, BodyFrf, Coupled, FrfTable};
-use crate::analysis::{OrderResponse, DEFAULT_EXCITATION};
+use super::{OrderResponse, DEFAULT_EXCITATION};
 use crate::error::{ArgumentError, Error};
 use crate::model::Model;
+use crate::substructure::{couple, BodyFrf, Coupled, FrfTable};
 use ndarray::Array2;
 use num_complex::Complex64;
 use std::f64::consts::TAU;

@@ -1,0 +1,342 @@
+//! A model whose body is given by FRFs, answered as the assembled model is:
+//! a [`FrequencyResponse`] with the same response names and units
+//! (`accel:seat.<receiver>`, `force:mount.<name>.<axis>`, deflections,
+//! the resultant on the body), and refined peaks of it, so every analysis
+//! that reads a frequency response (run, compare, the order response of
+//! idle, studies) reads the coupled one unchanged.
+//!
+//! The body's FRFs are read once, on the file's own frequencies; each
+//! sweep interpolates them onto its grid ([`BodyFrf::resampled`]) in blocks
+//! and couples ([`couple`]). What the coupled system has: the powertrain's
+//! six DOFs (no body, wheel or fluid DOFs: the fluid is condensed into
+//! each hydraulic mount's stiffness), the receivers as seat tracks
+//! (vertical acceleration, `-w^2` times the receiver displacement), per
+//! mount its force on the body (VCS and mount axes), its deflection
+//! (powertrain side minus body side, mount axes) and its point's body-side
+//! motion, per link its force and deflection, and the resultant force and
+//! moment on the body about the model's body CoG. Invariant: with the
+//! body's FRFs made from shake's own rigid body, every one of them equals
+//! the assembled model's.
+
+use super::{couple, BodyFrf, Coupled, FrfTable};
+use crate::element::kinematics;
+use crate::error::{ArgumentError, Error};
+use crate::model::{Model, POWERTRAIN};
+use crate::response::{layout, FrequencyResponse, InputKind, Labels, ResponseId};
+use crate::solve::{Solver, BLOCK};
+use nalgebra::{Matrix3, Matrix3x6, Vector3};
+use num_complex::Complex64;
+use std::f64::consts::TAU;
+use std::ops::ControlFlow;
+use std::sync::Arc;
+
+/// A connector's fixed geometry: its powertrain point's kinematics, its
+/// axes (columns u, v, w; a link's x along it) and its lever about the
+/// body's CoG (body-side point minus CoG, m).
+#[derive(Debug, Clone)]
+struct Frame {
+    kinematics: Matrix3x6<f64>,
+    axes: Matrix3<f64>,
+    lever: Vector3<f64>,
+}
+
+/// The powertrain on its mounts coupled to a body given by FRFs, ready to
+/// sweep (the module docs).
+#[derive(Debug, Clone)]
+pub struct CoupledSolver {
+    model: Model,
+    /// The FRF file, as errors name it.
+    source: String,
+    /// The body on the file's own frequencies.
+    body: Arc<BodyFrf>,
+    labels: Labels,
+    /// The coupled system's inputs kept, in order (indices among the
+    /// road inputs, if given, then the excitations).
+    inputs: Vec<usize>,
+    frames: Vec<Frame>,
+    /// The assembled model's solver: its checks of the mounts' measured
+    /// tables and data ranges against a grid.
+    checks: Solver,
+}
+
+impl CoupledSolver {
+    /// Reads `model`'s FRF body (`body.frf`, [`Model::frf_body`]) once and
+    /// readies the coupling. Refused: a model whose body is not given by
+    /// FRFs; an FRF file that does not give what the model names.
+    pub fn new(model: &Model) -> Result<Self, Error> {
+        let spec = model.frf_body().ok_or_else(|| {
+            ArgumentError::new(
+                "model",
+                "its body is not given by FRFs (body.frf): solve it assembled",
+            )
+        })?;
+        let table = FrfTable::read(&spec.file)?;
+        let body = table.body(
+            &spec.interface,
+            &spec.receivers,
+            &spec.road,
+            spec.reciprocal,
+            table.frequency_hz(),
+        )?;
+        Self::with_body(model, Arc::new(body), &spec.file.display().to_string())
+    }
+
+    /// The coupling of `model` with a body already read (a variant of the
+    /// model, as in a study or a "what if", shares the body); `source`
+    /// names the body's FRFs in errors.
+    pub fn with_body(model: &Model, body: Arc<BodyFrf>, source: &str) -> Result<Self, Error> {
+        // The refusals of `couple` (rotational rates, excitations on the
+        // body, missing interface points) at once, on one frequency.
+        // A singular first frequency is no refusal.
+        match couple(model, &body.resampled(&body.frequency_hz[..1], source)?) {
+            Ok(_) | Err(Error::Solve(_)) => {}
+            Err(e) => return Err(e),
+        }
+        let n_wheels = model.wheels().len();
+        let n_road = body.n_road();
+        let kinds = InputKind::of(model);
+        let names = model.input_names();
+        let model_inputs: Vec<usize> =
+            (if n_road > 0 { 0 } else { n_wheels }..names.len()).collect();
+        let all = crate::response::labels_of(model);
+        let labels = Labels {
+            dofs: all.dofs[POWERTRAIN].to_vec(),
+            dof_kinds: all.dof_kinds[POWERTRAIN].to_vec(),
+            inputs: model_inputs.iter().map(|&k| names[k].clone()).collect(),
+            input_kinds: model_inputs.iter().map(|&k| kinds[k]).collect(),
+            seat_tracks: body.receivers.clone(),
+            ..all
+        };
+        let cog = model.body().map_or(model.powertrain().cog, |b| b.cog);
+        let mut frames: Vec<Frame> = model
+            .mounts()
+            .iter()
+            .map(|m| (m.position, m.axes))
+            .chain(model.links().iter().map(|l| {
+                let x = l.direction;
+                (l.body_point, Matrix3::from_columns(&[x, x, x]))
+            }))
+            .map(|(point, axes)| Frame {
+                kinematics: Matrix3x6::zeros(),
+                axes,
+                lever: point - cog,
+            })
+            .collect();
+        let bushes = crate::exchange::bushing::bushes_of(model);
+        for (frame, bush) in frames.iter_mut().zip(&bushes) {
+            let t = kinematics::powertrain_point(model, &bush.powertrain_point);
+            frame.kinematics = Matrix3x6::from_fn(|r, q| t[(r, POWERTRAIN.start + q)]);
+        }
+        Ok(Self {
+            model: model.clone(),
+            source: source.to_string(),
+            inputs: (0..labels.inputs.len()).collect(),
+            labels,
+            body,
+            frames,
+            checks: Solver::new(model),
+        })
+    }
+
+    /// This coupling for `model` (a variant of its model: other mounts),
+    /// the body shared.
+    pub fn with_model(&self, model: &Model) -> Result<Self, Error> {
+        let mut s = Self::with_body(model, self.body.clone(), &self.source)?;
+        s.select(self.inputs.clone());
+        Ok(s)
+    }
+
+    /// The body's FRFs on the file's own frequencies.
+    pub fn body(&self) -> &BodyFrf {
+        &self.body
+    }
+
+    /// The labels of this solver's results.
+    pub fn labels(&self) -> &Labels {
+        &self.labels
+    }
+
+    /// This solver with the model's inputs `model_inputs` alone (indices
+    /// among the model's wheels, then excitations), in that order. A
+    /// wheel's road input needs the body's road FRFs (`body.road`).
+    pub fn for_model_inputs(&self, model_inputs: &[usize]) -> Result<Self, ArgumentError> {
+        let names = self.model.input_names();
+        let mut picked = Vec::with_capacity(model_inputs.len());
+        for &k in model_inputs {
+            let name = names.get(k).ok_or_else(|| {
+                ArgumentError::new("input", format!("input index {k} of {}", names.len()))
+            })?;
+            let at = self.labels.inputs.iter().position(|n| n == name);
+            picked.push(at.ok_or_else(|| {
+                ArgumentError::new(
+                    "input",
+                    format!(
+                        "`{name}` is no input of the coupled system: the road under a wheel \
+                         needs the body's road FRFs (body.road)"
+                    ),
+                )
+            })?);
+        }
+        let mut s = self.clone();
+        s.select(picked);
+        Ok(s)
+    }
+
+    /// Keeps the labels' inputs `picked` (indices into the current labels).
+    fn select(&mut self, picked: Vec<usize>) {
+        let labels = &mut self.labels;
+        labels.inputs = picked.iter().map(|&j| labels.inputs[j].clone()).collect();
+        labels.input_kinds = picked.iter().map(|&j| labels.input_kinds[j]).collect();
+        self.inputs = picked.iter().map(|&j| self.inputs[j]).collect();
+    }
+
+    /// Checks a grid: within the body's FRFs, and the model's own checks
+    /// (its mounts' measured tables, [`Solver::check_grid`]).
+    pub fn check_grid(&self, frequency_hz: &[f64]) -> Result<(), ArgumentError> {
+        self.checks.check_grid(frequency_hz)?;
+        super::frf_table::check_within(&self.body.frequency_hz, frequency_hz, &self.source)
+    }
+
+    /// The warnings of a grid outside the mounts' data
+    /// ([`Solver::outside_data`]).
+    pub fn outside_data(&self, frequency_hz: &[f64]) -> Vec<String> {
+        self.checks.outside_data(frequency_hz)
+    }
+
+    /// The coupled response at every frequency of `frequency_hz` (within
+    /// the body's FRFs), calling `control(n_done)` after each block of
+    /// [`BLOCK`] frequencies; `Break` stops with [`Error::Interrupted`].
+    pub fn sweep_controlled(
+        &self,
+        frequency_hz: &[f64],
+        control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    ) -> Result<FrequencyResponse, Error> {
+        self.check_grid(frequency_hz)?;
+        let mut r = FrequencyResponse::try_zeros(frequency_hz.to_vec(), self.labels.clone())?;
+        for (b, block) in frequency_hz.chunks(BLOCK).enumerate() {
+            let coupled = couple(&self.model, &self.body.resampled(block, &self.source)?)?;
+            self.write(&coupled, &mut r, b * BLOCK);
+            if control(block.len()).is_break() {
+                return Err(Error::Interrupted);
+            }
+        }
+        Ok(r)
+    }
+
+    /// [`CoupledSolver::sweep_controlled`] without control.
+    pub fn sweep(&self, frequency_hz: &[f64]) -> Result<FrequencyResponse, Error> {
+        self.sweep_controlled(frequency_hz, &|_| ControlFlow::Continue(()))
+    }
+
+    /// The coupled system's outputs of `c` into `r` from frequency index
+    /// `offset` on.
+    fn write(&self, c: &Coupled, r: &mut FrequencyResponse, offset: usize) {
+        let labels = &self.labels;
+        let n_mounts = labels.mounts.len();
+        let bushes = crate::exchange::bushing::bushes_of(&self.model);
+        let hydraulic: Vec<usize> = (0..n_mounts)
+            .filter(|&m| self.model.mounts()[m].is_hydraulic())
+            .collect();
+        for (i, &f) in c.frequency_hz.iter().enumerate() {
+            let at = offset + i;
+            let w2 = (TAU * f).powi(2);
+            for (jo, &j) in self.inputs.iter().enumerate() {
+                for q in 0..6 {
+                    r.displacement[[at, q, jo]] = c.powertrain[[i, q, j]];
+                }
+                for s in 0..labels.seat_tracks.len() {
+                    r.seat_track_acceleration[[at, s, jo]] = -w2 * c.receiver[[i, s, j]];
+                }
+                let q = nalgebra::Vector6::from_fn(|k, _| c.powertrain[[i, k, j]]);
+                let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
+                for (k, frame) in self.frames.iter().enumerate() {
+                    let vcs = |a: &ndarray::Array3<Complex64>| {
+                        Vector3::from_fn(|x, _| a[[i, 3 * k + x, j]])
+                    };
+                    let (g, u) = (vcs(&c.interface_force), vcs(&c.interface_displacement));
+                    let axes = frame.axes.map(|v| Complex64::new(v, 0.0));
+                    let deflection = axes.transpose()
+                        * (frame.kinematics.map(|v| Complex64::new(v, 0.0)) * q - u);
+                    let lever = frame.lever.map(|v| Complex64::new(v, 0.0));
+                    force += g;
+                    moment += lever.cross(&g);
+                    let conn = &mut r.connection;
+                    if k < n_mounts {
+                        let (local, side) = (axes.transpose() * g, axes.transpose() * u);
+                        for a in 0..3 {
+                            r.mount_force[[at, k, a, jo]] = g[a];
+                            let row = |o: usize| labels.mount_row(k, o + a);
+                            conn[[at, row(layout::FORCE), jo]] = local[a];
+                            conn[[at, row(layout::DEFLECTION), jo]] = deflection[a];
+                            conn[[at, row(layout::BODY_SIDE), jo]] = side[a];
+                        }
+                    } else {
+                        let l = k - n_mounts;
+                        for a in 0..3 {
+                            conn[[at, labels.link_row(l, a), jo]] = g[a];
+                        }
+                        let along = axes.column(0);
+                        conn[[at, labels.link_row(l, layout::LINK_AXIAL), jo]] = along.dot(&g);
+                        conn[[at, labels.link_row(l, layout::LINK_DEFLECTION), jo]] = deflection[0];
+                    }
+                }
+                if labels.has_connections() {
+                    for a in 0..3 {
+                        r.connection[[at, labels.resultant_row(a), jo]] = force[a];
+                        r.connection[[at, labels.resultant_row(3 + a), jo]] = moment[a];
+                    }
+                }
+            }
+            for (h, &m) in hydraulic.iter().enumerate() {
+                r.hydraulic_stiffness[[at, h]] = bushes[m].directions[2]
+                    .as_ref()
+                    .map_or(Complex64::new(0.0, 0.0), |d| d.at(f));
+            }
+        }
+    }
+
+    /// The value of `response` for input `input` (of [`CoupledSolver::labels`])
+    /// at `frequency_hz`: the body interpolated there and coupled.
+    pub fn response_at(
+        &self,
+        frequency_hz: f64,
+        response: ResponseId,
+        input: usize,
+    ) -> Result<Complex64, Error> {
+        self.check_request(response, input)?;
+        self.for_input(input).value_at(frequency_hz, response)
+    }
+
+    /// This solver with its input `input` (of [`CoupledSolver::labels`])
+    /// alone.
+    ///
+    /// # Panics
+    /// If `input` is out of range.
+    pub fn for_input(&self, input: usize) -> Self {
+        let mut s = self.clone();
+        s.select(vec![input]);
+        s
+    }
+
+    /// The value of `response` (checked) for this solver's first input at
+    /// `frequency_hz`: one refinement step of a peak.
+    pub fn value_at(&self, frequency_hz: f64, response: ResponseId) -> Result<Complex64, Error> {
+        Ok(self.sweep(&[frequency_hz])?.value(response, 0, 0))
+    }
+
+    /// Checks a response and an input index against this solver's labels.
+    pub fn check_request(&self, response: ResponseId, input: usize) -> Result<(), Error> {
+        response.check(&self.labels)?;
+        if input >= self.labels.inputs.len() {
+            return Err(ArgumentError::new(
+                "input",
+                format!(
+                    "input index {input} out of range: the coupled system has {} inputs",
+                    self.labels.inputs.len()
+                ),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,213 @@
+//! A model whose body is given by FRFs answers every analysis that reads a
+//! frequency response (sweep, peaks, comparison, engine-order response)
+//! through the coupling: with shake's own rigid body written as the FRF
+//! file, each response it names equals the assembled model's, response by
+//! response and input by input.
+
+use super::substructure::{model, with_frf_body_and_road};
+use num_complex::Complex64;
+use shake_core::{FrequencyResponse, Model, ResponseId, ResponseSolver, SweepOptions};
+
+/// The largest `|a - b|` over the largest `|b|` of one response's values
+/// (both zero: 0).
+fn worst(a: &[Complex64], b: &[Complex64]) -> f64 {
+    let size = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let diff = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    if size == 0.0 {
+        diff
+    } else {
+        diff / size
+    }
+}
+
+/// Every response of `coupled` against the same-named response of
+/// `assembled`, each input: the largest relative difference and the
+/// number of (response, input) series compared.
+fn against(coupled: &FrequencyResponse, assembled: &FrequencyResponse) -> (f64, usize) {
+    let n = coupled.frequency_hz.len();
+    let (mut e, mut count) = (0.0f64, 0);
+    for id in coupled.response_ids() {
+        let name = id.name(&coupled.labels);
+        let other = ResponseId::parse(&name, &assembled.labels)
+            .unwrap_or_else(|e| panic!("{name} is no assembled response: {e}"));
+        for (j, input) in coupled.labels.inputs.iter().enumerate() {
+            let k = assembled.input_index(input).unwrap();
+            let a: Vec<_> = (0..n).map(|i| coupled.value(id, i, j)).collect();
+            let b: Vec<_> = (0..n).map(|i| assembled.value(other, i, k)).collect();
+            let d = worst(&a, &b);
+            assert!(d < 1e-9, "{name} for {input}: {d:e}");
+            e = e.max(d);
+            count += 1;
+        }
+    }
+    (e, count)
+}
+
+fn coupled_model(m: &Model, f: &[f64], name: &str, road: bool) -> (Model, std::path::PathBuf) {
+    with_frf_body_and_road(m, f, name, road)
+}
+
+#[test]
+fn a_coupled_sweep_names_the_assembled_responses_and_equals_them() {
+    let m = model();
+    let table: Vec<f64> = (0..=200).map(|i| 0.5 + 0.15 * i as f64).collect();
+    let (cm, dir) = coupled_model(&m, &table, "sweep", true);
+    let solver = ResponseSolver::of(&cm).unwrap();
+    assert!(solver.is_coupled());
+    // A grid on the table's points: interpolation is exact there.
+    let f: Vec<f64> = table.iter().step_by(2).copied().collect();
+    let r = solver.sweep(&f, SweepOptions::default()).unwrap();
+    let full = m.frequency_response(&f).unwrap();
+    assert_eq!(r.labels.inputs, full.labels.inputs);
+    assert_eq!(r.labels.seat_tracks, ["driver"]);
+    assert_eq!(r.labels.dofs.len(), 6);
+    let (_, count) = against(&r, &full);
+    assert_eq!(count, r.response_ids().len() * 6);
+    // Every assembled response but the body's, wheels' and fluid's DOFs.
+    let names = |x: &FrequencyResponse| -> Vec<String> {
+        x.response_ids()
+            .iter()
+            .map(|id| id.name(&x.labels))
+            .collect()
+    };
+    let kept: Vec<String> = names(&full)
+        .into_iter()
+        .filter(|n| {
+            !n.starts_with("disp:") && !n.starts_with("accel:")
+                || n.contains("powertrain.")
+                || n.starts_with("accel:seat.")
+        })
+        .collect();
+    assert_eq!(names(&r), kept);
+    let h = worst(
+        r.hydraulic_stiffness.as_slice().unwrap(),
+        full.hydraulic_stiffness.as_slice().unwrap(),
+    );
+    assert!(h < 1e-12, "hydraulic stiffness: {h:e}");
+
+    // Peaks refined off the grid through the coupling (linear
+    // interpolation of the body between its points) are the assembled
+    // model's within that interpolation's error.
+    let seat = ResponseId::parse("accel:seat.driver", &r.labels).unwrap();
+    let front = ResponseId::parse("force:mount.front.z", &r.labels).unwrap();
+    let requests: Vec<(ResponseId, usize)> = [seat, front]
+        .into_iter()
+        .flat_map(|id| (0..r.labels.inputs.len()).map(move |j| (id, j)))
+        .collect();
+    let band = (4.0, 25.0);
+    let options = SweepOptions { parallel: true };
+    let coupled = solver.find_peaks(&r, &requests, band, options).unwrap();
+    let assembled = ResponseSolver::from(m.solver())
+        .find_peaks(&full, &requests, band, options)
+        .unwrap();
+    for ((c, a), (id, j)) in coupled.iter().zip(&assembled).zip(&requests) {
+        let what = format!("{} for {}", id.name(&r.labels), r.labels.inputs[*j]);
+        assert!(
+            (c.frequency_hz - a.frequency_hz).abs() < 0.02,
+            "{what}: {} against {} Hz",
+            c.frequency_hz,
+            a.frequency_hz
+        );
+        assert!(
+            (c.magnitude - a.magnitude).abs() < 1e-3 * a.magnitude,
+            "{what}: {} against {}",
+            c.magnitude,
+            a.magnitude
+        );
+    }
+
+    // A grid outside the FRFs is refused, naming the file.
+    let e = solver
+        .sweep(&[0.2, 1.0], SweepOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("outside the FRFs of") && e.contains("body.csv"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_order_response_and_the_comparison_go_through_the_coupling() {
+    use shake_core::{Amplitude, Load};
+    let m = model();
+    let rpm: Vec<f64> = (0..40).map(|i| 600.0 + 75.0 * i as f64).collect();
+    let f: Vec<f64> = rpm.iter().map(|r| 2.0 * r / 60.0).collect();
+    // Without road FRFs: engine inputs only.
+    let (cm, dir) = coupled_model(&m, &f, "order", false);
+    let loads = [
+        Load {
+            excitation: "engine_torque".into(),
+            amplitude: Amplitude::Constant(60.0),
+            phase_deg: 0.0,
+        },
+        Load {
+            excitation: "engine_vertical".into(),
+            amplitude: Amplitude::Constant(150.0),
+            phase_deg: 90.0,
+        },
+    ];
+    let go_on = |_: usize| std::ops::ControlFlow::Continue(());
+    let coupled = shake_core::order_response_of_loads(&cm, &rpm, 2.0, &loads, &go_on).unwrap();
+    let assembled = shake_core::order_response_of_loads(&m, &rpm, 2.0, &loads, &go_on).unwrap();
+    assert_eq!(coupled.labels().dofs.len(), 6);
+    let mut compared = 0;
+    for id in coupled.unit_response().response_ids() {
+        let name = id.name(coupled.labels());
+        let other = ResponseId::parse(&name, assembled.labels()).unwrap();
+        let d = worst(&coupled.response(id), &assembled.response(other));
+        assert!(d < 1e-9, "{name}: {d:e}");
+        compared += 1;
+    }
+    assert!(compared > 60, "{compared}");
+    // The idle speed, on a table point, solved again through the coupling.
+    let idle = coupled.value_at_rpm(rpm[3]).unwrap();
+    let seat = ResponseId::parse("accel:seat.driver", idle.labels()).unwrap();
+    let d = (idle.value(seat, 0) - coupled.value(seat, 3)).norm();
+    assert!(d <= 1e-12 * coupled.value(seat, 3).norm(), "{d:e}");
+
+    // The road inputs are not the coupled system's without road FRFs.
+    let e = shake_core::order_response_of_loads(
+        &cm,
+        &rpm,
+        2.0,
+        &[Load {
+            excitation: "nosuch".into(),
+            amplitude: Amplitude::Constant(1.0),
+            phase_deg: 0.0,
+        }],
+        &go_on,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("nosuch"), "{e}");
+
+    // A comparison of the coupled model with the assembled one: no change.
+    let e = shake_core::compare(&cm, &m, &f, Some((20.0, 80.0)), SweepOptions::default());
+    let e = e.unwrap_err().to_string();
+    assert!(e.contains("same inputs"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+
+    let grid: Vec<f64> = (0..=120).map(|i| 2.0 + 0.25 * i as f64).collect();
+    let (cm, dir) = coupled_model(&m, &grid, "compare", true);
+    let c =
+        shake_core::compare(&cm, &m, &grid, Some((4.0, 25.0)), SweepOptions::default()).unwrap();
+    assert!(c.rows.len() > 100, "{}", c.rows.len());
+    // The coupled peaks are refined on the body interpolated linearly
+    // between its points 0.25 Hz apart: within 1 % of the assembled ones.
+    for row in &c.rows {
+        assert!(
+            row.magnitude_change_percent.abs() < 1.0,
+            "{} {}: {} %",
+            row.response,
+            row.input,
+            row.magnitude_change_percent
+        );
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
