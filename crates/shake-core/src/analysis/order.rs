@@ -401,6 +401,22 @@ pub fn order_response_of_loads(
     loads: &[Load],
     control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
 ) -> Result<OrderResponse, Error> {
+    order_response_with(model, rpm, order, loads, control, &ResponseSolver::of)
+}
+
+/// The solver of a model, as [`ResponseSolver::of`] makes it.
+pub(crate) type SolverOf<'a> = &'a (dyn Fn(&Model) -> Result<ResponseSolver, Error> + Sync);
+
+/// As [`order_response_of_loads`], the model's solver made by `solver_of`
+/// (a study's designs share one body's FRFs, read once).
+pub(crate) fn order_response_with(
+    model: &Model,
+    rpm: &[f64],
+    order: f64,
+    loads: &[Load],
+    control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
+    solver_of: SolverOf<'_>,
+) -> Result<OrderResponse, Error> {
     check_speeds(rpm, order)?;
     if loads.is_empty() {
         return Err(ArgumentError::new("loads", "needs at least one excitation").into());
@@ -457,7 +473,7 @@ pub fn order_response_of_loads(
             engine: engine.cloned(),
         });
     }
-    let solver = ResponseSolver::of(model)?.for_model_inputs(&inputs)?;
+    let solver = solver_of(model)?.for_model_inputs(&inputs)?;
     sweep(solver, rpm, order, sources, control)
 }
 

@@ -9,15 +9,17 @@
 use super::fast::Fast;
 use super::metric::{check_units, Metric, ModePick};
 use super::param::{apply, Parameter};
-use crate::analysis::peak::{find_peak, Peak, PeakGrid};
-use crate::analysis::Amplitude;
+use crate::analysis::order::order_response_with;
+use crate::analysis::peak::{Peak, PeakGrid};
+use crate::analysis::{default_excitation, Amplitude, Load, ResponseSolver};
 use crate::assembly::SystemMatrices;
 use crate::error::{ArgumentError, Error};
 use crate::frequency::check_frequencies;
 use crate::model::Model;
-use crate::response::{OutputMaps, ResponseId};
+use crate::response::{FrequencyResponse, OutputMaps, ResponseId};
 use crate::solve::modal::ModalForm;
 use crate::solve::{Solver, SweepOptions};
+use crate::substructure::CoupledSolver;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -64,6 +66,9 @@ pub struct Study {
     band: (f64, f64),
     ride_grid: Vec<f64>,
     fast: Fast,
+    /// The base model coupled to its body's FRFs (read once), for a body
+    /// given by FRFs: every design is coupled to the same body.
+    coupled: Option<CoupledSolver>,
 }
 
 fn arg(argument: &str, m: impl Into<String>) -> Error {
@@ -113,8 +118,21 @@ impl Study {
             check_frequencies(frequency_hz)?;
         }
         let ride_grid = super::metric::ride_grid_hz();
-        let fast = Fast::new(base, &parsed_params, &parsed_metrics);
+        let coupled = match base.frf_body() {
+            Some(_) => Some(coupled_study(
+                base,
+                &parsed_params,
+                &parsed_metrics,
+                metrics,
+            )?),
+            None => None,
+        };
+        let fast = match coupled {
+            Some(_) => Fast::off(),
+            None => Fast::new(base, &parsed_params, &parsed_metrics),
+        };
         Ok(Study {
+            coupled,
             base: base.clone(),
             params: parsed_params,
             metrics: parsed_metrics,
@@ -123,6 +141,24 @@ impl Study {
             ride_grid,
             fast,
         })
+    }
+
+    /// The base model coupled to its body's FRFs, for a body given by FRFs.
+    pub(crate) fn coupled(&self) -> Option<&CoupledSolver> {
+        self.coupled.as_ref()
+    }
+
+    /// The frequency response of `model` (a design of this study) at
+    /// `frequency_hz`: through the study's body FRFs when it has them.
+    fn frequency_response(
+        &self,
+        model: &Model,
+        frequency_hz: &[f64],
+    ) -> Result<FrequencyResponse, Error> {
+        match &self.coupled {
+            Some(c) => c.with_model(model)?.sweep(frequency_hz),
+            None => Solver::new(model).sweep(frequency_hz, SweepOptions { parallel: false }),
+        }
     }
 
     /// The base model.
@@ -427,14 +463,16 @@ impl Study {
                     ..
                 } => {
                     let road = crate::ride::Road::iso8608(road)?;
-                    d.model(self)?
-                        .ride(
-                            &road,
-                            *speed_m_s,
-                            &self.ride_grid,
-                            crate::ride::Coherence::Isotropic,
-                        )?
-                        .weighted_rms(ResponseId::SeatTrack(*seat), crate::ride::Weighting::Wk)?
+                    let model = d.model(self)?;
+                    let frf = self.frequency_response(model, &self.ride_grid)?;
+                    let ride = crate::ride::RideResponse::new(
+                        frf,
+                        &model.wheel_layout(),
+                        &road,
+                        *speed_m_s,
+                        crate::ride::Coherence::Isotropic,
+                    )?;
+                    ride.weighted_rms(ResponseId::SeatTrack(*seat), crate::ride::Weighting::Wk)?
                 }
                 Metric::Idle {
                     response,
@@ -444,12 +482,20 @@ impl Study {
                 } => {
                     let model = d.model(self)?;
                     let name = excitation.map(|e| model.excitations()[e].name.clone());
-                    let r = model.order_response(
-                        &[*rpm],
-                        *order,
-                        &Amplitude::Constant(1.0),
-                        name.as_deref(),
-                    )?;
+                    let load = Load {
+                        excitation: default_excitation(model, name.as_deref())?,
+                        amplitude: Amplitude::Constant(1.0),
+                        phase_deg: 0.0,
+                    };
+                    let go_on = |_: usize| ControlFlow::Continue(());
+                    let solver_of = |m: &Model| -> Result<ResponseSolver, Error> {
+                        Ok(match &self.coupled {
+                            Some(c) => ResponseSolver::Coupled(Box::new(c.with_model(m)?)),
+                            None => ResponseSolver::from(Solver::new(m)),
+                        })
+                    };
+                    let r =
+                        order_response_with(model, &[*rpm], *order, &[load], &go_on, &solver_of)?;
                     r.response(*response)[0].norm()
                 }
                 Metric::Static(s) => s.value(d.model(self)?)?,
@@ -535,7 +581,7 @@ struct PeakCache {
     direct: bool,
     /// The modal form: not yet tried, refused, or made.
     modal: Option<Option<ModalForm>>,
-    solvers: Vec<(bool, Solver, crate::response::FrequencyResponse)>,
+    solvers: Vec<(bool, ResponseSolver, crate::response::FrequencyResponse)>,
     peaks: Vec<((ResponseId, usize), Peak)>,
 }
 
@@ -578,7 +624,11 @@ impl PeakCache {
         if !todo.is_empty() {
             let grid = PeakGrid::new(&study.frequency_hz, study.band)?;
             let forces = matches!(response, ResponseId::MountForce { .. });
-            let modal = if forces { None } else { self.modal(study, d)? };
+            let modal = if forces || study.coupled().is_some() {
+                None
+            } else {
+                self.modal(study, d)?
+            };
             if let Some(form) = modal {
                 let (_, outputs) = d.both(study)?;
                 let found = super::fast::modal_peaks(form, outputs, &grid, response, &todo)?;
@@ -614,21 +664,30 @@ impl PeakCache {
         input: usize,
     ) -> Result<Peak, Error> {
         let forces = matches!(response, ResponseId::MountForce { .. });
+        let serial = SweepOptions { parallel: false };
         let at = match self.solvers.iter().position(|(f, _, _)| *f == forces) {
             Some(at) => at,
             None => {
-                let (s, o) = d.both(study)?;
-                let mut solver = Solver::from_matrices(s, o.clone());
-                if !forces {
-                    solver = solver.without_mount_forces();
-                }
-                let r = solver.sweep(&study.frequency_hz, SweepOptions { parallel: false })?;
+                let solver = match study.coupled() {
+                    Some(c) => ResponseSolver::Coupled(Box::new(c.with_model(d.model(study)?)?)),
+                    None => {
+                        let (s, o) = d.both(study)?;
+                        let solver = Solver::from_matrices(s, o.clone());
+                        ResponseSolver::from(if forces {
+                            solver
+                        } else {
+                            solver.without_mount_forces()
+                        })
+                    }
+                };
+                let r = solver.sweep(&study.frequency_hz, serial)?;
                 self.solvers.push((forces, solver, r));
                 self.solvers.len() - 1
             }
         };
         let (_, solver, r) = &self.solvers[at];
-        find_peak(solver, r, response, input, study.band)
+        let peaks = solver.find_peaks(r, &[(response, input)], study.band, serial)?;
+        Ok(peaks[0])
     }
 
     /// The largest peak over `inputs` (the first input's on a tie).
@@ -648,4 +707,57 @@ impl PeakCache {
         }
         Ok(best)
     }
+}
+
+/// The checks of a study of a model whose body is given by FRFs, and the
+/// base model's coupling: the parameters must be the powertrain's, the
+/// mounts' and the links' (the rigid body's and the wheels' fields are not
+/// used: the body is its FRFs), and each metric one the coupled response
+/// gives (not the whole vehicle's natural frequencies).
+fn coupled_study(
+    base: &Model,
+    params: &[Parameter],
+    metrics: &[Metric],
+    names: &[&str],
+) -> Result<CoupledSolver, Error> {
+    use super::param::Target;
+    for p in params {
+        let body_side = matches!(
+            p.target(),
+            Target::BodyMass
+                | Target::BodyCog { .. }
+                | Target::BodyRollInertia
+                | Target::BodyPitchInertia
+                | Target::UnsprungMass { .. }
+                | Target::SuspensionStiffness { .. }
+                | Target::SuspensionDamping { .. }
+                | Target::TireStiffness { .. }
+                | Target::TireDamping { .. }
+        );
+        if body_side {
+            return Err(arg(
+                "params",
+                format!(
+                    "`{}` is a field of the rigid body or the wheels, which a body given by its \
+                     FRFs (body.frf) does not use: vary the powertrain, the mounts or the links",
+                    p.path()
+                ),
+            ));
+        }
+    }
+    if let Some(k) = metrics
+        .iter()
+        .position(|m| matches!(m, Metric::NaturalHz { .. }))
+    {
+        return Err(arg(
+            "metrics",
+            format!(
+                "`{}`: the whole vehicle's natural frequencies need its rigid body; the body is \
+                 given by its FRFs (body.frf): use `powertrain_hz:<mode>` (the powertrain on its \
+                 mounts) or a peak",
+                names[k]
+            ),
+        ));
+    }
+    CoupledSolver::new(base)
 }

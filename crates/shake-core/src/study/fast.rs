@@ -172,6 +172,12 @@ impl Linear {
 }
 
 impl Fast {
+    /// No fast path: every design rebuilt from its file (a body given by
+    /// FRFs, coupled per design).
+    pub(crate) fn off() -> Fast {
+        Fast { linear: None }
+    }
+
     pub(crate) fn new(base: &Model, params: &[Parameter], metrics: &[Metric]) -> Fast {
         let forces = metrics.iter().any(|m| match m {
             Metric::Peak { response, .. }

@@ -17,7 +17,8 @@
 use super::static_metric::{StaticMetric, StaticQuantity};
 use crate::error::{ArgumentError, Hz};
 use crate::model::Model;
-use crate::response::{labels_of, Labels, ResponseId};
+use crate::response::{Labels, ResponseId};
+use crate::substructure::response_labels;
 
 /// The main DOFs a powertrain mode is picked by, in the order of the
 /// powertrain's DOFs (x, y, z, rx, ry, rz).
@@ -206,7 +207,7 @@ impl Metric {
     /// Parses a metric name against `model` (argument `metrics`).
     pub fn parse(name: &str, model: &Model) -> Result<Metric, ArgumentError> {
         let shown = crate::error::one_line(name).into_owned();
-        let labels = labels_of(model);
+        let labels = response_labels(model);
         let (kind, rest) = name
             .split_once(':')
             .ok_or_else(|| bad(format!("unknown metric `{shown}`; {GRAMMAR}")))?;
@@ -358,7 +359,7 @@ impl Metric {
 
     /// The canonical name: parses back to an equal metric.
     pub fn name(&self, model: &Model) -> String {
-        let labels = labels_of(model);
+        let labels = response_labels(model);
         let inputs = |v: &[usize]| {
             let names = model.input_names();
             v.iter()
@@ -440,7 +441,7 @@ impl Metric {
     /// The metric's unit (a peak's: the response per unit of its inputs;
     /// several inputs must share it).
     pub fn unit(&self, model: &Model) -> String {
-        let labels = labels_of(model);
+        let labels = response_labels(model);
         match self {
             Metric::Peak { response, inputs } => labels.response_unit(*response, inputs[0]),
             Metric::PeakHz { .. }
@@ -483,7 +484,7 @@ impl Metric {
 /// and m/s^2/N is meaningless).
 pub(crate) fn check_units(metric: &Metric, model: &Model, name: &str) -> Result<(), ArgumentError> {
     if let Metric::Peak { response, inputs } | Metric::PeakHz { response, inputs } = metric {
-        let labels = labels_of(model);
+        let labels = response_labels(model);
         let u0 = labels.response_unit(*response, inputs[0]);
         for &i in &inputs[1..] {
             let u = labels.response_unit(*response, i);

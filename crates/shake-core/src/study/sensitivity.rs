@@ -53,6 +53,13 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 
+/// The relative step of the central differences that give the gradient of
+/// a study whose body is given by FRFs (its metrics' refined peaks are
+/// exact to about 1e-10 relative, so the differences' rounding stays near
+/// 1e-6 relative while their truncation, of order the step squared, is
+/// 1e-8).
+pub const COUPLED_GRADIENT_STEP: f64 = 1e-4;
+
 const ZERO: Complex64 = Complex64::new(0.0, 0.0);
 const J: Complex64 = Complex64::new(0.0, 1.0);
 
@@ -149,7 +156,7 @@ pub(crate) fn response_rows(
                 format!(
                     "`{}`: its analytic derivative is not available (studies differentiate \
                      DOF, seat-track and VCS mount-force responses)",
-                    response.name(&crate::response::labels_of(model))
+                    response.name(&crate::substructure::response_labels(model))
                 ),
             ))
         }
@@ -868,14 +875,21 @@ impl Study {
     /// mode frequencies and energy shares by eigenvalue and eigenvector
     /// derivatives, the idle response directly, the loss-angle peak by the
     /// implicit function theorem on the closed-form `K*(w)`, the ride a_w
-    /// through the road FRFs' derivatives.
+    /// through the road FRFs' derivatives. A study whose body is given by
+    /// FRFs has no assembled matrices to differentiate: its gradient is by
+    /// central differences ([`Study::gradient_fd`]).
     ///
     /// Where a metric is not differentiable (a peak switching inputs or
     /// resonances, a mode pick switching modes, repeated frequencies) the
     /// value is the one-sided derivative of the branch active at `values`.
     pub fn gradient(&self, values: &[f64]) -> Result<Gradient, DesignError> {
-        let metrics = self.evaluate_one(values)?;
         let e = |error: Error| DesignError { design: 0, error };
+        if self.coupled().is_some() {
+            // The analytic derivatives are of the assembled matrices; a
+            // body given by its FRFs has none: central differences.
+            return self.gradient_fd(values, COUPLED_GRADIENT_STEP);
+        }
+        let metrics = self.evaluate_one(values)?;
         let model = self.model_at(values)?;
         let values_out = self.analytic_gradient(&model).map_err(e)?;
         Ok(Gradient {
@@ -1045,7 +1059,8 @@ impl Study {
         Ok(out)
     }
 
-    /// Central differences of [`Study::evaluate_one`] at steps `h_j =
+    /// Central differences of [`Study::evaluate_one`] (the gradient of a
+    /// study whose body is given by FRFs, at [`COUPLED_GRADIENT_STEP`]) at steps `h_j =
     /// rel_step |v_j|` (`rel_step` for a parameter at zero, in its SI unit):
     /// `(m(v + h e_j) - m(v - h e_j)) / (2 h)`; where `v - h` is not a valid
     /// design (a damping at zero) the one-sided second-order difference

@@ -49,4 +49,4 @@ mod solver;
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
-pub use solver::CoupledSolver;
+pub use solver::{response_labels, CoupledSolver};

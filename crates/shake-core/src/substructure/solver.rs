@@ -22,13 +22,47 @@ use super::{couple, BodyFrf, Coupled, FrfTable};
 use crate::element::kinematics;
 use crate::error::{ArgumentError, Error};
 use crate::model::{Model, POWERTRAIN};
-use crate::response::{layout, FrequencyResponse, InputKind, Labels, ResponseId};
+use crate::response::{labels_of, layout, FrequencyResponse, InputKind, Labels, ResponseId};
 use crate::solve::{Solver, BLOCK};
 use nalgebra::{Matrix3, Matrix3x6, Vector3};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
 use std::sync::Arc;
+
+/// The labels of `model`'s frequency response: the assembled model's
+/// ([`labels_of`]), or, for a body given by FRFs ([`Model::frf_body`]),
+/// the coupled system's (the powertrain's DOFs, the receivers as seat
+/// tracks, the wheels' road inputs only where `body.road` gives them),
+/// known from the model file alone. Response and input names parse
+/// against these.
+pub fn response_labels(model: &Model) -> Labels {
+    match model.frf_body() {
+        Some(spec) => coupled_labels(
+            model,
+            spec.receivers.iter().map(|(r, _)| r.clone()).collect(),
+            !spec.road.is_empty(),
+        ),
+        None => labels_of(model),
+    }
+}
+
+/// The coupled system's labels: `model`'s with the powertrain's DOFs only,
+/// `receivers` as seat tracks, and the wheels' inputs when `road`.
+fn coupled_labels(model: &Model, receivers: Vec<String>, road: bool) -> Labels {
+    let kinds = InputKind::of(model);
+    let names = model.input_names();
+    let first = if road { 0 } else { model.wheels().len() };
+    let all = labels_of(model);
+    Labels {
+        dofs: all.dofs[POWERTRAIN].to_vec(),
+        dof_kinds: all.dof_kinds[POWERTRAIN].to_vec(),
+        inputs: names[first..].to_vec(),
+        input_kinds: kinds[first..].to_vec(),
+        seat_tracks: receivers,
+        ..all
+    }
+}
 
 /// A connector's fixed geometry: its powertrain point's kinematics, its
 /// axes (columns u, v, w; a link's x along it) and its lever about the
@@ -92,21 +126,7 @@ impl CoupledSolver {
             Ok(_) | Err(Error::Solve(_)) => {}
             Err(e) => return Err(e),
         }
-        let n_wheels = model.wheels().len();
-        let n_road = body.n_road();
-        let kinds = InputKind::of(model);
-        let names = model.input_names();
-        let model_inputs: Vec<usize> =
-            (if n_road > 0 { 0 } else { n_wheels }..names.len()).collect();
-        let all = crate::response::labels_of(model);
-        let labels = Labels {
-            dofs: all.dofs[POWERTRAIN].to_vec(),
-            dof_kinds: all.dof_kinds[POWERTRAIN].to_vec(),
-            inputs: model_inputs.iter().map(|&k| names[k].clone()).collect(),
-            input_kinds: model_inputs.iter().map(|&k| kinds[k]).collect(),
-            seat_tracks: body.receivers.clone(),
-            ..all
-        };
+        let labels = coupled_labels(model, body.receivers.clone(), body.n_road() > 0);
         let cog = model.body().map_or(model.powertrain().cog, |b| b.cog);
         let mut frames: Vec<Frame> = model
             .mounts()

@@ -211,3 +211,74 @@ fn the_order_response_and_the_comparison_go_through_the_coupling() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn a_study_of_a_body_given_by_frfs_couples_every_design_to_the_same_body() {
+    use shake_core::Study;
+    let m = model();
+    let table: Vec<f64> = (0..=160).map(|i| 2.0 + 0.15 * i as f64).collect();
+    let (cm, dir) = coupled_model(&m, &table, "study", true);
+    let params = ["mounts.rear.stiffness.w", "mounts.front.stiffness.w"];
+    let metrics = [
+        "peak:accel:seat.driver:LF+RF",
+        "peak_hz:accel:seat.driver:LF",
+        "peak:force:mount.rear.z:engine_torque",
+        "idle:accel:seat.driver:510:2:engine_torque",
+        "powertrain_hz:rz",
+    ];
+    // the grid on the table's points: a design's sweep is the assembled one
+    let f: Vec<f64> = table.to_vec();
+    let coupled = Study::new(&cm, &params, &metrics, &f, (4.0, 25.0)).unwrap();
+    let assembled = Study::new(&m, &params, &metrics, &f, (4.0, 25.0)).unwrap();
+    let designs = [60e3, 200e3, 90e3, 150e3, 140e3, 120e3];
+    let a = assembled.evaluate_direct(&designs).unwrap();
+    let c = coupled.evaluate(&designs).unwrap();
+    assert!(c.errors.is_empty(), "{:?}", c.errors);
+    for (k, (x, y)) in c.values.iter().zip(&a.values).enumerate() {
+        // peaks refined on the body interpolated between its points
+        let tol = if k % metrics.len() < 3 { 2e-3 } else { 1e-9 };
+        assert!(
+            (x - y).abs() <= tol * y.abs(),
+            "design {} `{}`: {x} against {y}",
+            k / metrics.len(),
+            metrics[k % metrics.len()]
+        );
+    }
+    // the designs move the coupled metrics
+    assert!((c.values[0] - c.values[metrics.len()]).abs() > 1e-3 * c.values[0]);
+    // the gradient: central differences, against the assembled analytic one
+    let g = coupled.gradient(&designs[..2]).unwrap();
+    let ga = assembled.gradient(&designs[..2]).unwrap();
+    // (not the peak frequency's: between the body's points it moves with
+    // the linear interpolation's kinks)
+    for (k, (x, y)) in g.values.iter().zip(&ga.values).enumerate() {
+        if k / 2 == 1 {
+            continue;
+        }
+        let scale = ga
+            .values
+            .chunks(2)
+            .nth(k / 2)
+            .unwrap()
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            (x - y).abs() <= 0.05 * scale,
+            "gradient {k}: {x} against {y}"
+        );
+    }
+    // refused: the rigid body's fields and the whole vehicle's modes
+    let e = Study::new(&cm, &["body.mass"], &metrics, &f, (4.0, 25.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body.mass") && e.contains("FRFs"), "{e}");
+    let e = Study::new(&cm, &params, &["natural_hz:1"], &f, (4.0, 25.0))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("natural_hz:1") && e.contains("rigid body"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
