@@ -30,10 +30,11 @@ impl Model {
         Solver::new(self)
     }
 
-    /// The frequency response at `frequency_hz` (assembles, then sweeps in
+    /// The frequency response at `frequency_hz` (assembles, or couples a
+    /// body given by FRFs, [`crate::ResponseSolver::of`]; then sweeps in
     /// parallel; the result is allocated fallibly).
     pub fn frequency_response(&self, frequency_hz: &[f64]) -> Result<FrequencyResponse, Error> {
-        self.solver().sweep(frequency_hz, SweepOptions::default())
+        crate::ResponseSolver::of(self)?.sweep(frequency_hz, SweepOptions::default())
     }
 
     /// The response to engine order `order` over the engine speeds `rpm`

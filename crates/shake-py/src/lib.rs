@@ -191,7 +191,10 @@ impl PyModel {
 
     /// The frequency-response solver (coupled for a body given by FRFs;
     /// `mount_forces = false` leaves an assembled model's mount forces out).
-    fn responses(&self, mount_forces: bool) -> Result<Arc<ResponseSolver>, shake_core::Error> {
+    pub(crate) fn responses(
+        &self,
+        mount_forces: bool,
+    ) -> Result<Arc<ResponseSolver>, shake_core::Error> {
         if !mount_forces && self.model.frf_body().is_none() {
             return Ok(Arc::clone(&self.lean_solver));
         }

@@ -355,14 +355,16 @@ fn ride(
     let coherence = Coherence::parse(coherence).map_err(ShakeError::from)?;
     let v = speed_m_s(speed_kmh).map_err(ShakeError::from)?;
     let layout = model.model.wheel_layout();
-    let solver = &model.solver;
+    let solver = py
+        .detach(|| model.responses(true))
+        .map_err(ShakeError::from)?;
     // One interruptible call (Ctrl-C stops it in the sweep and in the
     // ride's own loops): memory reserved first (too many frequencies is a
     // MemoryError before any work), the grid and road checked before the
     // sweep, then the sweep and the ride.
     let (r, seat_track_psd) = crate::sweep::interruptible(py, |control| {
         use shake_core::ride::spectral;
-        let labels = solver.outputs().labels();
+        let labels = solver.labels();
         shake_core::memory::probe(
             spectral::ride_peak_bytes(labels, layout.n_wheels(), f.len()),
             shake_core::error::OOM_FREQUENCIES,
@@ -370,8 +372,7 @@ fn ride(
         spectral::check_ride_grid(&f)?;
         spectral::check_road_band(&road.road, v, &f)?;
         solver.check_grid(&f)?;
-        let mut frf = shake_core::FrequencyResponse::try_zeros(f.clone(), labels.clone())?;
-        solver.sweep_into_controlled(&mut frf, sweep_options(parallel), control)?;
+        let frf = solver.sweep_controlled(&f, sweep_options(parallel), control)?;
         let r = RideResponse::new_controlled(frf, &layout, &road.road, v, coherence, control)?;
         let p = r.seat_track_psd();
         Ok((r, p))

@@ -163,9 +163,14 @@ def test_coupled_paths_agree_with_an_independent_lm_fbs(tmp_path: Path) -> None:
     # the paths sum to the total; the shares to 100 %
     np.testing.assert_allclose(paths.contribution.sum(axis=1), paths.total, rtol=1e-12, atol=0)
     np.testing.assert_allclose(paths.share_percent().sum(axis=1), 100.0, rtol=1e-9)
+    # the order response itself goes through the coupling: the receiver is
+    # a seat track of it
+    coupled = order.response("accel:seat.seat")
+    np.testing.assert_allclose(coupled, paths.total, rtol=1e-12, atol=0)
     # a flexible body changes the response from the rigid one
-    rigid = order.response("accel:seat.driver")
-    assert np.max(np.abs(np.abs(rigid) - np.abs(paths.total)) / np.abs(rigid)) > 0.1
+    rigid = shake.Model.from_dict(_model_file()).order_response(RPM, 2.0, TORQUE_N_M)
+    rigid_seat = rigid.response("accel:seat.driver")
+    assert np.max(np.abs(np.abs(rigid_seat) - np.abs(paths.total)) / np.abs(rigid_seat)) > 0.1
     df = paths.to_pandas()
     assert len(df) == RPM.size * 13
     assert list(df.columns) == [
@@ -200,10 +205,9 @@ def test_paths_of_a_model_without_frfs_or_an_unknown_receiver_are_value_errors(t
     order = shake.Model.from_yaml(tmp_path / "car.yaml").order_response(RPM, 2.0, TORQUE_N_M)
     with pytest.raises(ValueError, match="unknown receiver `driver`"):
         order.paths("driver")
-    # beyond the FRFs' 100 Hz
-    fast = shake.Model.from_yaml(tmp_path / "car.yaml").order_response(np.array([3100.0]), 2.0)
-    with pytest.raises(ValueError, match="outside the FRFs"):
-        fast.paths("seat")
+    # beyond the FRFs' 100 Hz: the order response (coupled) is refused
+    with pytest.raises(ValueError, match="outside the FRFs of .*body.uff"):
+        shake.Model.from_yaml(tmp_path / "car.yaml").order_response(np.array([3100.0]), 2.0)
 
 
 def test_frequency_response_paths_of_the_road_and_an_excitation_sum_to_the_total(tmp_path: Path, shake_cli: Path) -> None:
@@ -228,13 +232,19 @@ def test_frequency_response_paths_of_the_road_and_an_excitation_sum_to_the_total
     doc["excitations"] = [{"name": "engine_torque", "torque": "crank"}]
     (tmp_path / "car.yaml").write_text(yaml.safe_dump(doc), encoding="utf-8")
     model = shake.Model.from_yaml(tmp_path / "car.yaml")
+    for key in ("frf", "interface", "receivers", "road"):
+        del doc["body"][key]
+    full = shake.Model.from_dict(doc).frequency_response(np.arange(2.0, 40.5, 0.5))
     f = np.arange(2.0, 40.5, 0.5)
     r = model.frequency_response(f)
+    # the sweep itself is coupled: the powertrain's DOFs, the receiver
+    assert r.dof_names == full.dof_names[:6] and r.seat_track_names == ["driver"]
+    np.testing.assert_allclose(r.seat_track_acceleration, full.seat_track_acceleration, rtol=1e-9, atol=0)
     for j, (name, unit) in enumerate([("LF", "(m/s^2)/m"), ("engine_torque", "(m/s^2)/(N m)")]):
         p = r.paths("driver", name)
         assert p.rpm is None and p.input == name and p.unit == unit
-        k = r.input_names.index(name)
-        assembled = r.seat_track_acceleration[:, 0, k]
+        k = full.input_names.index(name)
+        assembled = full.seat_track_acceleration[:, 0, k]
         err = np.max(np.abs(p.total - assembled)) / np.max(np.abs(assembled))
         assert err < 1e-9, (name, err)
         np.testing.assert_allclose(p.contribution.sum(axis=1) + p.direct, p.total, rtol=1e-12, atol=0)

@@ -29,6 +29,7 @@ pub fn export(args: &ExportArgs) -> Result<String> {
     };
     let loaded = load_model_at(&args.model, &args.operating_point)?;
     let model = &loaded.model;
+    super::note_rigid_body(&loaded, "the exported decks");
     let refused = |flag: &str, e: shake_core::ArgumentError| {
         CliError::Input(format!("{}: {flag}: {e}", loaded.source))
     };

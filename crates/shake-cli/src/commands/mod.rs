@@ -169,6 +169,19 @@ pub fn load_model_keeping_warnings(spec: &str) -> Result<Loaded> {
     })
 }
 
+/// Says on standard error that `what` (an analysis of the whole vehicle
+/// that has no coupled form: its modes, its statics, its exchange files)
+/// uses the model's rigid body when its body is also given by FRFs.
+pub fn note_rigid_body(loaded: &Loaded, what: &str) {
+    if loaded.model.frf_body().is_some() {
+        crate::quiet::warn(&format!(
+            "note: {}: {what} use the model's rigid body; its body's FRFs (body.frf) are \
+             coupled in the frequency responses (run, idle, compare, ride, paths, study)",
+            loaded.source
+        ));
+    }
+}
+
 /// The frequency-response solver of a loaded model: coupled with its
 /// body's FRFs when the model file gives `body.frf` (the file read here),
 /// else assembled; an error names the model's source.

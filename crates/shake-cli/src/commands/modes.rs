@@ -40,6 +40,7 @@ fn energy_table(out: &mut String, title: &str, rows: &[&str], energy: &nalgebra:
 pub fn modes(args: &ModesArgs) -> Result<String> {
     let loaded = load_model_at(&args.model, &args.operating_point)?;
     let m = &loaded.model;
+    super::note_rigid_body(&loaded, "the whole vehicle's modes");
     // Locked and checked before the work, so a run that cannot write fails at once.
     let dir = match &args.out {
         Some(dir) => Some(OutputDir::create(dir, "modes", &loaded.inputs)?),

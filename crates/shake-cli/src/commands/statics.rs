@@ -80,6 +80,7 @@ fn report(loaded: &Loaded, r: &StaticResponse, support: Support) -> Report {
 pub fn statics(args: &StaticArgs) -> Result<String> {
     let loaded = load_model(&args.model)?;
     let m = &loaded.model;
+    super::note_rigid_body(&loaded, "the statics");
     let field = match (&args.acceleration, args.no_gravity) {
         (Some(a), _) => Field::Acceleration(*a),
         (None, true) => Field::None,

@@ -422,3 +422,64 @@ fn run_compare_and_ride_of_a_body_given_by_frfs_are_the_assembled_models() {
     );
     assert!(!t.path().join("bad").exists());
 }
+
+#[test]
+fn a_study_of_a_body_given_by_frfs_couples_each_design() {
+    let t = coupled_model();
+    let study = |grid: &str| {
+        format!(
+            "parameters:\n  - path: mounts.left.stiffness.w\n    lo: 1.2e5\n    hi: 2.4e5\n\
+             metrics:\n  - peak:accel:seat.driver:LF+RF\n  - idle:accel:seat.driver:750\n\
+             grid: \"{grid}\"\nband: \"10:25\"\ndoe:\n  latin_hypercube: {{n: 6, seed: 3}}\n"
+        )
+    };
+    write(t.path(), "study.yaml", &study("10:30:0.25"));
+    let r = shake(t.path(), &["study", "car.yaml", "study.yaml", "--out", "o"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // the designs against the assembled model: the idle metric (25 Hz, a
+    // point of the FRFs) to 1e-9, the peak (refined between them) to 0.2 %
+    let designs = Csv::read(&t.path().join("o/designs.csv"));
+    assert_eq!(designs.rows.len(), 6);
+    let f: Vec<f64> = (0..=80).map(|i| 10.0 + 0.25 * i as f64).collect();
+    let base = shake_core::Model::example("sedan-hem").unwrap();
+    let metrics = ["peak:accel:seat.driver:LF+RF", "idle:accel:seat.driver:750"];
+    let assembled = shake_core::Study::new(
+        &base,
+        &["mounts.left.stiffness.w"],
+        &metrics,
+        &f,
+        (10.0, 25.0),
+    )
+    .unwrap();
+    for row in &designs.rows {
+        let k = designs.num(row, "mounts.left.stiffness.w [N/m]");
+        let want = assembled.evaluate_one(&[k]).unwrap();
+        let (peak, idle) = (
+            designs.num(row, "peak:accel:seat.driver:LF+RF [(m/s^2)/m]"),
+            designs.num(row, "idle:accel:seat.driver:750:2 [m/s^2/(N m)]"),
+        );
+        assert!(
+            (peak - want[0]).abs() < 2e-3 * want[0],
+            "{peak} against {}",
+            want[0]
+        );
+        assert!(
+            (idle - want[1]).abs() < 1e-9 * want[1],
+            "{idle} against {}",
+            want[1]
+        );
+    }
+    // a grid outside the FRFs: refused before any design, naming the file
+    write(t.path(), "study.yaml", &study("5:30:0.25"));
+    let r = shake(
+        t.path(),
+        &["study", "car.yaml", "study.yaml", "--out", "bad"],
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("outside the FRFs of") && r.stderr.contains("body.csv"),
+        "{}",
+        r.stderr
+    );
+    assert!(!t.path().join("bad").exists());
+}

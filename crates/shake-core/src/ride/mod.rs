@@ -39,8 +39,10 @@ pub use spectral::{BandCoverage, RideResponse, RideSpeedSweep};
 pub use time::{RideMetrics, TimeHistory, MAX_TIME_SAMPLES};
 pub use weighting::{Weighting, WeightingParameters};
 
+use crate::analysis::ResponseSolver;
 use crate::error::{ArgumentError, Error};
 use crate::model::Model;
+use crate::solve::{Solver, SweepOptions};
 
 impl Model {
     /// The wheels' layout on the road lines.
@@ -65,7 +67,7 @@ impl Model {
         let layout = self.wheel_layout();
         // The input PSD first: a grid outside the road's band fails before any solve.
         spectral::input_psd(&layout, road, speed_m_s, frequency_hz, coherence)?;
-        let frf = self.frequency_response(frequency_hz)?;
+        let frf = ResponseSolver::of(self)?.sweep(frequency_hz, SweepOptions::default())?;
         Ok(RideResponse::new(frf, &layout, road, speed_m_s, coherence)?)
     }
 
@@ -85,7 +87,7 @@ impl Model {
         for &v in speeds_m_s {
             spectral::check_road_band(road, v, frequency_hz)?;
         }
-        let frf = self.frequency_response(frequency_hz)?;
+        let frf = ResponseSolver::of(self)?.sweep(frequency_hz, SweepOptions::default())?;
         Ok(RideSpeedSweep::new(
             &frf,
             &self.wheel_layout(),
@@ -112,7 +114,7 @@ impl Model {
         coherence: Coherence,
     ) -> Result<TimeHistory, Error> {
         TimeHistory::simulate(
-            &self.solver(),
+            &self.time_domain_solver()?,
             &self.wheel_layout(),
             road,
             speed_m_s,
@@ -130,7 +132,28 @@ impl Model {
         run: &time::Run<'_>,
         control: &(dyn Fn(usize) -> std::ops::ControlFlow<()> + Sync),
     ) -> Result<TimeHistory, Error> {
-        TimeHistory::simulate_controlled(&self.solver(), &self.wheel_layout(), run, control)
+        TimeHistory::simulate_controlled(
+            &self.time_domain_solver()?,
+            &self.wheel_layout(),
+            run,
+            control,
+        )
+    }
+
+    /// The assembled solver a time history runs on; refused for a body
+    /// given by FRFs (its response is known in the frequency domain only
+    /// through the coupling, which the time history's per-frequency solve
+    /// does not take).
+    fn time_domain_solver(&self) -> Result<Solver, Error> {
+        if self.frf_body().is_some() {
+            return Err(ArgumentError::new(
+                "model",
+                "its body is given by FRFs (body.frf): the ride's time history is of the \
+                 assembled model only; the spectral ride (PSD, a_w) goes through the coupling",
+            )
+            .into());
+        }
+        Ok(Solver::new(self))
     }
 
     /// The longest time history a measured profile `road` gives at

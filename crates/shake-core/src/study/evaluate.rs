@@ -121,9 +121,9 @@ impl Study {
         let coupled = match base.frf_body() {
             Some(_) => Some(coupled_study(
                 base,
-                &parsed_params,
-                &parsed_metrics,
-                metrics,
+                (&parsed_params, &parsed_metrics, metrics),
+                frequency_hz,
+                &ride_grid,
             )?),
             None => None,
         };
@@ -716,9 +716,9 @@ impl PeakCache {
 /// gives (not the whole vehicle's natural frequencies).
 fn coupled_study(
     base: &Model,
-    params: &[Parameter],
-    metrics: &[Metric],
-    names: &[&str],
+    (params, metrics, names): (&[Parameter], &[Metric], &[&str]),
+    frequency_hz: &[f64],
+    ride_grid: &[f64],
 ) -> Result<CoupledSolver, Error> {
     use super::param::Target;
     for p in params {
@@ -759,5 +759,18 @@ fn coupled_study(
             ),
         ));
     }
-    CoupledSolver::new(base)
+    let coupled = CoupledSolver::new(base)?;
+    // The grids within the body's FRFs, once, before any design.
+    for (k, m) in metrics.iter().enumerate() {
+        let grid: Vec<f64> = match m {
+            Metric::Peak { .. } | Metric::PeakHz { .. } => frequency_hz.to_vec(),
+            Metric::RideAw { .. } => ride_grid.to_vec(),
+            Metric::Idle { rpm, order, .. } => vec![order * rpm / 60.0],
+            _ => continue,
+        };
+        coupled
+            .check_grid(&grid)
+            .map_err(|e| arg("metrics", format!("`{}`: {}", names[k], e.message)))?;
+    }
+    Ok(coupled)
 }

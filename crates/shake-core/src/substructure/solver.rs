@@ -158,12 +158,10 @@ impl CoupledSolver {
         })
     }
 
-    /// This coupling for `model` (a variant of its model: other mounts),
-    /// the body shared.
+    /// The coupling of `model` (a variant of this one's model: other
+    /// mounts, another excitation), every input of it, the body shared.
     pub fn with_model(&self, model: &Model) -> Result<Self, Error> {
-        let mut s = Self::with_body(model, self.body.clone(), &self.source)?;
-        s.select(self.inputs.clone());
-        Ok(s)
+        Self::with_body(model, self.body.clone(), &self.source)
     }
 
     /// The body's FRFs on the file's own frequencies.
