@@ -668,6 +668,7 @@ impl PyFrequencyResponse {
             ResponseId::SeatTrack(i) => {
                 view(owner, &r.seat_track_acceleration.slice(s![.., i, ..]))
             }
+            ResponseId::SoundPressure(i) => view(owner, &r.sound_pressure.slice(s![.., i, ..])),
             ResponseId::MountForce { mount, axis } => {
                 view(owner, &r.mount_force.slice(s![.., mount, axis, ..]))
             }

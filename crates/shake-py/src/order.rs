@@ -275,7 +275,7 @@ impl From<OrderPaths> for PyPaths {
             frequency_hz: Array1::from(p.frequency_hz),
             receiver: p.receiver,
             input: None,
-            unit: "m/s^2",
+            unit: p.unit,
             paths: p.paths,
             contribution: p.contribution,
             total: Array1::from(p.total),

@@ -221,18 +221,28 @@ def test_frequency_response_paths_of_the_road_and_an_excitation_sum_to_the_total
         cwd=tmp_path,
         check=True,
     )
+    # a microphone: the seat's FRFs times 2e4 Pa/m (Pa/N, Pa/m; direction s)
+    table = (tmp_path / "body.csv").read_text(encoding="utf-8").splitlines()
+    mic = []
+    for line in table[1:]:
+        c = line.split(",")
+        if c[1] == "3001":
+            unit = {"m/N": "Pa/N", "m/m": "Pa/m"}[c[7]]
+            mic.append(f"{c[0]},9001,s,{c[3]},{c[4]},{float(c[5]) * 2e4!r},{float(c[6]) * 2e4!r},{unit}")
+    (tmp_path / "body.csv").write_text("\n".join(table + mic) + "\n", encoding="utf-8")
     doc = yaml.safe_load(shake.Model.example("sedan-hem").to_yaml())
     mounts = [m["name"] for m in doc["mounts"]]
     doc["body"].update(
         frf="body.csv",
         interface={name: 4001 + k for k, name in enumerate(mounts)},
         receivers={"driver": 3001},
+        microphones={"ear": 9001},
         road={w["name"]: "road" for w in doc["wheels"]},
     )
     doc["excitations"] = [{"name": "engine_torque", "torque": "crank"}]
     (tmp_path / "car.yaml").write_text(yaml.safe_dump(doc), encoding="utf-8")
     model = shake.Model.from_yaml(tmp_path / "car.yaml")
-    for key in ("frf", "interface", "receivers", "road"):
+    for key in ("frf", "interface", "receivers", "microphones", "road"):
         del doc["body"][key]
     full = shake.Model.from_dict(doc).frequency_response(np.arange(2.0, 40.5, 0.5))
     f = np.arange(2.0, 40.5, 0.5)
@@ -257,3 +267,11 @@ def test_frequency_response_paths_of_the_road_and_an_excitation_sum_to_the_total
         np.testing.assert_allclose(shares.to_numpy(), 100.0, rtol=1e-9)
     with pytest.raises(ValueError, match="unknown input `nosuch`"):
         r.paths("driver", "nosuch")
+    # the microphone: 2e4 Pa per metre of the seat's displacement, its
+    # paths in Pa per unit input
+    w2 = (2 * np.pi * f) ** 2
+    seat = full.seat_track_acceleration[:, 0, :] / -w2[:, None]
+    np.testing.assert_allclose(r.response("pressure:mic.ear"), 2e4 * seat, rtol=1e-9, atol=0)
+    p = r.paths("ear", "LF")
+    assert p.unit == "Pa/m"
+    np.testing.assert_allclose(p.contribution.sum(axis=1) + p.direct, p.total, rtol=1e-12, atol=0)

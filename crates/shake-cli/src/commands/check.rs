@@ -157,7 +157,7 @@ pub fn check(args: &CheckArgs) -> Result<String> {
         let f = table.frequency_hz();
         outln!(
             out,
-            "\nbody given by FRFs: {} ({} to {} Hz, {} frequencies; coupled by `shake-cli paths`)",
+            "\nbody given by FRFs: {} ({} to {} Hz, {} frequencies; coupled in every frequency response)",
             crate::error::printable(&spec.file.display().to_string()),
             Num(f[0]),
             Num(f[f.len() - 1]),
@@ -180,6 +180,13 @@ pub fn check(args: &CheckArgs) -> Result<String> {
             "  receivers: {}",
             crate::error::printable(&list(&spec.receivers))
         );
+        if !spec.microphones.is_empty() {
+            outln!(
+                out,
+                "  microphones: {}",
+                crate::error::printable(&list(&spec.microphones))
+            );
+        }
         if !spec.road.is_empty() {
             outln!(
                 out,

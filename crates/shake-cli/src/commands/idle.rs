@@ -386,8 +386,18 @@ fn seat_tracks(r: &OrderResponse) -> Vec<(String, ResponseId)> {
         .collect()
 }
 
+/// The microphones' responses (a body given by FRFs), with their names.
+fn microphones(r: &OrderResponse) -> Vec<(String, ResponseId)> {
+    r.labels()
+        .microphones
+        .iter()
+        .enumerate()
+        .map(|(m, name)| (name.clone(), ResponseId::SoundPressure(m)))
+        .collect()
+}
+
 /// The rows of the idle table and its JSON: `(name, id, unit)`, seat
-/// tracks, then the mount and link forces in their own axes, then the
+/// tracks and microphones, then the mount and link forces in their own axes, then the
 /// resultant force and moment (`None`: the resultant's magnitude `|F_R|`).
 fn idle_rows(r: &OrderResponse) -> Vec<(String, Option<ResponseId>, &'static str)> {
     let labels = r.labels();
@@ -395,6 +405,9 @@ fn idle_rows(r: &OrderResponse) -> Vec<(String, Option<ResponseId>, &'static str
         .into_iter()
         .map(|(name, id)| (format!("accel:seat.{name}"), Some(id), "m/s^2"))
         .collect();
+    for (name, id) in microphones(r) {
+        rows.push((format!("pressure:mic.{name}"), Some(id), "Pa"));
+    }
     for (_, _, id) in connection_forces(r) {
         rows.push((id.name(labels), Some(id), "N"));
     }
@@ -577,6 +590,11 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
         seat_idle.insert(name.clone(), magnitude_phase(idle.value(id, 0)));
         seat_max.insert(name, json_max(r, &magnitudes(r, id)));
     }
+    let (mut mic_idle, mut mic_max) = (Map::new(), Map::new());
+    for (name, id) in microphones(r) {
+        mic_idle.insert(name.clone(), magnitude_phase(idle.value(id, 0)));
+        mic_max.insert(name, json_max(r, &magnitudes(r, id)));
+    }
     // Per mount (and link) then per axis: {name: {"u": ..., "v": ...}}.
     let (mut mounts_idle, mut mounts_max) = (Map::new(), Map::new());
     let (mut links_idle, mut links_max) = (Map::new(), Map::new());
@@ -629,6 +647,7 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
             "frequency_hz": idle.frequency_hz[0],
             "amplitude": idle.amplitude[0],
             "seat_track_acceleration_m_s2": seat_idle,
+            "sound_pressure_pa": mic_idle,
             "mount_force_n": mounts_idle,
             "link_force_n": links_idle,
             "resultant_force_n": force_idle,
@@ -636,6 +655,7 @@ fn json_summary(loaded: &Loaded, args: &OrderArgs, run: &OrderRun) -> serde_json
         },
         "max": {
             "seat_track_acceleration_m_s2": seat_max,
+            "sound_pressure_pa": mic_max,
             "mount_force_n": mounts_max,
             "link_force_n": links_max,
             "resultant_force_n": json_max(r, &resultant_magnitude(r)),

@@ -38,11 +38,14 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
             loaded.source
         )));
     };
+    // Receivers and microphones alike.
+    let names: Vec<&str> = (spec.receivers.iter().chain(&spec.microphones))
+        .map(|r| r.0.as_str())
+        .collect();
     let receiver = match &args.receiver {
         Some(r) => r.clone(),
-        None if spec.receivers.len() == 1 => spec.receivers[0].0.clone(),
+        None if names.len() == 1 => names[0].to_string(),
         None => {
-            let names: Vec<&str> = spec.receivers.iter().map(|r| r.0.as_str()).collect();
             return Err(CliError::Input(format!(
                 "--receiver: the body has several receivers, name one of: {}",
                 names.join(", ")
@@ -50,8 +53,7 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
         }
     };
     // Checked before any work.
-    if !spec.receivers.iter().any(|r| r.0 == receiver) {
-        let names: Vec<&str> = spec.receivers.iter().map(|r| r.0.as_str()).collect();
+    if !names.contains(&receiver.as_str()) {
         return Err(CliError::Input(format!(
             "--receiver: unknown receiver `{}`; the body's receivers: {}",
             printable(&receiver),
@@ -117,8 +119,10 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
             let (a, b) = (idle.total[0].norm(), idle_b.total[0].norm());
             outln!(
                 s,
-                "what if {described} (recoupled to the same FRFs): |a| = {} m/s^2 ({:+.1} %)",
+                "what if {described} (recoupled to the same FRFs): |{}| = {} {} ({:+.1} %)",
+                symbol(&idle),
                 sig(b, 4),
+                idle.unit,
                 100.0 * (b - a) / a
             );
             s.push_str(&path_rows(idle_b, &ranked));
@@ -172,14 +176,35 @@ fn table(
     outln!(s, "{body_line}");
     outln!(
         s,
-        "receiver `{}` at {} rpm ({} Hz), {what}: |a| = {} m/s^2",
+        "receiver `{}` at {} rpm ({} Hz), {what}: |{}| = {} {}",
         printable(&p.receiver),
         Num(p.rpm[0]),
         sig(p.frequency_hz[0], 4),
-        sig(total.norm(), 4)
+        symbol(p),
+        sig(total.norm(), 4),
+        p.unit
     );
     s.push_str(&path_rows(p, ranked));
     s
+}
+
+/// The symbol of the receiver's response in the table: `a` (an
+/// acceleration) or `p` (a microphone's sound pressure).
+fn symbol(p: &OrderPaths) -> &'static str {
+    if p.unit == "Pa" {
+        "p"
+    } else {
+        "a"
+    }
+}
+
+/// What the receiver's response is, in a plot's words.
+fn quantity(p: &OrderPaths) -> &'static str {
+    if p.unit == "Pa" {
+        "sound pressure"
+    } else {
+        "acceleration"
+    }
 }
 
 /// The table's header and rows at idle, in `ranked` order.
@@ -197,7 +222,7 @@ fn path_rows(p: &OrderPaths, ranked: &[usize]) -> String {
         s,
         "  {:<width$}  {:>12}  {:>9}  {:>8}  {:>12}  {:>12}",
         "path",
-        "|a| m/s^2",
+        format!("|{}| {}", symbol(p), p.unit),
         "phase_deg",
         "share",
         "|F| N",
@@ -288,7 +313,7 @@ fn json_summary(p: &OrderPaths, ranked: &[usize], what: &str) -> serde_json::Val
         "excitation": what,
         "idle_rpm": json_f64(p.rpm[0]),
         "frequency_hz": json_f64(p.frequency_hz[0]),
-        "unit": "m/s^2",
+        "unit": p.unit,
         "total": {"magnitude": json_f64(total.norm()), "phase_deg": json_f64(shake_core::phase_deg(total))},
         "paths": paths,
     })
@@ -302,14 +327,15 @@ fn paths_csv(p: &OrderPaths, ranked: &[usize]) -> String {
         let mut row = |path: &str, direction: &str, v: Complex64| {
             let _ = writeln!(
                 s,
-                "{},{},{receiver},{},{direction},{},{},{},{},m/s^2",
+                "{},{},{receiver},{},{direction},{},{},{},{},{}",
                 Num(p.rpm[i]),
                 Num(p.frequency_hz[i]),
                 field(path),
                 Num(v.re),
                 Num(v.im),
                 Num(v.norm()),
-                Num(shake_core::phase_deg(v))
+                Num(shake_core::phase_deg(v)),
+                p.unit
             );
         };
         for &k in ranked {
@@ -377,10 +403,11 @@ fn plot_paths(
         x: &p.rpm,
         panels: vec![Panel {
             title: format!(
-                "Receiver acceleration and its largest paths (ranked at {} rpm)",
+                "Receiver {} and its largest paths (ranked at {} rpm)",
+                quantity(p),
                 Num(idle_rpm)
             ),
-            y_label: "|acceleration| (m/s^2)".into(),
+            y_label: format!("|{}| ({})", quantity(p), p.unit),
             y_from_zero: true,
             lines,
         }],

@@ -483,3 +483,76 @@ fn a_study_of_a_body_given_by_frfs_couples_each_design() {
     );
     assert!(!t.path().join("bad").exists());
 }
+
+#[test]
+fn a_microphone_in_pa_per_n_is_a_receiver_of_idle_and_paths() {
+    let t = coupled_model();
+    // A microphone whose FRFs are the seat's times 2e4 Pa/m.
+    let table = std::fs::read_to_string(t.path().join("body.csv")).unwrap();
+    let mut extra = String::new();
+    for line in table.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        if c[1] != "3001" {
+            continue;
+        }
+        let unit = match c[7] {
+            "m/N" => "Pa/N",
+            "m/m" => "Pa/m",
+            u => panic!("unit {u}"),
+        };
+        let v = |k: usize| c[k].parse::<f64>().unwrap() * 2.0e4;
+        extra += &format!(
+            "{},9001,s,{},{},{:?},{:?},{unit}\n",
+            c[0],
+            c[3],
+            c[4],
+            v(5),
+            v(6)
+        );
+    }
+    std::fs::write(t.path().join("body.csv"), table + &extra).unwrap();
+    let yaml = std::fs::read_to_string(t.path().join("car.yaml")).unwrap();
+    let yaml = yaml.replacen(
+        "  receivers:\n",
+        "  microphones:\n    ear: 9001\n  receivers:\n",
+        1,
+    );
+    write(t.path(), "car.yaml", &yaml);
+    let grid = GRID;
+    let r = shake(
+        t.path(),
+        &[
+            &["paths", "car.yaml", "--receiver", "ear", "--out", "ear"][..],
+            &grid[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("|p| Pa"), "{}", r.stdout);
+    let idle = shake(
+        t.path(),
+        &[&["idle", "car.yaml", "--out", "idle"][..], &grid[..]].concat(),
+    );
+    assert_eq!(idle.code, 0, "{}", idle.stderr);
+    assert!(idle.stdout.contains("pressure:mic.ear"), "{}", idle.stdout);
+    let order = Csv::read(&t.path().join("idle/order.csv"));
+    let paths = Csv::read(&t.path().join("ear/paths.csv"));
+    for rpm in ["600", "750", "1800"] {
+        let seat = order.row(&[("rpm", rpm), ("response", "accel:seat.driver")]);
+        let mic = order.row(&[("rpm", rpm), ("response", "pressure:mic.ear")]);
+        assert_eq!(mic[order.col("unit")], "Pa");
+        let w = std::f64::consts::TAU * order.num(seat, "frequency_hz");
+        let want = 2.0e4 * order.num(seat, "magnitude") / (w * w);
+        let got = order.num(mic, "magnitude");
+        assert!(
+            (got - want).abs() < 1e-9 * want,
+            "{rpm} rpm: {got} against {want}"
+        );
+        let total = paths.row(&[("rpm", rpm), ("path", "total")]);
+        assert_eq!(total[paths.col("unit")], "Pa");
+        assert!(
+            (paths.num(total, "magnitude") - got).abs() < 1e-9 * got,
+            "{rpm} rpm"
+        );
+    }
+}

@@ -10,10 +10,10 @@
 use super::{OrderResponse, DEFAULT_EXCITATION};
 use crate::error::{ArgumentError, Error};
 use crate::model::Model;
+use crate::response::InputKind;
 use crate::substructure::{couple, BodyFrf, Coupled, FrfTable};
 use ndarray::Array2;
 use num_complex::Complex64;
-use std::f64::consts::TAU;
 
 /// The VCS directions of a path.
 pub const DIRECTIONS: [&str; 3] = ["x", "y", "z"];
@@ -30,9 +30,10 @@ pub fn read_body(model: &Model, frequency_hz: &[f64], road: bool) -> Result<Body
     })?;
     let table = FrfTable::read(&spec.file)?;
     let wheels: &[(String, String)] = if road { &spec.road } else { &[] };
-    Ok(table.body(
+    Ok(table.body_with_microphones(
         &spec.interface,
         &spec.receivers,
+        &spec.microphones,
         wheels,
         spec.reciprocal,
         frequency_hz,
@@ -61,10 +62,13 @@ pub struct OrderPaths {
     pub frequency_hz: Vec<f64>,
     /// The receiver's name.
     pub receiver: String,
+    /// The unit of `contribution` and `total`: `m/s^2` (a receiver's
+    /// acceleration) or `Pa` (a microphone's sound pressure).
+    pub unit: &'static str,
     /// The paths: connector (mount, then link) and VCS direction.
     pub paths: Vec<(String, &'static str)>,
-    /// `(n_rpm, n_paths)`: each path's part of the receiver's acceleration,
-    /// m/s^2, complex amplitude.
+    /// `(n_rpm, n_paths)`: each path's part of the receiver's acceleration
+    /// (or sound pressure), complex amplitude.
     pub contribution: Array2<Complex64>,
     /// The coupled receiver acceleration, m/s^2 (the paths' sum).
     pub total: Vec<Complex64>,
@@ -173,14 +177,13 @@ fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
             .map_or(Complex64::new(0.0, 0.0), |k| order.input_weight(k, i))
     };
     let weights = Array2::from_shape_fn((n, c.inputs.len()), |(i, j)| weight(j, i));
-    let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
     let (paths, contribution) = contributions(c, r, &weights);
     let total = (0..n)
         .map(|i| {
             let y: Complex64 = (0..c.inputs.len())
                 .map(|j| c.receiver[[i, r, j]] * weights[[i, j]])
                 .sum();
-            y * accel(i)
+            y * c.reported(r, i)
         })
         .collect();
     let forces = |a: &ndarray::Array3<Complex64>| {
@@ -194,6 +197,7 @@ fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
         rpm: order.rpm.clone(),
         frequency_hz: c.frequency_hz.clone(),
         receiver: c.receivers[r].clone(),
+        unit: c.receiver_quantity(r).unit(),
         paths,
         contribution,
         total,
@@ -213,7 +217,8 @@ pub struct FrequencyPaths {
     /// The input's name: a wheel (road displacement) or an excitation.
     pub input: String,
     /// The unit of the values: `(m/s^2)/m` per road displacement,
-    /// `(m/s^2)/N` or `(m/s^2)/(N m)` per excitation.
+    /// `(m/s^2)/N` or `(m/s^2)/(N m)` per excitation (`Pa/m`, `Pa/N`,
+    /// `Pa/(N m)` for a microphone).
     pub unit: &'static str,
     /// The paths: connector (mount, then link) and VCS direction.
     pub paths: Vec<(String, &'static str)>,
@@ -252,17 +257,18 @@ pub fn frequency_paths(
         )
     })?;
     let n_exc = model.excitations().len();
-    let unit = if j + n_exc < c.inputs.len() {
-        "(m/s^2)/m"
+    let kind = if j + n_exc < c.inputs.len() {
+        InputKind::Road
     } else {
         match model.excitations()[j + n_exc - c.inputs.len()].kind {
-            crate::model::ExcitationKind::Torque { .. } => "(m/s^2)/(N m)",
-            _ => "(m/s^2)/N",
+            crate::model::ExcitationKind::Torque { .. } => InputKind::Torque,
+            _ => InputKind::Force,
         }
     };
+    let unit = c.receiver_quantity(r).per_input(kind);
     let n = c.frequency_hz.len();
     let nc = c.n_connectors();
-    let accel = |i: usize| -(TAU * c.frequency_hz[i]).powi(2);
+    let accel = |i: usize| c.reported(r, i);
     let one = Array2::from_shape_fn((n, c.inputs.len()), |(_, k)| {
         Complex64::new(if k == j { 1.0 } else { 0.0 }, 0.0)
     });
@@ -284,7 +290,8 @@ pub fn frequency_paths(
 
 /// The paths of receiver `r` of `c` and their parts of its acceleration,
 /// `(n_f, n_paths)`: each path's unit responses weighted by `weights`
-/// `(n_f, n_in)` and summed over the inputs, times `-w^2`.
+/// `(n_f, n_in)` and summed over the inputs, times `-w^2` (a microphone's
+/// as they are).
 fn contributions(
     c: &Coupled,
     r: usize,
@@ -302,7 +309,7 @@ fn contributions(
                 let v: Complex64 = (0..c.inputs.len())
                     .map(|j| p[[i, j]] * weights[[i, j]])
                     .sum();
-                contribution[[i, 3 * ca + axis]] = v * -(TAU * c.frequency_hz[i]).powi(2);
+                contribution[[i, 3 * ca + axis]] = v * c.reported(r, i);
             }
         }
     }

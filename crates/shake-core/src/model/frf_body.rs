@@ -1,6 +1,6 @@
 //! The model file's body known by its FRFs (`body.frf`, `body.interface`,
-//! `body.receivers`, `body.road`), validated: every mount and link has its
-//! interface point, receivers are named, the road inputs are the model's
+//! `body.receivers`, `body.microphones`, `body.road`), validated: every
+//! mount and link has its interface point, receivers are named, the road inputs are the model's
 //! wheels, all or none. The file itself is read when a coupled analysis
 //! asks for it ([`crate::analysis::paths::read_body`]).
 
@@ -18,6 +18,8 @@ pub struct FrfBody {
     pub interface: Vec<(String, String)>,
     /// Each receiver and its point (vertical), in file order.
     pub receivers: Vec<(String, String)>,
+    /// Each microphone and its point (sound pressure), in file order.
+    pub microphones: Vec<(String, String)>,
     /// Each wheel and the point of its road input, in the model's wheel
     /// order; empty: engine inputs only.
     pub road: Vec<(String, String)>,
@@ -42,6 +44,7 @@ pub fn validate(
         for (given, field) in [
             (!body.interface.is_empty(), "interface"),
             (!body.receivers.is_empty(), "receivers"),
+            (!body.microphones.is_empty(), "microphones"),
             (!body.road.is_empty(), "road"),
             (body.reciprocal, "reciprocal"),
         ] {
@@ -101,17 +104,27 @@ pub fn validate(
             ),
         ));
     }
-    if body.receivers.is_empty() {
+    if body.receivers.is_empty() && body.microphones.is_empty() {
         return Err(bad(
             "body.receivers",
-            "name at least one receiver (a seat track, the steering wheel) and its point",
+            "name at least one receiver (a seat track, the steering wheel) or microphone and its \
+             point",
         ));
     }
-    let receivers = body
-        .receivers
-        .iter()
-        .map(|(n, p)| (n.clone(), p.0.clone()))
-        .collect();
+    if let Some(twice) = body
+        .microphones
+        .keys()
+        .find(|k| body.receivers.contains_key(*k))
+    {
+        return Err(bad(
+            format!("body.microphones.{twice}"),
+            format!("`{twice}` is a receiver too: give each receiver and microphone its own name"),
+        ));
+    }
+    let named = |map: &IndexMap<String, PointName>| -> Vec<(String, String)> {
+        map.iter().map(|(n, p)| (n.clone(), p.0.clone())).collect()
+    };
+    let (receivers, microphones) = (named(&body.receivers), named(&body.microphones));
     let road = points("road", &body.road, wheels, "wheel")?;
     if !road.is_empty() && road.len() != wheels.len() {
         return Err(bad(
@@ -126,6 +139,7 @@ pub fn validate(
         file: PathBuf::from(file),
         interface,
         receivers,
+        microphones,
         road,
         reciprocal: body.reciprocal,
     }))

@@ -117,9 +117,10 @@ pub struct BodyFile {
     pub pitch_inertia: f64,
     /// The body as measured or from FE, known by its FRFs: a universal
     /// file (dataset 58) or a long CSV table, relative to the model file
-    /// (the repository's docs/substructuring.md). Frequency responses to the
-    /// engine (`shake-cli paths`) couple the powertrain on its mounts to
-    /// it; the rigid body above stays for statics, modes and ride.
+    /// (the repository's docs/substructuring.md). Every frequency response
+    /// (run, idle, compare, ride, paths, studies) couples the powertrain on
+    /// its mounts to it; the rigid body above stays for the statics and the
+    /// whole vehicle's modes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frf: Option<String>,
     /// The FRF file's point (node number or name) of each mount's and
@@ -129,6 +130,10 @@ pub struct BodyFile {
     /// Receivers (vertical, z) in the FRF file: name and point.
     #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
     pub receivers: IndexMap<String, PointName>,
+    /// Microphones in the FRF file (sound pressure, Pa per N): name and
+    /// point (`pressure:mic.<name>`).
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub microphones: IndexMap<String, PointName>,
     /// The FRF file's road input (vertical) under each wheel, by the
     /// wheel's name; none: the body's response to the engine only.
     #[serde(default, skip_serializing_if = "IndexMap::is_empty")]

@@ -1,5 +1,6 @@
 //! Names of responses, as used by the CLI's `frf.csv` and the Python package:
-//! `disp:<dof>`, `accel:<dof>`, `accel:seat.<seat>`, and per mount and link
+//! `disp:<dof>`, `accel:<dof>`, `accel:seat.<seat>`, `pressure:mic.<microphone>`
+//! (a body given by FRFs), and per mount and link
 //! (the repository's docs/theory.md, "Mount and link responses"):
 //! `force:mount.<mount>.<x|y|z|u|v|w>`, `moment:mount.<mount>.<x|y|z>`,
 //! `deflection:mount.<mount>.<u|v|w>`, `isolation:mount.<mount>.<u|v|w>`,
@@ -19,6 +20,9 @@ pub enum ResponseId {
     Acceleration(usize),
     /// Vertical acceleration of seat track `i`.
     SeatTrack(usize),
+    /// Sound pressure at microphone `i` (a receiver of a body given by its
+    /// FRFs in Pa per N), Pa.
+    SoundPressure(usize),
     /// Force of a mount on the body along VCS axis 0, 1, 2 (x, y, z).
     MountForce {
         /// Mount index.
@@ -96,6 +100,7 @@ impl ResponseId {
         let mut v: Vec<_> = (0..nd).map(Displacement).collect();
         v.extend((0..nd).map(Acceleration));
         v.extend((0..labels.seat_tracks.len()).map(SeatTrack));
+        v.extend((0..labels.microphones.len()).map(SoundPressure));
         for mount in 0..labels.mounts.len() {
             v.extend((0..3).map(|axis| MountForce { mount, axis }));
             v.extend((0..3).map(|axis| MountForceLocal { mount, axis }));
@@ -154,6 +159,7 @@ impl ResponseId {
         let (what, index, count) = match self {
             Displacement(d) | Acceleration(d) => ("DOF", d, labels.dofs.len()),
             SeatTrack(s) => ("seat track", s, labels.seat_tracks.len()),
+            SoundPressure(m) => ("microphone", m, labels.microphones.len()),
             MountForce { axis, .. }
             | MountForceLocal { axis, .. }
             | MountMoment { axis, .. }
@@ -223,6 +229,7 @@ impl ResponseId {
             Displacement(d) => format!("disp:{}", label(&labels.dofs, d)),
             Acceleration(d) => format!("accel:{}", label(&labels.dofs, d)),
             SeatTrack(s) => format!("accel:seat.{}", label(&labels.seat_tracks, s)),
+            SoundPressure(m) => format!("pressure:mic.{}", label(&labels.microphones, m)),
             MountForce { mount: m, axis: a } => mount("force", m, &AXES, a),
             MountForceLocal { mount: m, axis: a } => mount("force", m, &LOCAL_AXES, a),
             MountMoment { mount: m, axis: a } => mount("moment", m, &AXES, a),
@@ -268,6 +275,7 @@ impl ResponseId {
             }
             MountMoment { .. } | ResultantMoment(_) => Quantity::Moment,
             MountIsolation { .. } => Quantity::Ratio,
+            SoundPressure(_) => Quantity::Pressure,
         }
     }
 
@@ -280,6 +288,7 @@ impl ResponseId {
                 "response",
                 format!(
                     "unknown response `{name}`; expected disp:<dof>, accel:<dof>, accel:seat.<seat>, \
+                     pressure:mic.<microphone>, \
                      force:mount.<mount>.<x|y|z|u|v|w>, moment:mount.<mount>.<x|y|z>, \
                      deflection:mount.<mount>.<u|v|w>, isolation:mount.<mount>.<u|v|w>, \
                      force:link.<link>.<x|y|z|u>, deflection:link.<link>.u, \
@@ -293,6 +302,11 @@ impl ResponseId {
             if let Some(i) = find(&labels.seat_tracks, rest) {
                 return Ok(SeatTrack(i));
             }
+        }
+        if let Some(rest) = name.strip_prefix("pressure:mic.") {
+            return find(&labels.microphones, rest)
+                .map(SoundPressure)
+                .ok_or_else(unknown);
         }
         if let Some(rest) = name.strip_prefix("disp:") {
             return find(&labels.dofs, rest)

@@ -56,10 +56,12 @@ pub enum Quantity {
     /// A ratio of two responses of one kind (an isolation), 1: the same
     /// for every input's unit.
     Ratio,
+    /// A sound pressure (a microphone of a body given by FRFs), Pa.
+    Pressure,
 }
 
 impl Quantity {
-    /// The SI unit: `m`, `rad`, `m/s^2`, `rad/s^2`, `N`, `N m` or `1`.
+    /// The SI unit: `m`, `rad`, `m/s^2`, `rad/s^2`, `N`, `N m`, `1` or `Pa`.
     pub fn unit(self) -> &'static str {
         match self {
             Quantity::Length => "m",
@@ -69,6 +71,7 @@ impl Quantity {
             Quantity::Force => "N",
             Quantity::Moment => "N m",
             Quantity::Ratio => "1",
+            Quantity::Pressure => "Pa",
         }
     }
 
@@ -98,6 +101,9 @@ impl Quantity {
             (Quantity::Moment, Force) => "(N m)/N",
             (Quantity::Moment, Torque) => "(N m)/(N m)",
             (Quantity::Ratio, _) => "1",
+            (Quantity::Pressure, Road) => "Pa/m",
+            (Quantity::Pressure, Force) => "Pa/N",
+            (Quantity::Pressure, Torque) => "Pa/(N m)",
         }
     }
 }

@@ -75,7 +75,11 @@ impl Labels {
             LinkDeflection(link) => self.link_row(link, LINK_DEFLECTION),
             ResultantForce(k) => self.resultant_row(k),
             ResultantMoment(k) => self.resultant_row(3 + k),
-            Displacement(_) | Acceleration(_) | SeatTrack(_) | MountForce { .. } => return None,
+            Displacement(_)
+            | Acceleration(_)
+            | SeatTrack(_)
+            | SoundPressure(_)
+            | MountForce { .. } => return None,
             MountIsolation { .. } => return None,
         })
     }

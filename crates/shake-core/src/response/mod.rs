@@ -11,6 +11,7 @@
 //! - `seat_track_acceleration`: vertical acceleration of body points, formed
 //!   as the complex combination `A_z + A_rx (y - y_b) - A_ry (x - x_b)`,
 //!   (m/s^2)/m,
+//! - `sound_pressure`: each microphone of a body given by FRFs, Pa/m,
 //! - `mount_force`: force each mount puts on the body, VCS x, y, z, N/m,
 //! - `connection`: per mount its force on the body in its own axes, its
 //!   moment on the body, its deflection and the body-side motion of its
@@ -102,6 +103,9 @@ pub struct Labels {
     pub input_kinds: Vec<InputKind>,
     /// Seat-track names, axis 1 of `seat_track_acceleration`.
     pub seat_tracks: Vec<String>,
+    /// Microphone names (receivers of sound pressure of a body given by
+    /// FRFs), axis 1 of `sound_pressure`; none for an assembled model.
+    pub microphones: Vec<String>,
     /// Mount names, axis 1 of `mount_force`.
     pub mounts: Vec<String>,
     /// Per mount, whether it has rotational rates (and so a moment on the
@@ -127,6 +131,8 @@ pub struct FrequencyResponse {
     pub displacement: Array3<Complex64>,
     /// (n_freq, n_seat_tracks, n_inputs), (m/s^2)/m.
     pub seat_track_acceleration: Array3<Complex64>,
+    /// (n_freq, n_microphones, n_inputs), Pa/m.
+    pub sound_pressure: Array3<Complex64>,
     /// (n_freq, n_mounts, 3, n_inputs), N/m, VCS x, y, z, on the body.
     pub mount_force: Array4<Complex64>,
     /// (n_freq, [`Labels::connection_rows`], n_inputs): the mounts', links'
@@ -152,15 +158,17 @@ impl FrequencyResponse {
     pub fn try_zeros(frequency_hz: Vec<f64>, labels: Labels) -> Result<Self, Error> {
         let nf = frequency_hz.len();
         let (nd, ni) = (labels.dofs.len(), labels.inputs.len());
+        let nmic = labels.microphones.len();
         let (ns, nm, nh, nc) = (
             labels.seat_tracks.len(),
             labels.mounts.len(),
             labels.hydraulic_mounts.len(),
             labels.connection_rows(),
         );
-        let shapes: [&[usize]; 5] = [
+        let shapes: [&[usize]; 6] = [
             &[nf, nd, ni],
             &[nf, ns, ni],
+            &[nf, nmic, ni],
             &[nf, nm, 3, ni],
             &[nf, nc, ni],
             &[nf, nh],
@@ -176,6 +184,7 @@ impl FrequencyResponse {
         Ok(Self {
             displacement: try_zeros_array(Ix3(nf, nd, ni)).ok_or_else(oom)?,
             seat_track_acceleration: try_zeros_array(Ix3(nf, ns, ni)).ok_or_else(oom)?,
+            sound_pressure: try_zeros_array(Ix3(nf, nmic, ni)).ok_or_else(oom)?,
             mount_force: try_zeros_array(Ix4(nf, nm, 3, ni)).ok_or_else(oom)?,
             connection: try_zeros_array(Ix3(nf, nc, ni)).ok_or_else(oom)?,
             hydraulic_stiffness: try_zeros_array(Ix2(nf, nh)).ok_or_else(oom)?,
@@ -189,6 +198,7 @@ impl FrequencyResponse {
         FrequencyOutputsMut {
             displacement: self.displacement.index_axis_mut(Axis(0), i),
             seat_track_acceleration: self.seat_track_acceleration.index_axis_mut(Axis(0), i),
+            sound_pressure: self.sound_pressure.index_axis_mut(Axis(0), i),
             mount_force: self.mount_force.index_axis_mut(Axis(0), i),
             connection: self.connection.index_axis_mut(Axis(0), i),
             hydraulic_stiffness: self.hydraulic_stiffness.index_axis_mut(Axis(0), i),
@@ -213,6 +223,7 @@ impl FrequencyResponse {
                 self.displacement[[i, d, input]] * -(TAU * self.frequency_hz[i]).powi(2)
             }
             ResponseId::SeatTrack(s) => self.seat_track_acceleration[[i, s, input]],
+            ResponseId::SoundPressure(m) => self.sound_pressure[[i, m, input]],
             ResponseId::MountForce { mount, axis } => self.mount_force[[i, mount, axis, input]],
             ResponseId::MountIsolation { .. } => {
                 self.combined_value(response, i, |j| Complex64::new((j == input).into(), 0.0))

@@ -18,6 +18,8 @@ pub struct FrequencyOutputsMut<'a> {
     pub displacement: ArrayViewMut2<'a, Complex64>,
     /// (n_seat_tracks, n_inputs).
     pub seat_track_acceleration: ArrayViewMut2<'a, Complex64>,
+    /// (n_microphones, n_inputs): none in an assembled model's maps.
+    pub sound_pressure: ArrayViewMut2<'a, Complex64>,
     /// (n_mounts, 3, n_inputs).
     pub mount_force: ArrayViewMut3<'a, Complex64>,
     /// ([`Labels::connection_rows`], n_inputs), rows in [`layout`].
@@ -326,6 +328,7 @@ impl OutputMaps {
                 input_kinds: vec![InputKind::Road; inputs.len()],
                 inputs,
                 seat_tracks: Vec::new(),
+                microphones: Vec::new(),
                 mounts: Vec::new(),
                 mount_moments: Vec::new(),
                 links: Vec::new(),
@@ -438,7 +441,11 @@ impl OutputMaps {
                     push(labels.link_row(l, LINK_AXIAL), arm);
                 }
             }
-            Displacement(_) | Acceleration(_) | SeatTrack(_) | MountIsolation { .. } => {}
+            Displacement(_)
+            | Acceleration(_)
+            | SeatTrack(_)
+            | SoundPressure(_)
+            | MountIsolation { .. } => {}
         }
     }
 
@@ -474,6 +481,8 @@ impl OutputMaps {
             mut mount_force,
             mut connection,
             mut hydraulic_stiffness,
+            // An assembled model has no microphones.
+            sound_pressure: _,
         } = out;
         let contiguous = "output views are in standard layout";
         let disp = displacement.as_slice_mut().expect(contiguous);
@@ -671,6 +680,7 @@ pub fn labels_of(model: &Model) -> Labels {
         inputs: model.input_names(),
         input_kinds: InputKind::of(model),
         seat_tracks: model.seat_tracks().iter().map(|s| s.name.clone()).collect(),
+        microphones: Vec::new(),
         mounts: model.mounts().iter().map(|m| m.name.clone()).collect(),
         mount_moments: model
             .mounts()

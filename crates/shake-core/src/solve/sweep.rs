@@ -89,6 +89,7 @@ impl Solver {
             frequency_hz,
             displacement,
             seat_track_acceleration,
+            sound_pressure,
             mount_force,
             connection,
             hydraulic_stiffness,
@@ -98,13 +99,15 @@ impl Solver {
             .chunks(BLOCK)
             .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(sound_pressure.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(connection.axis_chunks_iter_mut(Axis(0), BLOCK))
             .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .map(|(((((f, d), s), m), c), h)| (f, d, s, m, c, h))
+            .map(|((((((f, d), s), p), m), c), h)| (f, d, s, p, m, c, h))
             .collect();
         type Block<'a> = (
             &'a [f64],
+            ArrayViewMut3<'a, Complex64>,
             ArrayViewMut3<'a, Complex64>,
             ArrayViewMut3<'a, Complex64>,
             ArrayViewMut4<'a, Complex64>,
@@ -112,7 +115,7 @@ impl Solver {
             ArrayViewMut2<'a, Complex64>,
         );
         let stop = AtomicBool::new(false);
-        let run = |ws: &mut Workspace, (f, mut d, mut s, mut m, mut c, mut h): Block<'_>| {
+        let run = |ws: &mut Workspace, (f, mut d, mut s, mut p, mut m, mut c, mut h): Block<'_>| {
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted);
             }
@@ -120,6 +123,7 @@ impl Solver {
                 let out = FrequencyOutputsMut {
                     displacement: d.index_axis_mut(Axis(0), i),
                     seat_track_acceleration: s.index_axis_mut(Axis(0), i),
+                    sound_pressure: p.index_axis_mut(Axis(0), i),
                     mount_force: m.index_axis_mut(Axis(0), i),
                     connection: c.index_axis_mut(Axis(0), i),
                     hydraulic_stiffness: h.index_axis_mut(Axis(0), i),

@@ -107,6 +107,12 @@ pub(crate) fn response_rows(
     match response {
         ResponseId::Displacement(d) => row.c0[d] = 1.0,
         ResponseId::Acceleration(d) => row.c2[d] = 1.0,
+        ResponseId::SoundPressure(_) => {
+            return Err(ArgumentError::new(
+                "response",
+                "a microphone belongs to a body given by FRFs, which has no assembled rows",
+            ))
+        }
         ResponseId::SeatTrack(s) => {
             let (p, b) = (
                 model.seat_tracks()[s].position,

@@ -24,11 +24,14 @@ pub struct BodyFrf {
     /// The connector (mount, then link, by name) whose body-side point each
     /// interface point is.
     pub interface: Vec<String>,
-    /// The receivers, by name (a seat track's name).
+    /// The receivers, by name (a seat track's name, or a microphone's).
     pub receivers: Vec<String>,
+    /// Per receiver: a microphone (its rows in Pa, not m).
+    pub pressure: Vec<bool>,
     /// `(n_f, 3p, 3p)`: interface displacement per interface force, m/N.
     pub interface_receptance: Array3<Complex64>,
-    /// `(n_f, r, 3p)`: receiver displacement per interface force, m/N.
+    /// `(n_f, r, 3p)`: receiver displacement per interface force, m/N (a
+    /// microphone's sound pressure, Pa/N).
     pub receiver_receptance: Array3<Complex64>,
     /// `(n_f, 3p, w)`: interface displacement per road displacement, m/m;
     /// `w = 0` when the body's road response is not given.
@@ -66,6 +69,7 @@ impl BodyFrf {
             frequency_hz: frequency_hz.to_vec(),
             interface: self.interface.clone(),
             receivers: self.receivers.clone(),
+            pressure: self.pressure.clone(),
             interface_receptance: at(&self.interface_receptance),
             receiver_receptance: at(&self.receiver_receptance),
             interface_road: at(&self.interface_road),
@@ -154,6 +158,7 @@ impl BodyFrf {
             frequency_hz: frequency_hz.to_vec(),
             interface: points.into_iter().map(|(name, _)| name).collect(),
             receivers: seats.iter().map(|s| s.name.clone()).collect(),
+            pressure: vec![false; seats.len()],
             interface_receptance: Array3::zeros((nf, np, np)),
             receiver_receptance: Array3::zeros((nf, nr, np)),
             interface_road: Array3::zeros((nf, np, n_road)),

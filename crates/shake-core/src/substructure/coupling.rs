@@ -8,6 +8,7 @@ use crate::element::{self, kinematics};
 use crate::error::{ArgumentError, Error, SolveError};
 use crate::exchange::bushing::{bushes_of, Direction};
 use crate::model::{Model, POWERTRAIN};
+use crate::response::Quantity;
 use crate::solve::lu::{lu_solve, PivotFailure};
 use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
@@ -31,6 +32,8 @@ pub struct Coupled {
     pub inputs: Vec<String>,
     /// Receiver names (the body's).
     pub receivers: Vec<String>,
+    /// Per receiver: a microphone (its values in Pa), else a motion (m).
+    pub pressure: Vec<bool>,
     /// Connector names: mounts, then links.
     pub connectors: Vec<String>,
     /// `(n_f, 6, n_in)`: the powertrain's x, y, z (m) and rx, ry, rz (rad)
@@ -60,6 +63,27 @@ impl Coupled {
     /// Number of connectors (mounts and links).
     pub fn n_connectors(&self) -> usize {
         self.connectors.len()
+    }
+
+    /// What receiver `r` is reported as: an acceleration (m/s^2, a motion's
+    /// `-w^2` times its displacement) or a microphone's sound pressure (Pa).
+    pub fn receiver_quantity(&self, r: usize) -> Quantity {
+        if self.pressure[r] {
+            Quantity::Pressure
+        } else {
+            Quantity::Acceleration
+        }
+    }
+
+    /// The factor from receiver `r`'s coupled value (m, or Pa) to what it
+    /// is reported as at frequency index `i` ([`Coupled::receiver_quantity`]):
+    /// `-w^2`, or 1 for a microphone.
+    pub fn reported(&self, r: usize, i: usize) -> f64 {
+        if self.pressure[r] {
+            1.0
+        } else {
+            -(TAU * self.frequency_hz[i]).powi(2)
+        }
     }
 
     /// `(n_f, n_in)`: receiver `r`'s acceleration, `-w^2` times its
@@ -190,6 +214,7 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
             .chain(model.excitations().iter().map(|e| e.name.clone()))
             .collect(),
         receivers: body.receivers.clone(),
+        pressure: body.pressure.clone(),
         connectors: bushes.iter().map(|b| b.name.to_string()).collect(),
         powertrain: Array3::zeros((nf, 6, n_in)),
         interface_force: Array3::zeros((nf, ni, n_in)),

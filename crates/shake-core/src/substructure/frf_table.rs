@@ -52,6 +52,10 @@ fn motion_type(t: i64) -> Option<i64> {
 /// The point name of road inputs.
 pub const ROAD: &str = "road";
 
+/// The direction of a scalar response: a microphone's sound pressure (in
+/// the CSV table; UFF direction 0).
+pub const SCALAR: &str = "s";
+
 /// Relative difference beyond which two reciprocal FRFs disagree: of the
 /// larger of the two and the geometric mean of the driving-point FRFs of
 /// their two ends.
@@ -64,6 +68,8 @@ type End = (String, String);
 /// and where it starts (`body.csv:12`, `body.uff: record 3 (line 40)`).
 #[derive(Debug, Clone)]
 struct Frf {
+    /// A sound pressure's FRF (Pa per unit input, unconverted).
+    pressure: bool,
     values: Vec<Complex64>,
     frequency_hz: Vec<f64>,
     at: String,
@@ -82,8 +88,9 @@ pub struct FrfTable {
 }
 
 /// The factor that turns a value of `unit` at `w` into a displacement per
-/// unit input, and whether the input is a force.
-fn conversion(unit: &str, w: f64) -> Option<(Complex64, bool)> {
+/// unit input (a sound pressure, `Pa/..`, as it is), whether the input is a
+/// force and whether the response is a sound pressure.
+fn conversion(unit: &str, w: f64) -> Option<(Complex64, bool, bool)> {
     let (response, input) = unit.rsplit_once('/')?;
     let force = match input {
         "N" => true,
@@ -91,12 +98,12 @@ fn conversion(unit: &str, w: f64) -> Option<(Complex64, bool)> {
         _ => return None,
     };
     let factor = match response {
-        "m" => Complex64::new(1.0, 0.0),
+        "m" | "Pa" => Complex64::new(1.0, 0.0),
         "(m/s)" => 1.0 / Complex64::new(0.0, w),
         "(m/s^2)" => Complex64::new(-1.0 / (w * w), 0.0),
         _ => return None,
     };
-    Some((factor, force))
+    Some((factor, force, response == "Pa"))
 }
 
 impl FrfTable {
@@ -156,17 +163,27 @@ impl FrfTable {
             let (re, im) = (number(5)?, number(6)?);
             let unit = cells[7];
             let w = TAU * f;
-            let Some((factor, force)) = conversion(unit, w) else {
+            let Some((factor, force, pressure)) = conversion(unit, w) else {
                 return Err(fail(
                     n,
                     format!(
                         "unit {}: expected m/N, (m/s)/N, (m/s^2)/N per force or m/m, (m/s)/m, \
-                         (m/s^2)/m per road displacement",
+                         (m/s^2)/m per road displacement (Pa/N, Pa/m for a microphone)",
                         crate::error::quote_found(unit)
                     ),
                 ));
             };
-            if w == 0.0 && unit != "m/N" && unit != "m/m" {
+            if (cells[2] == SCALAR) != pressure {
+                return Err(fail(
+                    n,
+                    format!(
+                        "response_direction {} with unit {unit}: a microphone's sound pressure \
+                         (Pa/N, Pa/m) has the direction `{SCALAR}`, a motion x, y or z",
+                        crate::error::quote_found(cells[2])
+                    ),
+                ));
+            }
+            if w == 0.0 && !pressure && unit != "m/N" && unit != "m/m" {
                 return Err(fail(
                     n,
                     format!("{unit} at 0 Hz cannot be converted to a displacement"),
@@ -186,6 +203,7 @@ impl FrfTable {
             for (k, what) in [(2, "response"), (4, "input")] {
                 let direction = cells[k];
                 let valid = (k == 4 && road && !direction.is_empty())
+                    || (k == 2 && pressure)
                     || ["x", "y", "z"].contains(&direction);
                 if !valid {
                     return Err(fail(
@@ -213,6 +231,7 @@ impl FrfTable {
                 (cells[3].to_string(), cells[4].to_string()),
             );
             let frf = frfs.entry(key.clone()).or_insert_with(|| Frf {
+                pressure,
                 values: Vec::new(),
                 frequency_hz: Vec::new(),
                 at: format!("{source}:{n}"),
@@ -304,7 +323,8 @@ impl FrfTable {
     /// record's node number (as text), or its entity name where that names
     /// one node; directions 1, 2, 3 are x, y, z (negative: reversed, the
     /// value's sign changed). The numerator's data type says the response
-    /// (8 displacement, 11 velocity, 12 acceleration), the denominator's the
+    /// (8 displacement, 11 velocity, 12 acceleration; 15 a microphone's
+    /// pressure, Pa, a scalar whatever its direction), the denominator's the
     /// input (9 or 13 a force, 8, 11 or 12 a motion of the road), in SI
     /// units.
     pub fn from_uff58(bytes: &[u8], source: &str) -> Result<Self, ArgumentError> {
@@ -346,13 +366,19 @@ impl FrfTable {
                     }
                 }
             }
-            let response = motion_type(r.numerator_type).ok_or_else(|| {
-                fail(format!(
-                    "the response's data type {} (record 9): expected 8 displacement, \
-                     11 velocity or 12 acceleration",
-                    r.numerator_type
-                ))
-            })?;
+            // 15: a microphone's sound pressure, Pa, taken as it is.
+            let pressure = r.numerator_type == 15;
+            let response = if pressure {
+                15
+            } else {
+                motion_type(r.numerator_type).ok_or_else(|| {
+                    fail(format!(
+                        "the response's data type {} (record 9): expected 8 displacement, \
+                         11 velocity, 12 acceleration or 15 pressure",
+                        r.numerator_type
+                    ))
+                })?
+            };
             let input = match r.denominator_type {
                 9 | 13 => None,
                 t => Some(motion_type(t).ok_or_else(|| {
@@ -377,6 +403,12 @@ impl FrfTable {
                     )));
                 }
             }
+            // A pressure is a scalar whatever direction the record gives it.
+            let re_axis = if pressure {
+                SCALAR.to_string()
+            } else {
+                re_axis
+            };
             let key = ((re_node, re_axis), (in_node, in_axis));
             if let Some(first) = frfs.get(&key) {
                 return Err(fail(format!(
@@ -413,6 +445,7 @@ impl FrfTable {
             frfs.insert(
                 key,
                 Frf {
+                    pressure,
                     values,
                     frequency_hz,
                     at,
@@ -536,6 +569,21 @@ impl FrfTable {
         reciprocal: bool,
         frequency_hz: &[f64],
     ) -> Result<BodyFrf, ArgumentError> {
+        self.body_with_microphones(interface, receivers, &[], road, reciprocal, frequency_hz)
+    }
+
+    /// As [`FrfTable::body`], with `microphones` (each with its point:
+    /// FRFs in Pa per N and Pa per m of road, direction [`SCALAR`]) as
+    /// receivers after `receivers`, their sound pressure as it is.
+    pub fn body_with_microphones(
+        &self,
+        interface: &[(String, String)],
+        receivers: &[(String, String)],
+        microphones: &[(String, String)],
+        road: &[(String, String)],
+        reciprocal: bool,
+        frequency_hz: &[f64],
+    ) -> Result<BodyFrf, ArgumentError> {
         check_within(&self.frequency_hz, frequency_hz, &self.source)?;
         let axes = ["x", "y", "z"];
         let interface_ends: Vec<End> = interface
@@ -548,7 +596,13 @@ impl FrfTable {
         let receiver_ends: Vec<End> = receivers
             .iter()
             .map(|(_, p)| (self.point(p), "z".to_string()))
+            .chain(
+                microphones
+                    .iter()
+                    .map(|(_, p)| (self.point(p), SCALAR.to_string())),
+            )
             .collect();
+        let named: Vec<&(String, String)> = receivers.iter().chain(microphones).collect();
         let road_ends: Vec<End> = road
             .iter()
             .map(|(w, p)| match p.as_str() {
@@ -575,6 +629,22 @@ impl FrfTable {
                     ),
                 )
             })?;
+            if (response.1 == SCALAR) != frf.pressure {
+                return Err(ArgumentError::new(
+                    "frf",
+                    format!(
+                        "{}: the FRF to {} {} ({needed_by}) is {}",
+                        frf.at,
+                        response.0,
+                        response.1,
+                        if frf.pressure {
+                            "a sound pressure, where a motion is needed"
+                        } else {
+                            "a motion, where a microphone's sound pressure (Pa) is needed"
+                        }
+                    ),
+                ));
+            }
             Ok(frequency_hz
                 .iter()
                 .map(|&f| interpolate(&self.frequency_hz, &frf.values, f))
@@ -600,14 +670,22 @@ impl FrfTable {
         let mut body = BodyFrf {
             frequency_hz: frequency_hz.to_vec(),
             interface: interface.iter().map(|(c, _)| c.clone()).collect(),
-            receivers: receivers.iter().map(|(r, _)| r.clone()).collect(),
+            receivers: named.iter().map(|(r, _)| r.clone()).collect(),
+            pressure: (0..nr).map(|k| k >= receivers.len()).collect(),
             interface_receptance: Array3::zeros((nf, np, np)),
             receiver_receptance: Array3::zeros((nf, nr, np)),
             interface_road: Array3::zeros((nf, np, nw)),
             receiver_road: Array3::zeros((nf, nr, nw)),
         };
         let connector = |k: usize| format!("the interface of `{}`", interface[k / 3].0);
-        let receiver = |k: usize| format!("receiver `{}`", receivers[k].0);
+        let receiver = |k: usize| {
+            let what = if k < receivers.len() {
+                "receiver"
+            } else {
+                "microphone"
+            };
+            format!("{what} `{}`", named[k].0)
+        };
         let wheel = |j: usize| format!("the road under `{}`", road[j].0);
         fill(
             &mut body.interface_receptance,

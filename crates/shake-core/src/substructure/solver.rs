@@ -10,9 +10,10 @@
 //! and couples ([`couple`]). What the coupled system has: the powertrain's
 //! six DOFs (no body, wheel or fluid DOFs: the fluid is condensed into
 //! each hydraulic mount's stiffness), the receivers as seat tracks
-//! (vertical acceleration, `-w^2` times the receiver displacement), per
-//! mount its force on the body (VCS and mount axes), its deflection
-//! (powertrain side minus body side, mount axes) and its point's body-side
+//! (vertical acceleration, `-w^2` times the receiver displacement), the
+//! microphones' sound pressure (`pressure:mic.<name>`, Pa), per mount its
+//! force on the body (VCS and mount axes), its deflection (powertrain side
+//! minus body side, mount axes) and its point's body-side
 //! motion, per link its force and deflection, and the resultant force and
 //! moment on the body about the model's body CoG. Invariant: with the
 //! body's FRFs made from shake's own rigid body, every one of them equals
@@ -38,18 +39,26 @@ use std::sync::Arc;
 /// against these.
 pub fn response_labels(model: &Model) -> Labels {
     match model.frf_body() {
-        Some(spec) => coupled_labels(
-            model,
-            spec.receivers.iter().map(|(r, _)| r.clone()).collect(),
-            !spec.road.is_empty(),
-        ),
+        Some(spec) => {
+            let names = |v: &[(String, String)]| v.iter().map(|(r, _)| r.clone()).collect();
+            coupled_labels(
+                model,
+                (names(&spec.receivers), names(&spec.microphones)),
+                !spec.road.is_empty(),
+            )
+        }
         None => labels_of(model),
     }
 }
 
 /// The coupled system's labels: `model`'s with the powertrain's DOFs only,
-/// `receivers` as seat tracks, and the wheels' inputs when `road`.
-fn coupled_labels(model: &Model, receivers: Vec<String>, road: bool) -> Labels {
+/// the receivers as seat tracks and the microphones, and the wheels'
+/// inputs when `road`.
+fn coupled_labels(
+    model: &Model,
+    (receivers, microphones): (Vec<String>, Vec<String>),
+    road: bool,
+) -> Labels {
     let kinds = InputKind::of(model);
     let names = model.input_names();
     let first = if road { 0 } else { model.wheels().len() };
@@ -60,6 +69,7 @@ fn coupled_labels(model: &Model, receivers: Vec<String>, road: bool) -> Labels {
         inputs: names[first..].to_vec(),
         input_kinds: kinds[first..].to_vec(),
         seat_tracks: receivers,
+        microphones,
         ..all
     }
 }
@@ -88,6 +98,9 @@ pub struct CoupledSolver {
     /// road inputs, if given, then the excitations).
     inputs: Vec<usize>,
     frames: Vec<Frame>,
+    /// Per receiver of the body: a microphone, and its index among the
+    /// seat tracks or the microphones.
+    receivers: Vec<(bool, usize)>,
     /// The assembled model's solver: its checks of the mounts' measured
     /// tables and data ranges against a grid.
     checks: Solver,
@@ -105,9 +118,10 @@ impl CoupledSolver {
             )
         })?;
         let table = FrfTable::read(&spec.file)?;
-        let body = table.body(
+        let body = table.body_with_microphones(
             &spec.interface,
             &spec.receivers,
+            &spec.microphones,
             &spec.road,
             spec.reciprocal,
             table.frequency_hz(),
@@ -126,7 +140,23 @@ impl CoupledSolver {
             Ok(_) | Err(Error::Solve(_)) => {}
             Err(e) => return Err(e),
         }
-        let labels = coupled_labels(model, body.receivers.clone(), body.n_road() > 0);
+        let split = |pressure: bool| -> Vec<String> {
+            (body.receivers.iter().zip(&body.pressure))
+                .filter(|(_, &p)| p == pressure)
+                .map(|(r, _)| r.clone())
+                .collect()
+        };
+        let labels = coupled_labels(model, (split(false), split(true)), body.n_road() > 0);
+        let (mut seats, mut mics) = (0, 0);
+        let receivers = body
+            .pressure
+            .iter()
+            .map(|&p| {
+                let slot = if p { &mut mics } else { &mut seats };
+                *slot += 1;
+                (p, *slot - 1)
+            })
+            .collect();
         let cog = model.body().map_or(model.powertrain().cog, |b| b.cog);
         let mut frames: Vec<Frame> = model
             .mounts()
@@ -154,6 +184,7 @@ impl CoupledSolver {
             labels,
             body,
             frames,
+            receivers,
             checks: Solver::new(model),
         })
     }
@@ -262,8 +293,13 @@ impl CoupledSolver {
                 for q in 0..6 {
                     r.displacement[[at, q, jo]] = c.powertrain[[i, q, j]];
                 }
-                for s in 0..labels.seat_tracks.len() {
-                    r.seat_track_acceleration[[at, s, jo]] = -w2 * c.receiver[[i, s, j]];
+                for (k, &(pressure, slot)) in self.receivers.iter().enumerate() {
+                    let y = c.receiver[[i, k, j]];
+                    if pressure {
+                        r.sound_pressure[[at, slot, jo]] = y;
+                    } else {
+                        r.seat_track_acceleration[[at, slot, jo]] = -w2 * y;
+                    }
                 }
                 let q = nalgebra::Vector6::from_fn(|k, _| c.powertrain[[i, k, j]]);
                 let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());

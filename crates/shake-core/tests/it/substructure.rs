@@ -234,6 +234,7 @@ fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
             .chain(["strut".to_string()])
             .collect(),
         receivers: vec!["driver".into()],
+        pressure: vec![false],
         interface_receptance: ndarray::Array3::zeros((f.len(), np, np)),
         receiver_receptance: ndarray::Array3::zeros((f.len(), 1, np)),
         interface_road: ndarray::Array3::zeros((f.len(), np, 0)),
@@ -338,7 +339,7 @@ fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
 /// shake's rigid body as a long CSV table of FRFs: interface receptances
 /// as accelerance, the seat as mobility, the road as m/m (each converted
 /// back on reading); `upper` writes each interface pair one way only.
-fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
+pub fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
     let body = BodyFrf::of_model(m, f).unwrap();
     let point = |k: usize| format!("P{}", 100 + k);
     let axes = ["x", "y", "z"];
@@ -418,7 +419,7 @@ pub fn xorshift(mut state: u64) -> impl FnMut() -> u64 {
     }
 }
 
-fn interface_of(m: &Model) -> Vec<(String, String)> {
+pub fn interface_of(m: &Model) -> Vec<(String, String)> {
     connector_names(m)
         .into_iter()
         .enumerate()

@@ -282,3 +282,117 @@ fn a_study_of_a_body_given_by_frfs_couples_every_design_to_the_same_body() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// The acoustic factor of the test's microphone: its sound pressure per
+/// metre of the seat's vertical displacement at `f` Hz, Pa/m (complex,
+/// frequency-dependent, invented).
+fn acoustic(f: f64) -> Complex64 {
+    Complex64::new(2.0e4, 150.0 * f)
+}
+
+#[test]
+fn a_microphone_couples_like_a_receiver_in_pascal() {
+    use super::substructure::{frf_csv, interface_of};
+    use shake_core::model_file::PointName;
+    use shake_core::substructure::BodyFrf;
+    let m = model();
+    let f: Vec<f64> = (0..=120).map(|i| 2.0 + 0.25 * i as f64).collect();
+    // The rigid body's table, and a microphone whose FRFs are the seat's
+    // times the acoustic factor: Pa/N from every interface force, Pa/m
+    // from the road.
+    let body = BodyFrf::of_model(&m, &f).unwrap();
+    let mut text = frf_csv(&m, &f, false);
+    let point = |k: usize| format!("P{}", 100 + k);
+    for b in 0..body.interface_receptance.dim().1 {
+        for (i, &fi) in f.iter().enumerate() {
+            let v = body.receiver_receptance[[i, 0, b]] * acoustic(fi);
+            let axis = ["x", "y", "z"][b % 3];
+            text += &format!(
+                "{fi},mic,s,{},{axis},{},{},Pa/N\n",
+                point(b / 3),
+                v.re,
+                v.im
+            );
+        }
+    }
+    for (j, wheel) in ["LF", "RF", "LR", "RR"].iter().enumerate() {
+        for (i, &fi) in f.iter().enumerate() {
+            let v = body.receiver_road[[i, 0, j]] * acoustic(fi);
+            text += &format!("{fi},mic,s,road,{wheel},{},{},Pa/m\n", v.re, v.im);
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("shake-mic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("body.csv"), &text).unwrap();
+    let mut file = m.file().clone();
+    let b = file.body.as_mut().unwrap();
+    b.frf = Some("body.csv".into());
+    for (connector, p) in interface_of(&m) {
+        b.interface.insert(connector, PointName(p));
+    }
+    b.receivers
+        .insert("driver".into(), PointName("seat".into()));
+    b.microphones.insert("ear".into(), PointName("mic".into()));
+    for w in m.wheels() {
+        b.road.insert(w.name.clone(), PointName("road".into()));
+    }
+    let cm = Model::from_file_in(file.clone(), Some(&dir)).unwrap();
+
+    let r = ResponseSolver::of(&cm)
+        .unwrap()
+        .sweep(&f, SweepOptions::default())
+        .unwrap();
+    let full = m.frequency_response(&f).unwrap();
+    assert_eq!(r.labels.microphones, ["ear"]);
+    let ear = ResponseId::parse("pressure:mic.ear", &r.labels).unwrap();
+    let seat = ResponseId::parse("accel:seat.driver", &full.labels).unwrap();
+    for (j, input) in r.labels.inputs.iter().enumerate() {
+        let want: Vec<Complex64> = (0..f.len())
+            .map(|i| {
+                let w2 = (std::f64::consts::TAU * f[i]).powi(2);
+                full.value(seat, i, j) / -w2 * acoustic(f[i])
+            })
+            .collect();
+        let got: Vec<Complex64> = (0..f.len()).map(|i| r.value(ear, i, j)).collect();
+        let d = worst(&got, &want);
+        assert!(d < 1e-9, "{input}: {d:e}");
+        let unit = r.labels.response_unit(ear, j);
+        assert_eq!(
+            unit,
+            ["Pa/m", "Pa/m", "Pa/m", "Pa/m", "Pa/(N m)", "Pa/N"][j]
+        );
+    }
+    // the microphone's transfer paths, in Pa, sum to its response
+    let body = shake_core::analysis::paths::read_body(&cm, &f, true).unwrap();
+    assert_eq!(body.receivers, ["driver", "ear"]);
+    let c = shake_core::substructure::couple(&cm, &body).unwrap();
+    let p =
+        shake_core::analysis::paths::frequency_paths(&cm, &c, "ear", "engine_vertical").unwrap();
+    assert_eq!(p.unit, "Pa/N");
+    for i in 0..f.len() {
+        let sum: Complex64 = p.contribution.row(i).iter().sum::<Complex64>() + p.direct[i];
+        assert!(
+            (sum - p.total[i]).norm() <= 1e-12 * p.total[i].norm(),
+            "{i}"
+        );
+    }
+    // a microphone's row given as a motion, and a motion given in Pa: refused
+    let bad = text.replacen(",mic,s,P100,x,", ",mic,z,P100,x,", 1);
+    let e = shake_core::substructure::FrfTable::parse(&bad, "body.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("body.csv:") && e.contains("direction `s`"),
+        "{e}"
+    );
+    // a name that is a receiver and a microphone
+    let mut twice = file.clone();
+    let b = twice.body.as_mut().unwrap();
+    b.microphones
+        .insert("driver".into(), PointName("mic".into()));
+    let e = Model::from_file_in(twice, Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("body.microphones.driver"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

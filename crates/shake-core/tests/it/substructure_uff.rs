@@ -240,7 +240,32 @@ fn the_rigid_body_read_from_universal_files_couples_to_the_assembled_model() {
     let m = model();
     let f: Vec<f64> = (0..60).map(|i| 2.0 + 0.5 * i as f64).collect();
     let full = m.frequency_response(&f).unwrap();
-    let g = functions(&m, &f);
+    let mut g = functions(&m, &f);
+    // A microphone (node 9001, `mic`, data type 15, Pa) whose FRFs are the
+    // seat's displacement ones times 2e4 Pa/m, given with direction 3 (a
+    // pressure is read as a scalar whatever its direction).
+    let seat_fn: Vec<usize> = (0..g.len())
+        .filter(|&k| g[k].response.0 == "seat")
+        .collect();
+    for k in seat_fn {
+        let (input, types) = (g[k].reference.clone(), g[k].types);
+        let values = (0..f.len())
+            .map(|n| {
+                let to_disp = if types.0 == 11 {
+                    Complex64::new(0.0, TAU * f[n])
+                } else {
+                    Complex64::new(1.0, 0.0)
+                };
+                g[k].values[n] / to_disp * 2.0e4
+            })
+            .collect();
+        g.push(Function {
+            response: ("mic".into(), 9001, 3),
+            reference: input,
+            types: (15, types.1),
+            values,
+        });
+    }
     let seat = ResponseId::parse("accel:seat.driver", &full.labels).unwrap();
     for (bytes, what, by_name) in [
         (ascii(&g, &f), "ASCII", false),
@@ -251,10 +276,15 @@ fn the_rigid_body_read_from_universal_files_couples_to_the_assembled_model() {
             "driver".to_string(),
             if by_name { "seat" } else { "3001" }.to_string(),
         )];
+        let microphones = [(
+            "ear".to_string(),
+            if by_name { "mic" } else { "9001" }.to_string(),
+        )];
         let body = table
-            .body(
+            .body_with_microphones(
                 &interface(&m, by_name),
                 &receivers,
+                &microphones,
                 &road(by_name),
                 false,
                 &f,
@@ -262,6 +292,15 @@ fn the_rigid_body_read_from_universal_files_couples_to_the_assembled_model() {
             .unwrap();
         let c = couple(&m, &body).unwrap();
         assert_eq!(c.inputs, full.labels.inputs);
+        assert_eq!(c.pressure, [false, true]);
+        // the microphone: 2e4 Pa per metre of the seat's displacement
+        for j in 0..c.inputs.len() {
+            let e = relative(
+                (0..f.len()).map(|i| c.receiver[[i, 1, j]]),
+                (0..f.len()).map(|i| c.receiver[[i, 0, j]] * 2.0e4),
+            );
+            assert!(e < 1e-9, "{what} microphone, input {j}: {e:e}");
+        }
         let a = c.receiver_acceleration(0);
         let mut worst = 0.0f64;
         for j in 0..c.inputs.len() {

@@ -68,6 +68,7 @@ fn labels(dofs: usize, inputs: usize) -> Labels {
         inputs: vec![String::new(); inputs],
         input_kinds: vec![shake_core::InputKind::Road; inputs],
         seat_tracks: vec![String::new(); 2],
+        microphones: Vec::new(),
         mounts: vec![String::new(); 4],
         mount_moments: vec![false; 4],
         links: Vec::new(),

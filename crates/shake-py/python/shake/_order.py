@@ -435,8 +435,9 @@ class TransferPaths(_Wrapper):
 
     @property
     def unit(self) -> str:
-        """Unit of the accelerations: ``m/s^2`` (an order response), or per
-        unit input (``(m/s^2)/m``, ``(m/s^2)/N``, ``(m/s^2)/(N m)``)."""
+        """Unit of the values: ``m/s^2`` (an order response; ``Pa`` for a
+        microphone), or per unit input (``(m/s^2)/m``, ``(m/s^2)/N``,
+        ``(m/s^2)/(N m)``; ``Pa/m``, ``Pa/N``, ``Pa/(N m)``)."""
         return self._inner.unit
 
     @property

@@ -153,7 +153,7 @@ impl AxisInfo {
     }
 
     /// The axis of a quantity (UFF types 8 displacement, 12 acceleration,
-    /// 9 reaction force, 1 general).
+    /// 9 reaction force, 15 pressure, 1 general).
     fn quantity(q: Quantity, label: &str) -> Self {
         let (data_type, length, force) = match q {
             Quantity::Length => (8, 1, 0),
@@ -163,6 +163,7 @@ impl AxisInfo {
             Quantity::Force => (9, 0, 1),
             Quantity::Moment => (9, 1, 1),
             Quantity::Ratio => (1, 0, 0),
+            Quantity::Pressure => (15, 0, 0),
         };
         Self::new(data_type, length, force, label, q.unit())
     }

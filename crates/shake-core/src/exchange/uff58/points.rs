@@ -18,6 +18,7 @@
 //! | 7001 + l    | link l along its axis u (force, deflection) | 1      |
 //! | 8001 + e    | excitation e (a force or torque input)  | 0          |
 //! | 9001 + d    | DOF d of a bare (non-vehicle) system    | 0          |
+//! | 10001 + p   | microphone p (sound pressure)           | 0          |
 //!
 //! Directions are UFF's: 1, 2, 3 = +X, +Y, +Z translation, 4, 5, 6 = +X,
 //! +Y, +Z rotation, 0 = scalar; for a mount's or link's own axes, 1, 2, 3 =
@@ -75,6 +76,7 @@ pub fn response_point(id: ResponseId, labels: &Labels) -> Result<Point, Argument
     Ok(match id {
         Displacement(d) | Acceleration(d) => dof_point(d, labels)?,
         SeatTrack(s) => point(name(&labels.seat_tracks, s), node(3, s, "seat track")?, 3),
+        SoundPressure(p) => point(name(&labels.microphones, p), node(10, p, "microphone")?, 0),
         MountForce { mount, axis } => point(
             name(&labels.mounts, mount),
             node(4, mount, "mount")?,
