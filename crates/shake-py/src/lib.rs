@@ -566,10 +566,11 @@ impl PyFrequencyResponse {
     /// body given by its FRFs, at these frequencies (read and coupled with
     /// the GIL released; the road's FRFs where `body.road` gives them).
     fn paths(&self, py: Python<'_>, receiver: &str, input: &str) -> ShakeResult<order::PyPaths> {
-        use shake_core::analysis::paths::{frequency_paths, read_body};
+        use shake_core::analysis::paths::frequency_paths;
         use shake_core::substructure::couple;
+        use shake_core::substructure::read_body;
         let p = py.detach(|| {
-            let body = read_body(&self.model, &self.r.frequency_hz, true)?;
+            let body = read_body(&self.model, Some(&self.r.frequency_hz), true)?;
             let c = couple(&self.model, &body)?;
             frequency_paths(&self.model, &c, receiver, input)
         })?;

@@ -14,7 +14,8 @@ use crate::output::OutputDir;
 use crate::plot::{self, Figure, Line, Panel};
 use num_complex::Complex64;
 use serde_json::json;
-use shake_core::analysis::paths::{order_paths_with, read_body, share_percent, OrderPaths};
+use shake_core::analysis::paths::{order_paths_with, share_percent, OrderPaths};
+use shake_core::substructure::read_body;
 use std::fmt::Write as _;
 
 /// Header of `paths.csv`.
@@ -70,7 +71,7 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
         None => None,
     };
     let run = order_run(&loaded, &args.order)?;
-    let sweep_body = read_body(model, &run.sweep.frequency_hz, false).map_err(core)?;
+    let sweep_body = read_body(model, Some(&run.sweep.frequency_hz), false).map_err(core)?;
     let receiver_error = |e: shake_core::Error| match e {
         shake_core::Error::Argument(a) if a.argument == "receiver" => {
             CliError::Input(format!("--receiver: {}", a.message))
@@ -79,7 +80,7 @@ pub fn paths(args: &PathsArgs) -> Result<String> {
     };
     let sweep =
         order_paths_with(model, &sweep_body, &run.sweep, &receiver).map_err(receiver_error)?;
-    let idle_body = read_body(model, &run.idle.frequency_hz, false).map_err(core)?;
+    let idle_body = read_body(model, Some(&run.idle.frequency_hz), false).map_err(core)?;
     let idle = order_paths_with(model, &idle_body, &run.idle, &receiver).map_err(receiver_error)?;
     let ranked = idle.ranked_at(0);
     // The variant, recoupled to the FRFs already read.
@@ -354,7 +355,7 @@ fn forces_csv(p: &OrderPaths) -> String {
             let (g, b) = (p.interface_force[[i, k]], p.blocked_force[[i, k]]);
             let _ = writeln!(
                 s,
-                "{},{},{},{d},{},{},{},{},{},{},N",
+                "{},{},{},{d},{},{},{},{},{},{},{}",
                 Num(p.rpm[i]),
                 Num(p.frequency_hz[i]),
                 field(c),
@@ -363,7 +364,8 @@ fn forces_csv(p: &OrderPaths) -> String {
                 Num(g.norm()),
                 Num(b.re),
                 Num(b.im),
-                Num(b.norm())
+                Num(b.norm()),
+                if d.starts_with('r') { "N m" } else { "N" }
             );
         }
     }

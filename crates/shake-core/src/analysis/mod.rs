@@ -17,7 +17,7 @@ pub use order::{
     OrderResponse, OrderRow, DEFAULT_EXCITATION,
 };
 pub use paths::{
-    frequency_paths, order_paths, order_paths_with, rank, read_body, share_percent, FrequencyPaths,
+    frequency_paths, order_paths, order_paths_with, rank, share_percent, FrequencyPaths,
     OrderPaths, DIRECTIONS,
 };
 pub use peak::{

@@ -11,34 +11,13 @@ use super::{OrderResponse, DEFAULT_EXCITATION};
 use crate::error::{ArgumentError, Error};
 use crate::model::Model;
 use crate::response::InputKind;
-use crate::substructure::{couple, BodyFrf, Coupled, FrfTable};
+use crate::substructure::{couple, read_body, BodyFrf, Coupled};
 use ndarray::Array2;
 use num_complex::Complex64;
 
-/// The VCS directions of a path.
-pub const DIRECTIONS: [&str; 3] = ["x", "y", "z"];
-
-/// The body of `model`'s FRF file (`body.frf`) at `frequency_hz`, with its
-/// road inputs when `road` and the file's points give them.
-pub fn read_body(model: &Model, frequency_hz: &[f64], road: bool) -> Result<BodyFrf, Error> {
-    let spec = model.frf_body().ok_or_else(|| {
-        ArgumentError::new(
-            "model",
-            "its body is not given by FRFs: add body.frf, body.interface and body.receivers \
-             (the repository's docs/substructuring.md)",
-        )
-    })?;
-    let table = FrfTable::read(&spec.file)?;
-    let wheels: &[(String, String)] = if road { &spec.road } else { &[] };
-    Ok(table.body_with_microphones(
-        &spec.interface,
-        &spec.receivers,
-        &spec.microphones,
-        wheels,
-        spec.reciprocal,
-        frequency_hz,
-    )?)
-}
+/// The VCS directions of a path: a force's x, y, z, then a moment's rx,
+/// ry, rz (a mount with rotational rates).
+pub const DIRECTIONS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
 /// The index of `receiver` among `receivers`, or an error listing them.
 fn receiver_index(receivers: &[String], receiver: &str) -> Result<usize, ArgumentError> {
@@ -131,7 +110,7 @@ pub fn order_paths(
     order: &OrderResponse,
     receiver: &str,
 ) -> Result<OrderPaths, Error> {
-    let body = read_body(model, &order.frequency_hz, false)?;
+    let body = read_body(model, Some(&order.frequency_hz), false)?;
     order_paths_with(model, &body, order, receiver)
 }
 
@@ -166,7 +145,7 @@ pub fn order_paths_with(
 /// The coupled unit responses weighted by the order's inputs.
 fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
     let n = order.rpm.len();
-    let nc = c.n_connectors();
+    let ni = c.interface_force.dim().1;
     let inputs = &order.labels().inputs;
     // Each coupled input's weight at each speed (zero where the order
     // does not drive it).
@@ -187,7 +166,7 @@ fn combine(c: &Coupled, order: &OrderResponse, r: usize) -> OrderPaths {
         })
         .collect();
     let forces = |a: &ndarray::Array3<Complex64>| {
-        Array2::from_shape_fn((n, 3 * nc), |(i, k)| {
+        Array2::from_shape_fn((n, ni), |(i, k)| {
             (0..c.inputs.len())
                 .map(|j| a[[i, k, j]] * weights[[i, j]])
                 .sum()
@@ -267,7 +246,7 @@ pub fn frequency_paths(
     };
     let unit = c.receiver_quantity(r).per_input(kind);
     let n = c.frequency_hz.len();
-    let nc = c.n_connectors();
+    let ni = c.interface_force.dim().1;
     let accel = |i: usize| c.reported(r, i);
     let one = Array2::from_shape_fn((n, c.inputs.len()), |(_, k)| {
         Complex64::new(if k == j { 1.0 } else { 0.0 }, 0.0)
@@ -283,8 +262,8 @@ pub fn frequency_paths(
         contribution,
         direct: (0..n).map(|i| direct[[i, j]] * accel(i)).collect(),
         total: (0..n).map(|i| c.receiver[[i, r, j]] * accel(i)).collect(),
-        interface_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.interface_force[[i, k, j]]),
-        blocked_force: Array2::from_shape_fn((n, 3 * nc), |(i, k)| c.blocked_force[[i, k, j]]),
+        interface_force: Array2::from_shape_fn((n, ni), |(i, k)| c.interface_force[[i, k, j]]),
+        blocked_force: Array2::from_shape_fn((n, ni), |(i, k)| c.blocked_force[[i, k, j]]),
     })
 }
 
@@ -298,18 +277,18 @@ fn contributions(
     weights: &Array2<Complex64>,
 ) -> (Vec<(String, &'static str)>, Array2<Complex64>) {
     let n = c.frequency_hz.len();
-    let nc = c.n_connectors();
-    let mut contribution = Array2::zeros((n, 3 * nc));
-    let mut paths = Vec::with_capacity(3 * nc);
+    let ni = c.interface_force.dim().1;
+    let mut contribution = Array2::zeros((n, ni));
+    let mut paths = Vec::with_capacity(ni);
     for (ca, name) in c.connectors.iter().enumerate() {
-        for (axis, d) in DIRECTIONS.iter().enumerate() {
+        for (axis, d) in DIRECTIONS[..c.dims[ca]].iter().enumerate() {
             paths.push((name.clone(), *d));
             let p = c.path(r, ca, axis);
             for i in 0..n {
                 let v: Complex64 = (0..c.inputs.len())
                     .map(|j| p[[i, j]] * weights[[i, j]])
                     .sum();
-                contribution[[i, 3 * ca + axis]] = v * c.reported(r, i);
+                contribution[[i, c.offsets[ca] + axis]] = v * c.reported(r, i);
             }
         }
     }

@@ -39,6 +39,18 @@ pub fn body_point(model: &Model, p: &Vector3<f64>) -> DMatrix<f64> {
     m
 }
 
+/// The body's rotation about VCS x, y, z (3 x n_dof: roll and pitch; the
+/// body has no yaw DOF), the same at every point of the rigid body (zero
+/// without a body).
+pub fn body_rotation(model: &Model) -> DMatrix<f64> {
+    let mut m = DMatrix::zeros(3, model.dofs().len());
+    if model.body().is_some() {
+        m[(0, BODY_RX)] = 1.0;
+        m[(1, BODY_RY)] = 1.0;
+    }
+    m
+}
+
 /// The vertical row of [`body_point`] at VCS `(x, y)` (independent of z).
 pub fn body_vertical(model: &Model, x: f64, y: f64) -> DMatrix<f64> {
     let z = model.body().map_or(0.0, |b| b.cog.z);

@@ -2,7 +2,7 @@
 //! `body.receivers`, `body.microphones`, `body.road`), validated: every
 //! mount and link has its interface point, receivers are named, the road inputs are the model's
 //! wheels, all or none. The file itself is read when a coupled analysis
-//! asks for it ([`crate::analysis::paths::read_body`]).
+//! asks for it ([`crate::substructure::read_body`]).
 
 use crate::error::ModelError;
 use crate::model_file::{BodyFile, PointName};

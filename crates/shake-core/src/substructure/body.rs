@@ -15,8 +15,9 @@ use std::f64::consts::TAU;
 
 /// A body known by its FRFs.
 ///
-/// Shapes: `n_f` frequencies, `p` interface points (`3 p` forces, point
-/// `k`'s x, y, z at `3 k .. 3 k + 3`), `r` receivers, `w` road inputs.
+/// Shapes: `n_f` frequencies, `p` interface points of `dims[k]` DOFs each
+/// (`n_i` in all: point `k`'s x, y, z, and rx, ry, rz where it has six, at
+/// [`BodyFrf::offset`]`(k)` on), `r` receivers, `w` road inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodyFrf {
     /// Hz, increasing.
@@ -24,16 +25,21 @@ pub struct BodyFrf {
     /// The connector (mount, then link, by name) whose body-side point each
     /// interface point is.
     pub interface: Vec<String>,
+    /// Per interface point: 3 (translations) or 6 (and rotations: the
+    /// point of a mount with rotational rates, which puts a moment on the
+    /// body).
+    pub dims: Vec<usize>,
     /// The receivers, by name (a seat track's name, or a microphone's).
     pub receivers: Vec<String>,
     /// Per receiver: a microphone (its rows in Pa, not m).
     pub pressure: Vec<bool>,
-    /// `(n_f, 3p, 3p)`: interface displacement per interface force, m/N.
+    /// `(n_f, n_i, n_i)`: interface displacement (rotation) per interface
+    /// force (moment): m/N, m/(N m), rad/N, rad/(N m).
     pub interface_receptance: Array3<Complex64>,
-    /// `(n_f, r, 3p)`: receiver displacement per interface force, m/N (a
+    /// `(n_f, r, n_i)`: receiver displacement per interface force, m/N (a
     /// microphone's sound pressure, Pa/N).
     pub receiver_receptance: Array3<Complex64>,
-    /// `(n_f, 3p, w)`: interface displacement per road displacement, m/m;
+    /// `(n_f, n_i, w)`: interface displacement per road displacement, m/m;
     /// `w = 0` when the body's road response is not given.
     pub interface_road: Array3<Complex64>,
     /// `(n_f, r, w)`: receiver displacement per road displacement, m/m.
@@ -44,6 +50,11 @@ impl BodyFrf {
     /// Road inputs given (0: engine excitations only).
     pub fn n_road(&self) -> usize {
         self.interface_road.dim().2
+    }
+
+    /// The first row of interface point `k` in the interface arrays.
+    pub fn offset(&self, k: usize) -> usize {
+        self.dims[..k].iter().sum()
     }
 
     /// These FRFs at `frequency_hz`, within this body's frequencies
@@ -68,6 +79,7 @@ impl BodyFrf {
         Ok(Self {
             frequency_hz: frequency_hz.to_vec(),
             interface: self.interface.clone(),
+            dims: self.dims.clone(),
             receivers: self.receivers.clone(),
             pressure: self.pressure.clone(),
             interface_receptance: at(&self.interface_receptance),
@@ -132,16 +144,38 @@ impl BodyFrf {
         );
         let (ku, cu) = (pick(&s.ku, &body, &roads), pick(&s.cu, &body, &roads));
 
-        let mut points: Vec<(String, Vector3<f64>)> = model
+        // Each mount's and link's body-side point: its translations, and
+        // the body's rotation where the mount has rotational rates.
+        let mut points: Vec<(String, Vector3<f64>, usize)> = model
             .mounts()
             .iter()
-            .map(|m| (m.name.clone(), m.position))
+            .map(|m| {
+                (
+                    m.name.clone(),
+                    m.position,
+                    if m.rotational.is_some() { 6 } else { 3 },
+                )
+            })
             .collect();
-        points.extend(model.links().iter().map(|l| (l.name.clone(), l.body_point)));
-        let mut interface_rows = DMatrix::zeros(3 * points.len(), body.len());
-        for (k, (_, p)) in points.iter().enumerate() {
+        points.extend(
+            model
+                .links()
+                .iter()
+                .map(|l| (l.name.clone(), l.body_point, 3)),
+        );
+        let n_i: usize = points.iter().map(|p| p.2).sum();
+        let mut interface_rows = DMatrix::zeros(n_i, body.len());
+        let mut at = 0;
+        for (_, p, dims) in &points {
             let rows = pick(&kinematics::body_point(model, p), &[0, 1, 2], &body);
-            interface_rows.rows_mut(3 * k, 3).copy_from(&rows);
+            interface_rows.rows_mut(at, 3).copy_from(&rows);
+            if *dims == 6 {
+                let rotation = kinematics::body_rotation(model);
+                interface_rows
+                    .rows_mut(at + 3, 3)
+                    .copy_from(&pick(&rotation, &[0, 1, 2], &body));
+            }
+            at += dims;
         }
         let seats = model.seat_tracks();
         let mut receiver_rows = DMatrix::zeros(seats.len(), body.len());
@@ -153,10 +187,11 @@ impl BodyFrf {
         let (pi, pr) = (to_complex(&interface_rows), to_complex(&receiver_rows));
 
         let nf = frequency_hz.len();
-        let (np, nr) = (3 * points.len(), seats.len());
+        let (np, nr) = (n_i, seats.len());
         let mut out = BodyFrf {
             frequency_hz: frequency_hz.to_vec(),
-            interface: points.into_iter().map(|(name, _)| name).collect(),
+            dims: points.iter().map(|p| p.2).collect(),
+            interface: points.into_iter().map(|(name, _, _)| name).collect(),
             receivers: seats.iter().map(|s| s.name.clone()).collect(),
             pressure: vec![false; seats.len()],
             interface_receptance: Array3::zeros((nf, np, np)),

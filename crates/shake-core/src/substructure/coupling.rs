@@ -13,7 +13,7 @@ use crate::solve::lu::{lu_solve, PivotFailure};
 use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
-use nalgebra::{DMatrix, Matrix3, Matrix3x6, Matrix6, Vector6};
+use nalgebra::{DMatrix, Matrix6, Vector6};
 use ndarray::{Array2, Array3};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -23,7 +23,9 @@ use std::f64::consts::TAU;
 /// Inputs: the road under each wheel (when the body's road response is
 /// given; per metre) then the model's excitations (per N or N m).
 /// Connectors: the model's mounts, then its links; interface force
-/// `3 c + axis` is connector `c`'s force on the body along VCS x, y, z.
+/// `offsets[c] + axis` is connector `c`'s force on the body along VCS x,
+/// y, z (axis 0-2) and, for a mount with rotational rates, its moment on
+/// the body about them (axis 3-5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Coupled {
     /// Hz.
@@ -36,24 +38,28 @@ pub struct Coupled {
     pub pressure: Vec<bool>,
     /// Connector names: mounts, then links.
     pub connectors: Vec<String>,
+    /// Per connector: its interface DOFs, 3 (a force) or 6 (and a moment).
+    pub dims: Vec<usize>,
+    /// Per connector: its first row in the interface arrays.
+    pub offsets: Vec<usize>,
     /// `(n_f, 6, n_in)`: the powertrain's x, y, z (m) and rx, ry, rz (rad)
     /// per unit input.
     pub powertrain: Array3<Complex64>,
-    /// `(n_f, 3 n_c, n_in)`: each connector's force on the body, VCS, N per
-    /// unit input.
+    /// `(n_f, n_i, n_in)`: each connector's force (and moment) on the body,
+    /// VCS, N (N m) per unit input.
     pub interface_force: Array3<Complex64>,
-    /// `(n_f, 3 n_c, n_in)`: the body-side displacement of each
-    /// connector's point, VCS, m per unit input: `Y_ii g + H_i z`.
+    /// `(n_f, n_i, n_in)`: the body-side displacement (and rotation) of
+    /// each connector's point, VCS, m (rad) per unit input: `Y_ii g + H_i z`.
     pub interface_displacement: Array3<Complex64>,
     /// `(n_f, r, n_in)`: each receiver's displacement (its unit) per unit input.
     pub receiver: Array3<Complex64>,
-    /// `(n_f, 3 n_c, n_in)`: the blocked forces, N per unit input: each
+    /// `(n_f, n_i, n_in)`: the blocked forces (moments), per unit input: each
     /// connector's force on a body held still (the powertrain on its mounts
     /// on rigid ground), the source's own property, independent of the
     /// body; zero for a road input.
     pub blocked_force: Array3<Complex64>,
-    /// `(n_f, r, 3 n_c)`: the body's receptance from each interface force
-    /// to each receiver (the path transfer functions).
+    /// `(n_f, r, n_i)`: the body's receptance from each interface force
+    /// (moment) to each receiver (the path transfer functions).
     transfer: Array3<Complex64>,
     /// `(n_f, r, n_in)`: the road's direct path (zero for an excitation).
     direct: Array3<Complex64>,
@@ -98,11 +104,12 @@ impl Coupled {
     }
 
     /// `(n_f, n_in)`: the part of receiver `r`'s displacement that goes
-    /// through connector `c` along VCS `axis`: the body's transfer function
-    /// times the interface force. Summed over every connector and axis,
-    /// plus [`Coupled::direct_path`], it is [`Coupled::receiver`].
+    /// through connector `c` along VCS `axis` (0-2 its force, 3-5 its
+    /// moment, below its `dims`): the body's transfer function times the
+    /// interface force. Summed over every connector and axis, plus
+    /// [`Coupled::direct_path`], it is [`Coupled::receiver`].
     pub fn path(&self, r: usize, c: usize, axis: usize) -> Array2<Complex64> {
-        let k = 3 * c + axis;
+        let k = self.offsets[c] + axis;
         let t = self.transfer.slice(ndarray::s![.., r, k]);
         let g = self.interface_force.slice(ndarray::s![.., k, ..]);
         Array2::from_shape_fn(g.dim(), |(i, j)| t[i] * g[[i, j]])
@@ -116,33 +123,30 @@ impl Coupled {
     }
 }
 
-/// One connector: its powertrain point's kinematics and its stiffness
-/// directions (unit vector, `K*(f)`).
+/// One connector: its powertrain point's kinematics (translation, then
+/// rotation: 6 x 6), its stiffness directions (unit vector, `K*(f)`,
+/// whether a rotation's), its interface DOFs (3, or 6 with a moment) and
+/// where they are: its first multiplier in the system and its point's
+/// first row in the body's FRFs.
 struct Connector<'a> {
-    t: DMatrix<f64>,
-    directions: Vec<(nalgebra::Vector3<f64>, &'a Direction<'a>)>,
-    /// Its interface point in the body's FRFs.
-    point: usize,
+    t: Matrix6<f64>,
+    directions: Vec<(nalgebra::Vector3<f64>, &'a Direction<'a>, bool)>,
+    dims: usize,
+    base: usize,
+    row: usize,
 }
 
 /// Couples `model`'s powertrain on its mounts with `body` at the body's
 /// frequencies (the module docs of [`super`]).
 ///
 /// Refused: a model without a body; a connector without an interface
-/// point in `body` (named); a mount with rotational rates (the interface
-/// carries forces only); an excitation that loads the body; road FRFs for
-/// another number of wheels.
+/// point in `body` (named); a mount with rotational rates whose point has
+/// no rotations in `body` (its moment has nowhere to go); an excitation
+/// that loads the body; road FRFs for another number of wheels.
 pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
     let err = |m: String| -> Error { ArgumentError::new("body", m).into() };
     if model.body().is_none() {
         return Err(err("the model has no body to replace by FRFs".into()));
-    }
-    if let Some(m) = model.mounts().iter().find(|m| m.rotational.is_some()) {
-        return Err(err(format!(
-            "mount `{}` has rotational rates: the interface carries forces only (three \
-             translations per point)",
-            m.name
-        )));
     }
     let n_road = body.n_road();
     let n_wheels = model.wheels().len();
@@ -152,8 +156,9 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
         )));
     }
     let bushes = bushes_of(model);
-    let mut connectors = Vec::with_capacity(bushes.len());
-    for bush in &bushes {
+    let mut connectors: Vec<Connector> = Vec::with_capacity(bushes.len());
+    let mut base = 6;
+    for (k, bush) in bushes.iter().enumerate() {
         let point = body
             .interface
             .iter()
@@ -165,19 +170,37 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
                     body.interface.join(", ")
                 ))
             })?;
-        let t = kinematics::powertrain_point(model, &bush.powertrain_point)
-            .columns(POWERTRAIN.start, POWERTRAIN.len())
-            .into_owned();
-        let directions = bush.directions[..3]
+        let rotational = k < model.mounts().len() && model.mounts()[k].rotational.is_some();
+        let dims = body.dims[point];
+        if rotational && dims < 6 {
+            return Err(err(format!(
+                "mount `{}` has rotational rates, and the body's FRFs give no rotations (rx, ry, \
+                 rz) at its point: its moment has nowhere to go",
+                bush.name
+            )));
+        }
+        let p = kinematics::powertrain_point(model, &bush.powertrain_point);
+        // Rows 0-2: the point's translation; rows 3-5: the powertrain's rotation.
+        let t = Matrix6::from_fn(|r, q| {
+            if r < 3 {
+                p[(r, POWERTRAIN.start + q)]
+            } else {
+                f64::from(u8::from(q == r))
+            }
+        });
+        let directions = bush.directions[..if rotational { 6 } else { 3 }]
             .iter()
             .enumerate()
-            .filter_map(|(a, d)| Some((bush.axes.column(a).into_owned(), d.as_ref()?)))
+            .filter_map(|(a, d)| Some((bush.axes.column(a % 3).into_owned(), d.as_ref()?, a >= 3)))
             .collect();
         connectors.push(Connector {
             t,
             directions,
-            point,
+            dims,
+            base,
+            row: body.offset(point),
         });
+        base += dims;
     }
 
     // The free powertrain's mass and the excitations' forces on it.
@@ -203,9 +226,9 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
 
     let nf = body.frequency_hz.len();
     let nc = connectors.len();
-    let ni = 3 * nc;
+    let ni = base - 6;
     let n_in = n_road + n_exc;
-    let size = 6 + ni;
+    let size = base;
     let zero = Complex64::new(0.0, 0.0);
     let mut out = Coupled {
         frequency_hz: body.frequency_hz.clone(),
@@ -216,6 +239,8 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
         receivers: body.receivers.clone(),
         pressure: body.pressure.clone(),
         connectors: bushes.iter().map(|b| b.name.to_string()).collect(),
+        dims: connectors.iter().map(|c| c.dims).collect(),
+        offsets: connectors.iter().map(|c| c.base - 6).collect(),
         powertrain: Array3::zeros((nf, 6, n_in)),
         interface_force: Array3::zeros((nf, ni, n_in)),
         interface_displacement: Array3::zeros((nf, ni, n_in)),
@@ -228,22 +253,24 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
     // Scratch, sized once: the system, its right-hand sides, the LU's.
     let mut a = Mat::<Complex64>::zeros(size, size);
     let mut b = Mat::<Complex64>::zeros(size, n_in);
-    let mut stiffness = vec![Matrix3::<Complex64>::zeros(); nc];
+    let mut stiffness = vec![Matrix6::<Complex64>::zeros(); nc];
     let (mut perm, mut perm_inv) = (vec![0usize; size], vec![0usize; size]);
     let mut mem = MemBuffer::new(StackReq::any_of(&[
         factor::lu_in_place_scratch::<usize, Complex64>(size, size, Par::Seq, Default::default()),
         solve::solve_in_place_scratch::<usize, Complex64>(size, n_in, Par::Seq),
     ]));
     // Interface rows of the body's FRFs for connector c, axis x.
-    let row = |c: &Connector, axis: usize| 3 * c.point + axis;
+    let row = |c: &Connector, axis: usize| c.row + axis;
 
     for (i, &f) in body.frequency_hz.iter().enumerate() {
         let w = TAU * f;
         for (k, c) in stiffness.iter_mut().zip(&connectors) {
-            *k = Matrix3::zeros();
-            for (e, d) in &c.directions {
+            *k = Matrix6::zeros();
+            for (e, d, rotation) in &c.directions {
                 let e = e.map(|v| Complex64::new(v, 0.0));
-                *k += e * e.transpose() * d.at(f);
+                let at = if *rotation { 3 } else { 0 };
+                let mut block = k.fixed_view_mut::<3, 3>(at, at);
+                block += e * e.transpose() * d.at(f);
             }
         }
         a.fill(zero);
@@ -254,13 +281,13 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
             }
         }
         for (ca, (c, k)) in connectors.iter().zip(&stiffness).enumerate() {
-            let base = 6 + 3 * ca;
+            let (base, n) = (c.base, c.dims);
             // Powertrain rows: + T_c^T g_c.  Interface rows: -K_c T_c q.
-            for x in 0..3 {
+            for x in 0..n {
                 for q in 0..6 {
                     a[(q, base + x)] = Complex64::new(c.t[(x, q)], 0.0);
                     let mut v = zero;
-                    for y in 0..3 {
+                    for y in 0..n {
                         v -= k[(x, y)] * c.t[(y, q)];
                     }
                     a[(base + x, q)] = v;
@@ -268,25 +295,25 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
             }
             // I + K_c Y_ii[c, d].
             for (cb, d) in connectors.iter().enumerate() {
-                for x in 0..3 {
-                    for z in 0..3 {
+                for x in 0..n {
+                    for z in 0..d.dims {
                         let mut v = if ca == cb && x == z {
                             Complex64::new(1.0, 0.0)
                         } else {
                             zero
                         };
-                        for y in 0..3 {
+                        for y in 0..n {
                             v += k[(x, y)] * body.interface_receptance[[i, row(c, y), row(d, z)]];
                         }
-                        a[(base + x, 6 + 3 * cb + z)] = v;
+                        a[(base + x, d.base + z)] = v;
                     }
                 }
             }
             // Road: -K_c H_i[c] z.
             for j in 0..n_road {
-                for x in 0..3 {
+                for x in 0..n {
                     let mut v = zero;
-                    for y in 0..3 {
+                    for y in 0..n {
                         v -= k[(x, y)] * body.interface_road[[i, row(c, y), j]];
                     }
                     b[(base + x, j)] = v;
@@ -328,28 +355,29 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
                 out.interface_force[[i, k, j]] = b[(6 + k, j)];
             }
         }
-        for (ca, c) in connectors.iter().enumerate() {
-            for x in 0..3 {
+        for c in &connectors {
+            for x in 0..c.dims {
                 for j in 0..n_in {
                     let mut u = if j < n_road {
                         body.interface_road[[i, row(c, x), j]]
                     } else {
                         zero
                     };
-                    for (cb, d) in connectors.iter().enumerate() {
-                        for z in 0..3 {
+                    for d in &connectors {
+                        for z in 0..d.dims {
                             u += body.interface_receptance[[i, row(c, x), row(d, z)]]
-                                * out.interface_force[[i, 3 * cb + z, j]];
+                                * out.interface_force[[i, d.base - 6 + z, j]];
                         }
                     }
-                    out.interface_displacement[[i, 3 * ca + x, j]] = u;
+                    out.interface_displacement[[i, c.base - 6 + x, j]] = u;
                 }
             }
         }
         for r in 0..body.receivers.len() {
-            for (ca, c) in connectors.iter().enumerate() {
-                for x in 0..3 {
-                    out.transfer[[i, r, 3 * ca + x]] = body.receiver_receptance[[i, r, row(c, x)]];
+            for c in &connectors {
+                for x in 0..c.dims {
+                    out.transfer[[i, r, c.base - 6 + x]] =
+                        body.receiver_receptance[[i, r, row(c, x)]];
                 }
             }
             for j in 0..n_in {
@@ -377,25 +405,26 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
 fn blocked_forces(
     (w, mp): (f64, &DMatrix<f64>),
     connectors: &[Connector<'_>],
-    stiffness: &[Matrix3<Complex64>],
+    stiffness: &[Matrix6<Complex64>],
     force: impl Fn(usize, usize) -> f64,
     mut out: ndarray::ArrayViewMut2<'_, Complex64>,
     (n_road, n_exc): (usize, usize),
 ) -> Option<()> {
+    // A connector without a moment has a zero rotational block in K_c,
+    // so its 6 x 6 T_c^T K_c T_c is its force's alone.
     let mut z = Matrix6::<Complex64>::from_fn(|r, q| Complex64::new(-w * w * mp[(r, q)], 0.0));
     for (c, k) in connectors.iter().zip(stiffness) {
-        let t = Matrix3x6::<Complex64>::from_fn(|x, q| Complex64::new(c.t[(x, q)], 0.0));
+        let t = c.t.map(|v| Complex64::new(v, 0.0));
         z += t.transpose() * (k * t);
     }
     let lu = z.lu();
     for e in 0..n_exc {
         let f = Vector6::<Complex64>::from_fn(|q, _| Complex64::new(force(q, e), 0.0));
         let q = lu.solve(&f)?;
-        for (ca, (c, k)) in connectors.iter().zip(stiffness).enumerate() {
-            let t = Matrix3x6::<Complex64>::from_fn(|x, r| Complex64::new(c.t[(x, r)], 0.0));
-            let g = k * (t * q);
-            for x in 0..3 {
-                out[[3 * ca + x, n_road + e]] = g[x];
+        for (c, k) in connectors.iter().zip(stiffness) {
+            let g = k * (c.t.map(|v| Complex64::new(v, 0.0)) * q);
+            for x in 0..c.dims {
+                out[[c.base - 6 + x, n_road + e]] = g[x];
             }
         }
     }

@@ -87,23 +87,62 @@ pub struct FrfTable {
     names: HashMap<String, String>,
 }
 
-/// The factor that turns a value of `unit` at `w` into a displacement per
-/// unit input (a sound pressure, `Pa/..`, as it is), whether the input is a
-/// force and whether the response is a sound pressure.
-fn conversion(unit: &str, w: f64) -> Option<(Complex64, bool, bool)> {
+/// What a response of a CSV row is: a translation (m), a rotation (rad),
+/// or a microphone's sound pressure (Pa).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Measured {
+    Translation,
+    Rotation,
+    Pressure,
+}
+
+/// What the input of a CSV row is: a force (N), a moment (N m) or the
+/// road's displacement (m).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Driven {
+    Force,
+    Moment,
+    Road,
+}
+
+/// The factor that turns a value of `unit` at `w` into a displacement (or
+/// rotation) per unit input (a sound pressure, `Pa/..`, as it is), and what
+/// the response and the input are.
+fn conversion(unit: &str, w: f64) -> Option<(Complex64, Measured, Driven)> {
     let (response, input) = unit.rsplit_once('/')?;
-    let force = match input {
-        "N" => true,
-        "m" => false,
+    let driven = match input {
+        "N" => Driven::Force,
+        "(N m)" => Driven::Moment,
+        "m" => Driven::Road,
         _ => return None,
     };
-    let factor = match response {
-        "m" | "Pa" => Complex64::new(1.0, 0.0),
-        "(m/s)" => 1.0 / Complex64::new(0.0, w),
-        "(m/s^2)" => Complex64::new(-1.0 / (w * w), 0.0),
+    let (measured, rate) = match response {
+        "m" => (Measured::Translation, 0),
+        "(m/s)" => (Measured::Translation, 1),
+        "(m/s^2)" => (Measured::Translation, 2),
+        "rad" => (Measured::Rotation, 0),
+        "(rad/s)" => (Measured::Rotation, 1),
+        "(rad/s^2)" => (Measured::Rotation, 2),
+        "Pa" => (Measured::Pressure, 0),
         _ => return None,
     };
-    Some((factor, force, response == "Pa"))
+    let factor = match rate {
+        0 => Complex64::new(1.0, 0.0),
+        1 => 1.0 / Complex64::new(0.0, w),
+        _ => Complex64::new(-1.0 / (w * w), 0.0),
+    };
+    Some((factor, measured, driven))
+}
+
+/// What a CSV direction names: a translation (x, y, z), a rotation (rx,
+/// ry, rz) or a scalar ([`SCALAR`]).
+fn measured_by(direction: &str) -> Option<Measured> {
+    match direction {
+        "x" | "y" | "z" => Some(Measured::Translation),
+        "rx" | "ry" | "rz" => Some(Measured::Rotation),
+        SCALAR => Some(Measured::Pressure),
+        _ => None,
+    }
 }
 
 impl FrfTable {
@@ -163,62 +202,52 @@ impl FrfTable {
             let (re, im) = (number(5)?, number(6)?);
             let unit = cells[7];
             let w = TAU * f;
-            let Some((factor, force, pressure)) = conversion(unit, w) else {
+            let Some((factor, measured, driven)) = conversion(unit, w) else {
                 return Err(fail(
                     n,
                     format!(
                         "unit {}: expected m/N, (m/s)/N, (m/s^2)/N per force or m/m, (m/s)/m, \
-                         (m/s^2)/m per road displacement (Pa/N, Pa/m for a microphone)",
+                         (m/s^2)/m per road displacement (rad for a rotation, /(N m) per \
+                         moment, Pa/N, Pa/m for a microphone)",
                         crate::error::quote_found(unit)
                     ),
                 ));
             };
-            if (cells[2] == SCALAR) != pressure {
+            let pressure = measured == Measured::Pressure;
+            if measured_by(cells[2]) != Some(measured) {
                 return Err(fail(
                     n,
                     format!(
-                        "response_direction {} with unit {unit}: a microphone's sound pressure \
-                         (Pa/N, Pa/m) has the direction `{SCALAR}`, a motion x, y or z",
+                        "response_direction {} with unit {unit}: a translation (m) is x, y or \
+                         z, a rotation (rad) rx, ry or rz, a microphone's sound pressure (Pa/N, \
+                         Pa/m) `{SCALAR}`",
                         crate::error::quote_found(cells[2])
                     ),
                 ));
             }
-            if w == 0.0 && !pressure && unit != "m/N" && unit != "m/m" {
+            if w == 0.0 && unit.starts_with('(') {
                 return Err(fail(
                     n,
                     format!("{unit} at 0 Hz cannot be converted to a displacement"),
                 ));
             }
             let road = cells[3] == ROAD;
-            if road == force {
+            let input_ok = match driven {
+                Driven::Road => road && !cells[4].is_empty(),
+                Driven::Force => !road && ["x", "y", "z"].contains(&cells[4]),
+                Driven::Moment => !road && ["rx", "ry", "rz"].contains(&cells[4]),
+            };
+            if !input_ok {
                 return Err(fail(
                     n,
-                    if road {
-                        format!("a road input's unit is per m, got {unit}")
-                    } else {
-                        format!("a force input's unit is per N, got {unit}")
-                    },
+                    format!(
+                        "input {} {} with unit {unit}: a road input (the point `road`, a \
+                         wheel's name as direction) is per m, a force (x, y, z) per N, a \
+                         moment (rx, ry, rz) per N m",
+                        crate::error::quote_found(cells[3]),
+                        crate::error::quote_found(cells[4])
+                    ),
                 ));
-            }
-            for (k, what) in [(2, "response"), (4, "input")] {
-                let direction = cells[k];
-                let valid = (k == 4 && road && !direction.is_empty())
-                    || (k == 2 && pressure)
-                    || ["x", "y", "z"].contains(&direction);
-                if !valid {
-                    return Err(fail(
-                        n,
-                        format!(
-                            "{what}_direction {}: expected x, y or z{}",
-                            crate::error::quote_found(direction),
-                            if k == 4 {
-                                " (a wheel's name for the point `road`)"
-                            } else {
-                                ""
-                            }
-                        ),
-                    ));
-                }
             }
             if cells[1].is_empty() || cells[3].is_empty() || cells[1] == ROAD {
                 return Err(fail(
@@ -560,7 +589,8 @@ impl FrfTable {
     /// the point of its road input (vertical; [`ROAD`], the CSV's `road`
     /// with the wheel's name as direction; empty: engine inputs only).
     /// `reciprocal`: an FRF may be given one way only (and both ways must
-    /// agree).
+    /// agree). Translations only at the interface, no microphones: see
+    /// [`FrfTable::body_at`].
     pub fn body(
         &self,
         interface: &[(String, String)],
@@ -569,29 +599,57 @@ impl FrfTable {
         reciprocal: bool,
         frequency_hz: &[f64],
     ) -> Result<BodyFrf, ArgumentError> {
-        self.body_with_microphones(interface, receivers, &[], road, reciprocal, frequency_hz)
+        let points = BodyPoints {
+            interface,
+            rotations: &[],
+            receivers,
+            microphones: &[],
+            road,
+        };
+        self.body_at(&points, reciprocal, frequency_hz)
     }
 
-    /// As [`FrfTable::body`], with `microphones` (each with its point:
-    /// FRFs in Pa per N and Pa per m of road, direction [`SCALAR`]) as
-    /// receivers after `receivers`, their sound pressure as it is.
-    pub fn body_with_microphones(
+    /// As [`FrfTable::body`] for every kind of point [`BodyPoints`] names:
+    /// an interface point's rotations too where asked (rx, ry, rz: rad per
+    /// N m of moment and per N, m per N m), microphones as receivers after
+    /// the receivers (Pa per N and per m, direction [`SCALAR`]).
+    pub fn body_at(
         &self,
-        interface: &[(String, String)],
-        receivers: &[(String, String)],
-        microphones: &[(String, String)],
-        road: &[(String, String)],
+        points: &BodyPoints<'_>,
         reciprocal: bool,
         frequency_hz: &[f64],
     ) -> Result<BodyFrf, ArgumentError> {
+        let BodyPoints {
+            interface,
+            rotations,
+            receivers,
+            microphones,
+            road,
+        } = *points;
         check_within(&self.frequency_hz, frequency_hz, &self.source)?;
-        let axes = ["x", "y", "z"];
+        let axes = ["x", "y", "z", "rx", "ry", "rz"];
+        let dims: Vec<usize> = (0..interface.len())
+            .map(|k| {
+                if rotations.get(k) == Some(&true) {
+                    6
+                } else {
+                    3
+                }
+            })
+            .collect();
         let interface_ends: Vec<End> = interface
             .iter()
-            .flat_map(|(_, p)| {
+            .zip(&dims)
+            .flat_map(|((_, p), &d)| {
                 let p = self.point(p);
-                axes.iter().map(move |a| (p.clone(), a.to_string()))
+                axes[..d].iter().map(move |a| (p.clone(), a.to_string()))
             })
+            .collect();
+        // The connector of each interface row.
+        let row_owner: Vec<usize> = dims
+            .iter()
+            .enumerate()
+            .flat_map(|(k, &d)| std::iter::repeat_n(k, d))
             .collect();
         let receiver_ends: Vec<End> = receivers
             .iter()
@@ -670,6 +728,7 @@ impl FrfTable {
         let mut body = BodyFrf {
             frequency_hz: frequency_hz.to_vec(),
             interface: interface.iter().map(|(c, _)| c.clone()).collect(),
+            dims,
             receivers: named.iter().map(|(r, _)| r.clone()).collect(),
             pressure: (0..nr).map(|k| k >= receivers.len()).collect(),
             interface_receptance: Array3::zeros((nf, np, np)),
@@ -677,7 +736,7 @@ impl FrfTable {
             interface_road: Array3::zeros((nf, np, nw)),
             receiver_road: Array3::zeros((nf, nr, nw)),
         };
-        let connector = |k: usize| format!("the interface of `{}`", interface[k / 3].0);
+        let connector = |k: usize| format!("the interface of `{}`", interface[row_owner[k]].0);
         let receiver = |k: usize| {
             let what = if k < receivers.len() {
                 "receiver"
@@ -713,6 +772,22 @@ impl FrfTable {
         )?;
         Ok(body)
     }
+}
+
+/// The points of an FRF table a coupled body is read at ([`FrfTable::body_at`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BodyPoints<'a> {
+    /// Each connector (mount, then link) and its body-side point.
+    pub interface: &'a [(String, String)],
+    /// Per connector: whether its point's rotations are read too (a mount
+    /// with rotational rates); shorter (or empty): translations only.
+    pub rotations: &'a [bool],
+    /// Each receiver (vertical motion) and its point.
+    pub receivers: &'a [(String, String)],
+    /// Each microphone (sound pressure) and its point.
+    pub microphones: &'a [(String, String)],
+    /// Each wheel and the point of its road input; empty: engine inputs only.
+    pub road: &'a [(String, String)],
 }
 
 /// Checks `frequency_hz` ([`crate::frequency::check_frequencies`]) and

@@ -3,16 +3,18 @@
 //! from an FE model), and the transfer paths of the coupled response.
 //!
 //! The two substructures meet at the interface: the body-side point of
-//! each mount and link ("connector" `c`), three translations each (VCS).
-//! The unknowns at each frequency are the powertrain's six DOFs `q` and the
-//! interface forces `g` (the force of each connector on the body, N: the
-//! Lagrange multipliers of the compatibility at the interface). With
+//! each mount and link ("connector" `c`), three translations each (VCS),
+//! and three rotations at a mount with rotational rates. The unknowns at
+//! each frequency are the powertrain's six DOFs `q` and the interface
+//! forces `g` (the force, and moment, of each connector on the body, N and
+//! N m: the Lagrange multipliers of the compatibility at the interface).
+//! With
 //!
 //! ```text
 //! Z_P = -w^2 M_P                    the free powertrain (6 x 6),
 //! K_c(w) = sum_a k*_a(w) e_a e_a^T  connector c's two-terminal dynamic stiffness
 //!                                   (a hydraulic mount's fluid DOF condensed),
-//! T_c                               its powertrain point's kinematics (3 x 6),
+//! T_c                               its powertrain point's kinematics (3 x 6; 6 x 6 with the rotations),
 //! Y_ii, Y_ri                        the body's receptances at the interface and
 //!                                   from it to the receivers (m/N, or the
 //!                                   receiver's unit per N),
@@ -49,4 +51,4 @@ mod solver;
 pub use body::BodyFrf;
 pub use coupling::{couple, Coupled};
 pub use frf_table::FrfTable;
-pub use solver::{response_labels, CoupledSolver};
+pub use solver::{read_body, response_labels, CoupledSolver};

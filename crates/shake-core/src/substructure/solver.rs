@@ -19,6 +19,7 @@
 //! body's FRFs made from shake's own rigid body, every one of them equals
 //! the assembled model's.
 
+use super::frf_table::BodyPoints;
 use super::{couple, BodyFrf, Coupled, FrfTable};
 use crate::element::kinematics;
 use crate::error::{ArgumentError, Error};
@@ -30,6 +31,37 @@ use num_complex::Complex64;
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
 use std::sync::Arc;
+
+/// The body of `model`'s FRF file (`body.frf`, [`Model::frf_body`]) at
+/// `frequency_hz` (`None`: the file's own frequencies), with its road
+/// inputs when `road` and the model file gives them, the rotations of each
+/// mount with rotational rates, and its microphones after its receivers.
+pub fn read_body(
+    model: &Model,
+    frequency_hz: Option<&[f64]>,
+    road: bool,
+) -> Result<BodyFrf, Error> {
+    let spec = model.frf_body().ok_or_else(|| {
+        ArgumentError::new(
+            "model",
+            "its body is not given by FRFs: add body.frf, body.interface and body.receivers \
+             (the repository's docs/substructuring.md)",
+        )
+    })?;
+    let table = FrfTable::read(&spec.file)?;
+    let rotations: Vec<bool> = (model.mounts().iter().map(|m| m.rotational.is_some()))
+        .chain(model.links().iter().map(|_| false))
+        .collect();
+    let points = BodyPoints {
+        interface: &spec.interface,
+        rotations: &rotations,
+        receivers: &spec.receivers,
+        microphones: &spec.microphones,
+        road: if road { &spec.road } else { &[] },
+    };
+    let f = frequency_hz.unwrap_or(table.frequency_hz());
+    Ok(table.body_at(&points, spec.reciprocal, f)?)
+}
 
 /// The labels of `model`'s frequency response: the assembled model's
 /// ([`labels_of`]), or, for a body given by FRFs ([`Model::frf_body`]),
@@ -111,22 +143,9 @@ impl CoupledSolver {
     /// readies the coupling. Refused: a model whose body is not given by
     /// FRFs; an FRF file that does not give what the model names.
     pub fn new(model: &Model) -> Result<Self, Error> {
-        let spec = model.frf_body().ok_or_else(|| {
-            ArgumentError::new(
-                "model",
-                "its body is not given by FRFs (body.frf): solve it assembled",
-            )
-        })?;
-        let table = FrfTable::read(&spec.file)?;
-        let body = table.body_with_microphones(
-            &spec.interface,
-            &spec.receivers,
-            &spec.microphones,
-            &spec.road,
-            spec.reciprocal,
-            table.frequency_hz(),
-        )?;
-        Self::with_body(model, Arc::new(body), &spec.file.display().to_string())
+        let body = read_body(model, None, true)?;
+        let source = model.frf_body().map(|s| s.file.display().to_string());
+        Self::with_body(model, Arc::new(body), &source.unwrap_or_default())
     }
 
     /// The coupling of `model` with a body already read (a variant of the
@@ -304,16 +323,23 @@ impl CoupledSolver {
                 let q = nalgebra::Vector6::from_fn(|k, _| c.powertrain[[i, k, j]]);
                 let (mut force, mut moment) = (Vector3::zeros(), Vector3::zeros());
                 for (k, frame) in self.frames.iter().enumerate() {
-                    let vcs = |a: &ndarray::Array3<Complex64>| {
-                        Vector3::from_fn(|x, _| a[[i, 3 * k + x, j]])
+                    let at_row = |a: &ndarray::Array3<Complex64>, from: usize| {
+                        Vector3::from_fn(|x, _| a[[i, c.offsets[k] + from + x, j]])
                     };
+                    let vcs = |a: &ndarray::Array3<Complex64>| at_row(a, 0);
                     let (g, u) = (vcs(&c.interface_force), vcs(&c.interface_displacement));
+                    // A mount with rotational rates: its moment on the body.
+                    let m_c = if c.dims[k] == 6 {
+                        at_row(&c.interface_force, 3)
+                    } else {
+                        Vector3::zeros()
+                    };
                     let axes = frame.axes.map(|v| Complex64::new(v, 0.0));
                     let deflection = axes.transpose()
                         * (frame.kinematics.map(|v| Complex64::new(v, 0.0)) * q - u);
                     let lever = frame.lever.map(|v| Complex64::new(v, 0.0));
                     force += g;
-                    moment += lever.cross(&g);
+                    moment += lever.cross(&g) + m_c;
                     let conn = &mut r.connection;
                     if k < n_mounts {
                         let (local, side) = (axes.transpose() * g, axes.transpose() * u);
@@ -321,6 +347,9 @@ impl CoupledSolver {
                             r.mount_force[[at, k, a, jo]] = g[a];
                             let row = |o: usize| labels.mount_row(k, o + a);
                             conn[[at, row(layout::FORCE), jo]] = local[a];
+                            if labels.mount_has_moment(k) {
+                                conn[[at, row(layout::MOMENT), jo]] = m_c[a];
+                            }
                             conn[[at, row(layout::DEFLECTION), jo]] = deflection[a];
                             conn[[at, row(layout::BODY_SIDE), jo]] = side[a];
                         }

@@ -233,6 +233,7 @@ fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
             .map(|mt| mt.name.clone())
             .chain(["strut".to_string()])
             .collect(),
+        dims: vec![3; conns.len()],
         receivers: vec!["driver".into()],
         pressure: vec![false],
         interface_receptance: ndarray::Array3::zeros((f.len(), np, np)),
@@ -342,14 +343,19 @@ fn a_flexible_body_coupled_equals_the_structure_assembled_as_one() {
 pub fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
     let body = BodyFrf::of_model(m, f).unwrap();
     let point = |k: usize| format!("P{}", 100 + k);
-    let axes = ["x", "y", "z"];
+    let names = ["x", "y", "z", "rx", "ry", "rz"];
+    // Every interface row: its point, direction and whether a rotation.
+    let rows: Vec<(String, &str, bool)> = (0..body.interface.len())
+        .flat_map(|k| (0..body.dims[k]).map(move |a| (point(k), names[a], a >= 3)))
+        .collect();
+    let per = |rotation: bool| if rotation { "(N m)" } else { "N" };
+    let of = |rotation: bool| if rotation { "rad" } else { "m" };
     let mut s = String::from(
         "# shake's rigid body as FRFs\n\
          frequency_hz,response_point,response_direction,input_point,input_direction,real,imag,unit\n",
     );
-    let np = body.interface.len();
-    for a in 0..3 * np {
-        for b in 0..3 * np {
+    for (a, (pa, da, ra)) in rows.iter().enumerate() {
+        for (b, (pb, db, rb)) in rows.iter().enumerate() {
             if upper && b < a {
                 continue;
             }
@@ -357,40 +363,36 @@ pub fn frf_csv(m: &Model, f: &[f64], upper: bool) -> String {
                 let w = TAU * fi;
                 let v = body.interface_receptance[[i, a, b]] * (-w * w);
                 s += &format!(
-                    "{fi},{},{},{},{},{},{},(m/s^2)/N\n",
-                    point(a / 3),
-                    axes[a % 3],
-                    point(b / 3),
-                    axes[b % 3],
+                    "{fi},{pa},{da},{pb},{db},{},{},({}/s^2)/{}\n",
                     v.re,
-                    v.im
+                    v.im,
+                    of(*ra),
+                    per(*rb)
                 );
             }
         }
     }
-    for b in 0..3 * np {
+    for (b, (pb, db, rb)) in rows.iter().enumerate() {
         for (i, &fi) in f.iter().enumerate() {
             let w = TAU * fi;
             let v = body.receiver_receptance[[i, 0, b]] * Complex64::new(0.0, w);
             s += &format!(
-                "{fi},seat,z,{},{},{},{},(m/s)/N\n",
-                point(b / 3),
-                axes[b % 3],
+                "{fi},seat,z,{pb},{db},{},{},(m/s)/{}\n",
                 v.re,
-                v.im
+                v.im,
+                per(*rb)
             );
         }
     }
     for (j, wheel) in ["LF", "RF", "LR", "RR"].iter().enumerate() {
         for (i, &fi) in f.iter().enumerate() {
-            for a in 0..3 * np {
+            for (a, (pa, da, ra)) in rows.iter().enumerate() {
                 let v = body.interface_road[[i, a, j]];
                 s += &format!(
-                    "{fi},{},{},road,{wheel},{},{},m/m\n",
-                    point(a / 3),
-                    axes[a % 3],
+                    "{fi},{pa},{da},road,{wheel},{},{},{}/m\n",
                     v.re,
-                    v.im
+                    v.im,
+                    of(*ra)
                 );
             }
             let v = body.receiver_road[[i, 0, j]];

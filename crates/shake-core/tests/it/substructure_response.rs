@@ -363,7 +363,7 @@ fn a_microphone_couples_like_a_receiver_in_pascal() {
         );
     }
     // the microphone's transfer paths, in Pa, sum to its response
-    let body = shake_core::analysis::paths::read_body(&cm, &f, true).unwrap();
+    let body = shake_core::substructure::read_body(&cm, Some(&f), true).unwrap();
     assert_eq!(body.receivers, ["driver", "ear"]);
     let c = shake_core::substructure::couple(&cm, &body).unwrap();
     let p =
@@ -382,7 +382,7 @@ fn a_microphone_couples_like_a_receiver_in_pascal() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("body.csv:") && e.contains("direction `s`"),
+        e.contains("body.csv:") && e.contains("response_direction `z` with unit Pa/N"),
         "{e}"
     );
     // a name that is a receiver and a microphone
@@ -395,4 +395,70 @@ fn a_microphone_couples_like_a_receiver_in_pascal() {
         .to_string();
     assert!(e.contains("body.microphones.driver"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// The test model with rotational rates on two mounts (one with a loss
+/// factor on them): their moments load the body.
+fn with_rotational_rates(m: &Model) -> Model {
+    let mut file = m.file().clone();
+    file.mounts[0].rotational_stiffness = Some([2.0e3, 2.5e3, 3.0e3]);
+    file.mounts[0].rotational_damping = Some([2.0, 2.0, 2.0]);
+    file.mounts[2].rotational_stiffness = Some([1.5e3, 1.0e3, 4.0e3]);
+    file.mounts[2].rotational_loss_factor = Some([0.1, 0.1, 0.1]);
+    Model::from_file(file).unwrap()
+}
+
+#[test]
+fn mounts_with_rotational_rates_put_their_moments_through_the_bodys_rotations() {
+    let m = with_rotational_rates(&model());
+    let f: Vec<f64> = (0..=160).map(|i| 2.0 + 0.25 * i as f64).collect();
+    // The rigid body as FRFs: rotations (rx, ry, rz) at the two mounts'
+    // points, rad per N m and per N, m per N m.
+    let (cm, dir) = coupled_model(&m, &f, "rotations", true);
+    let r = ResponseSolver::of(&cm)
+        .unwrap()
+        .sweep(&f, SweepOptions::default())
+        .unwrap();
+    let full = m.frequency_response(&f).unwrap();
+    let (e, count) = against(&r, &full);
+    let moments = r
+        .response_ids()
+        .iter()
+        .filter(|id| matches!(id, ResponseId::MountMoment { .. }))
+        .count();
+    assert_eq!(moments, 6, "{e:e} over {count}");
+    eprintln!("rotations: {e:e} over {count} series");
+    // every path, moments included, sums to the total
+    let body = shake_core::substructure::read_body(&cm, Some(&f), true).unwrap();
+    assert_eq!(body.dims, [6, 3, 6, 3, 3]);
+    let c = shake_core::substructure::couple(&cm, &body).unwrap();
+    let p =
+        shake_core::analysis::paths::frequency_paths(&cm, &c, "driver", "engine_torque").unwrap();
+    assert_eq!(p.paths.len(), 6 + 3 + 6 + 3 + 3);
+    assert_eq!(p.paths[3], ("right".to_string(), "rx"));
+    for i in 0..f.len() {
+        let sum: Complex64 = p.contribution.row(i).iter().sum();
+        assert!(
+            (sum - p.total[i]).norm() <= 1e-12 * p.total[i].norm(),
+            "{i}"
+        );
+    }
+    // the moment paths carry something: the body's rotation under a moment
+    let moment_share = (0..f.len())
+        .map(|i| p.contribution[[i, 3]].norm() / p.total[i].norm())
+        .fold(0.0, f64::max);
+    assert!(moment_share > 1e-4, "{moment_share:e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    // FRFs without the rotations: refused, naming the point
+    let (plain, dir) = coupled_model(&model(), &f, "no-rotations", true);
+    let mut file = m.file().clone();
+    file.body = plain.file().body.clone();
+    let without = Model::from_file_in(file, Some(&dir)).unwrap();
+    let e = ResponseSolver::of(&without).unwrap_err().to_string();
+    assert!(
+        e.contains("no FRF from P100 rx") && e.contains("body.csv"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -280,16 +280,15 @@ fn the_rigid_body_read_from_universal_files_couples_to_the_assembled_model() {
             "ear".to_string(),
             if by_name { "mic" } else { "9001" }.to_string(),
         )];
-        let body = table
-            .body_with_microphones(
-                &interface(&m, by_name),
-                &receivers,
-                &microphones,
-                &road(by_name),
-                false,
-                &f,
-            )
-            .unwrap();
+        let (interface, road) = (interface(&m, by_name), road(by_name));
+        let points = shake_core::substructure::frf_table::BodyPoints {
+            interface: &interface,
+            receivers: &receivers,
+            microphones: &microphones,
+            road: &road,
+            ..Default::default()
+        };
+        let body = table.body_at(&points, false, &f).unwrap();
         let c = couple(&m, &body).unwrap();
         assert_eq!(c.inputs, full.labels.inputs);
         assert_eq!(c.pressure, [false, true]);
