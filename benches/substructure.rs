@@ -1,15 +1,17 @@
 //! The coupled sweep of a body given by FRFs (shake's own rigid body as
 //! FRFs at the five interface points and the seat, 4 road inputs) against
 //! the assembled model's sweep on the same 591 frequencies, serial:
-//! frequencies per second of each and their ratio (docs/substructuring.md).
+//! frequencies per second of each and their ratio, and the coupled
+//! response every analysis reads (docs/substructuring.md).
 
 mod common;
 
 use common::{grid, sedan_hem};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use shake_core::substructure::{couple, BodyFrf};
+use shake_core::substructure::{couple, BodyFrf, CoupledSolver};
 use shake_core::SweepOptions;
 use std::hint::black_box;
+use std::sync::Arc;
 
 fn coupled_against_assembled(c: &mut Criterion) {
     let model = sedan_hem();
@@ -26,6 +28,12 @@ fn coupled_against_assembled(c: &mut Criterion) {
         &body,
         |b, body| b.iter(|| black_box(couple(&model, body).unwrap())),
     );
+    // What run, compare and studies pay: the body interpolated onto the
+    // grid in blocks, coupled, and every response formed.
+    let coupled = CoupledSolver::with_body(&model, Arc::new(body.clone()), "bench").unwrap();
+    g.bench_with_input(BenchmarkId::new("coupled response", 591), &f, |b, f| {
+        b.iter(|| black_box(coupled.sweep(f).unwrap()))
+    });
     g.finish();
 }
 

@@ -57,6 +57,60 @@ impl BodyFrf {
         self.dims[..k].iter().sum()
     }
 
+    /// Bytes of a body of `n_f` frequencies, `n_i` interface rows, `r`
+    /// receivers and `w` road inputs (checked arithmetic, saturating).
+    pub fn bytes(n_f: usize, n_i: usize, r: usize, w: usize) -> u128 {
+        let (f, i, r, w) = (n_f as u128, n_i as u128, r as u128, w as u128);
+        let per = i * i + r * i + i * w + r * w;
+        f.saturating_mul(per).saturating_mul(16)
+    }
+
+    /// Checks that the arrays agree with each other and with the labels:
+    /// at least one frequency, ascending; each interface point 3 or 6 DOFs;
+    /// shapes `(n_f, n_i, n_i)`, `(n_f, r, n_i)`, `(n_f, n_i, w)`,
+    /// `(n_f, r, w)`.
+    pub fn check(&self) -> Result<(), ArgumentError> {
+        let bad = |m: String| ArgumentError::new("body", m);
+        let nf = self.frequency_hz.len();
+        if nf == 0 || self.frequency_hz.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(bad("its frequencies must be one or more, ascending".into()));
+        }
+        if self.dims.len() != self.interface.len() || self.dims.iter().any(|&d| d != 3 && d != 6) {
+            return Err(bad(format!(
+                "{} interface points with {} DOF counts (each 3 or 6)",
+                self.interface.len(),
+                self.dims.len()
+            )));
+        }
+        if self.pressure.len() != self.receivers.len() {
+            return Err(bad("one pressure flag per receiver".into()));
+        }
+        let (ni, nr, nw) = (
+            self.dims.iter().sum::<usize>(),
+            self.receivers.len(),
+            self.n_road(),
+        );
+        for (name, got, want) in [
+            (
+                "interface_receptance",
+                self.interface_receptance.dim(),
+                (nf, ni, ni),
+            ),
+            (
+                "receiver_receptance",
+                self.receiver_receptance.dim(),
+                (nf, nr, ni),
+            ),
+            ("interface_road", self.interface_road.dim(), (nf, ni, nw)),
+            ("receiver_road", self.receiver_road.dim(), (nf, nr, nw)),
+        ] {
+            if got != want {
+                return Err(bad(format!("{name} has shape {got:?}, expected {want:?}")));
+            }
+        }
+        Ok(())
+    }
+
     /// These FRFs at `frequency_hz`, within this body's frequencies
     /// (`source` names them in the error): linear interpolation of real
     /// and imaginary parts between the neighbouring frequencies, as

@@ -14,7 +14,7 @@ use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, Par};
 use nalgebra::{DMatrix, Matrix6, Vector6};
-use ndarray::{Array2, Array3};
+use ndarray::{Array2, Array3, Axis};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 
@@ -145,6 +145,7 @@ struct Connector<'a> {
 /// that loads the body; road FRFs for another number of wheels.
 pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
     let err = |m: String| -> Error { ArgumentError::new("body", m).into() };
+    body.check()?;
     if model.body().is_none() {
         return Err(err("the model has no body to replace by FRFs".into()));
     }
@@ -264,6 +265,9 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
 
     for (i, &f) in body.frequency_hz.iter().enumerate() {
         let w = TAU * f;
+        // This frequency's slabs (2-D views: cheaper to index).
+        let y_ii = body.interface_receptance.index_axis(Axis(0), i);
+        let h_i = body.interface_road.index_axis(Axis(0), i);
         for (k, c) in stiffness.iter_mut().zip(&connectors) {
             *k = Matrix6::zeros();
             for (e, d, rotation) in &c.directions {
@@ -303,7 +307,7 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
                             zero
                         };
                         for y in 0..n {
-                            v += k[(x, y)] * body.interface_receptance[[i, row(c, y), row(d, z)]];
+                            v += k[(x, y)] * y_ii[[row(c, y), row(d, z)]];
                         }
                         a[(base + x, d.base + z)] = v;
                     }
@@ -314,7 +318,7 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
                 for x in 0..n {
                     let mut v = zero;
                     for y in 0..n {
-                        v -= k[(x, y)] * body.interface_road[[i, row(c, y), j]];
+                        v -= k[(x, y)] * h_i[[row(c, y), j]];
                     }
                     b[(base + x, j)] = v;
                 }
@@ -355,21 +359,23 @@ pub fn couple(model: &Model, body: &BodyFrf) -> Result<Coupled, Error> {
                 out.interface_force[[i, k, j]] = b[(6 + k, j)];
             }
         }
+        let g = out.interface_force.index_axis(Axis(0), i);
+        let mut u_i = out.interface_displacement.index_axis_mut(Axis(0), i);
         for c in &connectors {
             for x in 0..c.dims {
+                let y_row = y_ii.row(row(c, x));
                 for j in 0..n_in {
                     let mut u = if j < n_road {
-                        body.interface_road[[i, row(c, x), j]]
+                        h_i[[row(c, x), j]]
                     } else {
                         zero
                     };
                     for d in &connectors {
                         for z in 0..d.dims {
-                            u += body.interface_receptance[[i, row(c, x), row(d, z)]]
-                                * out.interface_force[[i, d.base - 6 + z, j]];
+                            u += y_row[row(d, z)] * g[[d.base - 6 + z, j]];
                         }
                     }
-                    out.interface_displacement[[i, c.base - 6 + x, j]] = u;
+                    u_i[[c.base - 6 + x, j]] = u;
                 }
             }
         }
@@ -410,19 +416,24 @@ fn blocked_forces(
     mut out: ndarray::ArrayViewMut2<'_, Complex64>,
     (n_road, n_exc): (usize, usize),
 ) -> Option<()> {
-    // A connector without a moment has a zero rotational block in K_c,
-    // so its 6 x 6 T_c^T K_c T_c is its force's alone.
+    // A connector without a moment: its force's 3 rows alone.
     let mut z = Matrix6::<Complex64>::from_fn(|r, q| Complex64::new(-w * w * mp[(r, q)], 0.0));
     for (c, k) in connectors.iter().zip(stiffness) {
         let t = c.t.map(|v| Complex64::new(v, 0.0));
-        z += t.transpose() * (k * t);
+        if c.dims == 6 {
+            z += t.transpose() * (k * t);
+        } else {
+            let t3 = t.fixed_rows::<3>(0);
+            z += t3.transpose() * (k.fixed_view::<3, 3>(0, 0) * t3);
+        }
     }
     let lu = z.lu();
     for e in 0..n_exc {
         let f = Vector6::<Complex64>::from_fn(|q, _| Complex64::new(force(q, e), 0.0));
         let q = lu.solve(&f)?;
         for (c, k) in connectors.iter().zip(stiffness) {
-            let g = k * (c.t.map(|v| Complex64::new(v, 0.0)) * q);
+            let t = c.t.map(|v| Complex64::new(v, 0.0));
+            let g = k * (t * q);
             for x in 0..c.dims {
                 out[[c.base - 6 + x, n_road + e]] = g[x];
             }

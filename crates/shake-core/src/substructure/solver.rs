@@ -60,6 +60,12 @@ pub fn read_body(
         road: if road { &spec.road } else { &[] },
     };
     let f = frequency_hz.unwrap_or(table.frequency_hz());
+    let n_i = 3 * spec.interface.len() + 3 * rotations.iter().filter(|&&r| r).count();
+    let n_r = spec.receivers.len() + spec.microphones.len();
+    crate::memory::probe(
+        BodyFrf::bytes(f.len(), n_i, n_r, points.road.len()),
+        crate::error::OOM_FREQUENCIES,
+    )?;
     Ok(table.body_at(&points, spec.reciprocal, f)?)
 }
 
@@ -152,6 +158,7 @@ impl CoupledSolver {
     /// model, as in a study or a "what if", shares the body); `source`
     /// names the body's FRFs in errors.
     pub fn with_body(model: &Model, body: Arc<BodyFrf>, source: &str) -> Result<Self, Error> {
+        body.check()?;
         // The refusals of `couple` (rotational rates, excitations on the
         // body, missing interface points) at once, on one frequency.
         // A singular first frequency is no refusal.

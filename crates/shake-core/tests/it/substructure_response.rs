@@ -462,3 +462,31 @@ fn mounts_with_rotational_rates_put_their_moments_through_the_bodys_rotations() 
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_body_whose_arrays_disagree_is_an_error_not_a_panic() {
+    use shake_core::substructure::{couple, BodyFrf, CoupledSolver};
+    let m = model();
+    let f = [5.0, 6.0, 7.0];
+    let good = BodyFrf::of_model(&m, &f).unwrap();
+    let cases: [(&str, Box<dyn Fn(&mut BodyFrf)>); 4] = [
+        (
+            "frequencies",
+            Box::new(|b| b.frequency_hz = vec![6.0, 5.0, 7.0]),
+        ),
+        ("DOF counts", Box::new(|b| b.dims[0] = 4)),
+        ("pressure flag", Box::new(|b| b.pressure.clear())),
+        (
+            "receiver_receptance has shape",
+            Box::new(|b| b.receiver_receptance = ndarray::Array3::zeros((3, 1, 2))),
+        ),
+    ];
+    for (needle, mangle) in cases {
+        let mut b = good.clone();
+        mangle(&mut b);
+        let e = couple(&m, &b).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+        let e = CoupledSolver::with_body(&m, std::sync::Arc::new(b), "x").unwrap_err();
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+}
