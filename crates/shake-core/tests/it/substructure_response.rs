@@ -469,7 +469,8 @@ fn a_body_whose_arrays_disagree_is_an_error_not_a_panic() {
     let m = model();
     let f = [5.0, 6.0, 7.0];
     let good = BodyFrf::of_model(&m, &f).unwrap();
-    let cases: [(&str, Box<dyn Fn(&mut BodyFrf)>); 4] = [
+    type Mangle = Box<dyn Fn(&mut BodyFrf)>;
+    let cases: [(&str, Mangle); 4] = [
         (
             "frequencies",
             Box::new(|b| b.frequency_hz = vec![6.0, 5.0, 7.0]),
