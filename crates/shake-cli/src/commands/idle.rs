@@ -376,24 +376,21 @@ pub fn loads_text(args: &OrderArgs, r: &OrderResponse) -> String {
         .join(" + ")
 }
 
+/// Each of `names` with its response `id(index)`.
+fn named(names: &[String], id: fn(usize) -> ResponseId) -> Vec<(String, ResponseId)> {
+    (names.iter().enumerate())
+        .map(|(k, name)| (name.clone(), id(k)))
+        .collect()
+}
+
 /// The seat tracks' responses, with their names.
 fn seat_tracks(r: &OrderResponse) -> Vec<(String, ResponseId)> {
-    r.labels()
-        .seat_tracks
-        .iter()
-        .enumerate()
-        .map(|(s, name)| (name.clone(), ResponseId::SeatTrack(s)))
-        .collect()
+    named(&r.labels().seat_tracks, ResponseId::SeatTrack)
 }
 
 /// The microphones' responses (a body given by FRFs), with their names.
 fn microphones(r: &OrderResponse) -> Vec<(String, ResponseId)> {
-    r.labels()
-        .microphones
-        .iter()
-        .enumerate()
-        .map(|(m, name)| (name.clone(), ResponseId::SoundPressure(m)))
-        .collect()
+    named(&r.labels().microphones, ResponseId::SoundPressure)
 }
 
 /// The rows of the idle table and its JSON: `(name, id, unit)`, seat

@@ -51,9 +51,11 @@ pub struct OrderPaths {
     pub contribution: Array2<Complex64>,
     /// The coupled receiver acceleration, m/s^2 (the paths' sum).
     pub total: Vec<Complex64>,
-    /// `(n_rpm, n_paths)`: the coupled interface force, N (connector on body).
+    /// `(n_rpm, n_paths)`: the coupled interface force, N (connector on
+    /// body; N m on a moment path, rx, ry, rz).
     pub interface_force: Array2<Complex64>,
-    /// `(n_rpm, n_paths)`: the blocked force, N (connector on a held body).
+    /// `(n_rpm, n_paths)`: the blocked force, N (connector on a held body;
+    /// N m on a moment path).
     pub blocked_force: Array2<Complex64>,
 }
 
@@ -209,10 +211,11 @@ pub struct FrequencyPaths {
     /// The coupled receiver acceleration: the paths' and the direct path's
     /// sum.
     pub total: Vec<Complex64>,
-    /// `(n_f, n_paths)`: the coupled interface force, N per unit input.
+    /// `(n_f, n_paths)`: the coupled interface force, N (N m on a moment
+    /// path) per unit input.
     pub interface_force: Array2<Complex64>,
-    /// `(n_f, n_paths)`: the blocked force, N per unit input (zero for a
-    /// road input).
+    /// `(n_f, n_paths)`: the blocked force, N (N m) per unit input (zero
+    /// for a road input).
     pub blocked_force: Array2<Complex64>,
 }
 

@@ -545,6 +545,24 @@ fn a_corrupt_or_inconsistent_frf_table_names_the_file_the_line_and_the_point() {
     assert!(e.contains("body.csv:1:") && e.contains("header"), "{e}");
 }
 
+/// The test model's two excitations at once: 60 N m of crank torque and
+/// 150 N of vertical force 90 degrees behind it.
+pub fn two_loads() -> [shake_core::Load; 2] {
+    use shake_core::{Amplitude, Load};
+    [
+        Load {
+            excitation: "engine_torque".into(),
+            amplitude: Amplitude::Constant(60.0),
+            phase_deg: 0.0,
+        },
+        Load {
+            excitation: "engine_vertical".into(),
+            amplitude: Amplitude::Constant(150.0),
+            phase_deg: 90.0,
+        },
+    ]
+}
+
 /// `m` with its body given by FRFs: the rigid body written as a CSV table
 /// in a directory of its own, the model's `body.frf` pointing at it.
 fn with_frf_body(m: &Model, f: &[f64], name: &str) -> (Model, std::path::PathBuf) {
@@ -582,21 +600,9 @@ pub fn with_frf_body_and_road(
 #[test]
 fn order_paths_sum_to_the_coupled_response_which_is_the_assembled_one() {
     use shake_core::analysis::paths::order_paths;
-    use shake_core::{Amplitude, Load};
     let m = model();
     let rpm: Vec<f64> = (0..50).map(|i| 600.0 + 60.0 * i as f64).collect();
-    let loads = [
-        Load {
-            excitation: "engine_torque".into(),
-            amplitude: Amplitude::Constant(60.0),
-            phase_deg: 0.0,
-        },
-        Load {
-            excitation: "engine_vertical".into(),
-            amplitude: Amplitude::Constant(150.0),
-            phase_deg: 90.0,
-        },
-    ];
+    let loads = two_loads();
     let go_on = |_: usize| std::ops::ControlFlow::Continue(());
     let order = shake_core::order_response_of_loads(&m, &rpm, 2.0, &loads, &go_on).unwrap();
     let (coupled_model, dir) = with_frf_body(&m, &order.frequency_hz, "sum");

@@ -140,18 +140,7 @@ fn the_order_response_and_the_comparison_go_through_the_coupling() {
     let f: Vec<f64> = rpm.iter().map(|r| 2.0 * r / 60.0).collect();
     // Without road FRFs: engine inputs only.
     let (cm, dir) = coupled_model(&m, &f, "order", false);
-    let loads = [
-        Load {
-            excitation: "engine_torque".into(),
-            amplitude: Amplitude::Constant(60.0),
-            phase_deg: 0.0,
-        },
-        Load {
-            excitation: "engine_vertical".into(),
-            amplitude: Amplitude::Constant(150.0),
-            phase_deg: 90.0,
-        },
-    ];
+    let loads = super::substructure::two_loads();
     let go_on = |_: usize| std::ops::ControlFlow::Continue(());
     let coupled = shake_core::order_response_of_loads(&cm, &rpm, 2.0, &loads, &go_on).unwrap();
     let assembled = shake_core::order_response_of_loads(&m, &rpm, 2.0, &loads, &go_on).unwrap();
