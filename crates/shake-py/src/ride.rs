@@ -364,6 +364,7 @@ fn ride(
     // sweep, then the sweep and the ride.
     let (r, seat_track_psd) = crate::sweep::interruptible(py, |control| {
         use shake_core::ride::spectral;
+        solver.check_road()?;
         let labels = solver.labels();
         shake_core::memory::probe(
             spectral::ride_peak_bytes(labels, layout.n_wheels(), f.len()),

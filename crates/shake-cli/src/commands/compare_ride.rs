@@ -53,6 +53,9 @@ fn side<'a>(
         shake_core::ride::spectral::input_psd(&layout, road, v, grid, coh).map_err(option_error)?;
     }
     let solver = super::response_solver(loaded)?;
+    solver
+        .check_road()
+        .map_err(|e| CliError::core(&loaded.source, e.into()))?;
     let frf = sweep(loaded, &solver, grid, serial)?;
     let s = RideSpeedSweep::new(&frf, &layout, road, speeds_m_s, coh, w).map_err(option_error)?;
     let rows = super::ride::sweep_rows(&s, speeds_kmh);

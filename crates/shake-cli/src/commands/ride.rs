@@ -170,6 +170,9 @@ pub fn ride(args: &RideArgs) -> Result<String> {
         None => None,
     };
     let solver = super::response_solver(&loaded)?;
+    solver
+        .check_road()
+        .map_err(|e| CliError::core(&loaded.source, e.into()))?;
     // The road's band first: a grid outside it fails before the sweep.
     let layout = loaded.model.wheel_layout();
     for &v in &speeds_m_s {

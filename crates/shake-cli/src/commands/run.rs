@@ -20,6 +20,15 @@ use shake_core::{FrequencyResponse, InputKind, ResponseId};
 /// Runs `shake-cli run`.
 pub fn run(args: &RunArgs) -> Result<String> {
     let loaded = load_model_at(&args.model, &args.operating_point)?;
+    let solver = super::response_solver(&loaded)?;
+    if solver.labels().inputs.is_empty() && solver.is_coupled() {
+        return Err(CliError::Input(format!(
+            "{}: model `{}` has no inputs to respond to: its body is given by FRFs without the \
+             road's (body.road), and it has no excitations",
+            loaded.source,
+            crate::error::printable(loaded.model.name())
+        )));
+    }
     if loaded.model.input_names().is_empty() {
         // A powertrain-only model (mounts on rigid ground) has no road inputs.
         return Err(CliError::Input(format!(
@@ -34,7 +43,6 @@ pub fn run(args: &RunArgs) -> Result<String> {
     let freqs = grid.points();
     // Locked and checked before the work, so a run that cannot write fails at once.
     let mut dir = OutputDir::create(&args.out, "run", &loaded.inputs)?;
-    let solver = super::response_solver(&loaded)?;
     let r = sweep(&loaded, &solver, &freqs, args.sweep.serial)?;
 
     let requests: Vec<(ResponseId, usize)> = r

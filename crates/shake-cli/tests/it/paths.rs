@@ -337,17 +337,17 @@ fn run_compare_and_ride_of_a_body_given_by_frfs_are_the_assembled_models() {
     }
     let a = Csv::read(&t.path().join("a/frf.csv"));
     let c = Csv::read(&t.path().join("c/frf.csv"));
-    // the powertrain's DOFs, the seat, the mounts and the resultant: 6
-    // inputs (4 wheels, 2 excitations) at 201 frequencies
-    assert!(c.rows.len() > 201 * 6 * 40, "{}", c.rows.len());
+    // the powertrain's DOFs, the seat, the mounts and the resultant: 4 road
+    // inputs at 201 frequencies
+    assert!(c.rows.len() > 201 * 4 * 60, "{}", c.rows.len());
+    let key = |csv: &Csv, row: &[String]| {
+        ["frequency_hz", "response", "input"].map(|k| row[csv.col(k)].clone())
+    };
+    let assembled: std::collections::HashMap<[String; 3], &Vec<String>> =
+        a.rows.iter().map(|row| (key(&a, row), row)).collect();
     for row in &c.rows {
-        let key = |k: &str| &row[c.col(k)];
-        let (f, response, input) = (key("frequency_hz"), key("response"), key("input"));
-        let want = a.row(&[
-            ("frequency_hz", f),
-            ("response", response),
-            ("input", input),
-        ]);
+        let [f, response, input] = key(&c, row);
+        let want = assembled[&[f.clone(), response.clone(), input.clone()]];
         for part in ["real", "imag"] {
             let (x, y) = (a.num(want, part), c.num(row, part));
             let scale = a.num(want, "magnitude");
@@ -421,6 +421,41 @@ fn run_compare_and_ride_of_a_body_given_by_frfs_are_the_assembled_models() {
         bad.stderr
     );
     assert!(!t.path().join("bad").exists());
+    // without the road's FRFs: a ride, and a run of a model without
+    // excitations, have no inputs; refused, naming body.road
+    let yaml = std::fs::read_to_string(t.path().join("car.yaml")).unwrap();
+    let start = yaml.find("  road:\n").unwrap();
+    let end = start + yaml[start..].find("RR: road\n").unwrap() + "RR: road\n".len();
+    write(
+        t.path(),
+        "noroad.yaml",
+        &format!("{}{}", &yaml[..start], &yaml[end..]),
+    );
+    for args in [
+        vec![
+            "ride",
+            "noroad.yaml",
+            "--speed-kmh",
+            "60",
+            "--road",
+            "C",
+            "--freq",
+            "10:60:0.25",
+        ],
+        vec![
+            "run",
+            "noroad.yaml",
+            "--freq",
+            "10:60:0.25",
+            "--out",
+            "noroad",
+        ],
+    ] {
+        let r = shake(t.path(), &args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains("body.road"), "{args:?}: {}", r.stderr);
+    }
+    assert!(!t.path().join("noroad").exists());
 }
 
 #[test]

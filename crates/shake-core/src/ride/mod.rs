@@ -67,7 +67,9 @@ impl Model {
         let layout = self.wheel_layout();
         // The input PSD first: a grid outside the road's band fails before any solve.
         spectral::input_psd(&layout, road, speed_m_s, frequency_hz, coherence)?;
-        let frf = ResponseSolver::of(self)?.sweep(frequency_hz, SweepOptions::default())?;
+        let solver = ResponseSolver::of(self)?;
+        solver.check_road()?;
+        let frf = solver.sweep(frequency_hz, SweepOptions::default())?;
         Ok(RideResponse::new(frf, &layout, road, speed_m_s, coherence)?)
     }
 
@@ -87,7 +89,9 @@ impl Model {
         for &v in speeds_m_s {
             spectral::check_road_band(road, v, frequency_hz)?;
         }
-        let frf = ResponseSolver::of(self)?.sweep(frequency_hz, SweepOptions::default())?;
+        let solver = ResponseSolver::of(self)?;
+        solver.check_road()?;
+        let frf = solver.sweep(frequency_hz, SweepOptions::default())?;
         Ok(RideSpeedSweep::new(
             &frf,
             &self.wheel_layout(),

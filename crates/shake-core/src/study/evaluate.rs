@@ -760,6 +760,9 @@ fn coupled_study(
         ));
     }
     let coupled = CoupledSolver::new(base)?;
+    if metrics.iter().any(|m| matches!(m, Metric::RideAw { .. })) {
+        ResponseSolver::Coupled(Box::new(coupled.clone())).check_road()?;
+    }
     // The grids within the body's FRFs, once, before any design.
     for (k, m) in metrics.iter().enumerate() {
         let grid: Vec<f64> = match m {
