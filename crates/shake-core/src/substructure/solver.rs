@@ -126,7 +126,7 @@ struct Frame {
 /// sweep (the module docs).
 #[derive(Debug, Clone)]
 pub struct CoupledSolver {
-    model: Model,
+    model: Arc<Model>,
     /// The FRF file, as errors name it.
     source: String,
     /// The body on the file's own frequencies.
@@ -141,7 +141,7 @@ pub struct CoupledSolver {
     receivers: Vec<(bool, usize)>,
     /// The assembled model's solver: its checks of the mounts' measured
     /// tables and data ranges against a grid.
-    checks: Solver,
+    checks: Arc<Solver>,
 }
 
 impl CoupledSolver {
@@ -204,14 +204,14 @@ impl CoupledSolver {
             frame.kinematics = Matrix3x6::from_fn(|r, q| t[(r, POWERTRAIN.start + q)]);
         }
         Ok(Self {
-            model: model.clone(),
+            model: Arc::new(model.clone()),
             source: source.to_string(),
             inputs: (0..labels.inputs.len()).collect(),
             labels,
             body,
             frames,
             receivers,
-            checks: Solver::new(model),
+            checks: Arc::new(Solver::new(model)),
         })
     }
 
