@@ -151,10 +151,16 @@ pub fn check(args: &CheckArgs) -> Result<String> {
         }
     }
     if let Some(spec) = m.frf_body() {
-        // The FRF file is read here, so that its errors show before a run.
-        let table = shake_core::substructure::FrfTable::read(&spec.file)
-            .map_err(|e| CliError::Input(format!("{}: body.frf: {}", loaded.source, e.message)))?;
-        let f = table.frequency_hz();
+        // The FRF file is read here, and every FRF the coupling needs taken
+        // from it, so that its errors show before a run.
+        let body = shake_core::substructure::read_body(m, None, true).map_err(|e| {
+            let message = match e {
+                shake_core::Error::Argument(a) => a.message,
+                e => e.to_string(),
+            };
+            CliError::Input(format!("{}: body.frf: {message}", loaded.source))
+        })?;
+        let f = &body.frequency_hz;
         outln!(
             out,
             "\nbody given by FRFs: {} ({} to {} Hz, {} frequencies; coupled in every frequency response)",

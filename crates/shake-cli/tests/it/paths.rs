@@ -192,6 +192,22 @@ fn paths_refuse_what_they_cannot_couple_and_write_nothing() {
     assert!(c
         .stdout
         .contains("interface: right 4001, left 4002, front 4003, rear 4004"));
+    // every FRF the coupling needs is taken from the file: a microphone
+    // whose point has none is refused, named
+    let yaml = std::fs::read_to_string(t.path().join("car.yaml")).unwrap();
+    let with_mic = yaml.replacen(
+        "  receivers:\n",
+        "  microphones:\n    ear: 9001\n  receivers:\n",
+        1,
+    );
+    write(t.path(), "mic.yaml", &with_mic);
+    let c = shake(t.path(), &["check", "mic.yaml"]);
+    assert_eq!(c.code, 2, "{}", c.stderr);
+    assert!(
+        c.stderr.contains("body.frf: ") && c.stderr.contains("to microphone `ear`"),
+        "{}",
+        c.stderr
+    );
     // a missing FRF file names it
     std::fs::remove_file(t.path().join("body.csv")).unwrap();
     let c = shake(t.path(), &["check", "car.yaml"]);
