@@ -119,7 +119,7 @@ impl ResponseSolver {
                 s.sweep_into_controlled(&mut r, options, control)?;
                 Ok(r)
             }
-            Self::Coupled(c) => c.sweep_controlled(frequency_hz, control),
+            Self::Coupled(c) => c.sweep_controlled(frequency_hz, options, control),
         }
     }
 

@@ -25,11 +25,14 @@ use crate::element::kinematics;
 use crate::error::{ArgumentError, Error};
 use crate::model::{Model, POWERTRAIN};
 use crate::response::{labels_of, layout, FrequencyResponse, InputKind, Labels, ResponseId};
-use crate::solve::{Solver, BLOCK};
+use crate::solve::{Solver, SweepOptions, BLOCK};
 use nalgebra::{Matrix3, Matrix3x6, Vector3};
+use ndarray::{ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis};
 use num_complex::Complex64;
+use rayon::prelude::*;
 use std::f64::consts::TAU;
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// The body of `model`'s FRF file (`body.frf`, [`Model::frf_body`]) at
@@ -110,6 +113,17 @@ fn coupled_labels(
         microphones,
         ..all
     }
+}
+
+/// One block's rows (frequencies) of a response's arrays, written by one
+/// worker.
+struct Rows<'a> {
+    displacement: ArrayViewMut3<'a, Complex64>,
+    seat: ArrayViewMut3<'a, Complex64>,
+    pressure: ArrayViewMut3<'a, Complex64>,
+    mount_force: ArrayViewMut4<'a, Complex64>,
+    connection: ArrayViewMut3<'a, Complex64>,
+    hydraulic: ArrayViewMut2<'a, Complex64>,
 }
 
 /// A connector's fixed geometry: its powertrain point's kinematics, its
@@ -284,28 +298,70 @@ impl CoupledSolver {
     pub fn sweep_controlled(
         &self,
         frequency_hz: &[f64],
+        options: SweepOptions,
         control: &(dyn Fn(usize) -> ControlFlow<()> + Sync),
     ) -> Result<FrequencyResponse, Error> {
         self.check_grid(frequency_hz)?;
         let mut r = FrequencyResponse::try_zeros(frequency_hz.to_vec(), self.labels.clone())?;
-        for (b, block) in frequency_hz.chunks(BLOCK).enumerate() {
-            let coupled = couple(&self.model, &self.body.resampled(block, &self.source)?)?;
-            self.write(&coupled, &mut r, b * BLOCK);
-            if control(block.len()).is_break() {
+        let FrequencyResponse {
+            displacement,
+            seat_track_acceleration,
+            sound_pressure,
+            mount_force,
+            connection,
+            hydraulic_stiffness,
+            ..
+        } = &mut r;
+        let blocks: Vec<(&[f64], Rows<'_>)> = frequency_hz
+            .chunks(BLOCK)
+            .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(sound_pressure.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(connection.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
+            .map(|((((((f, d), s), p), m), c), h)| {
+                let rows = Rows {
+                    displacement: d,
+                    seat: s,
+                    pressure: p,
+                    mount_force: m,
+                    connection: c,
+                    hydraulic: h,
+                };
+                (f, rows)
+            })
+            .collect();
+        let stop = AtomicBool::new(false);
+        let one = |(block, mut rows): (&[f64], Rows<'_>)| -> Result<(), Error> {
+            if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted);
             }
+            let coupled = couple(&self.model, &self.body.resampled(block, &self.source)?)?;
+            self.write(&coupled, &mut rows);
+            if control(block.len()).is_break() {
+                stop.store(true, Ordering::Relaxed);
+                return Err(Error::Interrupted);
+            }
+            Ok(())
+        };
+        if options.parallel {
+            blocks.into_par_iter().try_for_each(one)?;
+        } else {
+            blocks.into_iter().try_for_each(one)?;
         }
         Ok(r)
     }
 
     /// [`CoupledSolver::sweep_controlled`] without control.
     pub fn sweep(&self, frequency_hz: &[f64]) -> Result<FrequencyResponse, Error> {
-        self.sweep_controlled(frequency_hz, &|_| ControlFlow::Continue(()))
+        let serial = SweepOptions { parallel: false };
+        self.sweep_controlled(frequency_hz, serial, &|_| ControlFlow::Continue(()))
     }
 
-    /// The coupled system's outputs of `c` into `r` from frequency index
-    /// `offset` on.
-    fn write(&self, c: &Coupled, r: &mut FrequencyResponse, offset: usize) {
+    /// The coupled system's outputs of `c` (one block) into that block's
+    /// rows of a response.
+    fn write(&self, c: &Coupled, out: &mut Rows<'_>) {
         let labels = &self.labels;
         let n_mounts = labels.mounts.len();
         let bushes = crate::exchange::bushing::bushes_of(&self.model);
@@ -313,18 +369,18 @@ impl CoupledSolver {
             .filter(|&m| self.model.mounts()[m].is_hydraulic())
             .collect();
         for (i, &f) in c.frequency_hz.iter().enumerate() {
-            let at = offset + i;
+            let at = i;
             let w2 = (TAU * f).powi(2);
             for (jo, &j) in self.inputs.iter().enumerate() {
                 for q in 0..6 {
-                    r.displacement[[at, q, jo]] = c.powertrain[[i, q, j]];
+                    out.displacement[[at, q, jo]] = c.powertrain[[i, q, j]];
                 }
                 for (k, &(pressure, slot)) in self.receivers.iter().enumerate() {
                     let y = c.receiver[[i, k, j]];
                     if pressure {
-                        r.sound_pressure[[at, slot, jo]] = y;
+                        out.pressure[[at, slot, jo]] = y;
                     } else {
-                        r.seat_track_acceleration[[at, slot, jo]] = -w2 * y;
+                        out.seat[[at, slot, jo]] = -w2 * y;
                     }
                 }
                 let q = nalgebra::Vector6::from_fn(|k, _| c.powertrain[[i, k, j]]);
@@ -347,11 +403,11 @@ impl CoupledSolver {
                     let lever = frame.lever.map(|v| Complex64::new(v, 0.0));
                     force += g;
                     moment += lever.cross(&g) + m_c;
-                    let conn = &mut r.connection;
+                    let conn = &mut out.connection;
                     if k < n_mounts {
                         let (local, side) = (axes.transpose() * g, axes.transpose() * u);
                         for a in 0..3 {
-                            r.mount_force[[at, k, a, jo]] = g[a];
+                            out.mount_force[[at, k, a, jo]] = g[a];
                             let row = |o: usize| labels.mount_row(k, o + a);
                             conn[[at, row(layout::FORCE), jo]] = local[a];
                             if labels.mount_has_moment(k) {
@@ -372,13 +428,13 @@ impl CoupledSolver {
                 }
                 if labels.has_connections() {
                     for a in 0..3 {
-                        r.connection[[at, labels.resultant_row(a), jo]] = force[a];
-                        r.connection[[at, labels.resultant_row(3 + a), jo]] = moment[a];
+                        out.connection[[at, labels.resultant_row(a), jo]] = force[a];
+                        out.connection[[at, labels.resultant_row(3 + a), jo]] = moment[a];
                     }
                 }
             }
             for (h, &m) in hydraulic.iter().enumerate() {
-                r.hydraulic_stiffness[[at, h]] = bushes[m].directions[2]
+                out.hydraulic[[at, h]] = bushes[m].directions[2]
                     .as_ref()
                     .map_or(Complex64::new(0.0, 0.0), |d| d.at(f));
             }

@@ -480,3 +480,34 @@ fn a_body_whose_arrays_disagree_is_an_error_not_a_panic() {
         assert!(e.to_string().contains(needle), "{e}");
     }
 }
+
+#[test]
+fn a_coupled_sweep_is_the_same_in_parallel_and_stops_when_told() {
+    use shake_core::substructure::{BodyFrf, CoupledSolver};
+    use std::ops::ControlFlow;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let m = model();
+    let f: Vec<f64> = (0..=400).map(|i| 2.0 + 0.1 * i as f64).collect();
+    let body = BodyFrf::of_model(&m, &f).unwrap();
+    let c = CoupledSolver::with_body(&m, std::sync::Arc::new(body), "body").unwrap();
+    let go = |_: usize| ControlFlow::Continue(());
+    let serial = c
+        .sweep_controlled(&f, SweepOptions { parallel: false }, &go)
+        .unwrap();
+    let parallel = c
+        .sweep_controlled(&f, SweepOptions { parallel: true }, &go)
+        .unwrap();
+    assert_eq!(serial, parallel);
+    // Break after the first block: interrupted, within one block per thread
+    let blocks = AtomicUsize::new(0);
+    let stop = |_: usize| {
+        blocks.fetch_add(1, Ordering::Relaxed);
+        ControlFlow::Break(())
+    };
+    for parallel in [false, true] {
+        blocks.store(0, Ordering::Relaxed);
+        let e = c.sweep_controlled(&f, SweepOptions { parallel }, &stop);
+        assert!(matches!(e, Err(shake_core::Error::Interrupted)), "{e:?}");
+        assert!(blocks.load(Ordering::Relaxed) <= 2, "{parallel}");
+    }
+}
