@@ -15,7 +15,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use shake_core::analysis::peak::PeakGrid;
 use shake_core::response::OutputMaps;
 use shake_core::solve::modal::ModalForm;
-use shake_core::{assemble, ResponseId, Study};
+use shake_core::{assemble, Model, ResponseId, Study};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 use std::time::Duration;
@@ -134,9 +134,55 @@ fn parts(c: &mut Criterion) {
     g.finish();
 }
 
+/// A three-mount variant of `sedan-hem`: the `front` mount removed and the
+/// `rear` (torque-rod) mount's axes turned 30 degrees about the vertical,
+/// so that its u, v, w rates couple the powertrain's DOFs.
+fn three_mount_rotated() -> Model {
+    let yaml = shake_core::examples::example_yaml("sedan-hem").unwrap();
+    let front = yaml.find("  - name: front").unwrap();
+    let rear = yaml.find("  - name: rear").unwrap();
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let text = format!("{}{}", &yaml[..front], &yaml[rear..]).replace(
+        "axes: {u: [1.0, 0.0, 0.0], w: [0.0, 0.0, 1.0]}",
+        &format!("axes: {{u: [{c}, {s}, 0.0], w: [0.0, 0.0, 1.0]}}"),
+    );
+    Model::from_yaml_str(&text).unwrap()
+}
+
+/// Every built-in model and the three-mount variant: 1000 designs of the
+/// u, v, w rates of `right` and `left` through `Study::evaluate`, the same
+/// metric, grid and band as above (the models without frequency-dependent
+/// terms take the fast path; loss factors and tables the direct one).
+fn every_model(c: &mut Criterion) {
+    let mut models: Vec<(String, Model)> = shake_core::examples::EXAMPLES
+        .iter()
+        .map(|n| (n.to_string(), Model::example(n).unwrap()))
+        .collect();
+    models.push(("three-mount-rotated".into(), three_mount_rotated()));
+    let f = grid(591);
+    let mut g = c.benchmark_group("study/every-model");
+    g.sample_size(10).measurement_time(Duration::from_secs(6));
+    g.throughput(Throughput::Elements(1000));
+    for (name, model) in &models {
+        let s = Study::new(
+            model,
+            &PARAMS,
+            &["peak:accel:seat.driver:LF+RF"],
+            &f,
+            (4.0, 25.0),
+        )
+        .unwrap();
+        let d = designs(&s, 1000);
+        g.bench_with_input(BenchmarkId::new(name.as_str(), 1000), &d, |b, d| {
+            b.iter(|| black_box(s.evaluate(d).unwrap()))
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config();
-    targets = throughput, parts
+    targets = throughput, parts, every_model
 }
 criterion_main!(benches);

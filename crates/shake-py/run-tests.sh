@@ -2,17 +2,13 @@
 # Tests of the Python package, from a clean checkout:
 #   1. builds the wheel an analyst installs (build-wheel.sh: abi3, release,
 #      manylinux_2_28-checked), unless $SHAKE_WHEEL names one already built,
-#   2. creates a virtual environment (default: .venv-test in the repository,
-#      or the directory given as $1; reused if it exists) and installs that
-#      wheel with the test dependencies (requirements-test.txt) into it,
-#   3. creates a second environment beside it ($VENV_DIR-nastran) with
-#      pyNastran (requirements-nastran.txt: it needs numpy < 2), the
-#      independent reader of the Nastran export, named in
-#      $SHAKE_NASTRAN_PYTHON,
-#   4. installs Debian's chromium where no chromium is on PATH (the browser
-#      tests of report.html; apt-get, as root or through sudo),
-#   5. builds shake-cli (the tests compare with its frf.csv),
-#   6. runs pytest on crates/shake-py/tests and the repository's top-level
+#   2. prepares the test environments (test-envs.sh: the virtual
+#      environment, default .venv-test in the repository or the directory
+#      given as $1, with requirements-test.txt; the pyNastran one beside it,
+#      named in $SHAKE_NASTRAN_PYTHON; chromium) and installs the wheel into
+#      the first,
+#   3. builds shake-cli (the tests compare with its frf.csv),
+#   4. runs pytest on crates/shake-py/tests and the repository's top-level
 #      tests/ (cross-face acceptance), with SHAKE_WHEEL set, so that
 #      tests/test_wheel.py installs the same wheel into a fresh environment
 #      without cargo; extra arguments go to pytest.
@@ -41,41 +37,17 @@ fi
 export SHAKE_WHEEL
 echo "   SHAKE_WHEEL=$SHAKE_WHEEL"
 
-if [ ! -x "$venv/bin/python" ]; then
-    echo "== creating virtual environment $venv"
-    "$python" -m venv "$venv"
-    # keep the environment out of git status
-    printf '*\n' > "$venv/.gitignore"
-fi
+bash "$here/test-envs.sh" "$venv"
 vpy="$venv/bin/python"
+export SHAKE_NASTRAN_PYTHON="$venv-nastran/bin/python"
 
-echo "== pip install the wheel and requirements-test.txt"
+echo "== pip install the wheel"
 start=$(date +%s)
 # The version does not change between builds: remove the installed package
 # (also under its former distribution name) so that this wheel is installed.
 "$vpy" -m pip uninstall --quiet --yes engine-shake shake >/dev/null 2>&1 || true
-"$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL" -r "$here/requirements-test.txt"
+"$vpy" -m pip install --quiet --disable-pip-version-check "$SHAKE_WHEEL"
 echo "   installed in $(( $(date +%s) - start )) s: $("$vpy" -c 'import shake; print("shake", shake.__version__, "from", shake.__file__)')"
-
-nastran="$venv-nastran"
-if [ ! -x "$nastran/bin/python" ]; then
-    echo "== creating virtual environment $nastran (pyNastran)"
-    "$python" -m venv "$nastran"
-    printf '*\n' > "$nastran/.gitignore"
-fi
-echo "== pip install requirements-nastran.txt"
-"$nastran/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$here/requirements-nastran.txt"
-export SHAKE_NASTRAN_PYTHON="$nastran/bin/python"
-
-if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
-    echo "== apt-get install chromium (the browser tests of report.html)"
-    start=$(date +%s)
-    sudo=""
-    if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends chromium >/dev/null
-    echo "   installed in $(( $(date +%s) - start )) s: $(chromium --version 2>/dev/null)"
-fi
 
 if [ -z "${SHAKE_CLI:-}" ]; then
     echo "== cargo build -p shake-cli"

@@ -308,8 +308,9 @@ pub fn read(path: &Path, model: &Model) -> Result<Spec> {
 /// Validates study text `text` (from `source`, tables relative to `dir`).
 pub fn parse(text: &str, source: &str, dir: &Path, model: &Model) -> Result<Spec> {
     let file: StudyFile = parse_yaml(text).map_err(|e| CliError::model(source, &e))?;
-    let loc = Locations::of(text);
-    let err = |path: &str, m: String| at(source, &loc, path, m);
+    // Positions are read (a second YAML pass) only when an error needs one.
+    let loc = std::cell::OnceCell::new();
+    let err = |path: &str, m: String| at(source, loc.get_or_init(|| Locations::of(text)), path, m);
 
     if file.parameters.is_empty() {
         return Err(err(
