@@ -1,27 +1,35 @@
 #!/usr/bin/env bash
 # Runs every test of the project: the Rust workspace (core, CLI and the
 # top-level acceptance tests of tests/: unit, integration, doc tests) and the
-# Python package (crates/shake-py/run-tests.sh: builds the analysts' abi3
-# manylinux wheel once, installs it into the test virtual environment and runs
-# pytest on the package's tests and the top-level Python tests; one of them
-# installs the same wheel into a fresh environment without cargo and runs the
-# README quick starts there).
+# Python package (crates/shake-py/run-tests.sh: installs the analysts' abi3
+# manylinux wheel into the test virtual environment and runs pytest on the
+# package's tests and the top-level Python tests; one of them installs the
+# same wheel into a fresh environment without cargo and runs the README quick
+# starts there).
 #
-# The Python test environments (crates/shake-py/test-envs.sh: downloads and
-# installs, little CPU) are prepared in the background while the Rust tests
-# build and run. The wheel is built after them, not beside them: both builds
-# are CPU-bound, and on two cores building them at once took longer than one
-# after the other (the Rust tests' build 403 s instead of 200 s, with the
-# wheel's 330 s instead of 173 s).
+# The release wheel (crates/shake-py/build-wheel.sh) builds, and the Python
+# test environments are prepared (crates/shake-py/test-envs.sh), while the
+# Rust tests build and run: the wheel has its own profile and target
+# directory, so nothing is shared to wait for and both cores stay busy. Each
+# build takes longer so (on two cores the Rust tests' build 403 s instead of
+# 200 s, the wheel's 330 s instead of 173 s) but the whole command less: 585 s
+# against 636 s one after the other. Set SHAKE_WHEEL to a built wheel to skip
+# that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 start=$(date +%s)
 logs="$(mktemp -d)"
-# The background job is its own process group, so that a failure here stops
-# pip and apt-get too.
+wheel_pid=""
 envs_pid=""
-trap '[ -n "$envs_pid" ] && kill -- "-$envs_pid" 2>/dev/null; rm -rf "$logs"' EXIT
+# Each background job is its own process group, so that a failure here stops
+# maturin, cargo and pip too.
+trap 'for p in $wheel_pid $envs_pid; do kill -- "-$p" 2>/dev/null; done; rm -rf "$logs"' EXIT
+if [ -z "${SHAKE_WHEEL:-}" ]; then
+    echo "== building the release wheel in the background"
+    setsid bash crates/shake-py/build-wheel.sh > "$logs/wheel" 2> "$logs/wheel.log" &
+    wheel_pid=$!
+fi
 echo "== preparing the Python test environments in the background"
 setsid bash crates/shake-py/test-envs.sh > "$logs/envs.log" 2>&1 &
 envs_pid=$!
@@ -30,14 +38,26 @@ echo "== cargo test (shake-core, shake-cli, top-level tests/)"
 cargo test --workspace --exclude shake-py
 rust=$(( $(date +%s) - start ))
 
+# Waits for background job $1 (pid in variable $2), shows its log $3 and
+# fails with message $4 if it failed.
+finish() {
+    local pid="${!2}" rc=0
+    wait "$pid" || rc=$?
+    printf -v "$2" '%s' ""
+    grep -v '^ *\(Compiling\|Downloaded\|Downloading\)' "$3" || true
+    if [ "$rc" != 0 ]; then
+        echo "error: $4 (exit status $rc)" >&2
+        exit 1
+    fi
+    echo "   $1 ready $(( $(date +%s) - start - rust )) s after the Rust tests"
+}
 echo "== the Python test environments (prepared beside the Rust tests)"
-rc=0
-wait "$envs_pid" || rc=$?
-envs_pid=""
-cat "$logs/envs.log"
-if [ "$rc" != 0 ]; then
-    echo "error: the Python test environments could not be prepared (exit status $rc)" >&2
-    exit 1
+finish "environments" envs_pid "$logs/envs.log" "the Python test environments could not be prepared"
+if [ -n "$wheel_pid" ]; then
+    echo "== the release wheel (built beside the Rust tests)"
+    finish "wheel" wheel_pid "$logs/wheel.log" "the wheel did not build"
+    SHAKE_WHEEL="$(tail -n 1 "$logs/wheel")"
+    export SHAKE_WHEEL
 fi
 
 # The Python tests compare with the CLI: the binary cargo test just built
@@ -49,4 +69,4 @@ export SHAKE_CLI="${SHAKE_CLI:-$target_dir/debug/shake-cli}"
 echo "== python package (shake-py)"
 python_start=$(date +%s)
 bash crates/shake-py/run-tests.sh
-echo "== every test passed in $(( $(date +%s) - start )) s: the Rust tests in ${rust} s, the Python part (the wheel's build included) in $(( $(date +%s) - python_start )) s"
+echo "== every test passed in $(( $(date +%s) - start )) s: the Rust tests in ${rust} s (the wheel building beside them), the Python part in $(( $(date +%s) - python_start )) s"
