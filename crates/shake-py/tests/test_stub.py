@@ -50,10 +50,19 @@ except shake.ModelError as e:
 """
 
 
-def run_mypy(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+@pytest.fixture(scope="module")
+def mypy_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One mypy cache for this module's runs: the first checks numpy, pandas
+    and xarray's stubs (about 13 s), the others reuse them (mypy's
+    incremental mode re-checks whatever changed, the files under test
+    always)."""
+    return tmp_path_factory.mktemp("mypy-cache")
+
+
+def run_mypy(*args: str, cwd: Path, cache: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "MYPYPATH": str(SOURCE)}
     return subprocess.run(
-        [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--no-incremental", *args],
+        [sys.executable, "-m", "mypy", "--config-file", str(CONFIG), "--cache-dir", str(cache), *args],
         cwd=cwd, env=env, capture_output=True, text=True, timeout=600,
     )
 
@@ -92,19 +101,19 @@ def test_stubtest_finds_a_wrong_stub(tmp_path):
     assert p.returncode != 0 and "shake._shake.Model.example" in p.stdout, p.stdout + p.stderr
 
 
-def test_mypy_strict_on_the_package(tmp_path):
-    p = run_mypy("-p", "shake", cwd=tmp_path)
+def test_mypy_strict_on_the_package(tmp_path, mypy_cache):
+    p = run_mypy("-p", "shake", cwd=tmp_path, cache=mypy_cache)
     assert p.returncode == 0, p.stdout + p.stderr
 
 
-def test_mypy_strict_on_a_user_script(tmp_path):
+def test_mypy_strict_on_a_user_script(tmp_path, mypy_cache):
     script = tmp_path / "user.py"
     script.write_text(USER_SCRIPT, encoding="utf-8")
-    p = run_mypy(str(script), cwd=tmp_path)
+    p = run_mypy(str(script), cwd=tmp_path, cache=mypy_cache)
     assert p.returncode == 0, p.stdout + p.stderr
     bad = tmp_path / "bad.py"
     bad.write_text("import shake\nx: int = shake.Model.example('sedan-hem').name\n", encoding="utf-8")
-    p = run_mypy(str(bad), cwd=tmp_path)
+    p = run_mypy(str(bad), cwd=tmp_path, cache=mypy_cache)
     assert p.returncode != 0 and "Incompatible types in assignment" in p.stdout, p.stdout
 
 
