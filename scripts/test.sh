@@ -10,11 +10,12 @@
 # The release wheel (crates/shake-py/build-wheel.sh) builds, and the Python
 # test environments are prepared (crates/shake-py/test-envs.sh), while the
 # Rust tests build and run: the wheel has its own profile and target
-# directory, so nothing is shared to wait for and both cores stay busy. Each
-# build takes longer so (on two cores the Rust tests' build 403 s instead of
-# 200 s, the wheel's 330 s instead of 173 s) but the whole command less: 585 s
-# against 636 s one after the other. Set SHAKE_WHEEL to a built wheel to skip
-# that build.
+# directory, so nothing is shared to wait for, and both cores stay busy while
+# one compiles the core alone. Each build takes longer so (on two cores the
+# Rust tests' build 403-459 s instead of 200 s, the wheel's 330-368 s instead
+# of 173 s); the whole command took 585 and 657 s so, against 636 s one after
+# the other (clean clones, the machine's spread about 10 %). Set SHAKE_WHEEL
+# to a built wheel to skip that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,16 +23,18 @@ start=$(date +%s)
 logs="$(mktemp -d)"
 wheel_pid=""
 envs_pid=""
-# Each background job is its own process group, so that a failure here stops
-# maturin, cargo and pip too.
-trap 'for p in $wheel_pid $envs_pid; do kill -- "-$p" 2>/dev/null; done; rm -rf "$logs"' EXIT
+# Each background job is its own process group where setsid exists (util-linux),
+# so that a failure here stops maturin, cargo and pip too.
+trap 'for p in $wheel_pid $envs_pid; do kill -- "-$p" 2>/dev/null || kill "$p" 2>/dev/null; done; rm -rf "$logs"' EXIT
+detached=""
+if command -v setsid >/dev/null 2>&1; then detached=setsid; fi
 if [ -z "${SHAKE_WHEEL:-}" ]; then
     echo "== building the release wheel in the background"
-    setsid bash crates/shake-py/build-wheel.sh > "$logs/wheel" 2> "$logs/wheel.log" &
+    $detached bash crates/shake-py/build-wheel.sh > "$logs/wheel" 2> "$logs/wheel.log" &
     wheel_pid=$!
 fi
 echo "== preparing the Python test environments in the background"
-setsid bash crates/shake-py/test-envs.sh > "$logs/envs.log" 2>&1 &
+$detached bash crates/shake-py/test-envs.sh > "$logs/envs.log" 2>&1 &
 envs_pid=$!
 
 echo "== cargo test (shake-core, shake-cli, top-level tests/)"
