@@ -23,25 +23,26 @@ venv="${1:-$repo/.venv-test}"
 case "$venv" in /*) ;; *) venv="$PWD/$venv" ;; esac
 python="${PYTHON:-python3}"
 
-if [ ! -x "$venv/bin/python" ]; then
-    echo "== creating virtual environment $venv"
-    "$python" -m venv "$venv"
-    # keep the environment out of git status
-    printf '*\n' > "$venv/.gitignore"
-fi
-echo "== pip install requirements-test.txt"
-start=$(date +%s)
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$here/requirements-test.txt"
-echo "   installed in $(( $(date +%s) - start )) s"
+# Creates the virtual environment $1 unless it exists, and pip-installs
+# the requirements file $2 into it (extra pip arguments after).
+environment() {
+    local dir="$1" requirements="$2" start
+    shift 2
+    if [ ! -x "$dir/bin/python" ]; then
+        echo "== creating virtual environment $dir"
+        "$python" -m venv "$dir"
+        # keep the environment out of git status
+        printf '*\n' > "$dir/.gitignore"
+    fi
+    echo "== pip install $requirements"
+    start=$(date +%s)
+    "$dir/bin/python" -m pip install --quiet --disable-pip-version-check "$@" -r "$here/$requirements"
+    echo "   installed in $(( $(date +%s) - start )) s"
+}
 
-nastran="$venv-nastran"
-if [ ! -x "$nastran/bin/python" ]; then
-    echo "== creating virtual environment $nastran (pyNastran)"
-    "$python" -m venv "$nastran"
-    printf '*\n' > "$nastran/.gitignore"
-fi
-echo "== pip install requirements-nastran.txt"
-"$nastran/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$here/requirements-nastran.txt"
+environment "$venv" requirements-test.txt
+# pyNastran needs numpy < 2: an environment of its own, its pins exact
+environment "$venv-nastran" requirements-nastran.txt --no-deps
 
 if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
     echo "== apt-get install chromium (the browser tests of report.html)"
