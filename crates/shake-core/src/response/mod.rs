@@ -37,7 +37,10 @@ pub use outputs::{labels_of, FrequencyOutputsMut, OutputMaps};
 
 use crate::error::Error;
 use crate::model::DofKind;
-use ndarray::{Array, Array2, Array3, Array4, Axis, Dimension, Ix2, Ix3, Ix4};
+use ndarray::{
+    Array, Array2, Array3, Array4, ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis, Dimension,
+    Ix2, Ix3, Ix4,
+};
 use num_complex::Complex64;
 use std::f64::consts::TAU;
 
@@ -142,7 +145,56 @@ pub struct FrequencyResponse {
     pub hydraulic_stiffness: Array2<Complex64>,
 }
 
+/// The rows of a [`FrequencyResponse`] for a run of consecutive
+/// frequencies, every array's axis 0 cut to that run: what one worker of a
+/// parallel sweep writes ([`FrequencyResponse::row_blocks_mut`]).
+#[derive(Debug)]
+pub(crate) struct RowBlock<'a> {
+    /// The run's frequencies, Hz.
+    pub frequency_hz: &'a [f64],
+    pub displacement: ArrayViewMut3<'a, Complex64>,
+    pub seat_track_acceleration: ArrayViewMut3<'a, Complex64>,
+    pub sound_pressure: ArrayViewMut3<'a, Complex64>,
+    pub mount_force: ArrayViewMut4<'a, Complex64>,
+    pub connection: ArrayViewMut3<'a, Complex64>,
+    pub hydraulic_stiffness: ArrayViewMut2<'a, Complex64>,
+}
+
 impl FrequencyResponse {
+    /// The response cut into blocks of `block` consecutive frequencies (the
+    /// last one shorter), each holding its rows of every array: disjoint
+    /// mutable views, so that blocks can be written in parallel.
+    pub(crate) fn row_blocks_mut(&mut self, block: usize) -> Vec<RowBlock<'_>> {
+        let Self {
+            frequency_hz,
+            displacement,
+            seat_track_acceleration,
+            sound_pressure,
+            mount_force,
+            connection,
+            hydraulic_stiffness,
+            ..
+        } = self;
+        frequency_hz
+            .chunks(block)
+            .zip(displacement.axis_chunks_iter_mut(Axis(0), block))
+            .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), block))
+            .zip(sound_pressure.axis_chunks_iter_mut(Axis(0), block))
+            .zip(mount_force.axis_chunks_iter_mut(Axis(0), block))
+            .zip(connection.axis_chunks_iter_mut(Axis(0), block))
+            .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), block))
+            .map(|((((((f, d), s), p), m), c), h)| RowBlock {
+                frequency_hz: f,
+                displacement: d,
+                seat_track_acceleration: s,
+                sound_pressure: p,
+                mount_force: m,
+                connection: c,
+                hydraulic_stiffness: h,
+            })
+            .collect()
+    }
+
     /// All-zero arrays for `n_freq` frequencies with these labels.
     ///
     /// # Panics

@@ -6,9 +6,8 @@
 
 use super::{Solver, Workspace};
 use crate::error::{ArgumentError, Error};
-use crate::response::{FrequencyOutputsMut, FrequencyResponse};
-use ndarray::{ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis};
-use num_complex::Complex64;
+use crate::response::{FrequencyOutputsMut, FrequencyResponse, RowBlock};
+use ndarray::Axis;
 use rayon::prelude::*;
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -85,52 +84,24 @@ impl Solver {
     ) -> Result<(), Error> {
         self.check_grid(&r.frequency_hz)?;
         self.check_shapes(r)?;
-        let FrequencyResponse {
-            frequency_hz,
-            displacement,
-            seat_track_acceleration,
-            sound_pressure,
-            mount_force,
-            connection,
-            hydraulic_stiffness,
-            ..
-        } = r;
-        let blocks: Vec<_> = frequency_hz
-            .chunks(BLOCK)
-            .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(sound_pressure.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(connection.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .map(|((((((f, d), s), p), m), c), h)| (f, d, s, p, m, c, h))
-            .collect();
-        type Block<'a> = (
-            &'a [f64],
-            ArrayViewMut3<'a, Complex64>,
-            ArrayViewMut3<'a, Complex64>,
-            ArrayViewMut3<'a, Complex64>,
-            ArrayViewMut4<'a, Complex64>,
-            ArrayViewMut3<'a, Complex64>,
-            ArrayViewMut2<'a, Complex64>,
-        );
+        let blocks = r.row_blocks_mut(BLOCK);
         let stop = AtomicBool::new(false);
-        let run = |ws: &mut Workspace, (f, mut d, mut s, mut p, mut m, mut c, mut h): Block<'_>| {
+        let run = |ws: &mut Workspace, mut b: RowBlock<'_>| {
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted);
             }
-            for (i, &fi) in f.iter().enumerate() {
+            for (i, &fi) in b.frequency_hz.iter().enumerate() {
                 let out = FrequencyOutputsMut {
-                    displacement: d.index_axis_mut(Axis(0), i),
-                    seat_track_acceleration: s.index_axis_mut(Axis(0), i),
-                    sound_pressure: p.index_axis_mut(Axis(0), i),
-                    mount_force: m.index_axis_mut(Axis(0), i),
-                    connection: c.index_axis_mut(Axis(0), i),
-                    hydraulic_stiffness: h.index_axis_mut(Axis(0), i),
+                    displacement: b.displacement.index_axis_mut(Axis(0), i),
+                    seat_track_acceleration: b.seat_track_acceleration.index_axis_mut(Axis(0), i),
+                    sound_pressure: b.sound_pressure.index_axis_mut(Axis(0), i),
+                    mount_force: b.mount_force.index_axis_mut(Axis(0), i),
+                    connection: b.connection.index_axis_mut(Axis(0), i),
+                    hydraulic_stiffness: b.hydraulic_stiffness.index_axis_mut(Axis(0), i),
                 };
                 self.solve_frequency(fi, ws, out)?;
             }
-            if control(f.len()).is_break() {
+            if control(b.frequency_hz.len()).is_break() {
                 stop.store(true, Ordering::Relaxed);
             }
             Ok(())

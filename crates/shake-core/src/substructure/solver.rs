@@ -24,10 +24,11 @@ use super::{couple, BodyFrf, Coupled, FrfTable};
 use crate::element::kinematics;
 use crate::error::{ArgumentError, Error};
 use crate::model::{Model, POWERTRAIN};
-use crate::response::{labels_of, layout, FrequencyResponse, InputKind, Labels, ResponseId};
+use crate::response::{
+    labels_of, layout, FrequencyResponse, InputKind, Labels, ResponseId, RowBlock,
+};
 use crate::solve::{Solver, SweepOptions, BLOCK};
 use nalgebra::{Matrix3, Matrix3x6, Vector3};
-use ndarray::{ArrayViewMut2, ArrayViewMut3, ArrayViewMut4, Axis};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::TAU;
@@ -113,17 +114,6 @@ fn coupled_labels(
         microphones,
         ..all
     }
-}
-
-/// One block's rows (frequencies) of a response's arrays, written by one
-/// worker.
-struct Rows<'a> {
-    displacement: ArrayViewMut3<'a, Complex64>,
-    seat: ArrayViewMut3<'a, Complex64>,
-    pressure: ArrayViewMut3<'a, Complex64>,
-    mount_force: ArrayViewMut4<'a, Complex64>,
-    connection: ArrayViewMut3<'a, Complex64>,
-    hydraulic: ArrayViewMut2<'a, Complex64>,
 }
 
 /// A connector's fixed geometry: its powertrain point's kinematics, its
@@ -303,37 +293,10 @@ impl CoupledSolver {
     ) -> Result<FrequencyResponse, Error> {
         self.check_grid(frequency_hz)?;
         let mut r = FrequencyResponse::try_zeros(frequency_hz.to_vec(), self.labels.clone())?;
-        let FrequencyResponse {
-            displacement,
-            seat_track_acceleration,
-            sound_pressure,
-            mount_force,
-            connection,
-            hydraulic_stiffness,
-            ..
-        } = &mut r;
-        let blocks: Vec<(&[f64], Rows<'_>)> = frequency_hz
-            .chunks(BLOCK)
-            .zip(displacement.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(seat_track_acceleration.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(sound_pressure.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(mount_force.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(connection.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .zip(hydraulic_stiffness.axis_chunks_iter_mut(Axis(0), BLOCK))
-            .map(|((((((f, d), s), p), m), c), h)| {
-                let rows = Rows {
-                    displacement: d,
-                    seat: s,
-                    pressure: p,
-                    mount_force: m,
-                    connection: c,
-                    hydraulic: h,
-                };
-                (f, rows)
-            })
-            .collect();
+        let blocks = r.row_blocks_mut(BLOCK);
         let stop = AtomicBool::new(false);
-        let one = |(block, mut rows): (&[f64], Rows<'_>)| -> Result<(), Error> {
+        let one = |mut rows: RowBlock<'_>| -> Result<(), Error> {
+            let block = rows.frequency_hz;
             if stop.load(Ordering::Relaxed) {
                 return Err(Error::Interrupted);
             }
@@ -361,7 +324,7 @@ impl CoupledSolver {
 
     /// The coupled system's outputs of `c` (one block) into that block's
     /// rows of a response.
-    fn write(&self, c: &Coupled, out: &mut Rows<'_>) {
+    fn write(&self, c: &Coupled, out: &mut RowBlock<'_>) {
         let labels = &self.labels;
         let n_mounts = labels.mounts.len();
         let bushes = crate::exchange::bushing::bushes_of(&self.model);
@@ -378,9 +341,9 @@ impl CoupledSolver {
                 for (k, &(pressure, slot)) in self.receivers.iter().enumerate() {
                     let y = c.receiver[[i, k, j]];
                     if pressure {
-                        out.pressure[[at, slot, jo]] = y;
+                        out.sound_pressure[[at, slot, jo]] = y;
                     } else {
-                        out.seat[[at, slot, jo]] = -w2 * y;
+                        out.seat_track_acceleration[[at, slot, jo]] = -w2 * y;
                     }
                 }
                 let q = nalgebra::Vector6::from_fn(|k, _| c.powertrain[[i, k, j]]);
@@ -434,7 +397,7 @@ impl CoupledSolver {
                 }
             }
             for (h, &m) in hydraulic.iter().enumerate() {
-                out.hydraulic[[at, h]] = bushes[m].directions[2]
+                out.hydraulic_stiffness[[at, h]] = bushes[m].directions[2]
                     .as_ref()
                     .map_or(Complex64::new(0.0, 0.0), |d| d.at(f));
             }
