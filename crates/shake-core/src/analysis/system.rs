@@ -9,7 +9,7 @@
 use super::peak::{find_peaks, Peak, PeakGrid};
 use crate::error::{ArgumentError, Error};
 use crate::model::Model;
-use crate::response::{FrequencyResponse, InputKind, Labels, ResponseId};
+use crate::response::{FrequencyResponse, Labels, ResponseId};
 use crate::solve::{Solver, SweepOptions};
 use crate::substructure::CoupledSolver;
 use rayon::prelude::*;
@@ -57,16 +57,10 @@ impl ResponseSolver {
     /// an error for a body given by FRFs without its road response
     /// (`body.road`).
     pub fn check_road(&self) -> Result<(), ArgumentError> {
-        let road = self.labels().input_kinds.contains(&InputKind::Road);
-        if self.is_coupled() && !road {
-            return Err(ArgumentError::new(
-                "body.road",
-                "the body is given by FRFs without its response to the road under the wheels: \
-                 a road input (a ride, a wheel's FRF) needs them in the file and body.road \
-                 naming their points",
-            ));
+        match self {
+            Self::Assembled(_) => Ok(()),
+            Self::Coupled(c) => c.check_road(),
         }
-        Ok(())
     }
 
     /// This solver with the model's inputs `model_inputs` alone (indices

@@ -7,17 +7,16 @@
 //! the results agree to the bit.
 
 use super::fast::Fast;
-use super::metric::{check_units, Metric, ModePick};
+use super::metric::mode::ModeCache;
+use super::metric::peak::PeakCache;
+use super::metric::{Metric, Solves};
 use super::param::{apply, Parameter};
-use crate::analysis::order::order_response_with;
-use crate::analysis::peak::{Peak, PeakGrid};
-use crate::analysis::{default_excitation, Amplitude, Load, ResponseSolver};
+use crate::analysis::peak::PeakGrid;
 use crate::assembly::SystemMatrices;
 use crate::error::{ArgumentError, Error};
 use crate::frequency::check_frequencies;
 use crate::model::Model;
-use crate::response::{FrequencyResponse, OutputMaps, ResponseId};
-use crate::solve::modal::ModalForm;
+use crate::response::{FrequencyResponse, OutputMaps};
 use crate::solve::{Solver, SweepOptions};
 use crate::substructure::CoupledSolver;
 use rayon::prelude::*;
@@ -108,7 +107,7 @@ impl Study {
             .iter()
             .map(|m| {
                 let metric = Metric::parse(m, base)?;
-                check_units(&metric, base, m)?;
+                metric.kind().check(base, m)?;
                 Ok(metric)
             })
             .collect::<Result<Vec<_>, ArgumentError>>()?;
@@ -148,9 +147,14 @@ impl Study {
         self.coupled.as_ref()
     }
 
+    /// The grid of the ride metrics, Hz ([`super::metric::RIDE_GRID_HZ`]).
+    pub(crate) fn ride_grid(&self) -> &[f64] {
+        &self.ride_grid
+    }
+
     /// The frequency response of `model` (a design of this study) at
     /// `frequency_hz`: through the study's body FRFs when it has them.
-    fn frequency_response(
+    pub(crate) fn frequency_response(
         &self,
         model: &Model,
         frequency_hz: &[f64],
@@ -337,7 +341,7 @@ impl Study {
             + if self
                 .metrics
                 .iter()
-                .any(|m| matches!(m, Metric::RideAw { .. }))
+                .any(|m| m.kind().solves() == Solves::RideGrid)
             {
                 self.ride_grid.len()
             } else {
@@ -412,118 +416,29 @@ impl Study {
         })
     }
 
-    /// Every metric of one design by the direct solve (the model's own
-    /// analyses); `matrices` and `outputs` reused when given.
+    /// Every metric of one design (`direct`: by the direct solve only),
+    /// in order, each by its kind.
     pub(crate) fn metrics_of(&self, d: &Design, direct: bool) -> Result<Vec<f64>, Error> {
-        let mut peaks = PeakCache::new(direct);
-        let mut out = Vec::with_capacity(self.metrics.len());
-        // Static and consistent powertrain modes, each solved once.
-        let mut pt_modes: [Option<crate::modes::PowertrainModes>; 2] = [None, None];
-        for m in &self.metrics {
-            let v = match m {
-                Metric::Peak { response, inputs } => {
-                    peaks.max(self, d, *response, inputs)?.magnitude
-                }
-                Metric::PeakHz { response, inputs } => {
-                    peaks.max(self, d, *response, inputs)?.frequency_hz
-                }
-                Metric::NaturalHz { index } => {
-                    let s = &d.both(self)?.0;
-                    crate::modes::undamped(&s.m, &s.k)?.frequency_hz[*index]
-                }
-                Metric::PowertrainHz { mode, consistent }
-                | Metric::Decoupling { mode, consistent } => {
-                    let slot = &mut pt_modes[usize::from(*consistent)];
-                    if slot.is_none() {
-                        let stiffness = if *consistent {
-                            crate::modes::ModeStiffness::Consistent
-                        } else {
-                            crate::modes::ModeStiffness::Static
-                        };
-                        *slot = Some(d.model(self)?.powertrain_modes_with(stiffness)?);
-                    }
-                    let pm = slot.as_ref().expect("just computed");
-                    let (j, share) = pick_mode(pm, *mode);
-                    if matches!(m, Metric::PowertrainHz { .. }) {
-                        pm.frequency_hz[j]
-                    } else {
-                        share
-                    }
-                }
-                Metric::LossAnglePeakHz { mount } => super::fast::loss_angle_peak_hz(
-                    d.model(self)?,
-                    *mount,
-                    &self.frequency_hz,
-                    self.band,
-                )?,
-                Metric::RideAw {
-                    seat,
-                    road,
-                    speed_m_s,
-                    ..
-                } => {
-                    let road = crate::ride::Road::iso8608(road)?;
-                    let model = d.model(self)?;
-                    let frf = self.frequency_response(model, &self.ride_grid)?;
-                    let ride = crate::ride::RideResponse::new(
-                        frf,
-                        &model.wheel_layout(),
-                        &road,
-                        *speed_m_s,
-                        crate::ride::Coherence::Isotropic,
-                    )?;
-                    ride.weighted_rms(ResponseId::SeatTrack(*seat), crate::ride::Weighting::Wk)?
-                }
-                Metric::Idle {
-                    response,
-                    excitation,
-                    rpm,
-                    order,
-                } => {
-                    let model = d.model(self)?;
-                    let name = excitation.map(|e| model.excitations()[e].name.clone());
-                    let load = Load {
-                        excitation: default_excitation(model, name.as_deref())?,
-                        amplitude: Amplitude::Constant(1.0),
-                        phase_deg: 0.0,
-                    };
-                    let go_on = |_: usize| ControlFlow::Continue(());
-                    let solver_of = |m: &Model| -> Result<ResponseSolver, Error> {
-                        Ok(match &self.coupled {
-                            Some(c) => ResponseSolver::Coupled(Box::new(c.with_model(m)?)),
-                            None => ResponseSolver::from(Solver::new(m)),
-                        })
-                    };
-                    let r =
-                        order_response_with(model, &[*rpm], *order, &[load], &go_on, &solver_of)?;
-                    r.response(*response)[0].norm()
-                }
-                Metric::Static(s) => s.value(d.model(self)?)?,
-            };
-            out.push(v);
-        }
-        Ok(out)
+        let mut cx = DesignContext {
+            study: self,
+            design: d,
+            peaks: PeakCache::new(direct),
+            modes: ModeCache::default(),
+        };
+        self.metrics
+            .iter()
+            .map(|m| m.kind().value(&mut cx))
+            .collect()
     }
 }
 
-/// The mode `pick` names and its energy share (percent) in its main DOF:
-/// for a DOF, the mode with the largest share in it; for the torque-roll
-/// mode, its largest share in any DOF.
-pub(crate) fn pick_mode(pm: &crate::modes::PowertrainModes, pick: ModePick) -> (usize, f64) {
-    let e = &pm.energy_percent;
-    match pick {
-        ModePick::Dof(d) => {
-            let j = (0..6)
-                .max_by(|&a, &b| e[(d, a)].total_cmp(&e[(d, b)]))
-                .unwrap_or(0);
-            (j, e[(d, j)])
-        }
-        ModePick::Roll => {
-            let j = pm.roll_mode;
-            let share = (0..6).map(|i| e[(i, j)]).fold(0.0, f64::max);
-            (j, share)
-        }
-    }
+/// What a metric's value is computed from: the study, the design, and the
+/// design's caches shared by its metrics (refined peaks, powertrain modes).
+pub(crate) struct DesignContext<'a> {
+    pub study: &'a Study,
+    pub design: &'a Design,
+    pub peaks: PeakCache,
+    pub modes: ModeCache,
 }
 
 /// One design: its model (rebuilt from the file, made when a metric needs
@@ -574,141 +489,6 @@ impl Design {
     }
 }
 
-/// Peaks of one design: by the modal form of its matrices where it
-/// applies (not `direct`, a frequency-independent model, the form's checks
-/// passed), else by the direct solve (one sweep of all inputs); one refinement per (response, input), each made once.
-struct PeakCache {
-    direct: bool,
-    /// The modal form: not yet tried, refused, or made.
-    modal: Option<Option<ModalForm>>,
-    solvers: Vec<(bool, ResponseSolver, crate::response::FrequencyResponse)>,
-    peaks: Vec<((ResponseId, usize), Peak)>,
-}
-
-impl PeakCache {
-    fn new(direct: bool) -> Self {
-        Self {
-            direct,
-            modal: None,
-            solvers: Vec::new(),
-            peaks: Vec::new(),
-        }
-    }
-
-    fn modal(&mut self, study: &Study, d: &Design) -> Result<Option<&ModalForm>, Error> {
-        if self.modal.is_none() {
-            let form = if self.direct {
-                None
-            } else {
-                let (s, _) = d.both(study)?;
-                super::fast::modal_form(s, study.band)
-            };
-            self.modal = Some(form);
-        }
-        Ok(self.modal.as_ref().and_then(Option::as_ref))
-    }
-
-    /// The refined peaks of `response` for each of `inputs` (cached).
-    fn peaks(
-        &mut self,
-        study: &Study,
-        d: &Design,
-        response: ResponseId,
-        inputs: &[usize],
-    ) -> Result<Vec<Peak>, Error> {
-        let todo: Vec<usize> = inputs
-            .iter()
-            .copied()
-            .filter(|&i| !self.peaks.iter().any(|(k, _)| *k == (response, i)))
-            .collect();
-        if !todo.is_empty() {
-            let grid = PeakGrid::new(&study.frequency_hz, study.band)?;
-            let forces = matches!(response, ResponseId::MountForce { .. });
-            let modal = if forces || study.coupled().is_some() {
-                None
-            } else {
-                self.modal(study, d)?
-            };
-            if let Some(form) = modal {
-                let (_, outputs) = d.both(study)?;
-                let found = super::fast::modal_peaks(form, outputs, &grid, response, &todo)?;
-                for (&i, p) in todo.iter().zip(found) {
-                    self.peaks.push(((response, i), p));
-                }
-            } else {
-                for &i in &todo {
-                    let p = self.direct_peak(study, d, response, i)?;
-                    self.peaks.push(((response, i), p));
-                }
-            }
-        }
-        Ok(inputs
-            .iter()
-            .map(|&i| {
-                self.peaks
-                    .iter()
-                    .find(|(k, _)| *k == (response, i))
-                    .expect("made above")
-                    .1
-            })
-            .collect())
-    }
-
-    /// One peak by the direct solve: one sweep of all inputs (one LU per
-    /// frequency), with mount forces only when the response is one.
-    fn direct_peak(
-        &mut self,
-        study: &Study,
-        d: &Design,
-        response: ResponseId,
-        input: usize,
-    ) -> Result<Peak, Error> {
-        let forces = matches!(response, ResponseId::MountForce { .. });
-        let serial = SweepOptions { parallel: false };
-        let at = match self.solvers.iter().position(|(f, _, _)| *f == forces) {
-            Some(at) => at,
-            None => {
-                let solver = match study.coupled() {
-                    Some(c) => ResponseSolver::Coupled(Box::new(c.with_model(d.model(study)?)?)),
-                    None => {
-                        let (s, o) = d.both(study)?;
-                        let solver = Solver::from_matrices(s, o.clone());
-                        ResponseSolver::from(if forces {
-                            solver
-                        } else {
-                            solver.without_mount_forces()
-                        })
-                    }
-                };
-                let r = solver.sweep(&study.frequency_hz, serial)?;
-                self.solvers.push((forces, solver, r));
-                self.solvers.len() - 1
-            }
-        };
-        let (_, solver, r) = &self.solvers[at];
-        let peaks = solver.find_peaks(r, &[(response, input)], study.band, serial)?;
-        Ok(peaks[0])
-    }
-
-    /// The largest peak over `inputs` (the first input's on a tie).
-    fn max(
-        &mut self,
-        study: &Study,
-        d: &Design,
-        response: ResponseId,
-        inputs: &[usize],
-    ) -> Result<Peak, Error> {
-        let peaks = self.peaks(study, d, response, inputs)?;
-        let mut best = peaks[0];
-        for p in &peaks[1..] {
-            if p.magnitude > best.magnitude {
-                best = *p;
-            }
-        }
-        Ok(best)
-    }
-}
-
 /// The checks of a study of a model whose body is given by FRFs, and the
 /// base model's coupling: the parameters must be the powertrain's, the
 /// mounts' and the links' (the rigid body's and the wheels' fields are not
@@ -745,35 +525,21 @@ fn coupled_study(
             ));
         }
     }
-    if let Some(k) = metrics
-        .iter()
-        .position(|m| matches!(m, Metric::NaturalHz { .. }))
-    {
-        return Err(arg(
-            "metrics",
-            format!(
-                "`{}`: the whole vehicle's natural frequencies need its rigid body; the body is \
-                 given by its FRFs (body.frf): use `powertrain_hz:<mode>` (the powertrain on its \
-                 mounts) or a peak",
-                names[k]
-            ),
-        ));
-    }
     let coupled = CoupledSolver::new(base)?;
-    if metrics.iter().any(|m| matches!(m, Metric::RideAw { .. })) {
-        ResponseSolver::Coupled(Box::new(coupled.clone())).check_road()?;
+    for (m, name) in metrics.iter().zip(names) {
+        m.kind().check_coupled(&coupled, name)?;
     }
     // The grids within the body's FRFs, once, before any design.
-    for (k, m) in metrics.iter().enumerate() {
-        let grid: Vec<f64> = match m {
-            Metric::Peak { .. } | Metric::PeakHz { .. } => frequency_hz.to_vec(),
-            Metric::RideAw { .. } => ride_grid.to_vec(),
-            Metric::Idle { rpm, order, .. } => vec![order * rpm / 60.0],
-            _ => continue,
+    for (m, name) in metrics.iter().zip(names) {
+        let grid: Vec<f64> = match m.kind().solves() {
+            Solves::StudyGrid => frequency_hz.to_vec(),
+            Solves::RideGrid => ride_grid.to_vec(),
+            Solves::At(f) => vec![f],
+            Solves::Nothing => continue,
         };
         coupled
             .check_grid(&grid)
-            .map_err(|e| arg("metrics", format!("`{}`: {}", names[k], e.message)))?;
+            .map_err(|e| arg("metrics", format!("`{name}`: {}", e.message)))?;
     }
     Ok(coupled)
 }

@@ -17,15 +17,11 @@ use super::derivative::matrix_derivative;
 use super::evaluate::{Design, Study};
 use super::metric::Metric;
 use super::param::{Parameter, Target};
-use crate::analysis::peak::{Peak, PeakGrid};
 use crate::assembly::{assemble, SystemMatrices};
-use crate::element::hydraulic_mount::axial_dynamic_stiffness;
-use crate::error::{ArgumentError, Error};
 use crate::model::{Model, MAX_COEFFICIENT};
-use crate::response::{OutputMaps, ResponseId};
+use crate::response::OutputMaps;
 use crate::solve::modal::ModalForm;
 use nalgebra::DMatrix;
-use std::f64::consts::TAU;
 
 /// One parameter's increment: per matrix (m, c, k, ku, cu, fu), the
 /// non-zero entries of `dS/dp` (column-major index, value).
@@ -179,12 +175,7 @@ impl Fast {
     }
 
     pub(crate) fn new(base: &Model, params: &[Parameter], metrics: &[Metric]) -> Fast {
-        let forces = metrics.iter().any(|m| match m {
-            Metric::Peak { response, .. }
-            | Metric::PeakHz { response, .. }
-            | Metric::Idle { response, .. } => matches!(response, ResponseId::MountForce { .. }),
-            _ => false,
-        });
+        let forces = metrics.iter().any(|m| m.kind().reads_mount_forces());
         Fast {
             linear: if forces {
                 None
@@ -222,79 +213,4 @@ impl Fast {
 /// too large): the caller then solves directly.
 pub(crate) fn modal_form(s: &SystemMatrices, band: (f64, f64)) -> Option<ModalForm> {
     ModalForm::with_check(s, &[band.0, band.1]).ok()
-}
-
-/// The refined peaks of `response` for each of `inputs` by modal sums: the
-/// grid magnitudes in the band, then the one refinement of
-/// [`PeakGrid::refine`] on the modal `|H(f)|`.
-pub(crate) fn modal_peaks(
-    form: &ModalForm,
-    outputs: &OutputMaps,
-    grid: &PeakGrid<'_>,
-    response: ResponseId,
-    inputs: &[usize],
-) -> Result<Vec<Peak>, Error> {
-    let proj = form.projected(outputs, response, inputs)?;
-    let f = grid.frequency_hz();
-    let (first, end) = grid.band_indices();
-    let ni = inputs.len();
-    // Row-major (band frequency, input): the same numbers as `value().norm()`.
-    let mut mags = vec![0.0; (end - first) * ni];
-    proj.magnitudes_into(&f[first..end], &mut mags);
-    inputs
-        .iter()
-        .enumerate()
-        .map(|(k, &input)| {
-            grid.refine(
-                |i| mags[(i - first) * ni + k],
-                |fr| Ok::<f64, Error>(proj.value(TAU * fr, input).norm()),
-            )
-        })
-        .collect()
-}
-
-/// The loss angle of a lumped hydraulic mount's axial dynamic stiffness
-/// (body held fixed), degrees: `atan2(Im K*, Re K*)`.
-fn loss_angle_deg(
-    mount: &crate::model::Mount,
-    h: &crate::model::Hydraulic,
-    frequency_hz: f64,
-) -> Result<f64, Error> {
-    let k = axial_dynamic_stiffness(mount, h, TAU * frequency_hz);
-    if !(k.re.is_finite() && k.im.is_finite()) {
-        return Err(ArgumentError::new(
-            "metrics",
-            format!(
-                "the dynamic stiffness of mount `{}` is not finite at {} Hz",
-                mount.name,
-                crate::error::Hz(frequency_hz)
-            ),
-        )
-        .into());
-    }
-    Ok(k.im.atan2(k.re).to_degrees())
-}
-
-/// The frequency of the loss-angle peak of lumped hydraulic mount `mount`,
-/// Hz: the grid maximum in the band refined by the one peak refinement.
-pub(crate) fn loss_angle_peak_hz(
-    model: &Model,
-    mount: usize,
-    frequency_hz: &[f64],
-    band: (f64, f64),
-) -> Result<f64, Error> {
-    let m = &model.mounts()[mount];
-    let h = m
-        .hydraulic
-        .as_ref()
-        .expect("a loss-angle metric is parsed for a lumped hydraulic mount");
-    let grid = PeakGrid::new(frequency_hz, band)?;
-    let (first, end) = grid.band_indices();
-    let mut angle = vec![0.0; frequency_hz.len()];
-    for i in first..end {
-        angle[i] = loss_angle_deg(m, h, frequency_hz[i])?;
-    }
-    Ok(grid
-        .refine(|i| angle[i], |f| loss_angle_deg(m, h, f))?
-        .frequency_hz)
 }

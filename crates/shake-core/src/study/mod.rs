@@ -2,8 +2,9 @@
 //! values applied to the base model's file and validated like a file
 //! ([`param`]), measured by named metrics ([`metric`]: refined peaks,
 //! natural and powertrain-mode frequencies, decoupling, loss-angle peak,
-//! ride, idle, static deflections and loads), evaluated in parallel ([`evaluate`]) by a fast path where
-//! it is exact (the `fast` module). Grammar, formulas and units: the repository's docs/study.md.
+//! ride, idle, static deflections and loads; one file each, holding its
+//! value, fast path and gradient), evaluated in parallel ([`evaluate`]) by
+//! a fast path where it is exact (the `fast` module). Grammar, formulas and units: the repository's docs/study.md.
 //!
 //! Invariants: a design's metrics do not depend on the batch it is in, on
 //! its order or on the thread count (to the bit); a bad design gives a NaN
@@ -38,9 +39,9 @@ pub mod metric;
 pub mod optimize;
 pub mod param;
 pub mod sensitivity;
-pub mod static_metric;
 
 pub use evaluate::{DesignError, Evaluation, Study};
+pub use metric::statics as static_metric;
 pub use metric::{Metric, ModePick};
 pub use param::{apply, HydraulicField, InertiaComponent, Parameter, Target};
 pub use sensitivity::{frf_derivative, tornado, Gradient, TornadoBar};

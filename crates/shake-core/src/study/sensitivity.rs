@@ -34,18 +34,14 @@ use super::derivative::{
     element_tangents, matrix_derivative, mount_force_derivative, seat_map_derivative,
     ElementTangent,
 };
-use super::evaluate::{pick_mode, DesignError, Study};
-use super::metric::{Metric, ModePick};
+use super::evaluate::{DesignError, Study};
 use super::param::{Parameter, Target};
-use crate::analysis::order::crank_torque_model;
-use crate::analysis::{find_peak, Peak};
 use crate::assembly::{assemble, FrequencyDependentTerm, SystemMatrices};
 use crate::element::{self, rubber_mount};
 use crate::error::{ArgumentError, Error, SolveError};
 use crate::model::{Model, BODY_RX, BODY_RY, BODY_Z};
 use crate::response::OutputMaps;
 use crate::response::ResponseId;
-use crate::solve::{Solver, SweepOptions};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, MatMut, MatRef, Par};
@@ -555,7 +551,7 @@ pub struct Gradient {
 }
 
 /// `d|H|/dp = Re(conj(H) dH/dp) / |H|` (0 where `H = 0`).
-fn magnitude_derivative(h: Complex64, dh: Complex64) -> f64 {
+pub(crate) fn magnitude_derivative(h: Complex64, dh: Complex64) -> f64 {
     let m = h.norm();
     if m > 0.0 {
         (h.conj() * dh).re / m
@@ -564,33 +560,8 @@ fn magnitude_derivative(h: Complex64, dh: Complex64) -> f64 {
     }
 }
 
-/// The refined peak of `response` over `inputs` in the study's band, as
-/// the study evaluates it (each input swept alone, the largest refined
-/// magnitude, the first input on a tie): `(peak, input)`.
-fn active_peak(
-    study: &Study,
-    s: &SystemMatrices,
-    outputs: &OutputMaps,
-    response: ResponseId,
-    inputs: &[usize],
-) -> Result<(Peak, usize), Error> {
-    let mut best: Option<(Peak, usize)> = None;
-    for &input in inputs {
-        let mut solver = Solver::from_matrices(s, outputs.clone()).for_input(input);
-        if !matches!(response, ResponseId::MountForce { .. }) {
-            solver = solver.without_mount_forces();
-        }
-        let r = solver.sweep(study.frequency_hz(), SweepOptions { parallel: false })?;
-        let p = find_peak(&solver, &r, response, 0, study.band())?;
-        if best.is_none_or(|(b, _)| p.magnitude > b.magnitude) {
-            best = Some((p, input));
-        }
-    }
-    Ok(best.expect("a peak metric has at least one input"))
-}
-
 /// Mass-normalised `phi` (`phi^T M phi = 1`).
-fn mass_normalised(m: &DMatrix<f64>, phi: DVector<f64>) -> DVector<f64> {
+pub(crate) fn mass_normalised(m: &DMatrix<f64>, phi: DVector<f64>) -> DVector<f64> {
     let s = phi.dot(&(m * &phi)).sqrt();
     phi / s
 }
@@ -598,7 +569,12 @@ fn mass_normalised(m: &DMatrix<f64>, phi: DVector<f64>) -> DVector<f64> {
 /// `d f / dp` of an undamped mode `k phi = w^2 m phi` at `f` Hz with
 /// mass-normalised `phi`: `d(w^2) = phi^T (dK - w^2 dM) phi`, `df = d(w^2) /
 /// (8 pi^2 f)`; 0 for a rigid-body mode (f = 0).
-fn frequency_derivative(f: f64, phi: &DVector<f64>, dk: &DMatrix<f64>, dm: &DMatrix<f64>) -> f64 {
+pub(crate) fn frequency_derivative(
+    f: f64,
+    phi: &DVector<f64>,
+    dk: &DMatrix<f64>,
+    dm: &DMatrix<f64>,
+) -> f64 {
     if f <= 0.0 {
         return 0.0;
     }
@@ -607,270 +583,33 @@ fn frequency_derivative(f: f64, phi: &DVector<f64>, dk: &DMatrix<f64>, dm: &DMat
     dl / (2.0 * TAU * TAU * f)
 }
 
-/// The powertrain's 6 x 6 problem (body fixed, fluid condensed statically)
-/// and its derivative: `K6 = K_pp - K_pf K_ff^-1 K_fp` over the fluid DOFs
-/// `f`, `dK6 = dK_pp - dK_pf G - G^T dK_fp + G^T dK_ff G`, `G = K_ff^-1 K_fp`.
-fn powertrain_stiffness_derivative(
-    model: &Model,
-    s: &SystemMatrices,
-    ds: &SystemMatrices,
-) -> DMatrix<f64> {
-    let p: Vec<usize> = crate::model::POWERTRAIN.collect();
-    let mut dk = DMatrix::from_fn(6, 6, |i, j| ds.k[(p[i], p[j])]);
-    for (i, _, _) in model.hydraulic_mounts() {
-        let f = model
-            .dofs()
-            .fluid(i)
-            .expect("a hydraulic mount has a fluid DOF");
-        let kff = s.k[(f, f)];
-        let g = DVector::from_fn(6, |r, _| s.k[(p[r], f)] / kff);
-        let dg = DVector::from_fn(6, |r, _| ds.k[(p[r], f)]);
-        dk -= &dg * g.transpose() + &g * dg.transpose();
-        dk += &g * g.transpose() * ds.k[(f, f)];
-    }
-    dk
+/// What a metric's gradient is computed from, made once per design for
+/// every metric: the design's model, the study's parameters as targets,
+/// the assembled matrices and output maps, each target's exact matrix
+/// derivatives and element tangents, and one direct-differentiation
+/// [`Engine`] made when a metric first needs it.
+pub(crate) struct GradientContext<'a> {
+    pub study: &'a Study,
+    pub model: &'a Model,
+    pub targets: Vec<Target>,
+    pub s: SystemMatrices,
+    pub ds: Vec<SystemMatrices>,
+    pub tangents: Vec<Vec<ElementTangent>>,
+    pub outputs: OutputMaps,
+    engine: Option<Engine>,
+    /// Whether the engine computes the frequency derivatives (a metric
+    /// needs them).
+    with_omega: bool,
 }
 
-/// The storage part of the powertrain's 6 x 6 mount stiffness at `f` Hz
-/// (`w = 2 pi f`; body held, each fluid DOF condensed dynamically, as
-/// [`crate::modes::powertrain::mount_stiffness`]) differentiated by one
-/// parameter at fixed frequency: `K6 = Re(K_pp(f) - sum g g^T c)`, `g` the
-/// fluid DOF's stiffness column, `c = 1 / (K_ff - w^2 M_ff + j w C_ff)`, so
-/// `dK6 = Re(dK_pp(f) - sum [(dg g^T + g dg^T) c - g g^T c^2 dD])`.
-fn condensed_storage_derivative(
-    model: &Model,
-    s: &SystemMatrices,
-    ds: &SystemMatrices,
-    f: f64,
-) -> DMatrix<f64> {
-    let p: Vec<usize> = crate::model::POWERTRAIN.collect();
-    let w = TAU * f;
-    let beyond = super::derivative::frequency_dependent_at(ds, f);
-    let mut dk = DMatrix::from_fn(6, 6, |i, j| ds.k[(p[i], p[j])] + beyond[(p[i], p[j])].re);
-    for (i, _, _) in model.hydraulic_mounts() {
-        let fd = model
-            .dofs()
-            .fluid(i)
-            .expect("a hydraulic mount has a fluid DOF");
-        let d = Complex64::new(s.k[(fd, fd)] - w * w * s.m[(fd, fd)], w * s.c[(fd, fd)]);
-        let dd = Complex64::new(ds.k[(fd, fd)] - w * w * ds.m[(fd, fd)], w * ds.c[(fd, fd)]);
-        let c = 1.0 / d;
-        let dc = -c * c * dd;
-        let g = DVector::from_fn(6, |r, _| s.k[(p[r], fd)]);
-        let dg = DVector::from_fn(6, |r, _| ds.k[(p[r], fd)]);
-        dk -= (&dg * g.transpose() + &g * dg.transpose()) * c.re + &g * g.transpose() * dc.re;
-    }
-    dk
-}
-
-/// The gradient of a consistent powertrain mode's frequency (Hz), or with
-/// `share` its energy share (%) in its main DOF. The mode `j` solves
-/// `(K6(w_j) - w_j^2 M6) phi = 0` at its own `w_j`; differentiating,
-/// `dw = phi^T (dK6 - w^2 dM6) phi / (2 w - phi^T (dK6/dw) phi)` (`phi`
-/// mass-normalised, `dK6` at fixed frequency,
-/// [`condensed_storage_derivative`]; `dK6/dw` a central difference of the
-/// closed-form storage stiffness, step `1e-6 f`). The share follows the
-/// eigenproblem at `w_j` with the total `dK6 + (dK6/dw) dw`
-/// ([`share_derivative`], over the six modes of `K6(w_j)`).
-fn consistent_mode_gradient(
-    model: &Model,
-    s: &SystemMatrices,
-    ds: &[SystemMatrices],
-    pick: ModePick,
-    share: bool,
-) -> Result<Vec<f64>, Error> {
-    use crate::modes::powertrain::{mount_stiffness, powertrain_modes_with};
-    let pm = powertrain_modes_with(model, crate::modes::ModeStiffness::Consistent)?;
-    let (j, _) = pick_mode(&pm, pick);
-    let f = pm.frequency_hz[j];
-    let m6 = s.m.view((0, 0), (6, 6)).into_owned();
-    let k6 = |at: f64| mount_stiffness(model, Some(at)).map_err(Error::Argument);
-    // The consistent mode is mode j of the eigenproblem at its own frequency.
-    let und = crate::modes::undamped(&m6, &k6(f)?)?;
-    let phi = DMatrix::from_columns(
-        &(0..6)
-            .map(|k| mass_normalised(&m6, und.shapes.column(k).into_owned()))
-            .collect::<Vec<_>>(),
-    );
-    let lambda: Vec<f64> = und.frequency_hz.iter().map(|f| (TAU * f).powi(2)).collect();
-    let w = TAU * f;
-    let h = 1e-6 * f;
-    let dk6_dw = (k6(f + h)? - k6(f - h)?) / (2.0 * h * TAU);
-    let pj = phi.column(j).into_owned();
-    let denominator = 2.0 * w - pj.dot(&(&dk6_dw * &pj));
-    let e = &pm.energy_percent;
-    let i = match pick {
-        ModePick::Dof(d) => d,
-        ModePick::Roll => (0..6)
-            .max_by(|&a, &b| e[(a, j)].total_cmp(&e[(b, j)]))
-            .unwrap_or(0),
-    };
-    Ok(ds
-        .iter()
-        .map(|d| {
-            let dk6 = condensed_storage_derivative(model, s, d, f);
-            let dm6 = d.m.view((0, 0), (6, 6)).into_owned();
-            let dw = pj.dot(&((&dk6 - &dm6 * lambda[j]) * &pj)) / denominator;
-            if share {
-                let total = dk6 + &dk6_dw * dw;
-                share_derivative(&m6, &phi, &lambda, j, i, &total, &dm6)
-            } else {
-                dw / TAU
-            }
-        })
-        .collect())
-}
-
-/// The derivative of the energy share (percent) of DOF `i` in mode `j` of
-/// `(m, k)` with mass-normalised modes `phi` (all of them: the expansion
-/// is over the complete basis), `dphi_j = sum_{k != j} phi_k phi_k^T (dK -
-/// l_j dM) phi_j / (l_j - l_k) - 1/2 (phi_j^T dM phi_j) phi_j`, and
-/// `E_i = 100 phi_i (M phi)_i` (`phi^T M phi = 1` held by the expansion).
-fn share_derivative(
-    m: &DMatrix<f64>,
-    phi: &DMatrix<f64>,
-    lambda: &[f64],
-    j: usize,
-    i: usize,
-    dk: &DMatrix<f64>,
-    dm: &DMatrix<f64>,
-) -> f64 {
-    let pj = phi.column(j).into_owned();
-    let rhs = (dk - dm * lambda[j]) * &pj;
-    let mut dphi = &pj * (-0.5 * pj.dot(&(dm * &pj)));
-    for k in 0..phi.ncols() {
-        if k != j {
-            let pk = phi.column(k);
-            dphi += pk * (pk.dot(&rhs) / (lambda[j] - lambda[k]));
+impl GradientContext<'_> {
+    /// The engine of the design for the targets, made on first use.
+    pub(crate) fn engine(&mut self) -> Result<&mut Engine, Error> {
+        if self.engine.is_none() {
+            self.engine = Some(Engine::new(self.model, &self.targets, self.with_omega)?);
         }
+        Ok(self.engine.as_mut().expect("just made"))
     }
-    let mp = m * &pj;
-    let dmp = dm * &pj + m * &dphi;
-    100.0 * (dphi[i] * mp[i] + pj[i] * dmp[i])
-}
-
-/// `K*`, `dK*/dw`, `d^2K*/dw^2`, `dK*/dp` and `d^2K*/(dw dp)` of the lumped
-/// hydraulic mount `i`'s axial dynamic stiffness at `omega` (rad/s):
-/// `K* = k_w (1 + j eta) + j w c_w + k1 - (k1 a)^2 g`, `g = 1 / den`,
-/// `den = kappa - w^2 m_i + j w b_i`, so `g' = -g^2 den'`, `g'' = 2 g^3 den'^2 - g^2 den''`
-/// (`den' = -2 w m_i + j b_i`, `den'' = -2 m_i`), and by the parameter
-/// `dg = -g^2 dden`, `dg' = -2 g dg den' - g^2 dden'`.
-fn hydraulic_jet(model: &Model, i: usize, target: Target, omega: f64) -> [Complex64; 5] {
-    let m = &model.mounts()[i];
-    let h = m.hydraulic.as_ref().expect("a lumped hydraulic mount");
-    let w = omega;
-    let (a, k1, k2) = (h.area_ratio(), h.k1(), h.k2());
-    let (mi, bi) = (h.track_mass, h.track_damping);
-    let kappa = (k1 + k2) * a * a;
-    let den = Complex64::new(kappa - w * w * mi, w * bi);
-    let den1 = Complex64::new(-2.0 * w * mi, bi);
-    let den2 = Complex64::new(-2.0 * mi, 0.0);
-    let g = den.inv();
-    let g1 = -g * g * den1;
-    let g2 = 2.0 * g * g * g * den1 * den1 - g * g * den2;
-    let k1a = k1 * a;
-    let loss = m.complex_stiffness[2]
-        .as_ref()
-        .map_or(ZERO, |k| k.beyond_static(w / TAU));
-    let k = Complex64::new(m.stiffness[2] + k1, w * m.damping[2]) + loss - g * (k1a * k1a);
-    let kw = J * m.damping[2] - g1 * (k1a * k1a);
-    let kww = -g2 * (k1a * k1a);
-    let (dk, dkw) = match target {
-        Target::MountStiffness { mount, axis: 2 } if mount == i => {
-            let unit = m.complex_stiffness[2]
-                .as_ref()
-                .and_then(|k| match k {
-                    crate::model::ComplexStiffness::LossFactor { loss_factor, .. } => {
-                        Some(Complex64::new(1.0, *loss_factor))
-                    }
-                    crate::model::ComplexStiffness::Table(_) => None,
-                })
-                .unwrap_or(Complex64::new(1.0, 0.0));
-            (unit, ZERO)
-        }
-        Target::MountDamping { mount, axis: 2 } if mount == i => (J * w, J),
-        Target::Hydraulic { mount, field } if mount == i => {
-            let [da, dk1, dk2, dm, db] = super::derivative::hydraulic_partials(h, field);
-            let dk1a = dk1 * a + k1 * da;
-            let dkappa = (dk1 + dk2) * a * a + 2.0 * (k1 + k2) * a * da;
-            let dden = Complex64::new(dkappa - w * w * dm, w * db);
-            let dden1 = Complex64::new(-2.0 * w * dm, db);
-            let dg = -g * g * dden;
-            let dg1 = -2.0 * g * dg * den1 - g * g * dden1;
-            (
-                Complex64::new(dk1, 0.0) - g * (2.0 * k1a * dk1a) - dg * (k1a * k1a),
-                -g1 * (2.0 * k1a * dk1a) - dg1 * (k1a * k1a),
-            )
-        }
-        _ => (ZERO, ZERO),
-    };
-    [k, kw, kww, dk, dkw]
-}
-
-/// `d a_w / dp` of the Wk-weighted RMS seat acceleration on an ISO 8608
-/// road (isotropic coherence) over the ride grid: `a_w^2 = int |W|^2 S_r df`
-/// (trapezoidal rule), `S_r = h S h^H` over the road inputs, so
-/// `d a_w = (1 / (2 a_w)) int |W|^2 2 Re(dh S h^H) df` with `dh` the road
-/// FRFs' derivatives (one LU per frequency for all inputs and parameters).
-fn ride_aw_gradient(
-    model: &Model,
-    seat: usize,
-    road: &str,
-    speed_m_s: f64,
-    targets: &[Target],
-) -> Result<Vec<f64>, Error> {
-    use crate::ride::{spectral, Coherence, Road, Weighting};
-    let f = super::metric::ride_grid_hz();
-    let road = Road::iso8608(road)?;
-    let s = spectral::input_psd(
-        &model.wheel_layout(),
-        &road,
-        speed_m_s,
-        &f,
-        Coherence::Isotropic,
-    )?;
-    let response = ResponseId::SeatTrack(seat);
-    let tangents: Vec<_> = targets
-        .iter()
-        .map(|&t| element_tangents(model, t))
-        .collect();
-    let (row, drows) = response_rows(model, response, &tangents, targets)?;
-    let mut engine = Engine::new(model, targets, false)?;
-    let nw = model.wheels().len();
-    let np = targets.len();
-    let mut psd = vec![0.0; f.len()];
-    let mut dpsd = vec![0.0; f.len() * np];
-    for (k, &fk) in f.iter().enumerate() {
-        engine.solve(fk)?;
-        let jets: Vec<ResponseJet> = (0..nw).map(|i| engine.jet(fk, &row, &drows, i)).collect();
-        let w2 = Weighting::Wk.response(fk).norm_sqr();
-        for i in 0..nw {
-            for j in 0..nw {
-                let sij = s[[k, i, j]];
-                let hj = jets[j].h.conj();
-                psd[k] += w2 * (jets[i].h * sij * hj).re;
-                for p in 0..np {
-                    dpsd[p * f.len() + k] += w2 * 2.0 * (jets[i].dh[p] * sij * hj).re;
-                }
-            }
-        }
-    }
-    let a_w = spectral::trapezoid(&f, &psd).sqrt();
-    Ok((0..np)
-        .map(|p| spectral::trapezoid(&f, &dpsd[p * f.len()..(p + 1) * f.len()]) / (2.0 * a_w))
-        .collect())
-}
-
-/// `d f* / dp` of the loss-angle peak `f*` (Hz) of hydraulic mount `i`:
-/// `delta = arg K*`, `delta' = Im(K'/K)`, `delta'' = Im(K''/K - (K'/K)^2)`,
-/// `d delta'/dp = Im(dK'/K - K' dK / K^2)`, and at the peak (`delta' = 0`)
-/// `dw*/dp = -(d delta'/dp) / delta''`.
-fn loss_angle_peak_derivative(model: &Model, i: usize, target: Target, f: f64) -> f64 {
-    let [k, kw, kww, dk, dkw] = hydraulic_jet(model, i, target, TAU * f);
-    let r = kw / k;
-    let d2 = (kww / k - r * r).im;
-    let dp = (dkw / k - kw * dk / (k * k)).im;
-    -dp / d2 / TAU
 }
 
 impl Study {
@@ -906,161 +645,29 @@ impl Study {
 
     fn analytic_gradient(&self, model: &Model) -> Result<Vec<f64>, Error> {
         let targets: Vec<Target> = self.params().iter().map(|p| p.target()).collect();
-        let np = targets.len();
-        let s = assemble(model);
-        let ds: Vec<SystemMatrices> = targets
-            .iter()
-            .map(|&t| matrix_derivative(model, t))
-            .collect();
-        let tangents: Vec<_> = targets
-            .iter()
-            .map(|&t| element_tangents(model, t))
-            .collect();
-        let with_omega = self
-            .metrics()
-            .iter()
-            .any(|m| matches!(m, Metric::PeakHz { .. }));
-        let outputs = OutputMaps::new(model);
-        let mut engine: Option<Engine> = None;
-        let mut out = Vec::with_capacity(self.metrics().len() * np);
+        let mut cx = GradientContext {
+            study: self,
+            model,
+            s: assemble(model),
+            ds: targets
+                .iter()
+                .map(|&t| matrix_derivative(model, t))
+                .collect(),
+            tangents: targets
+                .iter()
+                .map(|&t| element_tangents(model, t))
+                .collect(),
+            outputs: OutputMaps::new(model),
+            targets,
+            engine: None,
+            with_omega: self
+                .metrics()
+                .iter()
+                .any(|m| m.kind().needs_frequency_derivatives()),
+        };
+        let mut out = Vec::with_capacity(self.metrics().len() * cx.targets.len());
         for metric in self.metrics() {
-            let row: Vec<f64> = match metric {
-                Metric::Peak { response, inputs } | Metric::PeakHz { response, inputs } => {
-                    let (peak, input) = active_peak(self, &s, &outputs, *response, inputs)?;
-                    if engine.is_none() {
-                        engine = Some(Engine::new(model, &targets, with_omega)?);
-                    }
-                    let eng = engine.as_mut().expect("just made");
-                    eng.solve(peak.frequency_hz)?;
-                    let (r, dr) = response_rows(model, *response, &tangents, &targets)?;
-                    let jet = eng.jet(peak.frequency_hz, &r, &dr, input);
-                    if matches!(metric, Metric::Peak { .. }) {
-                        jet.dh
-                            .iter()
-                            .map(|&d| magnitude_derivative(jet.h, d))
-                            .collect()
-                    } else if peak.at_band_edge {
-                        // The largest value sits at the band's edge, which no parameter moves.
-                        vec![0.0; np]
-                    } else {
-                        // g = Re(conj(H) H') = 0 at the peak: dw/dp = -g_p / g_w.
-                        let g_w = jet.h1.norm_sqr() + (jet.h.conj() * jet.h2).re;
-                        jet.dh
-                            .iter()
-                            .zip(&jet.dh1)
-                            .map(|(&dh, &dh1)| {
-                                let g_p = (dh.conj() * jet.h1).re + (jet.h.conj() * dh1).re;
-                                -g_p / g_w / TAU
-                            })
-                            .collect()
-                    }
-                }
-                Metric::NaturalHz { index } => {
-                    let und = crate::modes::undamped(&s.m, &s.k)?;
-                    let f = und.frequency_hz[*index];
-                    let phi = mass_normalised(&s.m, und.shapes.column(*index).into_owned());
-                    ds.iter()
-                        .map(|d| frequency_derivative(f, &phi, &d.k, &d.m))
-                        .collect()
-                }
-                Metric::PowertrainHz {
-                    mode,
-                    consistent: true,
-                }
-                | Metric::Decoupling {
-                    mode,
-                    consistent: true,
-                } => consistent_mode_gradient(
-                    model,
-                    &s,
-                    &ds,
-                    *mode,
-                    matches!(metric, Metric::Decoupling { .. }),
-                )?,
-                Metric::PowertrainHz { mode, .. } | Metric::Decoupling { mode, .. } => {
-                    let pm = model.powertrain_modes(None)?;
-                    let (j, _) = pick_mode(&pm, *mode);
-                    let m6 = s.m.view((0, 0), (6, 6)).into_owned();
-                    let phi = DMatrix::from_columns(
-                        &(0..6)
-                            .map(|k| mass_normalised(&m6, pm.shapes.column(k).into_owned()))
-                            .collect::<Vec<_>>(),
-                    );
-                    let lambda: Vec<f64> =
-                        pm.frequency_hz.iter().map(|f| (TAU * f).powi(2)).collect();
-                    // The DOF whose share the metric reports.
-                    let e = &pm.energy_percent;
-                    let i = match mode {
-                        ModePick::Dof(d) => *d,
-                        ModePick::Roll => (0..6)
-                            .max_by(|&a, &b| e[(a, j)].total_cmp(&e[(b, j)]))
-                            .unwrap_or(0),
-                    };
-                    ds.iter()
-                        .map(|d| {
-                            let dk6 = powertrain_stiffness_derivative(model, &s, d);
-                            let dm6 = d.m.view((0, 0), (6, 6)).into_owned();
-                            if matches!(metric, Metric::PowertrainHz { .. }) {
-                                frequency_derivative(
-                                    pm.frequency_hz[j],
-                                    &phi.column(j).into_owned(),
-                                    &dk6,
-                                    &dm6,
-                                )
-                            } else {
-                                share_derivative(&m6, &phi, &lambda, j, i, &dk6, &dm6)
-                            }
-                        })
-                        .collect()
-                }
-                Metric::Idle {
-                    response,
-                    excitation,
-                    rpm,
-                    order,
-                } => {
-                    let with_default;
-                    let (m, k) = match (excitation, model.excitations().len()) {
-                        (Some(k), _) => (model, *k),
-                        (None, 0) => {
-                            with_default = crank_torque_model(model)?;
-                            (&with_default, 0)
-                        }
-                        (None, _) => (model, 0),
-                    };
-                    let f = order * rpm / 60.0;
-                    let input = m.wheels().len() + k;
-                    let (h, dh) = response_derivative_targets(m, &[f], *response, input, &targets)?;
-                    dh.iter().map(|&d| magnitude_derivative(h[0], d)).collect()
-                }
-                Metric::LossAnglePeakHz { mount } => {
-                    let f = super::fast::loss_angle_peak_hz(
-                        model,
-                        *mount,
-                        self.frequency_hz(),
-                        self.band(),
-                    )?;
-                    let (lo, hi) = self.band();
-                    let edge = 1e-6 * (hi - lo);
-                    if f - lo <= edge || hi - f <= edge {
-                        // The largest angle sits at the band's edge, which no parameter moves.
-                        vec![0.0; np]
-                    } else {
-                        targets
-                            .iter()
-                            .map(|&t| loss_angle_peak_derivative(model, *mount, t, f))
-                            .collect()
-                    }
-                }
-                Metric::RideAw {
-                    seat,
-                    road,
-                    speed_m_s,
-                    ..
-                } => ride_aw_gradient(model, *seat, road, *speed_m_s, &targets)?,
-                Metric::Static(m) => m.gradient(model, &targets, &ds, &tangents)?,
-            };
-            out.extend(row);
+            out.extend(metric.kind().gradient(&mut cx)?);
         }
         Ok(out)
     }

@@ -235,6 +235,20 @@ impl CoupledSolver {
         &self.labels
     }
 
+    /// Checks that the body's FRFs hold its response to the road under
+    /// the wheels (a ride needs them): an error naming `body.road`.
+    pub fn check_road(&self) -> Result<(), ArgumentError> {
+        if !self.labels().input_kinds.contains(&InputKind::Road) {
+            return Err(ArgumentError::new(
+                "body.road",
+                "the body is given by FRFs without its response to the road under the wheels: \
+                 a road input (a ride, a wheel's FRF) needs them in the file and body.road \
+                 naming their points",
+            ));
+        }
+        Ok(())
+    }
+
     /// This solver with the model's inputs `model_inputs` alone (indices
     /// among the model's wheels, then excitations), in that order. A
     /// wheel's road input needs the body's road FRFs (`body.road`).

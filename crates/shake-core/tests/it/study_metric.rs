@@ -10,7 +10,7 @@ use crate::common;
 
 use shake_core::analysis::Amplitude;
 use shake_core::ride::{speed_m_s_from_kmh, Coherence, Road, Weighting};
-use shake_core::study::metric::ModePick;
+use shake_core::study::metric::{ModeMetric, ModePick, ModeQuantity};
 use shake_core::{Metric, Model, ResponseId, Study, SweepOptions};
 
 fn grid() -> Vec<f64> {
@@ -56,10 +56,11 @@ fn every_kind_parses_and_round_trips() {
     );
     assert_eq!(
         Metric::parse("decoupling:roll", &m).unwrap(),
-        Metric::Decoupling {
+        Metric::PowertrainMode(ModeMetric {
             mode: ModePick::Roll,
-            consistent: false
-        }
+            consistent: false,
+            quantity: ModeQuantity::Share,
+        })
     );
     let u = |n: &str| Metric::parse(n, &m).unwrap().unit(&m);
     assert_eq!(u("peak:accel:seat.driver:LF"), "(m/s^2)/m");

@@ -1,5 +1,4 @@
-//! The static metrics of a design, one home for their grammar, value and
-//! gradient (the repository's docs/study.md):
+//! The static metrics of a design (the repository's docs/study.md):
 //!
 //! ```text
 //! deflection:<mount>:<u|v|w>:<case>   the mount's static deflection along the axis, m
@@ -20,20 +19,23 @@
 //! ```
 //!
 //! (`d_c = r_c x`, `dd_c = dr_c x`; `dK`, `dr_c`, `dk_c` the exact matrix and
-//! element derivatives of [`super::derivative`]; `df = dM r(a)` plus the
+//! element derivatives of [`crate::study::derivative`]; `df = dM r(a)` plus the
 //! moments of point forces about a moving CoG). The deflection's derivative
 //! is `dr x + r dx`; a linear axis's load `L x` gives `dL x + L dx`, a curve
 //! axis's `F'(d) (dr x + r dx)`. Invariant (tested): equal to the central
 //! difference of the value.
 
-use super::derivative::ElementTangent;
-use super::param::Target;
-use crate::assembly::SystemMatrices;
+use super::{MetricKind, Solves};
 use crate::element;
 use crate::error::{ArgumentError, Error};
 use crate::model::{LoadCase, Model, MOUNT_AXES, POWERTRAIN};
 use crate::statics::{equilibrium, rigid_field, static_response, Support};
+use crate::study::evaluate::DesignContext;
+use crate::study::sensitivity::GradientContext;
 use nalgebra::{DMatrix, DVector, Vector3};
+
+pub(crate) const GRAMMAR: &str =
+    "deflection:<mount>:<u|v|w>:<load case> or load:<mount>:<u|v|w>:<load case>";
 
 /// What a static metric reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,9 +113,10 @@ impl StaticMetric {
             case,
         })
     }
+}
 
-    /// The canonical name.
-    pub(crate) fn name(&self, model: &Model) -> String {
+impl MetricKind for StaticMetric {
+    fn name(&self, model: &Model) -> String {
         format!(
             "{}:{}:{}:{}",
             match self.quantity {
@@ -129,16 +132,20 @@ impl StaticMetric {
         )
     }
 
-    /// Its unit.
-    pub(crate) fn unit(&self) -> &'static str {
+    fn unit(&self, _model: &Model) -> String {
         match self.quantity {
             StaticQuantity::Deflection => "m",
             StaticQuantity::Load => "N",
         }
+        .into()
     }
 
-    /// Its value for `model`.
-    pub(crate) fn value(&self, model: &Model) -> Result<f64, Error> {
+    fn solves(&self) -> Solves {
+        Solves::Nothing
+    }
+
+    fn value(&self, cx: &mut DesignContext<'_>) -> Result<f64, Error> {
+        let model = cx.design.model(cx.study)?;
         let r = static_response(model, std::slice::from_ref(&self.case), Support::BodyHeld)?;
         Ok(match self.quantity {
             StaticQuantity::Deflection => r.mount_deflection[[0, self.mount, self.axis]],
@@ -146,16 +153,10 @@ impl StaticMetric {
         })
     }
 
-    /// Its derivative by each target (see the module docs); `ds[t]` the
-    /// matrix derivatives and `tangents[t]` the element tangents of
-    /// `targets[t]` (the study's, computed once for every metric).
-    pub(crate) fn gradient(
-        &self,
-        model: &Model,
-        targets: &[Target],
-        ds: &[SystemMatrices],
-        tangents: &[Vec<ElementTangent>],
-    ) -> Result<Vec<f64>, Error> {
+    /// Its derivative by each target (see the module docs), with the
+    /// study's matrix derivatives and element tangents.
+    fn gradient(&self, cx: &mut GradientContext<'_>) -> Result<Vec<f64>, Error> {
+        let (model, targets, ds, tangents) = (cx.model, &cx.targets, &cx.ds, &cx.tangents);
         let eq = equilibrium(model, &self.case)?;
         let x = &eq.x;
         let n = x.len();
@@ -188,7 +189,7 @@ impl StaticMetric {
                 of(m).map_or_else(|| DVector::zeros(n), |tg| tg.b.row(a).transpose())
             };
             let mut rhs = &ds.m * &field - &ds.k * x;
-            if let Target::PowertrainCog { axis } = t {
+            if let crate::study::param::Target::PowertrainCog { axis } = t {
                 // d((p - cog) x F)/d cog_axis = -(e_axis x F).
                 let mut e = Vector3::zeros();
                 e[axis] = 1.0;
