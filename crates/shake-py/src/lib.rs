@@ -562,17 +562,22 @@ impl PyFrequencyResponse {
 
 #[pymethods]
 impl PyFrequencyResponse {
-    /// The transfer paths of `receiver` for `input` through the model's
+    /// The transfer paths of `receiver` for `input_name` through the model's
     /// body given by its FRFs, at these frequencies (read and coupled with
     /// the GIL released; the road's FRFs where `body.road` gives them).
-    fn paths(&self, py: Python<'_>, receiver: &str, input: &str) -> ShakeResult<order::PyPaths> {
+    fn paths(
+        &self,
+        py: Python<'_>,
+        receiver: &str,
+        input_name: &str,
+    ) -> ShakeResult<order::PyPaths> {
         use shake_core::analysis::paths::frequency_paths;
         use shake_core::substructure::couple;
         use shake_core::substructure::read_body;
         let p = py.detach(|| {
             let body = read_body(&self.model, Some(&self.r.frequency_hz), true)?;
             let c = couple(&self.model, &body)?;
-            frequency_paths(&self.model, &c, receiver, input)
+            frequency_paths(&self.model, &c, receiver, input_name)
         })?;
         Ok(order::PyPaths::from(p))
     }

@@ -1314,7 +1314,7 @@ class FrequencyResponse(_Wrapper):
         )
         return array
 
-    def paths(self, receiver: str, input: str) -> "TransferPaths":
+    def paths(self, receiver: str, input_name: str) -> "TransferPaths":
         """The transfer paths of a receiver's response to one input through
         the model's body given by its FRFs (``body.frf`` in the model file),
         at these frequencies.
@@ -1330,8 +1330,9 @@ class FrequencyResponse(_Wrapper):
         ----------
         receiver : str
             One of the model's ``body.receivers``.
-        input : str
-            A wheel (its road input; needs ``body.road``) or an excitation.
+        input_name : str
+            A wheel (its road input; needs ``body.road``) or an excitation,
+            as ``response_unit``'s ``input_name``.
 
         Returns
         -------
@@ -1346,7 +1347,7 @@ class FrequencyResponse(_Wrapper):
         """
         from ._order import TransferPaths
 
-        inner = self._inner.paths(_name(receiver, "receiver"), _name(input, "input"))
+        inner = self._inner.paths(_name(receiver, "receiver"), _name(input_name, "input_name"))
         return TransferPaths._wrap(inner)
 
     def to_pandas(self) -> "pandas.DataFrame":
