@@ -1,6 +1,9 @@
 //! The modal form of `D(w)^-1`: exact modal superposition over the 2n poles
 //! of the quadratic eigenproblem, for models whose `D(w) = K - w^2 M + j w C`
-//! does not depend on frequency otherwise.
+//! does not depend on frequency otherwise, or whose only other term is a
+//! constant loss (loss factors): `D(w) = K + j H - w^2 M + j w C`, `H` the
+//! sum of `b^T (eta k) b` over the loss-factor coordinates (measured tables
+//! are refused).
 //!
 //! With `Q(s) = s^2 M + s C + K` (so `D(w) = Q(j w)`), symmetric `M`, `C`,
 //! `K` and `M` positive definite, the 2n eigenvalues `l_k` of the
@@ -30,6 +33,15 @@
 //! each pair of real poles) is summed as one term with real coefficients,
 //! `N(s) / (s^2 + d1 s + d0)`, so a frequency costs one complex reciprocal
 //! per pair and a real polynomial per output.
+//!
+//! With a loss, `Q(s) = s^2 M + s C + K + j H` is complex symmetric, not
+//! real: its 2n poles have no conjugate partners (`Q(l) x = 0` and
+//! `x^T Q(l) = 0` still share `x`, so the same expansion holds, exactly, for
+//! the `D(w) = Q(j w)` the sweep solves at every `w`). They are the
+//! eigenvalues of the complex state-space matrix (faer's complex Schur
+//! form), each vector and pole refined as above, and each pole is summed
+//! alone, `P(j w) / (j w - l)` with complex coefficients: a frequency
+//! costs one complex reciprocal per pole.
 //!
 //! Checks (a [`ModalFailure`] names the reason; the caller then solves
 //! directly):
@@ -85,8 +97,11 @@ pub const RESIDUAL_BOUND: f64 = 1e-11;
 /// Why the modal form does not apply; the caller solves directly.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModalFailure {
-    /// `D(w)` has frequency-dependent terms (loss factors, measured tables).
-    #[error("the model has frequency-dependent stiffness terms: D(w) is not K - w^2 M + j w C")]
+    /// `D(w)` has frequency-dependent terms (measured tables).
+    #[error(
+        "the model has frequency-dependent stiffness terms (a measured table): D(w) is not \
+         K + j H - w^2 M + j w C"
+    )]
     FrequencyDependent,
     /// An entry of `M`, `C`, `K` or the input matrices is not finite.
     #[error("a system matrix has a non-finite entry")]
@@ -213,10 +228,21 @@ impl Term {
 pub struct ModalForm {
     n: usize,
     n_in: usize,
+    /// The pairs of poles of a real system, each summed as one real term.
     terms: Vec<Term>,
-    /// Full-X numerators `[n0, n1, n2]`, index `(t * n_in + j) * n + i`,
-    /// made by the first [`ModalForm::solve_into`].
-    full: OnceLock<Vec<[f64; 3]>>,
+    /// The poles of a system with a loss (`j H`), each summed alone.
+    singles: Vec<Pole>,
+    /// The full-X coefficients, made by the first [`ModalForm::solve_into`].
+    full: OnceLock<Full>,
+}
+
+/// The coefficients of every entry of `X`: per real term `[n0, n1, n2]`,
+/// index `(t * n_in + j) * n + i`; per single pole `[c0, c1]` (the entry is
+/// `(c0 + j w c1) / (j w - l)`), the same index over the singles.
+#[derive(Debug, Clone, Default)]
+struct Full {
+    terms: Vec<[f64; 3]>,
+    singles: Vec<[Complex64; 2]>,
 }
 
 impl ModalForm {
@@ -238,14 +264,16 @@ impl ModalForm {
                 && [&s.ku, &s.cu, &s.fu].iter().all(|a| a.shape() == (n, n_in)),
             "M, C, K n x n and K_u, C_u, F_u n x n_in"
         );
-        if s.is_frequency_dependent() {
-            return Err(ModalFailure::FrequencyDependent);
-        }
+        let h = loss_matrix(s)?;
         let all = [&s.k, &s.m, &s.c, &s.ku, &s.cu, &s.fu];
-        if !all.iter().all(|a| a.iter().all(|v| v.is_finite())) {
+        if !all
+            .into_iter()
+            .chain(h.as_ref())
+            .all(|a| a.iter().all(|v| v.is_finite()))
+        {
             return Err(ModalFailure::NonFinite);
         }
-        let mut poles = poles(s)?;
+        let mut poles = poles(s, h.as_ref())?;
         let rr = &s.ku + &s.fu;
         for p in &mut poles {
             p.right = (0..n_in)
@@ -260,10 +288,19 @@ impl ModalForm {
                 })
                 .collect();
         }
+        let (terms, singles) = match h {
+            None => (pair_up(poles)?, Vec::new()),
+            Some(_) => {
+                let all: Vec<Complex64> = poles.iter().map(|p| p.l).collect();
+                check_separation(&all)?;
+                (Vec::new(), poles)
+            }
+        };
         let form = ModalForm {
             n,
             n_in,
-            terms: pair_up(poles)?,
+            terms,
+            singles,
             full: OnceLock::new(),
         };
         let magnitudes: Vec<f64> = form.poles().iter().map(|l| l.norm()).collect();
@@ -303,10 +340,20 @@ impl ModalForm {
         self.n_in
     }
 
-    /// The 2n poles `l_k`, rad/s (`Re < 0` for a damped mode; a conjugate
-    /// pair or a pair of real roots per term).
+    /// The 2n poles `l_k`, rad/s (`Re < 0` for a damped mode; for a real
+    /// system a conjugate pair or a pair of real roots per term).
     pub fn poles(&self) -> Vec<Complex64> {
-        self.terms.iter().flat_map(|t| [t.pa.l, t.pb.l]).collect()
+        self.terms
+            .iter()
+            .flat_map(|t| [t.pa.l, t.pb.l])
+            .chain(self.singles.iter().map(|p| p.l))
+            .collect()
+    }
+
+    /// Whether the system has a loss (`j H`): its poles are summed one by
+    /// one with complex coefficients.
+    pub fn has_loss(&self) -> bool {
+        !self.singles.is_empty()
     }
 
     /// The full solution `X(w)` (n_dof x n_inputs) at angular frequency
@@ -329,9 +376,19 @@ impl ModalForm {
         for (t, term) in self.terms.iter().enumerate() {
             let inv = inverse(term.d0, term.d1, omega, w2);
             for j in 0..self.n_in {
-                let coef = &full[(t * self.n_in + j) * self.n..][..self.n];
+                let coef = &full.terms[(t * self.n_in + j) * self.n..][..self.n];
                 for (o, c) in x.col_as_slice_mut(j).iter_mut().zip(coef) {
                     *o += Complex64::new(c[0] - c[2] * w2, c[1] * omega) * inv;
+                }
+            }
+        }
+        let jw = Complex64::new(0.0, omega);
+        for (t, pole) in self.singles.iter().enumerate() {
+            let inv = 1.0 / (jw - pole.l);
+            for j in 0..self.n_in {
+                let coef = &full.singles[(t * self.n_in + j) * self.n..][..self.n];
+                for (o, c) in x.col_as_slice_mut(j).iter_mut().zip(coef) {
+                    *o += (c[0] + jw * c[1]) * inv;
                 }
             }
         }
@@ -345,7 +402,8 @@ impl ModalForm {
         let w = TAU * frequency_hz;
         let jw = Complex64::new(0.0, w);
         let mut x = Mat::<Complex64>::zeros(n, n_in);
-        for pole in self.terms.iter().flat_map(|t| [&t.pa, &t.pb]) {
+        let every = self.terms.iter().flat_map(|t| [&t.pa, &t.pb]);
+        for pole in every.chain(&self.singles) {
             let f = 1.0 / ((jw - pole.l) * pole.a);
             for j in 0..n_in {
                 let r = (pole.right[j].0 + jw * pole.right[j].1) * f;
@@ -354,13 +412,21 @@ impl ModalForm {
                 }
             }
         }
-        // D(w), column-major.
-        let d: Vec<Complex64> =
+        // D(w), column-major, with the frequency-dependent terms.
+        let mut d: Vec<Complex64> =
             s.k.iter()
                 .zip(s.m.iter())
                 .zip(s.c.iter())
                 .map(|((&k, &m), &c)| Complex64::new(k - w * w * m, w * c))
                 .collect();
+        for t in &s.frequency_dependent {
+            let k = t.stiffness.beyond_static(frequency_hz);
+            for &(i, bi) in &t.b {
+                for &(j, bj) in &t.b {
+                    d[j * n + i] += k * (bi * bj);
+                }
+            }
+        }
         let d_norm: f64 = d.iter().map(|v| v.norm_sqr()).sum();
         let (mut r_norm, mut x_norm, mut res) = (0.0, 0.0, 0.0);
         let mut dx = vec![Complex64::new(0.0, 0.0); n];
@@ -386,22 +452,33 @@ impl ModalForm {
         }
     }
 
-    /// The numerators of every entry of `X` per term.
-    fn full_numerators(&self) -> Vec<[f64; 3]> {
+    /// The numerators of every entry of `X` per term and per single pole.
+    fn full_numerators(&self) -> Full {
         let (n, n_in) = (self.n, self.n_in);
-        let mut out = Vec::with_capacity(self.terms.len() * n_in * n);
+        let p = |pole: &Pole, i: usize, j: usize| {
+            let xa = pole.x[i] / pole.a;
+            [xa * pole.right[j].0, xa * pole.right[j].1]
+        };
+        let mut full = Full {
+            terms: Vec::with_capacity(self.terms.len() * n_in * n),
+            singles: Vec::with_capacity(self.singles.len() * n_in * n),
+        };
         for term in &self.terms {
             for j in 0..n_in {
                 for i in 0..n {
-                    let p = |pole: &Pole| {
-                        let xa = pole.x[i] / pole.a;
-                        [xa * pole.right[j].0, xa * pole.right[j].1]
-                    };
-                    out.push(term.numerator::<2, 3>(p(&term.pa), p(&term.pb)));
+                    let (pa, pb) = (p(&term.pa, i, j), p(&term.pb, i, j));
+                    full.terms.push(term.numerator::<2, 3>(pa, pb));
                 }
             }
         }
-        out
+        for pole in &self.singles {
+            for j in 0..n_in {
+                for i in 0..n {
+                    full.singles.push(p(pole, i, j));
+                }
+            }
+        }
+        full
     }
 
     /// The one response `response` for the model inputs `inputs` as modal
@@ -450,34 +527,42 @@ impl ModalForm {
         })?;
         let nt = self.terms.len();
         let mut coef = Vec::with_capacity(nt * inputs.len());
+        let mut single_coef = Vec::with_capacity(self.singles.len() * inputs.len());
         let gamma = |pole: &Pole| -> [Complex64; 3] {
             std::array::from_fn(|p| rows[p].iter().map(|&(d, v)| pole.x[d] * v).sum())
+        };
+        // `(c . x) (x^T R) / a` as a polynomial in `s = j w`, lowest power first.
+        let p = |pole: &Pole, g: &[Complex64; 3], j: usize| {
+            let (rho, iota) = (pole.right[j].0 / pole.a, pole.right[j].1 / pole.a);
+            [
+                g[0] * rho,
+                g[0] * iota + g[1] * rho,
+                g[1] * iota + g[2] * rho,
+                g[2] * iota,
+            ]
         };
         let gammas: Vec<_> = self
             .terms
             .iter()
             .map(|t| (gamma(&t.pa), gamma(&t.pb)))
             .collect();
+        let single_gammas: Vec<_> = self.singles.iter().map(gamma).collect();
         for &j in inputs {
             for (t, term) in self.terms.iter().enumerate() {
-                let p = |pole: &Pole, g: &[Complex64; 3]| {
-                    let (rho, iota) = (pole.right[j].0 / pole.a, pole.right[j].1 / pole.a);
-                    [
-                        g[0] * rho,
-                        g[0] * iota + g[1] * rho,
-                        g[1] * iota + g[2] * rho,
-                        g[2] * iota,
-                    ]
-                };
-                let pa = p(&term.pa, &gammas[t].0);
-                let pb = p(&term.pb, &gammas[t].1);
+                let pa = p(&term.pa, &gammas[t].0, j);
+                let pb = p(&term.pb, &gammas[t].1, j);
                 coef.push(term.numerator::<4, 5>(pa, pb));
+            }
+            for (pole, g) in self.singles.iter().zip(&single_gammas) {
+                single_coef.push(p(pole, g, j));
             }
         }
         Ok(Projected {
             inputs: inputs.to_vec(),
             den: self.terms.iter().map(|t| (t.d0, t.d1)).collect(),
             coef,
+            singles: self.singles.iter().map(|p| p.l).collect(),
+            single_coef,
         })
     }
 }
@@ -490,6 +575,11 @@ pub struct Projected {
     den: Vec<(f64, f64)>,
     /// `[n0..n4]`, index `k * n_terms + t` for the k-th input.
     coef: Vec<[f64; 5]>,
+    /// The single poles (a system with a loss).
+    singles: Vec<Complex64>,
+    /// Their `[p0..p3]` (`P(s)`, lowest power first), index
+    /// `k * n_singles + t` for the k-th input.
+    single_coef: Vec<[Complex64; 4]>,
 }
 
 impl Projected {
@@ -513,6 +603,14 @@ impl Projected {
         for (&(d0, d1), c) in self.den.iter().zip(&self.coef[k * nt..(k + 1) * nt]) {
             sum += numerator(c, omega, w2) * inverse(d0, d1, omega, w2);
         }
+        let ns = self.singles.len();
+        for (&l, c) in self
+            .singles
+            .iter()
+            .zip(&self.single_coef[k * ns..(k + 1) * ns])
+        {
+            sum += single(c, l, omega, w2);
+        }
         sum
     }
 
@@ -531,6 +629,12 @@ impl Projected {
             let inv = inverse(d0, d1, omega, w2);
             for (k, o) in out.iter_mut().enumerate() {
                 *o += numerator(&self.coef[k * nt + t], omega, w2) * inv;
+            }
+        }
+        let ns = self.singles.len();
+        for (t, &l) in self.singles.iter().enumerate() {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o += single(&self.single_coef[k * ns + t], l, omega, w2);
             }
         }
     }
@@ -596,6 +700,17 @@ impl Projected {
                 }
             }
         }
+        let ns = self.singles.len();
+        for (t, &l) in self.singles.iter().enumerate() {
+            for (g, k) in ks.clone().enumerate() {
+                let c = &self.single_coef[k * ns + t];
+                for i in 0..LANES {
+                    let v = single(c, l, w[i], w2[i]);
+                    re[g][i] += v.re;
+                    im[g][i] += v.im;
+                }
+            }
+        }
         std::array::from_fn(|i| std::array::from_fn(|g| re[g][i].hypot(im[g][i])))
     }
 }
@@ -619,12 +734,49 @@ fn inverse(d0: f64, d1: f64, w: f64, w2: f64) -> Complex64 {
     Complex64::new(re * r, -im * r)
 }
 
-/// `Q(l) = l^2 M + l C + K`, column-major.
-fn q_of(s: &SystemMatrices, l: Complex64, out: &mut [Complex64]) {
+/// `P(j w) / (j w - l)` of a single pole, `P` from `[p0..p3]`.
+#[inline]
+fn single(p: &[Complex64; 4], l: Complex64, w: f64, w2: f64) -> Complex64 {
+    let jw = Complex64::new(0.0, w);
+    // P(j w) = (p0 - w^2 p2) + j w (p1 - w^2 p3).
+    let value = (p[0] - p[2] * w2) + jw * (p[1] - p[3] * w2);
+    value / (jw - l)
+}
+
+/// The loss matrix `H` of a system whose only frequency-dependent terms
+/// are loss factors (`k*(f) - k = j eta k` at every frequency): the sum of
+/// `b^T (eta k) b`; `None` without such terms. A measured table (a
+/// stiffness that varies with frequency) has no modal form.
+fn loss_matrix(s: &SystemMatrices) -> Result<Option<DMatrix<f64>>, ModalFailure> {
+    if s.frequency_dependent.is_empty() {
+        return Ok(None);
+    }
+    let n = s.k.nrows();
+    let mut h = DMatrix::zeros(n, n);
+    for t in &s.frequency_dependent {
+        let crate::model::ComplexStiffness::LossFactor {
+            stiffness,
+            loss_factor,
+        } = &t.stiffness
+        else {
+            return Err(ModalFailure::FrequencyDependent);
+        };
+        t.add_to(&mut h, stiffness * loss_factor);
+    }
+    Ok(Some(h))
+}
+
+/// `Q(l) = l^2 M + l C + K (+ j H)`, column-major.
+fn q_of(s: &SystemMatrices, h: Option<&DMatrix<f64>>, l: Complex64, out: &mut [Complex64]) {
     let l2 = l * l;
     let (m, c, k) = (s.m.as_slice(), s.c.as_slice(), s.k.as_slice());
     for (((o, &m), &c), &k) in out.iter_mut().zip(m).zip(c).zip(k) {
         *o = l2 * m + l * c + k;
+    }
+    if let Some(h) = h {
+        for (o, &v) in out.iter_mut().zip(h.as_slice()) {
+            *o += Complex64::new(0.0, v);
+        }
     }
 }
 
@@ -650,9 +802,14 @@ fn l1(z: Complex64) -> f64 {
 /// The null vector of `Q(l)`: one step of inverse iteration, `U y = 1` after
 /// a partial-pivot LU of `Q(l)` (an exactly zero pivot is replaced by
 /// `eps max|Q|`), normalised to unit 2-norm.
-fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Complex64> {
+fn null_vector(
+    s: &SystemMatrices,
+    h: Option<&DMatrix<f64>>,
+    l: Complex64,
+    q: &mut [Complex64],
+) -> Vec<Complex64> {
     let n = s.k.nrows();
-    q_of(s, l, q);
+    q_of(s, h, l, q);
     let scale = q.iter().map(|&v| l1(v)).fold(0.0, f64::max);
     let tiny = f64::EPSILON * scale.max(f64::MIN_POSITIVE);
     let zero = Complex64::new(0.0, 0.0);
@@ -692,8 +849,10 @@ fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Com
         y[i] = v / q[i * n + i];
     }
     let norm = y.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-    // Make a real pole's vector real (it is, up to rounding) and every
-    // vector's largest component positive real, for reproducibility.
+    // Make a real system's real pole's vector real (it is, up to rounding)
+    // and every vector's largest component positive real, for
+    // reproducibility.
+    let real = h.is_none() && l.im == 0.0;
     let imax = (0..n)
         .max_by(|&a, &b| y[a].norm().total_cmp(&y[b].norm()))
         .unwrap_or(0);
@@ -705,7 +864,7 @@ fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Com
     y.iter()
         .map(|v| {
             let v = v * phase / norm;
-            if l.im == 0.0 {
+            if real {
                 Complex64::new(v.re, 0.0)
             } else {
                 v
@@ -714,9 +873,11 @@ fn null_vector(s: &SystemMatrices, l: Complex64, q: &mut [Complex64]) -> Vec<Com
         .collect()
 }
 
-/// The 2n poles with vectors and `x^T Q' x`, refined, checked for
-/// finiteness and near-defectiveness.
-fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
+/// The poles with vectors and `x^T Q' x`, refined, checked for finiteness
+/// and near-defectiveness: of a real system (`h` none) the upper half-plane
+/// and real ones (the others are their conjugates), of a system with the
+/// loss `j H` all 2n.
+fn poles(s: &SystemMatrices, h: Option<&DMatrix<f64>>) -> Result<Vec<Pole>, ModalFailure> {
     let n = s.k.nrows();
     if n == 0 {
         return Ok(Vec::new());
@@ -729,48 +890,64 @@ fn poles(s: &SystemMatrices) -> Result<Vec<Pole>, ModalFailure> {
     let alpha2 = (0..n).map(|i| mk[(i, i)].abs()).fold(0.0, f64::max);
     let alpha = if alpha2 > 0.0 { alpha2.sqrt() } else { 1.0 };
     let n2 = 2 * n;
-    let mut a = vec![0.0; n2 * n2];
-    for i in 0..n {
-        a[i * n2 + n + i] = 1.0;
-        for j in 0..n {
-            a[(n + i) * n2 + j] = -mk[(i, j)] / (alpha * alpha);
-            a[(n + i) * n2 + n + j] = -mc[(i, j)] / alpha;
+    // The eigenvalues of the state-space matrix scaled to s = alpha t.
+    let eig: Vec<Complex64> = match h {
+        None => {
+            let mut a = vec![0.0; n2 * n2];
+            for i in 0..n {
+                a[i * n2 + n + i] = 1.0;
+                for j in 0..n {
+                    a[(n + i) * n2 + j] = -mk[(i, j)] / (alpha * alpha);
+                    a[(n + i) * n2 + n + j] = -mc[(i, j)] / alpha;
+                }
+            }
+            let eig = eigenvalues::eigenvalues(&mut a, n2).ok_or(ModalFailure::NoConvergence)?;
+            let upper = eig.iter().filter(|l| l.im > 0.0).count();
+            let lower = eig.iter().filter(|l| l.im < 0.0).count();
+            if upper != lower {
+                return Err(ModalFailure::BadPole { pole: 0 });
+            }
+            // The lower ones are the conjugates of the upper.
+            eig.into_iter().filter(|t| t.im >= 0.0).collect()
         }
-    }
-    let eig = eigenvalues::eigenvalues(&mut a, n2).ok_or(ModalFailure::NoConvergence)?;
+        Some(h) => {
+            let mh = chol.solve(h);
+            let a = Mat::<Complex64>::from_fn(n2, n2, |i, j| match (i < n, j < n) {
+                (true, true) => Complex64::new(0.0, 0.0),
+                (true, false) => Complex64::new(f64::from(u8::from(i == j - n)), 0.0),
+                (false, true) => -Complex64::new(mk[(i - n, j)], mh[(i - n, j)]) / (alpha * alpha),
+                (false, false) => Complex64::new(-mc[(i - n, j - n)] / alpha, 0.0),
+            });
+            a.eigenvalues().map_err(|_| ModalFailure::NoConvergence)?
+        }
+    };
     let mut q = vec![Complex64::new(0.0, 0.0); n * n];
-    let mut out = Vec::with_capacity(2 * n);
+    let mut out = Vec::with_capacity(eig.len());
     let mm = s.m.norm_squared();
     let cc = s.c.norm_squared();
     let mc_dot = s.m.dot(&s.c);
-    let upper = eig.iter().filter(|l| l.im > 0.0).count();
-    let lower = eig.iter().filter(|l| l.im < 0.0).count();
-    if upper != lower {
-        return Err(ModalFailure::BadPole { pole: 0 });
-    }
+    let j = Complex64::new(0.0, 1.0);
     for (k, t) in eig.iter().enumerate() {
-        if t.im < 0.0 {
-            continue; // the conjugate of an upper pole
-        }
         let l0 = t * alpha;
         if !(l0.re.is_finite() && l0.im.is_finite()) {
             return Err(ModalFailure::BadPole { pole: k });
         }
-        let x = null_vector(s, l0, &mut q);
+        let x = null_vector(s, h, l0, &mut q);
         let (xm, xc, xk) = (
             quadratic(&s.m, &x),
             quadratic(&s.c, &x),
             quadratic(&s.k, &x),
         );
+        let xh = h.map_or(Complex64::new(0.0, 0.0), |h| j * quadratic(h, &x));
         // Newton on x^T Q(l) x = 0.
-        let f = l0 * l0 * xm + l0 * xc + xk;
+        let f = l0 * l0 * xm + l0 * xc + xk + xh;
         let fp = 2.0 * l0 * xm + xc;
         let l = if fp != Complex64::new(0.0, 0.0) {
             l0 - f / fp
         } else {
             l0
         };
-        let l = if t.im == 0.0 {
+        let l = if h.is_none() && t.im == 0.0 {
             Complex64::new(l.re, 0.0)
         } else {
             l
@@ -816,6 +993,32 @@ fn pair_up(poles: Vec<Pole>) -> Result<Vec<Term>, ModalFailure> {
             }
         })
         .collect();
+    check_separation(&all)?;
+    let (mut real, complex): (Vec<Pole>, Vec<Pole>) =
+        poles.into_iter().partition(|p| p.l.im == 0.0);
+    if real.len() % 2 != 0 {
+        return Err(ModalFailure::BadPole {
+            pole: all.len() - 1,
+        });
+    }
+    real.sort_by(|a, b| a.l.re.total_cmp(&b.l.re));
+    let mut terms: Vec<Term> = complex
+        .into_iter()
+        .map(|p| {
+            let c = p.conj();
+            Term::new(p, c)
+        })
+        .collect();
+    let mut it = real.into_iter();
+    while let (Some(a), Some(b)) = (it.next(), it.next()) {
+        terms.push(Term::new(a, b));
+    }
+    Ok(terms)
+}
+
+/// Checks that no pole of `all` is zero to [`ZERO_POLE`] and no two are
+/// closer than [`MIN_POLE_SEPARATION`].
+fn check_separation(all: &[Complex64]) -> Result<(), ModalFailure> {
     let largest = all.iter().map(|l| l.norm_sqr()).fold(0.0, f64::max);
     if let Some(k) = all
         .iter()
@@ -840,24 +1043,5 @@ fn pair_up(poles: Vec<Pole>) -> Result<Vec<Term>, ModalFailure> {
             }
         }
     }
-    let (mut real, complex): (Vec<Pole>, Vec<Pole>) =
-        poles.into_iter().partition(|p| p.l.im == 0.0);
-    if real.len() % 2 != 0 {
-        return Err(ModalFailure::BadPole {
-            pole: all.len() - 1,
-        });
-    }
-    real.sort_by(|a, b| a.l.re.total_cmp(&b.l.re));
-    let mut terms: Vec<Term> = complex
-        .into_iter()
-        .map(|p| {
-            let c = p.conj();
-            Term::new(p, c)
-        })
-        .collect();
-    let mut it = real.into_iter();
-    while let (Some(a), Some(b)) = (it.next(), it.next()) {
-        terms.push(Term::new(a, b));
-    }
-    Ok(terms)
+    Ok(())
 }

@@ -194,14 +194,14 @@ impl Study {
         self.params.iter().map(|p| p.value(&self.base)).collect()
     }
     /// Whether designs take the matrix increments instead of a rebuilt
-    /// model (the repository's docs/study.md, "Fast path"): every parameter enters the
-    /// matrices linearly, the model has no frequency-dependent terms and
+    /// model (the repository's docs/study.md, "Fast path"): every parameter
+    /// enters the matrices linearly, the model has no measured tables and
     /// no metric needs mount forces.
     pub fn uses_increments(&self) -> bool {
         self.fast.applies()
     }
     /// Whether the peaks of the design `values` go through the modal form
-    /// (else the direct solve: a frequency-dependent model, or the modal
+    /// (else the direct solve: a model with a measured table, or the modal
     /// form's checks refused it).
     pub fn uses_modal(&self, values: &[f64]) -> Result<bool, DesignError> {
         let e = |error: Error| DesignError { design: 0, error };

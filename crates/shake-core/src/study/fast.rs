@@ -1,12 +1,17 @@
 //! The per-design fast evaluator. For parameters on which `M`, `C`, `K`,
 //! `K_u`, `C_u` and `F_u` depend linearly (stiffness and damping of mounts,
 //! links, suspensions and tires; masses and inertias) of a model without
-//! frequency-dependent terms, a design's matrices are the base matrices
-//! plus increments, `S(p) = S(p0) + sum_j (p_j - p0_j) dS_j`, instead of a
-//! file rebuilt, re-validated and re-assembled. `dS_j` is the exact,
-//! constant derivative of the lowered elements
+//! measured tables, a design's matrices are the base matrices plus
+//! increments, `S(p) = S(p0) + sum_j (p_j - p0_j) dS_j`, instead of a file
+//! rebuilt, re-validated and re-assembled. `dS_j` is the exact, constant
+//! derivative of the lowered elements
 //! ([`super::derivative::matrix_derivative`]), so the sum is exact to
-//! rounding.
+//! rounding. A loss-factor coordinate's loss `j eta k` follows its static
+//! stiffness `k`, which is linear in the same parameters: each of the base
+//! model's loss terms keeps its row and its `eta`, and its `k` takes the
+//! same increments (the derivative's unit loss terms, matched to the base
+//! term of the same row and `eta`; a parameter whose derivative has a loss
+//! term no base term matches takes the rebuilt path).
 //!
 //! A design's values are checked by the validator's own field rules
 //! (`positive`, `non_negative`, the inertia tensor's) and the solvable range
@@ -18,7 +23,7 @@ use super::evaluate::{Design, Study};
 use super::metric::Metric;
 use super::param::{Parameter, Target};
 use crate::assembly::{assemble, SystemMatrices};
-use crate::model::{Model, MAX_COEFFICIENT};
+use crate::model::{ComplexStiffness, Model, MAX_COEFFICIENT};
 use crate::response::OutputMaps;
 use crate::solve::modal::ModalForm;
 use nalgebra::DMatrix;
@@ -39,6 +44,8 @@ struct Linear {
     increments: Vec<Increment>,
     /// Square of a bound on every lever arm of the model (m^2, >= 1).
     lever2: f64,
+    /// Per loss-factor term of `s0`, `dk/dp_j` of its static stiffness.
+    loss_rates: Vec<Vec<f64>>,
 }
 
 /// What a study precomputes for its fast path.
@@ -59,14 +66,36 @@ fn mats_mut(s: &mut SystemMatrices) -> [&mut DMatrix<f64>; 6] {
 
 impl Linear {
     fn new(base: &Model, params: &[Parameter]) -> Option<Linear> {
-        if base.is_frequency_dependent() || !params.iter().all(|p| p.target().enters_linearly()) {
+        if !params.iter().all(|p| p.target().enters_linearly()) {
             return None;
         }
         let s0 = assemble(base);
+        let loss_factor = |k: &ComplexStiffness| match k {
+            ComplexStiffness::LossFactor {
+                stiffness,
+                loss_factor,
+            } => Some((*stiffness, *loss_factor)),
+            ComplexStiffness::Table(_) => None,
+        };
+        if s0
+            .frequency_dependent
+            .iter()
+            .any(|t| loss_factor(&t.stiffness).is_none())
+        {
+            return None; // a measured table
+        }
         let p0: Vec<f64> = params.iter().map(|p| p.value(base)).collect();
         let mut increments = Vec::with_capacity(params.len());
-        for p in params {
+        let mut loss_rates = vec![vec![0.0; params.len()]; s0.frequency_dependent.len()];
+        for (j, p) in params.iter().enumerate() {
             let ds = matrix_derivative(base, p.target());
+            for d in &ds.frequency_dependent {
+                let (dk, eta) = loss_factor(&d.stiffness)?;
+                let t = s0.frequency_dependent.iter().position(|t| {
+                    t.b == d.b && loss_factor(&t.stiffness).is_some_and(|(_, e)| e == eta)
+                })?;
+                loss_rates[t][j] += dk;
+            }
             let mut entries: [Vec<(usize, f64)>; 6] = Default::default();
             for (k, a) in mats(&ds).into_iter().enumerate() {
                 entries[k] = a
@@ -105,6 +134,7 @@ impl Linear {
             p0,
             increments,
             lever2: lever * lever,
+            loss_rates,
         })
     }
 
@@ -148,9 +178,16 @@ impl Linear {
         }
     }
 
-    /// The design's matrices by increments.
+    /// The design's matrices by increments (and its loss terms' stiffness).
     fn matrices(&self, values: &[f64]) -> SystemMatrices {
         let mut s = self.s0.clone();
+        for (term, rates) in s.frequency_dependent.iter_mut().zip(&self.loss_rates) {
+            if let ComplexStiffness::LossFactor { stiffness, .. } = &mut term.stiffness {
+                for ((&rate, &v), &v0) in rates.iter().zip(values).zip(&self.p0) {
+                    *stiffness += (v - v0) * rate;
+                }
+            }
+        }
         for ((inc, &v), &v0) in self.increments.iter().zip(values).zip(&self.p0) {
             let dv = v - v0;
             if dv == 0.0 {
@@ -209,7 +246,7 @@ impl Fast {
 
 /// The modal form of a design's matrices, checked by its residual at its
 /// default frequencies and at the band's ends; `None` when it refuses (a
-/// frequency-dependent model, near-defective or close poles, a residual
+/// model with a measured table, near-defective or close poles, a residual
 /// too large): the caller then solves directly.
 pub(crate) fn modal_form(s: &SystemMatrices, band: (f64, f64)) -> Option<ModalForm> {
     ModalForm::with_check(s, &[band.0, band.1]).ok()

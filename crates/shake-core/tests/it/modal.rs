@@ -1,20 +1,25 @@
 //! The modal form of `D(w)^-1` is the direct solve: for every built-in
-//! model and every frequency-independent model file under the test data,
-//! the modal `X(w)` and the projected responses equal the LU solution to
-//! 1e-9 of the largest |X| of each column over 0.1-100 Hz; closed forms
-//! (SDOF, 2-DOF) hold; the poles are the damped modes of `Model::modes()`;
-//! a critically damped DOF (a defective double pole) and a free part (a
-//! zero pole) are refused while the direct solve stays right.
+//! model and every model file under the test data without a measured
+//! table (loss factors included), the modal `X(w)` and the projected
+//! responses equal the LU solution to 1e-9 of the largest |X| of each
+//! column over 0.1-100 Hz; closed forms (SDOF viscous and hysteretic,
+//! 2-DOF) hold; the poles are the damped modes of `Model::modes()`; a
+//! critically damped DOF (a defective double pole), a free part (a zero
+//! pole) and a measured table are refused while the direct solve stays
+//! right.
 
 use crate::common;
 
 use faer::Mat;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use shake_core::assembly::FrequencyDependentTerm;
+use shake_core::model::{ComplexStiffness, Extrapolate, StiffnessTable};
 use shake_core::response::OutputMaps;
 use shake_core::solve::{ModalFailure, ModalForm};
 use shake_core::{assemble, Model, ResponseId, Solver, SystemMatrices, EXAMPLES};
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 const TOL: f64 = 1e-9;
 
@@ -37,11 +42,25 @@ fn frequency_independent_examples() -> impl Iterator<Item = (&'static str, Model
         .filter(|(_, model)| !model.is_frequency_dependent())
 }
 
-/// Frequency-independent models: the built-ins, the test data, the general model.
+/// Whether `model` has a measured table (no modal form).
+fn has_table(model: &Model) -> bool {
+    assemble(model)
+        .frequency_dependent
+        .iter()
+        .any(|t| t.stiffness.table().is_some())
+}
+
+/// The modal form's domain: the built-ins, the test data and the general
+/// model, without measured tables (loss factors included).
 fn models() -> Vec<(String, Model)> {
-    let mut v: Vec<(String, Model)> = frequency_independent_examples()
-        .map(|(name, model)| (name.to_string(), model))
+    let mut v: Vec<(String, Model)> = EXAMPLES
+        .iter()
+        .map(|&name| (name.to_string(), Model::example(name).unwrap()))
         .collect();
+    assert!(
+        v.iter().any(|(_, m)| m.is_frequency_dependent()),
+        "a built-in with loss factors"
+    );
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     for dir in [
         "tests/data",
@@ -58,7 +77,7 @@ fn models() -> Vec<(String, Model)> {
             if path.extension().is_some_and(|e| e == "yaml" || e == "yml") {
                 let text = std::fs::read_to_string(&path).unwrap();
                 if let Ok(model) = Model::from_yaml_str(&text) {
-                    if !model.is_frequency_dependent() {
+                    if !has_table(&model) {
                         v.push((path.display().to_string(), model));
                     }
                 }
@@ -121,6 +140,7 @@ fn modal_form_equals_direct_solve_on_every_model() {
     for (name, model) in models() {
         let s = assemble(&model);
         let form = ModalForm::new(&s).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(form.has_loss(), model.is_frequency_dependent(), "{name}");
         let solver = model.solver();
         let err = compare_full(&s, &solver, &form, &f);
         assert!(err < TOL, "{name}: modal X differs from the LU by {err:e}");
@@ -143,7 +163,16 @@ fn projected_responses_equal_direct_solve_on_every_model() {
                 assert!(form.projected(&maps, response, &inputs).is_err());
                 continue;
             }
-            let p = form.projected(&maps, response, &inputs).unwrap();
+            let p = match form.projected(&maps, response, &inputs) {
+                Ok(p) => p,
+                // A force through a mount with a loss factor: its row has
+                // the complex stiffness, not a polynomial in j w.
+                Err(e) if model.is_frequency_dependent() => {
+                    assert!(e.to_string().contains("frequency-dependent terms"), "{e}");
+                    continue;
+                }
+                Err(e) => panic!("{name}: {e}"),
+            };
             let mut values = vec![Complex64::new(0.0, 0.0); inputs.len()];
             let mut magnitudes = vec![0.0; f.len() * inputs.len()];
             p.magnitudes_into(&f, &mut magnitudes);
@@ -332,7 +361,7 @@ fn critically_damped_dof_is_refused_and_the_direct_solve_is_right() {
 }
 
 #[test]
-fn frequency_dependent_models_are_refused() {
+fn loss_factors_take_the_modal_form_and_tables_are_refused() {
     let text = common::GENERAL.replacen(
         "    damping: [40.0, 30.0, 30.0]\n",
         "    loss_factor: [0.1, 0.1, 0.1]\n",
@@ -340,10 +369,73 @@ fn frequency_dependent_models_are_refused() {
     );
     let model = Model::from_yaml_str(&text).unwrap();
     assert!(model.is_frequency_dependent());
+    let mut s = assemble(&model);
+    let form = ModalForm::new(&s).unwrap();
+    assert!(form.has_loss());
+    assert_eq!(form.poles().len(), 2 * model.dofs().len());
+    let err = compare_full(&s, &model.solver(), &form, &frequencies());
+    assert!(err < TOL, "{err:e}");
+    // The same coordinates with a measured stiffness: refused.
+    let table = StiffnessTable::new(
+        "table".into(),
+        vec![1.0, 10.0, 100.0],
+        vec![2.0e5, 2.2e5, 2.5e5],
+        vec![5.0, 8.0, 10.0],
+        Extrapolate::Hold,
+    )
+    .unwrap();
+    s.frequency_dependent[0].stiffness = ComplexStiffness::Table(Arc::new(table));
     assert_eq!(
-        ModalForm::new(&assemble(&model)).unwrap_err(),
+        ModalForm::new(&s).unwrap_err(),
         ModalFailure::FrequencyDependent
     );
+}
+
+#[test]
+fn sdof_hysteretic_closed_form() {
+    // m x'' + c x' + k (1 + j eta) x = f: X/F = 1 / (k (1 + j eta) - w^2 m + j w c),
+    // poles the roots of m s^2 + c s + k (1 + j eta) (no conjugate pairs).
+    let (m, c, k, eta) = (2.0, 3.0, 5000.0, 0.12);
+    let mut s = system(&[m], &[c], &[k], &[0.0], &[0.0], 1);
+    s.fu[(0, 0)] = 1.0;
+    s.frequency_dependent.push(FrequencyDependentTerm {
+        b: vec![(0, 1.0)],
+        stiffness: ComplexStiffness::LossFactor {
+            stiffness: k,
+            loss_factor: eta,
+        },
+    });
+    let form = ModalForm::new(&s).unwrap();
+    let k_star = Complex64::new(k, k * eta);
+    let root = (Complex64::new(c * c, 0.0) - 4.0 * m * k_star).sqrt();
+    let mut expected = [(-c + root) / (2.0 * m), (-c - root) / (2.0 * m)];
+    let mut poles = form.poles();
+    poles.sort_by(|a, b| a.im.total_cmp(&b.im));
+    expected.sort_by(|a, b| a.im.total_cmp(&b.im));
+    assert!(expected[0].im < 0.0 && expected[1].im > 0.0);
+    assert!(
+        (expected[0].conj() - expected[1]).norm() > 1e-3,
+        "not a conjugate pair"
+    );
+    for (p, e) in poles.iter().zip(expected) {
+        assert!((p - e).norm() < 1e-12 * e.norm(), "{p} vs {e}");
+    }
+    let maps = OutputMaps::bare(vec!["x".into()], vec!["f".into()]);
+    let proj = form
+        .projected(&maps, ResponseId::Displacement(0), &[0])
+        .unwrap();
+    let mut x = Mat::<Complex64>::zeros(1, 1);
+    for f in [0.0, 1.0, (k / m).sqrt() / TAU, 20.0, 100.0] {
+        let w = TAU * f;
+        let exact = 1.0 / (k_star - w * w * m + Complex64::new(0.0, w * c));
+        form.solve_into(w, &mut x);
+        assert!((x[(0, 0)] - exact).norm() < 1e-13 * exact.norm(), "{f} Hz");
+        assert!(
+            (proj.value(w, 0) - exact).norm() < 1e-13 * exact.norm(),
+            "{f} Hz"
+        );
+        assert!(form.residual(&s, f) < 1e-14, "{f} Hz");
+    }
 }
 
 /// The driver seat-track peak over LF and RF in 4-25 Hz of every model: the

@@ -7,6 +7,7 @@
 
 use crate::common;
 
+use shake_core::model_file::TableFile;
 use shake_core::study::Evaluation;
 use shake_core::{Error, Model, Study, SweepOptions};
 use std::ops::ControlFlow;
@@ -244,6 +245,52 @@ fn fast_path_equals_direct() {
             ],
         ),
         (
+            // Loss factors on every mount: increments with the loss terms,
+            // the complex modal form.
+            Model::example("sedan-hem-hysteretic").unwrap(),
+            RATES.to_vec(),
+            vec![
+                "peak:accel:seat.driver:LF+RF",
+                "peak_hz:accel:seat.driver:LF+RF",
+                "peak:disp:powertrain.z:RR",
+                "natural_hz:2",
+                "powertrain_hz:z",
+                "decoupling:roll",
+                "loss_angle_peak_hz:right",
+                "idle:accel:seat.driver:850",
+                "ride_aw:driver:C:50",
+            ],
+        ),
+        (
+            Model::example("sedan-rubber-hysteretic").unwrap(),
+            vec![
+                "mounts.front.stiffness.w",
+                "mounts.rear.damping.w",
+                "powertrain.mass",
+                "wheels.LF.tire.stiffness",
+            ],
+            vec![
+                "peak:accel:seat.driver:LF+RF+LR+RR",
+                "peak_hz:accel:body.z:LR",
+                "natural_hz:1",
+            ],
+        ),
+        (
+            // A loss factor on a mount and on a link, a force excitation.
+            crate::study_common::rich(),
+            vec![
+                "mounts.a.stiffness.w",
+                "mounts.a.stiffness.u",
+                "links.strut.stiffness",
+                "body.mass",
+            ],
+            vec![
+                "peak:accel:seat.rear:LF+RR",
+                "peak_hz:accel:seat.rear:LF+RR",
+                "peak:accel:seat.driver:push",
+            ],
+        ),
+        (
             common::general(),
             vec![
                 "mounts.a.stiffness.w",
@@ -325,12 +372,15 @@ fn fast_path_equals_direct() {
     }
 }
 
-/// The fallback: a model with a loss factor is frequency-dependent, so its
-/// peaks take the direct solve (no increments, no modal form), and agree
-/// with the direct evaluation to the bit.
+/// A model with loss factors takes the increments (each loss term's
+/// stiffness with them) and the complex modal form for its peaks, which
+/// agree with the direct solve (the model rebuilt from its file, LU per
+/// frequency) to 1e-9 (frequencies to 1e-6 Hz); a measured table takes the
+/// rebuilt model and the direct solve (no modal form), the same as the
+/// direct evaluation to the bit.
 #[test]
-fn frequency_dependent_models_fall_back_to_the_direct_solve() {
-    let m = Model::from_yaml_str(&common::hem_text_with(
+fn loss_factors_take_the_modal_form_and_tables_the_direct_solve() {
+    let lossy = Model::from_yaml_str(&common::hem_text_with(
         "damping: [60.0, 60.0, 100.0]",
         "damping: [60.0, 60.0, 100.0]\n    loss_factor: [0.1, 0.1, 0.2]",
     ))
@@ -339,10 +389,43 @@ fn frequency_dependent_models_fall_back_to_the_direct_solve() {
         "peak:accel:seat.driver:LF+RF",
         "peak_hz:accel:seat.driver:LF+RF",
     ];
-    let s = seat_study(&m, &metrics);
+    let s = seat_study(&lossy, &metrics);
+    assert!(s.uses_increments());
+    let d = scattered(&s, 4, 6);
+    for row in d.chunks(RATES.len()) {
+        assert!(s.uses_modal(row).unwrap());
+    }
+    let (a, b) = (s.evaluate(&d).unwrap(), s.evaluate_direct(&d).unwrap());
+    assert!(a.errors.is_empty() && b.errors.is_empty());
+    for (i, (x, y)) in a.values.iter().zip(&b.values).enumerate() {
+        let tol = if i % 2 == 1 { 1e-6 } else { 1e-9 * y.abs() };
+        assert!(
+            (x - y).abs() <= tol,
+            "{}: modal {x} direct {y}",
+            metrics[i % 2]
+        );
+    }
+    // A measured stiffness on the front mount's w axis: the direct solve.
+    let mut file = common::hem().file().clone();
+    let front = file.mounts.iter_mut().find(|m| m.name == "front").unwrap();
+    front.stiffness[2] = 0.0;
+    if let Some(c) = front.damping.as_mut() {
+        c[2] = 0.0;
+    }
+    front.hydraulic_table = Some(TableFile {
+        file: None,
+        frequency_hz: Some(vec![0.0, 15.0, 40.0]),
+        storage: Some(vec![1.5e5, 1.7e5, 1.8e5]),
+        loss_angle_deg: Some(vec![4.0, 9.0, 7.0]),
+        real: None,
+        imag: None,
+        extrapolate: None,
+    });
+    let table = Model::from_file(file).unwrap();
+    let s = seat_study(&table, &metrics);
     assert!(!s.uses_increments());
     let d = scattered(&s, 3, 6);
-    assert!(!s.uses_modal(&d[..6]).unwrap());
+    assert!(!s.uses_modal(&d[..RATES.len()]).unwrap());
     let (a, b) = (s.evaluate(&d).unwrap(), s.evaluate_direct(&d).unwrap());
     assert_eq!(bits(&a.values), bits(&b.values));
     // The frequency-independent sedan takes both.

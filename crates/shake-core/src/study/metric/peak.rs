@@ -5,7 +5,7 @@
 //! Value: the grid maximum in the band refined by the one peak refinement
 //! ([`PeakGrid::refine`]), per input, the largest over the inputs (the
 //! first on a tie). Fast path: modal sums of the design's modal form where
-//! it applies (a frequency-independent model, the form's residual checks
+//! it applies (no measured table, the form's residual checks
 //! passed, no mount forces), else one direct sweep of all inputs.
 //!
 //! Gradient: the envelope theorem at the refined peak and active input,
@@ -201,7 +201,7 @@ fn active_peak(
 }
 
 /// Peaks of one design: by the modal form of its matrices where it
-/// applies (not `direct`, a frequency-independent model, the form's checks
+/// applies (not `direct`, no measured table, the form's checks
 /// passed), else by the direct solve (one sweep of all inputs); one
 /// refinement per (response, input), each made once.
 pub(crate) struct PeakCache {
