@@ -132,6 +132,32 @@ fn parts(c: &mut Criterion) {
         })
     });
     g.finish();
+    lossy_parts(c, &f, first, end);
+}
+
+/// The parts that differ with loss factors (`sedan-hem-hysteretic`, the
+/// same design): the complex modal form (2n single poles) and its grid.
+fn lossy_parts(c: &mut Criterion, f: &[f64], first: usize, end: usize) {
+    let model = Model::example("sedan-hem-hysteretic").unwrap();
+    let m = assemble(&model);
+    let outputs = OutputMaps::new(&model).without_mount_forces();
+    let seat = ResponseId::parse("accel:seat.driver", outputs.labels()).unwrap();
+    let form = ModalForm::with_check(&m, &[4.0, 25.0]).unwrap();
+    assert!(form.has_loss());
+    let proj = form.projected(&outputs, seat, &[0, 1]).unwrap();
+    let mut g = c.benchmark_group("study-design/sedan-hem-hysteretic");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("modal form (with residual checks)", |b| {
+        b.iter(|| black_box(ModalForm::with_check(&m, &[4.0, 25.0]).unwrap()))
+    });
+    let mut band_mags = vec![0.0; 2 * (end - first)];
+    g.bench_function("grid: modal magnitudes in the band, 2 inputs", |b| {
+        b.iter(|| {
+            proj.magnitudes_into(&f[first..end], &mut band_mags);
+            black_box(&band_mags);
+        })
+    });
+    g.finish();
 }
 
 /// A three-mount variant of `sedan-hem`: the `front` mount removed and the
@@ -151,8 +177,8 @@ fn three_mount_rotated() -> Model {
 
 /// Every built-in model and the three-mount variant: 1000 designs of the
 /// u, v, w rates of `right` and `left` through `Study::evaluate`, the same
-/// metric, grid and band as above (the models without frequency-dependent
-/// terms take the fast path; loss factors and tables the direct one).
+/// metric, grid and band as above (every one takes the fast path: the
+/// loss-factor models through the complex modal form).
 fn every_model(c: &mut Criterion) {
     let mut models: Vec<(String, Model)> = shake_core::examples::EXAMPLES
         .iter()

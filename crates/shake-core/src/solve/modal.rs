@@ -60,7 +60,9 @@
 use crate::assembly::SystemMatrices;
 use crate::error::{ArgumentError, Error};
 use crate::response::{OutputMaps, ResponseId};
-use faer::Mat;
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::{Mat, Par};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -384,7 +386,7 @@ impl ModalForm {
         }
         let jw = Complex64::new(0.0, omega);
         for (t, pole) in self.singles.iter().enumerate() {
-            let inv = 1.0 / (jw - pole.l);
+            let inv = single_inverse(pole.l, omega);
             for j in 0..self.n_in {
                 let coef = &full.singles[(t * self.n_in + j) * self.n..][..self.n];
                 for (o, c) in x.col_as_slice_mut(j).iter_mut().zip(coef) {
@@ -633,8 +635,9 @@ impl Projected {
         }
         let ns = self.singles.len();
         for (t, &l) in self.singles.iter().enumerate() {
+            let inv = single_inverse(l, omega);
             for (k, o) in out.iter_mut().enumerate() {
-                *o += single(&self.single_coef[k * ns + t], l, omega, w2);
+                *o += single_numerator(&self.single_coef[k * ns + t], omega, w2) * inv;
             }
         }
     }
@@ -702,10 +705,11 @@ impl Projected {
         }
         let ns = self.singles.len();
         for (t, &l) in self.singles.iter().enumerate() {
+            let inv: [Complex64; LANES] = std::array::from_fn(|i| single_inverse(l, w[i]));
             for (g, k) in ks.clone().enumerate() {
                 let c = &self.single_coef[k * ns + t];
                 for i in 0..LANES {
-                    let v = single(c, l, w[i], w2[i]);
+                    let v = single_numerator(c, w[i], w2[i]) * inv[i];
                     re[g][i] += v.re;
                     im[g][i] += v.im;
                 }
@@ -737,10 +741,22 @@ fn inverse(d0: f64, d1: f64, w: f64, w2: f64) -> Complex64 {
 /// `P(j w) / (j w - l)` of a single pole, `P` from `[p0..p3]`.
 #[inline]
 fn single(p: &[Complex64; 4], l: Complex64, w: f64, w2: f64) -> Complex64 {
-    let jw = Complex64::new(0.0, w);
-    // P(j w) = (p0 - w^2 p2) + j w (p1 - w^2 p3).
-    let value = (p[0] - p[2] * w2) + jw * (p[1] - p[3] * w2);
-    value / (jw - l)
+    single_numerator(p, w, w2) * single_inverse(l, w)
+}
+
+/// `P(j w) = (p0 - w^2 p2) + j w (p1 - w^2 p3)`.
+#[inline]
+fn single_numerator(p: &[Complex64; 4], w: f64, w2: f64) -> Complex64 {
+    let (a, b) = (p[0] - p[2] * w2, p[1] - p[3] * w2);
+    Complex64::new(a.re - w * b.im, a.im + w * b.re)
+}
+
+/// `1 / (j w - l)`.
+#[inline]
+fn single_inverse(l: Complex64, w: f64) -> Complex64 {
+    let (re, im) = (-l.re, w - l.im);
+    let r = 1.0 / (re * re + im * im);
+    Complex64::new(re * r, -im * r)
 }
 
 /// The loss matrix `H` of a system whose only frequency-dependent terms
@@ -918,7 +934,23 @@ fn poles(s: &SystemMatrices, h: Option<&DMatrix<f64>>) -> Result<Vec<Pole>, Moda
                 (false, true) => -Complex64::new(mk[(i - n, j)], mh[(i - n, j)]) / (alpha * alpha),
                 (false, false) => Complex64::new(-mc[(i - n, j - n)] / alpha, 0.0),
             });
-            a.eigenvalues().map_err(|_| ModalFailure::NoConvergence)?
+            // Serial: a design's form is built inside a parallel study.
+            use faer::linalg::evd::{evd_cplx, evd_scratch, ComputeEigenvectors};
+            let no = ComputeEigenvectors::No;
+            let scratch = evd_scratch::<Complex64>(n2, no, no, Par::Seq, Default::default());
+            let mut mem = MemBuffer::new(scratch);
+            let mut eig = Diag::<Complex64>::zeros(n2);
+            evd_cplx(
+                a.as_ref(),
+                eig.as_mut(),
+                None,
+                None,
+                Par::Seq,
+                MemStack::new(&mut mem),
+                Default::default(),
+            )
+            .map_err(|_| ModalFailure::NoConvergence)?;
+            eig.column_vector().iter().copied().collect()
         }
     };
     let mut q = vec![Complex64::new(0.0, 0.0); n * n];

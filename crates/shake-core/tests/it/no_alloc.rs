@@ -131,11 +131,19 @@ fn excitation_columns_do_not_allocate_per_frequency() {
 
 #[test]
 fn modal_form_does_not_allocate_per_frequency() {
+    // Real pairs (sedan-hem) and complex single poles (loss factors).
+    for name in ["sedan-hem", "sedan-hem-hysteretic"] {
+        modal_form_allocates_nothing(name);
+    }
+}
+
+fn modal_form_allocates_nothing(name: &str) {
     use shake_core::solve::ModalForm;
     use std::f64::consts::TAU;
-    let model = shake_core::Model::example("sedan-hem").unwrap();
+    let model = shake_core::Model::example(name).unwrap();
     let solver = model.solver();
     let form = ModalForm::new(&shake_core::assemble(&model)).unwrap();
+    assert_eq!(form.has_loss(), model.is_frequency_dependent(), "{name}");
     let seat = shake_core::ResponseId::SeatTrack(0);
     let p = form.projected(solver.outputs(), seat, &[0, 1]).unwrap();
     let mut x = faer::Mat::zeros(form.n_dof(), form.n_inputs());
@@ -159,7 +167,11 @@ fn modal_form_does_not_allocate_per_frequency() {
             |x| -> Result<f64, ()> { Ok(p.value(TAU * x, 0).norm()) },
         )
         .unwrap();
-    assert_eq!(allocs() - before, 0, "allocations in the modal evaluation");
+    assert_eq!(
+        allocs() - before,
+        0,
+        "{name}: allocations in the modal evaluation"
+    );
     assert!(peak.magnitude > 0.0 && peak.evaluations > 0);
 }
 
