@@ -1139,26 +1139,42 @@ fn _sweep_seconds(
     })
 }
 
+/// The native module `shake._shake`, declared as a module of its exports
+/// (the form pyo3's introspection reads: `maturin generate-stubs` with
+/// pyo3's `experimental-inspect` feature derives a stub from it; the
+/// shipped `_shake.pyi` is written by hand and checked against this module
+/// by stubtest, see docs/python-stub.md).
 #[pymodule]
-fn _shake(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyModel>()?;
-    m.add_class::<PyFrequencyResponse>()?;
-    m.add_class::<PyModes>()?;
-    m.add_class::<PyPowertrainModes>()?;
-    m.add_class::<statics::PyStaticResponse>()?;
-    m.add_class::<order::PyOrderResponse>()?;
-    m.add_class::<order::PyPaths>()?;
-    m.add_function(wrap_pyfunction!(compare, m)?)?;
-    m.add_class::<fit::PyMountFit>()?;
-    m.add_function(wrap_pyfunction!(fit::fit_hydraulic_mount, m)?)?;
-    m.add_function(wrap_pyfunction!(fit::fit_defaults, m)?)?;
-    m.add_function(wrap_pyfunction!(examples, m)?)?;
-    m.add_function(wrap_pyfunction!(_sweep_seconds, m)?)?;
-    m.add_function(wrap_pyfunction!(_after_fork_in_child, m)?)?;
-    m.add_function(wrap_pyfunction!(_parallel_disabled, m)?)?;
-    ride::register(m)?;
-    study::register(m)?;
-    m.add("DEFAULT_PEAK_BAND_HZ", shake_core::DEFAULT_PEAK_BAND_HZ)?;
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    Ok(())
+mod _shake {
+    #[pymodule_export]
+    use super::fit::{fit_defaults, fit_hydraulic_mount, PyMountFit};
+    #[pymodule_export]
+    use super::order::{PyOrderResponse, PyPaths};
+    #[pymodule_export]
+    use super::ride::{
+        coherence_names, comfort, ride, ride_time_history, speed, weighting, weighting_names,
+        PyRideResponse, PyRoad, PyTimeHistory,
+    };
+    #[pymodule_export]
+    use super::statics::PyStaticResponse;
+    #[pymodule_export]
+    use super::study::{full_factorial, latin_hypercube, read_design_table, PyStudy};
+    #[pymodule_export]
+    use super::{
+        _after_fork_in_child, _parallel_disabled, _sweep_seconds, compare, examples,
+        PyFrequencyResponse, PyModel, PyModes, PyPowertrainModes,
+    };
+    use pyo3::prelude::*;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("DEFAULT_PEAK_BAND_HZ", shake_core::DEFAULT_PEAK_BAND_HZ)?;
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        m.add("DOE_MAX_DESIGNS", shake_core::study::doe::MAX_DESIGNS)?;
+        m.add(
+            "FEASIBILITY_TOLERANCE",
+            shake_core::study::optimize::FEASIBILITY_TOLERANCE,
+        )?;
+        Ok(())
+    }
 }

@@ -166,7 +166,7 @@ impl PyRoad {
 
 /// The complex weighting `W(j 2 pi f)` at each frequency (Hz).
 #[pyfunction]
-fn weighting<'py>(
+pub(crate) fn weighting<'py>(
     py: Python<'py>,
     name: &str,
     frequency_hz: PyReadonlyArray1<'py, f64>,
@@ -179,25 +179,25 @@ fn weighting<'py>(
 
 /// Names of the weightings.
 #[pyfunction]
-fn weighting_names() -> Vec<&'static str> {
+pub(crate) fn weighting_names() -> Vec<&'static str> {
     Weighting::ALL.iter().map(|w| w.name()).collect()
 }
 
 /// Names of the coherences.
 #[pyfunction]
-fn coherence_names() -> Vec<&'static str> {
+pub(crate) fn coherence_names() -> Vec<&'static str> {
     Coherence::ALL.iter().map(|c| c.name()).collect()
 }
 
 /// ISO 2631-1 Annex C's reaction to a weighted RMS acceleration (m/s^2).
 #[pyfunction(name = "comfort_reaction")]
-fn comfort(a_w: f64) -> &'static str {
+pub(crate) fn comfort(a_w: f64) -> &'static str {
     comfort_reaction(a_w)
 }
 
 /// The core's conversion km/h -> m/s.
 #[pyfunction(name = "speed_m_s_from_kmh")]
-fn speed(kmh: f64) -> f64 {
+pub(crate) fn speed(kmh: f64) -> f64 {
     speed_m_s_from_kmh(kmh)
 }
 
@@ -342,7 +342,7 @@ impl PyRideResponse {
 /// The ride of `model` on `road` at `speed_kmh` over `frequency_hz`.
 #[pyfunction]
 #[pyo3(signature = (model, road, speed_kmh, frequency_hz, coherence = "isotropic", parallel = true))]
-fn ride(
+pub(crate) fn ride(
     py: Python<'_>,
     model: &PyModel,
     road: &PyRoad,
@@ -481,7 +481,7 @@ impl PyTimeHistory {
 #[pyfunction]
 #[pyo3(signature = (model, road, speed_kmh, duration_s, dt_s, seed = 0, coherence = "isotropic"))]
 #[allow(clippy::too_many_arguments)] // the Python signature, one argument each
-fn ride_time_history(
+pub(crate) fn ride_time_history(
     py: Python<'_>,
     model: &PyModel,
     road: &PyRoad,
@@ -509,19 +509,4 @@ fn ride_time_history(
         time_s: Array1::from(h.time_s.clone()),
         h,
     })
-}
-
-/// Registers the ride classes and functions in the module.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyRoad>()?;
-    m.add_class::<PyRideResponse>()?;
-    m.add_class::<PyTimeHistory>()?;
-    m.add_function(wrap_pyfunction!(weighting, m)?)?;
-    m.add_function(wrap_pyfunction!(weighting_names, m)?)?;
-    m.add_function(wrap_pyfunction!(coherence_names, m)?)?;
-    m.add_function(wrap_pyfunction!(comfort, m)?)?;
-    m.add_function(wrap_pyfunction!(speed, m)?)?;
-    m.add_function(wrap_pyfunction!(ride, m)?)?;
-    m.add_function(wrap_pyfunction!(ride_time_history, m)?)?;
-    Ok(())
 }

@@ -310,7 +310,7 @@ fn design_array(
 
 /// Full factorial over `bounds` with `levels` per parameter (the core's `doe`).
 #[pyfunction]
-fn full_factorial<'py>(
+pub(crate) fn full_factorial<'py>(
     py: Python<'py>,
     bounds: Vec<(f64, f64)>,
     levels: Vec<usize>,
@@ -323,7 +323,7 @@ fn full_factorial<'py>(
 
 /// Latin hypercube of `n` designs over `bounds`, seeded (the core's `doe`).
 #[pyfunction]
-fn latin_hypercube<'py>(
+pub(crate) fn latin_hypercube<'py>(
     py: Python<'py>,
     bounds: Vec<(f64, f64)>,
     n: usize,
@@ -337,7 +337,7 @@ fn latin_hypercube<'py>(
 
 /// The designs of a CSV table `text` whose header names `params` (the core's `doe`).
 #[pyfunction]
-fn read_design_table<'py>(
+pub(crate) fn read_design_table<'py>(
     py: Python<'py>,
     text: &str,
     params: Vec<String>,
@@ -347,15 +347,4 @@ fn read_design_table<'py>(
         .detach(|| doe::read_table(text, &paths))
         .map_err(ShakeError::from)?;
     design_array(py, paths.len(), d)
-}
-
-/// Registers the study classes and functions in the module.
-pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyStudy>()?;
-    m.add_function(wrap_pyfunction!(full_factorial, m)?)?;
-    m.add_function(wrap_pyfunction!(latin_hypercube, m)?)?;
-    m.add_function(wrap_pyfunction!(read_design_table, m)?)?;
-    m.add("DOE_MAX_DESIGNS", doe::MAX_DESIGNS)?;
-    m.add("FEASIBILITY_TOLERANCE", optimize::FEASIBILITY_TOLERANCE)?;
-    Ok(())
 }
