@@ -45,7 +45,7 @@
 //!
 //! Checks (a [`ModalFailure`] names the reason; the caller then solves
 //! directly):
-//! - the model must not be frequency-dependent, its matrices finite, `M`
+//! - the model must have no measured table, its matrices be finite, `M`
 //!   positive definite, every pole and vector finite;
 //! - no pole near defective: `|x|^2 |Q'(l)|_F / |x^T Q'(l) x|` at most
 //!   [`MAX_MODAL_CONDITION`];

@@ -201,6 +201,21 @@ fn model_at_is_the_applied_model() {
     assert!(s.model_at(&d[..5]).is_err());
 }
 
+/// A metric of every kind the sedans have (a peak, its frequency, a
+/// natural and a powertrain-mode frequency, a decoupling, the loss-angle
+/// peak, idle, ride).
+const SEDAN_EVERY_KIND: [&str; 9] = [
+    "peak:accel:seat.driver:LF+RF",
+    "peak_hz:accel:seat.driver:LF+RF",
+    "peak:disp:powertrain.z:RR",
+    "natural_hz:2",
+    "powertrain_hz:z",
+    "decoupling:roll",
+    "loss_angle_peak_hz:right",
+    "idle:accel:seat.driver:850",
+    "ride_aw:driver:C:50",
+];
+
 /// Every metric kind, every built-in and test model: the fast path agrees
 /// with the direct solve to 1e-9 (relative; the peak frequency to the
 /// refinement's bracket).
@@ -212,21 +227,7 @@ fn fast_path_equals_direct() {
     ))
     .unwrap();
     let cases: Vec<(Model, Vec<&str>, Vec<&str>)> = vec![
-        (
-            common::hem(),
-            RATES.to_vec(),
-            vec![
-                "peak:accel:seat.driver:LF+RF",
-                "peak_hz:accel:seat.driver:LF+RF",
-                "peak:disp:powertrain.z:RR",
-                "natural_hz:2",
-                "powertrain_hz:z",
-                "decoupling:roll",
-                "loss_angle_peak_hz:right",
-                "idle:accel:seat.driver:850",
-                "ride_aw:driver:C:50",
-            ],
-        ),
+        (common::hem(), RATES.to_vec(), SEDAN_EVERY_KIND.to_vec()),
         (
             common::rubber(),
             vec![
@@ -249,17 +250,7 @@ fn fast_path_equals_direct() {
             // the complex modal form.
             Model::example("sedan-hem-hysteretic").unwrap(),
             RATES.to_vec(),
-            vec![
-                "peak:accel:seat.driver:LF+RF",
-                "peak_hz:accel:seat.driver:LF+RF",
-                "peak:disp:powertrain.z:RR",
-                "natural_hz:2",
-                "powertrain_hz:z",
-                "decoupling:roll",
-                "loss_angle_peak_hz:right",
-                "idle:accel:seat.driver:850",
-                "ride_aw:driver:C:50",
-            ],
+            SEDAN_EVERY_KIND.to_vec(),
         ),
         (
             Model::example("sedan-rubber-hysteretic").unwrap(),
