@@ -13,8 +13,8 @@
 # directory, so nothing is shared to wait for, and both cores stay busy while
 # one compiles the core alone. Each build takes longer so (on two cores the
 # Rust tests' build 403-574 s instead of 200 s, the wheel's 330-480 s instead
-# of 173 s); the whole command took 568-749 s so (six clean clones, median
-# 672 s), against 636 s one after the other (one). Set SHAKE_WHEEL to a built
+# of 173 s); the whole command took 568-764 s so (seven clean clones, median
+# 688 s), against 636 s one after the other (one). Set SHAKE_WHEEL to a built
 # wheel to skip that build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
